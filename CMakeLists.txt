@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.22)
+project(coflow VERSION 0.1.0 LANGUAGES C CXX)
+
+# Options ------------------------------------------------------------------
+option(COFLOW_WITH_DDS "Build the DDS runtime, the IDL types and the processes" ON)
+option(COFLOW_BENCHMARKS "Build the Google Benchmark targets (off the test path)" OFF)
+option(BUILD_TESTING "Build the tests" ON)
+option(COFLOW_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_C_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(CoflowWarnings)
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+if(BUILD_TESTING)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+include(CoflowTesting)
+if(COFLOW_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Where the shipped DDS profiles and scenarios live, so that processes find them
+# without any environment variable (build tree first, then the install prefix).
+set(COFLOW_SOURCE_DEPLOY_DIR "${CMAKE_CURRENT_SOURCE_DIR}/deploy")
+set(COFLOW_INSTALL_DEPLOY_DIR "${CMAKE_INSTALL_FULL_DATADIR}/coflow")
+set(COFLOW_TESTDATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/testdata" CACHE PATH
+    "Recorded data shared between projects (read in place, never copied)")
+
+# Components: cores are pure libraries; node/ folders hold the processes.
+add_subdirectory(runtime)
+if(COFLOW_WITH_DDS)
+  add_subdirectory(idl)
+endif()
+foreach(component planner agent sim mocap_bridge tools)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt")
+    add_subdirectory(${component})
+  endif()
+endforeach()
+if(BUILD_TESTING OR COFLOW_BENCHMARKS)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,91 @@
+#pragma once
+// The scenario: the physical world and the mission, as read from a scenario file.
+// Pure data plus validation; no file I/O here (runtime/config reads YAML into it).
+// Units are SI, angles in radians; world frame is Z-up (x east, y north, z up).
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace coflow::scenario {
+
+struct Obstacle {
+  Eigen::Vector2d center_m{0.0, 0.0};  // [m; world xy] axis of a vertical cylinder
+  double radius_m{0.0};                // [m] physical radius
+};
+
+struct Constraints {
+  double v_max_mps{0.8};         // [m/s] centroid speed limit
+  double kappa_max_per_m{2.5};   // [1/m] curvature limit of the flown (filtered) path
+};
+
+struct Team {
+  int agents{2};                 // N aerial manipulators, N >= 2
+  double grasp_distance_m{1.2};  // [m] between neighbouring grasp points
+  double robot_radius_m{0.3};    // [m] one manipulator with its rotors
+};
+
+enum class Airframe { kQuadX, kHex };
+
+// One aerial manipulator: multirotor plus an n-DOF arm whose joints pitch about the
+// body y axis (the paper's planar arm). The arm hangs from the body's centre.
+struct Manipulator {
+  Airframe airframe{Airframe::kQuadX};
+  double body_mass_kg{1.5};                         // [kg] multirotor without arm
+  Eigen::Vector3d body_inertia_kgm2{0.03, 0.03, 0.05};  // [kg m^2] principal, body frame
+  double rotor_arm_m{0.25};        // [m] rotor distance from the body centre
+  double k_f{8.5e-6};              // [N/(rad/s)^2] thrust = k_f omega^2
+  double k_m{1.4e-7};              // [N m/(rad/s)^2] drag torque = k_m omega^2
+  double omega_min_rad_s{100.0};   // [rad/s] idle speed of a rotor
+  double omega_max_rad_s{1100.0};  // [rad/s] maximum speed of a rotor
+  double rotor_time_constant_s{0.02};  // [s] first-order lag of rotor speed
+  int arm_dof{2};                  // n joints
+  std::vector<double> link_length_m{0.2, 0.2};  // [m] one per joint
+  std::vector<double> link_mass_kg{0.1, 0.1};   // [kg] one per joint, mass at link centre
+  std::vector<double> joint_min_rad{-2.6, -2.6};  // [rad]
+  std::vector<double> joint_max_rad{2.6, 2.6};    // [rad]
+
+  int rotor_count() const { return airframe == Airframe::kHex ? 6 : 4; }
+  double arm_mass_kg() const;
+  double total_mass_kg() const { return body_mass_kg + arm_mass_kg(); }
+};
+
+struct Payload {
+  double mass_kg{0.5};                                // [kg]
+  Eigen::Vector3d inertia_kgm2{0.002, 0.06, 0.06};    // [kg m^2] principal, payload frame
+};
+
+struct Scenario {
+  std::string name;
+  Eigen::Vector2d start_m{0.0, 0.0};  // [m; world xy] centroid start
+  Eigen::Vector2d goal_m{0.0, 0.0};   // [m; world xy] centroid goal
+  double altitude_m{1.0};             // [m] flight altitude of the payload
+  Constraints constraints;
+  std::vector<Obstacle> obstacles;    // unknown to the planner until sensed
+  double sensing_range_m{2.0};        // [m] from the centroid to an obstacle's surface
+  Team team;
+  double obstacle_margin_m{0.1};      // [m] extra clearance added to every inflated radius
+  Manipulator manipulator;
+  Payload payload;
+};
+
+// Radius of the circle on which the N grasp points sit (regular polygon with side
+// grasp_distance; N = 2 gives half the grasp distance).
+double formation_radius_m(const Team& team);
+
+// Obstacle radius as the centroid planner must see it (paper-notes.md erratum 9):
+// physical radius + formation radius + robot radius + margin.
+double inflated_radius_m(const Scenario& s, const Obstacle& o);
+
+// A problem found by validate(): the dotted key and what is wrong with it.
+struct Problem {
+  std::string key;
+  std::string what;
+};
+
+// Checks the rules of contracts.md that the types alone do not carry
+// (finite numbers, signs, N >= 2, start and goal outside inflated obstacles, ...).
+std::optional<Problem> validate(const Scenario& s);
+
+}  // namespace coflow::scenario

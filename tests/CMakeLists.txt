@@ -1,0 +1,6 @@
+# One folder per component; each is added when it exists.
+foreach(dir runtime planner agent sim mocap_bridge system interop bench)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -14,3 +14,24 @@ if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/config/src/node.cpp")
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/config/include>)
   target_link_libraries(coflow_config PUBLIC coflow::scenario PRIVATE yaml-cpp coflow::warnings)
 endif()
+
+# coflow_runtime: what every process uses besides DDS (clock, loop timing, lockstep
+# bookkeeping, logging, signals, CSV recorder).
+find_package(spdlog REQUIRED)
+add_library(coflow_runtime process/src/clock.cpp process/src/loop_timing.cpp
+  process/src/lockstep.cpp process/src/process.cpp process/src/csv_recorder.cpp)
+add_library(coflow::runtime ALIAS coflow_runtime)
+target_include_directories(coflow_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/process/include>)
+target_link_libraries(coflow_runtime PUBLIC spdlog::spdlog Threads::Threads PRIVATE coflow::warnings)
+
+if(COFLOW_WITH_DDS)
+  # coflow_dds: participant from a loopback-only profile, topic table, QoS, endpoints.
+  add_library(coflow_dds dds/src/participant.cpp dds/src/qos.cpp dds/src/validate.cpp
+                         dds/src/endpoints.cpp dds/src/log_drops.cpp)
+  add_library(coflow::dds ALIAS coflow_dds)
+  target_include_directories(coflow_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/dds/include>)
+  target_link_libraries(coflow_dds PUBLIC coflow::msgs coflow::runtime Threads::Threads PRIVATE coflow::warnings)
+  target_compile_definitions(coflow_dds PRIVATE
+    COFLOW_SOURCE_DEPLOY_DIR="${COFLOW_SOURCE_DEPLOY_DIR}"
+    COFLOW_INSTALL_DEPLOY_DIR="${COFLOW_INSTALL_DEPLOY_DIR}")
+endif()

@@ -1,0 +1,58 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!-- coflow's default DDS profile: everything stays on this host.
+     Shared memory for data between local processes, plus UDPv4 bound to 127.0.0.1 only
+     (discovery, tools, other vendors' DDS). No multicast at all: discovery is unicast to
+     the initial peer 127.0.0.1, which Fast DDS expands to the well-known ports of
+     participant ids 0..maxInitialPeersRange. Loaded by coflow by name
+     ("coflow_loopback"); never rely on Fast DDS's built-in default, which multicasts
+     discovery on every interface. -->
+<dds>
+  <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>coflow_shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>coflow_udp_loopback</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList>
+          <address>127.0.0.1</address>
+        </interfaceWhiteList>
+        <!-- planner + N agents + sim + bridge + tools on one host: room for 32 participants -->
+        <maxInitialPeersRange>32</maxInitialPeersRange>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <participant profile_name="coflow_loopback">
+      <rtps>
+        <name>coflow</name>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>coflow_shm</transport_id>
+          <transport_id>coflow_udp_loopback</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <!-- A crashed peer is dropped after 2 s, not Fast DDS's default 20 s. -->
+            <leaseDuration><sec>2</sec></leaseDuration>
+            <leaseAnnouncement><nanosec>500000000</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>10</count>
+              <period><nanosec>50000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+        <defaultUnicastLocatorList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </defaultUnicastLocatorList>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>

@@ -1,0 +1,196 @@
+#pragma once
+// Typed RAII writer and reader for a coflow topic. QoS comes from qos.cpp by the
+// topic's class; samples that fail is_valid() are dropped and counted, never handed on.
+
+#include <fastdds/dds/core/status/DeadlineMissedStatus.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+#include "coflow/dds/participant.hpp"
+#include "coflow/dds/qos.hpp"
+#include "coflow/dds/validate.hpp"
+#include "coflow/dds/waiter.hpp"
+
+namespace coflow::dds {
+
+// Counters of one endpoint; read from any thread.
+struct EndpointStats {
+  std::atomic<std::uint64_t> samples{0};           // written or accepted
+  std::atomic<std::uint64_t> dropped_invalid{0};   // rejected by is_valid()
+  std::atomic<std::uint64_t> deadline_missed{0};   // requested/offered deadline misses
+  std::atomic<std::uint64_t> liveliness_lost{0};   // alive -> not alive transitions seen
+  std::atomic<int> alive_writers{0};               // readers: writers currently alive
+  std::atomic<int> matched{0};                     // current matches
+};
+
+// Called on a dropped sample; rate limiting is the caller's (runtime/log.hpp).
+using DropHook = void (*)(const std::string& topic, const char* why);
+void set_drop_hook(DropHook hook);
+void report_drop(const std::string& topic, const char* why);
+
+template <class TopicT>
+class Writer {
+ public:
+  using T = typename TopicT::Type;
+
+  Writer(Participant& p, const TopicT& topic, const QosTiming& timing = {})
+      : name_(p.full_name(topic.info)), listener_(stats_) {
+    writer_ = p.publisher().create_datawriter(&p.topic(topic), writer_qos(topic.info, timing),
+                                              &listener_, status_mask());
+    if (writer_ == nullptr) throw DdsError("coflow: cannot create a writer for " + name_);
+    publisher_ = &p.publisher();
+  }
+  ~Writer() { publisher_->delete_datawriter(writer_); }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  bool write(const T& sample) {
+    T copy = sample;  // Fast DDS 2.9 takes a non-const pointer
+    const bool ok = writer_->write(&copy);
+    if (ok) stats_.samples.fetch_add(1, std::memory_order_relaxed);
+    return ok;
+  }
+  const EndpointStats& stats() const { return stats_; }
+  int matched() const { return stats_.matched.load(); }
+  // Bounded wait for discovery; true when at least `n` readers are matched.
+  bool wait_matched(int n, std::chrono::milliseconds timeout, Waiter& waiter) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      const auto seen = waiter.generation();
+      if (matched() >= n) return true;
+      listener_.waiter = &waiter;
+      if (!waiter.wait_until(seen, until) && matched() < n) return false;
+    }
+  }
+  const std::string& name() const { return name_; }
+
+ private:
+  static eprosima::fastdds::dds::StatusMask status_mask() {
+    using eprosima::fastdds::dds::StatusMask;
+    return StatusMask::publication_matched() << StatusMask::offered_deadline_missed() <<
+           StatusMask::liveliness_lost();
+  }
+  struct Listener : eprosima::fastdds::dds::DataWriterListener {
+    explicit Listener(EndpointStats& s) : stats(s) {}
+    void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                                const eprosima::fastdds::dds::PublicationMatchedStatus& st) override {
+      stats.matched.store(st.current_count);
+      if (Waiter* w = waiter.load()) w->notify();
+    }
+    void on_offered_deadline_missed(eprosima::fastdds::dds::DataWriter*,
+                                    const eprosima::fastdds::dds::OfferedDeadlineMissedStatus&) override {
+      stats.deadline_missed.fetch_add(1);
+    }
+    void on_liveliness_lost(eprosima::fastdds::dds::DataWriter*,
+                            const eprosima::fastdds::dds::LivelinessLostStatus&) override {
+      stats.liveliness_lost.fetch_add(1);
+    }
+    EndpointStats& stats;
+    std::atomic<Waiter*> waiter{nullptr};
+  };
+
+  std::string name_;
+  EndpointStats stats_;
+  Listener listener_;
+  eprosima::fastdds::dds::Publisher* publisher_{nullptr};
+  eprosima::fastdds::dds::DataWriter* writer_{nullptr};
+};
+
+template <class TopicT>
+class Reader {
+ public:
+  using T = typename TopicT::Type;
+
+  // `waiter` (optional) is notified on data, matches, deadline and liveliness changes.
+  Reader(Participant& p, const TopicT& topic, Waiter* waiter = nullptr,
+         const QosTiming& timing = {})
+      : name_(p.full_name(topic.info)), listener_(stats_, waiter) {
+    reader_ = p.subscriber().create_datareader(&p.topic(topic), reader_qos(topic.info, timing),
+                                               &listener_, status_mask());
+    if (reader_ == nullptr) throw DdsError("coflow: cannot create a reader for " + name_);
+    subscriber_ = &p.subscriber();
+  }
+  ~Reader() { subscriber_->delete_datareader(reader_); }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  // Takes the next valid sample; false when there is none. Invalid ones are dropped
+  // and counted on the way.
+  bool take(T& out, eprosima::fastdds::dds::SampleInfo* info_out = nullptr) {
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader_->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;  // disposal or unregistration notice
+      if (const char* why = invalid_reason(out)) {
+        stats_.dropped_invalid.fetch_add(1, std::memory_order_relaxed);
+        report_drop(name_, why);
+        continue;
+      }
+      stats_.samples.fetch_add(1, std::memory_order_relaxed);
+      if (info_out != nullptr) *info_out = info;
+      return true;
+    }
+    return false;
+  }
+  // Takes everything pending, keeping the newest valid sample in `out`.
+  bool take_latest(T& out) {
+    bool any = false;
+    T tmp;
+    while (take(tmp)) {
+      out = tmp;
+      any = true;
+    }
+    return any;
+  }
+  const EndpointStats& stats() const { return stats_; }
+  int matched() const { return stats_.matched.load(); }
+  const std::string& name() const { return name_; }
+
+ private:
+  static eprosima::fastdds::dds::StatusMask status_mask() {
+    using eprosima::fastdds::dds::StatusMask;
+    return StatusMask::data_available() << StatusMask::subscription_matched() <<
+           StatusMask::requested_deadline_missed() << StatusMask::liveliness_changed();
+  }
+  struct Listener : eprosima::fastdds::dds::DataReaderListener {
+    Listener(EndpointStats& s, Waiter* w) : stats(s), waiter(w) {}
+    void wake() {
+      if (waiter != nullptr) waiter->notify();
+    }
+    void on_data_available(eprosima::fastdds::dds::DataReader*) override { wake(); }
+    void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                                 const eprosima::fastdds::dds::SubscriptionMatchedStatus& st) override {
+      stats.matched.store(st.current_count);
+      wake();
+    }
+    void on_requested_deadline_missed(
+        eprosima::fastdds::dds::DataReader*,
+        const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override {
+      stats.deadline_missed.fetch_add(1);
+      wake();
+    }
+    void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::LivelinessChangedStatus& st) override {
+      if (st.not_alive_count_change > 0) stats.liveliness_lost.fetch_add(st.not_alive_count_change);
+      stats.alive_writers.store(st.alive_count);
+      wake();
+    }
+    EndpointStats& stats;
+    Waiter* waiter;
+  };
+
+  std::string name_;
+  EndpointStats stats_;
+  Listener listener_;
+  eprosima::fastdds::dds::Subscriber* subscriber_{nullptr};
+  eprosima::fastdds::dds::DataReader* reader_{nullptr};
+};
+
+}  // namespace coflow::dds

@@ -1,0 +1,75 @@
+#pragma once
+// A DDS participant made from a coflow XML profile, owning its topics, publisher and
+// subscriber. Constructors throw DdsError; the destructor deletes what was created.
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+#include "coflow/dds/topics.hpp"
+
+namespace coflow::dds {
+
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr const char* kDefaultProfile = "coflow_loopback";
+
+struct ParticipantOptions {
+  int domain_id{0};                   // 0..232 (a higher id makes Fast DDS call exit())
+  std::string profile{kDefaultProfile};  // participant profile name
+  std::string profile_file;           // XML file; empty: the shipped deploy/profiles/loopback.xml
+  std::string topic_prefix;           // put before every topic name (tests isolate themselves)
+  std::string name{"coflow"};         // participant name, seen by discovery tools
+};
+
+// The shipped loopback profile file: $COFLOW_DEPLOY_DIR/profiles, the source tree's
+// deploy/ (build-tree runs), then the install prefix. Throws DdsError when none exists.
+std::string default_profile_file();
+// Where deploy/ was found (scenarios, profiles).
+std::string deploy_dir();
+
+class Participant {
+ public:
+  explicit Participant(const ParticipantOptions& options);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  eprosima::fastdds::dds::DomainParticipant& get() { return *participant_; }
+  eprosima::fastdds::dds::Publisher& publisher() { return *publisher_; }
+  eprosima::fastdds::dds::Subscriber& subscriber() { return *subscriber_; }
+  const ParticipantOptions& options() const { return options_; }
+
+  // The topic for `info`, created (and its type registered) on first use.
+  template <class TopicT>
+  eprosima::fastdds::dds::Topic& topic(const TopicT& t) {
+    return topic_impl(t.info, []() -> eprosima::fastdds::dds::TopicDataType* {
+      return new typename TopicT::TypeSupport();
+    });
+  }
+  std::string full_name(const TopicInfo& info) const;
+
+ private:
+  eprosima::fastdds::dds::Topic& topic_impl(
+      const TopicInfo& info, eprosima::fastdds::dds::TopicDataType* (*make_type)());
+
+  ParticipantOptions options_;
+  eprosima::fastdds::dds::DomainParticipant* participant_{nullptr};
+  eprosima::fastdds::dds::Publisher* publisher_{nullptr};
+  eprosima::fastdds::dds::Subscriber* subscriber_{nullptr};
+  std::mutex mutex_;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+};
+
+}  // namespace coflow::dds

@@ -1,0 +1,74 @@
+#pragma once
+// The one topic table: name, type and QoS class of every coflow topic. Processes,
+// tools (`coflow topic list`) and docs/topics.md all come from here.
+
+#include <array>
+#include <string_view>
+
+#include "coflow/msg/agentPubSubTypes.h"
+#include "coflow/msg/clockPubSubTypes.h"
+#include "coflow/msg/planningPubSubTypes.h"
+#include "coflow/msg/sensingPubSubTypes.h"
+#include "coflow/msg/truthPubSubTypes.h"
+
+namespace coflow::dds {
+
+// What a topic carries decides how it is delivered (see qos.cpp for the exact QoS).
+enum class QosClass {
+  kClock,    // reliable, volatile, keep last 1: a tick must not be lost in lockstep
+  kSensor,   // best effort, volatile, keep last 1, deadline: stale data is worthless
+  kCommand,  // reliable, volatile, keep last 1 per key, deadline, manual liveliness
+  kState,    // reliable, transient local, keep last 1 per key: late joiners get it
+  kEvent,    // reliable, transient local, keep last 8: person or tool commands
+};
+
+std::string_view to_string(QosClass q);
+
+struct TopicInfo {
+  std::string_view name;       // DDS topic name (a test prefix may be put in front)
+  std::string_view type_name;  // registered type name
+  QosClass qos;
+  double period_s;             // nominal publication period; 0: event-driven (no deadline)
+  std::string_view route;      // from -> to, for people
+};
+
+// A topic bound to its IDL type T, whose fastddsgen type support is PubSub.
+template <class T, class PubSub>
+struct Topic {
+  using Type = T;
+  using TypeSupport = PubSub;
+  TopicInfo info;
+};
+
+inline constexpr Topic<msg::Clock, msg::ClockPubSubType> kClockTopic{
+    {"coflow/clock", "coflow::msg::Clock", QosClass::kClock, 0.0, "sim -> all"}};
+inline constexpr Topic<msg::MocapPose, msg::MocapPosePubSubType> kMocapPoseTopic{
+    {"coflow/mocap/pose", "coflow::msg::MocapPose", QosClass::kSensor, 0.01,
+     "sim or mocap bridge -> agents, planner"}};
+inline constexpr Topic<msg::Obstacle, msg::ObstaclePubSubType> kObstacleTopic{
+    {"coflow/obstacles", "coflow::msg::Obstacle", QosClass::kState, 0.0,
+     "sim (leader's sensing) or perception -> planner"}};
+inline constexpr Topic<msg::CentroidSetpoint, msg::CentroidSetpointPubSubType> kSetpointTopic{
+    {"coflow/planner/setpoint", "coflow::msg::CentroidSetpoint", QosClass::kCommand, 0.01,
+     "planner -> agents"}};
+inline constexpr Topic<msg::PlannedPath, msg::PlannedPathPubSubType> kPathTopic{
+    {"coflow/planner/path", "coflow::msg::PlannedPath", QosClass::kState, 0.0,
+     "planner -> tools, agents"}};
+inline constexpr Topic<msg::Mission, msg::MissionPubSubType> kMissionTopic{
+    {"coflow/mission", "coflow::msg::Mission", QosClass::kEvent, 0.0,
+     "person or tool -> planner, agents"}};
+inline constexpr Topic<msg::AgentState, msg::AgentStatePubSubType> kAgentStateTopic{
+    {"coflow/agent/state", "coflow::msg::AgentState", QosClass::kSensor, 0.005,
+     "agent -> peers, tools"}};
+inline constexpr Topic<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> kCommandTopic{
+    {"coflow/agent/command", "coflow::msg::ActuatorCommand", QosClass::kCommand, 0.005,
+     "agent -> sim or flight-controller bridge"}};
+inline constexpr Topic<msg::Truth, msg::TruthPubSubType> kTruthTopic{
+    {"coflow/sim/truth", "coflow::msg::Truth", QosClass::kSensor, 0.01, "sim -> tools, tests"}};
+
+inline constexpr std::array<TopicInfo, 9> kAllTopics{
+    kClockTopic.info,   kMocapPoseTopic.info, kObstacleTopic.info,
+    kSetpointTopic.info, kPathTopic.info,     kMissionTopic.info,
+    kAgentStateTopic.info, kCommandTopic.info, kTruthTopic.info};
+
+}  // namespace coflow::dds

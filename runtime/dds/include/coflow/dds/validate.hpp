@@ -1,0 +1,24 @@
+#pragma once
+// Structural checks of received samples: non-finite numbers, counts past their arrays,
+// impossible values. Returns nullptr when the sample is usable, else why it is not.
+// Checks that need the scenario (agent id within 1..N) are the node's.
+
+#include "coflow/msg/agent.h"
+#include "coflow/msg/clock.h"
+#include "coflow/msg/planning.h"
+#include "coflow/msg/sensing.h"
+#include "coflow/msg/truth.h"
+
+namespace coflow::dds {
+
+const char* invalid_reason(const msg::Clock& m);
+const char* invalid_reason(const msg::MocapPose& m);
+const char* invalid_reason(const msg::Obstacle& m);
+const char* invalid_reason(const msg::CentroidSetpoint& m);
+const char* invalid_reason(const msg::PlannedPath& m);
+const char* invalid_reason(const msg::Mission& m);
+const char* invalid_reason(const msg::AgentState& m);
+const char* invalid_reason(const msg::ActuatorCommand& m);
+const char* invalid_reason(const msg::Truth& m);
+
+}  // namespace coflow::dds

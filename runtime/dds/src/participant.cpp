@@ -1,0 +1,84 @@
+#include "coflow/dds/participant.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+
+namespace coflow::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace fs = std::filesystem;
+
+std::string deploy_dir() {
+  std::vector<fs::path> candidates;
+  if (const char* env = std::getenv("COFLOW_DEPLOY_DIR")) candidates.emplace_back(env);
+  candidates.emplace_back(COFLOW_SOURCE_DEPLOY_DIR);
+  candidates.emplace_back(COFLOW_INSTALL_DEPLOY_DIR);
+  for (const fs::path& p : candidates) {
+    std::error_code ec;
+    if (fs::exists(p / "profiles" / "loopback.xml", ec)) return p.string();
+  }
+  throw DdsError("coflow: cannot find deploy/profiles/loopback.xml (looked in " COFLOW_SOURCE_DEPLOY_DIR
+                 " and " COFLOW_INSTALL_DEPLOY_DIR "; set COFLOW_DEPLOY_DIR)");
+}
+
+std::string default_profile_file() { return deploy_dir() + "/profiles/loopback.xml"; }
+
+Participant::Participant(const ParticipantOptions& options) : options_(options) {
+  if (options_.domain_id < 0 || options_.domain_id > 232) {
+    throw DdsError("coflow: domain id must be in 0..232, not " + std::to_string(options_.domain_id));
+  }
+  // A DEFAULT_FASTRTPS_PROFILES.xml in the working directory would otherwise be loaded
+  // and could replace our transports by accident (fastdds-notes.md).
+  setenv("SKIP_DEFAULT_XML_FILE", "1", 1);
+  const std::string file =
+      options_.profile_file.empty() ? default_profile_file() : options_.profile_file;
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  if (factory->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("coflow: cannot load DDS profiles from " + file);
+  }
+  // Created by profile name, never from get_default_participant_qos(): that call made
+  // before the XML is parsed returns hard-coded defaults that bind 0.0.0.0.
+  participant_ = factory->create_participant_with_profile(
+      static_cast<fdds::DomainId_t>(options_.domain_id), options_.profile);
+  if (participant_ == nullptr) {
+    throw DdsError("coflow: cannot create a DDS participant with profile '" + options_.profile +
+                   "' from " + file);
+  }
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    participant_->delete_contained_entities();
+    factory->delete_participant(participant_);
+    throw DdsError("coflow: cannot create a publisher or subscriber");
+  }
+}
+
+Participant::~Participant() {
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+std::string Participant::full_name(const TopicInfo& info) const {
+  return options_.topic_prefix + std::string(info.name);
+}
+
+fdds::Topic& Participant::topic_impl(const TopicInfo& info, fdds::TopicDataType* (*make_type)()) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::string name = full_name(info);
+  auto it = topics_.find(name);
+  if (it != topics_.end()) return *it->second;
+  fdds::TypeSupport type(make_type());
+  const std::string type_name = type.get_type_name();
+  if (participant_->find_type(type_name).empty() &&
+      type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("coflow: cannot register type " + type_name);
+  }
+  fdds::Topic* t = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
+  if (t == nullptr) throw DdsError("coflow: cannot create topic " + name);
+  topics_.emplace(name, t);
+  return *t;
+}
+
+}  // namespace coflow::dds

@@ -1,0 +1,92 @@
+#include "coflow/dds/qos.hpp"
+
+#include <cmath>
+
+namespace coflow::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+std::string_view to_string(QosClass q) {
+  switch (q) {
+    case QosClass::kClock: return "clock";
+    case QosClass::kSensor: return "sensor";
+    case QosClass::kCommand: return "command";
+    case QosClass::kState: return "state";
+    case QosClass::kEvent: return "event";
+  }
+  return "?";
+}
+
+namespace {
+
+eprosima::fastrtps::Duration_t seconds(double s) {
+  const double whole = std::floor(s);
+  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(whole),
+                                        static_cast<uint32_t>((s - whole) * 1e9));
+}
+
+template <class Qos>
+void common(Qos& q, const TopicInfo& t, double deadline_periods, const QosTiming& timing) {
+  switch (t.qos) {
+    case QosClass::kClock:
+      q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+      q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+      q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+      q.history().depth = 1;
+      break;
+    case QosClass::kSensor:
+      q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+      q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+      q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+      q.history().depth = 1;
+      break;
+    case QosClass::kCommand:
+      q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+      q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+      q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+      q.history().depth = 1;
+      if (t.period_s > 0.0) {
+        // Manual liveliness catches a hung loop, which AUTOMATIC does not (fastdds-notes.md).
+        q.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+        q.liveliness().lease_duration = seconds(timing.lease_periods * t.period_s);
+      }
+      break;
+    case QosClass::kState:
+      q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+      q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+      q.history().depth = 1;
+      break;
+    case QosClass::kEvent:
+      q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+      q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+      q.history().depth = 8;
+      break;
+  }
+  if (t.period_s > 0.0 && (t.qos == QosClass::kSensor || t.qos == QosClass::kCommand)) {
+    q.deadline().period = seconds(deadline_periods * t.period_s);
+  }
+}
+
+}  // namespace
+
+fdds::DataWriterQos writer_qos(const TopicInfo& topic, const QosTiming& timing) {
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  common(q, topic, timing.writer_deadline_periods, timing);
+  // Keyed state must reach a late joiner even before its first heartbeat: push mode.
+  q.reliable_writer_qos().times.heartbeatPeriod = seconds(0.1);
+  return q;
+}
+
+fdds::DataReaderQos reader_qos(const TopicInfo& topic, const QosTiming& timing) {
+  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+  common(q, topic, timing.reader_deadline_periods, timing);
+  if (q.liveliness().kind == fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS) {
+    // A reader asks for at least the writer's kind with a lease no shorter than offered.
+    q.liveliness().lease_duration = seconds(timing.lease_periods * topic.period_s);
+  }
+  return q;
+}
+
+}  // namespace coflow::dds

@@ -1,0 +1,98 @@
+#include "coflow/dds/validate.hpp"
+
+#include <cmath>
+
+namespace coflow::dds {
+
+namespace {
+
+bool finite(double v) { return std::isfinite(v); }
+bool finite(const msg::Vec2& v) { return finite(v.x()) && finite(v.y()); }
+bool finite(const msg::Vec3& v) { return finite(v.x()) && finite(v.y()) && finite(v.z()); }
+bool unit(const msg::Quat& q) {
+  if (!finite(q.w()) || !finite(q.x()) || !finite(q.y()) || !finite(q.z())) return false;
+  const double n2 = q.w() * q.w() + q.x() * q.x() + q.y() * q.y() + q.z() * q.z();
+  return std::fabs(n2 - 1.0) < 1e-3;  // a sender normalises; a tiny rounding error is fine
+}
+template <std::size_t N>
+bool finite_prefix(const std::array<double, N>& a, unsigned count) {
+  if (count > N) return false;
+  for (unsigned i = 0; i < count; ++i) {
+    if (!finite(a[i])) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+const char* invalid_reason(const msg::Clock& m) {
+  if (!finite(m.dt_s()) || m.dt_s() < 0.0) return "non-finite or negative dt_s";
+  return nullptr;
+}
+
+const char* invalid_reason(const msg::MocapPose& m) {
+  if (!finite(m.latency_s()) || m.latency_s() < 0.0) return "non-finite or negative latency";
+  if (!m.valid()) return nullptr;  // an invalid pose is a message in itself
+  if (!finite(m.position_m())) return "non-finite position";
+  if (!unit(m.orientation())) return "orientation is not a unit quaternion";
+  return nullptr;
+}
+
+const char* invalid_reason(const msg::Obstacle& m) {
+  if (!finite(m.center_m())) return "non-finite centre";
+  if (!finite(m.radius_m()) || m.radius_m() < 0.0) return "non-finite or negative radius";
+  return nullptr;
+}
+
+const char* invalid_reason(const msg::CentroidSetpoint& m) {
+  if (!finite(m.position_m()) || !finite(m.velocity_mps()) || !finite(m.acceleration_mps2()))
+    return "non-finite position, velocity or acceleration";
+  if (!finite(m.payload_yaw_rad()) || !finite(m.kappa_per_m())) return "non-finite yaw or kappa";
+  if (m.status() > msg::PLAN_FAILED) return "unknown status";
+  return nullptr;
+}
+
+const char* invalid_reason(const msg::PlannedPath& m) {
+  for (const auto& p : m.points_m()) {
+    if (!finite(p)) return "non-finite path point";
+  }
+  if (!finite(m.max_kappa_per_m())) return "non-finite max kappa";
+  if (m.status() > msg::PLAN_FAILED) return "unknown status";
+  return nullptr;
+}
+
+const char* invalid_reason(const msg::Mission& m) {
+  if (m.command() > msg::MISSION_ABORT) return "unknown command";
+  if (m.command() == msg::MISSION_GO && !finite(m.goal_m())) return "non-finite goal";
+  return nullptr;
+}
+
+const char* invalid_reason(const msg::AgentState& m) {
+  if (m.agent_id() == 0) return "agent id 0";
+  if (!finite(m.target_m()) || !finite(m.position_m())) return "non-finite target or position";
+  if (!unit(m.orientation())) return "orientation is not a unit quaternion";
+  if (!finite_prefix(m.joints_rad(), m.joint_count())) return "bad joint count or joint angle";
+  if (m.health() > msg::HEALTH_FAULT) return "unknown health";
+  return nullptr;
+}
+
+const char* invalid_reason(const msg::ActuatorCommand& m) {
+  if (m.agent_id() == 0) return "agent id 0";
+  if (!finite_prefix(m.rotor_speed_rad_s(), m.rotor_count())) return "bad rotor count or speed";
+  for (unsigned i = 0; i < m.rotor_count(); ++i) {
+    if (m.rotor_speed_rad_s()[i] < 0.0) return "negative rotor speed";
+  }
+  if (!finite_prefix(m.joint_command_rad(), m.joint_count())) return "bad joint count or command";
+  if (m.health() > msg::HEALTH_FAULT) return "unknown health";
+  return nullptr;
+}
+
+const char* invalid_reason(const msg::Truth& m) {
+  if (m.agent_count() > msg::MAX_AGENTS) return "agent count past the array";
+  if (!finite(m.internal_force_n()) || !finite(m.max_rotor_speed_ratio()))
+    return "non-finite force or ratio";
+  if (!finite(m.payload().position_m())) return "non-finite payload position";
+  return nullptr;
+}
+
+}  // namespace coflow::dds

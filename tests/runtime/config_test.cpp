@@ -1,0 +1,158 @@
+// GIVEN a scenario file WHEN it is loaded THEN every bad input of contracts.md is
+// rejected with one line naming the file, the key and the problem.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "coflow/config/scenario_loader.hpp"
+
+namespace {
+
+using coflow::config::ConfigError;
+using coflow::config::load_scenario;
+using coflow::config::load_scenario_file;
+using coflow::config::Node;
+
+const char* kGood = R"(name: single-obstacle
+start: [0.0, 0.0]
+goal: [6.0, 0.0]
+altitude: 1.0
+constraints:
+  v_max: 0.8
+  kappa_max: 2.5
+obstacles:
+  - {center: [3.0, 0.1], radius: 0.3}
+sensing_range: 2.0
+team:
+  agents: 2
+  grasp_distance: 1.2
+  robot_radius: 0.3
+)";
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  if (pos != std::string::npos) s.replace(pos, from.size(), to);
+  return s;
+}
+
+// Loads `text` and returns the error message ("" when it loads).
+std::string error_of(const std::string& text) {
+  try {
+    load_scenario(Node::load_string(text, "scenario.yaml"));
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "one line: " << e.what();
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ScenarioConfig, ContractExampleLoadsWithEveryKey) {
+  const auto s = load_scenario(Node::load_string(kGood, "scenario.yaml"));
+  EXPECT_EQ(s.name, "single-obstacle");
+  EXPECT_DOUBLE_EQ(s.goal_m.x(), 6.0);
+  EXPECT_DOUBLE_EQ(s.constraints.v_max_mps, 0.8);
+  EXPECT_DOUBLE_EQ(s.constraints.kappa_max_per_m, 2.5);
+  ASSERT_EQ(s.obstacles.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.obstacles[0].center_m.y(), 0.1);
+  EXPECT_DOUBLE_EQ(s.obstacles[0].radius_m, 0.3);
+  EXPECT_DOUBLE_EQ(s.sensing_range_m, 2.0);
+  EXPECT_EQ(s.team.agents, 2);
+  EXPECT_DOUBLE_EQ(s.team.grasp_distance_m, 1.2);
+  EXPECT_DOUBLE_EQ(s.team.robot_radius_m, 0.3);
+  // Inflation (erratum 9): 0.3 + 0.6 (half the bar) + 0.3 + 0.1 margin.
+  EXPECT_NEAR(coflow::scenario::inflated_radius_m(s, s.obstacles[0]), 1.3, 1e-12);
+}
+
+TEST(ScenarioConfig, UnreadableFileNamesTheFile) {
+  try {
+    load_scenario_file("/nonexistent/dir/scenario.yaml");
+    FAIL() << "loaded a missing file";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/scenario.yaml"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("cannot be read"), std::string::npos);
+  }
+}
+
+TEST(ScenarioConfig, NotYaml) {
+  EXPECT_NE(error_of("start: [0, 0\ngoal: ]"), "");
+  EXPECT_NE(error_of("- just\n- a list\n").find("mapping"), std::string::npos);
+}
+
+struct BadCase {
+  const char* name;
+  const char* from;
+  const char* to;
+  const char* key;   // expected in the message
+  const char* what;  // expected in the message
+};
+
+class BadScenario : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadScenario, RejectedNamingFileKeyAndProblem) {
+  const BadCase& c = GetParam();
+  const std::string msg = error_of(replace(kGood, c.from, c.to));
+  ASSERT_NE(msg, "") << c.name << " was accepted";
+  EXPECT_EQ(msg.rfind("scenario.yaml: ", 0), 0u) << msg;
+  EXPECT_NE(msg.find(c.key), std::string::npos) << msg;
+  EXPECT_NE(msg.find(c.what), std::string::npos) << msg;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Contract, BadScenario,
+    ::testing::Values(
+        BadCase{"WrongTypeString", "v_max: 0.8", "v_max: fast", "constraints.v_max", "number"},
+        BadCase{"WrongTypeList", "altitude: 1.0", "altitude: [1, 2]", "altitude", "number"},
+        BadCase{"WrongTypeInt", "agents: 2", "agents: 2.5", "team.agents", "whole number"},
+        BadCase{"MissingGoal", "goal: [6.0, 0.0]\n", "", "goal", "required"},
+        BadCase{"MissingTeam", "team:\n  agents: 2\n  grasp_distance: 1.2\n  robot_radius: 0.3\n",
+                "", "team", "required"},
+        BadCase{"MissingKappa", "  kappa_max: 2.5\n", "", "constraints.kappa_max", "required"},
+        BadCase{"NanNumber", "v_max: 0.8", "v_max: .nan", "constraints.v_max", "finite"},
+        BadCase{"InfNumber", "altitude: 1.0", "altitude: .inf", "altitude", "finite"},
+        BadCase{"NanInList", "goal: [6.0, 0.0]", "goal: [6.0, .nan]", "goal[1]", "finite"},
+        BadCase{"ShortList", "goal: [6.0, 0.0]", "goal: [6.0]", "goal", "2 numbers"},
+        BadCase{"NegativeRadius", "radius: 0.3", "radius: -0.3", "obstacles[0].radius", "[0,"},
+        BadCase{"StartInsideInflated", "center: [3.0, 0.1]", "center: [0.5, 0.5]", "start",
+                "inside inflated obstacles[0]"},
+        BadCase{"GoalInsideInflated", "center: [3.0, 0.1]", "center: [6.0, 1.2]", "goal",
+                "inside inflated obstacles[0]"},
+        BadCase{"OneAgent", "agents: 2", "agents: 1", "team.agents", "[2,"},
+        BadCase{"NegativeAgents", "agents: 2", "agents: -3", "team.agents", "[2,"},
+        BadCase{"UnknownKey", "sensing_range: 2.0", "sensing_range: 2.0\nsensing_rnage: 3",
+                "sensing_rnage", "not a known key"},
+        BadCase{"NegativeVmax", "v_max: 0.8", "v_max: -0.8", "constraints.v_max", "must be in"},
+        BadCase{"ZeroSensing", "sensing_range: 2.0", "sensing_range: 0", "sensing_range",
+                "must be in"},
+        BadCase{"BadAirframe", "sensing_range: 2.0", "sensing_range: 2.0\nmanipulator: {airframe: octo}",
+                "manipulator.airframe", "quad_x or hex"},
+        BadCase{"LinkCountMismatch", "sensing_range: 2.0",
+                "sensing_range: 2.0\nmanipulator: {arm_dof: 2, link_length: [0.2]}",
+                "manipulator.link_length", "arm_dof entries"},
+        BadCase{"ObstacleNotMapping", "  - {center: [3.0, 0.1], radius: 0.3}", "  - 3.0",
+                "obstacles[0]", "mapping"}),
+    [](const ::testing::TestParamInfo<BadCase>& i) { return std::string(i.param.name); });
+
+TEST(ScenarioConfig, FileOnDiskLoads) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("coflow_cfg_" + std::to_string(::getpid()) + ".yaml");
+  {
+    std::ofstream(path) << kGood;
+  }
+  const auto s = load_scenario_file(path.string());
+  EXPECT_EQ(s.team.agents, 2);
+  std::filesystem::remove(path);
+}
+
+TEST(ScenarioConfig, HexcopterWithOneJointArm) {
+  const auto s = load_scenario(Node::load_string(
+      replace(kGood, "sensing_range: 2.0",
+              "sensing_range: 2.0\nmanipulator: {airframe: hex, arm_dof: 1, link_length: [0.3]}"),
+      "scenario.yaml"));
+  EXPECT_EQ(s.manipulator.rotor_count(), 6);
+  EXPECT_EQ(s.manipulator.arm_dof, 1);
+  EXPECT_DOUBLE_EQ(s.manipulator.link_length_m[0], 0.3);
+}
+
+}  // namespace

@@ -1,0 +1,224 @@
+// In-process DDS tests: real Fast DDS participants on the loopback profile, each test on
+// its own domain and topic names.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "coflow/dds/endpoints.hpp"
+#include "coflow/testing/support.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using coflow::dds::Participant;
+using coflow::dds::ParticipantOptions;
+using coflow::dds::Reader;
+using coflow::dds::Waiter;
+using coflow::dds::Writer;
+namespace msg = coflow::msg;
+
+ParticipantOptions options() {
+  ParticipantOptions o;
+  o.domain_id = coflow::testing::test_domain_id();
+  o.topic_prefix = coflow::testing::unique_topic_prefix();
+  return o;
+}
+
+// Waits (bounded) until `pred` holds, re-checking on every notification.
+template <class Pred>
+bool wait_until(Waiter& w, std::chrono::milliseconds timeout, Pred pred) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    const auto seen = w.generation();
+    if (pred()) return true;
+    if (!w.wait_until(seen, until)) return pred();
+  }
+}
+
+class Dds : public ::testing::Test {
+ protected:
+  coflow::testing::ShmJanitor janitor_;
+};
+
+TEST_F(Dds, DefaultProfileBindsUdpToLoopbackOnly) {
+  Participant p(options());
+  Waiter w;
+  Writer<decltype(coflow::dds::kMocapPoseTopic)> writer(p, coflow::dds::kMocapPoseTopic);
+  Reader<decltype(coflow::dds::kMocapPoseTopic)> reader(p, coflow::dds::kMocapPoseTopic, &w);
+  ASSERT_TRUE(wait_until(w, 5000ms, [&] { return reader.matched() >= 1; }));
+  const auto sockets = coflow::testing::udp_sockets_of(getpid());
+  ASSERT_FALSE(sockets.empty()) << "the loopback profile has a UDPv4 transport";
+  for (const auto& s : sockets) {
+    EXPECT_EQ(s.local_address, "127.0.0.1") << "port " << s.local_port;
+  }
+}
+
+msg::MocapPose pose(std::uint64_t frame) {
+  msg::MocapPose m;
+  m.body_id(1);
+  m.frame_number(frame);
+  m.position_m().x(static_cast<double>(frame));
+  m.orientation().w(1.0);
+  m.valid(true);
+  return m;
+}
+
+template <class TopicT, class Make>
+void round_trip(const TopicT& topic, Make make) {
+  Participant p(options());
+  Waiter w;
+  Writer<TopicT> writer(p, topic);
+  Reader<TopicT> reader(p, topic, &w);
+  ASSERT_TRUE(wait_until(w, 5000ms, [&] { return reader.matched() >= 1; }));
+  typename TopicT::Type got;
+  bool received = false;
+  // Best effort may drop a sample on a busy machine: resend until one arrives (bounded).
+  for (int i = 0; i < 50 && !received; ++i) {
+    ASSERT_TRUE(writer.write(make()));
+    received = wait_until(w, 100ms, [&] { return reader.take(got); });
+  }
+  ASSERT_TRUE(received) << std::string(topic.info.name);
+  EXPECT_EQ(got, make());
+}
+
+TEST_F(Dds, SensorClassDelivers) { round_trip(coflow::dds::kMocapPoseTopic, [] { return pose(42); }); }
+
+TEST_F(Dds, ClockClassDelivers) {
+  round_trip(coflow::dds::kClockTopic, [] {
+    msg::Clock c;
+    c.step(7);
+    c.sample_time_ns(35000000);
+    c.dt_s(0.005);
+    c.lockstep(true);
+    return c;
+  });
+}
+
+TEST_F(Dds, CommandClassDelivers) {
+  round_trip(coflow::dds::kCommandTopic, [] {
+    msg::ActuatorCommand c;
+    c.agent_id(2);
+    c.step(3);
+    c.rotor_count(4);
+    c.rotor_speed_rad_s({700, 710, 720, 730, 0, 0});
+    return c;
+  });
+}
+
+TEST_F(Dds, StateClassReachesALateJoiner) {
+  Participant p(options());
+  Writer<decltype(coflow::dds::kObstacleTopic)> writer(p, coflow::dds::kObstacleTopic);
+  msg::Obstacle o;
+  o.id(5);
+  o.center_m().x(3.0);
+  o.radius_m(0.3);
+  ASSERT_TRUE(writer.write(o));
+  // The reader is created after the sample was written: transient local must deliver it.
+  Waiter w;
+  Reader<decltype(coflow::dds::kObstacleTopic)> reader(p, coflow::dds::kObstacleTopic, &w);
+  msg::Obstacle got;
+  ASSERT_TRUE(wait_until(w, 5000ms, [&] { return reader.take(got); }));
+  EXPECT_EQ(got, o);
+}
+
+TEST_F(Dds, EventClassDelivers) {
+  round_trip(coflow::dds::kMissionTopic, [] {
+    msg::Mission m;
+    m.command(msg::MISSION_GO);
+    m.sequence_number(1);
+    m.goal_m().x(6.0);
+    return m;
+  });
+}
+
+TEST_F(Dds, NonFiniteSampleIsDroppedAndCounted) {
+  Participant p(options());
+  Waiter w;
+  Writer<decltype(coflow::dds::kMocapPoseTopic)> writer(p, coflow::dds::kMocapPoseTopic);
+  Reader<decltype(coflow::dds::kMocapPoseTopic)> reader(p, coflow::dds::kMocapPoseTopic, &w);
+  ASSERT_TRUE(wait_until(w, 5000ms, [&] { return reader.matched() >= 1; }));
+  msg::MocapPose bad = pose(1);
+  bad.position_m().y(std::nan(""));
+  msg::MocapPose got;
+  // Resend (best effort) until the reader has seen and dropped at least one.
+  for (int i = 0; i < 50 && reader.stats().dropped_invalid.load() == 0; ++i) {
+    writer.write(bad);
+    wait_until(w, 100ms, [&] { return reader.take(got) || reader.stats().dropped_invalid > 0; });
+  }
+  EXPECT_GE(reader.stats().dropped_invalid.load(), 1u);
+  EXPECT_EQ(reader.stats().samples.load(), 0u) << "a NaN pose reached the application";
+}
+
+// GIVEN a 100 Hz sensor stream WHEN the writer stops THEN the reader's requested
+// deadline (3 periods = 30 ms) is reported missed, within a bound far below the
+// participant lease.
+TEST_F(Dds, MissedDeadlineIsDetectedWithinItsBound) {
+  Participant p(options());
+  Waiter w;
+  Writer<decltype(coflow::dds::kMocapPoseTopic)> writer(p, coflow::dds::kMocapPoseTopic);
+  Reader<decltype(coflow::dds::kMocapPoseTopic)> reader(p, coflow::dds::kMocapPoseTopic, &w);
+  ASSERT_TRUE(wait_until(w, 5000ms, [&] { return reader.matched() >= 1; }));
+  msg::MocapPose got;
+  for (std::uint64_t k = 0; k < 20; ++k) {  // a few periods of a live stream
+    writer.write(pose(k));
+    wait_until(w, 10ms, [&] { return reader.take(got); });
+  }
+  const auto before = reader.stats().deadline_missed.load();
+  const auto stopped = std::chrono::steady_clock::now();
+  ASSERT_TRUE(wait_until(w, 2000ms, [&] { return reader.stats().deadline_missed.load() > before; }));
+  const auto detect_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+                             std::chrono::steady_clock::now() - stopped).count();
+  // The requested deadline is 30 ms; 500 ms leaves room for a loaded 2-core CI machine
+  // and is still 4x below the 2 s participant lease that would otherwise be the only cue.
+  EXPECT_LT(detect_ms, 500) << "deadline miss noticed after " << detect_ms << " ms";
+  RecordProperty("deadline_detect_ms", static_cast<int>(detect_ms));
+}
+
+// GIVEN a command writer (manual-by-topic liveliness, lease 10 periods = 50 ms) WHEN it
+// stops asserting THEN the reader sees its liveliness lost.
+TEST_F(Dds, LostLivelinessIsDetectedWithinItsBound) {
+  Participant p(options());
+  Waiter w;
+  Writer<decltype(coflow::dds::kCommandTopic)> writer(p, coflow::dds::kCommandTopic);
+  Reader<decltype(coflow::dds::kCommandTopic)> reader(p, coflow::dds::kCommandTopic, &w);
+  ASSERT_TRUE(wait_until(w, 5000ms, [&] { return reader.matched() >= 1; }));
+  msg::ActuatorCommand c;
+  c.agent_id(1);
+  c.rotor_count(4);
+  msg::ActuatorCommand got;
+  for (std::uint64_t k = 0; k < 10; ++k) {
+    c.step(k);
+    writer.write(c);
+    wait_until(w, 20ms, [&] { return reader.take(got); });
+  }
+  ASSERT_TRUE(wait_until(w, 1000ms, [&] { return reader.stats().alive_writers.load() == 1; }));
+  const auto stopped = std::chrono::steady_clock::now();
+  ASSERT_TRUE(wait_until(w, 3000ms, [&] { return reader.stats().liveliness_lost.load() >= 1; }));
+  const auto detect_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+                             std::chrono::steady_clock::now() - stopped).count();
+  EXPECT_EQ(reader.stats().alive_writers.load(), 0);
+  EXPECT_LT(detect_ms, 800) << "lease 50 ms; noticed after " << detect_ms << " ms";
+  RecordProperty("liveliness_detect_ms", static_cast<int>(detect_ms));
+}
+
+TEST_F(Dds, MissingProfileFileIsAClearError) {
+  ParticipantOptions o = options();
+  o.profile_file = "/nonexistent/profiles.xml";
+  try {
+    Participant p(o);
+    FAIL() << "created a participant without its profile";
+  } catch (const coflow::dds::DdsError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/profiles.xml"), std::string::npos);
+  }
+}
+
+TEST_F(Dds, UnknownProfileNameIsAClearError) {
+  ParticipantOptions o = options();
+  o.profile = "no_such_profile";
+  EXPECT_THROW(Participant p(o), coflow::dds::DdsError);
+}
+
+}  // namespace

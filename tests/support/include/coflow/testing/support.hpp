@@ -1,0 +1,70 @@
+#pragma once
+// Helpers for tests that use real DDS and real processes: isolation (domain id, topic
+// prefix), child processes with bounded waits, socket inspection, /dev/shm clean-up.
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace coflow::testing {
+
+// A domain id unique to this test process (pid-based, within Fast DDS's 0..232).
+int test_domain_id();
+// A topic prefix unique to the running gtest test ("t<pid>_<Suite>_<Test>/").
+std::string unique_topic_prefix();
+// Path of a built coflow executable (from COFLOW_BINARY_DIR).
+std::string binary(const std::string& relative);
+
+// A child process with its stdout (and stderr) read line by line.
+class Child {
+ public:
+  Child(const std::string& path, const std::vector<std::string>& args);
+  ~Child();  // SIGKILL + reap if still running
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  pid_t pid() const { return pid_; }
+  // Waits up to `timeout` for a stdout line containing `needle`; returns the line.
+  std::optional<std::string> wait_for_line(const std::string& needle,
+                                           std::chrono::milliseconds timeout);
+  // All lines read so far.
+  const std::vector<std::string>& lines() const { return lines_; }
+  void signal(int sig);
+  // Waits up to `timeout` for exit; returns the exit code (128+sig when signalled).
+  std::optional<int> wait_exit(std::chrono::milliseconds timeout);
+  bool running();
+
+ private:
+  bool read_some(std::chrono::milliseconds timeout);
+  pid_t pid_{-1};
+  int out_fd_{-1};
+  std::string partial_;
+  std::vector<std::string> lines_;
+  std::optional<int> exit_code_;
+};
+
+struct UdpSocket {
+  std::string local_address;  // dotted quad
+  int local_port;
+};
+// UDP sockets (IPv4 and IPv6) owned by process `pid` (from /proc/<pid>/fd and /proc/net/udp[6]).
+std::vector<UdpSocket> udp_sockets_of(pid_t pid);
+
+// Removes the Fast DDS shared-memory files that appeared since construction and that no
+// live process holds open (a killed process leaves them behind).
+class ShmJanitor {
+ public:
+  ShmJanitor();
+  ~ShmJanitor() { clean(); }
+  std::size_t clean();
+
+ private:
+  std::set<std::string> before_;
+};
+
+}  // namespace coflow::testing

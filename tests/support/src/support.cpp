@@ -1,0 +1,234 @@
+#include "coflow/testing/support.hpp"
+
+#include <dirent.h>
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace coflow::testing {
+
+namespace fs = std::filesystem;
+
+int test_domain_id() { return static_cast<int>(getpid() % 230); }
+
+std::string unique_topic_prefix() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string p = "t" + std::to_string(getpid()) + "_";
+  if (info != nullptr) p += std::string(info->test_suite_name()) + "_" + info->name();
+  for (char& c : p) {
+    if (c == '/') c = '_';
+  }
+  return p + "/";
+}
+
+std::string binary(const std::string& relative) {
+  return std::string(COFLOW_BINARY_DIR) + "/" + relative;
+}
+
+Child::Child(const std::string& path, const std::vector<std::string>& args) {
+  int fds[2];
+  if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe failed");
+  pid_ = fork();
+  if (pid_ < 0) throw std::runtime_error("fork failed");
+  if (pid_ == 0) {
+    dup2(fds[1], STDOUT_FILENO);
+    dup2(fds[1], STDERR_FILENO);
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(path.c_str()));
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    // The test process may block signals; the child must start with a clean mask.
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    execv(path.c_str(), argv.data());
+    std::perror("execv");
+    _exit(127);
+  }
+  close(fds[1]);
+  out_fd_ = fds[0];
+}
+
+Child::~Child() {
+  if (running()) {
+    kill(pid_, SIGKILL);
+    wait_exit(std::chrono::milliseconds(5000));
+  }
+  if (out_fd_ >= 0) close(out_fd_);
+}
+
+bool Child::read_some(std::chrono::milliseconds timeout) {
+  pollfd p{out_fd_, POLLIN, 0};
+  if (poll(&p, 1, static_cast<int>(timeout.count())) <= 0) return false;
+  char buf[4096];
+  const ssize_t n = read(out_fd_, buf, sizeof buf);
+  if (n <= 0) return false;
+  partial_.append(buf, static_cast<std::size_t>(n));
+  std::size_t pos;
+  while ((pos = partial_.find('\n')) != std::string::npos) {
+    lines_.push_back(partial_.substr(0, pos));
+    partial_.erase(0, pos + 1);
+  }
+  return true;
+}
+
+std::optional<std::string> Child::wait_for_line(const std::string& needle,
+                                                std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  std::size_t checked = 0;
+  for (;;) {
+    for (; checked < lines_.size(); ++checked) {
+      if (lines_[checked].find(needle) != std::string::npos) return lines_[checked];
+    }
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        until - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return std::nullopt;
+    if (!read_some(left) && !running()) {
+      // Drain what is left after exit, then give up.
+      while (read_some(std::chrono::milliseconds(0))) {
+      }
+      for (; checked < lines_.size(); ++checked) {
+        if (lines_[checked].find(needle) != std::string::npos) return lines_[checked];
+      }
+      return std::nullopt;
+    }
+  }
+}
+
+void Child::signal(int sig) {
+  if (pid_ > 0 && !exit_code_) kill(pid_, sig);
+}
+
+bool Child::running() {
+  if (exit_code_ || pid_ <= 0) return false;
+  int status = 0;
+  const pid_t r = waitpid(pid_, &status, WNOHANG);
+  if (r == pid_) {
+    exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    return false;
+  }
+  return true;
+}
+
+std::optional<int> Child::wait_exit(std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (running()) {
+    // Keep the pipe drained so that a chatty child never blocks on a full pipe.
+    if (!read_some(std::chrono::milliseconds(20))) {
+      if (std::chrono::steady_clock::now() > until) return std::nullopt;
+    }
+    if (std::chrono::steady_clock::now() > until && running()) return std::nullopt;
+  }
+  while (read_some(std::chrono::milliseconds(0))) {
+  }
+  return exit_code_;
+}
+
+namespace {
+
+std::set<unsigned long> socket_inodes(pid_t pid) {
+  std::set<unsigned long> out;
+  const fs::path dir = "/proc/" + std::to_string(pid) + "/fd";
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    char target[256];
+    const ssize_t n = readlink(e.path().c_str(), target, sizeof target - 1);
+    if (n <= 0) continue;
+    target[n] = '\0';
+    unsigned long inode = 0;
+    if (std::sscanf(target, "socket:[%lu]", &inode) == 1) out.insert(inode);
+  }
+  return out;
+}
+
+std::string hex_to_ipv4(const std::string& hex) {
+  const unsigned long v = std::stoul(hex, nullptr, 16);  // little-endian in /proc
+  std::ostringstream s;
+  s << (v & 0xff) << '.' << ((v >> 8) & 0xff) << '.' << ((v >> 16) & 0xff) << '.' << ((v >> 24) & 0xff);
+  return s.str();
+}
+
+}  // namespace
+
+std::vector<UdpSocket> udp_sockets_of(pid_t pid) {
+  const auto inodes = socket_inodes(pid);
+  std::vector<UdpSocket> out;
+  for (const char* table : {"/proc/net/udp", "/proc/net/udp6"}) {
+    std::ifstream in(table);
+    std::string line;
+    std::getline(in, line);  // header
+    while (std::getline(in, line)) {
+      std::istringstream s(line);
+      std::string sl, local, remote, st, queues, tr, retr, uid, timeout;
+      unsigned long inode = 0;
+      s >> sl >> local >> remote >> st >> queues >> tr >> retr >> uid >> timeout >> inode;
+      if (inodes.count(inode) == 0) continue;
+      const auto colon = local.find(':');
+      const std::string addr_hex = local.substr(0, colon);
+      const int port = static_cast<int>(std::stoul(local.substr(colon + 1), nullptr, 16));
+      std::string addr = addr_hex.size() == 8 ? hex_to_ipv4(addr_hex) : "ipv6:" + addr_hex;
+      out.push_back({addr, port});
+    }
+  }
+  return out;
+}
+
+namespace {
+std::set<std::string> shm_files() {
+  std::set<std::string> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/dev/shm", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("fastrtps_", 0) == 0 || name.rfind("fast_datasharing", 0) == 0 ||
+        name.rfind("sem.fastrtps_", 0) == 0) {
+      out.insert(name);
+    }
+  }
+  return out;
+}
+
+std::set<std::string> shm_files_open_by_anyone() {
+  std::set<std::string> open;
+  std::error_code ec;
+  for (const auto& p : fs::directory_iterator("/proc", ec)) {
+    const std::string pid = p.path().filename().string();
+    if (pid.empty() || !std::isdigit(static_cast<unsigned char>(pid[0]))) continue;
+    for (const char* sub : {"/fd", "/map_files"}) {
+      std::error_code ec2;
+      for (const auto& f : fs::directory_iterator(p.path().string() + sub, ec2)) {
+        char target[512];
+        const ssize_t n = readlink(f.path().c_str(), target, sizeof target - 1);
+        if (n <= 0) continue;
+        target[n] = '\0';
+        const std::string t(target);
+        if (t.rfind("/dev/shm/", 0) == 0) open.insert(t.substr(9, t.find(' ') == std::string::npos ? std::string::npos : t.find(' ') - 9));
+      }
+    }
+  }
+  return open;
+}
+}  // namespace
+
+ShmJanitor::ShmJanitor() : before_(shm_files()) {}
+
+std::size_t ShmJanitor::clean() {
+  const auto open = shm_files_open_by_anyone();
+  std::size_t removed = 0;
+  for (const auto& name : shm_files()) {
+    if (before_.count(name) != 0 || open.count(name) != 0) continue;
+    std::error_code ec;
+    if (fs::remove("/dev/shm/" + name, ec)) ++removed;
+  }
+  return removed;
+}
+
+}  // namespace coflow::testing

@@ -11,3 +11,12 @@ if(COFLOW_WITH_DDS)
   coflow_add_test(NAME dds_tests SOURCES dds_test.cpp
     LIBS coflow::dds coflow::test_support TIMEOUT 120)
 endif()
+
+if(COFLOW_WITH_DDS)
+  find_package(CLI11 REQUIRED)
+  add_executable(coflow_lockstep_node lockstep_node.cpp)
+  target_link_libraries(coflow_lockstep_node PRIVATE coflow::dds coflow::runtime CLI11::CLI11 coflow::warnings)
+  coflow_add_test(NAME multiprocess_tests SOURCES multiprocess_test.cpp
+    LIBS coflow::test_support TIMEOUT 180)
+  add_dependencies(multiprocess_tests coflow_lockstep_node)
+endif()

@@ -1,0 +1,147 @@
+// A small process built on the coflow runtime, for the multi-process lockstep test:
+//   --role clock --ids 1,2 --ticks N   publishes ticks, waits for every id's answer
+//   --role agent --id I                answers every tick, checks they arrive in order
+// Readiness and results are printed as single lines the test waits for.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "coflow/dds/endpoints.hpp"
+#include "coflow/runtime/clock.hpp"
+#include "coflow/runtime/lockstep.hpp"
+#include "coflow/runtime/process.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+namespace cdds = coflow::dds;
+namespace msg = coflow::msg;
+using ClockTopic = decltype(cdds::kClockTopic);
+using CommandTopic = decltype(cdds::kCommandTopic);
+
+void say(const std::string& line) {
+  std::cout << line << std::endl;  // flushed: the test reads it through a pipe
+}
+
+std::int64_t mono_ns() { return coflow::runtime::WallClock().now_ns(); }
+
+int run_clock(cdds::Participant& p, cdds::Waiter& w, const std::vector<std::uint32_t>& ids,
+              std::uint64_t ticks, int timeout_ms, coflow::runtime::SignalStop& stop) {
+  cdds::Writer<ClockTopic> clock(p, cdds::kClockTopic);
+  cdds::Reader<CommandTopic> commands(p, cdds::kCommandTopic, &w);
+  const int n = static_cast<int>(ids.size());
+  if (!clock.wait_matched(n, 10s, w)) {
+    say("FAULT discovery clock_matched=" + std::to_string(clock.matched()));
+    return 3;
+  }
+  say("READY");
+  coflow::runtime::LockstepBarrier barrier(ids);
+  msg::ActuatorCommand cmd;
+  msg::Clock tick;
+  tick.lockstep(true);
+  tick.dt_s(0.005);
+  for (std::uint64_t k = 0; !stop.stop_requested(); ++k) {
+    barrier.begin(k);
+    tick.step(k);
+    tick.sample_time_ns(k * 5000000ULL);
+    clock.write(tick);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+    while (!barrier.complete()) {
+      const auto seen = w.generation();
+      while (commands.take(cmd)) barrier.arrive(cmd.agent_id(), cmd.step());
+      if (barrier.complete()) break;
+      // A peer whose liveliness is gone will not answer: report it at once.
+      if (commands.stats().alive_writers.load() < n && commands.stats().liveliness_lost > 0) {
+        std::ostringstream s;
+        s << "PEER_LOST via=liveliness step=" << k << " t_ns=" << mono_ns() << " missing=";
+        for (auto id : barrier.missing()) s << id << ' ';
+        say(s.str());
+        tick.finished(true);
+        clock.write(tick);
+        return 4;
+      }
+      if (!w.wait_until(seen, until) && std::chrono::steady_clock::now() >= until) {
+        std::ostringstream s;
+        s << "PEER_LOST via=timeout step=" << k << " t_ns=" << mono_ns() << " missing=";
+        for (auto id : barrier.missing()) s << id << ' ';
+        say(s.str());
+        tick.finished(true);
+        clock.write(tick);
+        return 4;
+      }
+    }
+    if (k + 1 == ticks) say("LOCKSTEP_DONE ticks=" + std::to_string(ticks));
+  }
+  tick.finished(true);
+  clock.write(tick);
+  return 0;
+}
+
+int run_agent(cdds::Participant& p, cdds::Waiter& w, std::uint32_t id,
+              coflow::runtime::SignalStop& stop) {
+  cdds::Reader<ClockTopic> clock(p, cdds::kClockTopic, &w);
+  cdds::Writer<CommandTopic> commands(p, cdds::kCommandTopic);
+  msg::Clock tick;
+  msg::ActuatorCommand cmd;
+  cmd.agent_id(id);
+  cmd.rotor_count(4);
+  std::uint64_t answered = 0;
+  std::uint64_t out_of_order = 0;
+  std::int64_t last = -1;
+  say("READY agent=" + std::to_string(id));
+  while (!stop.stop_requested()) {
+    const auto seen = w.generation();
+    while (clock.take(tick)) {
+      if (tick.finished()) {
+        say("AGENT_DONE agent=" + std::to_string(id) + " answered=" + std::to_string(answered) +
+            " out_of_order=" + std::to_string(out_of_order) + " t_ns=" + std::to_string(mono_ns()));
+        return 0;
+      }
+      if (static_cast<std::int64_t>(tick.step()) != last + 1) ++out_of_order;
+      last = static_cast<std::int64_t>(tick.step());
+      cmd.step(tick.step());
+      cmd.sample_time_ns(tick.sample_time_ns());
+      cmd.rotor_speed_rad_s()[0] = static_cast<double>(tick.step());
+      commands.write(cmd);
+      ++answered;
+    }
+    w.wait_for(seen, 200ms);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cdds::Waiter waiter;
+  coflow::runtime::SignalStop stop([&] { waiter.notify(); });
+  CLI::App app{"coflow lockstep test node"};
+  std::string role;
+  std::vector<std::uint32_t> ids;
+  std::uint32_t id = 0;
+  std::uint64_t ticks = 100;
+  int timeout_ms = 2000;
+  cdds::ParticipantOptions options;
+  app.add_option("--role", role)->required()->check(CLI::IsMember({"clock", "agent"}));
+  app.add_option("--ids", ids)->delimiter(',');
+  app.add_option("--id", id);
+  app.add_option("--ticks", ticks);
+  app.add_option("--timeout-ms", timeout_ms);
+  app.add_option("--domain", options.domain_id)->check(CLI::Range(0, 232));
+  app.add_option("--topic-prefix", options.topic_prefix);
+  CLI11_PARSE(app, argc, argv);
+  try {
+    coflow::runtime::init_logging({"lockstep_" + role, "", "warn"});
+    cdds::Participant p(options);
+    const int rc = role == "clock" ? run_clock(p, waiter, ids, ticks, timeout_ms, stop)
+                                   : run_agent(p, waiter, id, stop);
+    coflow::runtime::flush_logging();
+    return rc;
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << '\n';
+    return 1;
+  }
+}

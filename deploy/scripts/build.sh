@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Configures (once) and builds coflow incrementally: Release with debug info, Ninja, ccache.
+# Usage: build.sh [BUILD_DIR] [extra cmake -D options...]
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+build="${1:-$root/build}"
+shift || true
+export CCACHE_DIR="${CCACHE_DIR:-$HOME/.cache/coflow-ccache}"
+jobs="$(nproc)"
+if [ ! -f "$build/build.ninja" ] || [ $# -gt 0 ]; then
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@" >/dev/null
+fi
+cmake --build "$build" -j "$jobs"

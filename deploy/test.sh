@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# The whole test suite: set up, build, then run every test inside a network namespace
+# of its own (only loopback up), so that no test can send anything beyond this host.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$root/deploy/scripts/setup.sh"
+"$root/deploy/scripts/build.sh" "$root/build"
+jobs="$(nproc)"
+run_isolated() {
+  if [ "$(id -u)" -eq 0 ]; then
+    unshare -n -- sh -c 'ip link set lo up && exec "$@"' sh "$@"
+  else
+    # Unprivileged: a user namespace maps us to root inside, just for the network.
+    unshare -rn -- sh -c 'ip link set lo up && exec "$@"' sh "$@"
+  fi
+}
+run_isolated ctest --test-dir "$root/build" --output-on-failure -j "$jobs" --timeout 600 "$@"

@@ -1,0 +1,68 @@
+#include "commands.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "coflow/config/scenario_loader.hpp"
+#include "coflow/dds/participant.hpp"
+
+#if COFLOW_HAVE_PLANNER
+#include "coflow/planner/plan_command.hpp"
+#endif
+#if COFLOW_HAVE_MOCAP
+#include "coflow/mocap/decode_command.hpp"
+#endif
+
+namespace coflow::tools {
+
+namespace fs = std::filesystem;
+
+int plan(const std::string& scenario, const std::string& out) {
+#if COFLOW_HAVE_PLANNER
+  return planner::run_plan_command(scenario, out);
+#else
+  (void)scenario;
+  (void)out;
+  std::cerr << "coflow plan: this build has no planner\n";
+  return 2;
+#endif
+}
+
+int mocap_decode(const std::string& file, const std::string& up_axis) {
+#if COFLOW_HAVE_MOCAP
+  return mocap::run_mocap_decode(file, up_axis.at(0), std::cout, std::cerr);
+#else
+  (void)file;
+  (void)up_axis;
+  std::cerr << "coflow mocap decode: this build has no motion-capture bridge\n";
+  return 2;
+#endif
+}
+
+std::string script(const std::string& name) {
+  const fs::path p = fs::path(COFLOW_SOURCE_DIR) / "tools" / "plot" / name;
+  return p.string();
+}
+
+int plot(const std::string& dir) {
+  if (!fs::is_directory(dir)) {
+    std::cerr << "coflow plot: " << dir << ": not a folder\n";
+    return 2;
+  }
+  const bool is_run = fs::exists(fs::path(dir) / "truth.csv");
+  const std::string cmd = "/usr/bin/python3 '" + script(is_run ? "plot_run.py" : "plot_plan.py") +
+                          "' '" + dir + "'";
+  const int rc = std::system(cmd.c_str());
+  return rc == 0 ? 0 : 1;
+}
+
+int run(const RunArgs& args);
+
+int demo(const RunArgs& in) {
+  RunArgs args = in;
+  if (args.scenario.empty()) args.scenario = dds::deploy_dir() + "/scenarios/single_obstacle.yaml";
+  return run(args);
+}
+
+}  // namespace coflow::tools

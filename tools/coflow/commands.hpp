@@ -1,0 +1,20 @@
+#pragma once
+#include <string>
+
+namespace coflow::tools {
+
+struct RunArgs {
+  std::string scenario;
+  std::string out;
+  std::string clock{"lockstep"};
+  int domain_id{-1};  // -1: chosen from the process id
+  bool quiet{false};
+};
+
+int plan(const std::string& scenario, const std::string& out);
+int run(const RunArgs& args);
+int demo(const RunArgs& args);
+int mocap_decode(const std::string& file, const std::string& up_axis);
+int plot(const std::string& dir);
+
+}  // namespace coflow::tools

@@ -1,0 +1,92 @@
+// `coflow`: the one command for people. Each subcommand is a thin call into a library.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "commands.hpp"
+#include "topic_cmd.hpp"
+
+namespace {
+
+void add_dds_options(CLI::App* app, coflow::dds::ParticipantOptions& o) {
+  app->add_option("--domain", o.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
+  app->add_option("--profile", o.profile, "participant profile name (default: loopback only)");
+  app->add_option("--profile-file", o.profile_file, "Fast DDS XML profiles file");
+  app->add_option("--topic-prefix", o.topic_prefix, "prefix of every topic name");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"coflow: cooperative aerial manipulators carrying one payload through obstacles"};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "help for every subcommand");
+
+  std::string scenario, out, clock = "lockstep";
+  auto* plan = app.add_subcommand("plan", "plan offline (planner core alone, no DDS)");
+  plan->add_option("--scenario", scenario, "scenario YAML file")->required();
+  plan->add_option("--out", out, "output folder (created; earlier files replaced)")->required();
+
+  coflow::tools::RunArgs run_args;
+  auto* run = app.add_subcommand("run", "fly a scenario: every process on loopback DDS");
+  run->add_option("--scenario", run_args.scenario, "scenario YAML file")->required();
+  run->add_option("--out", run_args.out, "output folder")->required();
+  run->add_option("--clock", run_args.clock, "lockstep (deterministic) or wall")
+      ->check(CLI::IsMember({"lockstep", "wall"}));
+  run->add_option("--domain", run_args.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
+  run->add_flag("--quiet", run_args.quiet, "no progress line");
+
+  auto* demo = app.add_subcommand("demo", "the main job: plan and fly the default scenario");
+  demo->add_option("--out", run_args.out, "output folder")->required();
+  demo->add_option("--scenario", run_args.scenario, "scenario (default: single_obstacle.yaml)");
+  demo->add_option("--clock", run_args.clock, "lockstep or wall")
+      ->check(CLI::IsMember({"lockstep", "wall"}));
+
+  coflow::tools::TopicArgs topic_args;
+  auto* topic = app.add_subcommand("topic", "inspect live topics");
+  topic->require_subcommand(1);
+  auto* list = topic->add_subcommand("list", "the topic table: name, type, QoS class");
+  auto* echo = topic->add_subcommand("echo", "print samples of a topic");
+  echo->add_option("topic", topic_args.topic, "topic name, e.g. coflow/mocap/pose")->required();
+  echo->add_option("-n,--count", topic_args.count, "stop after N samples");
+  echo->add_option("--duration", topic_args.duration_s, "stop after this many seconds");
+  add_dds_options(echo, topic_args.participant);
+  auto* hz = topic->add_subcommand("hz", "measure the rate of a topic");
+  hz->add_option("topic", topic_args.topic, "topic name")->required();
+  hz->add_option("--window", topic_args.window_s, "averaging window, s")->check(CLI::PositiveNumber);
+  hz->add_option("--duration", topic_args.duration_s, "stop after this many seconds");
+  add_dds_options(hz, topic_args.participant);
+
+  std::string mocap_file, up_axis = "y";
+  auto* mocap = app.add_subcommand("mocap", "motion-capture tools");
+  mocap->require_subcommand(1);
+  auto* decode = mocap->add_subcommand("decode", "decode a NatNet packet or pcap/pcapng capture to CSV");
+  decode->add_option("file", mocap_file, "raw NatNet packet or capture")->required();
+  decode->add_option("--up-axis", up_axis, "the stream's up axis")->check(CLI::IsMember({"y", "z"}));
+
+  std::string plot_dir;
+  auto* plot = app.add_subcommand("plot", "draw a run or a plan folder as PNG figures");
+  plot->add_option("dir", plot_dir, "output folder of coflow run or coflow plan")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // Usage errors are bad input: exit 2 as the contract says (help exits 0).
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  try {
+    if (*plan) return coflow::tools::plan(scenario, out);
+    if (*run) return coflow::tools::run(run_args);
+    if (*demo) return coflow::tools::demo(run_args);
+    if (*list) return coflow::tools::topic_list(topic_args);
+    if (*echo) return coflow::tools::topic_echo(topic_args);
+    if (*hz) return coflow::tools::topic_hz(topic_args);
+    if (*decode) return coflow::tools::mocap_decode(mocap_file, up_axis);
+    if (*plot) return coflow::tools::plot(plot_dir);
+  } catch (const std::exception& e) {
+    std::cerr << "coflow: " << e.what() << '\n';
+    return 1;
+  }
+  return 2;
+}

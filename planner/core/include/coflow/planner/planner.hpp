@@ -1,0 +1,137 @@
+#pragma once
+// The leader planner (paper Sec. III-B, Alg. 1): steps the desired centroid x_c^d along
+// a streamline of the flow field, replans with VCC when an obstacle becomes known, and
+// filters the result (25) into the flown setpoint x_c^f.
+//
+// Real-time use: construct once, call add_obstacle() whenever the sensing side reports
+// one (it runs the VCC replan there), and step(dt_s) once per control tick. step() costs
+// O(known obstacles), allocates nothing and never throws; errors are a Status.
+
+#include <Eigen/Core>
+#include <cstddef>
+
+#include "coflow/planner/config.hpp"
+#include "coflow/planner/filter.hpp"
+#include "coflow/planner/flow_field.hpp"
+
+namespace coflow::planner {
+
+enum class Status {
+  kStarting,  // within the start activation region (h_s)
+  kCruising,
+  kArriving,  // braking on the finite-time arrival profile, or the filter settling
+  kArrived,   // filtered centroid within arrival_tolerance_m of the goal, at rest
+  kFailed,    // see failure(); the setpoint comes to rest where it is
+};
+
+enum class FailureReason {
+  kNone,
+  kNoFeasibleStreamline,  // VCC found no streamline within kappa_max and clearance
+  kStalled,               // stuck at a stagnation point (goal unreachable)
+  kEnteredObstacle,       // the desired centroid is inside an inflated obstacle
+  kTooManyObstacles,      // more than kMaxObstacles known
+  kBadConfig,             // PlannerConfig out of range (see validate_config)
+};
+
+const char* to_string(Status s);
+const char* to_string(FailureReason r);
+
+// Returns nullptr when the config is usable, else the name of the first bad field.
+const char* validate_config(const PlannerConfig& c);
+
+// One control tick of the flown (filtered) centroid path.
+struct Setpoint {
+  double t_s{0.0};                                 // [s] since the start
+  Eigen::Vector2d position_m{0.0, 0.0};            // [m; world xy] x_c^f
+  Eigen::Vector2d velocity_mps{0.0, 0.0};          // [m/s] (x_f[k+1] - x_f[k]) / dt
+  Eigen::Vector2d acceleration_mps2{0.0, 0.0};     // [m/s^2] backward difference of velocity
+  double kappa_per_m{0.0};                         // [1/m] signed curvature of x_c^f
+  Status status{Status::kStarting};
+};
+
+// Result of the VCC search (Alg. 1) for one newly known obstacle.
+struct VccDecision {
+  bool feasible{false};
+  double offset_m{0.0};                   // [m] lateral shift of the entry waypoint (>= 0)
+  int side{1};                            // +1 left of the robot->obstacle line, -1 right
+  Eigen::Vector2d entry_m{0.0, 0.0};      // [m] x_in: where the new streamline starts
+  double transition_m{0.0};               // [m] arc length of the blend onto it (0: none)
+  double raw_max_kappa_per_m{0.0};        // [1/m] along the new streamline (roll-out)
+  double flown_max_kappa_per_m{0.0};      // [1/m] along the filtered roll-out
+  double flown_min_clearance_m{0.0};      // [m] along the filtered roll-out
+  int candidates{0};                      // streamlines tried
+};
+
+// Summary of a streamline roll-out (Alg. 1 lines 8-9).
+struct StreamlineTrace {
+  bool passed{false};          // got past the obstacle (false: stalled or too long)
+  double max_kappa_per_m{0.0};  // [1/m] max |kappa| along it
+  double min_clearance_m{0.0};  // [m] to the nearest inflated surface
+  double length_m{0.0};         // [m] arc length traced
+};
+
+// Rolls the streamline out from x_m until it is 2 r past obstacle `index` (or reaches
+// the goal's fade disc), with arc-length step ds_m.
+StreamlineTrace trace_streamline(const FlowField& field, const Eigen::Vector2d& x_m,
+                                 std::size_t index, double ds_m);
+
+class Planner {
+ public:
+  explicit Planner(const PlannerConfig& config);
+
+  // A newly sensed obstacle (inflated radius). Returns true when it was new. Runs the
+  // VCC replan from the current state; may set kFailed.
+  bool add_obstacle(int id, const Eigen::Vector2d& center_m, double inflated_radius_m);
+
+  // Advances one tick and returns the setpoint at the tick's start time.
+  // A non-finite or non-positive dt_s returns the last setpoint unchanged.
+  Setpoint step(double dt_s);
+
+  // VCC search from the current state for known obstacle `index` (does not change state).
+  VccDecision vcc_search(std::size_t index) const;
+
+  const Eigen::Vector2d& desired_position_m() const { return q_; }  // x_c^d (raw)
+  const Eigen::Vector2d& filtered_position_m() const { return filter_.output(); }
+  Status status() const { return status_; }
+  FailureReason failure() const { return failure_; }
+  int failure_obstacle_id() const { return failure_id_; }
+  int replans() const { return replans_; }            // VCC searches run
+  int streamline_changes() const { return shifts_; }  // of which moved the streamline
+  const FlowField& field() const { return field_; }
+  const PlannerConfig& config() const { return config_; }
+  double arrival_distance_m() const { return arrival_distance_m_; }
+  double time_s() const { return t_s_; }
+
+ private:
+  // Raw speed along the field direction at the flow point p.
+  Eigen::Vector2d flow_velocity(const Eigen::Vector2d& p) const;
+  void apply(const VccDecision& d);
+  void fail(FailureReason r, int id);
+  // Steps a copy with decision d applied and checks the flown path (filtered).
+  bool verify(VccDecision& d, std::size_t index) const;
+
+  PlannerConfig config_;
+  FlowField field_;
+  TrajectoryFilter filter_;
+  double arrival_distance_m_{1.0};
+
+  Eigen::Vector2d q_{0.0, 0.0};   // raw desired centroid x_c^d = p + offset
+  Eigen::Vector2d p_{0.0, 0.0};   // flow point on the current streamline
+  Eigen::Vector2d offset0_m_{0.0, 0.0};  // offset at the start of the transition
+  double transition_sigma_{0.0};  // progress of the blend in [0, 1]
+  double transition_L_m_{0.0};    // [m] blend length along the new streamline; 0: none
+  double flow_speed_cap_mps_{0.0};
+  bool raw_arrived_{false};
+
+  Eigen::Vector2d velocity_prev_mps_{0.0, 0.0};  // last filtered velocity
+  double t_s_{0.0};
+  double stall_s_{0.0};
+  Setpoint last_{};
+  Status status_{Status::kStarting};
+  FailureReason failure_{FailureReason::kNone};
+  int failure_id_{-1};
+  int replans_{0};
+  int shifts_{0};
+};
+
+}  // namespace coflow::planner

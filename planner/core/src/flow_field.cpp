@@ -1,0 +1,184 @@
+#include "coflow/planner/flow_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <limits>
+
+#include "coflow/planner/activation.hpp"
+
+namespace coflow::planner {
+
+namespace {
+using cd = std::complex<double>;
+
+// 1/z without the library's inf/nan-careful complex division (z != 0 is checked by callers).
+inline cd inverse(const cd& z) {
+  const double n = std::norm(z);
+  return cd(z.real() / n, -z.imag() / n);
+}
+}  // namespace
+
+double streamline_curvature(const FieldSample& s) {
+  const Eigen::Vector2d& f = s.direction;
+  const double n2 = f.squaredNorm();
+  if (!(n2 > 0.0)) return 0.0;
+  const Eigen::Vector2d a = s.jacobian * f;
+  return (f.x() * a.y() - f.y() * a.x()) / (n2 * std::sqrt(n2));
+}
+
+FlowField::FlowField(const Eigen::Vector2d& goal_m, ObstacleModel model, double goal_fade_radius_m)
+    : goal_m_(goal_m),
+      model_(model),
+      fade_radius_limit_m_(goal_fade_radius_m),
+      fade_radius_m_(goal_fade_radius_m) {}
+
+bool FlowField::contains(int id) const {
+  for (std::size_t i = 0; i < count_; ++i)
+    if (obstacles_[i].id == id) return true;
+  return false;
+}
+
+bool FlowField::add(int id, const Eigen::Vector2d& center_m, double inflated_radius_m) {
+  if (count_ >= kMaxObstacles || contains(id)) return false;
+  KnownObstacle& o = obstacles_[count_];
+  o.id = id;
+  o.center_m = center_m;
+  o.radius_m = inflated_radius_m;
+  const Eigen::Vector2d to_goal = goal_m_ - center_m;
+  const double n = to_goal.norm();
+  o.stream_dir = n > 0.0 ? Eigen::Vector2d(to_goal / n) : Eigen::Vector2d(1.0, 0.0);
+  // Inverse point of the goal in the circle: r^2 / conj(z_f - c).
+  o.image_m = n > 0.0 ? Eigen::Vector2d(inflated_radius_m * inflated_radius_m * to_goal / (n * n))
+                      : Eigen::Vector2d::Zero();
+  ++count_;
+  update_fade_radius();
+  return true;
+}
+
+void FlowField::update_fade_radius() {
+  double r = fade_radius_limit_m_;
+  for (std::size_t i = 0; i < count_; ++i) {
+    const double gap = (goal_m_ - obstacles_[i].center_m).norm() - obstacles_[i].radius_m;
+    r = std::min(r, 0.5 * gap);
+  }
+  fade_radius_m_ = std::max(r, 1e-3);
+}
+
+namespace {
+// Sum over obstacles of w'(z) and w''(z) of the obstacle terms (u - jv convention).
+template <bool kWithSecond>
+inline bool obstacle_terms(const std::array<KnownObstacle, kMaxObstacles>& obs, std::size_t count,
+                           ObstacleModel model, const Eigen::Vector2d& p, cd& w1, cd& w2) {
+  w1 = cd(0.0, 0.0);
+  w2 = cd(0.0, 0.0);
+  for (std::size_t i = 0; i < count; ++i) {
+    const KnownObstacle& o = obs[i];
+    const cd z(p.x() - o.center_m.x(), p.y() - o.center_m.y());
+    if (std::norm(z) == 0.0) return false;
+    const cd iz = inverse(z);
+    if (model == ObstacleModel::kPaperDoublet) {
+      // w = r^2 e^{j alpha} / z: w' = -r^2 e / z^2, w'' = 2 r^2 e / z^3.
+      const cd k = (o.radius_m * o.radius_m) * cd(o.stream_dir.x(), o.stream_dir.y()) * iz * iz;
+      w1 -= k;
+      if (kWithSecond) w2 += 2.0 * k * iz;
+    } else {
+      // w = -ln(r^2/z - conj(z_f - c)) = ln z - ln(z - z_i) + const:
+      // w' = 1/z - 1/(z - z_i), w'' = -1/z^2 + 1/(z - z_i)^2.
+      const cd zi = z - cd(o.image_m.x(), o.image_m.y());
+      if (std::norm(zi) == 0.0) return false;
+      const cd izi = inverse(zi);
+      w1 += iz - izi;
+      if (kWithSecond) w2 += izi * izi - iz * iz;
+    }
+  }
+  return true;
+}
+
+// Velocity (u, v) and Jacobian of an analytic u - jv = w'(z) with w'' = P + jQ.
+inline Eigen::Vector2d velocity_of(const cd& w1) { return {w1.real(), -w1.imag()}; }
+inline Eigen::Matrix2d jacobian_of(const cd& w2) {
+  Eigen::Matrix2d j;
+  j << w2.real(), -w2.imag(), -w2.imag(), -w2.real();
+  return j;
+}
+}  // namespace
+
+FieldSample FlowField::evaluate(const Eigen::Vector2d& p_m) const {
+  FieldSample s;
+  const Eigen::Vector2d d = p_m - goal_m_;
+  const double dist = d.norm();
+  if (!(dist > 0.0)) return s;
+  const Eigen::Vector2d n = d / dist;
+  cd w1;
+  cd w2;
+  if (!obstacle_terms<true>(obstacles_, count_, model_, p_m, w1, w2)) return s;
+  const Eigen::Vector2d v_obs = velocity_of(w1);
+  const Eigen::Matrix2d j_obs = jacobian_of(w2);
+  // Unit attraction F_g = -n, J_g = -(I - n n^T) / dist.
+  s.direction = -n;
+  s.jacobian = -(Eigen::Matrix2d::Identity() - n * n.transpose()) / dist;
+  if (model_ == ObstacleModel::kCircleTheorem) {
+    // F = dist * (H_sink + H_obs) = -n + dist * H_obs;  J = J_g + dist J_obs + H_obs n^T.
+    s.direction += dist * v_obs;
+    s.jacobian += dist * j_obs + v_obs * n.transpose();
+  } else if (dist >= fade_radius_m_) {
+    s.direction += v_obs;
+    s.jacobian += j_obs;
+  } else {
+    const double x = dist / fade_radius_m_;
+    const double sigma = h_g(x);
+    const Eigen::Vector2d grad_sigma = h_g_derivative(x) / fade_radius_m_ * n;
+    s.direction += sigma * v_obs;
+    s.jacobian += sigma * j_obs + v_obs * grad_sigma.transpose();
+  }
+  return s;
+}
+
+Eigen::Vector2d FlowField::direction(const Eigen::Vector2d& p_m) const {
+  const Eigen::Vector2d d = p_m - goal_m_;
+  const double dist = d.norm();
+  if (!(dist > 0.0)) return Eigen::Vector2d::Zero();
+  cd w1;
+  cd w2;
+  if (!obstacle_terms<false>(obstacles_, count_, model_, p_m, w1, w2)) return Eigen::Vector2d::Zero();
+  const Eigen::Vector2d v_obs = velocity_of(w1);
+  double scale = 1.0;
+  if (model_ == ObstacleModel::kCircleTheorem)
+    scale = dist;
+  else if (dist < fade_radius_m_)
+    scale = h_g(dist / fade_radius_m_);
+  return -d / dist + scale * v_obs;
+}
+
+double FlowField::potential(const Eigen::Vector2d& p_m) const {
+  const double dist = (p_m - goal_m_).norm();
+  double phi = model_ == ObstacleModel::kCircleTheorem ? -std::log(dist) : -dist;
+  for (std::size_t i = 0; i < count_; ++i) {
+    const KnownObstacle& o = obstacles_[i];
+    const cd z(p_m.x() - o.center_m.x(), p_m.y() - o.center_m.y());
+    if (model_ == ObstacleModel::kCircleTheorem) {
+      const cd zi = z - cd(o.image_m.x(), o.image_m.y());
+      phi += std::log(std::abs(z)) - std::log(std::abs(zi));
+    } else {
+      phi += ((o.radius_m * o.radius_m) * cd(o.stream_dir.x(), o.stream_dir.y()) * inverse(z)).real();
+    }
+  }
+  return phi;
+}
+
+double FlowField::clearance_m(const Eigen::Vector2d& p_m, int* nearest_index) const {
+  double best = std::numeric_limits<double>::infinity();
+  int best_i = -1;
+  for (std::size_t i = 0; i < count_; ++i) {
+    const double c = (p_m - obstacles_[i].center_m).norm() - obstacles_[i].radius_m;
+    if (c < best) {
+      best = c;
+      best_i = static_cast<int>(i);
+    }
+  }
+  if (nearest_index != nullptr) *nearest_index = best_i;
+  return best;
+}
+
+}  // namespace coflow::planner

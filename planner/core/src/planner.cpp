@@ -1,0 +1,365 @@
+#include "coflow/planner/planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "coflow/planner/activation.hpp"
+
+namespace coflow::planner {
+
+namespace {
+// Quintic smoothstep s(x) = 10x^3 - 15x^4 + 6x^5 (= h_g): max s' = 15/8, max |s''| = 10/sqrt(3).
+constexpr double kQuinticMaxRate = 1.875;
+constexpr double kQuinticMaxCurv = 5.773502691896258;
+
+bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
+
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+}  // namespace
+
+const char* to_string(Status s) {
+  switch (s) {
+    case Status::kStarting: return "starting";
+    case Status::kCruising: return "cruising";
+    case Status::kArriving: return "arriving";
+    case Status::kArrived: return "arrived";
+    case Status::kFailed: return "failed";
+  }
+  return "unknown";
+}
+
+const char* to_string(FailureReason r) {
+  switch (r) {
+    case FailureReason::kNone: return "none";
+    case FailureReason::kNoFeasibleStreamline:
+      return "no streamline within kappa_max and clearance up to vcc_max_offset";
+    case FailureReason::kStalled: return "stalled at a stagnation point (goal unreachable)";
+    case FailureReason::kEnteredObstacle: return "desired centroid inside an inflated obstacle";
+    case FailureReason::kTooManyObstacles: return "more known obstacles than kMaxObstacles";
+    case FailureReason::kBadConfig: return "planner configuration out of range";
+  }
+  return "unknown";
+}
+
+const char* validate_config(const PlannerConfig& c) {
+  if (!c.start_m.allFinite()) return "start";
+  if (!c.goal_m.allFinite()) return "goal";
+  if (!((c.goal_m - c.start_m).norm() > 1e-6)) return "goal";
+  if (!finite_positive(c.v_max_mps)) return "v_max";
+  if (!finite_positive(c.kappa_max_per_m)) return "kappa_max";
+  if (!finite_positive(c.dt_s)) return "dt_s";
+  if (!finite_positive(c.c_s_mps)) return "c_s";
+  if (!finite_positive(c.start_activation_radius_m)) return "start_activation_radius";
+  if (!finite_positive(c.epsilon)) return "epsilon";
+  if (!finite_positive(c.goal_fade_radius_m)) return "goal_fade_radius";
+  if (!finite_positive(c.goal_activation_radius_m)) return "goal_activation_radius";
+  if (!finite_positive(c.max_accel_mps2)) return "max_accel";
+  if (!finite_positive(c.max_jerk_mps3)) return "max_jerk";
+  if (!finite_positive(c.arrival_tolerance_m)) return "arrival_tolerance";
+  if (!finite_positive(c.arrival_speed_tolerance_mps)) return "arrival_speed_tolerance";
+  if (!(std::isfinite(c.filter_window_s) && c.filter_window_s >= 0.0)) return "filter_window";
+  if (c.filter_window_s / c.dt_s > kMaxFilterWindow) return "filter_window";
+  if (!(std::isfinite(c.filter_alpha_s) && c.filter_alpha_s >= 0.0)) return "filter_alpha";
+  if (!finite_positive(c.vcc_step_m)) return "vcc_step";
+  if (!finite_positive(c.vcc_max_offset_m)) return "vcc_max_offset";
+  if (!(c.vcc_kappa_fraction > 0.0 && c.vcc_kappa_fraction <= 1.0)) return "vcc_kappa_fraction";
+  if (!finite_positive(c.vcc_rollout_ds_m)) return "vcc_rollout_ds";
+  if (!(std::isfinite(c.vcc_clearance_m) && c.vcc_clearance_m >= 0.0)) return "vcc_clearance";
+  for (double f : c.transition_kappa_fractions)
+    if (!finite_positive(f)) return "transition_kappa_fractions";
+  if (!(std::isfinite(c.transition_min_length_m) && c.transition_min_length_m >= 0.0))
+    return "transition_min_length";
+  if (!(std::isfinite(c.kappa_min_speed_mps) && c.kappa_min_speed_mps >= 0.0))
+    return "kappa_min_speed";
+  if (!finite_positive(c.stall_speed_mps)) return "stall_speed";
+  if (!finite_positive(c.stall_time_s)) return "stall_time";
+  return nullptr;
+}
+
+StreamlineTrace trace_streamline(const FlowField& field, const Eigen::Vector2d& x_m,
+                                 std::size_t index, double ds_m) {
+  StreamlineTrace t;
+  t.min_clearance_m = std::numeric_limits<double>::infinity();
+  const KnownObstacle& ob = field.obstacle(index);
+  const double start_dist = (x_m - ob.center_m).norm();
+  const double max_len = 3.0 * (start_dist + 2.0 * ob.radius_m) + 1.0;
+  const double stop_goal = field.fade_radius_m();
+  Eigen::Vector2d x = x_m;
+  while (t.length_m <= max_len) {
+    const FieldSample s = field.evaluate(x);
+    const double n = s.direction.norm();
+    t.min_clearance_m = std::min(t.min_clearance_m, field.clearance_m(x));
+    if (!(n > 1e-3)) return t;  // stagnation: never gets past (head-on, erratum 6)
+    t.max_kappa_per_m = std::max(t.max_kappa_per_m, std::fabs(streamline_curvature(s)));
+    if ((x - ob.center_m).dot(ob.stream_dir) > 2.0 * ob.radius_m ||
+        (x - field.goal_m()).norm() < stop_goal) {
+      t.passed = true;
+      return t;
+    }
+    // Midpoint step in arc length along the unit direction.
+    const Eigen::Vector2d xm = x + 0.5 * ds_m * s.direction / n;
+    const Eigen::Vector2d fm = field.direction(xm);
+    const double nm = fm.norm();
+    if (!(nm > 1e-3)) return t;
+    x += ds_m * fm / nm;
+    t.length_m += ds_m;
+  }
+  return t;
+}
+
+Planner::Planner(const PlannerConfig& config)
+    : config_(config), field_(config.goal_m, config.obstacle_model, config.goal_fade_radius_m) {
+  q_ = p_ = config_.start_m;
+  flow_speed_cap_mps_ = config_.v_max_mps;
+  if (validate_config(config_) != nullptr) {
+    failure_ = FailureReason::kBadConfig;
+    status_ = Status::kFailed;
+    filter_.reset(q_, 1, 0.0);
+    last_.position_m = q_;
+    last_.status = status_;
+    return;
+  }
+  const int window = std::max(1, static_cast<int>(std::lround(config_.filter_window_s / config_.dt_s)));
+  filter_.reset(q_, window, config_.filter_alpha_s);
+  arrival_distance_m_ = planner::arrival_distance_m(config_.v_max_mps, config_.max_accel_mps2,
+                                           config_.max_jerk_mps3, config_.goal_activation_radius_m);
+  last_.position_m = q_;
+}
+
+void Planner::fail(FailureReason r, int id) {
+  if (status_ == Status::kFailed) return;
+  status_ = Status::kFailed;
+  failure_ = r;
+  failure_id_ = id;
+}
+
+Eigen::Vector2d Planner::flow_velocity(const Eigen::Vector2d& p) const {
+  const Eigen::Vector2d f = field_.direction(p);
+  const double n = f.norm();
+  if (!(n > 1e-12)) return Eigen::Vector2d::Zero();
+  double speed = config_.c_s_mps * n;
+  const double from_start = (p - config_.start_m).norm();
+  if (from_start < config_.start_activation_radius_m)
+    speed *= h_s(from_start / config_.start_activation_radius_m, config_.epsilon);
+  speed = std::min(speed, flow_speed_cap_mps_);  // (22)
+  const double to_goal = (p - config_.goal_m).norm();
+  if (to_goal < arrival_distance_m_)
+    speed = std::min(speed, config_.v_max_mps * arrival_profile(to_goal / arrival_distance_m_));
+  return speed / n * f;
+}
+
+bool Planner::add_obstacle(int id, const Eigen::Vector2d& center_m, double inflated_radius_m) {
+  if (field_.contains(id)) return false;
+  if (!center_m.allFinite() || !finite_positive(inflated_radius_m)) return false;
+  if (!field_.add(id, center_m, inflated_radius_m)) {
+    fail(FailureReason::kTooManyObstacles, id);
+    return true;
+  }
+  if (status_ == Status::kFailed || status_ == Status::kArrived || raw_arrived_) return true;
+  if ((q_ - center_m).norm() <= inflated_radius_m) {
+    fail(FailureReason::kEnteredObstacle, id);
+    return true;
+  }
+  ++replans_;
+  const VccDecision d = vcc_search(field_.size() - 1);
+  if (!d.feasible) {
+    fail(FailureReason::kNoFeasibleStreamline, id);
+    return true;
+  }
+  apply(d);
+  return true;
+}
+
+void Planner::apply(const VccDecision& d) {
+  if (!(d.offset_m > 0.0)) return;  // the current streamline already satisfies kappa_max
+  offset0_m_ = q_ - d.entry_m;
+  p_ = d.entry_m;
+  transition_L_m_ = std::max(d.transition_m, 1e-6);
+  transition_sigma_ = 0.0;
+  // |dq| <= |dp| (1 + max s' |offset| / L): slow the flow so that |dq| / dt <= v_max.
+  flow_speed_cap_mps_ =
+      config_.v_max_mps / (1.0 + kQuinticMaxRate * offset0_m_.norm() / transition_L_m_);
+  ++shifts_;
+}
+
+VccDecision Planner::vcc_search(std::size_t index) const {
+  VccDecision d;
+  const KnownObstacle& ob = field_.obstacle(index);
+  const Eigen::Vector2d to_ob = ob.center_m - p_;
+  const double dist = to_ob.norm();
+  const Eigen::Vector2d normal = dist > 0.0 ? Eigen::Vector2d(-to_ob.y() / dist, to_ob.x() / dist)
+                                            : Eigen::Vector2d(0.0, 1.0);
+  // PlaneCheck: pass on the side the robot is already on; the obstacle on the left of the
+  // line to the goal means going right. On the line itself (head-on, erratum 6), where
+  // the streamline ends on the stagnation point, break the tie to the left.
+  const Eigen::Vector2d to_goal = config_.goal_m - p_;
+  const double c = cross(to_goal, to_ob);
+  const double tie = 1e-9 * to_goal.norm() * dist;
+  d.side = c > tie ? -1 : 1;
+
+  const double kappa_target = config_.vcc_kappa_fraction * config_.kappa_max_per_m;
+  double b = 0.0;
+  while (b <= config_.vcc_max_offset_m + 1e-12) {
+    const Eigen::Vector2d x_in = p_ + static_cast<double>(d.side) * b * normal;
+    ++d.candidates;
+    const double step = config_.vcc_step_m;
+    if (field_.clearance_m(x_in) >= config_.vcc_clearance_m) {
+      const StreamlineTrace t = trace_streamline(field_, x_in, index, config_.vcc_rollout_ds_m);
+      if (t.passed && t.max_kappa_per_m <= kappa_target &&
+          t.min_clearance_m >= config_.vcc_clearance_m) {
+        VccDecision cand = d;
+        cand.offset_m = b;
+        cand.entry_m = x_in;
+        cand.raw_max_kappa_per_m = t.max_kappa_per_m;
+        const double o = (q_ - x_in).norm();
+        for (double f : config_.transition_kappa_fractions) {
+          cand.transition_m =
+              b > 0.0 ? std::max(config_.transition_min_length_m,
+                                 std::sqrt(kQuinticMaxCurv * o / (f * config_.kappa_max_per_m)))
+                      : 0.0;
+          const bool ok = verify(cand, index);
+          if (ok) {
+            cand.feasible = true;
+            return cand;
+          }
+          if (!(b > 0.0)) break;
+        }
+        d.candidates = cand.candidates;
+      }
+    }
+    b += step;
+  }
+  return d;
+}
+
+bool Planner::verify(VccDecision& d, std::size_t index) const {
+  // The planner is deterministic: step a copy with the decision applied, exactly as the
+  // real one will step (until another obstacle is sensed), and check the FILTERED path.
+  Planner scratch = *this;
+  scratch.apply(d);
+  const KnownObstacle& ob = field_.obstacle(index);
+  const double dt = config_.dt_s;
+  const int settle = static_cast<int>(std::ceil((config_.filter_window_s + 3.0 * config_.filter_alpha_s) / dt)) + 1;
+  const int max_steps = static_cast<int>(std::ceil(120.0 / dt));
+  double max_kappa = 0.0;
+  double min_clear = std::numeric_limits<double>::infinity();
+  int passed_at = -1;
+  bool ok = true;
+  for (int k = 0; k < max_steps; ++k) {
+    const Setpoint sp = scratch.step(dt);
+    if (scratch.status_ == Status::kFailed) {
+      ok = false;
+      break;
+    }
+    const double speed = sp.velocity_mps.norm();
+    if (speed > config_.v_max_mps * (1.0 + 1e-9)) {
+      ok = false;
+      break;
+    }
+    if (speed >= config_.kappa_min_speed_mps) {
+      max_kappa = std::max(max_kappa, std::fabs(sp.kappa_per_m));
+      if (max_kappa > config_.kappa_max_per_m) {
+        ok = false;
+        break;
+      }
+    }
+    min_clear = std::min(min_clear, scratch.field_.clearance_m(sp.position_m));
+    if (min_clear < 0.0) {
+      ok = false;
+      break;
+    }
+    if (passed_at < 0 && ((scratch.q_ - ob.center_m).dot(ob.stream_dir) > 2.0 * ob.radius_m ||
+                          scratch.raw_arrived_))
+      passed_at = k;
+    if (passed_at >= 0 && k - passed_at >= settle) break;
+    if (scratch.status_ == Status::kArrived) break;
+  }
+  d.flown_max_kappa_per_m = max_kappa;
+  d.flown_min_clearance_m = min_clear;
+  return ok;
+}
+
+Setpoint Planner::step(double dt_s) {
+  if (!(std::isfinite(dt_s) && dt_s > 0.0)) return last_;
+  Setpoint sp;
+  sp.t_s = t_s_;
+  const Eigen::Vector2d f_now = filter_.output();
+  sp.position_m = f_now;
+
+  if (status_ != Status::kFailed) {
+    const Eigen::Vector2d p_before = p_;
+    if (!raw_arrived_) {
+      // Midpoint step of the flow point; |step| <= dt * speed cap by construction.
+      const Eigen::Vector2d v1 = flow_velocity(p_);
+      const Eigen::Vector2d v = flow_velocity(p_ + 0.5 * dt_s * v1);
+      const double to_goal = (p_ - config_.goal_m).norm();
+      const double speed = v.norm();
+      if (to_goal < arrival_distance_m_ && to_goal <= std::max(speed, v1.norm()) * dt_s) {
+        p_ = config_.goal_m;  // the last step lands on the goal (finite-time arrival)
+        raw_arrived_ = true;
+      } else {
+        p_ += dt_s * v;
+      }
+      if (to_goal >= arrival_distance_m_ && speed < config_.stall_speed_mps) {
+        stall_s_ += dt_s;
+        if (stall_s_ > config_.stall_time_s) fail(FailureReason::kStalled, -1);
+      } else {
+        stall_s_ = 0.0;
+      }
+    }
+    double scale = 0.0;
+    if (transition_L_m_ > 0.0) {
+      // Progress with the arc length of the flow point; once it rests on the goal, finish
+      // the blend at a rate whose offset speed stays within v_max.
+      transition_sigma_ += raw_arrived_ && p_ == p_before
+                               ? config_.v_max_mps * dt_s / (kQuinticMaxRate * offset0_m_.norm() + 1e-12)
+                               : (p_ - p_before).norm() / transition_L_m_;
+      if (transition_sigma_ >= 1.0) {
+        transition_L_m_ = 0.0;
+        flow_speed_cap_mps_ = config_.v_max_mps;
+      } else {
+        scale = 1.0 - h_g(transition_sigma_);
+      }
+    }
+    if (status_ != Status::kFailed) {
+      const Eigen::Vector2d q_next = p_ + scale * offset0_m_;
+      int nearest = -1;
+      if (field_.clearance_m(q_next, &nearest) < 0.0) {
+        fail(FailureReason::kEnteredObstacle, field_.obstacle(static_cast<std::size_t>(nearest)).id);
+      } else {
+        q_ = q_next;
+      }
+    }
+  }
+
+  const Eigen::Vector2d& f_next = filter_.push(q_, dt_s);
+  sp.velocity_mps = (f_next - f_now) / dt_s;
+  sp.acceleration_mps2 = (sp.velocity_mps - velocity_prev_mps_) / dt_s;
+  velocity_prev_mps_ = sp.velocity_mps;
+  const double speed = sp.velocity_mps.norm();
+  sp.kappa_per_m = speed > 1e-9 ? cross(sp.velocity_mps, sp.acceleration_mps2) / (speed * speed * speed) : 0.0;
+
+  if (status_ != Status::kFailed && status_ != Status::kArrived) {
+    const bool settled = raw_arrived_ && !(transition_L_m_ > 0.0) &&
+                         (f_now - config_.goal_m).norm() <= config_.arrival_tolerance_m &&
+                         speed <= config_.arrival_speed_tolerance_mps;
+    if (settled) {
+      status_ = Status::kArrived;
+    } else if (raw_arrived_ || (q_ - config_.goal_m).norm() < arrival_distance_m_) {
+      status_ = Status::kArriving;
+    } else if ((q_ - config_.start_m).norm() < config_.start_activation_radius_m) {
+      status_ = Status::kStarting;
+    } else {
+      status_ = Status::kCruising;
+    }
+  }
+  sp.status = status_;
+  t_s_ += dt_s;
+  last_ = sp;
+  return sp;
+}
+
+}  // namespace coflow::planner

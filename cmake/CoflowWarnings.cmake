@@ -1,9 +1,11 @@
 # Warnings for coflow's own code. Generated fastddsgen code links coflow::warnings_relaxed.
+# -Wnull-dereference is left out: GCC 12 at -O2 reports it inside nlohmann::json and Eigen
+# (system headers, inlined), where no null pointer exists.
 add_library(coflow_warnings INTERFACE)
 add_library(coflow::warnings ALIAS coflow_warnings)
 target_compile_options(coflow_warnings INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
-  -Wcast-align -Wunused -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion
+  -Wcast-align -Wunused -Woverloaded-virtual -Wdouble-promotion
   -Wformat=2 -Werror>)
 
 # fastddsgen 2.3.0 output trips -Wold-style-cast and -Wsign-conversion (fastdds-notes.md);

@@ -11,7 +11,7 @@
 #include "coflow/planner/plan_command.hpp"
 #endif
 #if COFLOW_HAVE_MOCAP
-#include "coflow/mocap/decode_command.hpp"
+#include "coflow/mocap/mocap_decode.hpp"
 #endif
 
 namespace coflow::tools {

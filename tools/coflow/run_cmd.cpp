@@ -1,13 +1,171 @@
-#include <iostream>
+// `coflow run`: every process of a scenario on loopback DDS, supervised; summary merged.
+#include <unistd.h>
 
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "coflow/config/scenario_loader.hpp"
+#include "coflow/dds/endpoints.hpp"
 #include "commands.hpp"
+#include "launcher.hpp"
 
 namespace coflow::tools {
 
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop.store(true); }
+bool should_stop() { return g_stop.load(); }
+
+struct Progress {
+  std::unique_ptr<dds::Participant> participant;
+  std::unique_ptr<dds::Reader<decltype(dds::kTruthTopic)>> truth;
+  msg::Truth latest;
+  bool have{false};
+};
+Progress* g_progress = nullptr;
+
+void print_progress(double elapsed_s) {
+  if (g_progress == nullptr) return;
+  if (g_progress->truth->take_latest(g_progress->latest)) g_progress->have = true;
+  if (!g_progress->have) {
+    std::fprintf(stderr, "\rcoflow run: %5.1f s  waiting for the simulator...", elapsed_s);
+  } else {
+    const auto& t = g_progress->latest;
+    const double sim_s = 1e-9 * static_cast<double>(t.sample_time_ns());
+    std::fprintf(stderr,
+                 "\rcoflow run: %5.1f s  sim %6.2f s (x%.1f)  payload (%5.2f, %5.2f, %4.2f) m  "
+                 "internal force %5.2f N ",
+                 elapsed_s, sim_s, elapsed_s > 0 ? sim_s / elapsed_s : 0.0,
+                 t.payload().position_m().x(), t.payload().position_m().y(),
+                 t.payload().position_m().z(), t.internal_force_n());
+  }
+  std::fflush(stderr);
+}
+
+json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) return json();
+  try {
+    return json::parse(in);
+  } catch (const json::exception&) {
+    return json();
+  }
+}
+
+// Files a run writes; replaced by the next run in the same folder.
+const char* kRunFiles[] = {"truth.csv", "summary.json", "sim_summary.json", "planner_summary.json",
+                           "setpoints.csv"};
+
+void clear_earlier_run(const fs::path& out) {
+  for (const char* f : kRunFiles) fs::remove(out / f);
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(out, ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("coflow_agent_", 0) == 0 && e.path().extension() == ".json") fs::remove(e.path());
+  }
+  fs::remove_all(out / "logs");
+}
+
+}  // namespace
+
 int run(const RunArgs& args) {
-  (void)args;
-  std::cerr << "coflow run: not available yet in this build\n";
-  return 1;
+  scenario::Scenario sc;
+  try {
+    sc = config::load_scenario_file(args.scenario);
+  } catch (const config::ConfigError& e) {
+    return config::report_config_error(e);
+  }
+  const fs::path out = args.out;
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) {
+    std::cerr << "coflow run: " << out.string() << ": cannot create (" << ec.message() << ")\n";
+    return 2;
+  }
+  clear_earlier_run(out);
+  const fs::path logs = out / "logs";
+  const int domain = args.domain_id >= 0 ? args.domain_id : static_cast<int>(getpid() % 230);
+  const std::vector<std::string> common = {"--scenario", fs::absolute(args.scenario).string(),
+                                           "--domain",   std::to_string(domain),
+                                           "--clock",    args.clock,
+                                           "--out",      fs::absolute(out).string()};
+  std::vector<ProcessSpec> specs;
+  specs.push_back({"coflow_sim", find_executable("coflow_sim"), common, true});
+  specs.push_back({"coflow_planner", find_executable("coflow_planner"), common, false});
+  for (int i = 1; i <= sc.team.agents; ++i) {
+    auto a = common;
+    a.push_back("--id");
+    a.push_back(std::to_string(i));
+    specs.push_back({"coflow_agent_" + std::to_string(i), find_executable("coflow_agent"), a, false});
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  Progress progress;
+  if (!args.quiet) {
+    dds::ParticipantOptions o;
+    o.domain_id = domain;
+    o.name = "coflow_run";
+    progress.participant = std::make_unique<dds::Participant>(o);
+    progress.truth = std::make_unique<dds::Reader<decltype(dds::kTruthTopic)>>(*progress.participant,
+                                                                               dds::kTruthTopic);
+    g_progress = &progress;
+  }
+  std::cerr << "coflow run: " << sc.name << " with " << sc.team.agents << " agents, clock "
+            << args.clock << ", domain " << domain << ", logs in " << logs.string() << "\n";
+  const double timeout_s = 1800.0;
+  const LaunchResult r =
+      launch_and_supervise(specs, logs.string(), timeout_s, 3.0, &should_stop,
+                           args.quiet ? nullptr : &print_progress);
+  g_progress = nullptr;
+  if (!args.quiet) std::cerr << "\n";
+
+  json summary = read_json(out / "sim_summary.json");
+  if (summary.is_null()) summary = json::object();
+  const json planner = read_json(out / "planner_summary.json");
+  std::uint64_t deadline_misses = summary.value("deadline_misses", 0ULL);
+  if (!planner.is_null()) {
+    summary["planner"] = planner;
+    deadline_misses += planner.value("deadline_misses", 0ULL);
+    if (planner.contains("max_kappa")) summary["max_kappa"] = planner["max_kappa"];
+  }
+  json agents = json::array();
+  for (int i = 1; i <= sc.team.agents; ++i) {
+    const json a = read_json(out / ("coflow_agent_" + std::to_string(i) + "_summary.json"));
+    if (!a.is_null()) deadline_misses += a.value("deadline_misses", 0ULL);
+    agents.push_back(a);
+  }
+  summary["agents"] = agents;
+  summary["deadline_misses"] = deadline_misses;
+  summary["clock"] = args.clock;
+  summary["wall_time_s"] = r.wall_time_s;
+  summary["scenario"] = sc.name;
+  const bool reached = summary.value("reached", false);
+  summary["reached"] = reached && r.ok;
+  if (!r.ok) summary["failure"] = r.failure;
+  if (summary.contains("arrival_time_s") && r.wall_time_s > 0.0 && summary["arrival_time_s"].is_number())
+    summary["realtime_factor"] = summary.value("sim_time_s", 0.0) / r.wall_time_s;
+  std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
+  std::cout << summary.dump(2) << "\n";
+  if (!r.ok) {
+    std::cerr << "coflow run: failed: " << r.failure << "\n";
+    return 1;
+  }
+  if (!reached) {
+    std::cerr << "coflow run: the payload did not reach the goal\n";
+    return 3;
+  }
+  return 0;
 }
 
 }  // namespace coflow::tools

@@ -1,0 +1,25 @@
+coflow_add_test(NAME mocap_tests
+  SOURCES
+    test_natnet_decoder.cpp
+    test_sample_client.cpp
+    test_frame_convention.cpp
+    test_encoder.cpp
+    test_capture.cpp
+    test_fuzz.cpp
+    test_sources.cpp
+  LIBS coflow::mocap_io coflow::mocap_core
+  LABELS mocap)
+
+# libFuzzer target for the NatNet decoder and capture reader: clang only, off the test
+# path. Configure a separate build dir with
+#   CXX=clang++ cmake ... -DCOFLOW_MOCAP_FUZZER=ON
+option(COFLOW_MOCAP_FUZZER "Build the mocap libFuzzer target (clang)" OFF)
+if(COFLOW_MOCAP_FUZZER)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "COFLOW_MOCAP_FUZZER needs clang (-fsanitize=fuzzer)")
+  endif()
+  add_executable(fuzz_natnet fuzz_natnet.cpp)
+  target_compile_options(fuzz_natnet PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_natnet PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_natnet PRIVATE coflow::mocap_io coflow::mocap_core coflow::warnings)
+endif()

@@ -1,0 +1,98 @@
+// Decode (parse + convert) of one NatNet frame with 10 rigid bodies; target < 10 us.
+// Also the parse alone, and the pose pipeline alone, to see where the time goes.
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "coflow/mocap/mocap_frame.hpp"
+#include "coflow/mocap/natnet_decoder.hpp"
+#include "coflow/mocap/natnet_encoder.hpp"
+#include "coflow/mocap/pose_pipeline.hpp"
+
+namespace {
+
+using namespace coflow::mocap;
+
+std::vector<std::uint8_t> ten_body_packet(NatNetVersion v) {
+  NatNetFrame f;
+  f.frame_number = 162734;
+  f.rigid_body_count = 10;
+  for (std::size_t i = 0; i < 10; ++i) {
+    NatNetRigidBody& b = f.rigid_bodies[i];
+    b.id = static_cast<std::int32_t>(i + 1);
+    b.x = 0.1f * static_cast<float>(i);
+    b.y = 1.45f;
+    b.z = -0.73f;
+    b.qx = -0.05f;
+    b.qy = 0.51f;
+    b.qz = 0.04f;
+    b.qw = -0.86f;
+    b.params = 1;
+  }
+  f.mid_exposure_ticks = 1'000'000;
+  f.camera_data_received_ticks = 1'015'000;
+  f.transmit_ticks = 1'018'000;
+  std::vector<std::uint8_t> buf(kMaxNatNetPacketBytes);
+  buf.resize(encode_frame(f, v, buf.data(), buf.size()));
+  return buf;
+}
+
+RigidBodyMap ten_agents() {
+  std::vector<RigidBodyMap::Entry> e;
+  for (std::int32_t i = 1; i <= 10; ++i) e.push_back({i, i});
+  return RigidBodyMap(e);
+}
+
+void BM_DecodeAndConvert10Bodies(benchmark::State& state) {
+  const NatNetVersion v{static_cast<std::uint8_t>(state.range(0)),
+                        static_cast<std::uint8_t>(state.range(1))};
+  const auto pkt = ten_body_packet(v);
+  NatNetDecoder dec;
+  dec.set_version(v);
+  dec.set_clock_frequency(3312787);
+  PosePipeline pipe({UpAxis::kY, 1.0}, ten_agents());
+  MocapFrame mf;
+  PoseArray poses;
+  std::int64_t t = 0;
+  for (auto _ : state) {
+    if (dec.decode(pkt.data(), pkt.size()) != ParseError::kOk) state.SkipWithError("decode");
+    to_mocap_frame(dec.frame(), dec.clock_frequency_hz(), t++, nullptr, mf);
+    benchmark::DoNotOptimize(pipe.process(mf, poses));
+    benchmark::DoNotOptimize(poses[9].position_m);
+  }
+  state.SetLabel(std::to_string(pkt.size()) + " B packet");
+}
+BENCHMARK(BM_DecodeAndConvert10Bodies)->Args({3, 0})->Args({4, 1});
+
+void BM_DecodeOnly10Bodies(benchmark::State& state) {
+  const auto pkt = ten_body_packet({3, 0});
+  NatNetDecoder dec;
+  dec.set_version({3, 0});
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(dec.decode(pkt.data(), pkt.size()));
+    benchmark::DoNotOptimize(dec.frame().rigid_bodies[9].x);
+  }
+}
+BENCHMARK(BM_DecodeOnly10Bodies);
+
+void BM_DecodeVersionDetect10Bodies(benchmark::State& state) {
+  // No server info: 4.1 layout tried strictly, then 3.x (the slow path).
+  const auto pkt = ten_body_packet({3, 0});
+  NatNetDecoder dec;
+  for (auto _ : state) benchmark::DoNotOptimize(dec.decode(pkt.data(), pkt.size()));
+}
+BENCHMARK(BM_DecodeVersionDetect10Bodies);
+
+void BM_Encode10Bodies(benchmark::State& state) {
+  NatNetDecoder dec;
+  const auto pkt = ten_body_packet({4, 1});
+  dec.set_version({4, 1});
+  dec.decode(pkt.data(), pkt.size());
+  std::vector<std::uint8_t> buf(kMaxNatNetPacketBytes);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(encode_frame(dec.frame(), {4, 1}, buf.data(), buf.size()));
+  }
+}
+BENCHMARK(BM_Encode10Bodies);
+
+}  // namespace

@@ -118,21 +118,34 @@ FieldSample FlowField::evaluate(const Eigen::Vector2d& p_m) const {
   // Unit attraction F_g = -n, J_g = -(I - n n^T) / dist.
   s.direction = -n;
   s.jacobian = -(Eigen::Matrix2d::Identity() - n * n.transpose()) / dist;
-  if (model_ == ObstacleModel::kCircleTheorem) {
-    // F = dist * (H_sink + H_obs) = -n + dist * H_obs;  J = J_g + dist J_obs + H_obs n^T.
-    s.direction += dist * v_obs;
-    s.jacobian += dist * j_obs + v_obs * n.transpose();
-  } else if (dist >= fade_radius_m_) {
-    s.direction += v_obs;
-    s.jacobian += j_obs;
-  } else {
-    const double x = dist / fade_radius_m_;
-    const double sigma = h_g(x);
-    const Eigen::Vector2d grad_sigma = h_g_derivative(x) / fade_radius_m_ * n;
-    s.direction += sigma * v_obs;
-    s.jacobian += sigma * j_obs + v_obs * grad_sigma.transpose();
-  }
+  // Obstacle part: sigma * scale * H_obs, with scale = dist (circle theorem: F = dist * H)
+  // or 1 (paper doublet), and sigma the fade near the goal.
+  const bool circle = model_ == ObstacleModel::kCircleTheorem;
+  const double scale = circle ? dist : 1.0;
+  const Eigen::Vector2d grad_scale = circle ? n : Eigen::Vector2d::Zero();
+  double sigma = 1.0;
+  Eigen::Vector2d grad_sigma = Eigen::Vector2d::Zero();
+  fade(dist, sigma, grad_sigma);
+  grad_sigma = grad_sigma.x() * n;
+  s.direction += sigma * scale * v_obs;
+  s.jacobian += sigma * (scale * j_obs + v_obs * grad_scale.transpose()) +
+                scale * v_obs * grad_sigma.transpose();
   return s;
+}
+
+void FlowField::fade(double dist, double& sigma, Eigen::Vector2d& dsigma_ddist) const {
+  // kPaperDoublet: h_g(d / R) on [0, R]. kCircleTheorem: its obstacle terms already vanish
+  // at the goal; they fade on [R/2, R] and are zero inside R/2, so that the last part
+  // of the approach is a straight line (a filtered path that ends on a curve would
+  // sharpen into a cusp as it comes to rest).
+  const double inner = model_ == ObstacleModel::kCircleTheorem ? 0.5 * fade_radius_m_ : 0.0;
+  sigma = 1.0;
+  dsigma_ddist = Eigen::Vector2d::Zero();
+  if (dist >= fade_radius_m_) return;
+  const double width = fade_radius_m_ - inner;
+  const double x = (dist - inner) / width;
+  sigma = h_g(x);
+  dsigma_ddist.x() = h_g_derivative(x) / width;
 }
 
 Eigen::Vector2d FlowField::direction(const Eigen::Vector2d& p_m) const {
@@ -143,12 +156,11 @@ Eigen::Vector2d FlowField::direction(const Eigen::Vector2d& p_m) const {
   cd w2;
   if (!obstacle_terms<false>(obstacles_, count_, model_, p_m, w1, w2)) return Eigen::Vector2d::Zero();
   const Eigen::Vector2d v_obs = velocity_of(w1);
-  double scale = 1.0;
-  if (model_ == ObstacleModel::kCircleTheorem)
-    scale = dist;
-  else if (dist < fade_radius_m_)
-    scale = h_g(dist / fade_radius_m_);
-  return -d / dist + scale * v_obs;
+  double sigma = 1.0;
+  Eigen::Vector2d unused;
+  fade(dist, sigma, unused);
+  const double scale = model_ == ObstacleModel::kCircleTheorem ? dist : 1.0;
+  return -d / dist + sigma * scale * v_obs;
 }
 
 double FlowField::potential(const Eigen::Vector2d& p_m) const {

@@ -12,6 +12,14 @@ namespace {
 // Quintic smoothstep s(x) = 10x^3 - 15x^4 + 6x^5 (= h_g): max s' = 15/8, max |s''| = 10/sqrt(3).
 constexpr double kQuinticMaxRate = 1.875;
 constexpr double kQuinticMaxCurv = 5.773502691896258;
+// Quintic Hermite H1(x) = x - 6x^3 + 8x^4 - 3x^5: H1(0)=0, H1'(0)=1, zero value, slope and
+// second derivative at 1, H1''(0)=0. Carries the old heading into the blend.
+inline double hermite_h1(double x) {
+  const double x2 = x * x;
+  return x * (1.0 + x2 * (-6.0 + x * (8.0 - 3.0 * x)));
+}
+constexpr double kHermiteMaxRate = 1.0;   // max |H1'| on [0, 1] (at 0; the dip is -0.58)
+constexpr double kHermiteMaxCurv = 3.95;  // max |H1''| on [0, 1] (near x = 0.25), rounded up
 
 bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
 
@@ -174,15 +182,14 @@ bool Planner::add_obstacle(int id, const Eigen::Vector2d& center_m, double infla
 }
 
 void Planner::apply(const VccDecision& d) {
-  if (!(d.offset_m > 0.0)) return;  // the current streamline already satisfies kappa_max
+  if (!(d.transition_m > 0.0)) return;
   offset0_m_ = q_ - d.entry_m;
+  rate0_m_ = d.rate0_m;
   p_ = d.entry_m;
   transition_L_m_ = std::max(d.transition_m, 1e-6);
   transition_sigma_ = 0.0;
   // |dq| <= |dp| (1 + max s' |offset| / L): slow the flow so that |dq| / dt <= v_max.
-  flow_speed_cap_mps_ =
-      config_.v_max_mps / (1.0 + kQuinticMaxRate * offset0_m_.norm() / transition_L_m_);
-  ++shifts_;
+  if (d.offset_m > 0.0) ++shifts_;
 }
 
 VccDecision Planner::vcc_search(std::size_t index) const {
@@ -192,18 +199,35 @@ VccDecision Planner::vcc_search(std::size_t index) const {
   const double dist = to_ob.norm();
   const Eigen::Vector2d normal = dist > 0.0 ? Eigen::Vector2d(-to_ob.y() / dist, to_ob.x() / dist)
                                             : Eigen::Vector2d(0.0, 1.0);
-  // PlaneCheck: pass on the side the robot is already on; the obstacle on the left of the
-  // line to the goal means going right. On the line itself (head-on, erratum 6), where
-  // the streamline ends on the stagnation point, break the tie to the left.
-  const Eigen::Vector2d to_goal = config_.goal_m - p_;
-  const double c = cross(to_goal, to_ob);
-  const double tie = 1e-9 * to_goal.norm() * dist;
-  d.side = c > tie ? -1 : 1;
+  // PlaneCheck(x_in, x_k, x_f): which side of the line from the obstacle to the goal the
+  // robot is on; the streamline passes the obstacle on that side, so shift further that
+  // way. On the line itself (head-on, erratum 6) the streamline ends on the front
+  // stagnation point: break the tie to the left. If that side has no feasible streamline
+  // (other obstacles in the way), try the other.
+  const Eigen::Vector2d axis = config_.goal_m - ob.center_m;
+  const Eigen::Vector2d rel = p_ - ob.center_m;
+  const double c = cross(axis, rel);
+  const double tie = 1e-9 * axis.norm() * rel.norm();
+  const int first_side = c < -tie ? -1 : 1;
+  // The shift is along R_o^l [0, 1]: the left normal n of robot -> obstacle. n points to
+  // the left of the axis when the robot is upstream (cross(axis, n) = axis . to_ob > 0).
+  const int along_n = axis.dot(to_ob) >= 0.0 ? 1 : -1;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    d.side = (attempt == 0 ? first_side : -first_side);
+    const int sgn = d.side * along_n;
+    VccDecision r = search_side(index, normal * static_cast<double>(sgn), d);
+    if (r.feasible) return r;
+    d.candidates = r.candidates;
+  }
+  return d;
+}
 
+VccDecision Planner::search_side(std::size_t index, const Eigen::Vector2d& shift_dir,
+                                 VccDecision d) const {
   const double kappa_target = config_.vcc_kappa_fraction * config_.kappa_max_per_m;
   double b = 0.0;
   while (b <= config_.vcc_max_offset_m + 1e-12) {
-    const Eigen::Vector2d x_in = p_ + static_cast<double>(d.side) * b * normal;
+    const Eigen::Vector2d x_in = p_ + b * shift_dir;
     ++d.candidates;
     const double step = config_.vcc_step_m;
     if (field_.clearance_m(x_in) >= config_.vcc_clearance_m) {
@@ -215,17 +239,34 @@ VccDecision Planner::vcc_search(std::size_t index) const {
         cand.entry_m = x_in;
         cand.raw_max_kappa_per_m = t.max_kappa_per_m;
         const double o = (q_ - x_in).norm();
+        // Heading change at the switch: old raw direction vs the new streamline's.
+        const Eigen::Vector2d f_in = field_.direction(x_in);
+        const Eigen::Vector2d t_in =
+            f_in.norm() > 0.0 ? Eigen::Vector2d(f_in.normalized()) : Eigen::Vector2d::Zero();
         for (double f : config_.transition_kappa_fractions) {
-          cand.transition_m =
-              b > 0.0 ? std::max(config_.transition_min_length_m,
-                                 std::sqrt(kQuinticMaxCurv * o / (f * config_.kappa_max_per_m)))
-                      : 0.0;
+          // Moving: keep the current heading. At rest the heading is free: head along the
+          // chord to the point one blend length ahead on the new streamline.
+          Eigen::Vector2d heading = raw_dir_;
+          if (!(heading.norm() > 0.0)) {
+            const double guess = std::max(config_.transition_min_length_m, 2.0 * o);
+            const Eigen::Vector2d chord = x_in + guess * t_in - q_;
+            heading = chord.norm() > 0.0 ? Eigen::Vector2d(chord.normalized()) : t_in;
+          }
+          const Eigen::Vector2d du = heading - t_in;
+          // L with (5.77 |o0| + 3.95 L |du|) / L^2 <= f kappa_max: the blend's own curvature.
+          const double fk = f * config_.kappa_max_per_m;
+          const double a4 = kHermiteMaxCurv * du.norm();
+          const double len = (a4 + std::sqrt(a4 * a4 + 4.0 * fk * kQuinticMaxCurv * o)) / (2.0 * fk);
+          cand.transition_m = (o > 0.0 || du.norm() > 1e-9)
+                                  ? std::max(config_.transition_min_length_m, len)
+                                  : 0.0;
+          cand.rate0_m = cand.transition_m * du;
           const bool ok = verify(cand, index);
           if (ok) {
             cand.feasible = true;
             return cand;
           }
-          if (!(b > 0.0)) break;
+          if (!(cand.transition_m > 0.0)) break;
         }
         d.candidates = cand.candidates;
       }
@@ -282,6 +323,85 @@ bool Planner::verify(VccDecision& d, std::size_t index) const {
   return ok;
 }
 
+Eigen::Vector2d Planner::blend_point(const Eigen::Vector2d& p, double sigma) const {
+  if (!(transition_L_m_ > 0.0) || sigma >= 1.0) return p;
+  return p + (1.0 - h_g(sigma)) * offset0_m_ + hermite_h1(sigma) * rate0_m_;
+}
+
+void Planner::advance_raw(double dt_s) {
+  Eigen::Vector2d p_next = p_;
+  bool arrives = false;
+  if (!raw_arrived_) {
+    // Midpoint step of the flow point: |step| <= dt * speed cap.
+    const Eigen::Vector2d v1 = flow_velocity(p_);
+    const Eigen::Vector2d v = flow_velocity(p_ + 0.5 * dt_s * v1);
+    const double to_goal = (p_ - config_.goal_m).norm();
+    const double speed = v.norm();
+    if (to_goal < arrival_distance_m_ && to_goal <= std::max(speed, v1.norm()) * dt_s) {
+      p_next = config_.goal_m;  // the last step lands on the goal (finite-time arrival)
+      arrives = true;
+    } else {
+      p_next = p_ + dt_s * v;
+    }
+    if (to_goal >= arrival_distance_m_ && speed < config_.stall_speed_mps) {
+      stall_s_ += dt_s;
+      if (stall_s_ > config_.stall_time_s) {
+        fail(FailureReason::kStalled, -1);
+        return;
+      }
+    } else {
+      stall_s_ = 0.0;
+    }
+  }
+  double sigma = transition_sigma_;
+  Eigen::Vector2d q_next = p_next;
+  if (transition_L_m_ > 0.0) {
+    // The blend progresses with the arc length of the flow point (once that rests on the
+    // goal, with time). Offset rate adds to the flow speed, so shorten the step until the
+    // raw step is within v_max * dt: a few halvings at most, constant time.
+    const double v_step = config_.v_max_mps * dt_s;
+    double lambda = 1.0;
+    for (int it = 0; it < 12; ++it) {
+      const Eigen::Vector2d pl = p_ + lambda * (p_next - p_);
+      const double ds = arrives && lambda == 1.0 ? (p_next - p_).norm() : (pl - p_).norm();
+      double dsigma = raw_arrived_ ? v_step / (kQuinticMaxRate * offset0_m_.norm() +
+                                               kHermiteMaxRate * rate0_m_.norm() + 1e-12)
+                                   : ds / transition_L_m_;
+      // Braking for the goal: finish the blend no later than the flow point arrives, so
+      // that the raw path ends at rest on the goal without a late sideways creep.
+      const double to_goal = (p_ - config_.goal_m).norm();
+      if (!raw_arrived_ && to_goal < arrival_distance_m_)
+        dsigma = (arrives && lambda == 1.0) ? std::max(dsigma, 1.0 - transition_sigma_)
+                                            : std::max(dsigma, (1.0 - transition_sigma_) * ds / to_goal);
+      sigma = transition_sigma_ + dsigma;
+      q_next = blend_point(pl, sigma);
+      const double len = (q_next - q_).norm();
+      if (len <= v_step || it == 11) {
+        if (lambda < 1.0) arrives = false;
+        p_next = pl;
+        if (len > v_step) q_next = q_ + (q_next - q_) * (v_step / len);  // last resort
+        break;
+      }
+      lambda *= std::clamp(0.999 * v_step / len, 0.25, 0.999);  // len is ~linear in lambda
+    }
+  }
+  int nearest = -1;
+  if (field_.clearance_m(q_next, &nearest) < 0.0) {
+    fail(FailureReason::kEnteredObstacle, field_.obstacle(static_cast<std::size_t>(nearest)).id);
+    return;
+  }
+  p_ = p_next;
+  raw_arrived_ = raw_arrived_ || arrives;
+  if (transition_L_m_ > 0.0) {
+    transition_sigma_ = sigma;
+    if (sigma >= 1.0) transition_L_m_ = 0.0;
+  }
+  const Eigen::Vector2d dq = q_next - q_;
+  const double len = dq.norm();
+  raw_dir_ = len > 1e-12 ? Eigen::Vector2d(dq / len) : Eigen::Vector2d::Zero();
+  q_ = q_next;
+}
+
 Setpoint Planner::step(double dt_s) {
   if (!(std::isfinite(dt_s) && dt_s > 0.0)) return last_;
   Setpoint sp;
@@ -289,51 +409,7 @@ Setpoint Planner::step(double dt_s) {
   const Eigen::Vector2d f_now = filter_.output();
   sp.position_m = f_now;
 
-  if (status_ != Status::kFailed) {
-    const Eigen::Vector2d p_before = p_;
-    if (!raw_arrived_) {
-      // Midpoint step of the flow point; |step| <= dt * speed cap by construction.
-      const Eigen::Vector2d v1 = flow_velocity(p_);
-      const Eigen::Vector2d v = flow_velocity(p_ + 0.5 * dt_s * v1);
-      const double to_goal = (p_ - config_.goal_m).norm();
-      const double speed = v.norm();
-      if (to_goal < arrival_distance_m_ && to_goal <= std::max(speed, v1.norm()) * dt_s) {
-        p_ = config_.goal_m;  // the last step lands on the goal (finite-time arrival)
-        raw_arrived_ = true;
-      } else {
-        p_ += dt_s * v;
-      }
-      if (to_goal >= arrival_distance_m_ && speed < config_.stall_speed_mps) {
-        stall_s_ += dt_s;
-        if (stall_s_ > config_.stall_time_s) fail(FailureReason::kStalled, -1);
-      } else {
-        stall_s_ = 0.0;
-      }
-    }
-    double scale = 0.0;
-    if (transition_L_m_ > 0.0) {
-      // Progress with the arc length of the flow point; once it rests on the goal, finish
-      // the blend at a rate whose offset speed stays within v_max.
-      transition_sigma_ += raw_arrived_ && p_ == p_before
-                               ? config_.v_max_mps * dt_s / (kQuinticMaxRate * offset0_m_.norm() + 1e-12)
-                               : (p_ - p_before).norm() / transition_L_m_;
-      if (transition_sigma_ >= 1.0) {
-        transition_L_m_ = 0.0;
-        flow_speed_cap_mps_ = config_.v_max_mps;
-      } else {
-        scale = 1.0 - h_g(transition_sigma_);
-      }
-    }
-    if (status_ != Status::kFailed) {
-      const Eigen::Vector2d q_next = p_ + scale * offset0_m_;
-      int nearest = -1;
-      if (field_.clearance_m(q_next, &nearest) < 0.0) {
-        fail(FailureReason::kEnteredObstacle, field_.obstacle(static_cast<std::size_t>(nearest)).id);
-      } else {
-        q_ = q_next;
-      }
-    }
-  }
+  if (status_ != Status::kFailed) advance_raw(dt_s);
 
   const Eigen::Vector2d& f_next = filter_.push(q_, dt_s);
   sp.velocity_mps = (f_next - f_now) / dt_s;

@@ -86,6 +86,8 @@ class FlowField {
 
  private:
   void update_fade_radius();
+  // Fade factor of the obstacle terms near the goal and its derivative in dist (in .x()).
+  void fade(double dist, double& sigma, Eigen::Vector2d& dsigma_ddist) const;
 
   Eigen::Vector2d goal_m_{0.0, 0.0};
   ObstacleModel model_{ObstacleModel::kCircleTheorem};

@@ -53,9 +53,10 @@ struct Setpoint {
 struct VccDecision {
   bool feasible{false};
   double offset_m{0.0};                   // [m] lateral shift of the entry waypoint (>= 0)
-  int side{1};                            // +1 left of the robot->obstacle line, -1 right
+  int side{1};                            // +1: passes left of the obstacle->goal axis
   Eigen::Vector2d entry_m{0.0, 0.0};      // [m] x_in: where the new streamline starts
-  double transition_m{0.0};               // [m] arc length of the blend onto it (0: none)
+  double transition_m{0.0};               // [m] arc length of the blend onto it
+  Eigen::Vector2d rate0_m{0.0, 0.0};      // [m] initial offset rate (keeps the heading)
   double raw_max_kappa_per_m{0.0};        // [1/m] along the new streamline (roll-out)
   double flown_max_kappa_per_m{0.0};      // [1/m] along the filtered roll-out
   double flown_min_clearance_m{0.0};      // [m] along the filtered roll-out
@@ -106,6 +107,9 @@ class Planner {
   // Raw speed along the field direction at the flow point p.
   Eigen::Vector2d flow_velocity(const Eigen::Vector2d& p) const;
   void apply(const VccDecision& d);
+  void advance_raw(double dt_s);
+  VccDecision search_side(std::size_t index, const Eigen::Vector2d& shift_dir, VccDecision d) const;
+  Eigen::Vector2d blend_point(const Eigen::Vector2d& p, double sigma) const;
   void fail(FailureReason r, int id);
   // Steps a copy with decision d applied and checks the flown path (filtered).
   bool verify(VccDecision& d, std::size_t index) const;
@@ -118,6 +122,8 @@ class Planner {
   Eigen::Vector2d q_{0.0, 0.0};   // raw desired centroid x_c^d = p + offset
   Eigen::Vector2d p_{0.0, 0.0};   // flow point on the current streamline
   Eigen::Vector2d offset0_m_{0.0, 0.0};  // offset at the start of the transition
+  Eigen::Vector2d rate0_m_{0.0, 0.0};    // [m per unit sigma] offset rate at its start
+  Eigen::Vector2d raw_dir_{0.0, 0.0};    // unit direction of the last raw step (0 at rest)
   double transition_sigma_{0.0};  // progress of the blend in [0, 1]
   double transition_L_m_{0.0};    // [m] blend length along the new streamline; 0: none
   double flow_speed_cap_mps_{0.0};

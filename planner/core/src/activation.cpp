@@ -69,20 +69,8 @@ double arrival_distance_m(double speed_mps, double max_accel_mps2, double max_je
 }
 
 double arrival_duration_s(double speed_mps, double distance_m) {
-  // integral_0^1 (2x - x^2)^(-2/3) dx, substituting x = 1 - sqrt(1 - w) would do; a
-  // midpoint sum with the x^(-2/3) singularity integrated exactly near 0 is enough here.
-  static const double integral = [] {
-    const int n = 200000;
-    const double h0 = 1e-6;
-    // Near 0: (2x)^(-2/3) -> integral 3 (h0)^(1/3) / 2^(2/3).
-    double s = 3.0 * std::cbrt(h0) / std::cbrt(4.0);
-    const double h = (1.0 - h0) / n;
-    for (int i = 0; i < n; ++i) {
-      const double x = h0 + (i + 0.5) * h;
-      s += h / std::pow(2.0 * x - x * x, 2.0 / 3.0);
-    }
-    return s;
-  }();
+  // integral_0^1 (2x - x^2)^(-2/3) dx = B(1/3, 1/2) / 2 (substitute u = 2x - x^2).
+  const double integral = 0.5 * std::tgamma(1.0 / 3.0) * std::tgamma(0.5) / std::tgamma(5.0 / 6.0);
   return distance_m / speed_mps * integral;
 }
 

@@ -35,3 +35,13 @@ if(COFLOW_WITH_DDS)
     COFLOW_SOURCE_DEPLOY_DIR="${COFLOW_SOURCE_DEPLOY_DIR}"
     COFLOW_INSTALL_DEPLOY_DIR="${COFLOW_INSTALL_DEPLOY_DIR}")
 endif()
+
+if(COFLOW_WITH_DDS)
+  # coflow_node: the common start of every process (options, logging, scenario, DDS).
+  find_package(CLI11 REQUIRED)
+  add_library(coflow_node node/src/node.cpp)
+  add_library(coflow::node ALIAS coflow_node)
+  target_include_directories(coflow_node PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/node/include>)
+  target_link_libraries(coflow_node PUBLIC coflow::dds coflow::config coflow::runtime CLI11::CLI11
+                                    PRIVATE coflow::warnings)
+endif()

@@ -8,7 +8,7 @@ if(COFLOW_WITH_DDS)
   target_link_libraries(coflow_test_support PUBLIC GTest::gtest PRIVATE coflow::warnings)
   target_compile_definitions(coflow_test_support PRIVATE COFLOW_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
-  coflow_add_test(NAME dds_tests SOURCES dds_test.cpp
+  coflow_add_test(NAME dds_tests SOURCES dds_test.cpp topics_doc_test.cpp
     LIBS coflow::dds coflow::test_support TIMEOUT 120)
 endif()
 

@@ -31,7 +31,8 @@ std::string arr(const std::array<double, N>& a, unsigned count) {
 std::string to_text(const msg::Clock& m) {
   std::ostringstream s;
   s << "{step: " << m.step() << ", t_ns: " << m.sample_time_ns() << ", dt_s: " << num(m.dt_s())
-    << ", lockstep: " << m.lockstep() << ", finished: " << m.finished() << "}";
+    << ", lockstep: " << m.lockstep() << ", finished: " << m.finished()
+    << ", mocap_frame: " << m.mocap_frame() << ", obstacles_known: " << m.obstacles_known() << "}";
   return s.str();
 }
 std::string to_text(const msg::MocapPose& m) {
@@ -40,6 +41,14 @@ std::string to_text(const msg::MocapPose& m) {
     << ", exposure_ns: " << m.exposure_time_ns() << ", latency_s: " << num(m.latency_s())
     << ", position_m: " << v3(m.position_m()) << ", q_wxyz: " << q(m.orientation())
     << ", valid: " << m.valid() << "}";
+  return s.str();
+}
+std::string to_text(const msg::OnboardState& m) {
+  std::ostringstream s;
+  s << "{agent_id: " << m.agent_id() << ", step: " << m.step()
+    << ", velocity_mps: " << v3(m.velocity_mps()) << ", q_wxyz: " << q(m.orientation())
+    << ", rates_rad_s: " << v3(m.angular_velocity_rad_s())
+    << ", joints_rad: " << arr(m.joints_rad(), m.joint_count()) << "}";
   return s.str();
 }
 std::string to_text(const msg::Obstacle& m) {

@@ -8,6 +8,7 @@ namespace coflow::tools {
 
 std::string to_text(const msg::Clock& m);
 std::string to_text(const msg::MocapPose& m);
+std::string to_text(const msg::OnboardState& m);
 std::string to_text(const msg::Obstacle& m);
 std::string to_text(const msg::CentroidSetpoint& m);
 std::string to_text(const msg::PlannedPath& m);

@@ -41,6 +41,7 @@ int with_topic(const TopicArgs& args, F&& body) {
   };
   attempt(dds::kClockTopic);
   attempt(dds::kMocapPoseTopic);
+  attempt(dds::kOnboardTopic);
   attempt(dds::kObstacleTopic);
   attempt(dds::kSetpointTopic);
   attempt(dds::kPathTopic);

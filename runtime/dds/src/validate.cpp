@@ -38,6 +38,17 @@ const char* invalid_reason(const msg::MocapPose& m) {
   return nullptr;
 }
 
+const char* invalid_reason(const msg::OnboardState& m) {
+  if (m.agent_id() == 0) return "agent id 0";
+  if (!finite(m.velocity_mps()) || !finite(m.angular_velocity_rad_s()))
+    return "non-finite velocity or rate";
+  if (!unit(m.orientation())) return "orientation is not a unit quaternion";
+  if (!finite_prefix(m.joints_rad(), m.joint_count()) ||
+      !finite_prefix(m.joint_rates_rad_s(), m.joint_count()))
+    return "bad joint count or joint value";
+  return nullptr;
+}
+
 const char* invalid_reason(const msg::Obstacle& m) {
   if (!finite(m.center_m())) return "non-finite centre";
   if (!finite(m.radius_m()) || m.radius_m() < 0.0) return "non-finite or negative radius";
@@ -82,7 +93,9 @@ const char* invalid_reason(const msg::ActuatorCommand& m) {
   for (unsigned i = 0; i < m.rotor_count(); ++i) {
     if (m.rotor_speed_rad_s()[i] < 0.0) return "negative rotor speed";
   }
-  if (!finite_prefix(m.joint_command_rad(), m.joint_count())) return "bad joint count or command";
+  if (!finite_prefix(m.joint_command_rad(), m.joint_count()) ||
+      !finite_prefix(m.joint_torque_nm(), m.joint_count()))
+    return "bad joint count or command";
   if (m.health() > msg::HEALTH_FAULT) return "unknown health";
   return nullptr;
 }

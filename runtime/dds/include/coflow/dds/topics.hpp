@@ -45,6 +45,9 @@ inline constexpr Topic<msg::Clock, msg::ClockPubSubType> kClockTopic{
 inline constexpr Topic<msg::MocapPose, msg::MocapPosePubSubType> kMocapPoseTopic{
     {"coflow/mocap/pose", "coflow::msg::MocapPose", QosClass::kSensor, 0.01,
      "sim or mocap bridge -> agents, planner"}};
+inline constexpr Topic<msg::OnboardState, msg::OnboardStatePubSubType> kOnboardTopic{
+    {"coflow/agent/onboard", "coflow::msg::OnboardState", QosClass::kCommand, 0.005,
+     "sim or flight-controller bridge -> agent"}};
 inline constexpr Topic<msg::Obstacle, msg::ObstaclePubSubType> kObstacleTopic{
     {"coflow/obstacles", "coflow::msg::Obstacle", QosClass::kState, 0.0,
      "sim (leader's sensing) or perception -> planner"}};
@@ -58,7 +61,7 @@ inline constexpr Topic<msg::Mission, msg::MissionPubSubType> kMissionTopic{
     {"coflow/mission", "coflow::msg::Mission", QosClass::kEvent, 0.0,
      "person or tool -> planner, agents"}};
 inline constexpr Topic<msg::AgentState, msg::AgentStatePubSubType> kAgentStateTopic{
-    {"coflow/agent/state", "coflow::msg::AgentState", QosClass::kSensor, 0.005,
+    {"coflow/agent/state", "coflow::msg::AgentState", QosClass::kCommand, 0.005,
      "agent -> peers, tools"}};
 inline constexpr Topic<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> kCommandTopic{
     {"coflow/agent/command", "coflow::msg::ActuatorCommand", QosClass::kCommand, 0.005,
@@ -66,8 +69,8 @@ inline constexpr Topic<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> kCo
 inline constexpr Topic<msg::Truth, msg::TruthPubSubType> kTruthTopic{
     {"coflow/sim/truth", "coflow::msg::Truth", QosClass::kSensor, 0.01, "sim -> tools, tests"}};
 
-inline constexpr std::array<TopicInfo, 9> kAllTopics{
-    kClockTopic.info,   kMocapPoseTopic.info, kObstacleTopic.info,
+inline constexpr std::array<TopicInfo, 10> kAllTopics{
+    kClockTopic.info,   kMocapPoseTopic.info, kOnboardTopic.info, kObstacleTopic.info,
     kSetpointTopic.info, kPathTopic.info,     kMissionTopic.info,
     kAgentStateTopic.info, kCommandTopic.info, kTruthTopic.info};
 

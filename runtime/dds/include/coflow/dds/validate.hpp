@@ -13,6 +13,7 @@ namespace coflow::dds {
 
 const char* invalid_reason(const msg::Clock& m);
 const char* invalid_reason(const msg::MocapPose& m);
+const char* invalid_reason(const msg::OnboardState& m);
 const char* invalid_reason(const msg::Obstacle& m);
 const char* invalid_reason(const msg::CentroidSetpoint& m);
 const char* invalid_reason(const msg::PlannedPath& m);

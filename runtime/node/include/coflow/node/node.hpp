@@ -1,0 +1,76 @@
+#pragma once
+// What every coflow process does before its loop: parse the common options, set up
+// logging and signal handling, load and validate the scenario (exit 2 on bad input) and
+// make the DDS participant. Each process's main.cpp then wires its core.
+
+#include <CLI/CLI.hpp>
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "coflow/config/node.hpp"
+#include "coflow/dds/participant.hpp"
+#include "coflow/dds/waiter.hpp"
+#include "coflow/runtime/clock.hpp"
+#include "coflow/runtime/process.hpp"
+#include "coflow/scenario/scenario.hpp"
+
+namespace coflow::node {
+
+// Run-level settings (`run:` section of the scenario file).
+struct RunSettings {
+  double control_rate_hz{200.0};     // [Hz] tick rate of the simulator and the agents
+  double max_sim_time_s{120.0};      // [s] the run ends (not reached) after this
+  double lockstep_timeout_s{5.0};    // [s] wall time a lockstep tick may wait for its inputs
+  double record_rate_hz{100.0};      // [Hz] rows of truth.csv
+  double settle_time_s{0.5};         // [s] after arrival, recorded before the run ends
+};
+RunSettings load_run_settings(const config::Node& root);
+
+struct CommonOptions {
+  std::string scenario_file;
+  std::string out_dir;               // summaries and recordings; "" = none
+  std::string log_level{"info"};
+  runtime::ClockMode clock{runtime::ClockMode::kLockstep};
+  dds::ParticipantOptions dds;
+  int id{0};                         // agents: 1..N
+};
+
+class NodeContext {
+ public:
+  // `with_id`: the process takes --id (agents). Returns nullopt with `exit_code` set when
+  // the process must end now (help, bad options: 2, bad scenario: 2).
+  static std::unique_ptr<NodeContext> create(int argc, char** argv, const std::string& name,
+                                             bool with_id, int& exit_code);
+
+  const CommonOptions& options() const { return options_; }
+  const scenario::Scenario& scenario() const { return scenario_; }
+  const config::Node& config_root() const { return *root_; }
+  const RunSettings& run() const { return run_; }
+  dds::Participant& participant() { return *participant_; }
+  dds::Waiter& waiter() { return waiter_; }
+  bool stop_requested() const { return stop_->stop_requested(); }
+  void request_stop() { stop_->request_stop(); }
+  bool lockstep() const { return options_.clock == runtime::ClockMode::kLockstep; }
+  const std::string& name() const { return name_; }
+  // "<out>/<file>" or "" when the process has no --out.
+  std::string out_path(const std::string& file) const;
+
+ private:
+  NodeContext() = default;
+  std::string name_;
+  CommonOptions options_;
+  scenario::Scenario scenario_;
+  std::optional<config::Node> root_;
+  RunSettings run_;
+  dds::Waiter waiter_;
+  std::unique_ptr<runtime::SignalStop> stop_;
+  std::unique_ptr<dds::Participant> participant_;
+};
+
+// Writes `json_text` to `path` atomically (temp file + rename), so a reader never sees
+// half a file.
+void write_text_file(const std::string& path, const std::string& json_text);
+
+}  // namespace coflow::node

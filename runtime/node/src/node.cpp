@@ -1,0 +1,91 @@
+#include "coflow/node/node.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "coflow/config/scenario_loader.hpp"
+#include "coflow/dds/log_drops.hpp"
+
+namespace coflow::node {
+
+RunSettings load_run_settings(const config::Node& root) {
+  const config::Node r = root.optional_child("run");
+  r.reject_unknown({"control_rate_hz", "max_sim_time_s", "lockstep_timeout_s", "record_rate_hz",
+                    "settle_time_s"});
+  RunSettings s;
+  s.control_rate_hz = r.optional_double("control_rate_hz", s.control_rate_hz, 10.0, 2000.0);
+  s.max_sim_time_s = r.optional_double("max_sim_time_s", s.max_sim_time_s, 0.1, 3600.0);
+  s.lockstep_timeout_s = r.optional_double("lockstep_timeout_s", s.lockstep_timeout_s, 0.05, 600.0);
+  s.record_rate_hz = r.optional_double("record_rate_hz", s.record_rate_hz, 1.0, 2000.0);
+  s.settle_time_s = r.optional_double("settle_time_s", s.settle_time_s, 0.0, 60.0);
+  if (s.record_rate_hz > s.control_rate_hz) r.fail("record_rate_hz", "must not exceed control_rate_hz");
+  return s;
+}
+
+std::unique_ptr<NodeContext> NodeContext::create(int argc, char** argv, const std::string& name,
+                                                 bool with_id, int& exit_code) {
+  std::unique_ptr<NodeContext> ctx(new NodeContext());
+  ctx->name_ = name;
+  // First, before any other thread exists: signals are then taken by one thread only.
+  ctx->stop_ = std::make_unique<runtime::SignalStop>([c = ctx.get()] { c->waiter_.notify(); });
+  CLI::App app{name};
+  CommonOptions& o = ctx->options_;
+  std::string clock = "lockstep";
+  app.add_option("--scenario", o.scenario_file, "scenario YAML file")->required();
+  app.add_option("--out", o.out_dir, "folder for summaries and recordings");
+  app.add_option("--clock", clock, "lockstep or wall")->check(CLI::IsMember({"lockstep", "wall"}));
+  app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error");
+  app.add_option("--domain", o.dds.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--profile", o.dds.profile, "DDS participant profile name");
+  app.add_option("--profile-file", o.dds.profile_file, "Fast DDS XML profiles file");
+  app.add_option("--topic-prefix", o.dds.topic_prefix, "prefix of every topic name");
+  if (with_id) app.add_option("--id", o.id, "agent id, 1..N")->required()->check(CLI::PositiveNumber);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    exit_code = app.exit(e) == 0 ? 0 : 2;
+    return nullptr;
+  }
+  o.clock = runtime::parse_clock_mode(clock);
+  if (with_id) ctx->name_ = name + "_" + std::to_string(o.id);
+  o.dds.name = ctx->name_;
+  runtime::init_logging({ctx->name_, "", o.log_level});
+  try {
+    ctx->root_ = config::Node::load_file(o.scenario_file);
+    ctx->scenario_ = config::load_scenario(*ctx->root_);
+    ctx->run_ = load_run_settings(*ctx->root_);
+  } catch (const config::ConfigError& e) {
+    exit_code = config::report_config_error(e);
+    return nullptr;
+  }
+  if (with_id && o.id > ctx->scenario_.team.agents) {
+    std::cerr << ctx->name_ << ": --id " << o.id << " but the scenario has "
+              << ctx->scenario_.team.agents << " agents\n";
+    exit_code = 2;
+    return nullptr;
+  }
+  if (!o.out_dir.empty()) std::filesystem::create_directories(o.out_dir);
+  dds::log_dropped_samples();
+  ctx->participant_ = std::make_unique<dds::Participant>(o.dds);
+  spdlog::info("{} up: scenario {}, clock {}, domain {}", ctx->name_, ctx->scenario_.name,
+               runtime::to_string(o.clock), o.dds.domain_id);
+  exit_code = 0;
+  return ctx;
+}
+
+std::string NodeContext::out_path(const std::string& file) const {
+  return options_.out_dir.empty() ? std::string() : options_.out_dir + "/" + file;
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+  if (path.empty()) return;
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << text << "\n";
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace coflow::node

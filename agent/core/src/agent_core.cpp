@@ -1,0 +1,134 @@
+#include "coflow/agent/agent_core.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "coflow/agent/rotation.hpp"
+
+namespace coflow::agent {
+
+AgentConfig make_agent_config(const scenario::Scenario& s, int agent_index) {
+  AgentConfig c;
+  c.manipulator = manipulator_params_from(s.manipulator);
+  c.formation.agent_count = s.team.agents;
+  c.formation.agent_index = agent_index;
+  c.formation.grasp_distance_m = s.team.grasp_distance_m;
+  // The arm points at the centroid: end-effector heading = 2 pi i / N relative to the
+  // formation, and the payload's x axis is the formation's.
+  const double ee_heading_rad =
+      2.0 * M_PI * static_cast<double>(agent_index) / static_cast<double>(s.team.agents);
+  c.payload = payload_share_from(s.payload, s.team, -ee_heading_rad);
+  // Elbow-down default posture: the body rides a little above and behind the grasp.
+  const int n = c.manipulator.arm.dof;
+  if (n >= 2) {
+    c.nominal_joints_rad[0] = 0.5;
+    c.nominal_joints_rad[static_cast<std::size_t>(n - 1)] = -0.5;
+  }
+  return c;
+}
+
+AgentCore::AgentCore(const AgentConfig& config)
+    : config_(config),
+      model_(config.manipulator, config.payload),
+      formation_(config.formation),
+      controller_(model_, config.gains),
+      mixer_(config.manipulator.rotors) {
+  const int n = config_.manipulator.arm.dof;
+  nominal_joints_rad_.resize(n);
+  for (int j = 0; j < n; ++j) nominal_joints_rad_[j] = config_.nominal_joints_rad[static_cast<std::size_t>(j)];
+}
+
+void AgentCore::reset(const ControlState& state) {
+  const ArmParams& arm = config_.manipulator.arm;
+  if (config_.adopt_initial_posture && arm.dof > 0) nominal_joints_rad_ = state.joints_rad.head(arm.dof);
+  const EndEffectorPose ee =
+      forward_kinematics(arm, state.position_m, state.rotation, state.joints_rad.head(arm.dof));
+  formation_.reset(ee.position_m);
+  attitude_for_ik_ = state.rotation;
+  started_ = true;
+}
+
+namespace {
+
+bool finite(const AgentInput& in, int arm_dof) {
+  const ControlState& s = in.state;
+  return in.setpoint.position_m.allFinite() && in.setpoint.velocity_mps.allFinite() &&
+         in.setpoint.acceleration_mps2.allFinite() && std::isfinite(in.setpoint.payload_yaw_rad) &&
+         s.position_m.allFinite() && s.velocity_mps.allFinite() && s.rotation.allFinite() &&
+         s.angular_velocity_rad_s.allFinite() && s.joints_rad.head(arm_dof).allFinite() &&
+         s.joint_rates_rad_s.head(arm_dof).allFinite();
+}
+
+}  // namespace
+
+ActuatorCommand AgentCore::step(const AgentInput& in, double dt_s) {
+  const ArmParams& arm = config_.manipulator.arm;
+  const int n = arm.dof;
+  if (!finite(in, n) || !(dt_s >= 0.0) || !std::isfinite(dt_s)) {
+    ActuatorCommand held = last_;
+    held.status |= kStatusInvalidInput;
+    return held;
+  }
+  if (!started_) reset(in.state);
+
+  // 1. Formation (26)-(27): this agent's grasp-point target x_i^d.
+  FormationInput f;
+  f.centroid_position_m = in.setpoint.position_m;
+  f.centroid_velocity_mps = in.setpoint.velocity_mps;
+  f.formation_yaw_rad = in.setpoint.payload_yaw_rad;
+  f.peer_target_m = in.peer_target_m;
+  f.peer_valid = in.peer_valid;
+  const FormationOutput target = formation_.step(f, dt_s);
+
+  // 2. End-effector target (28) and IK; the arm's plane turns to the centroid, roll and
+  //    pitch are the attitude the thrust direction asked for in the previous cycle.
+  const Eigen::Vector3d to_centroid = -formation_.offset_m(config_.formation.agent_index,
+                                                           in.setpoint.payload_yaw_rad);
+  EndEffectorTarget ee;
+  ee.position_m = target.target_m;
+  ee.pitch_rad = config_.ee_pitch_rad;
+  ee.yaw_rad = std::atan2(to_centroid.y(), to_centroid.x());
+  const Eigen::Vector3d tilt = euler_from_rotation(attitude_for_ik_);
+  const IkSolution ik = inverse_kinematics(arm, ee, tilt.x(), tilt.y(), nominal_joints_rad_);
+
+  // 3. Tracking control on (6).
+  ControlReference ref;
+  ref.position_m = ik.body_position_m;
+  ref.velocity_mps = target.target_velocity_mps;
+  ref.acceleration_mps2 = in.setpoint.acceleration_mps2;
+  ref.yaw_rad = ik.yaw_rad;
+  ref.joints_rad = ik.joints_rad;
+  ref.joint_rates_rad_s.setZero(n);
+  ref.joint_accels_rad_s2.setZero(n);
+  controller_.update(in.state, ref, control_);
+  attitude_for_ik_ = control_.rotation_desired;
+
+  // 4. Mixing within the rotor limits (9)-(11).
+  const MixerOutput mix = mixer_.mix(control_.thrust_n, control_.moment_body_nm);
+
+  ActuatorCommand cmd;
+  cmd.rotor_count = config_.manipulator.rotors.count;
+  for (int k = 0; k < cmd.rotor_count; ++k)
+    cmd.rotor_speed_rad_s[static_cast<std::size_t>(k)] = mix.rotor_speed_rad_s[k];
+  cmd.joint_count = n;
+  for (int j = 0; j < n; ++j) {
+    cmd.joint_torque_nm[static_cast<std::size_t>(j)] = control_.joint_torque_nm[j];
+    cmd.joint_position_rad[static_cast<std::size_t>(j)] = ik.joints_rad[j];
+  }
+  cmd.saturation_flags = mix.saturation_flags;
+  if (ik.status == IkStatus::kJointLimit) cmd.status |= kStatusIkJointLimit;
+  if (ik.status == IkStatus::kOrientationUnreachable) cmd.status |= kStatusIkOrientation;
+  if (control_.tilt_limited) cmd.status |= kStatusTiltLimited;
+  if (control_.near_singular) cmd.status |= kStatusNearSingular;
+  if (mix.saturation_flags != 0) cmd.status |= kStatusMotorSaturated;
+  cmd.formation_target_m = target.target_m;
+  cmd.body_target_m = ik.body_position_m;
+  cmd.yaw_target_rad = ik.yaw_rad;
+  cmd.thrust_n = control_.thrust_n;
+  cmd.moment_body_nm = control_.moment_body_nm;
+  cmd.yaw_scale = mix.yaw_scale;
+  last_ = cmd;
+  return cmd;
+}
+
+}  // namespace coflow::agent

@@ -1,0 +1,76 @@
+#include "coflow/agent/formation.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+namespace coflow::agent {
+
+Formation::Formation(const FormationParams& params) : params_(params) {
+  params_.agent_count = std::clamp(params_.agent_count, 2, kMaxAgents);
+  params_.agent_index = std::clamp(params_.agent_index, 0, params_.agent_count - 1);
+  const double n = static_cast<double>(params_.agent_count);
+  radius_m_ = params_.grasp_distance_m / (2.0 * std::sin(M_PI / n));
+  double max_d2 = 0.0;
+  for (int k = 0; k < params_.agent_count; ++k) {
+    const double d = (offset_m(params_.agent_index, 0.0) - offset_m(k, 0.0)).norm();
+    distance_m_[static_cast<std::size_t>(k)] = d;
+    max_d2 = std::max(max_d2, d * d);
+  }
+  // Hessian of (|x|^2 - d^2)^2 at |x| = d is 8 d^2 along the bond; one such term per peer.
+  gain_bound_per_s_ = params_.distance_gain_per_m2_s * 8.0 * max_d2 * (n - 1.0) +
+                      params_.centroid_gain_per_s;
+}
+
+Eigen::Vector3d Formation::offset_m(int agent_index, double formation_yaw_rad) const {
+  const double a = M_PI + 2.0 * M_PI * static_cast<double>(agent_index) /
+                              static_cast<double>(params_.agent_count) +
+                   formation_yaw_rad;
+  return {radius_m_ * std::cos(a), radius_m_ * std::sin(a), 0.0};
+}
+
+double Formation::grasp_distance_between_m(int i, int k) const {
+  return (offset_m(i, 0.0) - offset_m(k, 0.0)).norm();
+}
+
+void Formation::reset(const Eigen::Vector3d& target_m) {
+  target_m_ = target_m;
+  initialised_ = true;
+}
+
+FormationOutput Formation::step(const FormationInput& in, double dt_s) {
+  const int me = params_.agent_index;
+  const Eigen::Vector3d offset = offset_m(me, in.formation_yaw_rad);
+  if (!initialised_) reset(in.centroid_position_m + offset);
+
+  FormationOutput out;
+  Eigen::Vector3d gradient = Eigen::Vector3d::Zero();  // dJ_i/dx_i
+  double cost = 0.0;
+  for (int k = 0; k < params_.agent_count; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    if (k == me || !in.peer_valid[i]) continue;
+    const Eigen::Vector3d delta = target_m_ - in.peer_target_m[i];
+    const double err_m2 = delta.squaredNorm() - distance_m_[i] * distance_m_[i];
+    cost += params_.distance_gain_per_m2_s * err_m2 * err_m2;
+    gradient += params_.distance_gain_per_m2_s * 4.0 * err_m2 * delta;
+  }
+  const Eigen::Vector3d centroid_err = target_m_ - offset - in.centroid_position_m;
+  cost += 0.5 * params_.centroid_gain_per_s * centroid_err.squaredNorm();
+  gradient += params_.centroid_gain_per_s * centroid_err;
+  out.cost = cost;
+
+  // Step guard: explicit descent is stable for dt * curvature < 2; stay below 1.
+  double scale = 1.0;
+  if (dt_s > 0.0 && dt_s * gain_bound_per_s_ > 1.0) scale = 1.0 / (dt_s * gain_bound_per_s_);
+  Eigen::Vector3d correction = -scale * gradient;
+  const double speed = correction.norm();
+  if (speed > params_.max_correction_mps) correction *= params_.max_correction_mps / speed;
+
+  out.target_velocity_mps = in.centroid_velocity_mps + correction;
+  out.correction_speed_mps = correction.norm();
+  if (dt_s > 0.0) target_m_ += dt_s * out.target_velocity_mps;
+  out.target_m = target_m_;
+  return out;
+}
+
+}  // namespace coflow::agent

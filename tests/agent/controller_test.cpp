@@ -1,0 +1,162 @@
+// Tracking controller on (6): hover statics and closed loop against the test plant.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "coflow/agent/controller.hpp"
+#include "coflow/agent/mixer.hpp"
+#include "coflow/agent/rotation.hpp"
+#include "test_plant.hpp"
+#include "test_support.hpp"
+
+namespace coflow::agent {
+namespace {
+
+struct Rig {
+  scenario::Manipulator m;
+  ManipulatorParams params;
+  PayloadShare payload;
+  DynamicsModel model;
+  TrackingController controller;
+  Mixer mixer;
+  Rig(scenario::Airframe frame, int dof, int agents)
+      : m(test::manipulator(frame, dof)),
+        params(manipulator_params_from(m)),
+        payload(share(agents)),
+        model(params, payload),
+        controller(model, ControlGains{}),
+        mixer(params.rotors) {}
+  static PayloadShare share(int agents) {
+    scenario::Team team;
+    team.agents = agents;
+    return payload_share_from(scenario::Payload{}, team, 0.0);
+  }
+  ControlState state_of(const test::Plant& p) const {
+    ControlState s;
+    s.position_m = p.q.head<3>();
+    s.velocity_mps = p.qd.head<3>();
+    s.rotation = p.rotation();
+    s.angular_velocity_rad_s = p.angular_velocity_body();
+    s.joints_rad = p.q.tail(model.dof() - 6);
+    s.joint_rates_rad_s = p.qd.tail(model.dof() - 6);
+    return s;
+  }
+};
+
+class HoverThrust : public ::testing::TestWithParam<std::tuple<scenario::Airframe, int, int>> {};
+
+TEST_P(HoverThrust, IsExactlyManipulatorPlusPayloadShareWeight) {
+  // GIVEN the manipulator at rest exactly on its reference (level, arm in some posture),
+  // THEN the thrust is (m_i + m_o / N) g, and so is the sum of k_f omega^2.
+  const auto [frame, dof, agents] = GetParam();
+  Rig rig(frame, dof, agents);
+  ControlState s;
+  s.position_m = Eigen::Vector3d(1.0, 2.0, 1.5);
+  s.rotation = rotation_from_euler(0.0, 0.0, 0.7);
+  s.joints_rad = VectorJ::Constant(dof, 0.2);
+  s.joint_rates_rad_s = VectorJ::Zero(dof);
+  ControlReference ref;
+  ref.position_m = s.position_m;
+  ref.yaw_rad = 0.7;
+  ref.joints_rad = s.joints_rad;
+  ref.joint_rates_rad_s = VectorJ::Zero(dof);
+  ref.joint_accels_rad_s2 = VectorJ::Zero(dof);
+  ControlOutput out;
+  rig.controller.update(s, ref, out);
+  const double weight_n =
+      (rig.m.total_mass_kg() + scenario::Payload{}.mass_kg / agents) * rig.params.gravity_mps2;
+  EXPECT_NEAR(out.thrust_n, weight_n, 1e-12 * weight_n);
+  const MixerOutput mix = rig.mixer.mix(out.thrust_n, out.moment_body_nm);
+  ASSERT_EQ(mix.saturation_flags, 0u);
+  EXPECT_NEAR(mix.thrust_n.sum(), weight_n, 1e-9 * weight_n);
+  const double from_speeds = rig.params.rotors.k_f * mix.rotor_speed_rad_s.squaredNorm();
+  EXPECT_NEAR(from_speeds, weight_n, 1e-9 * weight_n);
+  // The arm's and payload's weight hang off the body centre: the rotors hold that moment.
+  EXPECT_LT(out.moment_body_nm.y(), 0.0);  // nose-up moment: the arm pulls the nose down
+  EXPECT_NEAR(out.moment_body_nm.x(), 0.0, 1e-12);
+  EXPECT_NEAR(out.moment_body_nm.z(), 0.0, 1e-12);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Configurations, HoverThrust,
+    ::testing::Values(std::make_tuple(scenario::Airframe::kQuadX, 2, 2),
+                      std::make_tuple(scenario::Airframe::kQuadX, 2, 3),
+                      std::make_tuple(scenario::Airframe::kHex, 1, 2),
+                      std::make_tuple(scenario::Airframe::kHex, 3, 4)));
+
+// Runs the controller at 250 Hz on the plant at 1 kHz (zero-order hold).
+template <typename RefFn, typename CheckFn>
+void fly(Rig& rig, test::Plant& plant, double duration_s, RefFn ref_at, CheckFn check) {
+  const double dt_plant = 0.001;
+  const int ratio = 4;
+  ControlOutput out;
+  const int steps = static_cast<int>(std::lround(duration_s / dt_plant));
+  for (int k = 0; k < steps; ++k) {
+    const double t = k * dt_plant;
+    if (k % ratio == 0) {
+      const ControlReference ref = ref_at(t);
+      rig.controller.update(rig.state_of(plant), ref, out);
+      const MixerOutput mix = rig.mixer.mix(out.thrust_n, out.moment_body_nm);
+      plant.omega_cmd = mix.rotor_speed_rad_s;
+      plant.joint_torque = out.joint_torque_nm;
+      check(t, ref, out, mix);
+    }
+    plant.step(dt_plant);
+  }
+}
+
+ControlReference hover_ref(const Eigen::Vector3d& p, double yaw, const VectorJ& joints) {
+  ControlReference r;
+  r.position_m = p;
+  r.yaw_rad = yaw;
+  r.joints_rad = joints;
+  r.joint_rates_rad_s = VectorJ::Zero(joints.size());
+  r.joint_accels_rad_s2 = VectorJ::Zero(joints.size());
+  return r;
+}
+
+TEST(ClosedLoop, RecoversFromAnOffsetToTheReference) {
+  Rig rig(scenario::Airframe::kQuadX, 2, 2);
+  test::Plant plant(rig.model, rig.m);
+  plant.q << 0.3, -0.2, 0.8, 0.05, -0.05, 0.0, 0.3, -0.3;
+  VectorJ joints(2);
+  joints << 0.5, -0.5;
+  const Eigen::Vector3d target(0.0, 0.0, 1.0);
+  const double yaw = 0.5;
+  fly(rig, plant, 4.0, [&](double) { return hover_ref(target, yaw, joints); },
+      [](double, const ControlReference&, const ControlOutput&, const MixerOutput&) {});
+  // Slowest closed-loop pole of the position PD (kp 6, kv 4) decays as e^{-2t}: the
+  // 0.36 m offset is down to ~1e-4 m after 4 s; 1e-3 leaves room for the rotor lag.
+  EXPECT_LT((plant.q.head<3>() - target).norm(), 1e-3);
+  EXPECT_NEAR(wrap_pi(plant.q[5] - yaw), 0.0, 1e-3);
+  EXPECT_LT((plant.q.tail<2>() - joints).norm(), 1e-3);
+  EXPECT_LT(plant.qd.norm(), 1e-2);
+}
+
+TEST(ClosedLoop, TracksACircleWithFeedForward) {
+  // Circle of radius 1 m at 0.5 m/s; with the acceleration feed-forward the error left is
+  // the attitude loop's lag on a slowly turning force (~1 mm by a first-order estimate).
+  Rig rig(scenario::Airframe::kHex, 1, 2);
+  test::Plant plant(rig.model, rig.m);
+  const double radius = 1.0, speed = 0.5, w = speed / radius;
+  plant.q << radius, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0;
+  plant.qd << 0.0, speed, 0.0, 0.0, 0.0, 0.0, 0.0;
+  VectorJ joints(1);
+  joints << 0.0;
+  double worst_m = 0.0;
+  fly(rig, plant, 8.0,
+      [&](double t) {
+        ControlReference r = hover_ref(Eigen::Vector3d(radius * std::cos(w * t), radius * std::sin(w * t), 1.0), 0.0, joints);
+        r.velocity_mps = Eigen::Vector3d(-speed * std::sin(w * t), speed * std::cos(w * t), 0.0);
+        r.acceleration_mps2 = -w * w * Eigen::Vector3d(radius * std::cos(w * t), radius * std::sin(w * t), 0.0);
+        return r;
+      },
+      [&](double t, const ControlReference& r, const ControlOutput&, const MixerOutput& mix) {
+        EXPECT_EQ(mix.saturation_flags, 0u);
+        if (t > 3.0) worst_m = std::max(worst_m, (plant.q.head<3>() - r.position_m).norm());
+      });
+  EXPECT_LT(worst_m, 1e-2);
+}
+
+}  // namespace
+}  // namespace coflow::agent

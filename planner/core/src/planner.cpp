@@ -308,7 +308,7 @@ bool Planner::verify(VccDecision& d, std::size_t index) const {
       }
     }
     min_clear = std::min(min_clear, scratch.field_.clearance_m(sp.position_m));
-    if (min_clear < 0.0) {
+    if (min_clear < config_.vcc_clearance_m) {
       ok = false;
       break;
     }

@@ -1,7 +1,13 @@
-coflow_add_test(NAME planner_tests
-  SOURCES
-    test_activation.cpp
-    test_flow_field.cpp
-    test_planner.cpp
-    test_properties.cpp
-  LIBS coflow::planner_core)
+set(_planner_test_sources
+  test_activation.cpp
+  test_flow_field.cpp
+  test_planner.cpp
+  test_properties.cpp)
+set(_planner_test_libs coflow::planner_core)
+# `coflow plan` (run_plan_command) needs the config library (yaml-cpp).
+if(TARGET coflow::planner_offline)
+  list(APPEND _planner_test_sources test_plan_command.cpp)
+  find_package(nlohmann_json 3 REQUIRED)
+  list(APPEND _planner_test_libs coflow::planner_offline nlohmann_json::nlohmann_json)
+endif()
+coflow_add_test(NAME planner_tests SOURCES ${_planner_test_sources} LIBS ${_planner_test_libs})

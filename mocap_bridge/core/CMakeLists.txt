@@ -7,7 +7,8 @@ add_library(coflow_mocap_core
   src/timing.cpp
   src/body_map.cpp
   src/mocap_frame.cpp
-  src/pose_pipeline.cpp)
+  src/pose_pipeline.cpp
+  src/natnet_emitter.cpp)
 add_library(coflow::mocap_core ALIAS coflow_mocap_core)
 target_include_directories(coflow_mocap_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

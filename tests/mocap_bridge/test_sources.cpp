@@ -4,11 +4,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include "coflow/mocap/csv_replay_source.hpp"
 #include "coflow/mocap/frame_convention.hpp"
 #include "coflow/mocap/mocap_decode.hpp"
+#include "coflow/mocap/natnet_emitter.hpp"
 #include "coflow/mocap/natnet_udp_client.hpp"
 #include "coflow/mocap/natnet_udp_sender.hpp"
 #include "coflow/mocap/pose_pipeline.hpp"
@@ -113,31 +115,21 @@ TEST(NatNetLoopback, SenderToClientOnLocalhost) {
   const int kFrames = 50;
   int received = 0;
   for (int k = 0; k < kFrames; ++k) {
-    NatNetFrame f;
-    f.frame_number = 1000 + k;
-    f.rigid_body_count = 2;
+    EmitterPose poses[2];
     for (std::size_t i = 0; i < 2; ++i) {
-      Eigen::Vector3d ps;
-      Eigen::Quaterniond qs;
-      conv.to_stream(Eigen::Vector3d(0.5 * static_cast<double>(i), 0.01 * k, 1.0),
-                     Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * k, Eigen::Vector3d::UnitZ())),
-                     ps, qs);
-      NatNetRigidBody& b = f.rigid_bodies[i];
-      b.id = static_cast<std::int32_t>(i + 1);
-      b.x = static_cast<float>(ps.x());
-      b.y = static_cast<float>(ps.y());
-      b.z = static_cast<float>(ps.z());
-      b.qx = static_cast<float>(qs.x());
-      b.qy = static_cast<float>(qs.y());
-      b.qz = static_cast<float>(qs.z());
-      b.qw = static_cast<float>(qs.w());
-      b.params = (k == 10 && i == 1) ? 0 : 1;  // one dropout
+      poses[i].body_id = static_cast<std::int32_t>(i + 1);
+      poses[i].position_m = Eigen::Vector3d(0.5 * static_cast<double>(i), 0.01 * k, 1.0);
+      poses[i].orientation =
+          Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * k, Eigen::Vector3d::UnitZ()));
+      poses[i].tracked = !(k == 10 && i == 1);  // one dropout
     }
-    const std::uint64_t now = sender.ticks_now();
-    f.transmit_ticks = now;
-    f.camera_data_received_ticks = now - 8'000;  // 0.8 ms
-    f.mid_exposure_ticks = now - 50'000;         // 5 ms
-    f.timestamp_s = k / 120.0;
+    EmitterTiming timing;
+    timing.transmit_ticks = sender.ticks_now();
+    timing.exposure_to_transmit_ticks = 50'000;  // 5 ms at 10 MHz
+    timing.processing_ticks = 8'000;             // 0.8 ms
+    timing.timestamp_s = k / 120.0;
+    NatNetFrame f;
+    ASSERT_EQ(fill_natnet_frame(poses, 2, conv, 1000 + k, timing, f), 2u);
     ASSERT_TRUE(sender.send_frame(f));
     sender.service_commands();  // echo requests
     MocapFrame mf;
@@ -171,6 +163,44 @@ TEST(NatNetLoopback, SenderToClientOnLocalhost) {
   // Nothing more is sent: a bounded wait times out.
   MocapFrame mf;
   EXPECT_EQ(client.next_frame(std::chrono::milliseconds(20), mf), SourceStatus::kTimeout);
+}
+
+// The same over multicast on the loopback interface. Containers often have no multicast
+// route on lo; the test then skips (it never leaves the host: TTL 1, 127.0.0.1).
+TEST(NatNetLoopback, MulticastOnLoopbackWhenAvailable) {
+  NatNetSenderConfig scfg;
+  scfg.command_port = 0;
+  scfg.multicast = true;
+  scfg.data_address = "239.255.42.99";
+  scfg.data_port = 0;
+  NatNetClientConfig ccfg;
+  ccfg.multicast = true;
+  ccfg.data_port = 0;
+  ccfg.echo_period = std::chrono::milliseconds(0);
+  std::unique_ptr<NatNetUdpSender> sender;
+  std::unique_ptr<NatNetUdpClient> client;
+  try {
+    sender = std::make_unique<NatNetUdpSender>(scfg);
+    ccfg.command_port = sender->command_port();
+    client = std::make_unique<NatNetUdpClient>(ccfg);
+  } catch (const std::exception& e) {
+    GTEST_SKIP() << "no multicast on loopback here: " << e.what();
+  }
+  sender->set_data_destination("239.255.42.99", client->bound_data_port());
+  NatNetFrame f;
+  f.frame_number = 5;
+  f.rigid_body_count = 1;
+  f.rigid_bodies[0].id = 3;
+  f.rigid_bodies[0].qw = 1.0f;
+  f.rigid_bodies[0].params = 1;
+  if (!sender->send_frame(f)) GTEST_SKIP() << "multicast send refused on loopback";
+  MocapFrame mf;
+  const SourceStatus st = client->next_frame(std::chrono::milliseconds(500), mf);
+  if (st == SourceStatus::kTimeout) GTEST_SKIP() << "multicast not delivered on loopback";
+  ASSERT_EQ(st, SourceStatus::kFrame);
+  EXPECT_EQ(mf.frame_number, 5);
+  ASSERT_EQ(mf.body_count, 1u);
+  EXPECT_EQ(mf.bodies[0].body_id, 3);
 }
 
 std::vector<std::string> lines_of(const std::string& s) {

@@ -31,10 +31,11 @@ NatNetUdpClient::NatNetUdpClient(NatNetClientConfig config, Clock now_ns)
   sockets_->data.set_reuse_address();  // several clients on one host share 1511
   sockets_->data.set_receive_buffer(1 << 21);
   if (config_.multicast) {
-    // Bound to the wildcard so that group traffic is delivered; the interface is chosen
-    // by the membership.
-    sockets_->data.bind({INADDR_ANY, config_.data_port});
-    sockets_->data.join_multicast(detail::parse_ipv4(config_.multicast_group), local);
+    // Bound to the group address itself (Linux delivers only that group's datagrams to
+    // it, never unicast traffic of any interface); the membership picks the interface.
+    const std::uint32_t group = detail::parse_ipv4(config_.multicast_group);
+    sockets_->data.bind({group, config_.data_port});
+    sockets_->data.join_multicast(group, local);
   } else {
     sockets_->data.bind({local, config_.data_port});
   }

@@ -213,6 +213,44 @@ TEST(CaptureReader, FragmentsNonUdpAndCutFilesAreCounted) {
   EXPECT_EQ(parse_capture(ng.data(), ng.size(), out, st), CaptureError::kMalformed);
 }
 
+// GIVEN a UDP datagram larger than the MTU, split into three IPv4 fragments that arrive
+// out of order WHEN the capture is read THEN exactly one datagram with the whole payload
+// comes out.
+TEST(CaptureReader, FragmentedDatagramIsReassembled) {
+  Bytes payload(3000);
+  for (std::size_t i = 0; i < payload.size(); ++i) payload[i] = static_cast<std::uint8_t>(i * 7);
+  const Bytes whole = ipv4_udp(payload);  // 20 IP + 8 UDP + 3000
+  const Bytes ip_payload(whole.begin() + 20, whole.end());
+  auto fragment = [&](std::size_t off, std::size_t len, bool more) {
+    Bytes f(whole.begin(), whole.begin() + 20);
+    const auto total = static_cast<std::uint16_t>(20 + len);
+    f[2] = static_cast<std::uint8_t>(total >> 8);
+    f[3] = static_cast<std::uint8_t>(total);
+    const auto fl = static_cast<std::uint16_t>((more ? 0x2000 : 0) | (off / 8));
+    f[6] = static_cast<std::uint8_t>(fl >> 8);
+    f[7] = static_cast<std::uint8_t>(fl);
+    f.insert(f.end(), ip_payload.begin() + static_cast<long>(off),
+             ip_payload.begin() + static_cast<long>(off + len));
+    return link_frame(1, f);
+  };
+  const Bytes a = fragment(0, 1480, true);
+  const Bytes b = fragment(1480, 1480, true);
+  const Bytes c = fragment(2960, ip_payload.size() - 2960, false);
+  const Bytes file = pcap(1, {c, a, b}, false, false);
+  std::vector<UdpDatagram> out;
+  CaptureStats st;
+  ASSERT_EQ(parse_capture(file.data(), file.size(), out, st), CaptureError::kOk);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].payload, payload);
+  EXPECT_EQ(st.fragments, 3u);
+  EXPECT_EQ(st.reassembled, 1u);
+  // A missing middle fragment never completes.
+  const Bytes gap = pcap(1, {a, c}, false, false);
+  out.clear();
+  ASSERT_EQ(parse_capture(gap.data(), gap.size(), out, st), CaptureError::kOk);
+  EXPECT_TRUE(out.empty());
+}
+
 TEST(CaptureReader, UdpLengthBeyondIpPacketIsRejected) {
   Bytes ip = ipv4_udp(kPayload);
   ip[24] = 0xFF;  // UDP length

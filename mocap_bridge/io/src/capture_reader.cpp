@@ -1,5 +1,6 @@
 #include "coflow/mocap/capture_reader.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 namespace coflow::mocap {
@@ -51,7 +52,106 @@ struct Endian {
   std::uint32_t u32(const std::uint8_t* p) const { return big ? be32(p) : le32(p); }
 };
 
-bool parse_ipv4_udp(const std::uint8_t* p, std::size_t n, UdpDatagram& out, CaptureStats& st) {
+// UDP header + payload (`u`, `avail` bytes of IP payload) -> datagram.
+bool parse_udp(const std::uint8_t* ip, const std::uint8_t* u, std::size_t avail, UdpDatagram& out,
+               CaptureStats& st) {
+  if (avail < 8) {
+    ++st.bad_packets;
+    return false;
+  }
+  const std::size_t udp_len = be16(u + 4);
+  if (udp_len < 8 || udp_len > avail) {
+    ++st.bad_packets;
+    return false;
+  }
+  out.src_ip = be32(ip + 12);
+  out.dst_ip = be32(ip + 16);
+  out.src_port = be16(u);
+  out.dst_port = be16(u + 2);
+  out.payload.assign(u + 8, u + udp_len);
+  ++st.udp;
+  return true;
+}
+
+}  // namespace
+
+// Bounded IPv4 reassembly (~64 MB worst case): at most kMaxPending datagrams in flight, kMaxFragments each;
+// the oldest is dropped when full (counted as fragments that never completed).
+class Ipv4Reassembler {
+ public:
+  static constexpr std::size_t kMaxPending = 16;
+  static constexpr std::size_t kMaxFragments = 64;
+
+  // Adds one fragment; when it completes a datagram, `whole` receives the IP payload
+  // (UDP header first) and true is returned.
+  bool add(const std::uint8_t* ip, std::size_t offset, bool more, const std::uint8_t* data,
+           std::size_t size, std::vector<std::uint8_t>& whole) {
+    const Key key{be32(ip + 12), be32(ip + 16), be16(ip + 4), ip[9]};
+    Entry* e = nullptr;
+    for (Entry& c : pending_) {
+      if (c.key == key) e = &c;
+    }
+    if (e == nullptr) {
+      if (pending_.size() >= kMaxPending) pending_.erase(pending_.begin());
+      pending_.push_back(Entry{key, {}, 0, false});
+      e = &pending_.back();
+    }
+    if (e->fragments.size() >= kMaxFragments) return false;
+    e->fragments.push_back({offset, std::vector<std::uint8_t>(data, data + size)});
+    if (!more) {
+      e->total = offset + size;
+      e->have_last = true;
+    }
+    if (!e->have_last) return false;
+    // Complete when the fragments cover [0, total) without a gap.
+    std::vector<const Fragment*> order;
+    for (const Fragment& f : e->fragments) order.push_back(&f);
+    std::sort(order.begin(), order.end(),
+              [](const Fragment* a, const Fragment* b) { return a->offset < b->offset; });
+    std::size_t covered = 0;
+    for (const Fragment* f : order) {
+      if (f->offset > covered) return false;
+      covered = std::max(covered, f->offset + f->bytes.size());
+    }
+    if (covered < e->total) return false;
+    whole.assign(e->total, 0);
+    for (const Fragment* f : order) {
+      const std::size_t end = std::min(e->total, f->offset + f->bytes.size());
+      if (f->offset < end) {
+        std::copy(f->bytes.begin(), f->bytes.begin() + static_cast<long>(end - f->offset),
+                  whole.begin() + static_cast<long>(f->offset));
+      }
+    }
+    pending_.erase(pending_.begin() + (e - pending_.data()));
+    return true;
+  }
+
+ private:
+  struct Key {
+    std::uint32_t src, dst;
+    std::uint16_t id;
+    std::uint8_t proto;
+    bool operator==(const Key& o) const {
+      return src == o.src && dst == o.dst && id == o.id && proto == o.proto;
+    }
+  };
+  struct Fragment {
+    std::size_t offset;
+    std::vector<std::uint8_t> bytes;
+  };
+  struct Entry {
+    Key key;
+    std::vector<Fragment> fragments;
+    std::size_t total;
+    bool have_last;
+  };
+  std::vector<Entry> pending_;
+};
+
+namespace {
+
+bool parse_ipv4_udp(const std::uint8_t* p, std::size_t n, UdpDatagram& out, CaptureStats& st,
+                    Ipv4Reassembler* reasm) {
   if (n < 20) {
     ++st.bad_packets;
     return false;
@@ -66,33 +166,22 @@ bool parse_ipv4_udp(const std::uint8_t* p, std::size_t n, UdpDatagram& out, Capt
     ++st.bad_packets;
     return false;
   }
-  const std::uint16_t frag = be16(p + 6);
-  if ((frag & 0x2000) != 0 || (frag & 0x1FFF) != 0) {  // more fragments, or an offset
-    ++st.fragments;
-    return false;
-  }
   if (p[9] != 17) {
     ++st.non_udp;
     return false;
   }
-  const std::uint8_t* u = p + ihl;
-  const std::size_t udp_avail = total - ihl;
-  if (udp_avail < 8) {
-    ++st.bad_packets;
-    return false;
+  const std::uint16_t frag = be16(p + 6);
+  const bool more = (frag & 0x2000) != 0;
+  const std::size_t offset = static_cast<std::size_t>(frag & 0x1FFF) * 8;
+  if (more || offset != 0) {
+    ++st.fragments;
+    if (reasm == nullptr) return false;
+    std::vector<std::uint8_t> whole;
+    if (!reasm->add(p, offset, more, p + ihl, total - ihl, whole)) return false;
+    ++st.reassembled;
+    return parse_udp(p, whole.data(), whole.size(), out, st);
   }
-  const std::size_t udp_len = be16(u + 4);
-  if (udp_len < 8 || udp_len > udp_avail) {
-    ++st.bad_packets;
-    return false;
-  }
-  out.src_ip = be32(p + 12);
-  out.dst_ip = be32(p + 16);
-  out.src_port = be16(u);
-  out.dst_port = be16(u + 2);
-  out.payload.assign(u + 8, u + udp_len);
-  ++st.udp;
-  return true;
+  return parse_udp(p, p + ihl, total - ihl, out, st);
 }
 
 }  // namespace
@@ -103,7 +192,7 @@ std::string ipv4_to_string(std::uint32_t ip) {
 }
 
 bool extract_udp(std::uint32_t link_type, const std::uint8_t* d, std::size_t n, UdpDatagram& out,
-                 CaptureStats& st) {
+                 CaptureStats& st, Ipv4Reassembler* reasm) {
   switch (link_type) {
     case kLinkEthernet: {
       if (n < 14) break;
@@ -123,7 +212,7 @@ bool extract_udp(std::uint32_t link_type, const std::uint8_t* d, std::size_t n, 
         ++st.non_ipv4;
         return false;
       }
-      return parse_ipv4_udp(d + off, n - off, out, st);
+      return parse_ipv4_udp(d + off, n - off, out, st, reasm);
     }
     case kLinkNull:
     case kLinkLoop: {
@@ -136,18 +225,18 @@ bool extract_udp(std::uint32_t link_type, const std::uint8_t* d, std::size_t n, 
         ++st.non_ipv4;
         return false;
       }
-      return parse_ipv4_udp(d + 4, n - 4, out, st);
+      return parse_ipv4_udp(d + 4, n - 4, out, st, reasm);
     }
     case kLinkRaw:
     case kLinkIpv4:
-      return parse_ipv4_udp(d, n, out, st);
+      return parse_ipv4_udp(d, n, out, st, reasm);
     case kLinkLinuxSll: {
       if (n < 16) break;
       if (be16(d + 14) != 0x0800) {
         ++st.non_ipv4;
         return false;
       }
-      return parse_ipv4_udp(d + 16, n - 16, out, st);
+      return parse_ipv4_udp(d + 16, n - 16, out, st, reasm);
     }
     case kLinkLinuxSll2: {
       if (n < 20) break;
@@ -155,7 +244,7 @@ bool extract_udp(std::uint32_t link_type, const std::uint8_t* d, std::size_t n, 
         ++st.non_ipv4;
         return false;
       }
-      return parse_ipv4_udp(d + 20, n - 20, out, st);
+      return parse_ipv4_udp(d + 20, n - 20, out, st, reasm);
     }
     default:
       ++st.unsupported_link;
@@ -177,6 +266,7 @@ namespace {
 
 CaptureError parse_pcap(const std::uint8_t* d, std::size_t n, std::vector<UdpDatagram>& out,
                         CaptureStats& st) {
+  Ipv4Reassembler reasm;
   if (n < 24) return CaptureError::kTruncated;
   Endian e;
   const std::uint32_t m = le32(d);
@@ -196,7 +286,7 @@ CaptureError parse_pcap(const std::uint8_t* d, std::size_t n, std::vector<UdpDat
     UdpDatagram dg;
     dg.timestamp_ns = static_cast<std::int64_t>(sec) * 1000000000LL +
                       static_cast<std::int64_t>(frac) * (nanos ? 1 : 1000);
-    if (extract_udp(link, d + off, incl, dg, st)) out.push_back(std::move(dg));
+    if (extract_udp(link, d + off, incl, dg, st, &reasm)) out.push_back(std::move(dg));
     off += incl;
   }
   return CaptureError::kOk;
@@ -247,6 +337,7 @@ void read_idb_options(const Endian& e, const std::uint8_t* p, std::size_t n, Int
 
 CaptureError parse_pcapng(const std::uint8_t* d, std::size_t n, std::vector<UdpDatagram>& out,
                           CaptureStats& st) {
+  Ipv4Reassembler reasm;
   Endian e;
   std::vector<Interface> ifaces;
   std::size_t off = 0;
@@ -301,7 +392,7 @@ CaptureError parse_pcapng(const std::uint8_t* d, std::size_t n, std::vector<UdpD
         UdpDatagram dg;
         dg.timestamp_ns = to_ns(ts, ifaces[id].units_per_s);
         last_ts_ns = dg.timestamp_ns;
-        if (extract_udp(ifaces[id].link, body + 20, cap, dg, st)) out.push_back(std::move(dg));
+        if (extract_udp(ifaces[id].link, body + 20, cap, dg, st, &reasm)) out.push_back(std::move(dg));
         break;
       }
       case 3: {  // simple packet: interface 0, no timestamp
@@ -315,7 +406,7 @@ CaptureError parse_pcapng(const std::uint8_t* d, std::size_t n, std::vector<UdpD
         }
         UdpDatagram dg;
         dg.timestamp_ns = last_ts_ns;
-        if (extract_udp(ifaces[0].link, body + 4, cap, dg, st)) out.push_back(std::move(dg));
+        if (extract_udp(ifaces[0].link, body + 4, cap, dg, st, &reasm)) out.push_back(std::move(dg));
         break;
       }
       default:

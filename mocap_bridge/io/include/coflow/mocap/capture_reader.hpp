@@ -4,7 +4,8 @@
 // header (either byte order), interface description (link type, if_tsresol), enhanced,
 // simple and obsolete packet blocks; other blocks are skipped. Link types: Ethernet
 // (with 802.1Q tags), BSD loopback (NULL/LOOP), raw IPv4, Linux cooked (SLL, SLL2).
-// Bounds-checked throughout; IPv4 fragments are counted and skipped (not reassembled).
+// Bounds-checked throughout. IPv4 fragments are reassembled (bounded: 16 datagrams in
+// flight, 64 fragments each), so NatNet frames larger than the MTU replay too.
 
 #include <cstddef>
 #include <cstdint>
@@ -36,7 +37,8 @@ struct CaptureStats {
   std::uint64_t udp = 0;                  // UDP/IPv4 datagrams extracted
   std::uint64_t non_ipv4 = 0;             // other network protocols (ARP, IPv6, ...)
   std::uint64_t non_udp = 0;              // IPv4 but not UDP
-  std::uint64_t fragments = 0;            // IPv4 fragments skipped
+  std::uint64_t fragments = 0;            // IPv4 fragments seen
+  std::uint64_t reassembled = 0;          // datagrams completed from fragments
   std::uint64_t unsupported_link = 0;     // packets on an unknown link type
   std::uint64_t bad_packets = 0;          // truncated / inconsistent headers
   std::uint64_t skipped_blocks = 0;       // pcapng blocks of other types
@@ -50,10 +52,13 @@ bool looks_like_capture(const std::uint8_t* data, std::size_t size);
 CaptureError parse_capture(const std::uint8_t* data, std::size_t size,
                            std::vector<UdpDatagram>& out, CaptureStats& stats);
 
+class Ipv4Reassembler;
+
 // Link-layer frame -> UDP datagram (exposed for tests). Returns false when the packet is
-// not UDP/IPv4 (counted in `stats`).
+// not (yet) a whole UDP/IPv4 datagram (counted in `stats`). Without a reassembler,
+// fragments are counted and skipped.
 bool extract_udp(std::uint32_t link_type, const std::uint8_t* data, std::size_t size,
-                 UdpDatagram& out, CaptureStats& stats);
+                 UdpDatagram& out, CaptureStats& stats, Ipv4Reassembler* reassembler = nullptr);
 
 // Dotted-quad form of a host-order IPv4 address.
 std::string ipv4_to_string(std::uint32_t ip);

@@ -180,10 +180,15 @@ double FlowField::potential(const Eigen::Vector2d& p_m) const {
 }
 
 double FlowField::clearance_m(const Eigen::Vector2d& p_m, int* nearest_index) const {
+  // Squared distances first; one square root for the nearest surface.
   double best = std::numeric_limits<double>::infinity();
   int best_i = -1;
   for (std::size_t i = 0; i < count_; ++i) {
-    const double c = (p_m - obstacles_[i].center_m).norm() - obstacles_[i].radius_m;
+    const double r = obstacles_[i].radius_m;
+    const double d2 = (p_m - obstacles_[i].center_m).squaredNorm();
+    const double reach = best + r;  // closer than `best` iff d < best + r
+    if (best_i >= 0 && reach > 0.0 && d2 >= reach * reach) continue;
+    const double c = std::sqrt(d2) - r;
     if (c < best) {
       best = c;
       best_i = static_cast<int>(i);

@@ -225,58 +225,87 @@ VccDecision Planner::vcc_search(std::size_t index) const {
 VccDecision Planner::search_side(std::size_t index, const Eigen::Vector2d& shift_dir,
                                  VccDecision d) const {
   const double kappa_target = config_.vcc_kappa_fraction * config_.kappa_max_per_m;
-  double b = 0.0;
-  while (b <= config_.vcc_max_offset_m + 1e-12) {
-    const Eigen::Vector2d x_in = p_ + b * shift_dir;
+  const double step = config_.vcc_step_m;
+  const double max_b = config_.vcc_max_offset_m + 1e-12;
+  // Alg. 1 lines 8-10: roll the streamline out from x_in and check max kappa (and
+  // clearance: the paper's "possibility of collision").
+  StreamlineTrace trace;
+  const auto geometric_ok = [&](double b) {
     ++d.candidates;
-    const double step = config_.vcc_step_m;
-    if (field_.clearance_m(x_in) >= config_.vcc_clearance_m) {
-      const StreamlineTrace t = trace_streamline(field_, x_in, index, config_.vcc_rollout_ds_m);
-      if (t.passed && t.max_kappa_per_m <= kappa_target &&
-          t.min_clearance_m >= config_.vcc_clearance_m) {
-        VccDecision cand = d;
-        cand.offset_m = b;
-        cand.entry_m = x_in;
-        cand.raw_max_kappa_per_m = t.max_kappa_per_m;
-        const double o = (q_ - x_in).norm();
-        // Heading change at the switch: old raw direction vs the new streamline's.
-        const Eigen::Vector2d f_in = field_.direction(x_in);
-        const Eigen::Vector2d t_in =
-            f_in.norm() > 0.0 ? Eigen::Vector2d(f_in.normalized()) : Eigen::Vector2d::Zero();
-        for (double f : config_.transition_kappa_fractions) {
-          // Moving: keep the current heading. At rest the heading is free: head along the
-          // chord to the point one blend length ahead on the new streamline.
-          Eigen::Vector2d heading = raw_dir_;
-          if (!(heading.norm() > 0.0)) {
-            const double guess = std::max(config_.transition_min_length_m, 2.0 * o);
-            const Eigen::Vector2d chord = x_in + guess * t_in - q_;
-            heading = chord.norm() > 0.0 ? Eigen::Vector2d(chord.normalized()) : t_in;
-          }
-          const Eigen::Vector2d du = heading - t_in;
-          // L with (5.77 |o0| + 3.95 L |du|) / L^2 <= f kappa_max: the blend's own curvature.
-          const double fk = f * config_.kappa_max_per_m;
-          const double a4 = kHermiteMaxCurv * du.norm();
-          const double len = (a4 + std::sqrt(a4 * a4 + 4.0 * fk * kQuinticMaxCurv * o)) / (2.0 * fk);
-          cand.transition_m = (o > 0.0 || du.norm() > 1e-9)
-                                  ? std::max(config_.transition_min_length_m, len)
-                                  : 0.0;
-          cand.rate0_m = cand.transition_m * du;
-          const bool ok = verify(cand, index);
-          if (ok) {
-            cand.feasible = true;
-            return cand;
-          }
-          if (!(cand.transition_m > 0.0)) break;
-        }
-        d.candidates = cand.candidates;
-      }
+    const Eigen::Vector2d x_in = p_ + b * shift_dir;
+    if (field_.clearance_m(x_in) < config_.vcc_clearance_m) return false;
+    trace = trace_streamline(field_, x_in, index, config_.vcc_rollout_ds_m);
+    return trace.passed && trace.max_kappa_per_m <= kappa_target &&
+           trace.min_clearance_m >= config_.vcc_clearance_m;
+  };
+  // Coarse scan (4 steps at a time), then back down in single steps to the smallest
+  // offset that passes: the same answer as stepping one at a time where max kappa falls
+  // with the offset, at about a third of the roll-outs.
+  const double coarse = 4.0 * step;
+  double b = 0.0;
+  while (b <= max_b && !geometric_ok(b)) b += coarse;
+  if (b > max_b) return d;
+  for (double fine = std::max(0.0, b - coarse + step); fine < b - 1e-12; fine += step) {
+    if (geometric_ok(fine)) {
+      b = fine;
+      break;
     }
-    b += step;
+  }
+  if (!geometric_ok(b)) return d;  // re-trace the chosen one (trace holds the last roll-out)
+
+  // Verify on the filtered roll-out. A clearance shortfall (the filter cuts the corner)
+  // needs a wider streamline: grow the offset in doubling steps. A curvature excess may
+  // come from the blend: try the other blend lengths first.
+  double grow = step;
+  bool first = true;
+  for (; b <= max_b; b += grow) {
+    if (!first && !geometric_ok(b)) continue;
+    first = false;
+    const Eigen::Vector2d x_in = p_ + b * shift_dir;
+    VccDecision cand = d;
+    cand.offset_m = b;
+    cand.entry_m = x_in;
+    cand.raw_max_kappa_per_m = trace.max_kappa_per_m;
+    const double o = (q_ - x_in).norm();
+    // Heading change at the switch: old raw direction vs the new streamline's.
+    const Eigen::Vector2d f_in = field_.direction(x_in);
+    const Eigen::Vector2d t_in =
+        f_in.norm() > 0.0 ? Eigen::Vector2d(f_in.normalized()) : Eigen::Vector2d::Zero();
+    // Moving: keep the current heading. At rest the heading is free: head along the chord
+    // to a point ahead on the new streamline.
+    Eigen::Vector2d heading = raw_dir_;
+    if (!(heading.norm() > 0.0)) {
+      const double guess = std::max(config_.transition_min_length_m, 2.0 * o);
+      const Eigen::Vector2d chord = x_in + guess * t_in - q_;
+      heading = chord.norm() > 0.0 ? Eigen::Vector2d(chord.normalized()) : t_in;
+    }
+    const Eigen::Vector2d du = heading - t_in;
+    for (double f : config_.transition_kappa_fractions) {
+      // L with (5.77 |o0| + 3.95 L |du|) / L^2 <= f kappa_max: the blend's own curvature.
+      const double fk = f * config_.kappa_max_per_m;
+      const double a4 = kHermiteMaxCurv * du.norm();
+      const double len = (a4 + std::sqrt(a4 * a4 + 4.0 * fk * kQuinticMaxCurv * o)) / (2.0 * fk);
+      cand.transition_m =
+          (o > 0.0 || du.norm() > 1e-9) ? std::max(config_.transition_min_length_m, len) : 0.0;
+      cand.rate0_m = cand.transition_m * du;
+      const Verdict v = verify(cand, index);
+      if (v == Verdict::kOk) {
+        cand.feasible = true;
+        cand.candidates = d.candidates;
+        return cand;
+      }
+      if (v == Verdict::kClearance) {
+        grow *= 2.0;
+        break;
+      }
+      grow = step;
+      if (!(cand.transition_m > 0.0)) break;
+    }
   }
   return d;
 }
 
-bool Planner::verify(VccDecision& d, std::size_t index) const {
+Planner::Verdict Planner::verify(VccDecision& d, std::size_t index) const {
   // The planner is deterministic: step a copy with the decision applied, exactly as the
   // real one will step (until another obstacle is sensed), and check the FILTERED path.
   Planner scratch = *this;
@@ -288,28 +317,28 @@ bool Planner::verify(VccDecision& d, std::size_t index) const {
   double max_kappa = 0.0;
   double min_clear = std::numeric_limits<double>::infinity();
   int passed_at = -1;
-  bool ok = true;
+  Verdict verdict = Verdict::kOk;
   for (int k = 0; k < max_steps; ++k) {
     const Setpoint sp = scratch.step(dt);
     if (scratch.status_ == Status::kFailed) {
-      ok = false;
+      verdict = Verdict::kFailed;
       break;
     }
     const double speed = sp.velocity_mps.norm();
     if (speed > config_.v_max_mps * (1.0 + 1e-9)) {
-      ok = false;
+      verdict = Verdict::kFailed;  // cannot happen by construction; never accept it
       break;
     }
     if (speed >= config_.kappa_min_speed_mps) {
       max_kappa = std::max(max_kappa, std::fabs(sp.kappa_per_m));
       if (max_kappa > config_.kappa_max_per_m) {
-        ok = false;
+        verdict = Verdict::kKappa;
         break;
       }
     }
     min_clear = std::min(min_clear, scratch.field_.clearance_m(sp.position_m));
     if (min_clear < config_.vcc_clearance_m) {
-      ok = false;
+      verdict = Verdict::kClearance;
       break;
     }
     if (passed_at < 0 && ((scratch.q_ - ob.center_m).dot(ob.stream_dir) > 2.0 * ob.radius_m ||
@@ -320,7 +349,7 @@ bool Planner::verify(VccDecision& d, std::size_t index) const {
   }
   d.flown_max_kappa_per_m = max_kappa;
   d.flown_min_clearance_m = min_clear;
-  return ok;
+  return verdict;
 }
 
 Eigen::Vector2d Planner::blend_point(const Eigen::Vector2d& p, double sigma) const {

@@ -41,7 +41,7 @@ struct PlannerConfig {
   double vcc_step_m{0.02};            // [m] lateral step of the entry waypoint x_in
   double vcc_max_offset_m{3.0};       // [m] give up beyond this lateral shift
   double vcc_kappa_fraction{1.0};     // [-] raw streamline held to this fraction of kappa_max
-  double vcc_rollout_ds_m{0.02};      // [m] arc-length step of the streamline roll-out
+  double vcc_rollout_ds_m{0.03};      // [m] arc-length step of the streamline roll-out
   double vcc_clearance_m{0.02};       // [m] clearance to inflated surfaces that VCC keeps
                                       //     on the raw streamline and the filtered roll-out
   // Transition onto the new streamline: the lateral offset x_c^d - x_in fades with a

@@ -112,7 +112,8 @@ class Planner {
   Eigen::Vector2d blend_point(const Eigen::Vector2d& p, double sigma) const;
   void fail(FailureReason r, int id);
   // Steps a copy with decision d applied and checks the flown path (filtered).
-  bool verify(VccDecision& d, std::size_t index) const;
+  enum class Verdict { kOk, kKappa, kClearance, kFailed };
+  Verdict verify(VccDecision& d, std::size_t index) const;
 
   PlannerConfig config_;
   FlowField field_;

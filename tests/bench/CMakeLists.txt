@@ -1,3 +1,4 @@
 # Benchmarks (off the test path; only with -DCOFLOW_BENCHMARKS=ON). Append one
 # coflow_add_benchmark per component.
 coflow_add_benchmark(NAME bench_mocap SOURCES bench_mocap.cpp LIBS coflow::mocap_core)
+coflow_add_benchmark(NAME bench_planner SOURCES bench_planner.cpp LIBS coflow::planner_core)

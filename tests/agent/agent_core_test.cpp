@@ -26,7 +26,8 @@ ControlState hover_state(const AgentCore& agent, const CentroidSetpoint& sp) {
   const Eigen::Vector3d offset = agent.formation().offset_m(c.formation.agent_index, sp.payload_yaw_rad);
   EndEffectorTarget t;
   t.position_m = sp.position_m + offset;
-  t.yaw_rad = std::atan2(-offset.y(), -offset.x());
+  t.pitch_rad = c.ee_pitch_rad;
+  t.yaw_rad = c.face_centroid ? std::atan2(-offset.y(), -offset.x()) : sp.payload_yaw_rad;
   VectorJ nominal(c.manipulator.arm.dof);
   for (int j = 0; j < nominal.size(); ++j) nominal[j] = c.nominal_joints_rad[static_cast<std::size_t>(j)];
   const IkSolution ik = inverse_kinematics(c.manipulator.arm, t, 0.0, 0.0, nominal);
@@ -121,7 +122,10 @@ TEST(AgentCore, ClosedLoopSettlesTheEndEffectorOnItsFormationVertex) {
   // One agent of two (peer silent) on the test plant with its payload share, started
   // 0.25 m off and with the arm bent: the end effector must settle on centroid + offset.
   const scenario::Scenario sc = make_scenario(scenario::Airframe::kQuadX, 2, 2);
-  AgentCore agent(make_agent_config(sc, 1));
+  AgentConfig config = make_agent_config(sc, 1);
+  config.adopt_initial_posture = false;  // fly to the configured level grasp, facing the centroid
+  config.face_centroid = true;
+  AgentCore agent(config);
   test::Plant plant(agent.model(), sc.manipulator);
   CentroidSetpoint sp;
   sp.position_m = Eigen::Vector3d(0.0, 0.0, 1.0);

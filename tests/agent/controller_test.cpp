@@ -53,7 +53,7 @@ TEST_P(HoverThrust, IsExactlyManipulatorPlusPayloadShareWeight) {
   ControlState s;
   s.position_m = Eigen::Vector3d(1.0, 2.0, 1.5);
   s.rotation = rotation_from_euler(0.0, 0.0, 0.7);
-  s.joints_rad = VectorJ::Constant(dof, 0.2);
+  s.joints_rad = VectorJ::Constant(dof, -0.4);  // swung forward (towards +x)
   s.joint_rates_rad_s = VectorJ::Zero(dof);
   ControlReference ref;
   ref.position_m = s.position_m;
@@ -115,23 +115,38 @@ ControlReference hover_ref(const Eigen::Vector3d& p, double yaw, const VectorJ& 
   return r;
 }
 
-TEST(ClosedLoop, RecoversFromAnOffsetToTheReference) {
-  Rig rig(scenario::Airframe::kQuadX, 2, 2);
+class ClosedLoopRecovery : public ::testing::TestWithParam<std::tuple<scenario::Airframe, int>> {};
+
+TEST_P(ClosedLoopRecovery, ReturnsFromAnOffsetToTheReference) {
+  // GIVEN the manipulator 0.36 m off its hover reference, tilted, yawed 0.5 rad away and
+  // with the arm bent away from its reference (the light quadrotor with the paper's
+  // 2-DOF arm, the hexacopter with the experiment's 1-DOF arm),
+  // WHEN the controller flies it on the plant for 5 s, THEN it is back on the reference.
+  const auto [frame, dof] = GetParam();
+  Rig rig(frame, dof, 2);
   test::Plant plant(rig.model, rig.m);
-  plant.q << 0.3, -0.2, 0.8, 0.05, -0.05, 0.0, 0.3, -0.3;
-  VectorJ joints(2);
-  joints << 0.5, -0.5;
+  plant.q.head<6>() << 0.3, -0.2, 0.8, 0.05, -0.05, 0.0;
+  VectorJ joints(dof);
+  for (int j = 0; j < dof; ++j) {
+    joints[j] = j == 0 ? 0.5 : -0.5;
+    plant.q[6 + j] = 0.6 * joints[j];
+  }
   const Eigen::Vector3d target(0.0, 0.0, 1.0);
   const double yaw = 0.5;
-  fly(rig, plant, 4.0, [&](double) { return hover_ref(target, yaw, joints); },
+  fly(rig, plant, 5.0, [&](double) { return hover_ref(target, yaw, joints); },
       [](double, const ControlReference&, const ControlOutput&, const MixerOutput&) {});
   // Slowest closed-loop pole of the position PD (kp 6, kv 4) decays as e^{-2t}: the
-  // 0.36 m offset is down to ~1e-4 m after 4 s; 1e-3 leaves room for the rotor lag.
+  // 0.36 m offset is down to ~2e-5 m after 5 s; 1e-3 leaves a factor 50 for the rotor
+  // lag, the saturated first instants and the coupling through the arm.
   EXPECT_LT((plant.q.head<3>() - target).norm(), 1e-3);
   EXPECT_NEAR(wrap_pi(plant.q[5] - yaw), 0.0, 1e-3);
-  EXPECT_LT((plant.q.tail<2>() - joints).norm(), 1e-3);
+  EXPECT_LT((plant.q.tail(dof) - joints).norm(), 1e-3);
   EXPECT_LT(plant.qd.norm(), 1e-2);
 }
+
+INSTANTIATE_TEST_SUITE_P(Airframes, ClosedLoopRecovery,
+                         ::testing::Values(std::make_tuple(scenario::Airframe::kQuadX, 2),
+                                           std::make_tuple(scenario::Airframe::kHex, 1)));
 
 TEST(ClosedLoop, TracksACircleWithFeedForward) {
   // Circle of radius 1 m at 0.5 m/s; with the acceleration feed-forward the error left is

@@ -61,7 +61,7 @@ PartPose part_pose(const Fixture& f, const VectorQ& q, int part) {
   for (int j = 0; j < n; ++j) {
     const double l = f.params.arm.link_length_m[static_cast<std::size_t>(j)];
     phi += q[6 + j];
-    const Eigen::Vector3d dir(std::cos(phi), 0.0, -std::sin(phi));
+    const Eigen::Vector3d dir(-std::sin(phi), 0.0, -std::cos(phi));
     if (part == 1 + j) return {p + r * (joint + 0.5 * l * dir), r * rot_y(phi)};
     joint += l * dir;
   }
@@ -214,11 +214,13 @@ TEST(Dynamics, HoverStaticsCarryTheManipulatorAndThePayloadShare) {
   EXPECT_NEAR(t.G[0], 0.0, 1e-12);
   EXPECT_NEAR(t.G[1], 0.0, 1e-12);
   EXPECT_NEAR(t.G[2], weight_n, 1e-12);
-  // Joint: dV/dq = -g cos(q) (m_1 L/2 + c m_o (L + rho)) with the payload centre at rho
-  // along the end-effector axis.
+  // Joint at q from hanging: link centre z = -L/2 cos q, share centre (rho along the
+  // end-effector x axis) z = -L cos q - rho sin q, so
+  // dV/dq = g (m_1 L/2 sin q + c m_o (L sin q - rho cos q)).
   const double l = f.params.arm.link_length_m[0], m1 = f.params.arm.link_mass_kg[0];
   const double rho = f.payload.com_in_ee_m.x();
-  EXPECT_NEAR(t.G[6], -g * std::cos(0.3) * (m1 * l / 2 + f.payload.mass_kg * (l + rho)), 1e-12);
+  const double qj = 0.3;
+  EXPECT_NEAR(t.G[6], g * (m1 * l / 2 * std::sin(qj) + f.payload.mass_kg * (l * std::sin(qj) - rho * std::cos(qj))), 1e-12);
   // Body pitch row carries the same moment (the arm hangs from the body centre).
   EXPECT_NEAR(t.G[4], t.G[6], 1e-12);
 }

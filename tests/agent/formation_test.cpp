@@ -34,9 +34,9 @@ TEST(Formation, OffsetsFormARegularPolygonAboutTheCentroid) {
     team.agents = n;
     EXPECT_NEAR(f.offset_m(0, 0.0).norm(), scenario::formation_radius_m(team), 1e-12);
   }
-  // N = 2: a bar along the formation's x axis, agent 0 behind.
+  // N = 2: a bar along the formation's x axis, agent 0 at +x (as the simulator lays it out).
   const Formation bar(params_for(2, 0));
-  EXPECT_LT((bar.offset_m(0, 0.0) - Eigen::Vector3d(-0.6, 0.0, 0.0)).norm(), 1e-12);
+  EXPECT_LT((bar.offset_m(0, 0.0) - Eigen::Vector3d(0.6, 0.0, 0.0)).norm(), 1e-12);
 }
 
 // N agents, each with its own Formation, exchanging their targets with one cycle of
@@ -146,18 +146,18 @@ TEST(Formation, WithoutPeersTheCentroidTermAlonePlacesTheTarget) {
   f.reset(Eigen::Vector3d(5.0, 5.0, 5.0));
   FormationInput in;
   in.centroid_position_m = Eigen::Vector3d(1.0, 0.0, 1.0);
-  for (int k = 0; k < 3000; ++k) f.step(in, 0.01);
-  EXPECT_LT((f.target_m() - Eigen::Vector3d(1.6, 0.0, 1.0)).norm(), 1e-6);
+  for (int k = 0; k < 5000; ++k) f.step(in, 0.01);  // 7.4 m at the 0.3 m/s cap, then e^{-2t}
+  EXPECT_LT((f.target_m() - Eigen::Vector3d(0.4, 0.0, 1.0)).norm(), 1e-6);
 }
 
 TEST(Formation, LaggingPeerPullsTheTargetBackToHoldTheGrasp) {
   // A peer that does not move (it is stuck): the distance term holds this agent's
   // target closer to the grasp distance than the centroid term alone would put it.
-  Formation f(params_for(2, 1));
+  Formation f(params_for(2, 0));
   FormationInput in;
   in.centroid_position_m = Eigen::Vector3d(0.5, 0.0, 1.0);  // centroid moved 0.5 m in +x
-  in.peer_target_m[0] = Eigen::Vector3d(-0.6, 0.0, 1.0);    // peer still at the old spot
-  in.peer_valid[0] = true;
+  in.peer_target_m[1] = Eigen::Vector3d(-0.6, 0.0, 1.0);    // peer still at the old spot
+  in.peer_valid[1] = true;
   f.reset(Eigen::Vector3d(0.6, 0.0, 1.0));
   for (int k = 0; k < 3000; ++k) f.step(in, 0.01);
   const double alone_x = 1.1;  // centroid + offset
@@ -172,8 +172,8 @@ TEST(Formation, StepGuardKeepsLargeTimeStepsStable) {
   Formation a(p);
   p.agent_index = 1;
   Formation b(p);
-  a.reset(Eigen::Vector3d(-0.3, 0.1, 1.0));
-  b.reset(Eigen::Vector3d(0.9, -0.1, 1.0));
+  a.reset(Eigen::Vector3d(0.3, 0.1, 1.0));
+  b.reset(Eigen::Vector3d(-0.9, -0.1, 1.0));
   FormationInput in;
   in.centroid_position_m = Eigen::Vector3d(0.0, 0.0, 1.0);
   for (int k = 0; k < 500; ++k) {

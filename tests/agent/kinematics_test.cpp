@@ -25,19 +25,22 @@ VectorJ joints(std::initializer_list<double> v) {
 TEST(Kinematics, ForwardKinematicsByHand) {
   const ArmParams arm = arm_of(2);  // two 0.2 m links
   const Eigen::Vector3d p(1.0, 2.0, 3.0);
-  // Straight forward along body x.
+  // All joints 0: hanging straight down, theta_o = pi/2 (the simulator's convention).
   EndEffectorPose e = forward_kinematics(arm, p, Eigen::Matrix3d::Identity(), joints({0.0, 0.0}));
-  EXPECT_LT((e.position_m - Eigen::Vector3d(1.4, 2.0, 3.0)).norm(), 1e-15);
-  EXPECT_NEAR(e.pitch_rad, 0.0, 1e-15);
-  // Shoulder down by 90 deg: hanging straight down, theta_o = pi/2.
-  e = forward_kinematics(arm, p, Eigen::Matrix3d::Identity(), joints({M_PI / 2, 0.0}));
   EXPECT_LT((e.position_m - Eigen::Vector3d(1.0, 2.0, 2.6)).norm(), 1e-15);
   EXPECT_NEAR(e.pitch_rad, M_PI / 2, 1e-7);
-  // Elbow: first link down 90 deg, second back up to level.
-  e = forward_kinematics(arm, p, Eigen::Matrix3d::Identity(), joints({M_PI / 2, -M_PI / 2}));
+  // Shoulder at -90 deg: straight forward along body x, level.
+  e = forward_kinematics(arm, p, Eigen::Matrix3d::Identity(), joints({-M_PI / 2, 0.0}));
+  EXPECT_LT((e.position_m - Eigen::Vector3d(1.4, 2.0, 3.0)).norm(), 1e-15);
+  EXPECT_NEAR(e.pitch_rad, 0.0, 1e-15);
+  // Positive shoulder swings the tip towards -x.
+  e = forward_kinematics(arm, p, Eigen::Matrix3d::Identity(), joints({M_PI / 2, 0.0}));
+  EXPECT_LT((e.position_m - Eigen::Vector3d(0.6, 2.0, 3.0)).norm(), 1e-15);
+  // Elbow: first link forward, second back down.
+  e = forward_kinematics(arm, p, Eigen::Matrix3d::Identity(), joints({-M_PI / 2, M_PI / 2}));
   EXPECT_LT((e.position_m - Eigen::Vector3d(1.2, 2.0, 2.8)).norm(), 1e-15);
-  // Body yawed 90 deg: the arm points along world y.
-  e = forward_kinematics(arm, p, rotation_from_euler(0.0, 0.0, M_PI / 2), joints({0.0, 0.0}));
+  // Body yawed 90 deg: the forward arm points along world y.
+  e = forward_kinematics(arm, p, rotation_from_euler(0.0, 0.0, M_PI / 2), joints({-M_PI / 2, 0.0}));
   EXPECT_LT((e.position_m - Eigen::Vector3d(1.0, 2.4, 3.0)).norm(), 1e-15);
 }
 
@@ -75,8 +78,8 @@ TEST_P(KinematicsRoundTrip, FkOfIkReproducesTheTarget) {
         forward_kinematics(arm, s.body_position_m, rotation_from_euler(roll, pitch, s.yaw_rad), s.joints_rad);
     // Closed form: only round-off (a few ulps of metres and radians) separates them.
     ASSERT_LT((back.position_m - e.position_m).norm(), 1e-12) << "case " << c;
-    // theta_o compared through sin(theta_o) = -x_ee . z (asin is ill-conditioned at +-pi/2).
-    ASSERT_NEAR(back.rotation(2, 0), e.rotation(2, 0), 1e-12) << "case " << c;
+    // theta_o compared through sin(theta_o) = z_ee . z (asin is ill-conditioned at +-pi/2).
+    ASSERT_NEAR(back.rotation(2, 2), e.rotation(2, 2), 1e-12) << "case " << c;
     for (int j = 0; j < dof; ++j) {
       ASSERT_GE(s.joints_rad[j], arm.joint_min_rad[static_cast<std::size_t>(j)]);
       ASSERT_LE(s.joints_rad[j], arm.joint_max_rad[static_cast<std::size_t>(j)]);
@@ -103,21 +106,23 @@ TEST(Kinematics, RedundantArmStaysNearestToTheNominalPosture) {
   const ArmParams arm = arm_of(2);
   EndEffectorTarget t;
   t.position_m = Eigen::Vector3d(0.0, 0.0, 1.0);
-  const IkSolution s = inverse_kinematics(arm, t, 0.0, 0.0, joints({0.5, -0.3}));
-  // Sum must be 0 (level tip); nearest point of q1 + q2 = 0 to (0.5, -0.3) is (0.4, -0.4).
-  EXPECT_NEAR(s.joints_rad[0], 0.4, 1e-12);
-  EXPECT_NEAR(s.joints_rad[1], -0.4, 1e-12);
+  const IkSolution s = inverse_kinematics(arm, t, 0.0, 0.0, joints({-1.0, -0.3}));
+  // Level tip forward: q1 + q2 = -pi/2; the nearest point of that line to (-1.0, -0.3)
+  // moves both joints by the same (-pi/2 + 1.3) / 2.
+  const double shift = (-M_PI / 2 + 1.3) / 2;
+  EXPECT_NEAR(s.joints_rad[0], -1.0 + shift, 1e-12);
+  EXPECT_NEAR(s.joints_rad[1], -0.3 + shift, 1e-12);
 }
 
 TEST(Kinematics, ArmCompensatesBodyPitch) {
-  // Underactuated body pitched nose-down by 0.2 rad: a 1-DOF arm must lift by 0.2 rad
-  // to keep the end effector level (theta_o = 0).
+  // Underactuated body pitched nose-down by 0.2 rad: a 1-DOF forward arm must turn
+  // 0.2 rad further (to -pi/2 - 0.2) to keep the end effector level (theta_o = 0).
   const ArmParams arm = arm_of(1);
   EndEffectorTarget t;
   t.position_m = Eigen::Vector3d(1.0, 0.0, 1.0);
-  const IkSolution s = inverse_kinematics(arm, t, 0.0, 0.2, joints({0.0}));
+  const IkSolution s = inverse_kinematics(arm, t, 0.0, 0.2, joints({-M_PI / 2}));
   EXPECT_EQ(s.status, IkStatus::kOk);
-  EXPECT_NEAR(s.joints_rad[0], -0.2, 1e-12);
+  EXPECT_NEAR(s.joints_rad[0], -M_PI / 2 - 0.2, 1e-12);
 }
 
 TEST(Kinematics, JointLimitIsClampedAndReported) {
@@ -126,8 +131,8 @@ TEST(Kinematics, JointLimitIsClampedAndReported) {
   arm.joint_max_rad = {0.3, 0.3};
   EndEffectorTarget t;
   t.position_m = Eigen::Vector3d(0.0, 0.0, 1.0);
-  t.pitch_rad = 1.2;  // needs q1 + q2 = 1.2 > 0.6
-  const IkSolution s = inverse_kinematics(arm, t, 0.0, 0.0, joints({0.0, 0.0}));
+  t.pitch_rad = 0.0;  // level: needs q1 + q2 = +-pi/2, beyond +-0.6
+  const IkSolution s = inverse_kinematics(arm, t, 0.0, 0.0, joints({0.1, 0.1}));
   EXPECT_EQ(s.status, IkStatus::kJointLimit);
   EXPECT_NEAR(s.joints_rad[0], 0.3, 1e-15);
   EXPECT_NEAR(s.joints_rad[1], 0.3, 1e-15);

@@ -13,15 +13,15 @@ AgentConfig make_agent_config(const scenario::Scenario& s, int agent_index) {
   c.formation.agent_count = s.team.agents;
   c.formation.agent_index = agent_index;
   c.formation.grasp_distance_m = s.team.grasp_distance_m;
-  // The arm points at the centroid: end-effector heading = 2 pi i / N relative to the
-  // formation, and the payload's x axis is the formation's.
-  const double ee_heading_rad =
-      2.0 * M_PI * static_cast<double>(agent_index) / static_cast<double>(s.team.agents);
-  c.payload = payload_share_from(s.payload, s.team, -ee_heading_rad);
-  // Elbow-down default posture: the body rides a little above and behind the grasp.
+  // Bodies keep the payload's yaw (the simulator's initial layout), so the payload frame
+  // is not turned in the end-effector frame.
+  c.payload = payload_share_from(s.payload, s.team, 0.0);
+  // Default posture for a level grasp (used when adopt_initial_posture is off): arm
+  // forward, elbow down, so the body rides a little above and behind the grasp point.
   const int n = c.manipulator.arm.dof;
+  c.nominal_joints_rad[0] = -M_PI / 2.0;
   if (n >= 2) {
-    c.nominal_joints_rad[0] = 0.5;
+    c.nominal_joints_rad[0] += 0.5;
     c.nominal_joints_rad[static_cast<std::size_t>(n - 1)] = -0.5;
   }
   return c;
@@ -36,13 +36,20 @@ AgentCore::AgentCore(const AgentConfig& config)
   const int n = config_.manipulator.arm.dof;
   nominal_joints_rad_.resize(n);
   for (int j = 0; j < n; ++j) nominal_joints_rad_[j] = config_.nominal_joints_rad[static_cast<std::size_t>(j)];
+  ee_pitch_rad_ = config_.ee_pitch_rad;
+  yaw_offset_rad_ = config_.body_yaw_offset_rad;
 }
 
 void AgentCore::reset(const ControlState& state) {
   const ArmParams& arm = config_.manipulator.arm;
-  if (config_.adopt_initial_posture && arm.dof > 0) nominal_joints_rad_ = state.joints_rad.head(arm.dof);
   const EndEffectorPose ee =
       forward_kinematics(arm, state.position_m, state.rotation, state.joints_rad.head(arm.dof));
+  if (config_.adopt_initial_posture) {
+    if (arm.dof > 0) nominal_joints_rad_ = state.joints_rad.head(arm.dof);
+    ee_pitch_rad_ = ee.pitch_rad;
+    reset_yaw_rad_ = euler_from_rotation(state.rotation).z();
+    yaw_offset_pending_ = true;
+  }
   formation_.reset(ee.position_m);
   attitude_for_ik_ = state.rotation;
   started_ = true;
@@ -82,12 +89,20 @@ ActuatorCommand AgentCore::step(const AgentInput& in, double dt_s) {
 
   // 2. End-effector target (28) and IK; the arm's plane turns to the centroid, roll and
   //    pitch are the attitude the thrust direction asked for in the previous cycle.
-  const Eigen::Vector3d to_centroid = -formation_.offset_m(config_.formation.agent_index,
-                                                           in.setpoint.payload_yaw_rad);
   EndEffectorTarget ee;
   ee.position_m = target.target_m;
-  ee.pitch_rad = config_.ee_pitch_rad;
-  ee.yaw_rad = std::atan2(to_centroid.y(), to_centroid.x());
+  ee.pitch_rad = ee_pitch_rad_;
+  if (yaw_offset_pending_) {
+    yaw_offset_rad_ = wrap_pi(reset_yaw_rad_ - in.setpoint.payload_yaw_rad);
+    yaw_offset_pending_ = false;
+  }
+  if (config_.face_centroid) {
+    const Eigen::Vector3d to_centroid = -formation_.offset_m(config_.formation.agent_index,
+                                                             in.setpoint.payload_yaw_rad);
+    ee.yaw_rad = std::atan2(to_centroid.y(), to_centroid.x());
+  } else {
+    ee.yaw_rad = wrap_pi(in.setpoint.payload_yaw_rad + yaw_offset_rad_);
+  }
   const Eigen::Vector3d tilt = euler_from_rotation(attitude_for_ik_);
   const IkSolution ik = inverse_kinematics(arm, ee, tilt.x(), tilt.y(), nominal_joints_rad_);
 

@@ -55,8 +55,13 @@ void TrackingController::update(const ControlState& s, const ControlReference& r
   }
   const VectorQ bias = terms_.C * qd + terms_.G;
 
-  // Force vector the thrust must supply (attitude acceleration not yet known: zero).
-  Eigen::Vector3d force = (terms_.D.topRows<3>() * qdd + bias.head<3>());
+  // Force vector whose direction the thrust must take. Only the translational block and
+  // the bias enter: the body cannot push sideways, and feeding the arm's reaction
+  // (D_p,joints q''_joints) into the tilt closes a loop through the relative joint angles
+  // (tilt -> joint error -> joint acceleration -> lateral force -> tilt) that the rotor
+  // lag makes unstable on a light quadrotor. The full row still sets the thrust magnitude.
+  Eigen::Vector3d force =
+      terms_.D.topLeftCorner<3, 3>() * qdd.segment<3>(kPosIdx) + bias.head<3>();
   const double min_up_n = 0.1 * terms_.G[2];  // keep the thrust pointing up
   if (force.z() < min_up_n) force.z() = min_up_n;
   const double horiz = force.head<2>().norm();

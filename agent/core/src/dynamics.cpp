@@ -42,7 +42,7 @@ DynamicsModel::DynamicsModel(const ManipulatorParams& params, const PayloadShare
   for (int j = 0; j < params_.arm.dof; ++j) {
     Part link;
     link.link = j;
-    link.point_m = Eigen::Vector3d(0.5 * params_.arm.link_length_m[static_cast<std::size_t>(j)], 0.0, 0.0);
+    link.point_m = Eigen::Vector3d(0.0, 0.0, -0.5 * params_.arm.link_length_m[static_cast<std::size_t>(j)]);
     link.mass_kg = params_.arm.link_mass_kg[static_cast<std::size_t>(j)];
     parts_[static_cast<std::size_t>(part_count_++)] = link;
   }
@@ -50,7 +50,7 @@ DynamicsModel::DynamicsModel(const ManipulatorParams& params, const PayloadShare
     const int last = params_.arm.dof - 1;
     Part load;
     load.link = last;
-    load.point_m = Eigen::Vector3d(params_.arm.link_length_m[static_cast<std::size_t>(last)], 0.0, 0.0) +
+    load.point_m = Eigen::Vector3d(0.0, 0.0, -params_.arm.link_length_m[static_cast<std::size_t>(last)]) +
                    payload_.com_in_ee_m;
     load.mass_kg = payload_.mass_kg;
     load.inertia_kgm2 = payload_.inertia_kgm2;
@@ -163,7 +163,7 @@ void DynamicsModel::end_effector_jacobian(const VectorQ& q, Jacobian6& j) const 
   tip.link = params_.arm.dof - 1;
   if (tip.link >= 0)
     tip.point_m =
-        Eigen::Vector3d(params_.arm.link_length_m[static_cast<std::size_t>(tip.link)], 0.0, 0.0);
+        Eigen::Vector3d(0.0, 0.0, -params_.arm.link_length_m[static_cast<std::size_t>(tip.link)]);
   PartJacobians pj;
   part_jacobians(tip, k, pj);
   j.resize(6, n);

@@ -23,7 +23,7 @@ Formation::Formation(const FormationParams& params) : params_(params) {
 }
 
 Eigen::Vector3d Formation::offset_m(int agent_index, double formation_yaw_rad) const {
-  const double a = M_PI + 2.0 * M_PI * static_cast<double>(agent_index) /
+  const double a = 2.0 * M_PI * static_cast<double>(agent_index) /
                               static_cast<double>(params_.agent_count) +
                    formation_yaw_rad;
   return {radius_m_ * std::cos(a), radius_m_ * std::sin(a), 0.0};

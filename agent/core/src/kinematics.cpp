@@ -18,7 +18,7 @@ ArmChain arm_chain(const ArmParams& arm, const VectorJ& joints_rad) {
     phi += joints_rad[j];
     c.phi_rad[i] = phi;
     c.origin_m[i + 1] =
-        c.origin_m[i] + arm.link_length_m[i] * Eigen::Vector3d(std::cos(phi), 0.0, -std::sin(phi));
+        c.origin_m[i] + arm.link_length_m[i] * Eigen::Vector3d(-std::sin(phi), 0.0, -std::cos(phi));
   }
   return c;
 }
@@ -31,7 +31,7 @@ EndEffectorPose forward_kinematics(const ArmParams& arm, const Eigen::Vector3d& 
   EndEffectorPose e;
   e.position_m = body_position_m + body_rotation * c.origin_m[static_cast<std::size_t>(arm.dof)];
   e.rotation = body_rotation * rot_y(phi);
-  const double down = -e.rotation(2, 0);  // -(x axis . world z)
+  const double down = e.rotation(2, 2);  // -(approach axis . world z), approach = -z_ee
   e.pitch_rad = std::asin(std::clamp(down, -1.0, 1.0));
   return e;
 }
@@ -78,9 +78,9 @@ IkSolution inverse_kinematics(const ArmParams& arm, const EndEffectorTarget& tar
   const Eigen::Matrix3d r_body = rotation_from_euler(roll_rad, pitch_rad, target.yaw_rad);
 
   if (arm.dof > 0) {
-    // sin(theta_o) = -e_z . (R_b rot_y(phi) e_x) = A cos(phi) + B sin(phi).
-    const double a = std::sin(pitch_rad);
-    const double b = std::cos(pitch_rad) * std::cos(roll_rad);
+    // sin(theta_o) = -e_z . (R_b rot_y(phi) [0, 0, -1]) = A cos(phi) + B sin(phi).
+    const double a = std::cos(pitch_rad) * std::cos(roll_rad);
+    const double b = -std::sin(pitch_rad);
     const double amplitude = std::hypot(a, b);
     const double nominal_sum = nominal_joints_rad.head(arm.dof).sum();
     double phi = nominal_sum;
@@ -90,7 +90,12 @@ IkSolution inverse_kinematics(const ArmParams& arm, const EndEffectorTarget& tar
     } else {
       double ratio = std::sin(target.pitch_rad) / amplitude;
       if (std::fabs(ratio) > 1.0) {
-        s.status = IkStatus::kOrientationUnreachable;
+        // A tilted arm plane cannot bring the tip that far from the horizon; take the
+        // nearest and report it when it is more than a small angle short.
+        constexpr double kShortfallTolRad = 0.02;
+        const double shortfall = std::asin(std::fmin(1.0, std::fabs(std::sin(target.pitch_rad)))) -
+                                 std::asin(std::fmin(1.0, amplitude));
+        if (shortfall > kShortfallTolRad) s.status = IkStatus::kOrientationUnreachable;
         ratio = std::clamp(ratio, -1.0, 1.0);
       }
       const double delta = std::atan2(b, a);

@@ -23,8 +23,15 @@ struct AgentConfig {
   FormationParams formation;
   ControlGains gains;
   std::array<double, kMaxArmDof> nominal_joints_rad{};  // [rad] preferred arm posture for the IK
-  bool adopt_initial_posture{true};  // reset() takes the measured joints as the nominal posture
-  double ee_pitch_rad{0.0};          // [rad] theta_o of (28); 0 while carrying (cos = 1)
+  double ee_pitch_rad{0.0};  // [rad] theta_o of (28); 0: level (cos = 1), pi/2: hanging
+  // Body yaw: payload yaw + body_yaw_offset_rad, or (face_centroid) the arm's plane
+  // turned towards the centroid.
+  bool face_centroid{false};
+  double body_yaw_offset_rad{0.0};  // [rad]
+  // reset() takes the measured joints as the nominal posture, the measured theta_o as
+  // ee_pitch_rad and the measured yaw (less the first setpoint's payload yaw) as the
+  // yaw offset, so that the agent holds whatever grasp it starts in.
+  bool adopt_initial_posture{true};
 };
 
 // Config for agent `agent_index` (0 .. N-1) of a scenario, with the default gains.
@@ -98,6 +105,10 @@ class AgentCore {
   Mixer mixer_;
   VectorJ nominal_joints_rad_;
   Eigen::Matrix3d attitude_for_ik_{Eigen::Matrix3d::Identity()};
+  double ee_pitch_rad_{0.0};
+  double yaw_offset_rad_{0.0};
+  double reset_yaw_rad_{0.0};
+  bool yaw_offset_pending_{false};
   ControlOutput control_;
   ActuatorCommand last_;
   bool started_{false};

@@ -4,7 +4,8 @@
 //   J_i = k_d sum_{k != i} (|x_i - x_k|^2 - d_ik^2)^2 + k_c/2 |x_i - o_i - x_c^f|^2
 // where x_k are the peers' latest published targets, d_ik the grasp distances of the
 // formation shape and o_i agent i's offset about the common centroid (regular polygon
-// of side grasp_distance; N = 2 is a bar). The offset term generalises the paper's
+// of side grasp_distance; vertex k at angle 2 pi k / N from the formation's x axis, as
+// in the simulator; N = 2 is a bar, agent 0 at +x). The offset term generalises the paper's
 // pairwise midpoint to N > 2 and fixes the formation's heading to the payload yaw.
 // The target moves with the centroid setpoint velocity (feed-forward) plus the
 // descent direction, and that correction is capped at max_correction_mps, so

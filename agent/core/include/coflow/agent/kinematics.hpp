@@ -6,7 +6,8 @@
 // the IK takes them as given and solves for what it may choose: the body position, the
 // yaw and the arm joints. The end-effector target is [x, y, z, theta_o] (the paper's
 // [x, y, z, cos(theta_o)]; theta_o itself is taken so that its sign is not lost):
-// theta_o is the end-effector's pitch below the horizon (0: level, pi/2: pointing down).
+// theta_o is the pitch of the end-effector's approach axis (the last link's direction)
+// below the horizon (0: level, pi/2: pointing down, which is the arm hanging).
 
 #include <array>
 
@@ -27,7 +28,7 @@ ArmChain arm_chain(const ArmParams& arm, const VectorJ& joints_rad);
 struct EndEffectorPose {
   Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};    // [m; world]
   Eigen::Matrix3d rotation{Eigen::Matrix3d::Identity()};  // end effector -> world
-  double pitch_rad{0.0};  // [rad] theta_o: angle of the end-effector x axis below the horizon
+  double pitch_rad{0.0};  // [rad] theta_o: angle of the approach axis below the horizon
 };
 
 EndEffectorPose forward_kinematics(const ArmParams& arm, const Eigen::Vector3d& body_position_m,
@@ -43,7 +44,7 @@ struct EndEffectorTarget {
 enum class IkStatus {
   kOk = 0,
   kJointLimit,              // the orientation needs more than the joint limits allow: clamped
-  kOrientationUnreachable,  // tilt makes theta_o unreachable (or singular): nearest taken
+  kOrientationUnreachable,  // tilt makes theta_o unreachable by > 0.02 rad: nearest taken
 };
 
 struct IkSolution {

@@ -4,9 +4,13 @@
 // allocates. Conventions (shared with the simulator, see docs/agent.md):
 //  - body frame FLU, origin at the multirotor's centre of mass; the arm's first joint
 //    sits at that origin;
-//  - joint j turns about body y; the arm points along body x when all joints are 0 and a
-//    positive angle turns it down (rot_y(+a) maps x to [cos a, 0, -sin a]);
-//  - link j is a point mass at its midpoint; the end effector is the tip of the last link;
+//  - joint j turns about body y (right-handed); link j points along
+//    rot_y(phi_j) [0, 0, -1] = [-sin phi_j, 0, -cos phi_j] with phi_j = q_1 + ... + q_j:
+//    all joints 0 hangs the arm straight down, phi = -pi/2 points it along body +x
+//    (the simulator's convention, sim/core/agent_model.hpp);
+//  - link j is a point mass at its midpoint; the end effector is the tip of the last link,
+//    its frame is the body frame turned by phi_n about y, its approach axis is -z of
+//    that frame (the link direction);
 //  - rotor k sits at angle a_k in the body xy plane (quad X: 45, 135, 225, 315 deg;
 //    hex: 30, 90, ..., 330 deg), counted counter-clockwise from body x; its spin
 //    direction alternates: spin_k = +1 (counter-clockwise seen from above, reaction

@@ -2,3 +2,4 @@
 # coflow_add_benchmark per component.
 coflow_add_benchmark(NAME bench_mocap SOURCES bench_mocap.cpp LIBS coflow::mocap_core)
 coflow_add_benchmark(NAME bench_planner SOURCES bench_planner.cpp LIBS coflow::planner_core)
+coflow_add_benchmark(NAME bench_agent SOURCES bench_agent.cpp LIBS coflow::agent_core)

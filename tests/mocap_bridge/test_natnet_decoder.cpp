@@ -168,6 +168,15 @@ TEST(NatNetDecoder, ModelDefinitionsOfRaceQuad) {
   EXPECT_EQ(m.marker_sets[1].marker_names[0], "RaceQuad_1");
 }
 
+TEST(NatNetDecoder, ModelDefinitionsWithoutServerInfo) {
+  COFLOW_REQUIRE_NATNET_DATA();
+  NatNetDecoder d;
+  ASSERT_EQ(decode_file(d, "modeldef_packet_v3.bin"), ParseError::kOk);
+  ASSERT_EQ(d.model_definitions().rigid_bodies.size(), 1u);
+  EXPECT_EQ(d.model_definitions().rigid_bodies[0].name, "RaceQuad");
+  EXPECT_EQ(d.model_definitions().marker_sets.size(), 2u);
+}
+
 TEST(NatNetDecoder, EchoResponseCarriesRequestStampAndServerClock) {
   COFLOW_REQUIRE_NATNET_DATA();
   NatNetDecoder req;

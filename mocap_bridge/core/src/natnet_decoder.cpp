@@ -248,8 +248,9 @@ bool read_frame(Ctx& c, NatNetVersion v, NatNetFrame& f, bool strict) {
     if (!c.u32(f.precision_timestamp_s) || !c.u32(f.precision_timestamp_fraction)) return false;
   }
   if (!c.i16(f.params)) return false;
-  // End-of-data tag (int32 0); optional, since some encoders omit it.
-  if (c.r.remaining() >= 4) {
+  // End-of-data tag (int32 0); optional, since some encoders omit it, but 1-3 stray
+  // bytes are a cut tag.
+  if (c.r.remaining() > 0) {
     std::int32_t eod = 0;
     if (!c.i32(eod)) return false;
   }
@@ -534,7 +535,17 @@ ParseError NatNetDecoder::decode(const std::uint8_t* data, std::size_t size) {
       }
       break;
     case MessageId::kModelDef:
-      e = parse_model_definitions(p, n, version_known_ ? version_ : NatNetVersion{3, 0}, model_);
+      if (version_known_) {
+        e = parse_model_definitions(p, n, version_, model_);
+      } else {
+        // Layouts differ by version (marker names from 4.0, sizes from 4.1): take the
+        // first that parses.
+        for (const NatNetVersion v : {NatNetVersion{4, 1}, NatNetVersion{3, 0},
+                                      NatNetVersion{4, 0}}) {
+          e = parse_model_definitions(p, n, v, model_);
+          if (e == ParseError::kOk) break;
+        }
+      }
       break;
     case MessageId::kEchoRequest:
     case MessageId::kEchoResponse:

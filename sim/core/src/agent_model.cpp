@@ -187,9 +187,12 @@ void assemble(const AgentParams& p, const AgentState& s, const AgentKinematics& 
 
 template <int kN>
 void acceleration_impl(const AgentParams& p, const AgentState& s, const AgentKinematics& k,
-                       const AgentLoads& loads, double gravity_mps2, GeneralizedVector& acc) {
+                       const AgentLoads& loads, double gravity_mps2, double step_s,
+                       GeneralizedVector& acc) {
   Terms<kN> t;
   assemble<kN>(p, s, k, loads, gravity_mps2, t);
+  // Linearly implicit joint damping: stable for any servo kd on light links.
+  for (int j = 0; j < kN; ++j) t.m(6 + j, 6 + j) += step_s * loads.joint_damping_nm_s_per_rad[j];
   acc.template head<6 + kN>() = t.m.llt().solve(t.gravity + t.applied - t.bias);
 }
 
@@ -234,9 +237,9 @@ double kinetic_impl(const AgentParams& p, const AgentState& s, const AgentKinema
   }
 
 void compute_acceleration(const AgentParams& p, const AgentState& s, const AgentKinematics& k,
-                          const AgentLoads& loads, double gravity_mps2,
+                          const AgentLoads& loads, double gravity_mps2, double step_s,
                           GeneralizedVector& acceleration) {
-#define COFLOW_SIM_ACC(N) acceleration_impl<N>(p, s, k, loads, gravity_mps2, acceleration)
+#define COFLOW_SIM_ACC(N) acceleration_impl<N>(p, s, k, loads, gravity_mps2, step_s, acceleration)
   COFLOW_SIM_DISPATCH(COFLOW_SIM_ACC)
 #undef COFLOW_SIM_ACC
 }

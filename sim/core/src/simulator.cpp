@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "rotation.hpp"
 
@@ -65,8 +66,14 @@ Simulator::Simulator(const scenario::Scenario& scenario, const SimConfig& config
   evaluate_loads(state_, scratch_);
   grasp_ = scratch_.grasp;
   internal_ = projector_.project(scratch_.payload_rotation, scratch_.on_payload);
+  mocap_.on_step(time_ns_, state_);  // frame 0 is exposed at t = 0
   obstacles_.update(time_ns_, state_.payload.position_m);
   compute_stability_number();
+  if (stability_number_ >= 1.0 && !config.allow_unstable_step)
+    throw std::invalid_argument(
+        "sim: step_s too large for the grasp stiffness/damping and the payload's inertia "
+        "(stability number " + std::to_string(stability_number_) +
+        " >= 1): lower sim.step_s or sim.grasp.*");
 }
 
 std::size_t Simulator::index(int agent_id) const {
@@ -129,25 +136,30 @@ void Simulator::evaluate_loads(const SimState& s, Scratch& w) const {
     l.rotor_torque_nm = torque;
     const ArmCommand& cmd = arm_cmd_[iu];
     l.joint_torque_nm.setZero();
+    l.joint_damping_nm_s_per_rad.setZero();
     for (int j = 0; j < dof; ++j) {
       const double q = a.joint_rad[j];
       const double qd = a.joint_rate_rad_s[j];
       double actuator = 0.0;
+      double damping = arm.joint_viscous_damping_nm_s_per_rad;
       if (cmd.mode == ArmCommandMode::kPosition) {
         actuator = arm.servo_kp_nm_per_rad * (cmd.value[j] - q) - arm.servo_kd_nm_s_per_rad * qd +
                    a.servo_integral_nm[j] + cmd.feedforward_nm[j];
       } else {
         actuator = cmd.value[j];
       }
-      actuator = std::clamp(actuator, -arm.torque_limit_nm, arm.torque_limit_nm);
+      const double limited = std::clamp(actuator, -arm.torque_limit_nm, arm.torque_limit_nm);
+      // The servo's kd acts (and is taken implicitly) only while it is not saturated.
+      if (cmd.mode == ArmCommandMode::kPosition && limited == actuator)
+        damping += arm.servo_kd_nm_s_per_rad;
       double passive = -arm.joint_viscous_damping_nm_s_per_rad * qd;
-      if (q > params_.joint_max_rad[j])
-        passive -= arm.limit_stiffness_nm_per_rad * (q - params_.joint_max_rad[j]) +
-                   arm.limit_damping_nm_s_per_rad * qd;
-      else if (q < params_.joint_min_rad[j])
-        passive -= arm.limit_stiffness_nm_per_rad * (q - params_.joint_min_rad[j]) +
-                   arm.limit_damping_nm_s_per_rad * qd;
-      l.joint_torque_nm[j] = actuator + passive;
+      if (q > params_.joint_max_rad[j] || q < params_.joint_min_rad[j]) {
+        const double edge = q > params_.joint_max_rad[j] ? params_.joint_max_rad[j] : params_.joint_min_rad[j];
+        passive -= arm.limit_stiffness_nm_per_rad * (q - edge) + arm.limit_damping_nm_s_per_rad * qd;
+        damping += arm.limit_damping_nm_s_per_rad;
+      }
+      l.joint_torque_nm[j] = limited + passive;
+      l.joint_damping_nm_s_per_rad[j] = damping;
     }
     l.end_effector.force_n = -w.on_payload[iu].force_n;
     l.end_effector.torque_nm = -w.on_payload[iu].torque_nm;
@@ -185,7 +197,7 @@ AdvanceResult Simulator::step() {
   for (int i = 0; i < n_; ++i) {
     const auto iu = static_cast<std::size_t>(i);
     compute_acceleration(params_, state_.agents[iu], scratch_.kin[iu], scratch_.loads[iu],
-                         config_.gravity_mps2, acc_[iu]);
+                         config_.gravity_mps2, h_, acc_[iu]);
   }
   const Vector6d acc_o = payload_acceleration(state_, scratch_);
 
@@ -390,9 +402,12 @@ void Simulator::compute_stability_number() {
   const Eigen::MatrixXd dc = d_sqrt.asDiagonal() * c * d_sqrt.asDiagonal();
   const double w2 = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(kc).eigenvalues().maxCoeff();
   const double damp = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(dc).eigenvalues().maxCoeff();
-  const double grasp_number = (w2 * h_ * h_ + 2.0 * damp * h_) / 4.0;
-  const double servo_number = servo_rate * h_ / 2.0;  // explicit damping: c h < 2
-  stability_number_ = std::max(grasp_number, servo_number);
+  stability_.grasp_stiffness = w2 * h_ * h_ / 4.0;
+  stability_.grasp_damping = damp * h_ / 2.0;
+  stability_.servo_damping = servo_rate * h_ / 2.0;  // explicit damping: c h < 2
+  stability_.fastest_mode_rad_s = std::sqrt(w2);
+  // The joint damping (servo kd, friction) is implicit in the step: reported, not limiting.
+  stability_number_ = stability_.grasp_stiffness + stability_.grasp_damping;
 }
 
 }  // namespace coflow::sim

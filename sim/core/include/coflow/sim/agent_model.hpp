@@ -72,6 +72,9 @@ struct AgentLoads {
   Eigen::Vector3d rotor_force_n{Eigen::Vector3d::Zero()};   // [N; body] total rotor force
   Eigen::Vector3d rotor_torque_nm{Eigen::Vector3d::Zero()}; // [N m; body] total rotor torque
   JointVector joint_torque_nm{JointVector::Zero()};         // [N m] actuator + friction + end stops
+  // Velocity-proportional part of joint_torque_nm, -d_j qdot_j [N m s/rad], which the
+  // step treats linearly implicitly: (M + h diag(d)) udot = g + Q - b (already in Q).
+  JointVector joint_damping_nm_s_per_rad{JointVector::Zero()};
   Wrench end_effector;                                       // grasp wrench on the end-effector [world]
 };
 
@@ -90,9 +93,10 @@ AgentDynamicsTerms compute_dynamics_terms(const AgentParams& p, const AgentState
                                           const AgentKinematics& k, const AgentLoads& loads,
                                           double gravity_mps2);
 
-// Hot path: only udot (first 6 + arm_dof entries of `acceleration`).
+// Hot path: only udot (first 6 + arm_dof entries of `acceleration`) for a step of
+// step_s with the joint damping taken implicitly (step_s = 0: the continuous udot).
 void compute_acceleration(const AgentParams& p, const AgentState& s, const AgentKinematics& k,
-                          const AgentLoads& loads, double gravity_mps2,
+                          const AgentLoads& loads, double gravity_mps2, double step_s,
                           GeneralizedVector& acceleration);
 
 // Kinetic energy 1/2 u^T M u [J] and linear / angular momentum (about the world origin).

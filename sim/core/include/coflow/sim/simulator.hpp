@@ -96,6 +96,13 @@ class Simulator {
   // state: ((w h)^2 + 2 c h) / 4, with w^2 and c the largest eigenvalues of K C and D C
   // (C: compliance of the grasp points). Symplectic Euler needs it below 1.
   double stability_number() const { return stability_number_; }
+  struct StabilityBreakdown {
+    double grasp_stiffness{0.0};   // (w_max h)^2 / 4
+    double grasp_damping{0.0};     // c_max h / 2
+    double servo_damping{0.0};     // (kd + friction) max(M^-1)_qq h / 2, if it were explicit
+    double fastest_mode_rad_s{0.0};  // w_max of the grasp springs
+  };
+  const StabilityBreakdown& stability_breakdown() const { return stability_; }
 
  private:
   struct Scratch {
@@ -139,6 +146,7 @@ class Simulator {
   std::uint64_t steps_{0};
   bool diverged_{false};
   double stability_number_{0.0};
+  StabilityBreakdown stability_;
 };
 
 }  // namespace coflow::sim

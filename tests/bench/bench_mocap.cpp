@@ -2,6 +2,8 @@
 // Also the parse alone, and the pose pipeline alone, to see where the time goes.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <vector>
 
 #include "coflow/mocap/mocap_frame.hpp"
@@ -63,6 +65,35 @@ void BM_DecodeAndConvert10Bodies(benchmark::State& state) {
   state.SetLabel(std::to_string(pkt.size()) + " B packet");
 }
 BENCHMARK(BM_DecodeAndConvert10Bodies)->Args({3, 0})->Args({4, 1});
+
+// Per-frame wall time of decode + convert, each timed on its own (steady clock, which adds
+// ~20-50 ns), reporting the worst and the 99th percentile over the run.
+void BM_DecodeAndConvert10BodiesWorstCase(benchmark::State& state) {
+  const auto pkt = ten_body_packet({4, 1});
+  NatNetDecoder dec;
+  dec.set_version({4, 1});
+  dec.set_clock_frequency(3312787);
+  PosePipeline pipe({UpAxis::kY, 1.0}, ten_agents());
+  MocapFrame mf;
+  PoseArray poses;
+  std::vector<double> ns;
+  ns.reserve(1 << 20);
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    dec.decode(pkt.data(), pkt.size());
+    to_mocap_frame(dec.frame(), dec.clock_frequency_hz(), 0, nullptr, mf);
+    benchmark::DoNotOptimize(pipe.process(mf, poses));
+    const auto t1 = std::chrono::steady_clock::now();
+    if (ns.size() < ns.capacity()) ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+  }
+  if (!ns.empty()) {
+    std::sort(ns.begin(), ns.end());
+    state.counters["max_ns"] = ns.back();
+    state.counters["p99_ns"] = ns[ns.size() * 99 / 100];
+    state.counters["p50_ns"] = ns[ns.size() / 2];
+  }
+}
+BENCHMARK(BM_DecodeAndConvert10BodiesWorstCase);
 
 void BM_DecodeOnly10Bodies(benchmark::State& state) {
   const auto pkt = ten_body_packet({3, 0});

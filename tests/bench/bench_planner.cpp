@@ -61,12 +61,15 @@ void BM_VccReplan(benchmark::State& state) {
   for (int k = 0; k < 600; ++k) base.step(0.01);  // at cruise speed
   const Eigen::Vector2d ahead = base.desired_position_m() + Eigen::Vector2d(2.3, 0.1);
   int shifted = 0;
+  int candidates = 0;
   for (auto _ : state) {
     Planner p = base;
     benchmark::DoNotOptimize(p.add_obstacle(1, ahead, 1.3));
     shifted = p.streamline_changes();
+    candidates = p.last_decision().candidates;
   }
   state.counters["shifted"] = shifted;
+  state.counters["rollouts"] = candidates;
   state.counters["obstacles"] = n;
 }
 BENCHMARK(BM_VccReplan)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond);

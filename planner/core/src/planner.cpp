@@ -173,6 +173,7 @@ bool Planner::add_obstacle(int id, const Eigen::Vector2d& center_m, double infla
   }
   ++replans_;
   const VccDecision d = vcc_search(field_.size() - 1);
+  last_decision_ = d;
   if (!d.feasible) {
     fail(FailureReason::kNoFeasibleStreamline, id);
     return true;

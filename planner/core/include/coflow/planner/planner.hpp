@@ -98,6 +98,7 @@ class Planner {
   int failure_obstacle_id() const { return failure_id_; }
   int replans() const { return replans_; }            // VCC searches run
   int streamline_changes() const { return shifts_; }  // of which moved the streamline
+  const VccDecision& last_decision() const { return last_decision_; }  // of the last replan
   const FlowField& field() const { return field_; }
   const PlannerConfig& config() const { return config_; }
   double arrival_distance_m() const { return arrival_distance_m_; }
@@ -139,6 +140,7 @@ class Planner {
   int failure_id_{-1};
   int replans_{0};
   int shifts_{0};
+  VccDecision last_decision_{};
 };
 
 }  // namespace coflow::planner

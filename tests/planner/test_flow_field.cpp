@@ -134,7 +134,6 @@ TEST(FlowFieldCircleTheorem, GivenGoalCloseBehindObstacleThenCircleStaysAStreaml
   EXPECT_LT(worst_inflow_doublet, -0.1);  // the paper's superposition does leak
 }
 
-
 TEST(FlowFieldOrbits, GivenObstacleOrientedDoubletsThenEveryStreamlineReachesTheGoal) {
   // A gradient-like field: phi grows along every path, no path winds round an obstacle.
   for (ObstacleModel model : kModels) {

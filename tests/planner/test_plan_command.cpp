@@ -66,8 +66,8 @@ class PlanCommand : public ::testing::Test {
     const std::string path = write(text);
     const auto [rc, err] = run(path);
     EXPECT_EQ(rc, 2) << err;
-    EXPECT_NE(err.find(path), std::string::npos) << err;  // names the file ...
-    EXPECT_NE(err.find(key), std::string::npos) << err;   // ... and the key
+    EXPECT_NE(err.find(path), std::string::npos) << err;            // names the file ...
+    EXPECT_NE(err.find(key), std::string::npos) << err;             // ... and the key
     EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;  // one line
   }
   fs::path dir_;
@@ -78,7 +78,8 @@ TEST_F(PlanCommand, GivenContractScenarioThenWritesCsvAndSummaryAndReturns0) {
   fs::create_directories(out);
   std::ofstream(out / "centroid.csv") << "stale\n";  // an earlier run's file is replaced
   ::testing::internal::CaptureStderr();
-  const int rc = run_plan_command(write(kContractScenario), out.string(), PlanCommandOptions{false});
+  const int rc =
+      run_plan_command(write(kContractScenario), out.string(), PlanCommandOptions{false});
   const std::string err = ::testing::internal::GetCapturedStderr();
   ASSERT_EQ(rc, 0) << err;
   std::ifstream csv(out / "centroid.csv");
@@ -90,9 +91,9 @@ TEST_F(PlanCommand, GivenContractScenarioThenWritesCsvAndSummaryAndReturns0) {
   EXPECT_GT(rows, 100);
   std::ifstream js(out / "summary.json");
   const nlohmann::json j = nlohmann::json::parse(js);
-  for (const char* key : {"reached", "arrival_time_s", "final_distance_m", "final_speed_mps",
-                          "max_speed_mps", "max_kappa", "min_clearance_m", "replans",
-                          "compute_time_ms"})
+  for (const char* key :
+       {"reached", "arrival_time_s", "final_distance_m", "final_speed_mps", "max_speed_mps",
+        "max_kappa", "min_clearance_m", "replans", "compute_time_ms"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_TRUE(j["reached"].get<bool>());
   EXPECT_LE(j["max_speed_mps"].get<double>(), 0.8 * (1.0 + 1e-9));
@@ -156,7 +157,8 @@ TEST_F(PlanCommand, GivenUnknownOrBadPlannerKeyThenReturns2) {
 TEST_F(PlanCommand, GivenPlannerSectionThenItsKeysAreUsed) {
   const PlannerConfig c = load_planner_config(config::Node::load_string(
       "planner:\n  dt: 0.02\n  filter_window: 0.4\n  filter_alpha: 0.3\n  c_s: 1.5\n"
-      "  obstacle_model: paper_doublet\n  max_time: 50\n", "inline"));
+      "  obstacle_model: paper_doublet\n  max_time: 50\n",
+      "inline"));
   EXPECT_EQ(c.dt_s, 0.02);
   EXPECT_EQ(c.filter_window_s, 0.4);
   EXPECT_EQ(c.filter_alpha_s, 0.3);

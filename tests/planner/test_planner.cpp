@@ -146,10 +146,12 @@ TEST(Planner, GivenSameMissionWhenSteppedOnlineThenPathEqualsOffline) {
   std::size_t k = 0;
   for (; k < offline.rows.size(); ++k) {
     for (std::size_t i = 0; i < world.size(); ++i) {
-      const double gap = (online.desired_position_m() - world[i].center_m).norm() - world[i].radius_m;
+      const double gap =
+          (online.desired_position_m() - world[i].center_m).norm() - world[i].radius_m;
       if (!reported[i] && gap <= s.sensing_range_m) {
         reported[i] = true;
-        EXPECT_TRUE(online.add_obstacle(world[i].id, world[i].center_m, world[i].inflated_radius_m));
+        EXPECT_TRUE(
+            online.add_obstacle(world[i].id, world[i].center_m, world[i].inflated_radius_m));
       }
     }
     const Setpoint sp = online.step(c.dt_s);

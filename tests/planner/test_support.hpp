@@ -44,9 +44,11 @@ inline scenario::Scenario random_scenario(std::mt19937_64& rng, double gap_m = 1
     o.radius_m = 0.1 + 0.3 * u(rng);
     o.center_m = s.start_m + dir * (length * u(rng)) + normal * (2.0 * u(rng) - 1.0) * 1.5;
     const double r = scenario::inflated_radius_m(s, o);
-    bool ok = (o.center_m - s.start_m).norm() - r > gap_m && (o.center_m - s.goal_m).norm() - r > gap_m;
+    bool ok =
+        (o.center_m - s.start_m).norm() - r > gap_m && (o.center_m - s.goal_m).norm() - r > gap_m;
     for (const scenario::Obstacle& other : s.obstacles)
-      ok = ok && (o.center_m - other.center_m).norm() - r - scenario::inflated_radius_m(s, other) > gap_m;
+      ok = ok &&
+           (o.center_m - other.center_m).norm() - r - scenario::inflated_radius_m(s, other) > gap_m;
     if (ok) s.obstacles.push_back(o);
   }
   return s;

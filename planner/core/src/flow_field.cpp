@@ -154,7 +154,8 @@ Eigen::Vector2d FlowField::direction(const Eigen::Vector2d& p_m) const {
   if (!(dist > 0.0)) return Eigen::Vector2d::Zero();
   cd w1;
   cd w2;
-  if (!obstacle_terms<false>(obstacles_, count_, model_, p_m, w1, w2)) return Eigen::Vector2d::Zero();
+  if (!obstacle_terms<false>(obstacles_, count_, model_, p_m, w1, w2))
+    return Eigen::Vector2d::Zero();
   const Eigen::Vector2d v_obs = velocity_of(w1);
   double sigma = 1.0;
   Eigen::Vector2d unused;
@@ -173,7 +174,8 @@ double FlowField::potential(const Eigen::Vector2d& p_m) const {
       const cd zi = z - cd(o.image_m.x(), o.image_m.y());
       phi += std::log(std::abs(z)) - std::log(std::abs(zi));
     } else {
-      phi += ((o.radius_m * o.radius_m) * cd(o.stream_dir.x(), o.stream_dir.y()) * inverse(z)).real();
+      phi +=
+          ((o.radius_m * o.radius_m) * cd(o.stream_dir.x(), o.stream_dir.y()) * inverse(z)).real();
     }
   }
   return phi;

@@ -28,13 +28,15 @@ PlanResult plan_offline(const PlannerConfig& config, const std::vector<WorldObst
   r.raw_min_clearance_m = std::numeric_limits<double>::infinity();
   const auto clearance = [&world](const Eigen::Vector2d& p) {
     double c = std::numeric_limits<double>::infinity();
-    for (const WorldObstacle& o : world) c = std::min(c, (p - o.center_m).norm() - o.inflated_radius_m);
+    for (const WorldObstacle& o : world)
+      c = std::min(c, (p - o.center_m).norm() - o.inflated_radius_m);
     return c;
   };
   bool arrived = false;
   for (std::size_t k = 0; k <= steps; ++k) {
     sense_obstacles(planner, world, sensing_range_m);
-    r.raw_min_clearance_m = std::min(r.raw_min_clearance_m, clearance(planner.desired_position_m()));
+    r.raw_min_clearance_m =
+        std::min(r.raw_min_clearance_m, clearance(planner.desired_position_m()));
     const Setpoint sp = planner.step(config.dt_s);
     r.rows.push_back({sp.t_s, sp.position_m.x(), sp.position_m.y(), sp.velocity_mps.x(),
                       sp.velocity_mps.y(), sp.kappa_per_m});

@@ -30,24 +30,34 @@ double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
 
 const char* to_string(Status s) {
   switch (s) {
-    case Status::kStarting: return "starting";
-    case Status::kCruising: return "cruising";
-    case Status::kArriving: return "arriving";
-    case Status::kArrived: return "arrived";
-    case Status::kFailed: return "failed";
+    case Status::kStarting:
+      return "starting";
+    case Status::kCruising:
+      return "cruising";
+    case Status::kArriving:
+      return "arriving";
+    case Status::kArrived:
+      return "arrived";
+    case Status::kFailed:
+      return "failed";
   }
   return "unknown";
 }
 
 const char* to_string(FailureReason r) {
   switch (r) {
-    case FailureReason::kNone: return "none";
+    case FailureReason::kNone:
+      return "none";
     case FailureReason::kNoFeasibleStreamline:
       return "no streamline within kappa_max and clearance up to vcc_max_offset";
-    case FailureReason::kStalled: return "stalled at a stagnation point (goal unreachable)";
-    case FailureReason::kEnteredObstacle: return "desired centroid inside an inflated obstacle";
-    case FailureReason::kTooManyObstacles: return "more known obstacles than kMaxObstacles";
-    case FailureReason::kBadConfig: return "planner configuration out of range";
+    case FailureReason::kStalled:
+      return "stalled at a stagnation point (goal unreachable)";
+    case FailureReason::kEnteredObstacle:
+      return "desired centroid inside an inflated obstacle";
+    case FailureReason::kTooManyObstacles:
+      return "more known obstacles than kMaxObstacles";
+    case FailureReason::kBadConfig:
+      return "planner configuration out of range";
   }
   return "unknown";
 }
@@ -121,7 +131,6 @@ StreamlineTrace trace_streamline(const FlowField& field, const Eigen::Vector2d& 
 Planner::Planner(const PlannerConfig& config)
     : config_(config), field_(config.goal_m, config.obstacle_model, config.goal_fade_radius_m) {
   q_ = p_ = config_.start_m;
-  flow_speed_cap_mps_ = config_.v_max_mps;
   if (validate_config(config_) != nullptr) {
     failure_ = FailureReason::kBadConfig;
     status_ = Status::kFailed;
@@ -130,10 +139,12 @@ Planner::Planner(const PlannerConfig& config)
     last_.status = status_;
     return;
   }
-  const int window = std::max(1, static_cast<int>(std::lround(config_.filter_window_s / config_.dt_s)));
+  const int window =
+      std::max(1, static_cast<int>(std::lround(config_.filter_window_s / config_.dt_s)));
   filter_.reset(q_, window, config_.filter_alpha_s);
-  arrival_distance_m_ = planner::arrival_distance_m(config_.v_max_mps, config_.max_accel_mps2,
-                                           config_.max_jerk_mps3, config_.goal_activation_radius_m);
+  arrival_distance_m_ =
+      planner::arrival_distance_m(config_.v_max_mps, config_.max_accel_mps2, config_.max_jerk_mps3,
+                                  config_.goal_activation_radius_m);
   last_.position_m = q_;
 }
 
@@ -152,7 +163,7 @@ Eigen::Vector2d Planner::flow_velocity(const Eigen::Vector2d& p) const {
   const double from_start = (p - config_.start_m).norm();
   if (from_start < config_.start_activation_radius_m)
     speed *= h_s(from_start / config_.start_activation_radius_m, config_.epsilon);
-  speed = std::min(speed, flow_speed_cap_mps_);  // (22)
+  speed = std::min(speed, config_.v_max_mps);  // (22); blends are held to v_max per step
   const double to_goal = (p - config_.goal_m).norm();
   if (to_goal < arrival_distance_m_)
     speed = std::min(speed, config_.v_max_mps * arrival_profile(to_goal / arrival_distance_m_));
@@ -198,8 +209,8 @@ VccDecision Planner::vcc_search(std::size_t index) const {
   const KnownObstacle& ob = field_.obstacle(index);
   const Eigen::Vector2d to_ob = ob.center_m - p_;
   const double dist = to_ob.norm();
-  const Eigen::Vector2d normal = dist > 0.0 ? Eigen::Vector2d(-to_ob.y() / dist, to_ob.x() / dist)
-                                            : Eigen::Vector2d(0.0, 1.0);
+  const Eigen::Vector2d normal =
+      dist > 0.0 ? Eigen::Vector2d(-to_ob.y() / dist, to_ob.x() / dist) : Eigen::Vector2d(0.0, 1.0);
   // PlaneCheck(x_in, x_k, x_f): which side of the line from the obstacle to the goal the
   // robot is on; the streamline passes the obstacle on that side, so shift further that
   // way. On the line itself (head-on, erratum 6) the streamline ends on the front
@@ -313,7 +324,9 @@ Planner::Verdict Planner::verify(VccDecision& d, std::size_t index) const {
   scratch.apply(d);
   const KnownObstacle& ob = field_.obstacle(index);
   const double dt = config_.dt_s;
-  const int settle = static_cast<int>(std::ceil((config_.filter_window_s + 3.0 * config_.filter_alpha_s) / dt)) + 1;
+  const int settle =
+      static_cast<int>(std::ceil((config_.filter_window_s + 3.0 * config_.filter_alpha_s) / dt)) +
+      1;
   const int max_steps = static_cast<int>(std::ceil(120.0 / dt));
   double max_kappa = 0.0;
   double min_clear = std::numeric_limits<double>::infinity();
@@ -342,8 +355,8 @@ Planner::Verdict Planner::verify(VccDecision& d, std::size_t index) const {
       verdict = Verdict::kClearance;
       break;
     }
-    if (passed_at < 0 && ((scratch.q_ - ob.center_m).dot(ob.stream_dir) > 2.0 * ob.radius_m ||
-                          scratch.raw_arrived_))
+    if (passed_at < 0 &&
+        ((scratch.q_ - ob.center_m).dot(ob.stream_dir) > 2.0 * ob.radius_m || scratch.raw_arrived_))
       passed_at = k;
     if (passed_at >= 0 && k - passed_at >= settle) break;
     if (scratch.status_ == Status::kArrived) break;
@@ -401,8 +414,9 @@ void Planner::advance_raw(double dt_s) {
       // that the raw path ends at rest on the goal without a late sideways creep.
       const double to_goal = (p_ - config_.goal_m).norm();
       if (!raw_arrived_ && to_goal < arrival_distance_m_)
-        dsigma = (arrives && lambda == 1.0) ? std::max(dsigma, 1.0 - transition_sigma_)
-                                            : std::max(dsigma, (1.0 - transition_sigma_) * ds / to_goal);
+        dsigma = (arrives && lambda == 1.0)
+                     ? std::max(dsigma, 1.0 - transition_sigma_)
+                     : std::max(dsigma, (1.0 - transition_sigma_) * ds / to_goal);
       sigma = transition_sigma_ + dsigma;
       q_next = blend_point(pl, sigma);
       const double len = (q_next - q_).norm();
@@ -446,7 +460,8 @@ Setpoint Planner::step(double dt_s) {
   sp.acceleration_mps2 = (sp.velocity_mps - velocity_prev_mps_) / dt_s;
   velocity_prev_mps_ = sp.velocity_mps;
   const double speed = sp.velocity_mps.norm();
-  sp.kappa_per_m = speed > 1e-9 ? cross(sp.velocity_mps, sp.acceleration_mps2) / (speed * speed * speed) : 0.0;
+  sp.kappa_per_m =
+      speed > 1e-9 ? cross(sp.velocity_mps, sp.acceleration_mps2) / (speed * speed * speed) : 0.0;
 
   if (status_ != Status::kFailed && status_ != Status::kArrived) {
     const bool settled = raw_arrived_ && !(transition_L_m_ > 0.0) &&

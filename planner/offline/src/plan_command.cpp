@@ -81,8 +81,8 @@ std::string plot_script() {
   const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof(buf) - 1);
   if (n > 0) {
     buf[n] = '\0';
-    const fs::path rel = fs::path(buf).parent_path() / ".." / "share" / "coflow" / "tools" /
-                         "plot_plan.py";
+    const fs::path rel =
+        fs::path(buf).parent_path() / ".." / "share" / "coflow" / "tools" / "plot_plan.py";
     if (fs::exists(rel, ec)) return rel.string();
   }
   if (fs::exists(COFLOW_PLOT_PLAN_INSTALLED, ec)) return COFLOW_PLOT_PLAN_INSTALLED;
@@ -155,8 +155,8 @@ int run_plan_command(const std::string& scenario_path, const std::string& out_di
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir, ec)) {
-    std::cerr << "coflow: " << out_dir << ": cannot create the output directory: "
-              << ec.message() << '\n';
+    std::cerr << "coflow: " << out_dir << ": cannot create the output directory: " << ec.message()
+              << '\n';
     return 2;
   }
 

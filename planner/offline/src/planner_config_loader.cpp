@@ -6,13 +6,30 @@
 namespace coflow::planner {
 
 namespace {
-const std::vector<std::string> kKeys = {
-    "dt",           "c_s",          "start_activation_radius", "epsilon",
-    "obstacle_model", "goal_fade_radius", "goal_activation_radius", "max_accel",
-    "max_jerk",     "arrival_tolerance", "arrival_speed_tolerance", "filter_window",
-    "filter_alpha", "vcc_step",     "vcc_max_offset", "vcc_kappa_fraction",
-    "vcc_rollout_ds", "vcc_clearance", "transition_kappa_fractions", "transition_min_length",
-    "kappa_min_speed", "stall_speed", "stall_time", "max_time"};
+const std::vector<std::string> kKeys = {"dt",
+                                        "c_s",
+                                        "start_activation_radius",
+                                        "epsilon",
+                                        "obstacle_model",
+                                        "goal_fade_radius",
+                                        "goal_activation_radius",
+                                        "max_accel",
+                                        "max_jerk",
+                                        "arrival_tolerance",
+                                        "arrival_speed_tolerance",
+                                        "filter_window",
+                                        "filter_alpha",
+                                        "vcc_step",
+                                        "vcc_max_offset",
+                                        "vcc_kappa_fraction",
+                                        "vcc_rollout_ds",
+                                        "vcc_clearance",
+                                        "transition_kappa_fractions",
+                                        "transition_min_length",
+                                        "kappa_min_speed",
+                                        "stall_speed",
+                                        "stall_time",
+                                        "max_time"};
 }  // namespace
 
 PlannerConfig load_planner_config(const config::Node& root, const PlannerConfig& base) {
@@ -47,11 +64,11 @@ PlannerConfig load_planner_config(const config::Node& root, const PlannerConfig&
   c.vcc_kappa_fraction = n.optional_double("vcc_kappa_fraction", c.vcc_kappa_fraction, 1e-3, 1.0);
   c.vcc_rollout_ds_m = n.optional_double("vcc_rollout_ds", c.vcc_rollout_ds_m, 1e-4, 1.0);
   c.vcc_clearance_m = n.optional_double("vcc_clearance", c.vcc_clearance_m, 0.0, 10.0);
-  const std::vector<double> fractions = n.optional_doubles(
-      "transition_kappa_fractions",
-      {c.transition_kappa_fractions[0], c.transition_kappa_fractions[1],
-       c.transition_kappa_fractions[2]},
-      1e-3, 100.0);
+  const std::vector<double> fractions =
+      n.optional_doubles("transition_kappa_fractions",
+                         {c.transition_kappa_fractions[0], c.transition_kappa_fractions[1],
+                          c.transition_kappa_fractions[2]},
+                         1e-3, 100.0);
   if (fractions.size() != 3) n.fail("transition_kappa_fractions", "needs 3 entries");
   for (std::size_t i = 0; i < 3; ++i) c.transition_kappa_fractions[i] = fractions[i];
   c.transition_min_length_m =
@@ -60,7 +77,8 @@ PlannerConfig load_planner_config(const config::Node& root, const PlannerConfig&
   c.stall_speed_mps = n.optional_double("stall_speed", c.stall_speed_mps, 1e-6, 10.0);
   c.stall_time_s = n.optional_double("stall_time", c.stall_time_s, 1e-2, 1e4);
   if (c.filter_window_s / c.dt_s > kMaxFilterWindow)
-    n.fail("filter_window", "holds more than " + std::to_string(kMaxFilterWindow) + " samples of dt");
+    n.fail("filter_window",
+           "holds more than " + std::to_string(kMaxFilterWindow) + " samples of dt");
   return c;
 }
 

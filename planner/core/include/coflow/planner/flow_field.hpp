@@ -36,8 +36,8 @@ enum class ObstacleModel { kCircleTheorem, kPaperDoublet };
 
 struct KnownObstacle {
   int id{-1};
-  Eigen::Vector2d center_m{0.0, 0.0};  // [m; world xy]
-  double radius_m{0.0};                // [m] inflated radius (scenario::inflated_radius_m)
+  Eigen::Vector2d center_m{0.0, 0.0};    // [m; world xy]
+  double radius_m{0.0};                  // [m] inflated radius (scenario::inflated_radius_m)
   Eigen::Vector2d stream_dir{1.0, 0.0};  // unit; e^{j alpha}: goal direction at the centre
   Eigen::Vector2d image_m{0.0, 0.0};     // [m] image sink, relative to the centre
 };

@@ -31,21 +31,21 @@ struct PlanRow {
 struct PlanResult {
   std::vector<PlanRow> rows;
   bool reached{false};
-  double arrival_time_s{0.0};     // [s] first tick with Status::kArrived (else last tick)
-  double final_distance_m{0.0};   // [m] filtered centroid to goal at the end
-  double final_speed_mps{0.0};    // [m/s]
-  double max_speed_mps{0.0};      // [m/s] over the filtered path
-  double max_kappa_per_m{0.0};    // [1/m] over the filtered path where speed >= kappa_min_speed
+  double arrival_time_s{0.0};    // [s] first tick with Status::kArrived (else last tick)
+  double final_distance_m{0.0};  // [m] filtered centroid to goal at the end
+  double final_speed_mps{0.0};   // [m/s]
+  double max_speed_mps{0.0};     // [m/s] over the filtered path
+  double max_kappa_per_m{0.0};   // [1/m] over the filtered path where speed >= kappa_min_speed
   double max_kappa_any_speed_per_m{0.0};  // [1/m] over every row (ill-conditioned at rest)
-  double min_clearance_m{0.0};    // [m] filtered centroid to the nearest inflated surface
-  double raw_min_clearance_m{0.0};  // [m] the same for the desired (raw) centroid
-  double max_accel_mps2{0.0};     // [m/s^2] over the filtered path
-  int replans{0};                 // VCC searches (one per obstacle sensed while moving)
-  int streamline_changes{0};      // of which moved to another streamline
+  double min_clearance_m{0.0};            // [m] filtered centroid to the nearest inflated surface
+  double raw_min_clearance_m{0.0};        // [m] the same for the desired (raw) centroid
+  double max_accel_mps2{0.0};             // [m/s^2] over the filtered path
+  int replans{0};                         // VCC searches (one per obstacle sensed while moving)
+  int streamline_changes{0};              // of which moved to another streamline
   int obstacles_known{0};
   Status status{Status::kStarting};
   FailureReason failure_reason{FailureReason::kNone};
-  std::string failure;            // "" when reached
+  std::string failure;  // "" when reached
 };
 
 // Reveals an obstacle when the desired centroid is within sensing_range_m of its

@@ -41,31 +41,31 @@ const char* validate_config(const PlannerConfig& c);
 
 // One control tick of the flown (filtered) centroid path.
 struct Setpoint {
-  double t_s{0.0};                                 // [s] since the start
-  Eigen::Vector2d position_m{0.0, 0.0};            // [m; world xy] x_c^f
-  Eigen::Vector2d velocity_mps{0.0, 0.0};          // [m/s] (x_f[k+1] - x_f[k]) / dt
-  Eigen::Vector2d acceleration_mps2{0.0, 0.0};     // [m/s^2] backward difference of velocity
-  double kappa_per_m{0.0};                         // [1/m] signed curvature of x_c^f
+  double t_s{0.0};                              // [s] since the start
+  Eigen::Vector2d position_m{0.0, 0.0};         // [m; world xy] x_c^f
+  Eigen::Vector2d velocity_mps{0.0, 0.0};       // [m/s] (x_f[k+1] - x_f[k]) / dt
+  Eigen::Vector2d acceleration_mps2{0.0, 0.0};  // [m/s^2] backward difference of velocity
+  double kappa_per_m{0.0};                      // [1/m] signed curvature of x_c^f
   Status status{Status::kStarting};
 };
 
 // Result of the VCC search (Alg. 1) for one newly known obstacle.
 struct VccDecision {
   bool feasible{false};
-  double offset_m{0.0};                   // [m] lateral shift of the entry waypoint (>= 0)
-  int side{1};                            // +1: passes left of the obstacle->goal axis
-  Eigen::Vector2d entry_m{0.0, 0.0};      // [m] x_in: where the new streamline starts
-  double transition_m{0.0};               // [m] arc length of the blend onto it
-  Eigen::Vector2d rate0_m{0.0, 0.0};      // [m] initial offset rate (keeps the heading)
-  double raw_max_kappa_per_m{0.0};        // [1/m] along the new streamline (roll-out)
-  double flown_max_kappa_per_m{0.0};      // [1/m] along the filtered roll-out
-  double flown_min_clearance_m{0.0};      // [m] along the filtered roll-out
-  int candidates{0};                      // streamlines tried
+  double offset_m{0.0};               // [m] lateral shift of the entry waypoint (>= 0)
+  int side{1};                        // +1: passes left of the obstacle->goal axis
+  Eigen::Vector2d entry_m{0.0, 0.0};  // [m] x_in: where the new streamline starts
+  double transition_m{0.0};           // [m] arc length of the blend onto it
+  Eigen::Vector2d rate0_m{0.0, 0.0};  // [m] initial offset rate (keeps the heading)
+  double raw_max_kappa_per_m{0.0};    // [1/m] along the new streamline (roll-out)
+  double flown_max_kappa_per_m{0.0};  // [1/m] along the filtered roll-out
+  double flown_min_clearance_m{0.0};  // [m] along the filtered roll-out
+  int candidates{0};                  // streamlines tried
 };
 
 // Summary of a streamline roll-out (Alg. 1 lines 8-9).
 struct StreamlineTrace {
-  bool passed{false};          // got past the obstacle (false: stalled or too long)
+  bool passed{false};           // got past the obstacle (false: stalled or too long)
   double max_kappa_per_m{0.0};  // [1/m] max |kappa| along it
   double min_clearance_m{0.0};  // [m] to the nearest inflated surface
   double length_m{0.0};         // [m] arc length traced
@@ -121,14 +121,13 @@ class Planner {
   TrajectoryFilter filter_;
   double arrival_distance_m_{1.0};
 
-  Eigen::Vector2d q_{0.0, 0.0};   // raw desired centroid x_c^d = p + offset
-  Eigen::Vector2d p_{0.0, 0.0};   // flow point on the current streamline
+  Eigen::Vector2d q_{0.0, 0.0};          // raw desired centroid x_c^d = p + offset
+  Eigen::Vector2d p_{0.0, 0.0};          // flow point on the current streamline
   Eigen::Vector2d offset0_m_{0.0, 0.0};  // offset at the start of the transition
   Eigen::Vector2d rate0_m_{0.0, 0.0};    // [m per unit sigma] offset rate at its start
   Eigen::Vector2d raw_dir_{0.0, 0.0};    // unit direction of the last raw step (0 at rest)
-  double transition_sigma_{0.0};  // progress of the blend in [0, 1]
-  double transition_L_m_{0.0};    // [m] blend length along the new streamline; 0: none
-  double flow_speed_cap_mps_{0.0};
+  double transition_sigma_{0.0};         // progress of the blend in [0, 1]
+  double transition_L_m_{0.0};           // [m] blend length along the new streamline; 0: none
   bool raw_arrived_{false};
 
   Eigen::Vector2d velocity_prev_mps_{0.0, 0.0};  // last filtered velocity

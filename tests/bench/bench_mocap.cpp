@@ -84,7 +84,8 @@ void BM_DecodeAndConvert10BodiesWorstCase(benchmark::State& state) {
     to_mocap_frame(dec.frame(), dec.clock_frequency_hz(), 0, nullptr, mf);
     benchmark::DoNotOptimize(pipe.process(mf, poses));
     const auto t1 = std::chrono::steady_clock::now();
-    if (ns.size() < ns.capacity()) ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+    if (ns.size() < ns.capacity())
+      ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
   }
   if (!ns.empty()) {
     std::sort(ns.begin(), ns.end());

@@ -161,8 +161,8 @@ TEST(CaptureReader, EveryLinkTypeAndByteOrderYieldsTheDatagram) {
       for (const bool ng : {false, true}) {
         SCOPED_TRACE("link " + std::to_string(link) + (big ? " big" : " little") +
                      (ng ? " pcapng" : " pcap"));
-        const Bytes file = ng ? pcapng(link, {frame, frame, frame}, big)
-                              : pcap(link, {frame, frame}, big, !big);
+        const Bytes file =
+            ng ? pcapng(link, {frame, frame, frame}, big) : pcap(link, {frame, frame}, big, !big);
         std::vector<UdpDatagram> out;
         CaptureStats st;
         ASSERT_EQ(parse_capture(file.data(), file.size(), out, st), CaptureError::kOk);

@@ -95,7 +95,8 @@ TEST_P(EncoderRoundTrip, FramesSurviveExactly) {
   const NatNetVersion v = GetParam();
   std::mt19937 rng(1234);
   std::vector<std::uint8_t> buf(kMaxNatNetPacketBytes);
-  for (const std::size_t bodies : {std::size_t{0}, std::size_t{1}, std::size_t{10}, kMaxRigidBodies}) {
+  for (const std::size_t bodies :
+       {std::size_t{0}, std::size_t{1}, std::size_t{10}, kMaxRigidBodies}) {
     const NatNetFrame f = random_frame(rng, bodies, bodies % 7);
     const std::size_t n = encode_frame(f, v, buf.data(), buf.size());
     ASSERT_GT(n, 0u);
@@ -140,8 +141,8 @@ TEST(Encoder, ServerInfoModelDefEchoRoundTrip) {
   EXPECT_EQ(d.clock_frequency_hz(), 10'000'000u);
   EXPECT_EQ(d.server_info().multicast_group, info.multicast_group);
 
-  for (const NatNetVersion v : {NatNetVersion{3, 0}, NatNetVersion{4, 0}, NatNetVersion{4, 1},
-                                NatNetVersion{4, 2}}) {
+  for (const NatNetVersion v :
+       {NatNetVersion{3, 0}, NatNetVersion{4, 0}, NatNetVersion{4, 1}, NatNetVersion{4, 2}}) {
     NatNetModelDefinitions m;
     m.marker_sets.push_back({"quad1", {"m1", "m2"}});
     NatNetRigidBodyDescription rb;
@@ -206,8 +207,8 @@ TEST(Timing, ClockSyncUsesTheFastestRoundTrip) {
   for (const std::int64_t d : delays_ns) {
     // The server stamps the request at the midpoint of the round trip, on its clock.
     const std::int64_t server_ns = t + d / 2 - true_offset_ns;
-    const auto ticks = static_cast<std::uint64_t>(static_cast<double>(server_ns) * 1e-9 *
-                                                  static_cast<double>(hz));
+    const auto ticks =
+        static_cast<std::uint64_t>(static_cast<double>(server_ns) * 1e-9 * static_cast<double>(hz));
     sync.add_round_trip(t, t + d, ticks, hz);
     t += 1'000'000'000;
   }

@@ -26,9 +26,9 @@ std::size_t cases(std::size_t fallback) {
 std::vector<std::vector<std::uint8_t>> seeds() {
   std::vector<std::vector<std::uint8_t>> out;
   if (test::have_natnet_data()) {
-    for (const char* f : {"mocapframe_packet_v3.bin", "mocapframe_packet_occluded_v3.bin",
-                          "modeldef_packet_v3.bin", "serverinfo_packet_v3.bin",
-                          "echoresponse_packet_v3.bin", "connect_packet_v3.bin"}) {
+    for (const char* f :
+         {"mocapframe_packet_v3.bin", "mocapframe_packet_occluded_v3.bin", "modeldef_packet_v3.bin",
+          "serverinfo_packet_v3.bin", "echoresponse_packet_v3.bin", "connect_packet_v3.bin"}) {
       out.push_back(test::natnet_file(f));
     }
   }
@@ -80,7 +80,8 @@ void mutate(std::vector<std::uint8_t>& p, std::mt19937& rng) {
       std::int32_t v = values[rng() % 7];
       if (rng() % 3 == 0) v = static_cast<std::int32_t>(p[at]) + 1;
       const auto u = static_cast<std::uint32_t>(v);
-      for (int i = 0; i < 4; ++i) p[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(u >> (8 * i));
+      for (int i = 0; i < 4; ++i)
+        p[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(u >> (8 * i));
       break;
     }
     case 3:  // header length field

@@ -86,8 +86,8 @@ TEST(NatNetDecoder, FrameMatchesSampleClientFirstFrame) {
   EXPECT_EQ(f.skeleton_count, 0);
   EXPECT_EQ(f.labeled_marker_count, 6);
   ASSERT_EQ(f.labeled_markers_stored, 6u);
-  EXPECT_EQ(f.labeled_markers[0].id >> 16, 2);      // ModelID=2
-  EXPECT_EQ(f.labeled_markers[0].id & 0xFFFF, 1);   // MarkerID=1
+  EXPECT_EQ(f.labeled_markers[0].id >> 16, 2);     // ModelID=2
+  EXPECT_EQ(f.labeled_markers[0].id & 0xFFFF, 1);  // MarkerID=1
   EXPECT_EQ(f.labeled_markers[5].id & 0xFFFF, 50007);
   EXPECT_EQ(f.force_plate_count, 0);
   EXPECT_EQ(f.device_count, 0);
@@ -237,7 +237,8 @@ TEST(NatNetDecoder, HostileCountsAreRejected) {
   d.set_version({3, 0});
   auto put = [&](std::int32_t v) {
     const auto u = static_cast<std::uint32_t>(v);
-    for (int i = 0; i < 4; ++i) bytes[rb_count_at + static_cast<std::size_t>(i)] = (u >> (8 * i)) & 0xFF;
+    for (int i = 0; i < 4; ++i)
+      bytes[rb_count_at + static_cast<std::size_t>(i)] = (u >> (8 * i)) & 0xFF;
   };
   put(-1);
   EXPECT_EQ(d.decode(bytes.data(), bytes.size()), ParseError::kNegativeCount);

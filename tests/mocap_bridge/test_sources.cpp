@@ -20,15 +20,13 @@ namespace coflow::mocap {
 namespace {
 
 std::string temp_path(const std::string& name) {
-  const auto dir = std::filesystem::path(::testing::TempDir()) /
-                   ("coflow_mocap_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::path(::testing::TempDir()) / ("coflow_mocap_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return (dir / name).string();
 }
 
-void write_text(const std::string& path, const std::string& text) {
-  std::ofstream(path) << text;
-}
+void write_text(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 TEST(CsvReplay, EurocRowsMergeIntoFramesByTimestamp) {
   const std::string a = temp_path("body1.csv");
@@ -147,8 +145,8 @@ TEST(NatNetLoopback, SenderToClientOnLocalhost) {
     EXPECT_NEAR(out[1].position_m.x(), 0.5, 1e-6);
     EXPECT_NEAR(out[1].position_m.y(), 0.01 * k, 1e-6);
     EXPECT_NEAR(out[1].position_m.z(), 1.0, 1e-6);
-    EXPECT_NEAR(out[1].orientation.angularDistance(Eigen::Quaterniond(
-                    Eigen::AngleAxisd(0.1 * k, Eigen::Vector3d::UnitZ()))),
+    EXPECT_NEAR(out[1].orientation.angularDistance(
+                    Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * k, Eigen::Vector3d::UnitZ()))),
                 0.0, 1e-6);
   }
   EXPECT_EQ(received, kFrames);

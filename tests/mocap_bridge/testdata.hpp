@@ -31,11 +31,10 @@ inline std::vector<std::uint8_t> natnet_file(const std::string& name) {
 
 }  // namespace coflow::mocap::test
 
-#define COFLOW_REQUIRE_NATNET_DATA()                                                   \
-  do {                                                                                 \
-    if (!::coflow::mocap::test::have_natnet_data()) {                                  \
-      GTEST_SKIP() << "recorded NatNet data not found in "                             \
-                   << ::coflow::mocap::test::natnet_dir()                              \
-                   << " (shared test data absent; set COFLOW_TESTDATA_DIR)";           \
-    }                                                                                  \
+#define COFLOW_REQUIRE_NATNET_DATA()                                                              \
+  do {                                                                                            \
+    if (!::coflow::mocap::test::have_natnet_data()) {                                             \
+      GTEST_SKIP() << "recorded NatNet data not found in " << ::coflow::mocap::test::natnet_dir() \
+                   << " (shared test data absent; set COFLOW_TESTDATA_DIR)";                      \
+    }                                                                                             \
   } while (0)

@@ -59,4 +59,11 @@ bool FrameConverter::convert(const Eigen::Vector3d& position_stream,
   return true;
 }
 
+void FrameConverter::to_stream(const Eigen::Vector3d& position_world_m,
+                               const Eigen::Quaterniond& q_world, Eigen::Vector3d& position_stream,
+                               Eigen::Quaterniond& q_stream) const {
+  position_stream = (r_.transpose() * position_world_m) / scale_m_;
+  q_stream = (q_r_.conjugate() * q_world.normalized() * q_r_).normalized();
+}
+
 }  // namespace coflow::mocap

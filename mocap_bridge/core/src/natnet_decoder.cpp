@@ -8,40 +8,68 @@ namespace coflow::mocap {
 
 const char* to_string(ParseError e) {
   switch (e) {
-    case ParseError::kOk: return "ok";
-    case ParseError::kTooShort: return "too short for a NatNet header";
-    case ParseError::kLengthMismatch: return "header length runs past the datagram";
-    case ParseError::kTruncated: return "truncated field";
-    case ParseError::kNegativeCount: return "negative count";
-    case ParseError::kCountTooLarge: return "count too large";
-    case ParseError::kBadString: return "unterminated string";
-    case ParseError::kBadSectionSize: return "section byte count disagrees with content";
-    case ParseError::kUnsupportedVersion: return "unsupported NatNet version";
-    case ParseError::kUnknownMessage: return "unknown message id";
-    case ParseError::kWrongMessage: return "unexpected message id";
-    case ParseError::kCount_: break;
+    case ParseError::kOk:
+      return "ok";
+    case ParseError::kTooShort:
+      return "too short for a NatNet header";
+    case ParseError::kLengthMismatch:
+      return "header length runs past the datagram";
+    case ParseError::kTruncated:
+      return "truncated field";
+    case ParseError::kNegativeCount:
+      return "negative count";
+    case ParseError::kCountTooLarge:
+      return "count too large";
+    case ParseError::kBadString:
+      return "unterminated string";
+    case ParseError::kBadSectionSize:
+      return "section byte count disagrees with content";
+    case ParseError::kUnsupportedVersion:
+      return "unsupported NatNet version";
+    case ParseError::kUnknownMessage:
+      return "unknown message id";
+    case ParseError::kWrongMessage:
+      return "unexpected message id";
+    case ParseError::kCount_:
+      break;
   }
   return "?";
 }
 
 const char* to_string(MessageId id) {
   switch (id) {
-    case MessageId::kConnect: return "connect";
-    case MessageId::kServerInfo: return "server_info";
-    case MessageId::kRequest: return "request";
-    case MessageId::kResponse: return "response";
-    case MessageId::kRequestModelDef: return "request_model_def";
-    case MessageId::kModelDef: return "model_def";
-    case MessageId::kRequestFrameOfData: return "request_frame";
-    case MessageId::kFrameOfData: return "frame_of_data";
-    case MessageId::kMessageString: return "message_string";
-    case MessageId::kDisconnect: return "disconnect";
-    case MessageId::kKeepAlive: return "keep_alive";
-    case MessageId::kDisconnectByTimeout: return "disconnect_by_timeout";
-    case MessageId::kEchoRequest: return "echo_request";
-    case MessageId::kEchoResponse: return "echo_response";
-    case MessageId::kDiscovery: return "discovery";
-    case MessageId::kUnrecognizedRequest: return "unrecognized_request";
+    case MessageId::kConnect:
+      return "connect";
+    case MessageId::kServerInfo:
+      return "server_info";
+    case MessageId::kRequest:
+      return "request";
+    case MessageId::kResponse:
+      return "response";
+    case MessageId::kRequestModelDef:
+      return "request_model_def";
+    case MessageId::kModelDef:
+      return "model_def";
+    case MessageId::kRequestFrameOfData:
+      return "request_frame";
+    case MessageId::kFrameOfData:
+      return "frame_of_data";
+    case MessageId::kMessageString:
+      return "message_string";
+    case MessageId::kDisconnect:
+      return "disconnect";
+    case MessageId::kKeepAlive:
+      return "keep_alive";
+    case MessageId::kDisconnectByTimeout:
+      return "disconnect_by_timeout";
+    case MessageId::kEchoRequest:
+      return "echo_request";
+    case MessageId::kEchoResponse:
+      return "echo_response";
+    case MessageId::kDiscovery:
+      return "discovery";
+    case MessageId::kUnrecognizedRequest:
+      return "unrecognized_request";
   }
   return "?";
 }
@@ -371,8 +399,8 @@ bool read_model_definitions(Ctx& c, NatNetVersion v, NatNetModelDefinitions& m) 
         std::int32_t plate_type = 0;
         std::int32_t data_type = 0;
         // width, length, origin(3), calibration 12x12, corners 4x3
-        if (!c.i32(id) || !c.skip_cstr() || !c.skip(4 * (2 + 3 + 144 + 12)) ||
-            !c.i32(plate_type) || !c.i32(data_type) || !c.count(channels, 1)) {
+        if (!c.i32(id) || !c.skip_cstr() || !c.skip(4 * (2 + 3 + 144 + 12)) || !c.i32(plate_type) ||
+            !c.i32(data_type) || !c.count(channels, 1)) {
           return false;
         }
         for (std::int32_t k = 0; k < channels; ++k) {
@@ -386,8 +414,8 @@ bool read_model_definitions(Ctx& c, NatNetVersion v, NatNetModelDefinitions& m) 
         std::int32_t dtype = 0;
         std::int32_t data_type = 0;
         std::int32_t channels = 0;
-        if (!c.i32(id) || !c.skip_cstr() || !c.skip_cstr() || !c.i32(dtype) ||
-            !c.i32(data_type) || !c.count(channels, 1)) {
+        if (!c.i32(id) || !c.skip_cstr() || !c.skip_cstr() || !c.i32(dtype) || !c.i32(data_type) ||
+            !c.count(channels, 1)) {
           return false;
         }
         for (std::int32_t k = 0; k < channels; ++k) {
@@ -452,8 +480,7 @@ ParseError parse_sender(const std::uint8_t* payload, std::size_t size, NatNetSen
   return ParseError::kOk;
 }
 
-ParseError parse_server_info(const std::uint8_t* payload, std::size_t size,
-                             NatNetServerInfo& out) {
+ParseError parse_server_info(const std::uint8_t* payload, std::size_t size, NatNetServerInfo& out) {
   Ctx c{ByteReader(payload, size)};
   out = NatNetServerInfo{};
   if (!read_sender(c, out.sender)) return c.err;
@@ -540,8 +567,8 @@ ParseError NatNetDecoder::decode(const std::uint8_t* data, std::size_t size) {
       } else {
         // Layouts differ by version (marker names from 4.0, sizes from 4.1): take the
         // first that parses.
-        for (const NatNetVersion v : {NatNetVersion{4, 1}, NatNetVersion{3, 0},
-                                      NatNetVersion{4, 0}}) {
+        for (const NatNetVersion v :
+             {NatNetVersion{4, 1}, NatNetVersion{3, 0}, NatNetVersion{4, 0}}) {
           e = parse_model_definitions(p, n, v, model_);
           if (e == ParseError::kOk) break;
         }

@@ -58,7 +58,8 @@ class ByteWriter {
   }
   void patch_u32(std::size_t at, std::uint32_t v) {
     if (!ok_ || at + 4 > pos_) return;
-    for (int i = 0; i < 4; ++i) buf_[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>((v >> (8 * i)) & 0xFF);
+    for (int i = 0; i < 4; ++i)
+      buf_[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>((v >> (8 * i)) & 0xFF);
   }
   void patch_u16(std::size_t at, std::uint16_t v) {
     if (!ok_ || at + 2 > pos_) return;
@@ -134,8 +135,8 @@ std::size_t encode_frame(const NatNetFrame& f, NatNetVersion v, std::uint8_t* bu
   w.i32(f.frame_number);
   end_section(w, section(w, v, 0));  // marker sets
   end_section(w, section(w, v, 0));  // other markers
-  const std::size_t n_bodies = f.rigid_body_count < kMaxRigidBodies ? f.rigid_body_count
-                                                                      : kMaxRigidBodies;
+  const std::size_t n_bodies =
+      f.rigid_body_count < kMaxRigidBodies ? f.rigid_body_count : kMaxRigidBodies;
   std::size_t at = section(w, v, static_cast<std::int32_t>(n_bodies));
   for (std::size_t i = 0; i < n_bodies; ++i) {
     const NatNetRigidBody& b = f.rigid_bodies[i];
@@ -151,11 +152,10 @@ std::size_t encode_frame(const NatNetFrame& f, NatNetVersion v, std::uint8_t* bu
     w.i16(b.params);
   }
   end_section(w, at);
-  end_section(w, section(w, v, 0));  // skeletons
+  end_section(w, section(w, v, 0));                        // skeletons
   if (v.at_least(4, 1)) end_section(w, section(w, v, 0));  // assets
-  const std::size_t n_markers = f.labeled_markers_stored < kMaxLabeledMarkers
-                                    ? f.labeled_markers_stored
-                                    : kMaxLabeledMarkers;
+  const std::size_t n_markers =
+      f.labeled_markers_stored < kMaxLabeledMarkers ? f.labeled_markers_stored : kMaxLabeledMarkers;
   at = section(w, v, static_cast<std::int32_t>(n_markers));
   for (std::size_t i = 0; i < n_markers; ++i) {
     const NatNetLabeledMarker& m = f.labeled_markers[i];

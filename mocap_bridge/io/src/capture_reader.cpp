@@ -7,10 +7,14 @@ namespace coflow::mocap {
 
 const char* to_string(CaptureError e) {
   switch (e) {
-    case CaptureError::kOk: return "ok";
-    case CaptureError::kNotACapture: return "not a pcap or pcapng file";
-    case CaptureError::kTruncated: return "capture truncated";
-    case CaptureError::kMalformed: return "malformed capture";
+    case CaptureError::kOk:
+      return "ok";
+    case CaptureError::kNotACapture:
+      return "not a pcap or pcapng file";
+    case CaptureError::kTruncated:
+      return "capture truncated";
+    case CaptureError::kMalformed:
+      return "malformed capture";
   }
   return "?";
 }
@@ -31,9 +35,7 @@ constexpr std::uint32_t kLinkLinuxSll = 113;
 constexpr std::uint32_t kLinkIpv4 = 228;
 constexpr std::uint32_t kLinkLinuxSll2 = 276;
 
-std::uint16_t be16(const std::uint8_t* p) {
-  return static_cast<std::uint16_t>((p[0] << 8) | p[1]);
-}
+std::uint16_t be16(const std::uint8_t* p) { return static_cast<std::uint16_t>((p[0] << 8) | p[1]); }
 std::uint32_t be32(const std::uint8_t* p) {
   return (static_cast<std::uint32_t>(p[0]) << 24) | (static_cast<std::uint32_t>(p[1]) << 16) |
          (static_cast<std::uint32_t>(p[2]) << 8) | p[3];
@@ -75,8 +77,8 @@ bool parse_udp(const std::uint8_t* ip, const std::uint8_t* u, std::size_t avail,
 
 }  // namespace
 
-// Bounded IPv4 reassembly (~64 MB worst case): at most kMaxPending datagrams in flight, kMaxFragments each;
-// the oldest is dropped when full (counted as fragments that never completed).
+// Bounded IPv4 reassembly (~64 MB worst case): at most kMaxPending datagrams in flight,
+// kMaxFragments each; the oldest is dropped when full (counted as fragments that never completed).
 class Ipv4Reassembler {
  public:
   static constexpr std::size_t kMaxPending = 16;
@@ -392,7 +394,8 @@ CaptureError parse_pcapng(const std::uint8_t* d, std::size_t n, std::vector<UdpD
         UdpDatagram dg;
         dg.timestamp_ns = to_ns(ts, ifaces[id].units_per_s);
         last_ts_ns = dg.timestamp_ns;
-        if (extract_udp(ifaces[id].link, body + 20, cap, dg, st, &reasm)) out.push_back(std::move(dg));
+        if (extract_udp(ifaces[id].link, body + 20, cap, dg, st, &reasm))
+          out.push_back(std::move(dg));
         break;
       }
       case 3: {  // simple packet: interface 0, no timestamp
@@ -406,7 +409,8 @@ CaptureError parse_pcapng(const std::uint8_t* d, std::size_t n, std::vector<UdpD
         }
         UdpDatagram dg;
         dg.timestamp_ns = last_ts_ns;
-        if (extract_udp(ifaces[0].link, body + 4, cap, dg, st, &reasm)) out.push_back(std::move(dg));
+        if (extract_udp(ifaces[0].link, body + 4, cap, dg, st, &reasm))
+          out.push_back(std::move(dg));
         break;
       }
       default:

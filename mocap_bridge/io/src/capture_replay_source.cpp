@@ -16,8 +16,7 @@ std::vector<std::uint8_t> read_file_bytes(const std::string& path) {
   return bytes;
 }
 
-CaptureReplaySource::CaptureReplaySource(CaptureReplayConfig config)
-    : config_(std::move(config)) {
+CaptureReplaySource::CaptureReplaySource(CaptureReplayConfig config) : config_(std::move(config)) {
   const std::vector<std::uint8_t> bytes = read_file_bytes(config_.path);
   capture_error_ = parse_capture(bytes.data(), bytes.size(), datagrams_, capture_stats_);
   if (capture_error_ == CaptureError::kNotACapture) {
@@ -29,8 +28,7 @@ SourceStatus CaptureReplaySource::next_frame(std::chrono::milliseconds, MocapFra
   while (next_ < datagrams_.size()) {
     const UdpDatagram& d = datagrams_[next_++];
     const auto& ports = config_.ports;
-    if (!ports.empty() &&
-        std::find(ports.begin(), ports.end(), d.src_port) == ports.end() &&
+    if (!ports.empty() && std::find(ports.begin(), ports.end(), d.src_port) == ports.end() &&
         std::find(ports.begin(), ports.end(), d.dst_port) == ports.end()) {
       continue;
     }
@@ -41,8 +39,7 @@ SourceStatus CaptureReplaySource::next_frame(std::chrono::milliseconds, MocapFra
     }
     if (decoder_.message() != MessageId::kFrameOfData) continue;
     // No echo round trips in a replay: exposure = capture time - system latency.
-    to_mocap_frame(decoder_.frame(), decoder_.clock_frequency_hz(), d.timestamp_ns, nullptr,
-                   out);
+    to_mocap_frame(decoder_.frame(), decoder_.clock_frequency_hz(), d.timestamp_ns, nullptr, out);
     ++counters_.frames;
     return SourceStatus::kFrame;
   }

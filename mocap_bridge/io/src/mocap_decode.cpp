@@ -37,8 +37,7 @@ class Printer {
       std::snprintf(line, sizeof line, "%lld,%.6f,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%s\n",
                     static_cast<long long>(p.frame_number), mf_.source_timestamp_s, p.body_id,
                     p.position_m.x(), p.position_m.y(), p.position_m.z(), p.orientation.x(),
-                    p.orientation.y(), p.orientation.z(), p.orientation.w(), p.valid ? 1 : 0,
-                    lat);
+                    p.orientation.y(), p.orientation.z(), p.orientation.w(), p.valid ? 1 : 0, lat);
       out_ << line;
     }
   }
@@ -52,8 +51,7 @@ class Printer {
 
 }  // namespace
 
-int run_mocap_decode(const std::string& file, char up_axis, std::ostream& out,
-                     std::ostream& err) {
+int run_mocap_decode(const std::string& file, char up_axis, std::ostream& out, std::ostream& err) {
   const std::string prefix = "coflow mocap decode: " + file + ": ";
   UpAxis up = UpAxis::kY;
   if (!parse_up_axis(std::string(1, up_axis), up)) {
@@ -106,8 +104,8 @@ int run_mocap_decode(const std::string& file, char up_axis, std::ostream& out,
     const std::size_t len = 4 + static_cast<std::size_t>(h.payload_bytes);
     const ParseError e = decoder.decode(bytes.data() + off, len);
     if (e != ParseError::kOk) {
-      err << prefix << "packet " << packets << " (" << to_string(static_cast<MessageId>(h.message_id))
-          << "): " << to_string(e) << "\n";
+      err << prefix << "packet " << packets << " ("
+          << to_string(static_cast<MessageId>(h.message_id)) << "): " << to_string(e) << "\n";
       return 2;
     }
     if (decoder.message() == MessageId::kFrameOfData) printer.frame(decoder, 0);

@@ -50,8 +50,8 @@ std::uint16_t NatNetUdpClient::bound_data_port() const {
 
 void NatNetUdpClient::connect() {
   std::uint8_t buf[300];
-  const NatNetSender me = make_sender("coflow_mocap", 0, 1,
-                                      config_.version.value_or(NatNetVersion{4, 1}));
+  const NatNetSender me =
+      make_sender("coflow_mocap", 0, 1, config_.version.value_or(NatNetVersion{4, 1}));
   const std::size_t n = encode_sender(MessageId::kConnect, me, buf, sizeof buf);
   sockets_->command.send_to(sockets_->server, buf, n);
   connected_ = true;
@@ -82,8 +82,8 @@ void NatNetUdpClient::housekeeping(std::int64_t now) {
   }
 }
 
-bool NatNetUdpClient::handle_datagram(const std::uint8_t* data, std::size_t size,
-                                      std::int64_t now, MocapFrame& out) {
+bool NatNetUdpClient::handle_datagram(const std::uint8_t* data, std::size_t size, std::int64_t now,
+                                      MocapFrame& out) {
   ++counters_.packets;
   if (decoder_.decode(data, size) != ParseError::kOk) {
     ++counters_.rejected;
@@ -133,9 +133,9 @@ SourceStatus NatNetUdpClient::next_frame(std::chrono::milliseconds timeout, Moca
     }
     const std::int64_t left_ns = deadline - now_ns_();
     if (left_ns <= 0) return SourceStatus::kTimeout;
-    const auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(
-                          std::chrono::nanoseconds(left_ns)) +
-                      std::chrono::milliseconds(1);
+    const auto wait =
+        std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::nanoseconds(left_ns)) +
+        std::chrono::milliseconds(1);
     detail::wait_readable(socks, 2, wait);
   }
 }
@@ -143,8 +143,8 @@ SourceStatus NatNetUdpClient::next_frame(std::chrono::milliseconds timeout, Moca
 SourceCounters NatNetUdpClient::counters() const { return counters_; }
 
 std::string NatNetUdpClient::describe() const {
-  return std::string("natnet ") + (config_.multicast ? "multicast " + config_.multicast_group
-                                                     : std::string("unicast")) +
+  return std::string("natnet ") +
+         (config_.multicast ? "multicast " + config_.multicast_group : std::string("unicast")) +
          " server " + config_.server_address + ":" + std::to_string(config_.command_port) +
          " data port " + std::to_string(bound_data_port());
 }

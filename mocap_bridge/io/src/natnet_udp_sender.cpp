@@ -86,10 +86,9 @@ std::size_t NatNetUdpSender::service_commands(std::chrono::milliseconds timeout)
         info.data_port = sockets_->data_destination.port;
         info.is_multicast = config_.multicast;
         const std::uint32_t g = sockets_->data_destination.ip;
-        info.multicast_group = {static_cast<std::uint8_t>(g >> 24),
-                                static_cast<std::uint8_t>((g >> 16) & 0xFF),
-                                static_cast<std::uint8_t>((g >> 8) & 0xFF),
-                                static_cast<std::uint8_t>(g & 0xFF)};
+        info.multicast_group = {
+            static_cast<std::uint8_t>(g >> 24), static_cast<std::uint8_t>((g >> 16) & 0xFF),
+            static_cast<std::uint8_t>((g >> 8) & 0xFF), static_cast<std::uint8_t>(g & 0xFF)};
         n = encode_server_info(info, tx_.data(), tx_.size());
         break;
       }
@@ -97,8 +96,7 @@ std::size_t NatNetUdpSender::service_commands(std::chrono::milliseconds timeout)
         n = encode_model_definitions(model_, config_.version, tx_.data(), tx_.size());
         break;
       case MessageId::kEchoRequest:
-        n = encode_echo_response(decoder.echo().request_stamp, ticks_now(), tx_.data(),
-                                 tx_.size());
+        n = encode_echo_response(decoder.echo().request_stamp, ticks_now(), tx_.data(), tx_.size());
         break;
       case MessageId::kKeepAlive:
         ++answered;  // nothing to send back

@@ -91,8 +91,7 @@ void UdpSocket::set_multicast_interface(std::uint32_t interface_ip, bool loopbac
 
 bool UdpSocket::send_to(const Endpoint& to, const std::uint8_t* data, std::size_t size) {
   const sockaddr_in a = to.to_sockaddr();
-  const ssize_t n =
-      ::sendto(fd_, data, size, 0, reinterpret_cast<const sockaddr*>(&a), sizeof a);
+  const ssize_t n = ::sendto(fd_, data, size, 0, reinterpret_cast<const sockaddr*>(&a), sizeof a);
   return n == static_cast<ssize_t>(size);
 }
 

@@ -12,7 +12,8 @@ namespace coflow::mocap {
 
 class ByteReader {
  public:
-  ByteReader(const std::uint8_t* data, std::size_t size) : begin_(data), pos_(data), end_(data + size) {}
+  ByteReader(const std::uint8_t* data, std::size_t size)
+      : begin_(data), pos_(data), end_(data + size) {}
 
   std::size_t remaining() const { return static_cast<std::size_t>(end_ - pos_); }
   std::size_t offset() const { return static_cast<std::size_t>(pos_ - begin_); }
@@ -93,8 +94,7 @@ class ByteReader {
   bool count(std::int32_t& n, std::size_t min_element_bytes) {
     if (!i32(n)) return false;
     if (n < 0) return fail();
-    if (min_element_bytes > 0 &&
-        static_cast<std::uint64_t>(n) * min_element_bytes > remaining()) {
+    if (min_element_bytes > 0 && static_cast<std::uint64_t>(n) * min_element_bytes > remaining()) {
       return fail();
     }
     return true;

@@ -13,12 +13,12 @@
 
 namespace coflow::mocap {
 
-enum class UpAxis { kY, kZ };                // the stream's up axis
+enum class UpAxis { kY, kZ };                 // the stream's up axis
 enum class QuaternionOrder { kXyzw, kWxyz };  // order of four numbers in a source
 
 struct FrameConvention {
-  UpAxis up_axis = UpAxis::kY;   // Motive's default
-  double length_scale_m = 1.0;   // [m per stream unit]: 1 for metres, 0.001 for millimetres
+  UpAxis up_axis = UpAxis::kY;  // Motive's default
+  double length_scale_m = 1.0;  // [m per stream unit]: 1 for metres, 0.001 for millimetres
 };
 
 // "y"/"Y" or "z"/"Z".
@@ -40,6 +40,10 @@ class FrameConverter {
   // degenerate (norm far from 1), leaving the outputs unchanged.
   bool convert(const Eigen::Vector3d& position_stream, const Eigen::Quaterniond& q_stream,
                Eigen::Vector3d& position_world_m, Eigen::Quaterniond& q_world) const;
+  // The inverse (world, metres -> stream frame and units), for the simulator's NatNet
+  // emitter.
+  void to_stream(const Eigen::Vector3d& position_world_m, const Eigen::Quaterniond& q_world,
+                 Eigen::Vector3d& position_stream, Eigen::Quaterniond& q_stream) const;
 
  private:
   Eigen::Matrix3d r_;

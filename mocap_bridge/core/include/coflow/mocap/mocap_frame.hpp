@@ -17,15 +17,15 @@ namespace coflow::mocap {
 // One rigid body as the source gave it: stream frame and stream units.
 struct StreamBody {
   std::int32_t body_id = 0;
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();           // [stream units; stream frame]
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();               // [stream units; stream frame]
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // body -> stream frame
-  double mean_error = 0.0;                                      // [stream units]
-  bool valid = false;                                           // source's tracking flag
+  double mean_error = 0.0;                                          // [stream units]
+  bool valid = false;                                               // source's tracking flag
 };
 
 struct MocapFrame {
   std::int64_t frame_number = 0;
-  double source_timestamp_s = 0.0;  // [s] the source's own frame time (Motive timestamp)
+  double source_timestamp_s = 0.0;    // [s] the source's own frame time (Motive timestamp)
   std::int64_t receive_time_ns = 0;   // [ns; receiver clock] when the frame arrived
   std::int64_t exposure_time_ns = 0;  // [ns; receiver clock] mid-exposure (best estimate)
   double system_latency_s = std::numeric_limits<double>::quiet_NaN();    // [s] NaN: unknown

@@ -28,17 +28,16 @@ ParseError parse_header(const std::uint8_t* data, std::size_t size, NatNetHeader
 ParseError parse_frame(const std::uint8_t* payload, std::size_t size, NatNetVersion version,
                        NatNetFrame& out, bool strict = false);
 ParseError parse_sender(const std::uint8_t* payload, std::size_t size, NatNetSender& out);
-ParseError parse_server_info(const std::uint8_t* payload, std::size_t size,
-                             NatNetServerInfo& out);
+ParseError parse_server_info(const std::uint8_t* payload, std::size_t size, NatNetServerInfo& out);
 ParseError parse_model_definitions(const std::uint8_t* payload, std::size_t size,
                                    NatNetVersion version, NatNetModelDefinitions& out);
 ParseError parse_echo(const std::uint8_t* payload, std::size_t size, bool is_response,
                       NatNetEcho& out);
 
 struct DecodeStats {
-  std::uint64_t packets = 0;           // datagrams offered
-  std::uint64_t frames = 0;            // frames decoded
-  std::uint64_t rejected = 0;          // datagrams rejected (any error)
+  std::uint64_t packets = 0;   // datagrams offered
+  std::uint64_t frames = 0;    // frames decoded
+  std::uint64_t rejected = 0;  // datagrams rejected (any error)
   std::array<std::uint64_t, static_cast<std::size_t>(ParseError::kCount_)> by_error{};
   std::uint64_t errors(ParseError e) const { return by_error[static_cast<std::size_t>(e)]; }
 };

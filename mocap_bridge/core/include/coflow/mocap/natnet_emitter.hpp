@@ -23,10 +23,10 @@ struct EmitterPose {
 };
 
 struct EmitterTiming {
-  std::uint64_t transmit_ticks = 0;            // [ticks] emitter clock at transmission
+  std::uint64_t transmit_ticks = 0;              // [ticks] emitter clock at transmission
   std::uint64_t exposure_to_transmit_ticks = 0;  // system latency to report
-  std::uint64_t processing_ticks = 0;          // software latency (<= the above)
-  double timestamp_s = 0.0;                    // [s] frame timestamp
+  std::uint64_t processing_ticks = 0;            // software latency (<= the above)
+  double timestamp_s = 0.0;                      // [s] frame timestamp
 };
 
 // Fills `out` with up to kMaxRigidBodies poses; returns how many were written.

@@ -18,10 +18,10 @@ struct NatNetRigidBodyDescription {
   std::string name;
   std::int32_t id = 0;
   std::int32_t parent_id = -1;
-  std::array<float, 3> offset{};                          // [stream units] from parent
-  std::vector<std::array<float, 3>> marker_offsets;       // [stream units; body frame]
+  std::array<float, 3> offset{};                     // [stream units] from parent
+  std::vector<std::array<float, 3>> marker_offsets;  // [stream units; body frame]
   std::vector<std::int32_t> marker_active_labels;
-  std::vector<std::string> marker_names;                  // NatNet 4+
+  std::vector<std::string> marker_names;  // NatNet 4+
 };
 
 struct NatNetModelDefinitions {

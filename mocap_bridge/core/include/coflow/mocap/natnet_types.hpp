@@ -52,30 +52,28 @@ const char* to_string(MessageId id);
 struct NatNetVersion {
   std::uint8_t major = 3;
   std::uint8_t minor = 0;
-  bool at_least(int maj, int min) const {
-    return major > maj || (major == maj && minor >= min);
-  }
+  bool at_least(int maj, int min) const { return major > maj || (major == maj && minor >= min); }
   // NatNet 4.1 added a byte count after every section count of a frame.
   bool has_section_sizes() const { return at_least(4, 1); }
 };
 
-inline constexpr std::size_t kMaxRigidBodies = 64;     // per frame (top-level)
-inline constexpr std::size_t kMaxLabeledMarkers = 256; // stored per frame; more are counted
-inline constexpr std::size_t kMaxNameLength = 255;     // NatNet MAX_NAMELENGTH is 256 incl. NUL
+inline constexpr std::size_t kMaxRigidBodies = 64;      // per frame (top-level)
+inline constexpr std::size_t kMaxLabeledMarkers = 256;  // stored per frame; more are counted
+inline constexpr std::size_t kMaxNameLength = 255;      // NatNet MAX_NAMELENGTH is 256 incl. NUL
 
 // One rigid body as streamed, in the stream's own frame and units (Motive: metres, Y-up
 // by default). Quaternion order on the wire is qx qy qz qw.
 struct NatNetRigidBody {
   std::int32_t id = 0;
-  float x = 0, y = 0, z = 0;            // [stream units; stream frame]
-  float qx = 0, qy = 0, qz = 0, qw = 1; // body -> stream frame
-  float mean_error = 0;                 // [stream units] mean marker error
-  std::int16_t params = 0;              // bit 0: tracking valid
+  float x = 0, y = 0, z = 0;             // [stream units; stream frame]
+  float qx = 0, qy = 0, qz = 0, qw = 1;  // body -> stream frame
+  float mean_error = 0;                  // [stream units] mean marker error
+  std::int16_t params = 0;               // bit 0: tracking valid
   bool tracking_valid() const { return (params & 0x01) != 0; }
 };
 
 struct NatNetLabeledMarker {
-  std::int32_t id = 0;  // (model id << 16) | marker id for passive markers
+  std::int32_t id = 0;        // (model id << 16) | marker id for passive markers
   float x = 0, y = 0, z = 0;  // [stream units; stream frame]
   float size = 0;             // [stream units]
   std::int16_t params = 0;    // bit 0 occluded, 1 point-cloud solved, 2 model solved
@@ -123,7 +121,7 @@ struct NatNetSender {
 
 struct NatNetServerInfo {
   NatNetSender sender;
-  bool has_clock = false;              // false for pre-3.0 servers (shorter payload)
+  bool has_clock = false;                // false for pre-3.0 servers (shorter payload)
   std::uint64_t clock_frequency_hz = 0;  // [ticks/s] Motive high-resolution clock
   std::uint16_t data_port = 0;
   bool is_multicast = false;
@@ -132,8 +130,8 @@ struct NatNetServerInfo {
 };
 
 struct NatNetEcho {
-  std::uint64_t request_stamp = 0;   // client's own stamp, echoed back
-  std::uint64_t server_ticks = 0;    // Motive clock when it received the request (response only)
+  std::uint64_t request_stamp = 0;  // client's own stamp, echoed back
+  std::uint64_t server_ticks = 0;   // Motive clock when it received the request (response only)
   bool is_response = false;
 };
 

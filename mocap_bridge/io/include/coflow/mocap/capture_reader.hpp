@@ -33,15 +33,15 @@ enum class CaptureError {
 const char* to_string(CaptureError e);
 
 struct CaptureStats {
-  std::uint64_t packets = 0;              // link-layer packets seen
-  std::uint64_t udp = 0;                  // UDP/IPv4 datagrams extracted
-  std::uint64_t non_ipv4 = 0;             // other network protocols (ARP, IPv6, ...)
-  std::uint64_t non_udp = 0;              // IPv4 but not UDP
-  std::uint64_t fragments = 0;            // IPv4 fragments seen
-  std::uint64_t reassembled = 0;          // datagrams completed from fragments
-  std::uint64_t unsupported_link = 0;     // packets on an unknown link type
-  std::uint64_t bad_packets = 0;          // truncated / inconsistent headers
-  std::uint64_t skipped_blocks = 0;       // pcapng blocks of other types
+  std::uint64_t packets = 0;           // link-layer packets seen
+  std::uint64_t udp = 0;               // UDP/IPv4 datagrams extracted
+  std::uint64_t non_ipv4 = 0;          // other network protocols (ARP, IPv6, ...)
+  std::uint64_t non_udp = 0;           // IPv4 but not UDP
+  std::uint64_t fragments = 0;         // IPv4 fragments seen
+  std::uint64_t reassembled = 0;       // datagrams completed from fragments
+  std::uint64_t unsupported_link = 0;  // packets on an unknown link type
+  std::uint64_t bad_packets = 0;       // truncated / inconsistent headers
+  std::uint64_t skipped_blocks = 0;    // pcapng blocks of other types
 };
 
 // True when `data` starts with a pcap or pcapng magic number.

@@ -13,8 +13,7 @@
 
 namespace coflow::mocap {
 
-int run_mocap_decode(const std::string& file, char up_axis, std::ostream& out,
-                     std::ostream& err);
+int run_mocap_decode(const std::string& file, char up_axis, std::ostream& out, std::ostream& err);
 
 // Same, from a command line: argv[1] = FILE, then optionally `--up-axis y|z`
 // (argv[0] is the subcommand name and is ignored). Prints to std::cout / std::cerr.

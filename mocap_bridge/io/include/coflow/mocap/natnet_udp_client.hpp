@@ -22,14 +22,14 @@ namespace coflow::mocap {
 
 struct NatNetClientConfig {
   std::string server_address = "127.0.0.1";  // Motive host (command requests go here)
-  std::string local_address = "127.0.0.1";    // interface to bind and to join multicast on
-  std::uint16_t command_port = 1510;          // the server's command port
-  std::uint16_t data_port = 1511;             // local data port; 0 = ephemeral (tests)
-  bool multicast = false;                     // Motive "Multicast" vs "Unicast" streaming
+  std::string local_address = "127.0.0.1";   // interface to bind and to join multicast on
+  std::uint16_t command_port = 1510;         // the server's command port
+  std::uint16_t data_port = 1511;            // local data port; 0 = ephemeral (tests)
+  bool multicast = false;                    // Motive "Multicast" vs "Unicast" streaming
   std::string multicast_group = "239.255.42.99";
-  std::optional<NatNetVersion> version;       // force a bitstream version (else server info)
-  std::chrono::milliseconds echo_period{1000};       // clock-sync round trips; 0 = off
-  std::chrono::milliseconds keep_alive_period{1000}; // unicast keep-alive; 0 = off
+  std::optional<NatNetVersion> version;         // force a bitstream version (else server info)
+  std::chrono::milliseconds echo_period{1000};  // clock-sync round trips; 0 = off
+  std::chrono::milliseconds keep_alive_period{1000};  // unicast keep-alive; 0 = off
 };
 
 class NatNetUdpClient final : public PoseSource {

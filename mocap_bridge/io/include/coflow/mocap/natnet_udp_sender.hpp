@@ -19,11 +19,11 @@ namespace coflow::mocap {
 
 struct NatNetSenderConfig {
   std::string local_address = "127.0.0.1";  // interface to bind the command socket on
-  std::uint16_t command_port = 1510;         // 0 = ephemeral (tests)
+  std::uint16_t command_port = 1510;        // 0 = ephemeral (tests)
   std::string data_address = "127.0.0.1";   // unicast client, or the multicast group
   std::uint16_t data_port = 1511;
   bool multicast = false;
-  NatNetVersion version{4, 1};                 // bitstream version streamed
+  NatNetVersion version{4, 1};                    // bitstream version streamed
   std::uint64_t clock_frequency_hz = 1000000000;  // [ticks/s] the emitter's clock (ns)
   std::string app_name = "coflow_sim";
 };

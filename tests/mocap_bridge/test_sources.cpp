@@ -283,6 +283,7 @@ TEST(MocapDecode, BadInputExitsTwoWithOneLine) {
   std::ostringstream err2;
   EXPECT_EQ(run_mocap_decode(junk, 'y', out, err2), 2);
   EXPECT_EQ(lines_of(err2.str()).size(), 1u);
+  EXPECT_TRUE(out.str().empty());  // not even the header for a bad file
   EXPECT_NE(err2.str().find(junk), std::string::npos);
   std::ostringstream err3;
   EXPECT_EQ(run_mocap_decode(junk, 'x', out, err3), 2);

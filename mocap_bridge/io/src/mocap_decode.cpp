@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -49,9 +50,8 @@ class Printer {
   PoseArray poses_{};
 };
 
-}  // namespace
-
-int run_mocap_decode(const std::string& file, char up_axis, std::ostream& out, std::ostream& err) {
+// Writes rows into `out` (a buffer: nothing reaches the caller's stream for a bad file).
+int decode_into(const std::string& file, char up_axis, std::ostream& out, std::ostream& err) {
   const std::string prefix = "coflow mocap decode: " + file + ": ";
   UpAxis up = UpAxis::kY;
   if (!parse_up_axis(std::string(1, up_axis), up)) {
@@ -117,6 +117,15 @@ int run_mocap_decode(const std::string& file, char up_axis, std::ostream& out, s
     return 2;
   }
   return 0;
+}
+
+}  // namespace
+
+int run_mocap_decode(const std::string& file, char up_axis, std::ostream& out, std::ostream& err) {
+  std::ostringstream rows;
+  const int status = decode_into(file, up_axis, rows, err);
+  if (status == 0) out << rows.str();
+  return status;
 }
 
 int run_mocap_decode(int argc, char** argv) {

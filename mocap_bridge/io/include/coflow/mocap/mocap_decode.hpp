@@ -5,8 +5,8 @@
 // one row per rigid body per frame, in coflow's world (Z-up, metres). `up_axis` names the
 // stream's up axis ('y', Motive's default, or 'z'). latency_ms is Motive's system
 // latency (mid-exposure -> transmit) from its own clocks; "nan" when the file has no
-// server info (clock frequency unknown). Exit status 0, or 2 with one line on `err` for
-// a file that cannot be read or decoded.
+// server info (clock frequency unknown). Exit status 0, or 2 with one line on `err` (and
+// nothing on `out`) for a file that cannot be read or decoded.
 
 #include <iosfwd>
 #include <string>

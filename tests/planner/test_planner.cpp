@@ -13,10 +13,17 @@
 #include "coflow/planner/offline.hpp"
 #include "coflow/planner/planner.hpp"
 
-// Counts heap allocations so that a test can check that step() makes none.
+// Counts heap allocations so that a test can check that step() makes none. Sanitizer
+// builds bring their own operator new, so the count (and its test) is left out there.
+#if defined(__SANITIZE_ADDRESS__)
+#define COFLOW_COUNT_ALLOCATIONS 0
+#else
+#define COFLOW_COUNT_ALLOCATIONS 1
+#endif
 namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
+#if COFLOW_COUNT_ALLOCATIONS
 void* operator new(std::size_t n) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
@@ -24,6 +31,7 @@ void* operator new(std::size_t n) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 namespace coflow::planner {
 namespace {
@@ -165,6 +173,7 @@ TEST(Planner, GivenSameMissionWhenSteppedOnlineThenPathEqualsOffline) {
 }
 
 TEST(Planner, GivenAKnownObstacleWhenSteppingThenNoHeapAllocation) {
+  if (!COFLOW_COUNT_ALLOCATIONS) GTEST_SKIP() << "sanitizer build: operator new not counted";
   const scenario::Scenario s = single_obstacle();
   const PlannerConfig c = planner_config_from(s);
   Planner p(c);

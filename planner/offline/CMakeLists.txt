@@ -16,3 +16,6 @@ target_compile_definitions(coflow_planner_offline PRIVATE
 # Small stand-alone entry point until the `coflow` CLI wires `coflow plan`.
 add_executable(coflow_plan_tool src/plan_tool_main.cpp)
 target_link_libraries(coflow_plan_tool PRIVATE coflow::planner_offline coflow::warnings)
+
+# Installed next to the binaries' data so that an installed `coflow plan` finds it.
+install(FILES ${PROJECT_SOURCE_DIR}/tools/plot/plot_plan.py DESTINATION ${CMAKE_INSTALL_DATADIR}/coflow/tools)

@@ -8,3 +8,11 @@ coflow_add_test(NAME agent_tests
     agent_core_test.cpp
     malloc_counter.cpp
   LIBS coflow::agent_core)
+
+# Agreement of the agent's decentralized model with the simulator's coupled truth
+# (only when sim/core is part of the build).
+if(TARGET coflow::sim_core)
+  coflow_add_test(NAME agent_sim_tests
+    SOURCES sim_agreement_test.cpp
+    LIBS coflow::agent_core coflow::sim_core)
+endif()

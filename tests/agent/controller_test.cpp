@@ -43,9 +43,9 @@ struct Rig {
   }
 };
 
-class HoverThrust : public ::testing::TestWithParam<std::tuple<scenario::Airframe, int, int>> {};
+class AgentHoverThrust : public ::testing::TestWithParam<std::tuple<scenario::Airframe, int, int>> {};
 
-TEST_P(HoverThrust, IsExactlyManipulatorPlusPayloadShareWeight) {
+TEST_P(AgentHoverThrust, IsExactlyManipulatorPlusPayloadShareWeight) {
   // GIVEN the manipulator at rest exactly on its reference (level, arm in some posture),
   // THEN the thrust is (m_i + m_o / N) g, and so is the sum of k_f omega^2.
   const auto [frame, dof, agents] = GetParam();
@@ -78,7 +78,7 @@ TEST_P(HoverThrust, IsExactlyManipulatorPlusPayloadShareWeight) {
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    Configurations, HoverThrust,
+    Configurations, AgentHoverThrust,
     ::testing::Values(std::make_tuple(scenario::Airframe::kQuadX, 2, 2),
                       std::make_tuple(scenario::Airframe::kQuadX, 2, 3),
                       std::make_tuple(scenario::Airframe::kHex, 1, 2),
@@ -115,9 +115,9 @@ ControlReference hover_ref(const Eigen::Vector3d& p, double yaw, const VectorJ& 
   return r;
 }
 
-class ClosedLoopRecovery : public ::testing::TestWithParam<std::tuple<scenario::Airframe, int>> {};
+class AgentClosedLoopRecovery : public ::testing::TestWithParam<std::tuple<scenario::Airframe, int>> {};
 
-TEST_P(ClosedLoopRecovery, ReturnsFromAnOffsetToTheReference) {
+TEST_P(AgentClosedLoopRecovery, ReturnsFromAnOffsetToTheReference) {
   // GIVEN the manipulator 0.36 m off its hover reference, tilted, yawed 0.5 rad away and
   // with the arm bent away from its reference (the light quadrotor with the paper's
   // 2-DOF arm, the hexacopter with the experiment's 1-DOF arm),
@@ -144,11 +144,11 @@ TEST_P(ClosedLoopRecovery, ReturnsFromAnOffsetToTheReference) {
   EXPECT_LT(plant.qd.norm(), 1e-2);
 }
 
-INSTANTIATE_TEST_SUITE_P(Airframes, ClosedLoopRecovery,
+INSTANTIATE_TEST_SUITE_P(Airframes, AgentClosedLoopRecovery,
                          ::testing::Values(std::make_tuple(scenario::Airframe::kQuadX, 2),
                                            std::make_tuple(scenario::Airframe::kHex, 1)));
 
-TEST(ClosedLoop, TracksACircleWithFeedForward) {
+TEST(AgentClosedLoop, TracksACircleWithFeedForward) {
   // Circle of radius 1 m at 0.5 m/s; with the acceleration feed-forward the error left is
   // the attitude loop's lag on a slowly turning force (~1 mm by a first-order estimate).
   Rig rig(scenario::Airframe::kHex, 1, 2);

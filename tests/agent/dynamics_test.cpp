@@ -109,9 +109,9 @@ MatrixQ inertia(const DynamicsModel& m, const VectorQ& q) {
   return t.D;
 }
 
-class DynamicsStructure : public ::testing::TestWithParam<int> {};
+class AgentDynamicsStructure : public ::testing::TestWithParam<int> {};
 
-TEST_P(DynamicsStructure, InertiaIsSymmetricPositiveDefinite) {
+TEST_P(AgentDynamicsStructure, InertiaIsSymmetricPositiveDefinite) {
   const Fixture f(GetParam());
   const DynamicsModel model(f.params, f.payload);
   std::mt19937_64 rng(11);
@@ -125,7 +125,7 @@ TEST_P(DynamicsStructure, InertiaIsSymmetricPositiveDefinite) {
   }
 }
 
-TEST_P(DynamicsStructure, InertiaMatchesKineticEnergyFromFirstPrinciples) {
+TEST_P(AgentDynamicsStructure, InertiaMatchesKineticEnergyFromFirstPrinciples) {
   const Fixture f(GetParam());
   const DynamicsModel model(f.params, f.payload);
   std::mt19937_64 rng(12);
@@ -138,7 +138,7 @@ TEST_P(DynamicsStructure, InertiaMatchesKineticEnergyFromFirstPrinciples) {
   }
 }
 
-TEST_P(DynamicsStructure, CoriolisVectorIsTheEulerLagrangeOne) {
+TEST_P(AgentDynamicsStructure, CoriolisVectorIsTheEulerLagrangeOne) {
   // C q' must equal D' q' - 1/2 d/dq (q'^T D q'), both right-hand terms taken by central
   // differences of D (h = 1e-5: truncation ~1e-10, round-off ~1e-11; bound 1e-7).
   const Fixture f(GetParam());
@@ -166,7 +166,7 @@ TEST_P(DynamicsStructure, CoriolisVectorIsTheEulerLagrangeOne) {
   }
 }
 
-TEST_P(DynamicsStructure, GravityIsTheGradientOfThePotential) {
+TEST_P(AgentDynamicsStructure, GravityIsTheGradientOfThePotential) {
   const Fixture f(GetParam());
   const DynamicsModel model(f.params, f.payload);
   std::mt19937_64 rng(14);
@@ -185,7 +185,7 @@ TEST_P(DynamicsStructure, GravityIsTheGradientOfThePotential) {
   }
 }
 
-TEST_P(DynamicsStructure, PayloadShareThroughTheGraspMatrixAgrees) {
+TEST_P(AgentDynamicsStructure, PayloadShareThroughTheGraspMatrixAgrees) {
   // (3), (5), (8): c_i J^T E^-1 H_o E^-T J equals the payload share built part-wise.
   const Fixture f(GetParam());
   const DynamicsModel model(f.params, f.payload);
@@ -198,9 +198,9 @@ TEST_P(DynamicsStructure, PayloadShareThroughTheGraspMatrixAgrees) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(ArmDof, DynamicsStructure, ::testing::Values(1, 2, 3));
+INSTANTIATE_TEST_SUITE_P(ArmDof, AgentDynamicsStructure, ::testing::Values(1, 2, 3));
 
-TEST(Dynamics, HoverStaticsCarryTheManipulatorAndThePayloadShare) {
+TEST(AgentDynamics, HoverStaticsCarryTheManipulatorAndThePayloadShare) {
   Fixture f(1);
   f.payload.com_in_ee_m = Eigen::Vector3d(0.6, 0.0, 0.0);  // share at the payload centre
   const DynamicsModel model(f.params, f.payload);
@@ -225,7 +225,7 @@ TEST(Dynamics, HoverStaticsCarryTheManipulatorAndThePayloadShare) {
   EXPECT_NEAR(t.G[4], t.G[6], 1e-12);
 }
 
-TEST(Dynamics, GraspMatrixMapsEndEffectorWrenchToPayloadCentre) {
+TEST(AgentDynamics, GraspMatrixMapsEndEffectorWrenchToPayloadCentre) {
   const Eigen::Vector3d r(0.5, 0.0, 0.0);  // end effector 0.5 m along x from the centre
   const Eigen::Matrix<double, 6, 1> lambda = (Eigen::Matrix<double, 6, 1>() << 0, 0, 1, 0, 0, 0).finished();
   const Eigen::Matrix<double, 6, 1> w = grasp_matrix(r) * lambda;

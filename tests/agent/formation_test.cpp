@@ -21,7 +21,7 @@ FormationParams params_for(int n, int i) {
   return p;
 }
 
-TEST(Formation, OffsetsFormARegularPolygonAboutTheCentroid) {
+TEST(AgentFormation, OffsetsFormARegularPolygonAboutTheCentroid) {
   for (int n = 2; n <= 8; ++n) {
     const Formation f(params_for(n, 0));
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -70,9 +70,9 @@ struct Team {
   }
 };
 
-class FormationConvergence : public ::testing::TestWithParam<int> {};
+class AgentFormationConvergence : public ::testing::TestWithParam<int> {};
 
-TEST_P(FormationConvergence, ConvergesFromAPerturbedStartWithBoundedSpeed) {
+TEST_P(AgentFormationConvergence, ConvergesFromAPerturbedStartWithBoundedSpeed) {
   const int n = GetParam();
   std::mt19937_64 rng(77 + static_cast<unsigned>(n));
   const Eigen::Vector3d c(2.0, -1.0, 1.5);
@@ -99,9 +99,9 @@ TEST_P(FormationConvergence, ConvergesFromAPerturbedStartWithBoundedSpeed) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(TeamSize, FormationConvergence, ::testing::Values(2, 3, 4, 6));
+INSTANTIATE_TEST_SUITE_P(TeamSize, AgentFormationConvergence, ::testing::Values(2, 3, 4, 6));
 
-TEST(Formation, TracksAMovingCentroidAndHoldsTheGraspDistance) {
+TEST(AgentFormation, TracksAMovingCentroidAndHoldsTheGraspDistance) {
   // Centroid on a circle of radius 2 m at 0.8 m/s (the paper's v_max), formation of 3.
   const int n = 3;
   Team team(n);
@@ -141,7 +141,7 @@ TEST(Formation, TracksAMovingCentroidAndHoldsTheGraspDistance) {
   EXPECT_LT(worst_distance_err, speed * dt);
 }
 
-TEST(Formation, WithoutPeersTheCentroidTermAlonePlacesTheTarget) {
+TEST(AgentFormation, WithoutPeersTheCentroidTermAlonePlacesTheTarget) {
   Formation f(params_for(2, 1));
   f.reset(Eigen::Vector3d(5.0, 5.0, 5.0));
   FormationInput in;
@@ -150,7 +150,7 @@ TEST(Formation, WithoutPeersTheCentroidTermAlonePlacesTheTarget) {
   EXPECT_LT((f.target_m() - Eigen::Vector3d(0.4, 0.0, 1.0)).norm(), 1e-6);
 }
 
-TEST(Formation, LaggingPeerPullsTheTargetBackToHoldTheGrasp) {
+TEST(AgentFormation, LaggingPeerPullsTheTargetBackToHoldTheGrasp) {
   // A peer that does not move (it is stuck): the distance term holds this agent's
   // target closer to the grasp distance than the centroid term alone would put it.
   Formation f(params_for(2, 0));
@@ -165,7 +165,7 @@ TEST(Formation, LaggingPeerPullsTheTargetBackToHoldTheGrasp) {
   EXPECT_GT(f.target_m().x(), 0.6);
 }
 
-TEST(Formation, StepGuardKeepsLargeTimeStepsStable) {
+TEST(AgentFormation, StepGuardKeepsLargeTimeStepsStable) {
   // dt = 0.2 s with a stiff distance gain: explicit descent would diverge without the guard.
   FormationParams p = params_for(2, 0);
   p.distance_gain_per_m2_s = 5.0;

@@ -22,7 +22,7 @@ VectorJ joints(std::initializer_list<double> v) {
   return q;
 }
 
-TEST(Kinematics, ForwardKinematicsByHand) {
+TEST(AgentKinematics, ForwardKinematicsByHand) {
   const ArmParams arm = arm_of(2);  // two 0.2 m links
   const Eigen::Vector3d p(1.0, 2.0, 3.0);
   // All joints 0: hanging straight down, theta_o = pi/2 (the simulator's convention).
@@ -47,9 +47,9 @@ TEST(Kinematics, ForwardKinematicsByHand) {
 // GIVEN random states across the workspace (tilt up to 0.4 rad, any yaw, joints inside
 // their limits) WHEN the IK solves for the FK's end-effector pose with the same tilt
 // THEN the FK of the IK solution lands on the same position and theta_o.
-class KinematicsRoundTrip : public ::testing::TestWithParam<int> {};
+class AgentKinematicsRoundTrip : public ::testing::TestWithParam<int> {};
 
-TEST_P(KinematicsRoundTrip, FkOfIkReproducesTheTarget) {
+TEST_P(AgentKinematicsRoundTrip, FkOfIkReproducesTheTarget) {
   const int dof = GetParam();
   const ArmParams arm = arm_of(dof);
   std::mt19937_64 rng(1000 + static_cast<unsigned>(dof));
@@ -100,9 +100,9 @@ TEST_P(KinematicsRoundTrip, FkOfIkReproducesTheTarget) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(ArmDof, KinematicsRoundTrip, ::testing::Values(1, 2, 3));
+INSTANTIATE_TEST_SUITE_P(ArmDof, AgentKinematicsRoundTrip, ::testing::Values(1, 2, 3));
 
-TEST(Kinematics, RedundantArmStaysNearestToTheNominalPosture) {
+TEST(AgentKinematics, RedundantArmStaysNearestToTheNominalPosture) {
   const ArmParams arm = arm_of(2);
   EndEffectorTarget t;
   t.position_m = Eigen::Vector3d(0.0, 0.0, 1.0);
@@ -114,7 +114,7 @@ TEST(Kinematics, RedundantArmStaysNearestToTheNominalPosture) {
   EXPECT_NEAR(s.joints_rad[1], -0.3 + shift, 1e-12);
 }
 
-TEST(Kinematics, ArmCompensatesBodyPitch) {
+TEST(AgentKinematics, ArmCompensatesBodyPitch) {
   // Underactuated body pitched nose-down by 0.2 rad: a 1-DOF forward arm must turn
   // 0.2 rad further (to -pi/2 - 0.2) to keep the end effector level (theta_o = 0).
   const ArmParams arm = arm_of(1);
@@ -125,7 +125,7 @@ TEST(Kinematics, ArmCompensatesBodyPitch) {
   EXPECT_NEAR(s.joints_rad[0], -M_PI / 2 - 0.2, 1e-12);
 }
 
-TEST(Kinematics, JointLimitIsClampedAndReported) {
+TEST(AgentKinematics, JointLimitIsClampedAndReported) {
   ArmParams arm = arm_of(2);
   arm.joint_min_rad = {-0.3, -0.3};
   arm.joint_max_rad = {0.3, 0.3};
@@ -142,7 +142,7 @@ TEST(Kinematics, JointLimitIsClampedAndReported) {
   EXPECT_LT((back.position_m - t.position_m).norm(), 1e-12);
 }
 
-TEST(Kinematics, UnreachableOrientationUnderLargeRollIsReported) {
+TEST(AgentKinematics, UnreachableOrientationUnderLargeRollIsReported) {
   // Rolled by 1.2 rad the arm plane is tilted: the tip can dip at most asin(cos 1.2).
   const ArmParams arm = arm_of(2);
   EndEffectorTarget t;

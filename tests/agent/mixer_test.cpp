@@ -12,7 +12,7 @@ namespace {
 
 using scenario::Airframe;
 
-class MixerTest : public ::testing::TestWithParam<Airframe> {
+class AgentMixer : public ::testing::TestWithParam<Airframe> {
  protected:
   RotorParams rotors_ = rotor_params_from(test::manipulator(GetParam(), 2));
   Mixer mixer_{rotors_};
@@ -20,12 +20,12 @@ class MixerTest : public ::testing::TestWithParam<Airframe> {
   double hi_ = rotors_.thrust_max_n();
 };
 
-TEST_P(MixerTest, AllocationTimesPseudoInverseIsIdentity) {
+TEST_P(AgentMixer, AllocationTimesPseudoInverseIsIdentity) {
   const Eigen::Matrix4d product = mixer_.allocation() * mixer_.allocation_pinv();
   EXPECT_LT((product - Eigen::Matrix4d::Identity()).norm(), 1e-12);
 }
 
-TEST_P(MixerTest, GeometryFollowsTheDocumentedConvention) {
+TEST_P(AgentMixer, GeometryFollowsTheDocumentedConvention) {
   // Rotor 0 is front-left, spins counter-clockwise: reaction yaw moment is negative.
   const auto& a = mixer_.allocation();
   EXPECT_GT(a(1, 0), 0.0);  // y > 0: left
@@ -35,7 +35,7 @@ TEST_P(MixerTest, GeometryFollowsTheDocumentedConvention) {
   EXPECT_NEAR(a.row(3).sum(), 0.0, 1e-15);  // spins alternate: no net yaw from thrust
 }
 
-TEST_P(MixerTest, HoverSplitsThrustEquallyAndSpeedIsSqrtOfThrustOverKf) {
+TEST_P(AgentMixer, HoverSplitsThrustEquallyAndSpeedIsSqrtOfThrustOverKf) {
   const double weight_n = 20.0;
   const MixerOutput out = mixer_.mix(weight_n, Eigen::Vector3d::Zero());
   const double per_rotor_n = weight_n / rotors_.count;
@@ -47,7 +47,7 @@ TEST_P(MixerTest, HoverSplitsThrustEquallyAndSpeedIsSqrtOfThrustOverKf) {
   }
 }
 
-TEST_P(MixerTest, RoundTripWithinLimitsReproducesTheWrench) {
+TEST_P(AgentMixer, RoundTripWithinLimitsReproducesTheWrench) {
   // GIVEN rotor thrusts inside the limits, WHEN their wrench is mixed, THEN the mixer
   // returns that wrench exactly and flags nothing (for the quad the thrusts themselves;
   // for the hex the minimum-norm thrusts of the same wrench, which may differ).
@@ -69,7 +69,7 @@ TEST_P(MixerTest, RoundTripWithinLimitsReproducesTheWrench) {
   }
 }
 
-TEST_P(MixerTest, YawIsGivenUpFirst) {
+TEST_P(AgentMixer, YawIsGivenUpFirst) {
   // GIVEN moderate thrust and roll but a yaw moment far beyond what the rotors can do,
   // THEN thrust and roll/pitch are delivered exactly and only the yaw is cut.
   const double thrust_n = 0.5 * (lo_ + hi_) * rotors_.count;
@@ -90,7 +90,7 @@ TEST_P(MixerTest, YawIsGivenUpFirst) {
   EXPECT_LT(at_limit, 1e-9);
 }
 
-TEST_P(MixerTest, NearFullThrustRollIsKeptAndThrustGivesWay) {
+TEST_P(AgentMixer, NearFullThrustRollIsKeptAndThrustGivesWay) {
   const double thrust_n = hi_ * rotors_.count;  // every rotor at its maximum already
   const Eigen::Vector3d moment(0.5, 0.0, 0.1);
   const MixerOutput out = mixer_.mix(thrust_n, moment);
@@ -102,14 +102,14 @@ TEST_P(MixerTest, NearFullThrustRollIsKeptAndThrustGivesWay) {
   EXPECT_DOUBLE_EQ(out.roll_pitch_scale, 1.0);
 }
 
-TEST_P(MixerTest, BelowIdleThrustIsRaisedToTheMinimum) {
+TEST_P(AgentMixer, BelowIdleThrustIsRaisedToTheMinimum) {
   const MixerOutput out = mixer_.mix(0.0, Eigen::Vector3d::Zero());
   EXPECT_EQ(out.saturation_flags, (1u << rotors_.count) - 1u);
   for (int k = 0; k < rotors_.count; ++k)
     EXPECT_NEAR(out.rotor_speed_rad_s[k], rotors_.omega_min_rad_s, 1e-9);
 }
 
-TEST_P(MixerTest, ImpossibleRollPitchIsScaledKeepingItsDirection) {
+TEST_P(AgentMixer, ImpossibleRollPitchIsScaledKeepingItsDirection) {
   const double thrust_n = 0.5 * (lo_ + hi_) * rotors_.count;
   const Eigen::Vector3d moment(40.0, 30.0, 0.0);
   const MixerOutput out = mixer_.mix(thrust_n, moment);
@@ -119,7 +119,7 @@ TEST_P(MixerTest, ImpossibleRollPitchIsScaledKeepingItsDirection) {
   EXPECT_NEAR(out.achieved[1], out.roll_pitch_scale * moment.x(), 1e-9);
 }
 
-TEST_P(MixerTest, AnyCommandStaysWithinRotorLimitsAndYawNeverFlips) {
+TEST_P(AgentMixer, AnyCommandStaysWithinRotorLimitsAndYawNeverFlips) {
   std::mt19937_64 rng(7);
   const int cases = test::property_cases(2000);
   for (int c = 0; c < cases; ++c) {
@@ -139,7 +139,7 @@ TEST_P(MixerTest, AnyCommandStaysWithinRotorLimitsAndYawNeverFlips) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Airframes, MixerTest,
+INSTANTIATE_TEST_SUITE_P(Airframes, AgentMixer,
                          ::testing::Values(Airframe::kQuadX, Airframe::kHex),
                          [](const auto& param_info) {
                            return param_info.param == Airframe::kHex ? std::string("Hex")

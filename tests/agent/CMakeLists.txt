@@ -1,3 +1,9 @@
+# The allocation counter interposes malloc, which the sanitizers own: left out there.
+if(COFLOW_SANITIZE)
+  set(agent_malloc_counter malloc_counter_stub.cpp)
+else()
+  set(agent_malloc_counter malloc_counter.cpp)
+endif()
 coflow_add_test(NAME agent_tests
   SOURCES
     mixer_test.cpp
@@ -6,7 +12,7 @@ coflow_add_test(NAME agent_tests
     dynamics_test.cpp
     controller_test.cpp
     agent_core_test.cpp
-    malloc_counter.cpp
+    ${agent_malloc_counter}
   LIBS coflow::agent_core)
 
 # Agreement of the agent's decentralized model with the simulator's coupled truth

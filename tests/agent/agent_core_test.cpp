@@ -75,6 +75,7 @@ INSTANTIATE_TEST_SUITE_P(
                       std::make_tuple(scenario::Airframe::kQuadX, 2, 4)));
 
 TEST(AgentCore, CycleDoesNotAllocate) {
+  if (!test::malloc_counter_available()) GTEST_SKIP() << "no allocation counter in sanitizer builds";
   const scenario::Scenario sc = make_scenario(scenario::Airframe::kHex, 2, 3);
   AgentCore agent(make_agent_config(sc, 1));
   AgentInput in;
@@ -94,6 +95,7 @@ TEST(AgentCore, CycleDoesNotAllocate) {
 }
 
 TEST(AgentCore, MallocCounterSeesAllocations) {
+  if (!test::malloc_counter_available()) GTEST_SKIP() << "no allocation counter in sanitizer builds";
   // The no-allocation test above is only meaningful if the counter counts.
   test::arm_malloc_counter();
   {

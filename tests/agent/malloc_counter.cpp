@@ -18,6 +18,7 @@ extern "C" void* malloc(std::size_t size) {  // NOLINT: deliberate interposition
 }
 
 namespace coflow::agent::test {
+bool malloc_counter_available() { return true; }
 void arm_malloc_counter() {
   g_count = 0;
   g_armed = true;

@@ -57,6 +57,9 @@ msg::OnboardState onboard(const Simulator& sim, int agent_id, std::uint64_t step
   m.agent_id(static_cast<std::uint32_t>(agent_id));
   m.sample_time_ns(static_cast<std::uint64_t>(sim.time_ns()));
   m.step(step);
+  // The simulator stands in for the flight controller's estimator (PX4's EKF fusing
+  // motion capture): it reports the truth, without estimation error.
+  m.position_m(v3(a.body.position_m));
   m.velocity_mps(v3(a.body.velocity_mps));
   m.orientation(quat(a.body.orientation.normalized()));
   m.angular_velocity_rad_s(v3(a.body.angular_velocity_rad_s));

@@ -20,6 +20,13 @@ coflow::scenario::Scenario scenario_with(int agents, bool hex, int dof) {
   s.manipulator.link_mass_kg.assign(static_cast<std::size_t>(dof), 0.1);
   s.manipulator.joint_min_rad.assign(static_cast<std::size_t>(dof), -2.6);
   s.manipulator.joint_max_rad.assign(static_cast<std::size_t>(dof), 2.6);
+  if (agents > 2) {
+    // A plate held at the corners of the formation polygon (radius R): a bar's inertia
+    // would make its roll mode too stiff for the 1 ms step.
+    const double r = coflow::scenario::formation_radius_m(s.team);
+    const double m = s.payload.mass_kg;
+    s.payload.inertia_kgm2 = {m * r * r / 4.0, m * r * r / 4.0, m * r * r / 2.0};
+  }
   return s;
 }
 

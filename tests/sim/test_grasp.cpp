@@ -73,7 +73,7 @@ TEST(SimGrasp, ConstraintErrorStaysBounded) {
     ASSERT_EQ(sim.step(), AdvanceResult::kOk);
     for (int id = 1; id <= 2; ++id) {
       max_pos = std::max(max_pos, sim.grasp(id).position_error_m.norm());
-      max_rot = std::max(max_rot, sim.grasp(id).rotation_error_rad);
+      max_rot = std::max(max_rot, sim.grasp(id).rotation_error_rad());
     }
   }
   std::printf("max grasp error: %.3e m, %.3e rad (bounds %.3e m, %.3e rad)\n", max_pos, max_rot,

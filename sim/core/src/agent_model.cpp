@@ -64,6 +64,8 @@ void compute_kinematics(const AgentParams& p, const AgentState& s, AgentKinemati
   k.rotation = s.body.orientation.toRotationMatrix();
   double theta = 0.0;
   double theta_rate = 0.0;
+  double sin_n = 0.0;
+  double cos_n = 1.0;
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   const int n = p.arm_dof;
   for (int j = 0; j < n; ++j) {
@@ -72,47 +74,59 @@ void compute_kinematics(const AgentParams& p, const AgentState& s, AgentKinemati
     theta_rate += s.joint_rate_rad_s[j];
     k.theta_rad[ju] = theta;
     k.theta_rate_rad_s[ju] = theta_rate;
-    const Eigen::Vector3d u(-std::sin(theta), 0.0, -std::cos(theta));
+    sin_n = std::sin(theta);
+    cos_n = std::cos(theta);
+    const Eigen::Vector3d u(-sin_n, 0.0, -cos_n);
+    k.link_dir_b[ju] = u;
     k.joint_origin_b[ju] = origin;
     k.link_com_b[ju] = origin + 0.5 * p.link_length_m[j] * u;
     origin += p.link_length_m[j] * u;
   }
   k.ee_b = origin;
   k.ee_jacobian_b.setZero();
-  for (int j = 0; j < n; ++j)
+  Eigen::Vector3d ee_rel_vel_b = Eigen::Vector3d::Zero();
+  for (int j = 0; j < n; ++j) {
     k.ee_jacobian_b.col(j) = ey_cross(k.ee_b - k.joint_origin_b[static_cast<std::size_t>(j)]);
-  const Eigen::Vector3d ee_rel_vel_b =
-      k.ee_jacobian_b.leftCols(n) * s.joint_rate_rad_s.head(n);
+    ee_rel_vel_b += s.joint_rate_rad_s[j] * k.ee_jacobian_b.col(j);
+  }
   const Eigen::Vector3d& w = s.body.angular_velocity_rad_s;
   k.ee_position_m = s.body.position_m + k.rotation * k.ee_b;
   k.ee_velocity_mps = s.body.velocity_mps + k.rotation * (w.cross(k.ee_b) + ee_rel_vel_b);
-  const double theta_n = k.theta_rad[static_cast<std::size_t>(n - 1)];
-  k.ee_rotation = k.rotation * detail::rot_y(theta_n);
+  Eigen::Matrix3d rot_y;
+  rot_y << cos_n, 0.0, sin_n, 0.0, 1.0, 0.0, -sin_n, 0.0, cos_n;
+  k.ee_rotation = k.rotation * rot_y;
   k.ee_angular_velocity_rad_s =
       k.rotation * (w + Eigen::Vector3d(0.0, k.theta_rate_rad_s[static_cast<std::size_t>(n - 1)], 0.0));
 }
 
 namespace {
 
-// Assembles M, b, g and Q with fixed sizes (D = 6 + kN) so that the hot path unrolls.
+// The equations in blocks, with the translational rows in the body frame (where they do
+// not depend on the attitude): with R^T v_dot =: a_b and r = [omega; qdot],
+//   m a_b + A r_dot = F_v,   A^T a_b + B r_dot = F_r,   A = [-S(s), sum m_k C_k],
+// s the links' first moment. Fixed sizes (kN joints) so that the hot path unrolls.
 template <int kN>
-struct Terms {
-  static constexpr int kD = 6 + kN;
-  Eigen::Matrix<double, kD, kD> m;
-  Eigen::Matrix<double, kD, 1> bias;
-  Eigen::Matrix<double, kD, 1> gravity;
-  Eigen::Matrix<double, kD, 1> applied;
+struct Blocks {
+  static constexpr int kR = 3 + kN;
+  double m{0.0};
+  Eigen::Matrix<double, 3, kR> a;
+  Eigen::Matrix<double, kR, kR> b;
+  Eigen::Vector3d bias_v;                 // body frame
+  Eigen::Matrix<double, kR, 1> bias_r;
+  Eigen::Vector3d gravity_v;              // body frame
+  Eigen::Matrix<double, kR, 1> gravity_r;
+  Eigen::Vector3d applied_v;              // body frame
+  Eigen::Matrix<double, kR, 1> applied_r;
 };
 
 template <int kN>
 void assemble(const AgentParams& p, const AgentState& s, const AgentKinematics& k,
-              const AgentLoads& loads, double gravity_mps2, Terms<kN>& t) {
+              const AgentLoads& loads, double gravity_mps2, Blocks<kN>& t) {
   using MatN = Eigen::Matrix<double, 3, kN>;
   const Eigen::Matrix3d& r = k.rotation;
   const Eigen::Vector3d& w = s.body.angular_velocity_rad_s;
   const Eigen::Matrix<double, kN, 1> qd = s.joint_rate_rad_s.template head<kN>();
-  const Eigen::Vector3d g_w(0.0, 0.0, -gravity_mps2);
-  const Eigen::Vector3d g_b = r.transpose() * g_w;
+  const Eigen::Vector3d g_b = r.transpose() * Eigen::Vector3d(0.0, 0.0, -gravity_mps2);
 
   Eigen::Matrix3d m_w_w = Eigen::Vector3d(p.body_inertia_kgm2).asDiagonal();
   MatN m_v_q = MatN::Zero();
@@ -120,7 +134,7 @@ void assemble(const AgentParams& p, const AgentState& s, const AgentKinematics& 
   Eigen::Matrix<double, kN, kN> m_q_q =
       Eigen::Matrix<double, kN, kN>::Identity() * p.joint_armature_kgm2;
   Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();
-  Eigen::Vector3d bias_v_b = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bias_v = Eigen::Vector3d::Zero();
   Eigen::Vector3d bias_w = w.cross(Eigen::Vector3d(p.body_inertia_kgm2.cwiseProduct(w)));
   Eigen::Matrix<double, kN, 1> bias_q = Eigen::Matrix<double, kN, 1>::Zero();
   Eigen::Matrix<double, kN, 1> grav_q = Eigen::Matrix<double, kN, 1>::Zero();
@@ -131,97 +145,147 @@ void assemble(const AgentParams& p, const AgentState& s, const AgentKinematics& 
     const auto iu = static_cast<std::size_t>(i);
     const double mass = p.link_mass_kg[i];
     const Eigen::Vector3d& c = k.link_com_b[iu];
-    const double th = k.theta_rad[iu];
     const double thd = k.theta_rate_rad_s[iu];
-    const Eigen::Vector3d u(-std::sin(th), 0.0, -std::cos(th));
-    MatN jac = MatN::Zero();  // d c / d q
-    for (int j = 0; j <= i; ++j) jac.col(j) = ey_cross(c - k.joint_origin_b[static_cast<std::size_t>(j)]);
-    const Eigen::Vector3d c_rel_vel = jac * qd;
+    const Eigen::Vector3d& u = k.link_dir_b[iu];
+    MatN jac = MatN::Zero();  // d c / d q (body)
+    Eigen::Vector3d c_rel_vel = Eigen::Vector3d::Zero();
+    for (int j = 0; j <= i; ++j) {
+      jac.col(j) = ey_cross(c - k.joint_origin_b[static_cast<std::size_t>(j)]);
+      c_rel_vel += qd[j] * jac.col(j);
+    }
     const Eigen::Vector3d c_bias_rel = chain_accel - 0.5 * p.link_length_m[i] * thd * thd * u;
     chain_accel -= p.link_length_m[i] * thd * thd * u;
     const Eigen::Vector3d beta = w.cross(w.cross(c)) + 2.0 * w.cross(c_rel_vel) + c_bias_rel;
-    const Eigen::Matrix3d sc = skew(c);
 
     first_moment += mass * c;
-    m_w_w -= mass * sc * sc;
+    // -S(c)^2 = |c|^2 I - c c^T;  S(c) C = columns c x C_j.
+    m_w_w += mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
     m_v_q += mass * jac;
-    m_w_q += mass * sc * jac;
-    m_q_q += mass * jac.transpose() * jac;
-    bias_v_b += mass * beta;
+    for (int j = 0; j <= i; ++j) m_w_q.col(j) += mass * c.cross(jac.col(j));
+    m_q_q.noalias() += mass * jac.transpose() * jac;
+    bias_v += mass * beta;
     bias_w += mass * c.cross(beta);
-    bias_q += mass * jac.transpose() * beta;
-    grav_q += mass * jac.transpose() * g_b;
+    bias_q.noalias() += mass * jac.transpose() * beta;
+    grav_q.noalias() += mass * jac.transpose() * g_b;
   }
 
-  const double m_tot = p.total_mass_kg;
-  auto& m = t.m;
-  m.template block<3, 3>(0, 0) = Eigen::Matrix3d::Identity() * m_tot;
-  m.template block<3, 3>(0, 3) = -r * skew(first_moment);
-  m.template block<3, kN>(0, 6) = r * m_v_q;
-  m.template block<3, 3>(3, 3) = m_w_w;
-  m.template block<3, kN>(3, 6) = m_w_q;
-  m.template block<kN, kN>(6, 6) = m_q_q;
-  m.template block<3, 3>(3, 0) = m.template block<3, 3>(0, 3).transpose();
-  m.template block<kN, 3>(6, 0) = m.template block<3, kN>(0, 6).transpose();
-  m.template block<kN, 3>(6, 3) = m.template block<3, kN>(3, 6).transpose();
+  t.m = p.total_mass_kg;
+  t.a.template leftCols<3>() = -skew(first_moment);
+  t.a.template rightCols<kN>() = m_v_q;
+  t.b.template topLeftCorner<3, 3>() = m_w_w;
+  t.b.template topRightCorner<3, kN>() = m_w_q;
+  t.b.template bottomLeftCorner<kN, 3>() = m_w_q.transpose();
+  t.b.template bottomRightCorner<kN, kN>() = m_q_q;
 
-  t.bias.template head<3>() = r * bias_v_b;
-  t.bias.template segment<3>(3) = bias_w;
-  t.bias.template tail<kN>() = bias_q;
-
-  t.gravity.template head<3>() = m_tot * g_w;
-  t.gravity.template segment<3>(3) = first_moment.cross(g_b);
-  t.gravity.template tail<kN>() = grav_q;
+  t.bias_v = bias_v;
+  t.bias_r.template head<3>() = bias_w;
+  t.bias_r.template tail<kN>() = bias_q;
+  t.gravity_v = t.m * g_b;
+  t.gravity_r.template head<3>() = first_moment.cross(g_b);
+  t.gravity_r.template tail<kN>() = grav_q;
 
   // Applied: body force at the origin, rotor wrench (body), joint torques, grasp wrench at the EE.
   const Eigen::Vector3d f_ee_b = r.transpose() * loads.end_effector.force_n;
   const Eigen::Vector3d t_ee_b = r.transpose() * loads.end_effector.torque_nm;
-  t.applied.template head<3>() =
-      loads.body_force_n + r * loads.rotor_force_n + loads.end_effector.force_n;
-  t.applied.template segment<3>(3) = loads.rotor_torque_nm + k.ee_b.cross(f_ee_b) + t_ee_b;
+  t.applied_v = r.transpose() * loads.body_force_n + loads.rotor_force_n + f_ee_b;
+  t.applied_r.template head<3>() = loads.rotor_torque_nm + k.ee_b.cross(f_ee_b) + t_ee_b;
   const Eigen::Matrix<double, 3, kN> ee_jac = k.ee_jacobian_b.template leftCols<kN>();
-  t.applied.template tail<kN>() = loads.joint_torque_nm.template head<kN>() +
-                                  ee_jac.transpose() * f_ee_b +
-                                  Eigen::Matrix<double, kN, 1>::Constant(t_ee_b.y());
+  t.applied_r.template tail<kN>() = loads.joint_torque_nm.template head<kN>() +
+                                    ee_jac.transpose() * f_ee_b +
+                                    Eigen::Matrix<double, kN, 1>::Constant(t_ee_b.y());
+}
+
+// Full world-frame M (v rows/columns rotated back) and vectors, for the public terms.
+template <int kN>
+void to_terms(const Blocks<kN>& t, const Eigen::Matrix3d& r, AgentDynamicsTerms& out) {
+  constexpr int kD = 6 + kN;
+  out = AgentDynamicsTerms{};
+  out.dof = kD;
+  auto m = out.mass_matrix.template topLeftCorner<kD, kD>();
+  m.template topLeftCorner<3, 3>() = Eigen::Matrix3d::Identity() * t.m;
+  m.template block<3, 3 + kN>(0, 3) = r * t.a;
+  m.template block<3 + kN, 3>(3, 0) = (r * t.a).transpose();
+  m.template bottomRightCorner<3 + kN, 3 + kN>() = t.b;
+  out.bias.template head<3>() = r * t.bias_v;
+  out.bias.template segment<3 + kN>(3) = t.bias_r;
+  out.gravity.template head<3>() = r * t.gravity_v;
+  out.gravity.template segment<3 + kN>(3) = t.gravity_r;
+  out.applied.template head<3>() = r * t.applied_v;
+  out.applied.template segment<3 + kN>(3) = t.applied_r;
+}
+
+// In-place Cholesky factorisation and solve of a small SPD system with compile-time size
+// (Eigen's LLT runs generic loops at these sizes; this one unrolls).
+template <int kR>
+void cholesky_solve(Eigen::Matrix<double, kR, kR>& a, Eigen::Matrix<double, kR, 1>& b) {
+  Eigen::Matrix<double, kR, 1> inv_diag;
+  for (int j = 0; j < kR; ++j) {
+    double d = a(j, j);
+    for (int k = 0; k < j; ++k) d -= a(j, k) * a(j, k);
+    inv_diag[j] = 1.0 / std::sqrt(d);
+    for (int i = j + 1; i < kR; ++i) {
+      double sum = a(i, j);
+      for (int k = 0; k < j; ++k) sum -= a(i, k) * a(j, k);
+      a(i, j) = sum * inv_diag[j];
+    }
+  }
+  for (int i = 0; i < kR; ++i) {
+    double sum = b[i];
+    for (int k = 0; k < i; ++k) sum -= a(i, k) * b[k];
+    b[i] = sum * inv_diag[i];
+  }
+  for (int i = kR - 1; i >= 0; --i) {
+    double sum = b[i];
+    for (int k = i + 1; k < kR; ++k) sum -= a(k, i) * b[k];
+    b[i] = sum * inv_diag[i];
+  }
+}
+
+// udot by eliminating the translational block (Schur complement, a (3+kN) Cholesky):
+// (B - A^T A / m) r_dot = F_r - A^T F_v / m,  v_dot = R (F_v - A r_dot) / m.
+template <int kN>
+void solve(const Blocks<kN>& t, const Eigen::Matrix3d& r, const AgentLoads& loads, double step_s,
+           GeneralizedVector& acc) {
+  Eigen::Matrix<double, 3 + kN, 3 + kN> reduced = t.b;
+  reduced.noalias() -= t.a.transpose() * t.a / t.m;
+  for (int j = 0; j < kN; ++j) reduced(3 + j, 3 + j) += step_s * loads.joint_damping_nm_s_per_rad[j];
+  const Eigen::Vector3d f_v = t.gravity_v + t.applied_v - t.bias_v;
+  Eigen::Matrix<double, 3 + kN, 1> f_r = t.gravity_r + t.applied_r - t.bias_r;
+  f_r.noalias() -= t.a.transpose() * f_v / t.m;
+  cholesky_solve<3 + kN>(reduced, f_r);  // f_r becomes r_dot
+  acc.template head<3>() = r * ((f_v - t.a * f_r) / t.m);
+  acc.template segment<3 + kN>(3) = f_r;
 }
 
 template <int kN>
 void acceleration_impl(const AgentParams& p, const AgentState& s, const AgentKinematics& k,
                        const AgentLoads& loads, double gravity_mps2, double step_s,
                        GeneralizedVector& acc) {
-  Terms<kN> t;
+  Blocks<kN> t;
   assemble<kN>(p, s, k, loads, gravity_mps2, t);
-  // Linearly implicit joint damping: stable for any servo kd on light links.
-  for (int j = 0; j < kN; ++j) t.m(6 + j, 6 + j) += step_s * loads.joint_damping_nm_s_per_rad[j];
-  acc.template head<6 + kN>() = t.m.llt().solve(t.gravity + t.applied - t.bias);
+  solve<kN>(t, k.rotation, loads, step_s, acc);
 }
 
 template <int kN>
 void terms_impl(const AgentParams& p, const AgentState& s, const AgentKinematics& k,
                 const AgentLoads& loads, double gravity_mps2, AgentDynamicsTerms& out) {
-  Terms<kN> t;
+  Blocks<kN> t;
   assemble<kN>(p, s, k, loads, gravity_mps2, t);
+  to_terms<kN>(t, k.rotation, out);
   constexpr int kD = 6 + kN;
-  out.dof = kD;
-  out.mass_matrix.setZero();
-  out.bias.setZero();
-  out.gravity.setZero();
-  out.applied.setZero();
-  out.acceleration.setZero();
-  out.mass_matrix.template topLeftCorner<kD, kD>() = t.m;
-  out.bias.template head<kD>() = t.bias;
-  out.gravity.template head<kD>() = t.gravity;
-  out.applied.template head<kD>() = t.applied;
-  out.acceleration.template head<kD>() = t.m.llt().solve(t.gravity + t.applied - t.bias);
+  const Eigen::Matrix<double, kD, kD> m = out.mass_matrix.template topLeftCorner<kD, kD>();
+  out.acceleration.template head<kD>() =
+      m.llt().solve(out.gravity.template head<kD>() + out.applied.template head<kD>() -
+                    out.bias.template head<kD>());
 }
 
 template <int kN>
 double kinetic_impl(const AgentParams& p, const AgentState& s, const AgentKinematics& k) {
-  Terms<kN> t;
-  assemble<kN>(p, s, k, AgentLoads{}, 0.0, t);
+  AgentDynamicsTerms terms;
+  terms_impl<kN>(p, s, k, AgentLoads{}, 0.0, terms);
   Eigen::Matrix<double, 6 + kN, 1> u;
   u << s.body.velocity_mps, s.body.angular_velocity_rad_s, s.joint_rate_rad_s.template head<kN>();
-  return 0.5 * u.dot(t.m * u);
+  return 0.5 * u.dot(terms.mass_matrix.template topLeftCorner<6 + kN, 6 + kN>() * u);
 }
 
 }  // namespace

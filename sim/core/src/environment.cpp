@@ -20,15 +20,20 @@ void Wind::step() {
   for (int a = 0; a < 3; ++a) gust_[a] = decay_ * gust_[a] + kick_std_ * normal_(rng_);
 }
 
-double downwash_thrust_factor(const DownwashConfig& c, double wake_radius_m,
+double downwash_thrust_factor(const DownwashConfig& c, double wake_radius_m, double tan_spread,
                               const Eigen::Vector3d& above, const Eigen::Vector3d& below) {
   const double dz = above.z() - below.z();
   if (!c.enabled || dz <= 0.0) return 1.0;
-  const double rho = std::hypot(above.x() - below.x(), above.y() - below.y());
-  const double r_w = wake_radius_m + dz * std::tan(c.spread_rad);
-  if (rho >= r_w) return 1.0;
-  const double shape = 1.0 - rho / r_w;
+  const double r_w = wake_radius_m + dz * tan_spread;
+  const double rho2 = (above.head<2>() - below.head<2>()).squaredNorm();
+  if (rho2 >= r_w * r_w) return 1.0;
+  const double shape = 1.0 - std::sqrt(rho2) / r_w;
   return 1.0 - c.max_thrust_loss * shape * shape * std::exp(-dz / c.decay_length_m);
+}
+
+double downwash_thrust_factor(const DownwashConfig& c, double wake_radius_m,
+                              const Eigen::Vector3d& above, const Eigen::Vector3d& below) {
+  return downwash_thrust_factor(c, wake_radius_m, std::tan(c.spread_rad), above, below);
 }
 
 }  // namespace coflow::sim

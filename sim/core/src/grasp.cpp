@@ -27,11 +27,15 @@ GraspEval evaluate_grasp(const GraspConfig& c, const GraspPoint& g, const RigidB
   out.on_payload.torque_nm = -t_ee;
   out.position_error_m = d;
   const double trace = rel.trace();
-  out.rotation_error_rad = std::acos(std::clamp(0.5 * (trace - 1.0), -1.0, 1.0));
+  out.rotation_trace = trace;
   // Potential of the rotational spring: k_r/2 tr(I - R_d^T R), whose gradient is e_r.
   out.potential_energy_j = 0.5 * c.stiffness_n_per_m * d.squaredNorm() +
                            0.5 * c.rot_stiffness_nm_per_rad * (3.0 - trace);
   return out;
+}
+
+double GraspEval::rotation_error_rad() const {
+  return std::acos(std::clamp(0.5 * (rotation_trace - 1.0), -1.0, 1.0));
 }
 
 InternalForceProjector::InternalForceProjector(const std::array<GraspPoint, kMaxAgents>& grasps,

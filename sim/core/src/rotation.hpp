@@ -18,16 +18,20 @@ inline Eigen::Vector3d ey_cross(const Eigen::Vector3d& a) { return {a.z(), 0.0, 
 
 // q <- q * exp(phi / 2) for a body-frame rotation vector phi, renormalized.
 inline void integrate_body_rotation(Eigen::Quaterniond& q, const Eigen::Vector3d& phi) {
-  const double angle = phi.norm();
-  Eigen::Quaterniond dq;
-  if (angle < 1e-9) {
-    // Second-order series of exp: exact to rounding at these angles.
-    dq = Eigen::Quaterniond(1.0 - angle * angle / 8.0, 0.5 * phi.x(), 0.5 * phi.y(), 0.5 * phi.z());
+  const double a2 = phi.squaredNorm();
+  double c = 0.0;
+  double s = 0.0;  // sin(|phi| / 2) / |phi|
+  if (a2 < 1e-4) {
+    // Series of cos(a/2) and sin(a/2)/a to a^4: the first term left out is below
+    // a^6 / 46080 < 3e-17 for |phi| < 0.01 rad (10 rad/s at 1 kHz), i.e. exact to rounding.
+    c = 1.0 - a2 / 8.0 + a2 * a2 / 384.0;
+    s = 0.5 - a2 / 48.0 + a2 * a2 / 3840.0;
   } else {
-    const double s = std::sin(0.5 * angle) / angle;
-    dq = Eigen::Quaterniond(std::cos(0.5 * angle), s * phi.x(), s * phi.y(), s * phi.z());
+    const double angle = std::sqrt(a2);
+    c = std::cos(0.5 * angle);
+    s = std::sin(0.5 * angle) / angle;
   }
-  q = q * dq;
+  q = q * Eigen::Quaterniond(c, s * phi.x(), s * phi.y(), s * phi.z());
   q.normalize();
 }
 

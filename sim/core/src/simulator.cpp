@@ -48,6 +48,7 @@ Simulator::Simulator(const scenario::Scenario& scenario, const SimConfig& config
       rotor_blend_(1.0 - std::exp(-h_ / params_.rotor_time_constant_s)),
       wake_radius_m_(config.downwash.wake_radius_m >= 0.0 ? config.downwash.wake_radius_m
                                                           : scenario.team.robot_radius_m),
+      tan_spread_(std::tan(config.downwash.spread_rad)),
       state_(initial_.state),
       wind_(config.wind, 1e-9 * static_cast<double>(step_ns_), splitmix64(config.seed ^ 0x57494E44ULL)),
       mocap_(config.mocap, scenario.team.agents, splitmix64(config.seed ^ 0x4D4F4341ULL)),
@@ -117,7 +118,7 @@ void Simulator::evaluate_loads(const SimState& s, Scratch& w) const {
     if (config_.downwash.enabled) {
       for (int j = 0; j < n_; ++j)
         if (j != i)
-          factor *= downwash_thrust_factor(config_.downwash, wake_radius_m_,
+          factor *= downwash_thrust_factor(config_.downwash, wake_radius_m_, tan_spread_,
                                            s.agents[static_cast<std::size_t>(j)].body.position_m,
                                            a.body.position_m);
     }
@@ -191,7 +192,7 @@ Vector6d Simulator::payload_acceleration(const SimState& s, const Scratch& w) co
 AdvanceResult Simulator::step() {
   if (diverged_) return AdvanceResult::kDiverged;
   evaluate_loads(state_, scratch_);
-  grasp_ = scratch_.grasp;
+  std::copy_n(scratch_.grasp.begin(), n_, grasp_.begin());
   internal_ = projector_.project(scratch_.payload_rotation, scratch_.on_payload);
   const int dof = params_.arm_dof;
   for (int i = 0; i < n_; ++i) {

@@ -54,6 +54,7 @@ struct AgentKinematics {
   Eigen::Matrix3d rotation;                                   // body -> world
   std::array<double, kMaxArmDof> theta_rad{};                 // absolute link angles
   std::array<double, kMaxArmDof> theta_rate_rad_s{};          // their rates
+  std::array<Eigen::Vector3d, kMaxArmDof> link_dir_b{};       // u(theta_k) [body]
   std::array<Eigen::Vector3d, kMaxArmDof> joint_origin_b{};   // [m; body] joint k position
   std::array<Eigen::Vector3d, kMaxArmDof> link_com_b{};       // [m; body] link k mass point
   Eigen::Vector3d ee_b{Eigen::Vector3d::Zero()};              // [m; body] end-effector

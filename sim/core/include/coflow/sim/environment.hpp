@@ -30,5 +30,8 @@ class Wind {
 // rho < r_w(dz) = wake_radius + dz tan(spread), with rho the horizontal distance.
 double downwash_thrust_factor(const DownwashConfig& c, double wake_radius_m,
                               const Eigen::Vector3d& above, const Eigen::Vector3d& below);
+// Same, with tan(spread_rad) computed once by the caller (hot path).
+double downwash_thrust_factor(const DownwashConfig& c, double wake_radius_m, double tan_spread,
+                              const Eigen::Vector3d& above, const Eigen::Vector3d& below);
 
 }  // namespace coflow::sim

@@ -19,8 +19,10 @@ struct GraspPoint {
 struct GraspEval {
   Wrench on_payload;                      // at the grasp point [world]; the EE gets the opposite
   Eigen::Vector3d position_error_m{Eigen::Vector3d::Zero()};  // [m; world] EE - grasp point
-  double rotation_error_rad{0.0};         // [rad] angle of the EE frame relative to its rest
+  double rotation_trace{3.0};             // [-] tr(R_d^T R_ee); 3 when aligned
   double potential_energy_j{0.0};         // [J] stored in the spring (damping excluded)
+  // [rad] angle of the EE frame relative to its rest (computed on demand: acos).
+  double rotation_error_rad() const;
 };
 
 // F_ee = -k (p_ee - p_g) - d (v_ee - v_g);

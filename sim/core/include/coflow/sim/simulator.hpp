@@ -128,6 +128,7 @@ class Simulator {
   double h_;                     // [s] step
   double rotor_blend_;           // 1 - exp(-h / tau_rotor): exact first-order lag per step
   double wake_radius_m_;
+  double tan_spread_;
 
   SimState state_;
   std::array<RotorVector, kMaxAgents> rotor_cmd_{};

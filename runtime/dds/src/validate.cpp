@@ -40,8 +40,8 @@ const char* invalid_reason(const msg::MocapPose& m) {
 
 const char* invalid_reason(const msg::OnboardState& m) {
   if (m.agent_id() == 0) return "agent id 0";
-  if (!finite(m.velocity_mps()) || !finite(m.angular_velocity_rad_s()))
-    return "non-finite velocity or rate";
+  if (!finite(m.position_m()) || !finite(m.velocity_mps()) || !finite(m.angular_velocity_rad_s()))
+    return "non-finite position, velocity or rate";
   if (!unit(m.orientation())) return "orientation is not a unit quaternion";
   if (!finite_prefix(m.joints_rad(), m.joint_count()) ||
       !finite_prefix(m.joint_rates_rad_s(), m.joint_count()))

@@ -1,0 +1,37 @@
+#include "adapter.hpp"
+
+#include <cmath>
+
+namespace coflow::planner::adapter {
+
+std::uint8_t to_msg(Status s) {
+  switch (s) {
+    case Status::kStarting: return msg::PLAN_STARTING;
+    case Status::kCruising: return msg::PLAN_CRUISING;
+    case Status::kArriving: return msg::PLAN_ARRIVING;
+    case Status::kArrived: return msg::PLAN_ARRIVED;
+    case Status::kFailed: return msg::PLAN_FAILED;
+  }
+  return msg::PLAN_FAILED;
+}
+
+msg::CentroidSetpoint to_msg(const Setpoint& sp, double altitude_m, std::uint64_t step,
+                             std::uint64_t t_ns) {
+  msg::CentroidSetpoint m;
+  m.sample_time_ns(t_ns);
+  m.step(step);
+  m.position_m().x(sp.position_m.x());
+  m.position_m().y(sp.position_m.y());
+  m.position_m().z(altitude_m);
+  m.velocity_mps().x(sp.velocity_mps.x());
+  m.velocity_mps().y(sp.velocity_mps.y());
+  m.acceleration_mps2().x(sp.acceleration_mps2.x());
+  m.acceleration_mps2().y(sp.acceleration_mps2.y());
+  // The payload keeps its heading: the team carries it like a rigid body in formation.
+  m.payload_yaw_rad(0.0);
+  m.kappa_per_m(sp.kappa_per_m);
+  m.status(to_msg(sp.status));
+  return m;
+}
+
+}  // namespace coflow::planner::adapter

@@ -225,6 +225,21 @@ TEST(AgentDynamics, HoverStaticsCarryTheManipulatorAndThePayloadShare) {
   EXPECT_NEAR(t.G[4], t.G[6], 1e-12);
 }
 
+TEST(AgentDynamics, JointArmatureAddsToTheJointDiagonalOnly) {
+  Fixture f(2);
+  const DynamicsModel plain(f.params, f.payload);
+  f.params.arm.joint_armature_kgm2 = 1e-4;
+  const DynamicsModel with(f.params, f.payload);
+  std::mt19937_64 rng(16);
+  const VectorQ q = random_q(rng, 8);
+  MatrixQ diff = inertia(with, q) - inertia(plain, q);
+  // One rounding of a diagonal entry of order 0.1 (ulp ~1.4e-17) separates them.
+  EXPECT_NEAR(diff(6, 6), 1e-4, 1e-15);
+  EXPECT_NEAR(diff(7, 7), 1e-4, 1e-15);
+  diff(6, 6) = diff(7, 7) = 0.0;
+  EXPECT_EQ(diff.norm(), 0.0);
+}
+
 TEST(AgentDynamics, GraspMatrixMapsEndEffectorWrenchToPayloadCentre) {
   const Eigen::Vector3d r(0.5, 0.0, 0.0);  // end effector 0.5 m along x from the centre
   const Eigen::Matrix<double, 6, 1> lambda = (Eigen::Matrix<double, 6, 1>() << 0, 0, 1, 0, 0, 0).finished();

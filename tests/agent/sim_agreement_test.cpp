@@ -3,6 +3,7 @@
 //  1. Statics: at the simulator's initial hover (every grasp carrying m_o g / N, zero
 //     internal force), the agent's controller with zero tracking error asks for the
 //     thrust, body moment and joint torques that the simulator says hold it there.
+//     (The simulator's joint armature is given to the model: it is a parameter of both.)
 //  2. Symmetric acceleration: every agent's thrust raised by 10 %; the team's vertical
 //     acceleration in the simulator equals the model's delta / (m_i + m_o / N).
 #include <gtest/gtest.h>
@@ -56,7 +57,8 @@ TEST_P(AgentSimStatics, HoverInputsAgree) {
   cfg.step_s = 0.0002;  // nothing is integrated; a small step satisfies the sim's stability check for N = 3
   const sim::Simulator simulator(sc, cfg);
   for (int id = 1; id <= k.agents; ++id) {
-    const AgentConfig config = make_agent_config(sc, id - 1);
+    AgentConfig config = make_agent_config(sc, id - 1);
+    config.manipulator.arm.joint_armature_kgm2 = cfg.arm.joint_armature_kgm2;
     const DynamicsModel model(config.manipulator, config.payload);
     TrackingController controller(model, config.gains);
     const ControlState s = state_from_sim(simulator.agent(id), k.dof);

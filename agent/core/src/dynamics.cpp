@@ -150,6 +150,7 @@ void DynamicsModel::compute(const VectorQ& q, const VectorQ& qd, DynamicsTerms& 
     c.noalias() += pj.jw.transpose() * (i_world * pj.jw_dot + skew(pj.omega_rad_s) * i_world * pj.jw);
     g.noalias() += (part.mass_kg * params_.gravity_mps2) * pj.jv.row(2).transpose();
   }
+  for (int j = 0; j < params_.arm.dof; ++j) out.D(kJointIdx + j, kJointIdx + j) += params_.arm.joint_armature_kgm2;
   out.D += out.D_payload;
   out.C += out.C_payload;
   out.G += out.G_payload;

@@ -31,6 +31,7 @@ struct ArmParams {
   std::array<double, kMaxArmDof> link_mass_kg{};   // [kg] point mass at the link's midpoint
   std::array<double, kMaxArmDof> joint_min_rad{};  // [rad]
   std::array<double, kMaxArmDof> joint_max_rad{};  // [rad]
+  double joint_armature_kgm2{0.0};  // [kg m^2] reflected actuator inertia per joint (diagonal of D)
   double mass_kg() const;
 };
 

@@ -99,6 +99,7 @@ int run_sim_node(node::NodeContext& ctx) {
   std::uint32_t obstacles_known = 0;
   std::uint64_t command_faults = 0;
   std::uint64_t lockstep_timeouts = 0;
+  std::uint64_t resent_ticks = 0;
   runtime::WallClock wall;
   runtime::LoopSchedule schedule(wall.now_ns(), static_cast<std::int64_t>(tick_s * 1e9));
   double arrived_at_s = -1.0;
@@ -184,6 +185,7 @@ int run_sim_node(node::NodeContext& ctx) {
     if (ctx.lockstep()) {
       barrier.begin(k);
       const auto until = Clock::now() + std::chrono::duration<double>(run.lockstep_timeout_s);
+      auto resend_at = Clock::now() + 100ms;
       while (!barrier.complete()) {
         const auto seen = w.generation();
         while (command_r.take(cmd)) {
@@ -193,7 +195,15 @@ int run_sim_node(node::NodeContext& ctx) {
             ++command_faults;
         }
         if (barrier.complete() || ctx.stop_requested()) break;
-        if (!w.wait_until(seen, until) && Clock::now() >= until) {
+        // A tick written while a reader was still completing discovery on its side can
+        // be lost to it: say the tick again (answered ticks are ignored by the agents).
+        if (Clock::now() >= resend_at) {
+          for (int i = 1; i <= n; ++i) onboard_w.write(adapter::onboard(sim, i, k));
+          clock_w.write(tick);
+          ++resent_ticks;
+          resend_at = Clock::now() + 100ms;
+        }
+        if (!w.wait_until(seen, std::min(until, resend_at)) && Clock::now() >= until) {
           ++lockstep_timeouts;
           std::string missing;
           for (auto id : barrier.missing()) missing += " " + std::to_string(id);
@@ -250,6 +260,7 @@ int run_sim_node(node::NodeContext& ctx) {
   j["realtime_factor"] = wall_s > 0 ? sim.time_s() / wall_s : 0.0;
   j["end"] = end_reason;
   j["lockstep_timeouts"] = lockstep_timeouts;
+  j["resent_ticks"] = resent_ticks;
   j["command_faults"] = command_faults;
   j["deadline_misses"] = command_r.stats().deadline_missed.load();
   j["dropped_invalid_commands"] = command_r.stats().dropped_invalid.load();

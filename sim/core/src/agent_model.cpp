@@ -246,14 +246,16 @@ void cholesky_solve(Eigen::Matrix<double, kR, kR>& a, Eigen::Matrix<double, kR, 
 template <int kN>
 void solve(const Blocks<kN>& t, const Eigen::Matrix3d& r, const AgentLoads& loads, double step_s,
            GeneralizedVector& acc) {
+  const double inv_m = 1.0 / t.m;
+  const Eigen::Matrix<double, 3, 3 + kN> a_scaled = inv_m * t.a;
   Eigen::Matrix<double, 3 + kN, 3 + kN> reduced = t.b;
-  reduced.noalias() -= t.a.transpose() * t.a / t.m;
+  reduced.noalias() -= t.a.transpose() * a_scaled;
   for (int j = 0; j < kN; ++j) reduced(3 + j, 3 + j) += step_s * loads.joint_damping_nm_s_per_rad[j];
   const Eigen::Vector3d f_v = t.gravity_v + t.applied_v - t.bias_v;
   Eigen::Matrix<double, 3 + kN, 1> f_r = t.gravity_r + t.applied_r - t.bias_r;
-  f_r.noalias() -= t.a.transpose() * f_v / t.m;
+  f_r.noalias() -= a_scaled.transpose() * f_v;
   cholesky_solve<3 + kN>(reduced, f_r);  // f_r becomes r_dot
-  acc.template head<3>() = r * ((f_v - t.a * f_r) / t.m);
+  acc.template head<3>() = r * (inv_m * f_v - a_scaled * f_r);
   acc.template segment<3 + kN>(3) = f_r;
 }
 

@@ -32,7 +32,7 @@ inline void integrate_body_rotation(Eigen::Quaterniond& q, const Eigen::Vector3d
     s = std::sin(0.5 * angle) / angle;
   }
   q = q * Eigen::Quaterniond(c, s * phi.x(), s * phi.y(), s * phi.z());
-  q.normalize();
+  q.coeffs() *= 1.0 / std::sqrt(q.coeffs().squaredNorm());  // one division, not four
 }
 
 // vee of the skew part of a rotation matrix: the SO(3) error used for grasp torques.

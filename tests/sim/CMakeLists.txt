@@ -6,3 +6,8 @@ coflow_add_test(NAME sim_tests
     test_model.cpp
     test_sensors.cpp
   LIBS coflow::sim_core)
+
+# Separate binary: it replaces the global operator new to count allocations.
+coflow_add_test(NAME sim_alloc_tests
+  SOURCES test_no_alloc.cpp
+  LIBS coflow::sim_core)

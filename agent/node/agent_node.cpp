@@ -29,7 +29,10 @@ int run_agent_node(node::NodeContext& ctx) {
   dds::Reader<decltype(dds::kClockTopic)> clock_r(p, dds::kClockTopic, &w);
   dds::Reader<decltype(dds::kSetpointTopic)> setpoint_r(p, dds::kSetpointTopic, &w);
   dds::Reader<decltype(dds::kOnboardTopic)> onboard_r(p, dds::kOnboardTopic, &w);
-  dds::Reader<decltype(dds::kAgentStateTopic)> peers_r(p, dds::kAgentStateTopic, &w);
+  // Depth 4 per peer: a fast peer's answer to tick k must not push out its k-1.
+  dds::QosTiming peers_qos;
+  peers_qos.history_depth = 4;
+  dds::Reader<decltype(dds::kAgentStateTopic)> peers_r(p, dds::kAgentStateTopic, &w, peers_qos);
   dds::Writer<decltype(dds::kAgentStateTopic)> state_w(p, dds::kAgentStateTopic);
   dds::Writer<decltype(dds::kCommandTopic)> command_w(p, dds::kCommandTopic);
 
@@ -40,6 +43,9 @@ int run_agent_node(node::NodeContext& ctx) {
   bool have_sp = false, have_onboard = false, started = false;
   std::array<std::int64_t, kMaxAgents> peer_step{};
   peer_step.fill(-1);
+  std::array<std::array<Eigen::Vector3d, 2>, kMaxAgents> peer_target{};
+  std::array<std::array<std::int64_t, 2>, kMaxAgents> peer_slot_step{};
+  for (auto& s : peer_slot_step) s.fill(-1);
   AgentInput in;
   std::uint64_t dropped_other_ids = 0, input_timeouts = 0, saturated_ticks = 0, ticks = 0;
   double dt_s = 1.0 / ctx.run().control_rate_hz;
@@ -61,9 +67,12 @@ int run_agent_node(node::NodeContext& ctx) {
       }
       if (static_cast<int>(pid) == id) continue;
       const auto idx = static_cast<std::size_t>(pid - 1);
-      in.peer_target_m[idx] = adapter::target_of(peer_msg);
-      in.peer_valid[idx] = true;
-      peer_step[idx] = static_cast<std::int64_t>(peer_msg.step());
+      // Kept by step parity: at tick k a fast peer may already have answered k, but
+      // tick k must use its state of k-1 (lockstep determinism).
+      const auto slot = static_cast<std::size_t>(peer_msg.step() % 2);
+      peer_target[idx][slot] = adapter::target_of(peer_msg);
+      peer_slot_step[idx][slot] = static_cast<std::int64_t>(peer_msg.step());
+      peer_step[idx] = std::max(peer_step[idx], static_cast<std::int64_t>(peer_msg.step()));
     }
   };
   // Lockstep: are the inputs of tick k all here?
@@ -77,6 +86,9 @@ int run_agent_node(node::NodeContext& ctx) {
     return true;
   };
 
+  std::int64_t last_answered = -1;
+  msg::AgentState last_state;
+  msg::ActuatorCommand last_command;
   bool finished = false;
   while (!finished && !ctx.stop_requested()) {
     const auto seen = w.generation();
@@ -85,6 +97,12 @@ int run_agent_node(node::NodeContext& ctx) {
       continue;
     }
     if (tick.finished()) break;
+    if (static_cast<std::int64_t>(tick.step()) <= last_answered) {
+      // A repeated tick: the simulator or a peer lost our answer; say it again.
+      state_w.write(last_state);
+      command_w.write(last_command);
+      continue;
+    }
     dt_s = tick.dt_s() > 0.0 ? tick.dt_s() : dt_s;
     const auto until = SteadyClock::now() + std::chrono::duration<double>(ctx.run().lockstep_timeout_s);
     take_inputs();
@@ -101,6 +119,19 @@ int run_agent_node(node::NodeContext& ctx) {
       }
     }
     if (!have_onboard || !have_sp) continue;  // nothing to control from yet
+    // Peers: lockstep uses each peer's state of tick k-1; wall uses the newest.
+    for (int i = 1; i <= n; ++i) {
+      const auto idx = static_cast<std::size_t>(i - 1);
+      in.peer_valid[idx] = false;
+      if (i == id) continue;
+      const std::int64_t want = ctx.lockstep() ? static_cast<std::int64_t>(tick.step()) - 1 : peer_step[idx];
+      for (std::size_t slot = 0; slot < 2; ++slot) {
+        if (want >= 0 && peer_slot_step[idx][slot] == want) {
+          in.peer_target_m[idx] = peer_target[idx][slot];
+          in.peer_valid[idx] = true;
+        }
+      }
+    }
     in.state = adapter::from_msg(onboard_msg, arm_dof);
     in.setpoint = adapter::from_msg(sp_msg);
     if (!started) {
@@ -110,10 +141,13 @@ int run_agent_node(node::NodeContext& ctx) {
     const ActuatorCommand c = core.step(in, dt_s);
     if (c.saturation_flags != 0) ++saturated_ticks;
     const std::uint8_t health = msg::HEALTH_OK;
-    state_w.write(adapter::state_msg(c, in.state, static_cast<std::uint32_t>(id), tick.step(),
-                                     tick.sample_time_ns(), health));
-    command_w.write(adapter::to_msg(c, static_cast<std::uint32_t>(id), tick.step(),
-                                    tick.sample_time_ns(), health));
+    last_state = adapter::state_msg(c, in.state, static_cast<std::uint32_t>(id), tick.step(),
+                                    tick.sample_time_ns(), health);
+    last_command = adapter::to_msg(c, static_cast<std::uint32_t>(id), tick.step(),
+                                   tick.sample_time_ns(), health);
+    state_w.write(last_state);
+    command_w.write(last_command);
+    last_answered = static_cast<std::int64_t>(tick.step());
     ++ticks;
   }
   nlohmann::json j;

@@ -15,8 +15,8 @@ std::uint8_t to_msg(Status s) {
   return msg::PLAN_FAILED;
 }
 
-msg::CentroidSetpoint to_msg(const Setpoint& sp, double altitude_m, std::uint64_t step,
-                             std::uint64_t t_ns) {
+msg::CentroidSetpoint to_msg(const Setpoint& sp, const Eigen::Vector2d& desired_m, double altitude_m,
+                             std::uint64_t step, std::uint64_t t_ns) {
   msg::CentroidSetpoint m;
   m.sample_time_ns(t_ns);
   m.step(step);
@@ -31,6 +31,8 @@ msg::CentroidSetpoint to_msg(const Setpoint& sp, double altitude_m, std::uint64_
   m.payload_yaw_rad(0.0);
   m.kappa_per_m(sp.kappa_per_m);
   m.status(to_msg(sp.status));
+  m.desired_position_m().x(desired_m.x());
+  m.desired_position_m().y(desired_m.y());
   return m;
 }
 

@@ -6,7 +6,7 @@
 namespace coflow::planner::adapter {
 
 std::uint8_t to_msg(Status s);
-msg::CentroidSetpoint to_msg(const Setpoint& sp, double altitude_m, std::uint64_t step,
-                             std::uint64_t t_ns);
+msg::CentroidSetpoint to_msg(const Setpoint& sp, const Eigen::Vector2d& desired_m, double altitude_m,
+                             std::uint64_t step, std::uint64_t t_ns);
 
 }  // namespace coflow::planner::adapter

@@ -69,6 +69,9 @@ int run_planner_node(node::NodeContext& ctx) {
       }
     }
   };
+  std::int64_t last_step = -1;
+  msg::CentroidSetpoint last_msg;
+  bool have_last = false;
   bool finished = false;
   while (!finished && !ctx.stop_requested()) {
     const auto seen = w.generation();
@@ -78,6 +81,12 @@ int run_planner_node(node::NodeContext& ctx) {
         finished = true;
         break;
       }
+      if (static_cast<std::int64_t>(tick.step()) <= last_step) {
+        // A repeated tick: someone lost our answer (a reader still matching); say it again.
+        if (have_last) setpoint_w.write(last_msg);
+        continue;
+      }
+      last_step = static_cast<std::int64_t>(tick.step());
       ticked = true;
       // Lockstep: the tick says how many obstacles were reported before it; wait for them
       // (bounded) so that every run sees them at the same tick.
@@ -97,7 +106,10 @@ int run_planner_node(node::NodeContext& ctx) {
         max_kappa = std::max(max_kappa, std::fabs(sp.kappa_per_m));
       }
       max_speed = std::max(max_speed, sp.velocity_mps.norm());
-      setpoint_w.write(adapter::to_msg(sp, sc.altitude_m, tick.step(), tick.sample_time_ns()));
+      last_msg = adapter::to_msg(sp, planner.desired_position_m(), sc.altitude_m, tick.step(),
+                                 tick.sample_time_ns());
+      have_last = true;
+      setpoint_w.write(last_msg);
       ++ticks;
     }
     if (!ticked && !finished) w.wait_for(seen, 200ms);

@@ -42,8 +42,12 @@ int run_sim_node(node::NodeContext& ctx) {
   const scenario::Scenario& sc = ctx.scenario();
   const node::RunSettings& run = ctx.run();
   SimConfig cfg;
+  std::string sense_from;
   try {
     cfg = load_sim_config(ctx.config_root());
+    sense_from = ctx.config_root().optional_child("sim").optional_string("sense_from", "desired");
+    if (sense_from != "desired" && sense_from != "payload")
+      ctx.config_root().optional_child("sim").fail("sense_from", "must be desired or payload");
   } catch (const config::ConfigError& e) {
     return config::report_config_error(e);
   }
@@ -86,6 +90,10 @@ int run_sim_node(node::NodeContext& ctx) {
   for (int i = 1; i <= n; ++i) ids.push_back(static_cast<std::uint32_t>(i));
   runtime::LockstepBarrier barrier(ids);
   RunMetrics metrics(sc);
+  // The leader senses from its desired centroid x_c^d (as `coflow plan` does), which the
+  // planner publishes with every setpoint; `sim: {sense_from: payload}` uses the truth.
+  ObstacleSensor sensor(sc.obstacles, sc.sensing_range_m);
+  const bool sense_from_payload = sense_from == "payload";
   std::vector<Eigen::Vector3d> agent_pos(static_cast<std::size_t>(n)), grasp_pos(static_cast<std::size_t>(n));
 
   msg::ActuatorCommand cmd;
@@ -100,6 +108,28 @@ int run_sim_node(node::NodeContext& ctx) {
   std::uint64_t command_faults = 0;
   std::uint64_t lockstep_timeouts = 0;
   std::uint64_t resent_ticks = 0;
+  auto take_setpoint = [&](std::uint64_t k) {
+    msg::CentroidSetpoint got;
+    while (setpoint_r.take(got)) {
+      if (!ctx.lockstep() || got.step() <= k) {
+        sp = got;
+        have_sp = true;
+      }
+    }
+    if (!ctx.lockstep() || setpoint_r.matched() == 0) return;
+    const Clock::time_point until = Clock::now() + 1s;
+    while ((!have_sp || sp.step() < k) && Clock::now() < until && !ctx.stop_requested()) {
+      const auto seen = w.generation();
+      while (setpoint_r.take(got)) {
+        if (got.step() <= k) {
+          sp = got;
+          have_sp = true;
+        }
+      }
+      if (have_sp && sp.step() >= k) break;
+      w.wait_until(seen, until);
+    }
+  };
   runtime::WallClock wall;
   runtime::LoopSchedule schedule(wall.now_ns(), static_cast<std::int64_t>(tick_s * 1e9));
   double arrived_at_s = -1.0;
@@ -120,7 +150,7 @@ int run_sim_node(node::NodeContext& ctx) {
       }
       mocap_frame = frame.frame_number;
     }
-    while (sim.poll_obstacles(det)) {
+    while (sensor.poll(det)) {
       obstacle_w.write(adapter::to_msg(det));
       ++obstacles_known;
       spdlog::info("obstacle {} sensed at t={:.2f} s ({:.2f} m from its surface)", det.id,
@@ -134,7 +164,50 @@ int run_sim_node(node::NodeContext& ctx) {
     tick.mocap_frame(mocap_frame);
     tick.obstacles_known(obstacles_known);
     clock_w.write(tick);
-    if (setpoint_r.take_latest(sp)) have_sp = true;
+    // Commands for tick k.
+    if (ctx.lockstep()) {
+      barrier.begin(k);
+      const Clock::time_point until =
+          Clock::now() +
+          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(run.lockstep_timeout_s));
+      Clock::time_point resend_at = Clock::now() + 100ms;
+      while (!barrier.complete()) {
+        const auto seen = w.generation();
+        while (command_r.take(cmd)) {
+          if (barrier.arrive(cmd.agent_id(), cmd.step()) == runtime::Arrival::kUnknownId) continue;
+          adapter::from_msg(cmd, rotors, arm);
+          if (sim.apply_command(static_cast<int>(cmd.agent_id()), rotors, arm) != CommandResult::kOk)
+            ++command_faults;
+        }
+        if (barrier.complete() || ctx.stop_requested()) break;
+        // A tick written while a reader was still completing discovery on its side can
+        // be lost to it: say the tick again (answered ticks are ignored by the agents).
+        if (Clock::now() >= resend_at) {
+          for (int i = 1; i <= n; ++i) onboard_w.write(adapter::onboard(sim, i, k));
+          clock_w.write(tick);
+          ++resent_ticks;
+          resend_at = Clock::now() + 100ms;
+        }
+        if (!w.wait_until(seen, std::min(until, resend_at)) && Clock::now() >= until) {
+          ++lockstep_timeouts;
+          std::string missing;
+          for (auto id : barrier.missing()) missing += " " + std::to_string(id);
+          spdlog::error("lockstep fault: no command for step {} from agent(s){} within {} s", k,
+                        missing, run.lockstep_timeout_s);
+          end_reason = "lockstep time-out (agents" + missing + ")";
+          break;
+        }
+      }
+      if (lockstep_timeouts > 0) break;
+    } else {
+      while (command_r.take(cmd)) {
+        adapter::from_msg(cmd, rotors, arm);
+        if (sim.apply_command(static_cast<int>(cmd.agent_id()), rotors, arm) != CommandResult::kOk)
+          ++command_faults;
+      }
+    }
+    // The setpoint of tick k (lockstep: exactly that one, which the agents have used).
+    take_setpoint(k);
 
     // Record the state at the start of the tick.
     for (int i = 1; i <= n; ++i) {
@@ -180,47 +253,13 @@ int run_sim_node(node::NodeContext& ctx) {
       break;
     }
     if (s.t_s >= run.max_sim_time_s) break;
-
-    // Commands for tick k.
-    if (ctx.lockstep()) {
-      barrier.begin(k);
-      const auto until = Clock::now() + std::chrono::duration<double>(run.lockstep_timeout_s);
-      auto resend_at = Clock::now() + 100ms;
-      while (!barrier.complete()) {
-        const auto seen = w.generation();
-        while (command_r.take(cmd)) {
-          if (barrier.arrive(cmd.agent_id(), cmd.step()) == runtime::Arrival::kUnknownId) continue;
-          adapter::from_msg(cmd, rotors, arm);
-          if (sim.apply_command(static_cast<int>(cmd.agent_id()), rotors, arm) != CommandResult::kOk)
-            ++command_faults;
-        }
-        if (barrier.complete() || ctx.stop_requested()) break;
-        // A tick written while a reader was still completing discovery on its side can
-        // be lost to it: say the tick again (answered ticks are ignored by the agents).
-        if (Clock::now() >= resend_at) {
-          for (int i = 1; i <= n; ++i) onboard_w.write(adapter::onboard(sim, i, k));
-          clock_w.write(tick);
-          ++resent_ticks;
-          resend_at = Clock::now() + 100ms;
-        }
-        if (!w.wait_until(seen, std::min(until, resend_at)) && Clock::now() >= until) {
-          ++lockstep_timeouts;
-          std::string missing;
-          for (auto id : barrier.missing()) missing += " " + std::to_string(id);
-          spdlog::error("lockstep fault: no command for step {} from agent(s){} within {} s", k,
-                        missing, run.lockstep_timeout_s);
-          end_reason = "lockstep time-out (agents" + missing + ")";
-          break;
-        }
-      }
-      if (lockstep_timeouts > 0) break;
-    } else {
-      while (command_r.take(cmd)) {
-        adapter::from_msg(cmd, rotors, arm);
-        if (sim.apply_command(static_cast<int>(cmd.agent_id()), rotors, arm) != CommandResult::kOk)
-          ++command_faults;
-      }
+    if (have_sp) {
+      const Eigen::Vector3d from =
+          sense_from_payload ? sim.payload().position_m
+                             : Eigen::Vector3d(sp.desired_position_m().x(), sp.desired_position_m().y(), 0.0);
+      sensor.update(sim.time_ns(), from);
     }
+
     if (sim.advance(tick_s) != AdvanceResult::kOk) {
       spdlog::error("the simulation diverged at t={:.3f} s", sim.time_s());
       end_reason = "diverged";

@@ -5,7 +5,7 @@ namespace coflow::sim {
 SimConfig load_sim_config(const config::Node& root) {
   const config::Node n = root.optional_child("sim");
   n.reject_unknown({"step_s", "seed", "gravity", "body_drag", "payload_drag", "mocap", "wind",
-                    "downwash", "grasp"});
+                    "downwash", "grasp", "sense_from"});
   SimConfig c;
   c.step_s = n.optional_double("step_s", c.step_s, 1e-5, 0.001);
   c.seed = static_cast<std::uint64_t>(n.optional_int("seed", static_cast<int>(c.seed), 0));

@@ -143,6 +143,7 @@ LaunchResult launch_and_supervise(const std::vector<ProcessSpec>& specs, const s
   double last_progress = 0.0;
   bool master_done = false;
   double master_done_at = 0.0;
+  double early_exit_at = -1.0;
   while (!all_exited(procs)) {
     reap(procs);
     for (const auto& p : procs) {
@@ -154,6 +155,12 @@ LaunchResult launch_and_supervise(const std::vector<ProcessSpec>& specs, const s
         continue;
       }
       if (clean && master_done) continue;  // told by the master that the run is over
+      // A clean exit just before the master's is the end of the run seen first: the
+      // master gets `grace_s` to confirm it by exiting cleanly too.
+      if (clean) {
+        if (early_exit_at < 0.0) early_exit_at = elapsed();
+        if (elapsed() - early_exit_at < grace_s) continue;
+      }
       result.failure = p.spec.name + " " +
                        (clean ? std::string("stopped before the run ended") : describe(p.status)) +
                        " (last log line: " + last_line(log_dir + "/" + p.spec.name + ".log") + ")";

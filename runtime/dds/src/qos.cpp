@@ -64,6 +64,7 @@ void common(Qos& q, const TopicInfo& t, double deadline_periods, const QosTiming
       q.history().depth = 8;
       break;
   }
+  if (timing.history_depth > 0) q.history().depth = timing.history_depth;
   if (t.period_s > 0.0 && (t.qos == QosClass::kSensor || t.qos == QosClass::kCommand)) {
     q.deadline().period = seconds(deadline_periods * t.period_s);
   }

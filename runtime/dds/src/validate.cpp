@@ -59,6 +59,7 @@ const char* invalid_reason(const msg::CentroidSetpoint& m) {
   if (!finite(m.position_m()) || !finite(m.velocity_mps()) || !finite(m.acceleration_mps2()))
     return "non-finite position, velocity or acceleration";
   if (!finite(m.payload_yaw_rad()) || !finite(m.kappa_per_m())) return "non-finite yaw or kappa";
+  if (!finite(m.desired_position_m())) return "non-finite desired position";
   if (m.status() > msg::PLAN_FAILED) return "unknown status";
   return nullptr;
 }

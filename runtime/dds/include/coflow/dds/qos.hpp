@@ -14,6 +14,7 @@ struct QosTiming {
   double writer_deadline_periods{2.0};  // offered: the writer promises this
   double reader_deadline_periods{3.0};  // requested: the reader complains after this
   double lease_periods{10.0};           // liveliness lease of command writers
+  int history_depth{0};                 // > 0: keep this many per key instead of the class's
 };
 
 eprosima::fastdds::dds::DataWriterQos writer_qos(const TopicInfo& topic,

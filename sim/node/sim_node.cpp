@@ -136,7 +136,15 @@ int run_sim_node(node::NodeContext& ctx) {
   std::string end_reason = "time limit";
   const auto wall_start = Clock::now();
   std::uint64_t k = 0;
+  schedule = runtime::LoopSchedule(wall.now_ns(), static_cast<std::int64_t>(tick_s * 1e9));
   for (;; ++k) {
+    if (!ctx.lockstep()) {
+      // Wall clock: tick k starts at its absolute deadline (CLOCK_MONOTONIC, which
+      // steady_clock is on Linux); data arriving meanwhile or a stop wakes the wait early.
+      const auto deadline = Clock::time_point(std::chrono::nanoseconds(schedule.deadline_ns()));
+      while (Clock::now() < deadline && !ctx.stop_requested()) w.wait_until(w.generation(), deadline);
+      schedule.cycle_started(wall.now_ns());
+    }
     if (ctx.stop_requested()) {
       end_reason = "stopped by a signal";
       break;
@@ -265,13 +273,7 @@ int run_sim_node(node::NodeContext& ctx) {
       end_reason = "diverged";
       break;
     }
-    if (!ctx.lockstep()) {
-      schedule.cycle_finished(wall.now_ns());
-      const auto deadline = std::chrono::steady_clock::time_point(
-          std::chrono::nanoseconds(schedule.deadline_ns()));
-      w.wait_until(std::numeric_limits<std::uint64_t>::max(), deadline);  // paced; stop wakes it
-      schedule.cycle_started(wall.now_ns());
-    }
+    if (!ctx.lockstep()) schedule.cycle_finished(wall.now_ns());
   }
   msg::Clock done;
   done.step(k);

@@ -1,0 +1,8 @@
+# Multi-process system tests: real coflow processes on loopback DDS.
+if(NOT COFLOW_WITH_DDS OR NOT TARGET coflow_sim OR NOT TARGET coflow_agent OR NOT TARGET coflow_planner)
+  return()
+endif()
+find_package(nlohmann_json REQUIRED)
+coflow_add_test(NAME system_tests SOURCES system_test.cpp
+  LIBS coflow::config coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 300 LABELS system)
+add_dependencies(system_tests coflow coflow_sim coflow_agent coflow_planner)

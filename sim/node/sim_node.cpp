@@ -280,6 +280,7 @@ int run_sim_node(node::NodeContext& ctx) {
   done.sample_time_ns(static_cast<std::uint64_t>(sim.time_ns()));
   done.finished(true);
   clock_w.write(done);
+  clock_w.wait_acked(2s);  // the others stop on it: make sure they have it
   if (truth_csv) truth_csv->flush();
   const double wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
   const RunSummary& r = metrics.summary();

@@ -61,6 +61,7 @@ int run_clock(cdds::Participant& p, cdds::Waiter& w, const std::vector<std::uint
         say(s.str());
         tick.finished(true);
         clock.write(tick);
+        clock.wait_acked(2s);
         return 4;
       }
       if (!w.wait_until(seen, until) && std::chrono::steady_clock::now() >= until) {
@@ -70,6 +71,7 @@ int run_clock(cdds::Participant& p, cdds::Waiter& w, const std::vector<std::uint
         say(s.str());
         tick.finished(true);
         clock.write(tick);
+        clock.wait_acked(2s);
         return 4;
       }
     }
@@ -77,6 +79,7 @@ int run_clock(cdds::Participant& p, cdds::Waiter& w, const std::vector<std::uint
   }
   tick.finished(true);
   clock.write(tick);
+  clock.wait_acked(2s);
   return 0;
 }
 

@@ -37,7 +37,8 @@ FlightResult fly(const std::string& scenario, const std::string& tag, const std:
   r.out = out_dir(tag);
   coflow::testing::Child c(coflow::testing::binary("tools/coflow"),
                            {"run", "--scenario", scenario, "--out", r.out.string(), "--clock", clock,
-                            "--domain", std::to_string(coflow::testing::test_domain_id()), "--quiet"});
+                            "--domain", std::to_string(coflow::testing::test_domain_id()),
+                            "--topic-prefix", coflow::testing::unique_topic_prefix() + tag + "/", "--quiet"});
   const auto code = c.wait_exit(timeout);
   r.exit_code = code ? *code : -1;
   r.lines = c.lines();

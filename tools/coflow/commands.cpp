@@ -50,9 +50,17 @@ int plot(const std::string& dir) {
     std::cerr << "coflow plot: " << dir << ": not a folder\n";
     return 2;
   }
-  const bool is_run = fs::exists(fs::path(dir) / "truth.csv");
-  const std::string cmd = "/usr/bin/python3 '" + script(is_run ? "plot_run.py" : "plot_plan.py") +
-                          "' '" + dir + "'";
+  const fs::path d(dir);
+  std::string cmd;
+  if (fs::exists(d / "truth.csv")) {
+    cmd = "/usr/bin/python3 '" + script("plot_run.py") + "' '" + dir + "'";
+  } else if (fs::exists(d / "centroid.csv")) {
+    cmd = "/usr/bin/python3 '" + script("plot_plan.py") + "' --csv '" + (d / "centroid.csv").string() +
+          "' --summary '" + (d / "summary.json").string() + "' --out '" + (d / "plan.png").string() + "'";
+  } else {
+    std::cerr << "coflow plot: " << dir << ": neither a run (truth.csv) nor a plan (centroid.csv)\n";
+    return 2;
+  }
   const int rc = std::system(cmd.c_str());
   return rc == 0 ? 0 : 1;
 }

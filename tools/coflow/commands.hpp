@@ -8,6 +8,7 @@ struct RunArgs {
   std::string out;
   std::string clock{"lockstep"};
   int domain_id{-1};  // -1: chosen from the process id
+  std::string topic_prefix;  // before every topic name (tests isolate themselves)
   bool quiet{false};
 };
 

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   run->add_option("--clock", run_args.clock, "lockstep (deterministic) or wall")
       ->check(CLI::IsMember({"lockstep", "wall"}));
   run->add_option("--domain", run_args.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
+  run->add_option("--topic-prefix", run_args.topic_prefix, "prefix of every topic name");
   run->add_flag("--quiet", run_args.quiet, "no progress line");
 
   auto* demo = app.add_subcommand("demo", "the main job: plan and fly the default scenario");

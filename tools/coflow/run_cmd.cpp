@@ -98,7 +98,8 @@ int run(const RunArgs& args) {
   const std::vector<std::string> common = {"--scenario", fs::absolute(args.scenario).string(),
                                            "--domain",   std::to_string(domain),
                                            "--clock",    args.clock,
-                                           "--out",      fs::absolute(out).string()};
+                                           "--out",      fs::absolute(out).string(),
+                                           "--topic-prefix", args.topic_prefix};
   std::vector<ProcessSpec> specs;
   specs.push_back({"coflow_sim", find_executable("coflow_sim"), common, true});
   specs.push_back({"coflow_planner", find_executable("coflow_planner"), common, false});
@@ -116,6 +117,7 @@ int run(const RunArgs& args) {
     dds::ParticipantOptions o;
     o.domain_id = domain;
     o.name = "coflow_run";
+    o.topic_prefix = args.topic_prefix;
     progress.participant = std::make_unique<dds::Participant>(o);
     progress.truth = std::make_unique<dds::Reader<decltype(dds::kTruthTopic)>>(*progress.participant,
                                                                                dds::kTruthTopic);
@@ -150,6 +152,7 @@ int run(const RunArgs& args) {
   summary["clock"] = args.clock;
   summary["wall_time_s"] = r.wall_time_s;
   summary["scenario"] = sc.name;
+  summary["scenario_file"] = fs::absolute(args.scenario).string();
   const bool reached = summary.value("reached", false);
   summary["reached"] = reached && r.ok;
   if (!r.ok) summary["failure"] = r.failure;

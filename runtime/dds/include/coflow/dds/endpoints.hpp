@@ -60,6 +60,14 @@ class Writer {
   }
   const EndpointStats& stats() const { return stats_; }
   int matched() const { return stats_.matched.load(); }
+  // Reliable topics: bounded wait until every matched reader acknowledged what was
+  // written (call before exiting after a last, important sample).
+  bool wait_acked(std::chrono::milliseconds timeout) {
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
+    const eprosima::fastrtps::Duration_t d(static_cast<int32_t>(ns / 1000000000),
+                                           static_cast<uint32_t>(ns % 1000000000));
+    return writer_->wait_for_acknowledgments(d) == ReturnCode_t::RETCODE_OK;
+  }
   // Bounded wait for discovery; true when at least `n` readers are matched.
   bool wait_matched(int n, std::chrono::milliseconds timeout, Waiter& waiter) {
     const auto until = std::chrono::steady_clock::now() + timeout;

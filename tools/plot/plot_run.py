@@ -1,0 +1,105 @@
+#!/usr/bin/env python3
+"""Plot a `coflow run` folder like the paper's figures 6-8: top view with obstacles
+(physical and inflated) and the paths of every agent and the payload; payload speed and
+commanded curvature with their limits; internal force; rotor speed against omega_max.
+
+Usage: plot_run.py DIR  (reads DIR/truth.csv, DIR/summary.json and the scenario file named
+in it; writes DIR/run.png). Needs Debian's python3-matplotlib and python3-yaml.
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+
+def main():
+    if len(sys.argv) != 2:
+        print(__doc__, file=sys.stderr)
+        return 2
+    d = sys.argv[1]
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        from matplotlib.patches import Circle
+        import yaml
+    except ImportError as e:
+        print(f"plot_run.py: {e}", file=sys.stderr)
+        return 4
+    try:
+        with open(os.path.join(d, "summary.json")) as f:
+            summary = json.load(f)
+        with open(os.path.join(d, "truth.csv")) as f:
+            rows = list(csv.DictReader(f))
+        with open(summary["scenario_file"]) as f:
+            sc = yaml.safe_load(f)
+    except (OSError, KeyError, ValueError) as e:
+        print(f"plot_run.py: {d}: {e}", file=sys.stderr)
+        return 2
+    col = lambda k: [float(r[k]) for r in rows]
+    t = col("t")
+    n = sc["team"]["agents"]
+    team = sc["team"]
+    formation_r = team["grasp_distance"] / (2 * math.sin(math.pi / max(n, 2)))
+    margin = sc.get("obstacle_margin", 0.1)
+    v_max = sc["constraints"]["v_max"]
+    k_max = sc["constraints"]["kappa_max"]
+
+    fig = plt.figure(figsize=(12, 8))
+    ax = fig.add_subplot(2, 2, (1, 2))
+    for o in sc.get("obstacles", []) or []:
+        c, r = o["center"], o["radius"]
+        ax.add_patch(Circle(c, r, color="0.3"))
+        ax.add_patch(Circle(c, r + formation_r + team["robot_radius"] + margin, fill=False,
+                            ls="--", color="0.3"))
+    for i in range(1, n + 1):
+        ax.plot(col(f"agent{i}_x"), col(f"agent{i}_y"), lw=1, label=f"agent {i}")
+    ax.plot(col("payload_x"), col("payload_y"), "k", lw=2, label="payload")
+    sx = [float(r["setpoint_x"]) for r in rows if r["setpoint_x"] != "nan"]
+    sy = [float(r["setpoint_y"]) for r in rows if r["setpoint_y"] != "nan"]
+    ax.plot(sx, sy, "m:", lw=1.5, label="centroid setpoint $x_c^f$")
+    ax.plot(*sc["start"], "go")
+    ax.plot(*sc["goal"], "r*", ms=12)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.legend(loc="best", fontsize=8)
+    ax.set_title(f"{sc.get('name', '')}: reached={summary.get('reached')} "
+                 f"arrival {summary.get('arrival_time_s', 0):.1f} s, "
+                 f"min clearance {summary.get('min_clearance_m') or float('nan'):.2f} m")
+
+    ax = fig.add_subplot(2, 3, 4)
+    speed = [math.hypot(a, b) for a, b in zip(col("payload_vx"), col("payload_vy"))]
+    ax.plot(t, speed, label="payload speed")
+    ax.axhline(v_max, color="r", ls="--", label="$v_{max}$")
+    kap = [abs(float(r["setpoint_kappa"])) if r["setpoint_kappa"] != "nan" else float("nan") for r in rows]
+    ax2 = ax.twinx()
+    ax2.plot(t, kap, "m", lw=0.8, label="|kappa| setpoint")
+    ax2.axhline(k_max, color="m", ls=":", label="$\\kappa_{max}$")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("speed [m/s]")
+    ax2.set_ylabel("curvature [1/m]")
+    ax.legend(loc="upper left", fontsize=7)
+    ax2.legend(loc="upper right", fontsize=7)
+
+    ax = fig.add_subplot(2, 3, 5)
+    ax.plot(t, col("internal_force_n"))
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("internal force [N]")
+
+    ax = fig.add_subplot(2, 3, 6)
+    ax.plot(t, col("max_rotor_speed_ratio"), label="max $\\omega / \\omega_{max}$")
+    ax.axhline(1.0, color="r", ls="--")
+    ax.set_ylim(0, 1.1)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("rotor speed ratio")
+    fig.tight_layout()
+    out = os.path.join(d, "run.png")
+    fig.savefig(out, dpi=110)
+    print(out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

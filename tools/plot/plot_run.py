@@ -46,8 +46,8 @@ def main():
     v_max = sc["constraints"]["v_max"]
     k_max = sc["constraints"]["kappa_max"]
 
-    fig = plt.figure(figsize=(12, 8))
-    ax = fig.add_subplot(2, 2, (1, 2))
+    fig = plt.figure(figsize=(14, 8))
+    ax = fig.add_subplot(2, 3, (1, 3))
     for o in sc.get("obstacles", []) or []:
         c, r = o["center"], o["radius"]
         ax.add_patch(Circle(c, r, color="0.3"))
@@ -94,7 +94,7 @@ def main():
     ax.set_ylim(0, 1.1)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("rotor speed ratio")
-    fig.tight_layout()
+    fig.subplots_adjust(wspace=0.55, hspace=0.3, left=0.06, right=0.97)
     out = os.path.join(d, "run.png")
     fig.savefig(out, dpi=110)
     print(out)

@@ -13,6 +13,8 @@
 #include "coflow/runtime/loop_timing.hpp"
 #include "coflow/sim/run_metrics.hpp"
 #include "sim_settings.hpp"
+#include "coflow/mocap/natnet_emitter.hpp"
+#include "coflow/mocap/natnet_udp_sender.hpp"
 
 namespace coflow::sim {
 
@@ -43,9 +45,11 @@ int run_sim_node(node::NodeContext& ctx) {
   const node::RunSettings& run = ctx.run();
   SimConfig cfg;
   std::string sense_from;
+  NatNetEmitterSettings natnet;
   try {
     cfg = load_sim_config(ctx.config_root());
     sense_from = ctx.config_root().optional_child("sim").optional_string("sense_from", "desired");
+    natnet = load_natnet_emitter(ctx.config_root());
     if (sense_from != "desired" && sense_from != "payload")
       ctx.config_root().optional_child("sim").fail("sense_from", "must be desired or payload");
   } catch (const config::ConfigError& e) {
@@ -82,6 +86,23 @@ int run_sim_node(node::NodeContext& ctx) {
   }
   spdlog::info("discovery complete: {} agents and the planner", n);
 
+  // The hardware path: poses leave as NatNet over UDP (like Motive) for the bridge, and
+  // not on the pose topic, which the bridge then publishes.
+  std::unique_ptr<mocap::NatNetUdpSender> natnet_tx;
+  std::unique_ptr<mocap::FrameConverter> natnet_convention;
+  if (natnet.enabled) {
+    mocap::NatNetSenderConfig nc;
+    nc.command_port = natnet.command_port;
+    nc.data_address = "127.0.0.1";
+    nc.data_port = natnet.data_port;
+    natnet_tx = std::make_unique<mocap::NatNetUdpSender>(nc);
+    mocap::FrameConvention fc;
+    fc.up_axis = natnet.up_axis_z ? mocap::UpAxis::kZ : mocap::UpAxis::kY;
+    natnet_convention = std::make_unique<mocap::FrameConverter>(fc);
+    spdlog::info("NatNet: streaming to 127.0.0.1:{}, commands on {}", natnet.data_port, natnet.command_port);
+  }
+  mocap::NatNetFrame natnet_frame;
+  std::array<mocap::EmitterPose, kMaxAgents> natnet_poses{};
   std::unique_ptr<runtime::CsvRecorder> truth_csv;
   if (!ctx.out_path("truth.csv").empty()) {
     truth_csv = std::make_unique<runtime::CsvRecorder>(ctx.out_path("truth.csv"), truth_header(n));
@@ -152,9 +173,27 @@ int run_sim_node(node::NodeContext& ctx) {
     const std::uint64_t t_ns = static_cast<std::uint64_t>(sim.time_ns());
     // Inputs of tick k, then the tick itself (whose counters say what came before it).
     for (int i = 1; i <= n; ++i) onboard_w.write(adapter::onboard(sim, i, k));
+    if (natnet_tx) natnet_tx->service_commands();
     while (sim.poll_mocap(frame)) {
-      for (int b = 0; b < frame.body_count; ++b) {
-        mocap_w.write(adapter::to_msg(frame, frame.samples[static_cast<std::size_t>(b)]));
+      if (natnet_tx) {
+        int m = 0;
+        for (int b = 1; b < frame.body_count && m < kMaxAgents; ++b, ++m) {
+          const MocapSample& smp = frame.samples[static_cast<std::size_t>(b)];
+          natnet_poses[static_cast<std::size_t>(m)] = {static_cast<std::int32_t>(smp.body_id), smp.position_m,
+                                                       smp.orientation, smp.valid};
+        }
+        mocap::EmitterTiming timing;
+        timing.transmit_ticks = natnet_tx->ticks_now();
+        timing.exposure_to_transmit_ticks = static_cast<std::uint64_t>(frame.latency_s * 1e9);
+        timing.processing_ticks = timing.exposure_to_transmit_ticks / 2;
+        timing.timestamp_s = 1e-9 * static_cast<double>(frame.exposure_time_ns);
+        mocap::fill_natnet_frame(natnet_poses.data(), static_cast<std::size_t>(m), *natnet_convention,
+                                 static_cast<std::int32_t>(frame.frame_number), timing, natnet_frame);
+        natnet_tx->send_frame(natnet_frame);
+      } else {
+        for (int b = 0; b < frame.body_count; ++b) {
+          mocap_w.write(adapter::to_msg(frame, frame.samples[static_cast<std::size_t>(b)]));
+        }
       }
       mocap_frame = frame.frame_number;
     }

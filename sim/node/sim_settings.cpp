@@ -5,7 +5,7 @@ namespace coflow::sim {
 SimConfig load_sim_config(const config::Node& root) {
   const config::Node n = root.optional_child("sim");
   n.reject_unknown({"step_s", "seed", "gravity", "body_drag", "payload_drag", "mocap", "wind",
-                    "downwash", "grasp", "sense_from"});
+                    "downwash", "grasp", "sense_from", "natnet"});
   SimConfig c;
   c.step_s = n.optional_double("step_s", c.step_s, 1e-5, 0.001);
   c.seed = static_cast<std::uint64_t>(n.optional_int("seed", static_cast<int>(c.seed), 0));
@@ -38,6 +38,19 @@ SimConfig load_sim_config(const config::Node& root) {
   c.grasp.stiffness_n_per_m = g.optional_double("stiffness", c.grasp.stiffness_n_per_m, 1.0, 1e7);
   c.grasp.damping_n_s_per_m = g.optional_double("damping", c.grasp.damping_n_s_per_m, 0.0, 1e5);
   return c;
+}
+
+NatNetEmitterSettings load_natnet_emitter(const config::Node& root) {
+  const config::Node n = root.optional_child("sim").optional_child("natnet");
+  n.reject_unknown({"enabled", "command_port", "data_port", "up_axis"});
+  NatNetEmitterSettings s;
+  s.enabled = n.optional_bool("enabled", s.enabled);
+  s.command_port = static_cast<std::uint16_t>(n.optional_int("command_port", s.command_port, 1, 65535));
+  s.data_port = static_cast<std::uint16_t>(n.optional_int("data_port", s.data_port, 1, 65535));
+  const std::string up = n.optional_string("up_axis", "y");
+  if (up != "y" && up != "z") n.fail("up_axis", "must be y or z");
+  s.up_axis_z = up == "z";
+  return s;
 }
 
 }  // namespace coflow::sim

@@ -5,4 +5,14 @@
 
 namespace coflow::sim {
 SimConfig load_sim_config(const config::Node& root);
+
+// `sim: {natnet: {...}}`: stream the emulated motion capture as NatNet on loopback (the
+// hardware path through coflow_mocap_bridge) instead of on the pose topic.
+struct NatNetEmitterSettings {
+  bool enabled{false};
+  std::uint16_t command_port{1510};
+  std::uint16_t data_port{1511};
+  bool up_axis_z{false};  // stream convention; Motive's default is Y-up
+};
+NatNetEmitterSettings load_natnet_emitter(const config::Node& root);
 }

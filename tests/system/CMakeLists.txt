@@ -6,3 +6,6 @@ find_package(nlohmann_json REQUIRED)
 coflow_add_test(NAME system_tests SOURCES system_test.cpp
   LIBS coflow::config coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 300 LABELS system)
 add_dependencies(system_tests coflow coflow_sim coflow_agent coflow_planner)
+if(TARGET coflow_mocap_bridge)
+  add_dependencies(system_tests coflow_mocap_bridge)
+endif()

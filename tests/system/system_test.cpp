@@ -199,3 +199,64 @@ TEST(System, SigtermStopsAProcessWithinOneSecondWithItsLogFlushed) {
 }
 
 }  // namespace
+
+namespace {
+
+// The hardware path: simulator -> NatNet over UDP (Y-up, like Motive) -> coflow_mocap_bridge
+// -> the DDS pose topic -> a subscriber (`coflow topic echo`), all real processes.
+TEST(System, NatNetHardwarePathDeliversPosesInTheZUpWorld) {
+  coflow::testing::ShmJanitor janitor;
+  const int base = 20000 + 2 * static_cast<int>(getpid() % 20000);  // a free pair, per test process
+  std::string text = slurp(fs::path(COFLOW_SOURCE_DIR) / "tests/system/natnet_hop.yaml");
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"41510", std::to_string(base)}, {"41511", std::to_string(base + 1)}}) {
+    for (auto pos = text.find(from); pos != std::string::npos; pos = text.find(from)) text.replace(pos, from.size(), to);
+  }
+  const fs::path scenario = out_dir("natnet.yaml");
+  std::ofstream(scenario) << text;
+  const fs::path out = out_dir("natnet");
+  const std::string domain = std::to_string(coflow::testing::test_domain_id());
+  const std::string prefix = coflow::testing::unique_topic_prefix();
+  coflow::testing::Child run(coflow::testing::binary("tools/coflow"),
+                             {"run", "--scenario", scenario.string(), "--out", out.string(), "--clock",
+                              "wall", "--domain", domain, "--topic-prefix", prefix, "--quiet"});
+  coflow::testing::Child echo(coflow::testing::binary("tools/coflow"),
+                              {"topic", "echo", "coflow/mocap/pose", "-n", "20", "--duration", "25",
+                               "--domain", domain, "--topic-prefix", prefix});
+  const auto echo_code = echo.wait_exit(30s);
+  ASSERT_TRUE(echo_code);
+  EXPECT_EQ(*echo_code, 0);
+  const auto run_code = run.wait_exit(60s);
+  ASSERT_TRUE(run_code);
+  EXPECT_EQ(*run_code, 0) << (run.lines().empty() ? "" : run.lines().back());
+  int poses = 0;
+  for (const auto& line : echo.lines()) {
+    if (line.find("body_id:") == std::string::npos) continue;
+    ++poses;
+    EXPECT_TRUE(line.find("body_id: 1,") != std::string::npos || line.find("body_id: 2,") != std::string::npos) << line;
+    EXPECT_NE(line.find("valid: 1"), std::string::npos) << line;
+    // Z-up world: the multirotors fly at the payload altitude (1 m) plus the arm (0.4 m).
+    const auto p = line.find("position_m: [");
+    ASSERT_NE(p, std::string::npos);
+    double x = 0, y = 0, z = 0;
+    ASSERT_EQ(std::sscanf(line.c_str() + p, "position_m: [%lf, %lf, %lf]", &x, &y, &z), 3) << line;
+    EXPECT_NEAR(z, 1.4, 0.1) << line;
+    EXPECT_NEAR(y, 0.0, 0.1) << line;
+    // Exposure-to-publication latency: the emulated 5 ms plus transit, never negative.
+    const auto l = line.find("latency_s: ");
+    ASSERT_NE(l, std::string::npos);
+    const double latency = std::stod(line.substr(l + 11));
+    EXPECT_GE(latency, 0.004) << line;
+    EXPECT_LT(latency, 0.1) << line;
+  }
+  EXPECT_EQ(poses, 20);
+  std::ifstream in(out / "mocap_bridge_summary.json");
+  const json b = json::parse(in, nullptr, false);
+  ASSERT_TRUE(b.is_object());
+  EXPECT_GT(b.value("poses_published", 0), 100);
+  EXPECT_EQ(b.value("rejected_packets", 1), 0);
+  fs::remove_all(out);
+  fs::remove(scenario);
+}
+
+}  // namespace

@@ -109,6 +109,13 @@ int run(const RunArgs& args) {
     a.push_back(std::to_string(i));
     specs.push_back({"coflow_agent_" + std::to_string(i), find_executable("coflow_agent"), a, false});
   }
+  {
+    // The hardware path: the scenario's `mocap: {source: ...}` asks for the bridge.
+    const config::Node root = config::Node::load_file(args.scenario);
+    if (root.optional_child("mocap").has("source")) {
+      specs.push_back({"coflow_mocap_bridge", find_executable("coflow_mocap_bridge"), common, false});
+    }
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 

@@ -1,0 +1,30 @@
+#pragma once
+// The `mocap:` section of a scenario file: where poses come from and how to read them.
+#include <memory>
+#include <string>
+
+#include "coflow/config/node.hpp"
+#include "coflow/mocap/body_map.hpp"
+#include "coflow/mocap/frame_convention.hpp"
+#include "coflow/mocap/pose_source.hpp"
+
+namespace coflow::mocap {
+
+class NatNetUdpClient;
+
+struct BridgeSettings {
+  std::string source{"natnet"};   // natnet | pcap | csv
+  FrameConvention convention;     // up_axis (y), units (m)
+  RigidBodyMap map;               // bodies: [{rigid_body, agent}]; default: agent i = body i
+  std::unique_ptr<PoseSource> make_source;  // built by load_bridge_settings
+  NatNetUdpClient* natnet{nullptr};   // the same source when it is a live NatNet client
+};
+
+// Reads the section and opens the source (sockets bound, files opened). Throws
+// config::ConfigError for bad keys, std::runtime_error when the source cannot open.
+BridgeSettings load_bridge_settings(const config::Node& root, int agents);
+
+// Whether a scenario asks for the bridge (`mocap: {source: ...}` present).
+bool scenario_uses_bridge(const config::Node& root);
+
+}  // namespace coflow::mocap

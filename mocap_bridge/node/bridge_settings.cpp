@@ -1,6 +1,7 @@
 #include "bridge_settings.hpp"
 
 #include "coflow/mocap/capture_replay_source.hpp"
+#include "coflow/mocap/csv_replay_source.hpp"
 #include "coflow/mocap/natnet_udp_client.hpp"
 
 namespace coflow::mocap {
@@ -10,7 +11,7 @@ bool scenario_uses_bridge(const config::Node& root) { return root.optional_child
 BridgeSettings load_bridge_settings(const config::Node& root, int agents) {
   const config::Node m = root.optional_child("mocap");
   m.reject_unknown({"source", "server", "local", "command_port", "data_port", "multicast",
-                    "multicast_group", "up_axis", "units", "bodies", "file"});
+                    "multicast_group", "up_axis", "units", "bodies", "file", "files"});
   BridgeSettings s;
   s.source = m.optional_string("source", "natnet");
   const std::string up = m.optional_string("up_axis", "y");
@@ -46,8 +47,15 @@ BridgeSettings load_bridge_settings(const config::Node& root, int agents) {
     CaptureReplayConfig c;
     c.path = m.required_string("file");
     s.make_source = std::make_unique<CaptureReplaySource>(c);
+  } else if (s.source == "csv") {
+    CsvReplayConfig c;
+    for (const config::Node& f : m.list("files", true)) {
+      f.reject_unknown({"rigid_body", "path"});
+      c.bodies.push_back({f.required_int("rigid_body", 0), f.required_string("path")});
+    }
+    s.make_source = std::make_unique<CsvReplaySource>(c);
   } else {
-    m.fail("source", "must be natnet or pcap, not '" + s.source + "'");
+    m.fail("source", "must be natnet, pcap or csv, not '" + s.source + "'");
   }
   return s;
 }

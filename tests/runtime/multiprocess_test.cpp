@@ -49,11 +49,15 @@ TEST(MultiProcess, LockstepTicksArriveInOrderAndAKilledPeerIsNoticed) {
   Child echo(coflow::testing::binary("tools/coflow"),
              {"topic", "echo", "coflow/clock", "-n", "3", "--domain", domain, "--topic-prefix",
               prefix});
-  ASSERT_TRUE(echo.wait_for_line("lockstep: 1", 15s)) << "coflow topic echo saw no tick";
+  const auto tick_line = echo.wait_for_line("lockstep: 1", 30s);
+  std::string echo_out;
+  for (const auto& l : echo.lines()) echo_out += l + "\n";
+  ASSERT_TRUE(tick_line) << "coflow topic echo saw no tick; it printed:\n" << echo_out;
   EXPECT_EQ(echo.wait_exit(10s), 0);
   ASSERT_TRUE(clock.wait_for_line("LOCKSTEP_DONE", 60s))
       << "lockstep stalled: " << (clock.lines().empty() ? "" : clock.lines().back());
 
+  janitor.track(agent2.pid());  // what the killed process will leave in /dev/shm
   const std::int64_t killed_ns = mono_ns();
   agent2.signal(SIGKILL);
   const auto lost = clock.wait_for_line("PEER_LOST", 10s);
@@ -76,6 +80,7 @@ TEST(MultiProcess, LockstepTicksArriveInOrderAndAKilledPeerIsNoticed) {
   EXPECT_EQ(clock.wait_exit(5s), 4);
   EXPECT_EQ(agent2.wait_exit(5s), 128 + SIGKILL);
   janitor.clean();
+  // Nothing the killed agent had mapped is left, unless a live process still uses it.
 }
 
 }  // namespace

@@ -183,51 +183,62 @@ std::vector<UdpSocket> udp_sockets_of(pid_t pid) {
 }
 
 namespace {
-std::set<std::string> shm_files() {
-  std::set<std::string> out;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator("/dev/shm", ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.rfind("fastrtps_", 0) == 0 || name.rfind("fast_datasharing", 0) == 0 ||
-        name.rfind("sem.fastrtps_", 0) == 0) {
-      out.insert(name);
-    }
-  }
-  return out;
+
+bool fastdds_shm_name(const std::string& name) {
+  return name.rfind("fastrtps_", 0) == 0 || name.rfind("fast_datasharing", 0) == 0 ||
+         name.rfind("sem.fastrtps_", 0) == 0;
 }
 
-std::set<std::string> shm_files_open_by_anyone() {
+// /dev/shm names that `proc_dir` (/proc/<pid>) has open or mapped.
+void shm_names_of(const fs::path& proc_dir, std::set<std::string>& out) {
+  for (const char* sub : {"/fd", "/map_files"}) {
+    std::error_code ec;
+    for (const auto& f : fs::directory_iterator(proc_dir.string() + sub, ec)) {
+      char target[512];
+      const ssize_t n = readlink(f.path().c_str(), target, sizeof target - 1);
+      if (n <= 0) continue;
+      target[n] = '\0';
+      std::string t(target);
+      if (t.rfind("/dev/shm/", 0) != 0) continue;
+      t = t.substr(9);
+      const auto sp = t.find(' ');  // " (deleted)"
+      if (sp != std::string::npos) t = t.substr(0, sp);
+      out.insert(t);
+    }
+  }
+}
+
+std::set<std::string> shm_in_use() {
   std::set<std::string> open;
   std::error_code ec;
   for (const auto& p : fs::directory_iterator("/proc", ec)) {
     const std::string pid = p.path().filename().string();
     if (pid.empty() || !std::isdigit(static_cast<unsigned char>(pid[0]))) continue;
-    for (const char* sub : {"/fd", "/map_files"}) {
-      std::error_code ec2;
-      for (const auto& f : fs::directory_iterator(p.path().string() + sub, ec2)) {
-        char target[512];
-        const ssize_t n = readlink(f.path().c_str(), target, sizeof target - 1);
-        if (n <= 0) continue;
-        target[n] = '\0';
-        const std::string t(target);
-        if (t.rfind("/dev/shm/", 0) == 0) open.insert(t.substr(9, t.find(' ') == std::string::npos ? std::string::npos : t.find(' ') - 9));
-      }
-    }
+    shm_names_of(p.path(), open);
   }
   return open;
 }
+
 }  // namespace
 
-ShmJanitor::ShmJanitor() : before_(shm_files()) {}
+void ShmJanitor::track(pid_t pid) {
+  std::set<std::string> names;
+  shm_names_of("/proc/" + std::to_string(pid), names);
+  for (const auto& n : names) {
+    if (fastdds_shm_name(n)) tracked_.insert(n);
+  }
+}
 
 std::size_t ShmJanitor::clean() {
-  const auto open = shm_files_open_by_anyone();
+  if (tracked_.empty()) return 0;
+  const auto open = shm_in_use();
   std::size_t removed = 0;
-  for (const auto& name : shm_files()) {
-    if (before_.count(name) != 0 || open.count(name) != 0) continue;
+  for (const auto& name : tracked_) {
+    if (open.count(name) != 0) continue;
     std::error_code ec;
     if (fs::remove("/dev/shm/" + name, ec)) ++removed;
   }
+  tracked_.clear();
   return removed;
 }
 

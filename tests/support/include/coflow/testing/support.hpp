@@ -55,16 +55,20 @@ struct UdpSocket {
 // UDP sockets (IPv4 and IPv6) owned by process `pid` (from /proc/<pid>/fd and /proc/net/udp[6]).
 std::vector<UdpSocket> udp_sockets_of(pid_t pid);
 
-// Removes the Fast DDS shared-memory files that appeared since construction and that no
-// live process holds open (a killed process leaves them behind).
+// Removes the Fast DDS shared-memory files that the tracked processes had mapped and
+// that no live process holds any more (a process killed with SIGKILL leaves them
+// behind). Only tracked files are touched: another test's live segments are never
+// removed, even while it is between two uses of them.
 class ShmJanitor {
  public:
-  ShmJanitor();
+  ShmJanitor() = default;
   ~ShmJanitor() { clean(); }
+  // Records the /dev/shm files `pid` has open or mapped now (call before killing it).
+  void track(pid_t pid);
   std::size_t clean();
 
  private:
-  std::set<std::string> before_;
+  std::set<std::string> tracked_;
 };
 
 }  // namespace coflow::testing

@@ -70,7 +70,12 @@ int run(const RunArgs& args);
 int demo(const RunArgs& in) {
   RunArgs args = in;
   if (args.scenario.empty()) args.scenario = dds::deploy_dir() + "/scenarios/single_obstacle.yaml";
-  return run(args);
+  const int rc = run(args);
+  // The figures of the flight (best effort: a missing matplotlib does not fail the demo).
+  if ((rc == 0 || rc == 3) && plot(args.out) == 0) {
+    std::cerr << "coflow demo: figures in " << args.out << "/run.png\n";
+  }
+  return rc;
 }
 
 }  // namespace coflow::tools

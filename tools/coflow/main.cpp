@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
   run->add_option("--topic-prefix", run_args.topic_prefix, "prefix of every topic name");
   run->add_flag("--quiet", run_args.quiet, "no progress line");
 
-  auto* demo = app.add_subcommand("demo", "the main job: plan and fly the default scenario");
+  auto* demo = app.add_subcommand("demo", "the main job: fly the default scenario, print the summary, plot it");
   demo->add_option("--out", run_args.out, "output folder")->required();
   demo->add_option("--scenario", run_args.scenario, "scenario (default: single_obstacle.yaml)");
   demo->add_option("--clock", run_args.clock, "lockstep or wall")

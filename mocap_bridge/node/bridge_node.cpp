@@ -4,6 +4,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "adapter.hpp"
 #include "bridge_settings.hpp"
 #include "coflow/config/scenario_loader.hpp"
 #include "coflow/dds/endpoints.hpp"
@@ -14,25 +15,6 @@
 namespace coflow::mocap {
 
 namespace {
-
-msg::MocapPose to_msg(const BodyPose& p, std::int64_t now_ns) {
-  msg::MocapPose m;
-  m.body_id(static_cast<std::uint32_t>(p.agent_id));
-  m.frame_number(static_cast<std::uint64_t>(p.frame_number));
-  m.exposure_time_ns(static_cast<std::uint64_t>(p.exposure_time_ns));
-  m.sample_time_ns(static_cast<std::uint64_t>(now_ns));
-  // Exposure -> publication on this host (Motive's system latency plus transit and us).
-  m.latency_s(std::max(0.0, 1e-9 * static_cast<double>(now_ns - p.exposure_time_ns)));
-  m.position_m().x(p.position_m.x());
-  m.position_m().y(p.position_m.y());
-  m.position_m().z(p.position_m.z());
-  m.orientation().w(p.orientation.w());
-  m.orientation().x(p.orientation.x());
-  m.orientation().y(p.orientation.y());
-  m.orientation().z(p.orientation.z());
-  m.valid(p.valid);
-  return m;
-}
 
 int run(node::NodeContext& ctx) {
   BridgeSettings s;
@@ -82,7 +64,7 @@ int run(node::NodeContext& ctx) {
     const std::size_t n = pipeline.process(frame, poses);
     const std::int64_t now = clock.now_ns();
     for (std::size_t i = 0; i < n; ++i) {
-      pose_w.write(to_msg(poses[i], now));
+      pose_w.write(adapter::to_msg(poses[i], now));
       ++published;
     }
     if (pipeline.stats().unknown_bodies > last_unknown) {

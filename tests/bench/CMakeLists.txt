@@ -4,3 +4,6 @@ coflow_add_benchmark(NAME bench_mocap SOURCES bench_mocap.cpp LIBS coflow::mocap
 coflow_add_benchmark(NAME bench_sim SOURCES bench_sim.cpp LIBS coflow::sim_core)
 coflow_add_benchmark(NAME bench_agent SOURCES bench_agent.cpp LIBS coflow::agent_core)
 coflow_add_benchmark(NAME bench_planner SOURCES bench_planner.cpp LIBS coflow::planner_core)
+if(TARGET coflow_mocap_adapter)
+  coflow_add_benchmark(NAME bench_bridge SOURCES bench_bridge.cpp LIBS coflow_mocap_adapter coflow::runtime)
+endif()

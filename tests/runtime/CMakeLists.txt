@@ -18,5 +18,5 @@ if(COFLOW_WITH_DDS)
   target_link_libraries(coflow_lockstep_node PRIVATE coflow::dds coflow::runtime CLI11::CLI11 coflow::warnings)
   coflow_add_test(NAME multiprocess_tests SOURCES multiprocess_test.cpp
     LIBS coflow::test_support TIMEOUT 180)
-  add_dependencies(multiprocess_tests coflow_lockstep_node coflow)
+  add_dependencies(multiprocess_tests coflow_lockstep_node)
 endif()

@@ -33,9 +33,18 @@ int run_clock(cdds::Participant& p, cdds::Waiter& w, const std::vector<std::uint
   cdds::Writer<ClockTopic> clock(p, cdds::kClockTopic);
   cdds::Reader<CommandTopic> commands(p, cdds::kCommandTopic, &w);
   const int n = static_cast<int>(ids.size());
-  if (!clock.wait_matched(n, 10s, w)) {
-    say("FAULT discovery clock_matched=" + std::to_string(clock.matched()));
-    return 3;
+  // Every agent both reads ticks and answers them (a tool reading ticks as well does not
+  // count as an agent).
+  const auto until = std::chrono::steady_clock::now() + 10s;
+  while (clock.matched() < n || commands.matched() < n) {
+    const auto seen = w.generation();
+    if (std::chrono::steady_clock::now() > until) {
+      say("FAULT discovery clock_matched=" + std::to_string(clock.matched()) +
+          " commands_matched=" + std::to_string(commands.matched()));
+      return 3;
+    }
+    clock.wait_matched(n, 100ms, w);
+    w.wait_for(seen, 50ms);
   }
   say("READY");
   coflow::runtime::LockstepBarrier barrier(ids);

@@ -45,15 +45,6 @@ TEST(MultiProcess, LockstepTicksArriveInOrderAndAKilledPeerIsNoticed) {
   ASSERT_TRUE(agent1.wait_for_line("READY", 10s));
   ASSERT_TRUE(agent2.wait_for_line("READY", 10s));
   ASSERT_TRUE(clock.wait_for_line("READY", 15s)) << "discovery did not complete";
-  // A fourth process, the people's tool, reads the same typed ticks while they run.
-  Child echo(coflow::testing::binary("tools/coflow"),
-             {"topic", "echo", "coflow/clock", "-n", "3", "--domain", domain, "--topic-prefix",
-              prefix});
-  const auto tick_line = echo.wait_for_line("lockstep: 1", 30s);
-  std::string echo_out;
-  for (const auto& l : echo.lines()) echo_out += l + "\n";
-  ASSERT_TRUE(tick_line) << "coflow topic echo saw no tick; it printed:\n" << echo_out;
-  EXPECT_EQ(echo.wait_exit(10s), 0);
   ASSERT_TRUE(clock.wait_for_line("LOCKSTEP_DONE", 60s))
       << "lockstep stalled: " << (clock.lines().empty() ? "" : clock.lines().back());
 

@@ -35,10 +35,10 @@ int run_clock(cdds::Participant& p, cdds::Waiter& w, const std::vector<std::uint
   const int n = static_cast<int>(ids.size());
   // Every agent both reads ticks and answers them (a tool reading ticks as well does not
   // count as an agent).
-  const auto until = std::chrono::steady_clock::now() + 10s;
+  const auto discovery_until = std::chrono::steady_clock::now() + 10s;
   while (clock.matched() < n || commands.matched() < n) {
     const auto seen = w.generation();
-    if (std::chrono::steady_clock::now() > until) {
+    if (std::chrono::steady_clock::now() > discovery_until) {
       say("FAULT discovery clock_matched=" + std::to_string(clock.matched()) +
           " commands_matched=" + std::to_string(commands.matched()));
       return 3;

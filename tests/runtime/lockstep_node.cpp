@@ -58,6 +58,7 @@ int run_clock(cdds::Participant& p, cdds::Waiter& w, const std::vector<std::uint
     tick.sample_time_ns(k * 5000000ULL);
     clock.write(tick);
     const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+    auto resend_at = std::chrono::steady_clock::now() + 100ms;
     while (!barrier.complete()) {
       const auto seen = w.generation();
       while (commands.take(cmd)) barrier.arrive(cmd.agent_id(), cmd.step());
@@ -73,7 +74,13 @@ int run_clock(cdds::Participant& p, cdds::Waiter& w, const std::vector<std::uint
         clock.wait_acked(2s);
         return 4;
       }
-      if (!w.wait_until(seen, until) && std::chrono::steady_clock::now() >= until) {
+      // A tick written before a reader finished matching on its side is lost to it
+      // (volatile readers start after it): say the tick again, as coflow_sim does.
+      if (std::chrono::steady_clock::now() >= resend_at) {
+        clock.write(tick);
+        resend_at = std::chrono::steady_clock::now() + 100ms;
+      }
+      if (!w.wait_until(seen, std::min(until, resend_at)) && std::chrono::steady_clock::now() >= until) {
         std::ostringstream s;
         s << "PEER_LOST via=timeout step=" << k << " t_ns=" << mono_ns() << " missing=";
         for (auto id : barrier.missing()) s << id << ' ';
@@ -111,6 +118,10 @@ int run_agent(cdds::Participant& p, cdds::Waiter& w, std::uint32_t id,
         say("AGENT_DONE agent=" + std::to_string(id) + " answered=" + std::to_string(answered) +
             " out_of_order=" + std::to_string(out_of_order) + " t_ns=" + std::to_string(mono_ns()));
         return 0;
+      }
+      if (static_cast<std::int64_t>(tick.step()) <= last) {
+        commands.write(cmd);  // a repeated tick: our answer was lost, say it again
+        continue;
       }
       if (static_cast<std::int64_t>(tick.step()) != last + 1) ++out_of_order;
       last = static_cast<std::int64_t>(tick.step());

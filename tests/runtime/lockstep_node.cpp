@@ -50,6 +50,17 @@ int run_clock(cdds::Participant& p, cdds::Waiter& w, const std::vector<std::uint
   coflow::runtime::LockstepBarrier barrier(ids);
   msg::ActuatorCommand cmd;
   msg::Clock tick;
+  // Reports who did not answer step k, tells the others the run is over, returns 4.
+  auto peer_lost = [&](const char* via, std::uint64_t k) {
+    std::ostringstream s;
+    s << "PEER_LOST via=" << via << " step=" << k << " t_ns=" << mono_ns() << " missing=";
+    for (auto id : barrier.missing()) s << id << ' ';
+    say(s.str());
+    tick.finished(true);
+    clock.write(tick);
+    clock.wait_acked(2s);
+    return 4;
+  };
   tick.lockstep(true);
   tick.dt_s(0.005);
   for (std::uint64_t k = 0; !stop.stop_requested(); ++k) {
@@ -65,14 +76,7 @@ int run_clock(cdds::Participant& p, cdds::Waiter& w, const std::vector<std::uint
       if (barrier.complete()) break;
       // A peer whose liveliness is gone will not answer: report it at once.
       if (commands.stats().alive_writers.load() < n && commands.stats().liveliness_lost > 0) {
-        std::ostringstream s;
-        s << "PEER_LOST via=liveliness step=" << k << " t_ns=" << mono_ns() << " missing=";
-        for (auto id : barrier.missing()) s << id << ' ';
-        say(s.str());
-        tick.finished(true);
-        clock.write(tick);
-        clock.wait_acked(2s);
-        return 4;
+        return peer_lost("liveliness", k);
       }
       // A tick written before a reader finished matching on its side is lost to it
       // (volatile readers start after it): say the tick again, as coflow_sim does.
@@ -81,14 +85,7 @@ int run_clock(cdds::Participant& p, cdds::Waiter& w, const std::vector<std::uint
         resend_at = std::chrono::steady_clock::now() + 100ms;
       }
       if (!w.wait_until(seen, std::min(until, resend_at)) && std::chrono::steady_clock::now() >= until) {
-        std::ostringstream s;
-        s << "PEER_LOST via=timeout step=" << k << " t_ns=" << mono_ns() << " missing=";
-        for (auto id : barrier.missing()) s << id << ' ';
-        say(s.str());
-        tick.finished(true);
-        clock.write(tick);
-        clock.wait_acked(2s);
-        return 4;
+        return peer_lost("timeout", k);
       }
     }
     if (k + 1 == ticks) say("LOCKSTEP_DONE ticks=" + std::to_string(ticks));

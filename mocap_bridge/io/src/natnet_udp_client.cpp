@@ -11,17 +11,9 @@ struct NatNetUdpClient::Sockets {
   detail::Endpoint server;
 };
 
-namespace {
-std::int64_t steady_now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-}  // namespace
-
 NatNetUdpClient::NatNetUdpClient(NatNetClientConfig config, Clock now_ns)
     : config_(std::move(config)),
-      now_ns_(now_ns ? std::move(now_ns) : Clock(steady_now_ns)),
+      now_ns_(now_ns ? std::move(now_ns) : Clock(detail::steady_now_ns)),
       sockets_(std::make_unique<Sockets>()),
       rx_(kMaxNatNetPacketBytes) {
   const std::uint32_t local = detail::parse_ipv4(config_.local_address);

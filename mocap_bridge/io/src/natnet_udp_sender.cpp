@@ -13,17 +13,9 @@ struct NatNetUdpSender::Sockets {
   detail::Endpoint data_destination;
 };
 
-namespace {
-std::int64_t steady_now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-}  // namespace
-
 NatNetUdpSender::NatNetUdpSender(NatNetSenderConfig config, Clock now_ns)
     : config_(std::move(config)),
-      now_ns_(now_ns ? std::move(now_ns) : Clock(steady_now_ns)),
+      now_ns_(now_ns ? std::move(now_ns) : Clock(detail::steady_now_ns)),
       sockets_(std::make_unique<Sockets>()),
       tx_(kMaxNatNetPacketBytes),
       rx_(kMaxNatNetPacketBytes) {

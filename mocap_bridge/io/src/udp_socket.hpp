@@ -11,6 +11,13 @@
 
 namespace coflow::mocap::detail {
 
+// [ns] the monotonic clock: the default clock of the NatNet client and sender.
+inline std::int64_t steady_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
 struct Endpoint {
   std::uint32_t ip = 0;  // host byte order
   std::uint16_t port = 0;

@@ -110,7 +110,9 @@ int run_agent(cdds::Participant& p, cdds::Waiter& w, std::uint32_t id,
   say("READY agent=" + std::to_string(id));
   while (!stop.stop_requested()) {
     const auto seen = w.generation();
+    bool took = false;
     while (clock.take(tick)) {
+      took = true;
       if (tick.finished()) {
         say("AGENT_DONE agent=" + std::to_string(id) + " answered=" + std::to_string(answered) +
             " out_of_order=" + std::to_string(out_of_order) + " t_ns=" + std::to_string(mono_ns()));
@@ -128,7 +130,10 @@ int run_agent(cdds::Participant& p, cdds::Waiter& w, std::uint32_t id,
       commands.write(cmd);
       ++answered;
     }
-    w.wait_for(seen, 200ms);
+    // Waiting for a tick is not being dead: assert liveliness well within the 50 ms lease
+    // (a tick lost to a reader still matching is only repeated after 100 ms).
+    if (!took) commands.assert_liveliness();
+    w.wait_for(seen, 10ms);
   }
   return 0;
 }

@@ -60,6 +60,9 @@ class Writer {
   }
   const EndpointStats& stats() const { return stats_; }
   int matched() const { return stats_.matched.load(); }
+  // Manual-liveliness topics: "this loop is alive" without a sample, for a process that
+  // is waiting (for a tick, say) longer than the lease.
+  void assert_liveliness() { writer_->assert_liveliness(); }
   // Reliable topics: bounded wait until every matched reader acknowledged what was
   // written (call before exiting after a last, important sample).
   bool wait_acked(std::chrono::milliseconds timeout) {

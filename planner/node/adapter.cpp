@@ -10,6 +10,7 @@ std::uint8_t to_msg(Status s) {
     case Status::kCruising: return msg::PLAN_CRUISING;
     case Status::kArriving: return msg::PLAN_ARRIVING;
     case Status::kArrived: return msg::PLAN_ARRIVED;
+    case Status::kHolding: return msg::PLAN_HOLDING;
     case Status::kFailed: return msg::PLAN_FAILED;
   }
   return msg::PLAN_FAILED;

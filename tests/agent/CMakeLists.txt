@@ -12,6 +12,7 @@ coflow_add_test(NAME agent_tests
     dynamics_test.cpp
     controller_test.cpp
     agent_core_test.cpp
+    failsafe_test.cpp
     ${agent_malloc_counter}
   LIBS coflow::agent_core)
 

@@ -261,5 +261,42 @@ TEST(Filter, GivenAStepInputThenMovingAverageThenLowPassResponse) {
   }
 }
 
+
+// GIVEN a cruising leader WHEN the team asks it to hold THEN it brakes to rest on its path
+// within max_accel, rests there (a hold is not a stall) as long as asked, and on release
+// goes on to arrive.
+TEST(Planner, GivenAHoldWhileCruisingThenItBrakesToRestAndResumesToArrive) {
+  scenario::Scenario s = single_obstacle();
+  s.obstacles.clear();
+  const PlannerConfig c = planner_config_from(s, PlannerConfig{});
+  Planner p(c);
+  for (int k = 0; k < 2000 && p.status() != Status::kCruising; ++k) p.step(c.dt_s);
+  for (int k = 0; k < 100; ++k) p.step(c.dt_s);
+  ASSERT_EQ(p.status(), Status::kCruising);
+  p.set_hold(true);
+  double a_max = 0.0;
+  Setpoint sp;
+  const int ramp_ticks = static_cast<int>(std::ceil(1.5 * c.v_max_mps / c.max_accel_mps2 / c.dt_s));
+  // The raw point rests after the ramp; the filter's moving average then its low pass
+  // (time constant alpha) settle: 10 alpha leave e^-10 of the speed.
+  const int settle_ticks = ramp_ticks + static_cast<int>(std::ceil((c.filter_window_s + 10.0 * c.filter_alpha_s) / c.dt_s));
+  for (int k = 0; k < settle_ticks; ++k) {
+    sp = p.step(c.dt_s);
+    a_max = std::max(a_max, sp.acceleration_mps2.norm());
+    EXPECT_EQ(sp.status, Status::kHolding);
+  }
+  EXPECT_LT(sp.velocity_mps.norm(), 1e-4 * c.v_max_mps);
+  EXPECT_LE(a_max, c.max_accel_mps2 * 1.01);  // the filter averages raw steps: no overshoot
+  EXPECT_GT(a_max, 0.5 * c.max_accel_mps2);   // it did brake
+  const Eigen::Vector2d rest = sp.position_m;
+  for (int k = 0; k < static_cast<int>(3.0 * c.stall_time_s / c.dt_s); ++k) sp = p.step(c.dt_s);
+  EXPECT_EQ(p.status(), Status::kHolding);
+  EXPECT_LT((sp.position_m - rest).norm(), 1e-4);
+  p.set_hold(false);
+  for (int k = 0; k < 30000 && p.status() != Status::kArrived; ++k) p.step(c.dt_s);
+  EXPECT_EQ(p.status(), Status::kArrived);
+  EXPECT_EQ(p.failure(), FailureReason::kNone);
+}
+
 }  // namespace
 }  // namespace coflow::planner

@@ -38,6 +38,8 @@ const char* to_string(Status s) {
       return "arriving";
     case Status::kArrived:
       return "arrived";
+    case Status::kHolding:
+      return "holding";
     case Status::kFailed:
       return "failed";
   }
@@ -163,7 +165,7 @@ Eigen::Vector2d Planner::flow_velocity(const Eigen::Vector2d& p) const {
   const double from_start = (p - config_.start_m).norm();
   if (from_start < config_.start_activation_radius_m)
     speed *= h_s(from_start / config_.start_activation_radius_m, config_.epsilon);
-  speed = std::min(speed, config_.v_max_mps);  // (22); blends are held to v_max per step
+  speed = std::min(speed, config_.v_max_mps) * speed_factor_;  // (22); blends: v_max per step
   const double to_goal = (p - config_.goal_m).norm();
   if (to_goal < arrival_distance_m_)
     speed = std::min(speed, config_.v_max_mps * arrival_profile(to_goal / arrival_distance_m_));
@@ -322,6 +324,10 @@ Planner::Verdict Planner::verify(VccDecision& d, std::size_t index) const {
   // real one will step (until another obstacle is sensed), and check the FILTERED path.
   Planner scratch = *this;
   scratch.apply(d);
+  // The roll-out checks the path's shape: flown at full speed even while the team holds.
+  scratch.hold_requested_ = false;
+  scratch.hold_phase_ = 0.0;
+  scratch.speed_factor_ = 1.0;
   const KnownObstacle& ob = field_.obstacle(index);
   const double dt = config_.dt_s;
   const int settle =
@@ -386,7 +392,8 @@ void Planner::advance_raw(double dt_s) {
     } else {
       p_next = p_ + dt_s * v;
     }
-    if (to_goal >= arrival_distance_m_ && speed < config_.stall_speed_mps) {
+    // A hold is not a stall.
+    if (to_goal >= arrival_distance_m_ && speed < config_.stall_speed_mps && speed_factor_ >= 1.0) {
       stall_s_ += dt_s;
       if (stall_s_ > config_.stall_time_s) {
         fail(FailureReason::kStalled, -1);
@@ -402,7 +409,7 @@ void Planner::advance_raw(double dt_s) {
     // The blend progresses with the arc length of the flow point (once that rests on the
     // goal, with time). Offset rate adds to the flow speed, so shorten the step until the
     // raw step is within v_max * dt: a few halvings at most, constant time.
-    const double v_step = config_.v_max_mps * dt_s;
+    const double v_step = config_.v_max_mps * dt_s * speed_factor_;
     double lambda = 1.0;
     for (int it = 0; it < 12; ++it) {
       const Eigen::Vector2d pl = p_ + lambda * (p_next - p_);
@@ -453,6 +460,11 @@ Setpoint Planner::step(double dt_s) {
   const Eigen::Vector2d f_now = filter_.output();
   sp.position_m = f_now;
 
+  // Hold ramp: smoothstep s(x) = 3x^2 - 2x^3 has |s'| <= 1.5, so over T = 1.5 v_max / a
+  // the speed changes at no more than max_accel.
+  const double ramp_s = 1.5 * config_.v_max_mps / config_.max_accel_mps2;
+  hold_phase_ = std::clamp(hold_phase_ + (hold_requested_ ? dt_s : -dt_s) / ramp_s, 0.0, 1.0);
+  speed_factor_ = 1.0 - hold_phase_ * hold_phase_ * (3.0 - 2.0 * hold_phase_);
   if (status_ != Status::kFailed) advance_raw(dt_s);
 
   const Eigen::Vector2d& f_next = filter_.push(q_, dt_s);
@@ -469,6 +481,8 @@ Setpoint Planner::step(double dt_s) {
                          speed <= config_.arrival_speed_tolerance_mps;
     if (settled) {
       status_ = Status::kArrived;
+    } else if (hold_requested_ || speed_factor_ < 1.0) {
+      status_ = Status::kHolding;
     } else if (raw_arrived_ || (q_ - config_.goal_m).norm() < arrival_distance_m_) {
       status_ = Status::kArriving;
     } else if ((q_ - config_.start_m).norm() < config_.start_activation_radius_m) {

@@ -21,6 +21,7 @@ enum class Status {
   kCruising,
   kArriving,  // braking on the finite-time arrival profile, or the filter settling
   kArrived,   // filtered centroid within arrival_tolerance_m of the goal, at rest
+  kHolding,   // the team asked to hold: braking along the path, or at rest on it
   kFailed,    // see failure(); the setpoint comes to rest where it is
 };
 
@@ -88,6 +89,13 @@ class Planner {
   // A non-finite or non-positive dt_s returns the last setpoint unchanged.
   Setpoint step(double dt_s);
 
+  // Hold (the team reports a failsafe): the speed along the streamline ramps to zero and,
+  // on release, back, each over 1.5 v_max / max_accel (a smoothstep, so the braking stays
+  // within max_accel); the path itself is unchanged.
+  void set_hold(bool hold) { hold_requested_ = hold; }
+  bool hold_requested() const { return hold_requested_; }
+  double speed_factor() const { return speed_factor_; }  // 1: free, 0: at rest
+
   // VCC search from the current state for known obstacle `index` (does not change state).
   VccDecision vcc_search(std::size_t index) const;
 
@@ -129,6 +137,9 @@ class Planner {
   double transition_sigma_{0.0};         // progress of the blend in [0, 1]
   double transition_L_m_{0.0};           // [m] blend length along the new streamline; 0: none
   bool raw_arrived_{false};
+  bool hold_requested_{false};
+  double hold_phase_{0.0};    // 0: free .. 1: stopped, ramped in step()
+  double speed_factor_{1.0};  // 1 - smoothstep(hold_phase_)
 
   Eigen::Vector2d velocity_prev_mps_{0.0, 0.0};  // last filtered velocity
   double t_s_{0.0};

@@ -1,0 +1,107 @@
+#pragma once
+// The agent's failsafe supervisor: from the ages of its inputs (the leader's setpoint, its
+// own motion-capture pose, its peers' states) it picks a flight mode and the centroid
+// setpoint to fly in it. Pure: the process passes receipt times in its own clock (sim
+// time in lockstep, CLOCK_MONOTONIC on the wall clock).
+//
+// Modes, in order of severity (the values are the IDL's HEALTH_* codes):
+//   nominal  follow the leader's setpoint;
+//   hold     a fault: report it (the leader then brakes along its path, and every agent
+//            follows that), and if the leader itself is silent, brake to rest from its
+//            last setpoint. Back to nominal once every input has been fresh for
+//            resume_after_s;
+//   land     the pose stream stayed stale for land_after_s, or a peer is landing (the
+//            payload is shared rigidly, so one lands, all land): descend to
+//            land_altitude_m. Latched: only a new mission leaves it.
+// Peers' holds are not copied (the leader coordinates them; copying would make two
+// agents hold each other forever); peers' landings are.
+
+#include <array>
+#include <cstdint>
+
+#include "coflow/agent/agent_core.hpp"
+
+namespace coflow::agent {
+
+enum class FlightMode : std::uint8_t { kNominal = 0, kHold = 1, kLand = 2 };
+const char* to_string(FlightMode m);
+
+enum FaultBit : std::uint32_t {
+  kFaultSetpoint = 1u << 0,       // no fresh setpoint from the leader (or its writer is gone)
+  kFaultMocap = 1u << 1,          // own pose stale or tracking lost
+  kFaultPeer = 1u << 2,           // a peer's state is stale (or its writer is gone)
+  kFaultPeerLanding = 1u << 3,    // a peer reports landing
+  kFaultSetpointJump = 1u << 4,   // the returning setpoint is far from where we held
+};
+// "setpoint,peer" style list of the set bits ("none" when 0).
+const char* fault_names(std::uint32_t faults, char* buf, std::size_t size);
+
+struct FailsafeParams {
+  double setpoint_timeout_s{0.05};  // [s] 5 periods of the 100 Hz setpoint
+  double mocap_timeout_s{0.05};     // [s] 5 frames at 100 Hz
+  double peer_timeout_s{0.05};      // [s] 10 periods of the 200 Hz agent state
+  double land_after_s{2.0};         // [s] pose stale this long -> land
+  double resume_after_s{0.2};       // [s] every input fresh this long -> nominal again
+  double resume_max_jump_m{0.05};   // [m] a returning setpoint farther than this from the
+                                    //     self-braked hold point is not followed
+  double brake_decel_mps2{1.0};     // [m/s^2] self-braking deceleration
+  double land_speed_mps{0.3};       // [m/s] descent speed
+  double land_accel_mps2{0.5};      // [m/s^2] of the descent's start and end
+  double land_altitude_m{0.0};      // [m] centroid altitude where the descent ends
+  bool monitor_mocap{true};         // false: no pose stream to watch (lockstep)
+};
+
+// Returns nullptr when usable, else the name of the first bad field.
+const char* validate(const FailsafeParams& p);
+
+struct FailsafeInputs {
+  FailsafeInputs() {
+    peer_heard_ns.fill(-1);
+    peer_alive.fill(true);
+    peer_mode.fill(FlightMode::kNominal);
+  }
+  std::int64_t now_ns{0};
+  std::int64_t setpoint_heard_ns{-1};  // receipt of the newest setpoint; -1: never
+  bool setpoint_alive{true};           // the leader's writer is alive (DDS liveliness)
+  CentroidSetpoint setpoint;           // the newest setpoint (used when heard)
+  std::int64_t mocap_heard_ns{-1};     // receipt of the newest valid own pose; -1: never
+  std::array<std::int64_t, kMaxAgents> peer_heard_ns{};  // by agent index; -1: never
+  std::array<bool, kMaxAgents> peer_alive{};
+  std::array<FlightMode, kMaxAgents> peer_mode{};        // as the peer last reported it
+};
+
+struct FailsafeOutput {
+  FlightMode mode{FlightMode::kHold};
+  std::uint32_t faults{0};        // FaultBit, this cycle
+  bool changed{false};            // the mode changed this cycle
+  bool have_setpoint{false};      // false: nothing to fly yet (no setpoint ever)
+  bool self_braking{false};       // flying our own braking setpoint, not the leader's
+  bool landed{false};             // the descent reached land_altitude_m
+  CentroidSetpoint setpoint;      // what to fly
+};
+
+class Failsafe {
+ public:
+  Failsafe(const FailsafeParams& params, int agents, int self_index);
+  const FailsafeOutput& step(const FailsafeInputs& in, double dt_s);
+  const FailsafeOutput& output() const { return out_; }
+  const FailsafeParams& params() const { return p_; }
+
+ private:
+  std::uint32_t detect(const FailsafeInputs& in);
+  void brake(double dt_s);
+  void descend(double dt_s);
+
+  FailsafeParams p_;
+  int agents_;
+  int self_;
+  FailsafeOutput out_;
+  bool ever_nominal_{false};
+  std::int64_t clear_since_ns_{-1};        // first fault-free cycle while holding
+  std::int64_t mocap_stale_since_ns_{-1};  // first cycle of the current pose outage
+  CentroidSetpoint hold_;                  // self-braked setpoint
+  double land_z_m_{0.0};
+  double land_vz_mps_{0.0};
+};
+
+}  // namespace coflow::agent

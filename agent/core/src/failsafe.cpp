@@ -1,0 +1,186 @@
+#include "coflow/agent/failsafe.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace coflow::agent {
+
+namespace {
+bool positive(double v) { return std::isfinite(v) && v > 0.0; }
+std::int64_t to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
+}  // namespace
+
+const char* to_string(FlightMode m) {
+  switch (m) {
+    case FlightMode::kNominal:
+      return "nominal";
+    case FlightMode::kHold:
+      return "hold";
+    case FlightMode::kLand:
+      return "land";
+  }
+  return "?";
+}
+
+const char* fault_names(std::uint32_t faults, char* buf, std::size_t size) {
+  static constexpr std::pair<std::uint32_t, const char*> kNames[] = {
+      {kFaultSetpoint, "setpoint"},
+      {kFaultMocap, "mocap"},
+      {kFaultPeer, "peer"},
+      {kFaultPeerLanding, "peer_landing"},
+      {kFaultSetpointJump, "setpoint_jump"}};
+  if (size == 0) return buf;
+  buf[0] = '\0';
+  for (const auto& [bit, name] : kNames) {
+    if ((faults & bit) == 0) continue;
+    if (buf[0] != '\0') std::strncat(buf, ",", size - std::strlen(buf) - 1);
+    std::strncat(buf, name, size - std::strlen(buf) - 1);
+  }
+  if (buf[0] == '\0') std::strncat(buf, "none", size - 1);
+  return buf;
+}
+
+const char* validate(const FailsafeParams& p) {
+  if (!positive(p.setpoint_timeout_s)) return "setpoint_timeout_s";
+  if (!positive(p.mocap_timeout_s)) return "mocap_timeout_s";
+  if (!positive(p.peer_timeout_s)) return "peer_timeout_s";
+  if (!positive(p.land_after_s)) return "land_after_s";
+  if (!(std::isfinite(p.resume_after_s) && p.resume_after_s >= 0.0)) return "resume_after_s";
+  if (!positive(p.resume_max_jump_m)) return "resume_max_jump_m";
+  if (!positive(p.brake_decel_mps2)) return "brake_decel_mps2";
+  if (!positive(p.land_speed_mps)) return "land_speed_mps";
+  if (!positive(p.land_accel_mps2)) return "land_accel_mps2";
+  if (!std::isfinite(p.land_altitude_m)) return "land_altitude_m";
+  return nullptr;
+}
+
+Failsafe::Failsafe(const FailsafeParams& params, int agents, int self_index)
+    : p_(params), agents_(std::clamp(agents, 1, kMaxAgents)), self_(self_index) {}
+
+std::uint32_t Failsafe::detect(const FailsafeInputs& in) {
+  auto stale = [&](std::int64_t heard_ns, double timeout_s) {
+    return heard_ns < 0 || in.now_ns - heard_ns > to_ns(timeout_s);
+  };
+  std::uint32_t f = 0;
+  if (stale(in.setpoint_heard_ns, p_.setpoint_timeout_s) || !in.setpoint_alive) f |= kFaultSetpoint;
+  if (p_.monitor_mocap && stale(in.mocap_heard_ns, p_.mocap_timeout_s)) f |= kFaultMocap;
+  for (int i = 0; i < agents_; ++i) {
+    if (i == self_) continue;
+    const auto idx = static_cast<std::size_t>(i);
+    if (stale(in.peer_heard_ns[idx], p_.peer_timeout_s) || !in.peer_alive[idx]) {
+      f |= kFaultPeer;
+    } else if (in.peer_mode[idx] == FlightMode::kLand) {
+      f |= kFaultPeerLanding;
+    }
+  }
+  // Only a leader that is back, and far from where we braked to, is a jump.
+  if ((f & kFaultSetpoint) == 0 && out_.self_braking &&
+      (in.setpoint.position_m - hold_.position_m).head<2>().norm() > p_.resume_max_jump_m) {
+    f |= kFaultSetpointJump;
+  }
+  if ((f & kFaultMocap) != 0) {
+    if (mocap_stale_since_ns_ < 0) mocap_stale_since_ns_ = in.now_ns;
+  } else {
+    mocap_stale_since_ns_ = -1;
+  }
+  return f;
+}
+
+void Failsafe::brake(double dt_s) {
+  Eigen::Vector3d v = hold_.velocity_mps;
+  v.z() = 0.0;
+  const double speed = v.norm();
+  const double dv = p_.brake_decel_mps2 * dt_s;
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_next = Eigen::Vector3d::Zero();
+  if (speed > dv) {
+    a = -v / speed * p_.brake_decel_mps2;
+    v_next = v + a * dt_s;
+  }
+  hold_.position_m += 0.5 * (v + v_next) * dt_s;
+  hold_.velocity_mps = v_next;
+  hold_.acceleration_mps2 = a;
+}
+
+void Failsafe::descend(double dt_s) {
+  // The fastest of speed up / keep / slow down after which stopping at land_accel_mps2
+  // still ends above land_altitude_m: |dv| <= land_accel_mps2 * dt_s, no overshoot.
+  const double remaining_m = std::max(0.0, land_z_m_ - p_.land_altitude_m);
+  const double dv = p_.land_accel_mps2 * dt_s;
+  const double v = land_vz_mps_;
+  const double options[] = {std::max(-p_.land_speed_mps, v - dv), std::max(-p_.land_speed_mps, v),
+                            std::min(0.0, v + dv)};
+  double vz = options[2];
+  for (double c : options) {
+    const double travel_m = -0.5 * (v + c) * dt_s;
+    if (travel_m + c * c / (2.0 * p_.land_accel_mps2) <= remaining_m + 1e-12) {
+      vz = c;
+      break;
+    }
+  }
+  double az = (vz - land_vz_mps_) / dt_s;
+  land_z_m_ += 0.5 * (land_vz_mps_ + vz) * dt_s;
+  land_vz_mps_ = vz;
+  if (land_z_m_ <= p_.land_altitude_m || (vz == 0.0 && remaining_m < dv * dt_s)) {
+    land_z_m_ = p_.land_altitude_m;
+    az = -land_vz_mps_ / dt_s;
+    land_vz_mps_ = 0.0;
+    out_.landed = true;
+  }
+  out_.setpoint.position_m.z() = land_z_m_;
+  out_.setpoint.velocity_mps.z() = land_vz_mps_;
+  out_.setpoint.acceleration_mps2.z() = az;
+}
+
+const FailsafeOutput& Failsafe::step(const FailsafeInputs& in, double dt_s) {
+  if (!(std::isfinite(dt_s) && dt_s > 0.0)) return out_;
+  const std::uint32_t faults = detect(in);
+  const FlightMode before = out_.mode;
+  FlightMode mode = before;
+  if (mode != FlightMode::kLand) {
+    const bool pose_gone = mocap_stale_since_ns_ >= 0 && in.now_ns - mocap_stale_since_ns_ >= to_ns(p_.land_after_s);
+    // Before the team first flew, nothing lands: it waits (in hold) for its inputs.
+    if (ever_nominal_ && ((faults & kFaultPeerLanding) != 0 || pose_gone)) {
+      mode = FlightMode::kLand;
+    } else if (faults != 0) {
+      mode = FlightMode::kHold;
+      clear_since_ns_ = -1;
+    } else if (mode == FlightMode::kHold) {
+      if (clear_since_ns_ < 0) clear_since_ns_ = in.now_ns;
+      if (!ever_nominal_ || in.now_ns - clear_since_ns_ >= to_ns(p_.resume_after_s)) mode = FlightMode::kNominal;
+    }
+  }
+  if (mode == FlightMode::kNominal) {
+    ever_nominal_ = true;
+    clear_since_ns_ = -1;
+  }
+  out_.mode = mode;
+  out_.changed = mode != before;
+  out_.faults = faults;
+
+  // What to fly.
+  const bool heard = in.setpoint_heard_ns >= 0;
+  if (!heard && !out_.have_setpoint) return out_;  // nothing yet: the process waits
+  const bool leader_silent = (faults & kFaultSetpoint) != 0 || !heard;
+  if (leader_silent || (faults & kFaultSetpointJump) != 0) {
+    if (!out_.self_braking) {
+      hold_ = out_.have_setpoint ? out_.setpoint : in.setpoint;
+      out_.self_braking = true;
+    }
+    brake(dt_s);
+  } else {
+    out_.self_braking = false;
+  }
+  const CentroidSetpoint& fly = out_.self_braking ? hold_ : in.setpoint;
+  if (mode == FlightMode::kLand && out_.changed) {
+    land_z_m_ = out_.have_setpoint ? out_.setpoint.position_m.z() : fly.position_m.z();
+    land_vz_mps_ = out_.have_setpoint ? out_.setpoint.velocity_mps.z() : 0.0;
+  }
+  out_.setpoint = fly;
+  out_.have_setpoint = true;
+  if (mode == FlightMode::kLand) descend(dt_s);
+  return out_;
+}
+
+}  // namespace coflow::agent

@@ -1,0 +1,244 @@
+// The failsafe supervisor: which faults it sees, when it changes mode, and what it flies.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "coflow/agent/failsafe.hpp"
+
+namespace coflow::agent {
+namespace {
+
+constexpr double kDt = 0.005;
+constexpr std::int64_t kDtNs = 5000000;
+
+// Two agents; this is agent index 0. Every input is fresh unless a test stops it.
+struct Bench {
+  explicit Bench(FailsafeParams p = {}) : fs(p, 2, 0) {
+    in.setpoint.position_m = {0.0, 0.0, 1.0};
+    in.setpoint.velocity_mps = {0.8, 0.0, 0.0};
+  }
+  // One cycle; `leader`, `pose`, `peer` say which inputs arrived during it.
+  const FailsafeOutput& cycle(bool leader = true, bool pose = true, bool peer = true) {
+    in.now_ns += kDtNs;
+    if (leader) {
+      in.setpoint.position_m.x() += in.setpoint.velocity_mps.x() * kDt;
+      in.setpoint_heard_ns = in.now_ns;
+    }
+    if (pose) in.mocap_heard_ns = in.now_ns;
+    if (peer) in.peer_heard_ns[1] = in.now_ns;
+    return fs.step(in, kDt);
+  }
+  double t_s() const { return 1e-9 * static_cast<double>(in.now_ns); }
+  Failsafe fs;
+  FailsafeInputs in;
+};
+
+TEST(Failsafe, GivenNoInputsYetThenItHoldsWithNothingToFly) {
+  Bench b;
+  const auto& o = b.cycle(false, false, false);
+  EXPECT_EQ(o.mode, FlightMode::kHold);
+  EXPECT_EQ(o.faults, kFaultSetpoint | kFaultMocap | kFaultPeer);
+  EXPECT_FALSE(o.have_setpoint);
+}
+
+TEST(Failsafe, GivenEveryInputAtStartupThenItIsNominalAtOnce) {
+  Bench b;
+  b.cycle(false, true, true);
+  const auto& o = b.cycle();
+  EXPECT_EQ(o.mode, FlightMode::kNominal);  // no resume delay before the first flight
+  EXPECT_TRUE(o.changed);
+  EXPECT_TRUE(o.have_setpoint);
+  EXPECT_EQ(o.setpoint.position_m, b.in.setpoint.position_m);
+}
+
+TEST(Failsafe, GivenThePoseStreamNeverStartsThenItWaitsAndNeverLands) {
+  FailsafeParams p;
+  p.land_after_s = 0.5;
+  Bench b(p);
+  for (int i = 0; i < 400; ++i) b.cycle(true, false, true);
+  EXPECT_EQ(b.fs.output().mode, FlightMode::kHold);
+  EXPECT_EQ(b.fs.output().faults, kFaultMocap);
+}
+
+// GIVEN a team cruising at 0.8 m/s WHEN the leader's setpoints stop THEN the agent holds at
+// the first cycle past the time-out and brakes to rest from the last setpoint.
+TEST(Failsafe, GivenTheSetpointsStopThenItHoldsAfterTheTimeoutAndBrakesToRest) {
+  Bench b;
+  for (int i = 0; i < 20; ++i) b.cycle();
+  const Eigen::Vector3d last = b.in.setpoint.position_m;
+  const std::int64_t stopped_ns = b.in.now_ns;
+  std::int64_t held_ns = -1;
+  double prev_speed = 0.8;
+  for (int i = 0; i < 400; ++i) {
+    const auto& o = b.cycle(false, true, true);
+    if (o.mode == FlightMode::kHold && held_ns < 0) {
+      held_ns = b.in.now_ns;
+      EXPECT_TRUE(o.self_braking);
+      EXPECT_EQ(o.faults, kFaultSetpoint);
+    }
+    if (held_ns < 0) {
+      EXPECT_EQ(o.mode, FlightMode::kNominal);
+      continue;
+    }
+    const double speed = o.setpoint.velocity_mps.norm();
+    EXPECT_LE(prev_speed - speed, b.fs.params().brake_decel_mps2 * kDt + 1e-12);
+    EXPECT_LE(o.setpoint.acceleration_mps2.norm(), b.fs.params().brake_decel_mps2 + 1e-12);
+    prev_speed = speed;
+  }
+  ASSERT_GE(held_ns, 0);
+  // The first cycle at which the newest setpoint is older than 50 ms.
+  EXPECT_EQ(held_ns - stopped_ns, 11 * kDtNs);
+  const auto& o = b.fs.output();
+  EXPECT_EQ(o.setpoint.velocity_mps.norm(), 0.0);
+  const double travel = (o.setpoint.position_m - last).norm();
+  EXPECT_NEAR(travel, 0.8 * 0.8 / (2.0 * b.fs.params().brake_decel_mps2), 0.01);
+  EXPECT_EQ(o.setpoint.position_m.z(), last.z());
+  const Eigen::Vector3d rest = o.setpoint.position_m;
+  b.cycle(false, true, true);
+  EXPECT_EQ(b.fs.output().setpoint.position_m, rest);
+}
+
+TEST(Failsafe, GivenTheLeadersWriterIsGoneThenItHoldsWithoutWaitingForTheTimeout) {
+  Bench b;
+  for (int i = 0; i < 5; ++i) b.cycle();
+  b.in.setpoint_alive = false;
+  EXPECT_EQ(b.cycle().mode, FlightMode::kHold);
+  EXPECT_TRUE(b.fs.output().self_braking);
+}
+
+TEST(Failsafe, GivenTheLeaderReturnsWhereWeHeldThenItResumesAfterTheResumeDelay) {
+  Bench b;
+  for (int i = 0; i < 5; ++i) b.cycle();
+  b.in.setpoint.velocity_mps.setZero();  // a leader that had stopped anyway
+  for (int i = 0; i < 20; ++i) b.cycle(false, true, true);
+  ASSERT_EQ(b.fs.output().mode, FlightMode::kHold);
+  int cycles = 0;
+  while (b.cycle().mode != FlightMode::kNominal && cycles < 1000) ++cycles;
+  EXPECT_EQ(cycles, 40);  // 0.2 s of fresh inputs at 5 ms
+  EXPECT_FALSE(b.fs.output().self_braking);
+}
+
+TEST(Failsafe, GivenTheLeaderReturnsFarFromWhereWeHeldThenItKeepsHolding) {
+  Bench b;
+  for (int i = 0; i < 5; ++i) b.cycle();
+  for (int i = 0; i < 200; ++i) b.cycle(false, true, true);  // braked 0.32 m ahead
+  b.in.setpoint.velocity_mps.setZero();
+  for (int i = 0; i < 200; ++i) {
+    const auto& o = b.cycle();
+    ASSERT_EQ(o.mode, FlightMode::kHold);
+    ASSERT_EQ(o.faults, kFaultSetpointJump);
+    ASSERT_TRUE(o.self_braking);
+  }
+}
+
+// GIVEN a peer that goes silent WHEN it returns THEN the agent holds while it is gone,
+// follows the leader's (braking) setpoint meanwhile, and resumes 0.2 s after it is back.
+TEST(Failsafe, GivenAPeerIsLostThenItHoldsFollowingTheLeaderAndResumesWhenItReturns) {
+  Bench b;
+  for (int i = 0; i < 5; ++i) b.cycle();
+  int to_hold = 0;
+  while (b.cycle(true, true, false).mode != FlightMode::kHold) ++to_hold;
+  EXPECT_EQ(to_hold, 10);
+  EXPECT_EQ(b.fs.output().faults, kFaultPeer);
+  EXPECT_FALSE(b.fs.output().self_braking);
+  EXPECT_EQ(b.fs.output().setpoint.position_m, b.in.setpoint.position_m);
+  for (int i = 0; i < 50; ++i) EXPECT_EQ(b.cycle(true, true, false).mode, FlightMode::kHold);
+  int to_resume = 0;
+  while (b.cycle().mode != FlightMode::kNominal) ++to_resume;
+  EXPECT_EQ(to_resume, 40);
+}
+
+TEST(Failsafe, GivenAPeersWriterIsGoneThenItHoldsAtOnce) {
+  Bench b;
+  for (int i = 0; i < 5; ++i) b.cycle();
+  b.in.peer_alive[1] = false;
+  EXPECT_EQ(b.cycle().mode, FlightMode::kHold);
+  EXPECT_EQ(b.fs.output().faults, kFaultPeer);
+}
+
+// GIVEN the pose stream going stale WHEN it stays stale THEN hold, then land after
+// land_after_s, descending within the speed and acceleration limits to land_altitude_m;
+// landing is latched.
+TEST(Failsafe, GivenThePoseStreamStaysStaleThenItHoldsThenLandsAndStaysLanded) {
+  FailsafeParams p;
+  p.land_after_s = 1.0;
+  p.land_altitude_m = 0.2;
+  Bench b(p);
+  for (int i = 0; i < 5; ++i) b.cycle();
+  const std::int64_t lost_ns = b.in.now_ns;
+  std::int64_t hold_ns = -1, land_ns = -1;
+  double vz_prev = 0.0, z_prev = 1.0;
+  b.in.setpoint.velocity_mps.setZero();
+  for (int i = 0; i < 2000 && !b.fs.output().landed; ++i) {
+    const auto& o = b.cycle(true, false, true);
+    if (o.mode == FlightMode::kHold && hold_ns < 0) hold_ns = b.in.now_ns;
+    if (o.mode == FlightMode::kLand && land_ns < 0) land_ns = b.in.now_ns;
+    if (land_ns < 0) continue;
+    const double vz = o.setpoint.velocity_mps.z();
+    EXPECT_GE(vz, -p.land_speed_mps - 1e-12);
+    EXPECT_LE(std::fabs(vz - vz_prev), p.land_accel_mps2 * kDt + 1e-12) << "z " << o.setpoint.position_m.z() << " landed " << o.landed;
+    EXPECT_LE(o.setpoint.position_m.z(), z_prev + 1e-12);
+    vz_prev = vz;
+    z_prev = o.setpoint.position_m.z();
+  }
+  ASSERT_TRUE(b.fs.output().landed);
+  EXPECT_EQ(hold_ns - lost_ns, 11 * kDtNs);
+  // Stale since the first stale cycle (hold), land 1 s after it.
+  EXPECT_EQ(land_ns - hold_ns, 200 * kDtNs);
+  EXPECT_EQ(b.fs.output().setpoint.position_m.z(), 0.2);
+  EXPECT_EQ(b.fs.output().setpoint.velocity_mps.z(), 0.0);
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(b.cycle().mode, FlightMode::kLand);  // pose back: still landed
+  EXPECT_EQ(b.fs.output().setpoint.position_m.z(), 0.2);
+}
+
+TEST(Failsafe, GivenAPeerLandsThenItLandsToo) {
+  Bench b;
+  for (int i = 0; i < 5; ++i) b.cycle();
+  b.in.peer_mode[1] = FlightMode::kLand;
+  EXPECT_EQ(b.cycle().mode, FlightMode::kLand);
+  EXPECT_EQ(b.fs.output().faults, kFaultPeerLanding);
+}
+
+// Two agents that each see the other hold must not hold each other forever.
+TEST(Failsafe, GivenTwoAgentsThatSeeEachOtherHoldThenBothResume) {
+  Failsafe a(FailsafeParams{}, 2, 0), c(FailsafeParams{}, 2, 1);
+  FailsafeInputs ia, ic;
+  std::int64_t now = 0;
+  for (int i = 0; i < 100; ++i) {
+    now += kDtNs;
+    ia.now_ns = ic.now_ns = now;
+    ia.setpoint_heard_ns = ic.setpoint_heard_ns = now;
+    ia.mocap_heard_ns = ic.mocap_heard_ns = now;
+    // a's peer (c) is silent for the first 20 cycles; both report their modes.
+    ia.peer_heard_ns[1] = i < 20 ? -1 : now;
+    ic.peer_heard_ns[0] = now;
+    ia.peer_mode[1] = c.output().mode;
+    ic.peer_mode[0] = a.output().mode;
+    a.step(ia, kDt);
+    c.step(ic, kDt);
+  }
+  EXPECT_EQ(a.output().mode, FlightMode::kNominal);
+  EXPECT_EQ(c.output().mode, FlightMode::kNominal);
+}
+
+TEST(Failsafe, GivenBadParametersOrABadStepThenTheyAreRejected) {
+  FailsafeParams p;
+  EXPECT_EQ(validate(p), nullptr);
+  p.setpoint_timeout_s = 0.0;
+  EXPECT_STREQ(validate(p), "setpoint_timeout_s");
+  p = {};
+  p.land_altitude_m = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_STREQ(validate(p), "land_altitude_m");
+  Bench b;
+  b.cycle();
+  const FlightMode m = b.fs.output().mode;
+  b.fs.step(b.in, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(b.fs.output().mode, m);
+  char buf[64];
+  EXPECT_STREQ(fault_names(kFaultSetpoint | kFaultPeer, buf, sizeof buf), "setpoint,peer");
+  EXPECT_STREQ(fault_names(0, buf, sizeof buf), "none");
+}
+
+}  // namespace
+}  // namespace coflow::agent

@@ -73,7 +73,9 @@ int run_sim_node(node::NodeContext& ctx) {
 
   // Discovery: every agent's command writer and the planner + agents on the clock.
   const auto discovery_until = Clock::now() + 30s;
-  while (command_r.matched() < n || clock_w.matched() < n + 1 || onboard_w.matched() < n) {
+  // The leader's setpoint too: tick 0's record must not depend on who matched first.
+  while (command_r.matched() < n || clock_w.matched() < n + 1 || onboard_w.matched() < n ||
+         setpoint_r.matched() < 1) {
     const auto seen = w.generation();
     if (ctx.stop_requested()) return 0;
     if (Clock::now() > discovery_until) {
@@ -192,7 +194,15 @@ int run_sim_node(node::NodeContext& ctx) {
         natnet_tx->send_frame(natnet_frame);
       } else {
         for (int b = 0; b < frame.body_count; ++b) {
-          mocap_w.write(adapter::to_msg(frame, frame.samples[static_cast<std::size_t>(b)]));
+          msg::MocapPose pose = adapter::to_msg(frame, frame.samples[static_cast<std::size_t>(b)]);
+          if (!ctx.lockstep()) {
+            // Wall clock: stamped on CLOCK_MONOTONIC like the bridge's, so that every process
+            // can measure the pipeline from this publication.
+            const std::int64_t now_ns = wall.now_ns();
+            pose.sample_time_ns(static_cast<std::uint64_t>(now_ns));
+            pose.exposure_time_ns(static_cast<std::uint64_t>(now_ns - static_cast<std::int64_t>(frame.latency_s * 1e9)));
+          }
+          mocap_w.write(pose);
         }
       }
       mocap_frame = frame.frame_number;

@@ -1,8 +1,9 @@
-# coflow_add_test(NAME name SOURCES a.cpp ... LIBS lib ... [LABELS l ...] [TIMEOUT s])
+# coflow_add_test(NAME name SOURCES a.cpp ... LIBS lib ... [LABELS l ...] [TIMEOUT s] [SERIAL])
 # One gtest executable; every TEST becomes a ctest entry (discovered when ctest runs,
-# so that building never executes a test binary).
+# so that building never executes a test binary). SERIAL: its tests run alone (wall-clock
+# tests that measure real-time behaviour, which CPU-bound neighbours would distort).
 function(coflow_add_test)
-  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "SERIAL" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)
   endif()
@@ -12,8 +13,12 @@ function(coflow_add_test)
     COFLOW_TESTDATA_DIR="${COFLOW_TESTDATA_DIR}"
     COFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     COFLOW_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  set(serial FALSE)
+  if(T_SERIAL)
+    set(serial TRUE)
+  endif()
   gtest_discover_tests(${T_NAME} DISCOVERY_MODE PRE_TEST
-    PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}")
+    PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}" RUN_SERIAL ${serial})
 endfunction()
 
 # coflow_add_benchmark(NAME name SOURCES ... LIBS ...): off the test path.

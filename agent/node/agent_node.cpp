@@ -173,9 +173,10 @@ int run_agent_node(node::NodeContext& ctx) {
   auto inputs_of = [&](std::uint64_t k) {
     if (!have_onboard || onboard_msg.step() < k) return false;
     if (!have_sp || sp_msg.step() < k) return false;
+    // Exactly each peer's state of k-1 (a faster peer's k does not stand in for it).
     for (int i = 1; i <= n; ++i) {
       if (i == id || k == 0) continue;
-      if (peer_step[static_cast<std::size_t>(i - 1)] < static_cast<std::int64_t>(k) - 1) return false;
+      if (peer_slot_step[static_cast<std::size_t>(i - 1)][(k + 1) % 2] != static_cast<std::int64_t>(k) - 1) return false;
     }
     return true;
   };
@@ -270,13 +271,21 @@ int run_agent_node(node::NodeContext& ctx) {
       }
       dt_s = tick.dt_s() > 0.0 ? tick.dt_s() : dt_s;
       const auto now_ns = static_cast<std::int64_t>(tick.sample_time_ns());
-      const auto until = SteadyClock::now() + std::chrono::duration<double>(ctx.run().lockstep_timeout_s);
+      const auto until = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
+                                                 std::chrono::duration<double>(ctx.run().lockstep_timeout_s));
       take_inputs(now_ns);
+      auto resend_at = SteadyClock::now() + 100ms;
       while (!inputs_of(tick.step()) && !ctx.stop_requested()) {
         const auto s2 = w.generation();
         take_inputs(now_ns);
         if (inputs_of(tick.step())) break;
-        if (!w.wait_until(s2, until) && SteadyClock::now() >= until) {
+        // Our state of k-1 is an input of the leader's and the peers' tick k: one written
+        // while their reader was still matching is lost to it, so say it again.
+        if (SteadyClock::now() >= resend_at) {
+          if (ticks > 0) state_w.write(last_state);
+          resend_at = SteadyClock::now() + 100ms;
+        }
+        if (!w.wait_until(s2, std::min(until, resend_at)) && SteadyClock::now() >= until) {
           ++input_timeouts;
           spdlog::warn("tick {}: inputs incomplete after {} s (onboard {}, setpoint {})", tick.step(),
                        ctx.run().lockstep_timeout_s, have_onboard ? onboard_msg.step() : 0,

@@ -4,6 +4,7 @@
 // Readiness and results are printed as single lines the test waits for.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -63,6 +64,8 @@ int run_clock(cdds::Participant& p, cdds::Waiter& w, const std::vector<std::uint
   };
   tick.lockstep(true);
   tick.dt_s(0.005);
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point lost_since{};
   for (std::uint64_t k = 0; !stop.stop_requested(); ++k) {
     barrier.begin(k);
     tick.step(k);
@@ -74,9 +77,14 @@ int run_clock(cdds::Participant& p, cdds::Waiter& w, const std::vector<std::uint
       const auto seen = w.generation();
       while (commands.take(cmd)) barrier.arrive(cmd.agent_id(), cmd.step());
       if (barrier.complete()) break;
-      // A peer whose liveliness is gone will not answer: report it at once.
+      // A peer whose liveliness is gone will not answer: report it once the loss has
+      // lasted three 50 ms leases (a live process starved on a loaded machine comes back
+      // within that; a killed one does not).
       if (commands.stats().alive_writers.load() < n && commands.stats().liveliness_lost > 0) {
-        return peer_lost("liveliness", k);
+        if (lost_since == Clock::time_point{}) lost_since = Clock::now();
+        if (Clock::now() - lost_since >= 150ms) return peer_lost("liveliness", k);
+      } else {
+        lost_since = {};
       }
       // A tick written before a reader finished matching on its side is lost to it
       // (volatile readers start after it): say the tick again, as coflow_sim does.
@@ -84,7 +92,9 @@ int run_clock(cdds::Participant& p, cdds::Waiter& w, const std::vector<std::uint
         clock.write(tick);
         resend_at = std::chrono::steady_clock::now() + 100ms;
       }
-      if (!w.wait_until(seen, std::min(until, resend_at)) && std::chrono::steady_clock::now() >= until) {
+      const auto wake = lost_since == Clock::time_point{} ? std::min(until, resend_at)
+                                                          : std::min({until, resend_at, lost_since + 150ms});
+      if (!w.wait_until(seen, wake) && std::chrono::steady_clock::now() >= until) {
         return peer_lost("timeout", k);
       }
     }

@@ -11,6 +11,7 @@ std::string_view to_string(QosClass q) {
     case QosClass::kClock: return "clock";
     case QosClass::kSensor: return "sensor";
     case QosClass::kCommand: return "command";
+    case QosClass::kPeerState: return "peer_state";
     case QosClass::kState: return "state";
     case QosClass::kEvent: return "event";
   }
@@ -41,10 +42,12 @@ void common(Qos& q, const TopicInfo& t, double deadline_periods, const QosTiming
       q.history().depth = 1;
       break;
     case QosClass::kCommand:
+    case QosClass::kPeerState:
       q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-      q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+      q.durability().kind = t.qos == QosClass::kPeerState ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
+                                                          : fdds::VOLATILE_DURABILITY_QOS;
       q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-      q.history().depth = 1;
+      q.history().depth = t.qos == QosClass::kPeerState ? 2 : 1;
       if (t.period_s > 0.0) {
         // Manual liveliness catches a hung loop, which AUTOMATIC does not (fastdds-notes.md).
         q.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
@@ -65,7 +68,8 @@ void common(Qos& q, const TopicInfo& t, double deadline_periods, const QosTiming
       break;
   }
   if (timing.history_depth > 0) q.history().depth = timing.history_depth;
-  if (t.period_s > 0.0 && (t.qos == QosClass::kSensor || t.qos == QosClass::kCommand)) {
+  if (t.period_s > 0.0 &&
+      (t.qos == QosClass::kSensor || t.qos == QosClass::kCommand || t.qos == QosClass::kPeerState)) {
     q.deadline().period = seconds(deadline_periods * t.period_s);
   }
 }

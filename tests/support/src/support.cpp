@@ -81,10 +81,15 @@ bool Child::read_some(std::chrono::milliseconds timeout) {
   return true;
 }
 
+void Child::drain() {
+  while (read_some(std::chrono::milliseconds(0))) {
+  }
+}
+
 std::optional<std::string> Child::wait_for_line(const std::string& needle,
-                                                std::chrono::milliseconds timeout) {
+                                                std::chrono::milliseconds timeout, std::size_t from) {
   const auto until = std::chrono::steady_clock::now() + timeout;
-  std::size_t checked = 0;
+  std::size_t checked = from;
   for (;;) {
     for (; checked < lines_.size(); ++checked) {
       if (lines_[checked].find(needle) != std::string::npos) return lines_[checked];

@@ -18,6 +18,8 @@ enum class QosClass {
   kClock,    // reliable, volatile, keep last 1: a tick must not be lost in lockstep
   kSensor,   // best effort, volatile, keep last 1, deadline: stale data is worthless
   kCommand,  // reliable, volatile, keep last 1 per key, deadline, manual liveliness
+  kPeerState,  // as command, but transient local keep last 2: a peer that matched late
+               // still gets the state of k-1 that its lockstep tick k needs
   kState,    // reliable, transient local, keep last 1 per key: late joiners get it
   kEvent,    // reliable, transient local, keep last 8: person or tool commands
 };
@@ -61,8 +63,8 @@ inline constexpr Topic<msg::Mission, msg::MissionPubSubType> kMissionTopic{
     {"coflow/mission", "coflow::msg::Mission", QosClass::kEvent, 0.0,
      "person or tool -> planner, agents"}};
 inline constexpr Topic<msg::AgentState, msg::AgentStatePubSubType> kAgentStateTopic{
-    {"coflow/agent/state", "coflow::msg::AgentState", QosClass::kCommand, 0.005,
-     "agent -> peers, tools"}};
+    {"coflow/agent/state", "coflow::msg::AgentState", QosClass::kPeerState, 0.005,
+     "agent -> peers, planner, tools"}};
 inline constexpr Topic<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> kCommandTopic{
     {"coflow/agent/command", "coflow::msg::ActuatorCommand", QosClass::kCommand, 0.005,
      "agent -> sim or flight-controller bridge"}};

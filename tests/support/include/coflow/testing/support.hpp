@@ -29,9 +29,14 @@ class Child {
   Child& operator=(const Child&) = delete;
 
   pid_t pid() const { return pid_; }
-  // Waits up to `timeout` for a stdout line containing `needle`; returns the line.
+  // Waits up to `timeout` for a stdout line containing `needle`, at or after line index
+  // `from` (lines().size() before an event: only what came after it); returns the line.
   std::optional<std::string> wait_for_line(const std::string& needle,
-                                           std::chrono::milliseconds timeout);
+                                           std::chrono::milliseconds timeout,
+                                           std::size_t from = 0);
+  // Reads whatever output is already waiting in the pipe (then lines().size() counts
+  // everything the child printed up to now).
+  void drain();
   // All lines read so far.
   const std::vector<std::string>& lines() const { return lines_; }
   void signal(int sig);

@@ -1,0 +1,65 @@
+#pragma once
+// Shared by the system tests: a `coflow run` flight and the files it leaves.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "coflow/testing/support.hpp"
+
+namespace coflow::testing::system {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct FlightResult {
+  int exit_code{-1};
+  json summary;
+  fs::path out;
+  std::vector<std::string> lines;
+};
+
+inline fs::path out_dir(const std::string& tag) {
+  return fs::temp_directory_path() / ("coflow_system_" + std::to_string(getpid()) + "_" + tag);
+}
+
+inline FlightResult fly(const std::string& scenario, const std::string& tag, const std::string& clock = "lockstep",
+        std::chrono::seconds timeout = 240s) {
+  coflow::testing::ShmJanitor janitor;
+  FlightResult r;
+  r.out = out_dir(tag);
+  coflow::testing::Child c(coflow::testing::binary("tools/coflow"),
+                           {"run", "--scenario", scenario, "--out", r.out.string(), "--clock", clock,
+                            "--domain", std::to_string(coflow::testing::test_domain_id()),
+                            "--topic-prefix", coflow::testing::unique_topic_prefix() + tag + "/", "--quiet"});
+  const auto code = c.wait_exit(timeout);
+  r.exit_code = code ? *code : -1;
+  r.lines = c.lines();
+  std::ifstream in(r.out / "summary.json");
+  if (in) r.summary = json::parse(in, nullptr, false);
+  return r;
+}
+
+inline std::string scenario_file(const std::string& name) {
+  return std::string(COFLOW_SOURCE_DIR) + "/deploy/scenarios/" + name + ".yaml";
+}
+
+inline std::string tail(const FlightResult& r) {
+  std::string s;
+  for (std::size_t i = r.lines.size() > 6 ? r.lines.size() - 6 : 0; i < r.lines.size(); ++i) s += r.lines[i] + "\n";
+  return s;
+}
+
+inline std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace coflow::testing::system

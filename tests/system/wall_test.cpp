@@ -1,0 +1,365 @@
+// Wall-clock system tests, run alone (they measure real-time behaviour): a flight in real
+// time, the hardware pose path over NatNet, and failsafes with real faults in real
+// processes: the leader killed, a peer agent frozen (SIGSTOP) and thawed, the motion-capture
+// bridge frozen. Each failsafe test measures the time from the fault to the agents'
+// failsafe (CLOCK_MONOTONIC in both the test and the agents) and checks in truth.csv what
+// the aircraft then did.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "coflow/testing/support.hpp"
+#include "system_support.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+using coflow::testing::Child;
+using nlohmann::json;
+using namespace coflow::testing::system;
+
+// Upper bound on fault -> failsafe: the 50 ms input time-out, one 5 ms control period and
+// up to 245 ms of scheduling delay on a loaded 2-core CI machine.
+constexpr double kDetectBoundMs = 300.0;
+constexpr double kTimeoutMs = 50.0;
+
+std::int64_t mono_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+std::int64_t field(const std::string& line, const std::string& key) {
+  const auto pos = line.find(key + "=");
+  if (pos == std::string::npos) return -1;
+  return std::stoll(line.substr(pos + key.size() + 1));
+}
+
+// truth.csv as columns by name.
+struct Truth {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> rows;
+  int col(const std::string& n) const {
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (names[i] == n) return static_cast<int>(i);
+    return -1;
+  }
+  double at(std::size_t row, const std::string& n) const {
+    return rows[row][static_cast<std::size_t>(col(n))];
+  }
+};
+
+Truth read_truth(const fs::path& p) {
+  Truth t;
+  std::ifstream in(p);
+  std::string line;
+  if (std::getline(in, line)) {
+    std::stringstream s(line);
+    for (std::string c; std::getline(s, c, ',');) t.names.push_back(c);
+  }
+  while (std::getline(in, line)) {
+    std::vector<double> r;
+    std::stringstream s(line);
+    for (std::string c; std::getline(s, c, ',');) r.push_back(std::strtod(c.c_str(), nullptr));
+    if (r.size() == t.names.size()) t.rows.push_back(r);
+  }
+  return t;
+}
+
+// One wall-clock team: simulator, planner, two agents and (NatNet) the bridge, each its
+// own process, started directly so that one can be stopped or killed.
+class Team {
+ public:
+  Team(const std::string& tag, const std::string& extra_yaml, bool bridge) {
+    out_ = fs::temp_directory_path() / ("coflow_failsafe_" + std::to_string(getpid()) + "_" + tag);
+    fs::remove_all(out_);
+    fs::create_directories(out_);
+    scenario_ = out_ / "scenario.yaml";
+    std::ofstream(scenario_) << slurp(fs::path(COFLOW_SOURCE_DIR) / "tests/system/failsafe_hop.yaml") << extra_yaml;
+    const std::vector<std::string> common = {"--scenario", scenario_.string(), "--out", out_.string(),
+                                             "--clock", "wall", "--domain",
+                                             std::to_string(coflow::testing::test_domain_id()),
+                                             "--topic-prefix", coflow::testing::unique_topic_prefix() + tag + "/"};
+    auto with = [&](std::vector<std::string> a) {
+      a.insert(a.end(), common.begin(), common.end());
+      return a;
+    };
+    using coflow::testing::binary;
+    agents_.push_back(std::make_unique<Child>(binary("agent/node/coflow_agent"), with({"--id", "1"})));
+    agents_.push_back(std::make_unique<Child>(binary("agent/node/coflow_agent"), with({"--id", "2"})));
+    planner_ = std::make_unique<Child>(binary("planner/node/coflow_planner"), with({}));
+    if (bridge) bridge_ = std::make_unique<Child>(binary("mocap_bridge/node/coflow_mocap_bridge"), with({}));
+    sim_ = std::make_unique<Child>(binary("sim/node/coflow_sim"), with({}));
+  }
+  ~Team() {
+    for (Child* c : all()) {
+      if (c->running()) c->signal(SIGCONT);
+    }
+    sim_.reset();
+    agents_.clear();
+    planner_.reset();
+    bridge_.reset();
+    janitor_.clean();
+    fs::remove_all(out_);
+  }
+  std::vector<Child*> all() {
+    std::vector<Child*> v = {sim_.get(), planner_.get(), agents_[0].get(), agents_[1].get()};
+    if (bridge_) v.push_back(bridge_.get());
+    return v;
+  }
+  Child& sim() { return *sim_; }
+  Child& planner() { return *planner_; }
+  Child& bridge() { return *bridge_; }
+  Child& agent(int id) { return *agents_[static_cast<std::size_t>(id - 1)]; }
+  const fs::path& out() const { return out_; }
+  // Blocks until the leader cruises (the team is flying at speed).
+  // Then records the shared memory every process maps (a killed one leaves it behind).
+  bool cruising() {
+    if (!planner_->wait_for_line("-> cruising", 30s)) return false;
+    for (Child* c : all()) janitor_.track(c->pid());
+    return true;
+  }
+  // After the run: the simulator's end, then the whole recording.
+  bool finish() {
+    const auto code = sim_->wait_exit(40s);
+    return code && *code == 0;
+  }
+  nlohmann::json summary(const std::string& file) const {
+    std::ifstream in(out_ / file);
+    return nlohmann::json::parse(in, nullptr, false);
+  }
+
+ private:
+  coflow::testing::ShmJanitor janitor_;
+  fs::path out_;
+  fs::path scenario_;
+  std::vector<std::unique_ptr<Child>> agents_;
+  std::unique_ptr<Child> planner_, bridge_, sim_;
+};
+
+// Time from `fault_ns` to agent's first "mode=<mode>" change stamped at or after it
+// (an earlier one, say a transient hold on a loaded machine, is not this fault's).
+double failsafe_ms(Child& agent, const std::string& mode, std::int64_t fault_ns, std::size_t from,
+                   std::string* line_out, std::chrono::milliseconds timeout = 5s) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  for (std::size_t i = from;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return -1.0;
+    const auto hit = agent.wait_for_line("mode=" + mode + " ", left, i);
+    if (!hit) return -1.0;
+    for (; i < agent.lines().size() && agent.lines()[i] != *hit; ++i) {
+    }
+    ++i;
+    const std::int64_t t_ns = field(*hit, "t_ns");
+    if (t_ns < fault_ns) continue;
+    if (line_out != nullptr) *line_out = *hit;
+    return 1e-6 * static_cast<double>(t_ns - fault_ns);
+  }
+}
+
+// Lines printed so far, everything in the pipe included.
+std::size_t mark(Child& c) {
+  c.drain();
+  return c.lines().size();
+}
+
+// GIVEN a team cruising WHEN the leader is killed THEN both agents hold within the bound,
+// brake to rest where they are, and stay there, short of the goal, at altitude.
+TEST(WallFailsafe, GivenTheLeaderDiesThenTheAgentsHoldPositionInBoundedTime) {
+  Team team("leader", "", false);
+  ASSERT_TRUE(team.cruising()) << "the team never got going";
+  const std::size_t from1 = mark(team.agent(1)), from2 = mark(team.agent(2));
+  const std::int64_t fault_ns = mono_ns();
+  team.planner().signal(SIGKILL);
+  std::string l1, l2;
+  const double ms1 = failsafe_ms(team.agent(1), "hold", fault_ns, from1, &l1);
+  const double ms2 = failsafe_ms(team.agent(2), "hold", fault_ns, from2, &l2);
+  ASSERT_GE(ms1, 0.0) << "agent 1 never held";
+  ASSERT_GE(ms2, 0.0) << "agent 2 never held";
+  EXPECT_NE(l1.find("faults=setpoint"), std::string::npos) << l1;
+  EXPECT_NE(l2.find("faults=setpoint"), std::string::npos) << l2;
+  // No sooner than the time-out less the one setpoint period that may precede the kill.
+  EXPECT_GE(ms1, kTimeoutMs - 10.0) << l1;
+  EXPECT_LE(ms1, kDetectBoundMs) << l1;
+  EXPECT_LE(ms2, kDetectBoundMs) << l2;
+  RecordProperty("leader_lost_to_hold_ms", static_cast<int>(std::max(ms1, ms2)));
+  ASSERT_TRUE(team.finish());
+  const Truth t = read_truth(team.out() / "truth.csv");
+  ASSERT_GT(t.rows.size(), 200u);
+  // The last second: at rest (the braking takes 0.8 / 1.0 = 0.8 s), short of the goal.
+  for (std::size_t r = t.rows.size() - 100; r < t.rows.size(); ++r) {
+    EXPECT_LT(std::hypot(t.at(r, "payload_vx"), t.at(r, "payload_vy")), 0.03) << "t=" << t.at(r, "t");
+    EXPECT_NEAR(t.at(r, "payload_z"), 1.0, 0.05);
+  }
+  EXPECT_LT(t.rows.back()[static_cast<std::size_t>(t.col("payload_x"))], 4.0 - 0.5);
+  const auto s = team.summary("sim_summary.json");
+  EXPECT_FALSE(s.value("reached", true));
+  EXPECT_LE(s.value("max_rotor_speed_ratio", 2.0), 1.0);
+  EXPECT_EQ(team.summary("coflow_agent_1_summary.json").value("final_mode", ""), "hold");
+}
+
+// GIVEN a team cruising WHEN one agent freezes THEN its peer holds within the bound and the
+// leader brakes; WHEN it thaws THEN the peer resumes after the resume delay and the team
+// still arrives.
+TEST(WallFailsafe, GivenAPeerIsLostThenTheOtherHoldsAndResumesWhenItReturns) {
+  Team team("peer", "", false);
+  ASSERT_TRUE(team.cruising()) << "the team never got going";
+  const std::size_t from1 = mark(team.agent(1));
+  const std::size_t from_planner = mark(team.planner());
+  const std::int64_t fault_ns = mono_ns();
+  team.agent(2).signal(SIGSTOP);
+  std::string hold_line;
+  const double hold_ms = failsafe_ms(team.agent(1), "hold", fault_ns, from1, &hold_line);
+  const std::size_t after_hold = mark(team.agent(1));
+  const std::int64_t thaw_ns = mono_ns();
+  team.agent(2).signal(SIGCONT);
+  ASSERT_GE(hold_ms, 0.0) << "agent 1 never held";
+  EXPECT_NE(hold_line.find("faults=peer"), std::string::npos) << hold_line;
+  EXPECT_LE(hold_ms, kDetectBoundMs) << hold_line;
+  EXPECT_TRUE(team.planner().wait_for_line("holding", 2s, from_planner)) << "the leader did not hold";
+  std::string resume_line;
+  const double resume_ms = failsafe_ms(team.agent(1), "nominal", thaw_ns, after_hold, &resume_line);
+  ASSERT_GE(resume_ms, 0.0) << "agent 1 never resumed";
+  // Resumes after 0.2 s of fresh inputs, less the wake-up of the thawed peer's first state.
+  EXPECT_GE(resume_ms, 200.0 - 10.0) << resume_line;
+  EXPECT_LE(resume_ms, 200.0 + kDetectBoundMs) << resume_line;
+  RecordProperty("peer_lost_to_hold_ms", static_cast<int>(hold_ms));
+  RecordProperty("peer_back_to_nominal_ms", static_cast<int>(resume_ms));
+  ASSERT_TRUE(team.finish());
+  const auto s = team.summary("sim_summary.json");
+  EXPECT_TRUE(s.value("reached", false)) << s.dump();
+  EXPECT_LE(s.value("max_rotor_speed_ratio", 2.0), 1.0);
+  EXPECT_EQ(team.summary("coflow_agent_1_summary.json").value("final_mode", ""), "nominal");
+  EXPECT_GE(team.summary("planner_summary.json").value("team_holds", 0), 1);
+}
+
+// GIVEN the hardware pose path (sim -> NatNet -> bridge -> DDS) WHEN the bridge freezes THEN
+// the agents hold within the bound, land 0.5 s later (land_after_s) and come down to
+// land_altitude_m.
+TEST(WallFailsafe, GivenThePosesGoStaleThenTheAgentsHoldThenLand) {
+  const int base = 30000 + 2 * static_cast<int>(getpid() % 15000);
+  const std::string ports = "command_port: " + std::to_string(base) + ", data_port: " + std::to_string(base + 1);
+  const std::string natnet = "sim:\n  natnet: {enabled: true, " + ports +
+                             ", up_axis: y}\nmocap:\n  source: natnet\n  server: 127.0.0.1\n  local: 127.0.0.1\n"
+                             "  command_port: " + std::to_string(base) + "\n  data_port: " + std::to_string(base + 1) +
+                             "\n  up_axis: y\n  bodies:\n    - {rigid_body: 1, agent: 1}\n    - {rigid_body: 2, agent: 2}\n";
+  Team team("mocap", natnet, true);
+  ASSERT_TRUE(team.cruising()) << "the team never got going";
+  const std::size_t from1 = mark(team.agent(1)), from2 = mark(team.agent(2));
+  const std::int64_t fault_ns = mono_ns();
+  team.bridge().signal(SIGSTOP);
+  std::string h1, h2;
+  const double hold1 = failsafe_ms(team.agent(1), "hold", fault_ns, from1, &h1);
+  const double hold2 = failsafe_ms(team.agent(2), "hold", fault_ns, from2, &h2);
+  ASSERT_GE(hold1, 0.0) << "agent 1 never held";
+  ASSERT_GE(hold2, 0.0) << "agent 2 never held";
+  EXPECT_NE(h1.find("faults=mocap"), std::string::npos) << h1;
+  EXPECT_LE(hold1, kDetectBoundMs) << h1;
+  EXPECT_LE(hold2, kDetectBoundMs) << h2;
+  std::string d1, d2;
+  const double land1 = failsafe_ms(team.agent(1), "land", fault_ns, from1, &d1);
+  const double land2 = failsafe_ms(team.agent(2), "land", fault_ns, from2, &d2);
+  ASSERT_GE(land1, 0.0) << "agent 1 never landed";
+  ASSERT_GE(land2, 0.0) << "agent 2 never landed";
+  // land_after_s counts from the first stale cycle, which is the hold.
+  EXPECT_NEAR(land1 - hold1, 500.0, 10.0) << d1;
+  EXPECT_LE(land2 - hold2, 500.0 + kDetectBoundMs) << d2;
+  RecordProperty("pose_stale_to_hold_ms", static_cast<int>(std::max(hold1, hold2)));
+  RecordProperty("pose_stale_to_land_ms", static_cast<int>(std::max(land1, land2)));
+  ASSERT_TRUE(team.finish());
+  const Truth t = read_truth(team.out() / "truth.csv");
+  ASSERT_GT(t.rows.size(), 200u);
+  EXPECT_NEAR(t.rows.back()[static_cast<std::size_t>(t.col("payload_z"))], 0.4, 0.05);
+  double z_min = 1e9;
+  for (const auto& r : t.rows) z_min = std::min(z_min, r[static_cast<std::size_t>(t.col("payload_z"))]);
+  EXPECT_GT(z_min, 0.4 - 0.05) << "the descent overshot land_altitude_m";
+  EXPECT_EQ(team.summary("coflow_agent_1_summary.json").value("final_mode", ""), "land");
+  EXPECT_EQ(team.summary("coflow_agent_2_summary.json").value("final_mode", ""), "land");
+}
+
+// GIVEN a short hop WHEN flown on the wall clock THEN it runs in real time and arrives.
+TEST(System, WallClockRunArrivesInRealTime) {
+  const FlightResult r = fly(std::string(COFLOW_SOURCE_DIR) + "/tests/system/short_hop.yaml", "wall", "wall");
+  ASSERT_EQ(r.exit_code, 0) << tail(r);
+  EXPECT_TRUE(r.summary.value("reached", false));
+  const double factor = r.summary.value("realtime_factor", 0.0);
+  // Real time: a loop paced on absolute deadlines cannot run ahead of the wall clock
+  // (a lockstep run of the same hop goes 4-5x faster). How far behind a loaded machine
+  // falls is speed, not correctness: measured in docs/results.md, not asserted here.
+  EXPECT_LT(factor, 1.05);
+  EXPECT_GT(factor, 0.0);
+  EXPECT_EQ(r.summary.value("clock", ""), "wall");
+  fs::remove_all(r.out);
+}
+
+}  // namespace
+
+namespace {
+
+// The hardware path: simulator -> NatNet over UDP (Y-up, like Motive) -> coflow_mocap_bridge
+// -> the DDS pose topic -> a subscriber (`coflow topic echo`), all real processes.
+TEST(System, NatNetHardwarePathDeliversPosesInTheZUpWorld) {
+  coflow::testing::ShmJanitor janitor;
+  const int base = 20000 + 2 * static_cast<int>(getpid() % 20000);  // a free pair, per test process
+  std::string text = slurp(fs::path(COFLOW_SOURCE_DIR) / "tests/system/natnet_hop.yaml");
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"41510", std::to_string(base)}, {"41511", std::to_string(base + 1)}}) {
+    for (auto pos = text.find(from); pos != std::string::npos; pos = text.find(from)) text.replace(pos, from.size(), to);
+  }
+  const fs::path scenario = out_dir("natnet.yaml");
+  std::ofstream(scenario) << text;
+  const fs::path out = out_dir("natnet");
+  const std::string domain = std::to_string(coflow::testing::test_domain_id());
+  const std::string prefix = coflow::testing::unique_topic_prefix();
+  coflow::testing::Child run(coflow::testing::binary("tools/coflow"),
+                             {"run", "--scenario", scenario.string(), "--out", out.string(), "--clock",
+                              "wall", "--domain", domain, "--topic-prefix", prefix, "--quiet"});
+  coflow::testing::Child echo(coflow::testing::binary("tools/coflow"),
+                              {"topic", "echo", "coflow/mocap/pose", "-n", "20", "--duration", "25",
+                               "--domain", domain, "--topic-prefix", prefix});
+  const auto echo_code = echo.wait_exit(30s);
+  ASSERT_TRUE(echo_code);
+  EXPECT_EQ(*echo_code, 0);
+  const auto run_code = run.wait_exit(60s);
+  ASSERT_TRUE(run_code);
+  EXPECT_EQ(*run_code, 0) << (run.lines().empty() ? "" : run.lines().back());
+  int poses = 0;
+  for (const auto& line : echo.lines()) {
+    if (line.find("body_id:") == std::string::npos) continue;
+    ++poses;
+    EXPECT_TRUE(line.find("body_id: 1,") != std::string::npos || line.find("body_id: 2,") != std::string::npos) << line;
+    EXPECT_NE(line.find("valid: 1"), std::string::npos) << line;
+    // Z-up world: the multirotors fly at the payload altitude (1 m) plus the arm (0.4 m).
+    const auto p = line.find("position_m: [");
+    ASSERT_NE(p, std::string::npos);
+    double x = 0, y = 0, z = 0;
+    ASSERT_EQ(std::sscanf(line.c_str() + p, "position_m: [%lf, %lf, %lf]", &x, &y, &z), 3) << line;
+    EXPECT_NEAR(z, 1.4, 0.1) << line;
+    EXPECT_NEAR(y, 0.0, 0.1) << line;
+    // Exposure-to-publication latency: the emulated 5 ms plus transit, never negative.
+    const auto l = line.find("latency_s: ");
+    ASSERT_NE(l, std::string::npos);
+    const double latency = std::stod(line.substr(l + 11));
+    EXPECT_GE(latency, 0.004) << line;
+    EXPECT_LT(latency, 0.1) << line;
+  }
+  EXPECT_EQ(poses, 20);
+  std::ifstream in(out / "mocap_bridge_summary.json");
+  const json b = json::parse(in, nullptr, false);
+  ASSERT_TRUE(b.is_object());
+  EXPECT_GT(b.value("poses_published", 0), 100);
+  EXPECT_EQ(b.value("rejected_packets", 1), 0);
+  fs::remove_all(out);
+  fs::remove(scenario);
+}
+
+}  // namespace

@@ -7,3 +7,13 @@ coflow_add_benchmark(NAME bench_planner SOURCES bench_planner.cpp LIBS coflow::p
 if(TARGET coflow_mocap_adapter)
   coflow_add_benchmark(NAME bench_bridge SOURCES bench_bridge.cpp LIBS coflow_mocap_adapter coflow::runtime)
 endif()
+if(TARGET coflow_sim AND TARGET coflow_agent AND TARGET coflow_planner AND TARGET coflow::test_support)
+  find_package(nlohmann_json REQUIRED)
+  coflow_add_benchmark(NAME bench_pipeline SOURCES bench_pipeline.cpp
+    LIBS coflow::dds coflow::runtime coflow::test_support nlohmann_json::nlohmann_json)
+  if(TARGET bench_pipeline)
+    target_compile_definitions(bench_pipeline PRIVATE COFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                      COFLOW_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    add_dependencies(bench_pipeline coflow coflow_sim coflow_agent coflow_planner)
+  endif()
+endif()

@@ -43,6 +43,8 @@ int run_planner_node(node::NodeContext& ctx) {
   dds::Reader<decltype(dds::kClockTopic)> clock_r(p, dds::kClockTopic, &w);
   dds::Reader<decltype(dds::kObstacleTopic)> obstacle_r(p, dds::kObstacleTopic, &w);
   dds::Reader<decltype(dds::kAgentStateTopic)> agents_r(p, dds::kAgentStateTopic, &w);
+  // The payload's pose (body 0), when motion capture tracks it: how far it lags the path.
+  dds::Reader<decltype(dds::kMocapPoseTopic)> poses_r(p, dds::kMocapPoseTopic, nullptr);
   dds::Writer<decltype(dds::kSetpointTopic)> setpoint_w(p, dds::kSetpointTopic);
   dds::Writer<decltype(dds::kPathTopic)> path_w(p, dds::kPathTopic);
 
@@ -83,7 +85,8 @@ int run_planner_node(node::NodeContext& ctx) {
   std::array<std::uint8_t, 64> agent_health{};
   agent_step.fill(-1);
   agent_heard_ns.fill(-1);
-  std::uint64_t unknown_agent_ids = 0, holds = 0;
+  std::uint64_t unknown_agent_ids = 0, holds = 0, payload_poses = 0;
+  double payload_lag_max_m = 0.0;
   // Silent this long (wall clock), an agent is lost: the same bound the agents use for peers.
   const auto agent_timeout_ns = static_cast<std::int64_t>(0.05e9);
   auto take_agents = [&](std::int64_t now_ns) {
@@ -130,6 +133,13 @@ int run_planner_node(node::NodeContext& ctx) {
     if (planner.status() != last_status) {
       spdlog::info("planner {} -> {} at t_ns={}", to_string(last_status), to_string(planner.status()), now_ns);
       last_status = planner.status();
+    }
+    msg::MocapPose pose;
+    while (poses_r.take(pose)) {
+      if (pose.body_id() != 0 || !pose.valid()) continue;
+      ++payload_poses;
+      const Eigen::Vector2d at(pose.position_m().x(), pose.position_m().y());
+      payload_lag_max_m = std::max(payload_lag_max_m, (at - sp.position_m).norm());
     }
     last_msg = adapter::to_msg(sp, planner.desired_position_m(), sc.altitude_m, step, t_ns);
     have_last = true;
@@ -211,6 +221,8 @@ int run_planner_node(node::NodeContext& ctx) {
   j["input_waits"] = input_waits;
   j["step_busy_max_s"] = busy_max_s;
   j["team_holds"] = holds;
+  j["payload_poses"] = payload_poses;
+  j["payload_to_setpoint_max_m"] = payload_lag_max_m;
   j["hold_events"] = events;
   j["dropped_unknown_agent_ids"] = unknown_agent_ids;
   j["deadline_misses"] = 0;

@@ -7,3 +7,4 @@ coflow_add_benchmark(NAME bench_planner SOURCES bench_planner.cpp LIBS coflow::p
 if(TARGET coflow_mocap_adapter)
   coflow_add_benchmark(NAME bench_bridge SOURCES bench_bridge.cpp LIBS coflow_mocap_adapter coflow::runtime)
 endif()
+coflow_add_benchmark(NAME bench_dds_hop SOURCES bench_dds_hop.cpp LIBS coflow::dds)

@@ -1,11 +1,30 @@
 // Decode and publish of one NatNet frame with 10 rigid bodies (target < 10 us): parse,
-// convert to the Z-up world, and write the 10 poses on the DDS pose topic with a reader
-// matched in the same process (loopback profile). Baselines in the same run: the decode
-// alone, and one DDS write alone.
+// convert to the Z-up world, and write the 10 poses on the DDS pose topic. Baselines in
+// the same run: the decode alone, and one DDS write alone.
+//
+// Where the readers are matters, so each DDS case runs three ways:
+//   NoReader     - nothing matched: the writer's own cost;
+//   LocalReader  - a reader in the same participant (intra-process delivery, drained
+//                  outside the timed region);
+//   RemoteReader - a reader in another process (this executable re-run with --peer),
+//                  which is how the bridge runs: agents and the planner are processes.
+// CPU time is the whole process's (MeasureProcessCPUTime): it includes Fast DDS's own
+// threads (event thread, receive threads, an asynchronous writer's thread).
+//
+// --profile_file=F --profile=P pick another participant profile (experiments); the
+// default is the shipped deploy/profiles/loopback.xml.
 #include <benchmark/benchmark.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "adapter.hpp"
@@ -16,31 +35,110 @@
 #include "coflow/runtime/clock.hpp"
 #include "ten_bodies.hpp"
 
+extern char** environ;
+
 namespace {
 
 using namespace coflow::mocap;
 namespace cdds = coflow::dds;
 using PoseTopic = decltype(cdds::kMocapPoseTopic);
 
-struct Dds {
-  Dds() : p(options()), writer(p, cdds::kMocapPoseTopic), reader(p, cdds::kMocapPoseTopic, &waiter) {
-    writer.wait_matched(1, std::chrono::seconds(5), waiter);
+std::string g_profile_file;
+std::string g_profile = cdds::kDefaultProfile;
+std::string g_self;
+
+cdds::ParticipantOptions options(int domain, const char* prefix) {
+  cdds::ParticipantOptions o;
+  o.domain_id = domain;
+  o.topic_prefix = prefix;
+  o.profile = g_profile;
+  o.profile_file = g_profile_file;
+  return o;
+}
+
+int bench_domain() { return static_cast<int>(getpid() % 230); }
+
+// --peer: a reader of the pose topic that takes what arrives (as an agent would) until
+// its stdin closes.
+int run_peer(int domain) {
+  cdds::Waiter waiter;
+  cdds::Participant p(options(domain, "bench/remote/"));
+  cdds::Reader<PoseTopic> reader(p, cdds::kMocapPoseTopic, &waiter);
+  coflow::msg::MocapPose got;
+  for (;;) {
+    const auto seen = waiter.generation();
+    while (reader.take(got)) {
+    }
+    pollfd fd{STDIN_FILENO, POLLIN, 0};
+    if (poll(&fd, 1, 0) > 0) {
+      char c;
+      if (read(STDIN_FILENO, &c, 1) <= 0) return 0;
+    }
+    waiter.wait_for(seen, std::chrono::milliseconds(50));
   }
-  static cdds::ParticipantOptions options() {
-    cdds::ParticipantOptions o;
-    o.domain_id = static_cast<int>(getpid() % 230);
-    o.topic_prefix = "bench/";
-    return o;
+}
+
+// The other process, started on first use and stopped (stdin closed) at exit.
+struct Peer {
+  Peer() {
+    int fds[2];
+    if (pipe(fds) != 0) throw std::runtime_error("pipe");
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_adddup2(&fa, fds[0], STDIN_FILENO);
+    posix_spawn_file_actions_addclose(&fa, fds[1]);
+    const std::string dom = "--peer=" + std::to_string(bench_domain());
+    const std::string pf = "--profile_file=" + g_profile_file;
+    const std::string pr = "--profile=" + g_profile;
+    std::vector<char*> argv{const_cast<char*>(g_self.c_str()), const_cast<char*>(dom.c_str()),
+                            const_cast<char*>(pf.c_str()), const_cast<char*>(pr.c_str()), nullptr};
+    if (posix_spawn(&pid, g_self.c_str(), &fa, nullptr, argv.data(), environ) != 0) {
+      throw std::runtime_error("posix_spawn");
+    }
+    posix_spawn_file_actions_destroy(&fa);
+    close(fds[0]);
+    stdin_w = fds[1];
+  }
+  ~Peer() {
+    close(stdin_w);
+    int st = 0;
+    waitpid(pid, &st, 0);
+  }
+  pid_t pid{-1};
+  int stdin_w{-1};
+};
+
+enum class Where { kNone, kLocal, kRemote };
+
+struct Dds {
+  explicit Dds(Where w)
+      : p(options(bench_domain(), w == Where::kRemote ? "bench/remote/" : w == Where::kLocal ? "bench/local/" : "bench/none/")),
+        writer(p, cdds::kMocapPoseTopic) {
+    if (w == Where::kLocal) reader = std::make_unique<cdds::Reader<PoseTopic>>(p, cdds::kMocapPoseTopic, &waiter);
+    if (w == Where::kRemote) peer = std::make_unique<Peer>();
+    if (w != Where::kNone && !writer.wait_matched(1, std::chrono::seconds(10), waiter)) {
+      throw std::runtime_error("bench_bridge: the reader did not match");
+    }
+  }
+  void drain() {
+    if (!reader) return;
+    coflow::msg::MocapPose got;
+    while (reader->take(got)) {
+    }
   }
   cdds::Waiter waiter;
   cdds::Participant p;
   cdds::Writer<PoseTopic> writer;
-  cdds::Reader<PoseTopic> reader;
+  std::unique_ptr<cdds::Reader<PoseTopic>> reader;
+  std::unique_ptr<Peer> peer;
 };
 
-Dds& dds() {
-  static Dds d;
-  return d;
+Dds& dds(Where w) {
+  // One participant per case, alive until exit (destroyed in reverse order).
+  static std::unique_ptr<Dds> d[3];
+  auto& slot = d[static_cast<int>(w)];
+  if (!slot) slot = std::make_unique<Dds>(w);
+  return *slot;
 }
 
 void BM_DecodeOnly10Bodies(benchmark::State& state) {
@@ -59,25 +157,30 @@ void BM_DecodeOnly10Bodies(benchmark::State& state) {
 }
 BENCHMARK(BM_DecodeOnly10Bodies);
 
-void BM_OneDdsWrite(benchmark::State& state) {
-  Dds& d = dds();
+void one_write(benchmark::State& state, Where w) {
+  Dds& d = dds(w);
   coflow::msg::MocapPose m;
   m.body_id(1);
   m.orientation().w(1.0);
   m.valid(true);
-  coflow::msg::MocapPose got;
   for (auto _ : state) {
     d.writer.write(m);
-    state.PauseTiming();
-    while (d.reader.take(got)) {
+    if (w == Where::kLocal) {
+      state.PauseTiming();
+      d.drain();
+      state.ResumeTiming();
     }
-    state.ResumeTiming();
   }
 }
-BENCHMARK(BM_OneDdsWrite);
+void BM_OneDdsWrite_NoReader(benchmark::State& s) { one_write(s, Where::kNone); }
+void BM_OneDdsWrite_LocalReader(benchmark::State& s) { one_write(s, Where::kLocal); }
+void BM_OneDdsWrite_RemoteReader(benchmark::State& s) { one_write(s, Where::kRemote); }
+BENCHMARK(BM_OneDdsWrite_NoReader)->MeasureProcessCPUTime();
+BENCHMARK(BM_OneDdsWrite_LocalReader)->MeasureProcessCPUTime();
+BENCHMARK(BM_OneDdsWrite_RemoteReader)->MeasureProcessCPUTime();
 
-void BM_DecodeAndPublish10Bodies(benchmark::State& state) {
-  Dds& d = dds();
+void decode_and_publish(benchmark::State& state, Where w) {
+  Dds& d = dds(w);
   const auto pkt = ten_body_packet({4, 1});
   NatNetDecoder dec;
   dec.set_version({4, 1});
@@ -86,19 +189,54 @@ void BM_DecodeAndPublish10Bodies(benchmark::State& state) {
   MocapFrame mf;
   PoseArray poses;
   coflow::runtime::WallClock clock;
-  coflow::msg::MocapPose got;
   for (auto _ : state) {
     dec.decode(pkt.data(), pkt.size());
     const std::int64_t now = clock.now_ns();
     to_mocap_frame(dec.frame(), 1000000000, now, nullptr, mf);
     const std::size_t n = pipe.process(mf, poses);
     for (std::size_t i = 0; i < n; ++i) d.writer.write(adapter::to_msg(poses[i], now));
-    state.PauseTiming();
-    while (d.reader.take(got)) {
+    if (w == Where::kLocal) {
+      state.PauseTiming();
+      d.drain();
+      state.ResumeTiming();
     }
-    state.ResumeTiming();
   }
 }
-BENCHMARK(BM_DecodeAndPublish10Bodies);
+void BM_DecodeAndPublish10Bodies_NoReader(benchmark::State& s) { decode_and_publish(s, Where::kNone); }
+void BM_DecodeAndPublish10Bodies_LocalReader(benchmark::State& s) { decode_and_publish(s, Where::kLocal); }
+void BM_DecodeAndPublish10Bodies_RemoteReader(benchmark::State& s) { decode_and_publish(s, Where::kRemote); }
+BENCHMARK(BM_DecodeAndPublish10Bodies_NoReader)->MeasureProcessCPUTime();
+BENCHMARK(BM_DecodeAndPublish10Bodies_LocalReader)->MeasureProcessCPUTime();
+BENCHMARK(BM_DecodeAndPublish10Bodies_RemoteReader)->MeasureProcessCPUTime();
+
+bool take_flag(const char* arg, const char* name, std::string& out) {
+  const std::size_t n = std::strlen(name);
+  if (std::strncmp(arg, name, n) != 0 || arg[n] != '=') return false;
+  out = arg + n + 1;
+  return true;
+}
 
 }  // namespace
+
+int main(int argc, char** argv) {
+  g_self = "/proc/self/exe";
+  char buf[4096];
+  const ssize_t len = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
+  if (len > 0) g_self.assign(buf, static_cast<std::size_t>(len));
+  std::string peer;
+  std::vector<char*> rest;
+  for (int i = 0; i < argc; ++i) {
+    if (i > 0 && (take_flag(argv[i], "--peer", peer) || take_flag(argv[i], "--profile_file", g_profile_file) ||
+                  take_flag(argv[i], "--profile", g_profile))) {
+      continue;
+    }
+    rest.push_back(argv[i]);
+  }
+  if (!peer.empty()) return run_peer(std::stoi(peer));
+  int rest_argc = static_cast<int>(rest.size());
+  benchmark::Initialize(&rest_argc, rest.data());
+  if (benchmark::ReportUnrecognizedArguments(rest_argc, rest.data())) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -27,6 +27,12 @@ eprosima::fastrtps::Duration_t seconds(double s) {
 
 template <class Qos>
 void common(Qos& q, const TopicInfo& t, double deadline_periods, const QosTiming& timing) {
+  // No data sharing. Fast DDS 2.9.1 would pick it (AUTO) only for the unkeyed bounded
+  // types (clock, setpoint, mission, path); each such reader then gets a listener
+  // thread of its own, woken per sample, while reliable heartbeats and acknowledgements
+  // still go over UDP. Measured on this 2-core VM: more CPU per lockstep tick and a
+  // slower clock round trip than plain UDP loopback (docs/benchmarks.md).
+  q.data_sharing().off();
   switch (t.qos) {
     case QosClass::kClock:
       q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
@@ -77,6 +83,13 @@ fdds::DataWriterQos writer_qos(const TopicInfo& topic, const QosTiming& timing) 
   common(q, topic, timing.writer_deadline_periods, timing);
   // Keyed state must reach a late joiner even before its first heartbeat: push mode.
   q.reliable_writer_qos().times.heartbeatPeriod = seconds(0.1);
+  // Heartbeats only every heartbeatPeriod, not piggybacked on data. Fast DDS 2.9.1
+  // piggybacks one on every sample once the history is full, which keep-last-1 always
+  // is, so every reliable sample drew an ACKNACK: a timer wake-up in the reader and a
+  // receive-thread wake-up in the writer, per sample (docs/benchmarks.md). On loopback
+  // a lost sample is then repaired within one heartbeat period (100 ms) instead of at
+  // the next write; lockstep already repeats an unanswered tick after 100 ms.
+  q.reliable_writer_qos().disable_heartbeat_piggyback = true;
   return q;
 }
 

@@ -21,6 +21,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <ctime>
+#include <thread>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -65,14 +67,21 @@ int run_peer(int domain) {
   cdds::Participant p(options(domain, "bench/remote/"));
   cdds::Reader<PoseTopic> reader(p, cdds::kMocapPoseTopic, &waiter);
   coflow::msg::MocapPose got;
+  std::uint64_t taken = 0;
   for (;;) {
     const auto seen = waiter.generation();
-    while (reader.take(got)) {
-    }
+    while (reader.take(got)) ++taken;
     pollfd fd{STDIN_FILENO, POLLIN, 0};
     if (poll(&fd, 1, 0) > 0) {
       char c;
-      if (read(STDIN_FILENO, &c, 1) <= 0) return 0;
+      if (read(STDIN_FILENO, &c, 1) <= 0) {
+        // What the other process wrote and this one took tell whether samples were
+        // replaced in the writer's history before they were sent (asynchronous mode).
+        std::fprintf(stderr, "bench_bridge peer: %llu samples arrived (listener calls), %llu taken\n",
+                     static_cast<unsigned long long>(waiter.generation()),
+                     static_cast<unsigned long long>(taken));
+        return 0;
+      }
     }
     waiter.wait_for(seen, std::chrono::milliseconds(50));
   }
@@ -100,12 +109,15 @@ struct Peer {
     stdin_w = fds[1];
   }
   ~Peer() {
+    std::fprintf(stderr, "bench_bridge: wrote %llu samples to the remote reader\n",
+                 static_cast<unsigned long long>(written));
     close(stdin_w);
     int st = 0;
     waitpid(pid, &st, 0);
   }
   pid_t pid{-1};
   int stdin_w{-1};
+  std::uint64_t written{0};
 };
 
 enum class Where { kNone, kLocal, kRemote };
@@ -165,6 +177,7 @@ void one_write(benchmark::State& state, Where w) {
   m.valid(true);
   for (auto _ : state) {
     d.writer.write(m);
+    if (d.peer) ++d.peer->written;
     if (w == Where::kLocal) {
       state.PauseTiming();
       d.drain();
@@ -195,6 +208,7 @@ void decode_and_publish(benchmark::State& state, Where w) {
     to_mocap_frame(dec.frame(), 1000000000, now, nullptr, mf);
     const std::size_t n = pipe.process(mf, poses);
     for (std::size_t i = 0; i < n; ++i) d.writer.write(adapter::to_msg(poses[i], now));
+    if (d.peer) d.peer->written += n;
     if (w == Where::kLocal) {
       state.PauseTiming();
       d.drain();
@@ -208,6 +222,43 @@ void BM_DecodeAndPublish10Bodies_RemoteReader(benchmark::State& s) { decode_and_
 BENCHMARK(BM_DecodeAndPublish10Bodies_NoReader)->MeasureProcessCPUTime();
 BENCHMARK(BM_DecodeAndPublish10Bodies_LocalReader)->MeasureProcessCPUTime();
 BENCHMARK(BM_DecodeAndPublish10Bodies_RemoteReader)->MeasureProcessCPUTime();
+
+// As the bridge runs: one frame per millisecond (a fast Motive rate), paced on absolute
+// deadlines so that every frame is written into an idle writer (with no pacing an
+// asynchronous writer replaces unsent samples and seems cheaper than it is). Time is
+// the decode-and-write wall time of a frame (manual time); cpu_us_per_frame is the
+// whole process's CPU over the run divided by the frames, the sending thread included.
+void BM_DecodeAndPublish10Bodies_RemoteReader_1kHz(benchmark::State& state) {
+  Dds& d = dds(Where::kRemote);
+  const auto pkt = ten_body_packet({4, 1});
+  NatNetDecoder dec;
+  dec.set_version({4, 1});
+  dec.set_clock_frequency(1000000000);
+  PosePipeline pipe({UpAxis::kY, 1.0}, ten_agents());
+  MocapFrame mf;
+  PoseArray poses;
+  coflow::runtime::WallClock clock;
+  using SteadyClock = std::chrono::steady_clock;
+  auto next = SteadyClock::now();
+  std::uint64_t frames = 0;
+  std::clock_t cpu0 = std::clock();
+  for (auto _ : state) {
+    next += std::chrono::milliseconds(1);
+    std::this_thread::sleep_until(next);
+    const auto t0 = SteadyClock::now();
+    dec.decode(pkt.data(), pkt.size());
+    const std::int64_t now = clock.now_ns();
+    to_mocap_frame(dec.frame(), 1000000000, now, nullptr, mf);
+    const std::size_t n = pipe.process(mf, poses);
+    for (std::size_t i = 0; i < n; ++i) d.writer.write(adapter::to_msg(poses[i], now));
+    d.peer->written += n;
+    state.SetIterationTime(std::chrono::duration<double>(SteadyClock::now() - t0).count());
+    ++frames;
+  }
+  const double cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  state.counters["cpu_us_per_frame"] = frames > 0 ? 1e6 * cpu_s / static_cast<double>(frames) : 0.0;
+}
+BENCHMARK(BM_DecodeAndPublish10Bodies_RemoteReader_1kHz)->UseManualTime()->Iterations(3000);
 
 bool take_flag(const char* arg, const char* name, std::string& out) {
   const std::size_t n = std::strlen(name);

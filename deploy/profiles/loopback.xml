@@ -1,7 +1,10 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!-- coflow's default DDS profile: everything stays on this host.
-     Shared memory for data between local processes, plus UDPv4 bound to 127.0.0.1 only
-     (discovery, tools, other vendors' DDS). No multicast at all: discovery is unicast to
+     UDPv4 bound to 127.0.0.1 only, for discovery and for user data (tools, other
+     vendors' DDS). The SHM transport is registered, but user data does not use it:
+     defaultUnicastLocatorList below lists only the UDP locator, so no reader announces an
+     SHM one (measured; announcing both would send every sample twice in Fast DDS 2.9.1,
+     and SHM alone loses other vendors: docs/benchmarks.md). No multicast at all: discovery is unicast to
      the initial peer 127.0.0.1, which Fast DDS expands to the well-known ports of
      participant ids 0..maxInitialPeersRange. Loaded by coflow by name
      ("coflow_loopback"); never rely on Fast DDS's built-in default, which multicasts

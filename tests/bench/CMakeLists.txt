@@ -17,3 +17,4 @@ if(TARGET coflow_sim AND TARGET coflow_agent AND TARGET coflow_planner AND TARGE
     add_dependencies(bench_pipeline coflow coflow_sim coflow_agent coflow_planner)
   endif()
 endif()
+coflow_add_benchmark(NAME bench_dds_hop SOURCES bench_dds_hop.cpp LIBS coflow::dds)

@@ -10,6 +10,11 @@ add_dependencies(system_tests coflow coflow_sim coflow_agent coflow_planner)
 coflow_add_test(NAME wall_tests SOURCES wall_test.cpp
   LIBS coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 120 LABELS system SERIAL)
 add_dependencies(wall_tests coflow_sim coflow_agent coflow_planner)
+# Two onboard computers as network namespaces joined by a veth pair (needs root; skips
+# itself otherwise). Alone: it creates and removes interfaces.
+coflow_add_test(NAME netns_tests SOURCES netns_test.cpp
+  LIBS coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 300 LABELS system SERIAL)
+add_dependencies(netns_tests coflow_sim coflow_agent coflow_planner)
 if(TARGET coflow_mocap_bridge)
   add_dependencies(system_tests coflow_mocap_bridge)
   add_dependencies(wall_tests coflow_mocap_bridge)

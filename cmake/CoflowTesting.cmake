@@ -13,12 +13,14 @@ function(coflow_add_test)
     COFLOW_TESTDATA_DIR="${COFLOW_TESTDATA_DIR}"
     COFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     COFLOW_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  set(serial FALSE)
-  if(T_SERIAL)
-    set(serial TRUE)
+  set(props TIMEOUT ${T_TIMEOUT})
+  if(T_LABELS)
+    list(APPEND props LABELS "${T_LABELS}")
   endif()
-  gtest_discover_tests(${T_NAME} DISCOVERY_MODE PRE_TEST
-    PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}" RUN_SERIAL ${serial})
+  if(T_SERIAL)
+    list(APPEND props RUN_SERIAL TRUE)
+  endif()
+  gtest_discover_tests(${T_NAME} DISCOVERY_MODE PRE_TEST PROPERTIES ${props})
 endfunction()
 
 # coflow_add_benchmark(NAME name SOURCES ... LIBS ...): off the test path.

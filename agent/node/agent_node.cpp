@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "adapter.hpp"
@@ -94,7 +95,10 @@ int run_agent_node(node::NodeContext& ctx) {
   dds::Reader<decltype(dds::kClockTopic)> clock_r(p, dds::kClockTopic, &w);
   dds::Reader<decltype(dds::kSetpointTopic)> setpoint_r(p, dds::kSetpointTopic, &w);
   dds::Reader<decltype(dds::kOnboardTopic)> onboard_r(p, dds::kOnboardTopic, &w);
-  dds::Reader<decltype(dds::kMocapPoseTopic)> mocap_r(p, dds::kMocapPoseTopic, &w);
+  // Lockstep does not watch the pose stream (the onboard state of tick k is the
+  // position): no reader, no deliveries to wake this process.
+  std::unique_ptr<dds::Reader<decltype(dds::kMocapPoseTopic)>> mocap_r;
+  if (!ctx.lockstep()) mocap_r = std::make_unique<dds::Reader<decltype(dds::kMocapPoseTopic)>>(p, dds::kMocapPoseTopic, &w);
   // Depth 4 per peer: a fast peer's answer to tick k must not push out its k-1.
   dds::QosTiming peers_qos;
   peers_qos.history_depth = 4;
@@ -142,7 +146,7 @@ int run_agent_node(node::NodeContext& ctx) {
         have_onboard = true;
       }
     }
-    while (mocap_r.take(pose_msg)) {
+    while (mocap_r && mocap_r->take(pose_msg)) {
       if (pose_msg.body_id() != static_cast<std::uint32_t>(id) || !pose_msg.valid()) continue;
       own_pose = pose_msg;
       have_pose = new_pose = true;
@@ -332,7 +336,7 @@ int run_agent_node(node::NodeContext& ctx) {
   j["dropped_unknown_peer_ids"] = dropped_other_ids;
   j["deadline_misses"] = setpoint_r.stats().deadline_missed.load() + onboard_r.stats().deadline_missed.load();
   j["dropped_invalid"] = setpoint_r.stats().dropped_invalid.load() + onboard_r.stats().dropped_invalid.load() +
-                         peers_r.stats().dropped_invalid.load() + mocap_r.stats().dropped_invalid.load();
+                         peers_r.stats().dropped_invalid.load() + (mocap_r ? mocap_r->stats().dropped_invalid.load() : 0);
   j["final_mode"] = to_string(failsafe.output().mode);
   j["failsafe_events"] = events;
   if (!lockstep) {

@@ -20,6 +20,7 @@
 #include "coflow/agent/failsafe.hpp"
 #include "coflow/config/scenario_loader.hpp"
 #include "coflow/dds/endpoints.hpp"
+#include "coflow/runtime/stats.hpp"
 
 namespace coflow::agent {
 
@@ -64,13 +65,6 @@ std::uint8_t health_of(FlightMode m) {
   return msg::HEALTH_FAULT;
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return -1.0;
-  const auto i = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1),
-                                                           std::floor(q * static_cast<double>(v.size()))));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i), v.end());
-  return v[i];
-}
 }  // namespace
 
 int run_agent_node(node::NodeContext& ctx) {
@@ -342,9 +336,9 @@ int run_agent_node(node::NodeContext& ctx) {
   if (!lockstep) {
     j["loop"] = {{"pose_cycles", pose_cycles}, {"timer_cycles", timer_cycles}, {"overruns", overruns}};
     j["pose_to_command_s"] = {{"count", pose_to_command_s.size()},
-                              {"p50", percentile(pose_to_command_s, 0.50)},
-                              {"p99", percentile(pose_to_command_s, 0.99)},
-                              {"max", percentile(pose_to_command_s, 1.0)}};
+                              {"p50", runtime::percentile(pose_to_command_s, 0.50)},
+                              {"p99", runtime::percentile(pose_to_command_s, 0.99)},
+                              {"max", runtime::percentile(pose_to_command_s, 1.0)}};
   }
   node::write_text_file(ctx.out_path(ctx.name() + "_summary.json"), j.dump(2));
   spdlog::info("agent {} done after {} ticks ({})", id, ticks, to_string(failsafe.output().mode));

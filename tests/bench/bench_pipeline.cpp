@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "coflow/dds/endpoints.hpp"
+#include "coflow/runtime/stats.hpp"
 #include "coflow/runtime/clock.hpp"
 #include "coflow/testing/support.hpp"
 
@@ -31,13 +32,6 @@ namespace fs = std::filesystem;
 namespace cdds = coflow::dds;
 using namespace std::chrono_literals;
 
-double percentile_us(std::vector<double> v, double q) {
-  if (v.empty()) return -1.0;
-  const auto i = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1),
-                                                           std::floor(q * static_cast<double>(v.size()))));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i), v.end());
-  return v[i];
-}
 
 nlohmann::json read_json(const fs::path& p) {
   std::ifstream in(p);
@@ -117,12 +111,12 @@ void BM_WallPipelineLatency(benchmark::State& state) {
     if (!s.is_object() || !s.value("reached", false)) state.SkipWithError("the wall-clock flight did not arrive");
     fs::remove_all(f.out);
   }
-  state.counters["floor_p50_us"] = percentile_us(floor_us, 0.50);
-  state.counters["floor_p99_us"] = percentile_us(floor_us, 0.99);
+  state.counters["floor_p50_us"] = coflow::runtime::percentile(floor_us, 0.50);
+  state.counters["floor_p99_us"] = coflow::runtime::percentile(floor_us, 0.99);
   state.counters["compute_p50_us"] = compute_p50_us;
   state.counters["compute_p99_us"] = compute_p99_us;
-  state.counters["actuator_p50_us"] = percentile_us(actuator_us, 0.50);
-  state.counters["actuator_p99_us"] = percentile_us(actuator_us, 0.99);
+  state.counters["actuator_p50_us"] = coflow::runtime::percentile(actuator_us, 0.50);
+  state.counters["actuator_p99_us"] = coflow::runtime::percentile(actuator_us, 0.99);
   state.counters["poses"] = static_cast<double>(floor_us.size());
   state.counters["commands"] = static_cast<double>(actuator_us.size());
 }

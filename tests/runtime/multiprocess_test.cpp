@@ -14,17 +14,8 @@ namespace {
 using namespace std::chrono_literals;
 using coflow::testing::Child;
 
-std::int64_t mono_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
-}
-
-std::int64_t field(const std::string& line, const std::string& key) {
-  const auto pos = line.find(key + "=");
-  if (pos == std::string::npos) return -1;
-  return std::stoll(line.substr(pos + key.size() + 1));
-}
+using coflow::testing::line_field;
+using coflow::testing::monotonic_ns;
 
 TEST(MultiProcess, LockstepTicksArriveInOrderAndAKilledPeerIsNoticed) {
   coflow::testing::ShmJanitor janitor;
@@ -49,13 +40,13 @@ TEST(MultiProcess, LockstepTicksArriveInOrderAndAKilledPeerIsNoticed) {
       << "lockstep stalled: " << (clock.lines().empty() ? "" : clock.lines().back());
 
   janitor.track(agent2.pid());  // what the killed process will leave in /dev/shm
-  const std::int64_t killed_ns = mono_ns();
+  const std::int64_t killed_ns = monotonic_ns();
   agent2.signal(SIGKILL);
   const auto lost = clock.wait_for_line("PEER_LOST", 10s);
   ASSERT_TRUE(lost) << "the clock process never noticed the killed agent";
   EXPECT_NE(lost->find("via=liveliness"), std::string::npos) << *lost;
   EXPECT_NE(lost->find("missing=2"), std::string::npos) << *lost;
-  const double detect_ms = static_cast<double>(field(*lost, "t_ns") - killed_ns) * 1e-6;
+  const double detect_ms = static_cast<double>(line_field(*lost, "t_ns") - killed_ns) * 1e-6;
   // Command liveliness lease: 10 periods of 5 ms = 50 ms. 1 s bounds it with room for a
   // loaded CI machine and is 3x below the barrier time-out.
   EXPECT_GT(detect_ms, 0.0);
@@ -65,8 +56,8 @@ TEST(MultiProcess, LockstepTicksArriveInOrderAndAKilledPeerIsNoticed) {
   // The survivor is told the run is over, after answering every tick in order.
   const auto done = agent1.wait_for_line("AGENT_DONE", 10s);
   ASSERT_TRUE(done);
-  EXPECT_EQ(field(*done, "out_of_order"), 0) << *done;
-  EXPECT_GE(field(*done, "answered"), kTicks) << *done;
+  EXPECT_EQ(line_field(*done, "out_of_order"), 0) << *done;
+  EXPECT_GE(line_field(*done, "answered"), kTicks) << *done;
   EXPECT_EQ(agent1.wait_exit(5s), 0);
   EXPECT_EQ(clock.wait_exit(5s), 4);
   EXPECT_EQ(agent2.wait_exit(5s), 128 + SIGKILL);

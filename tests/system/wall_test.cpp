@@ -32,17 +32,8 @@ using namespace coflow::testing::system;
 constexpr double kDetectBoundMs = 300.0;
 constexpr double kTimeoutMs = 50.0;
 
-std::int64_t mono_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
-}
-
-std::int64_t field(const std::string& line, const std::string& key) {
-  const auto pos = line.find(key + "=");
-  if (pos == std::string::npos) return -1;
-  return std::stoll(line.substr(pos + key.size() + 1));
-}
+using coflow::testing::line_field;
+using coflow::testing::monotonic_ns;
 
 // truth.csv as columns by name.
 struct Truth {
@@ -159,7 +150,7 @@ double failsafe_ms(Child& agent, const std::string& mode, std::int64_t fault_ns,
     for (; i < agent.lines().size() && agent.lines()[i] != *hit; ++i) {
     }
     ++i;
-    const std::int64_t t_ns = field(*hit, "t_ns");
+    const std::int64_t t_ns = line_field(*hit, "t_ns");
     if (t_ns < fault_ns) continue;
     if (line_out != nullptr) *line_out = *hit;
     return 1e-6 * static_cast<double>(t_ns - fault_ns);
@@ -178,7 +169,7 @@ TEST(WallFailsafe, GivenTheLeaderDiesThenTheAgentsHoldPositionInBoundedTime) {
   Team team("leader", "", false);
   ASSERT_TRUE(team.cruising()) << "the team never got going";
   const std::size_t from1 = mark(team.agent(1)), from2 = mark(team.agent(2));
-  const std::int64_t fault_ns = mono_ns();
+  const std::int64_t fault_ns = monotonic_ns();
   team.planner().signal(SIGKILL);
   std::string l1, l2;
   const double ms1 = failsafe_ms(team.agent(1), "hold", fault_ns, from1, &l1);
@@ -215,12 +206,12 @@ TEST(WallFailsafe, GivenAPeerIsLostThenTheOtherHoldsAndResumesWhenItReturns) {
   ASSERT_TRUE(team.cruising()) << "the team never got going";
   const std::size_t from1 = mark(team.agent(1));
   const std::size_t from_planner = mark(team.planner());
-  const std::int64_t fault_ns = mono_ns();
+  const std::int64_t fault_ns = monotonic_ns();
   team.agent(2).signal(SIGSTOP);
   std::string hold_line;
   const double hold_ms = failsafe_ms(team.agent(1), "hold", fault_ns, from1, &hold_line);
   const std::size_t after_hold = mark(team.agent(1));
-  const std::int64_t thaw_ns = mono_ns();
+  const std::int64_t thaw_ns = monotonic_ns();
   team.agent(2).signal(SIGCONT);
   ASSERT_GE(hold_ms, 0.0) << "agent 1 never held";
   EXPECT_NE(hold_line.find("faults=peer"), std::string::npos) << hold_line;
@@ -255,7 +246,7 @@ TEST(WallFailsafe, GivenThePosesGoStaleThenTheAgentsHoldThenLand) {
   Team team("mocap", natnet, true);
   ASSERT_TRUE(team.cruising()) << "the team never got going";
   const std::size_t from1 = mark(team.agent(1)), from2 = mark(team.agent(2));
-  const std::int64_t fault_ns = mono_ns();
+  const std::int64_t fault_ns = monotonic_ns();
   team.bridge().signal(SIGSTOP);
   std::string h1, h2;
   const double hold1 = failsafe_ms(team.agent(1), "hold", fault_ns, from1, &h1);

@@ -1,3 +1,4 @@
+#include <ctime>
 #include "coflow/testing/support.hpp"
 
 #include <dirent.h>
@@ -64,6 +65,18 @@ Child::~Child() {
     wait_exit(std::chrono::milliseconds(5000));
   }
   if (out_fd_ >= 0) close(out_fd_);
+}
+
+std::int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+std::int64_t line_field(const std::string& line, const std::string& key) {
+  const auto pos = line.find(key + "=");
+  if (pos == std::string::npos) return -1;
+  return std::stoll(line.substr(pos + key.size() + 1));
 }
 
 bool Child::read_some(std::chrono::milliseconds timeout) {

@@ -19,6 +19,10 @@ int test_domain_id();
 std::string unique_topic_prefix();
 // Path of a built coflow executable (from COFLOW_BINARY_DIR).
 std::string binary(const std::string& relative);
+// CLOCK_MONOTONIC in ns: the clock coflow processes stamp their wall-clock lines with.
+std::int64_t monotonic_ns();
+// The integer after "key=" in a "KEY=value ..." report line; -1 when absent.
+std::int64_t line_field(const std::string& line, const std::string& key);
 
 // A child process with its stdout (and stderr) read line by line.
 class Child {

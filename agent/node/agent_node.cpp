@@ -77,6 +77,10 @@ int run_agent_node(node::NodeContext& ctx) {
   } catch (const config::ConfigError& e) {
     return config::report_config_error(e);
   }
+  if (const char* bad = validate(fp)) {
+    spdlog::error("failsafe config: {} is out of range", bad);
+    return 2;
+  }
   // Lockstep has no pose stream to watch: the onboard state of tick k is the position.
   fp.monitor_mocap = !ctx.lockstep();
   Failsafe failsafe(fp, n, id - 1);

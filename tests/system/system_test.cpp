@@ -91,6 +91,25 @@ TEST(System, BadScenarioIsRejectedBeforeAnythingStarts) {
   fs::remove(bad);
 }
 
+// GIVEN a misspelt key in the failsafe section WHEN an agent starts THEN it exits 2 with
+// one line naming the file and the key, before its first control cycle.
+TEST(System, MisspeltFailsafeKeyStopsTheAgentWithExit2) {
+  const fs::path bad = out_dir("failsafe_bad.yaml");
+  std::ofstream(bad) << slurp(fs::path(COFLOW_SOURCE_DIR) / "tests/system/short_hop.yaml")
+                     << "failsafe:\n  land_after: 1.0\n";
+  coflow::testing::Child agent(coflow::testing::binary("agent/node/coflow_agent"),
+                               {"--id", "1", "--scenario", bad.string(), "--domain",
+                                std::to_string(coflow::testing::test_domain_id())});
+  const auto code = agent.wait_exit(10s);
+  ASSERT_TRUE(code);
+  EXPECT_EQ(*code, 2);
+  ASSERT_FALSE(agent.lines().empty());
+  const std::string& line = agent.lines().back();
+  EXPECT_NE(line.find(bad.string()), std::string::npos) << line;
+  EXPECT_NE(line.find("failsafe.land_after"), std::string::npos) << line;
+  fs::remove(bad);
+}
+
 // GIVEN a running flight WHEN the launcher gets SIGINT THEN every process stops and the
 // launcher exits with the reason, within a few seconds.
 TEST(System, SigintStopsTheWholeRun) {

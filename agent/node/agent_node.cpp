@@ -101,6 +101,8 @@ int run_agent_node(node::NodeContext& ctx) {
   dds::QosTiming peers_qos;
   peers_qos.history_depth = 4;
   dds::Reader<decltype(dds::kAgentStateTopic)> peers_r(p, dds::kAgentStateTopic, &w, peers_qos);
+  // A person's commands (coflow mission ...): hold, go, land, abort.
+  dds::Reader<decltype(dds::kMissionTopic)> mission_r(p, dds::kMissionTopic, &w);
   dds::Writer<decltype(dds::kAgentStateTopic)> state_w(p, dds::kAgentStateTopic);
   dds::Writer<decltype(dds::kCommandTopic)> command_w(p, dds::kCommandTopic);
 
@@ -136,6 +138,14 @@ int run_agent_node(node::NodeContext& ctx) {
     if (setpoint_r.take_latest(sp_msg)) {
       have_sp = true;
       fin.setpoint_heard_ns = now_ns;
+    }
+    msg::Mission mission;
+    while (mission_r.take(mission)) {
+      const auto c = mission.command();
+      if (c == msg::MISSION_HOLD) fin.operator_hold = true;
+      if (c == msg::MISSION_GO) fin.operator_hold = false;
+      if (c == msg::MISSION_LAND || c == msg::MISSION_ABORT) fin.operator_land = true;
+      spdlog::warn("MISSION agent={} seq={} command={}", id, mission.sequence_number(), static_cast<int>(c));
     }
     msg::OnboardState o;
     while (onboard_r.take(o)) {

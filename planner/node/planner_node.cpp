@@ -45,6 +45,7 @@ int run_planner_node(node::NodeContext& ctx) {
   dds::Reader<decltype(dds::kAgentStateTopic)> agents_r(p, dds::kAgentStateTopic, &w);
   // The payload's pose (body 0), when motion capture tracks it: how far it lags the path.
   dds::Reader<decltype(dds::kMocapPoseTopic)> poses_r(p, dds::kMocapPoseTopic, nullptr);
+  dds::Reader<decltype(dds::kMissionTopic)> mission_r(p, dds::kMissionTopic, &w);
   dds::Writer<decltype(dds::kSetpointTopic)> setpoint_w(p, dds::kSetpointTopic);
   dds::Writer<decltype(dds::kPathTopic)> path_w(p, dds::kPathTopic);
 
@@ -115,8 +116,20 @@ int run_planner_node(node::NodeContext& ctx) {
   nlohmann::json events = nlohmann::json::array();
   Status last_status = planner.status();
   // One planner tick: the hold decision, the core's step, the setpoint out.
+  bool operator_hold = false;  // a person's HOLD (until GO); LAND and ABORT hold too
   auto plan_tick = [&](std::int64_t now_ns, std::uint64_t step, std::uint64_t t_ns) {
-    const bool hold = !team_flying(now_ns);
+    msg::Mission mission;
+    while (mission_r.take(mission)) {
+      const auto c = mission.command();
+      if (c == msg::MISSION_GO) {
+        operator_hold = false;
+      } else if (c == msg::MISSION_HOLD || c == msg::MISSION_LAND || c == msg::MISSION_ABORT) {
+        operator_hold = true;
+      }
+      spdlog::info("mission seq={} command={}: {}", mission.sequence_number(), static_cast<int>(c),
+                   operator_hold ? "holding" : "released by the operator");
+    }
+    const bool hold = operator_hold || !team_flying(now_ns);
     if (hold != planner.hold_requested()) {
       if (hold && ticks > 0) ++holds;
       spdlog::info("team {} at t_ns={} step={}", hold ? "not flying: holding" : "flying: released", now_ns, step);

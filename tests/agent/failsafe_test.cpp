@@ -240,5 +240,30 @@ TEST(Failsafe, GivenBadParametersOrABadStepThenTheyAreRejected) {
   EXPECT_STREQ(fault_names(0, buf, sizeof buf), "none");
 }
 
+// GIVEN a cruising team WHEN a person sends HOLD, then GO, then LAND THEN it holds on the
+// leader's setpoint, resumes after the resume delay, and lands (latched, GO or not).
+TEST(Failsafe, GivenOperatorHoldGoAndLandThenItObeysEach) {
+  Bench b;
+  for (int i = 0; i < 5; ++i) b.cycle();
+  b.in.operator_hold = true;
+  EXPECT_EQ(b.cycle().mode, FlightMode::kHold);
+  EXPECT_EQ(b.fs.output().faults, kFaultOperator);
+  EXPECT_FALSE(b.fs.output().self_braking);  // the leader brakes; everyone follows it
+  b.in.operator_hold = false;
+  int to_resume = 0;
+  while (b.cycle().mode != FlightMode::kNominal) ++to_resume;
+  EXPECT_EQ(to_resume, 40);  // 0.2 s of fresh inputs at 5 ms
+  b.in.operator_land = true;
+  EXPECT_EQ(b.cycle().mode, FlightMode::kLand);
+  b.in.operator_land = false;
+  for (int i = 0; i < 50; ++i) EXPECT_EQ(b.cycle().mode, FlightMode::kLand);
+}
+
+TEST(Failsafe, GivenOperatorLandBeforeTheTeamFlewThenItLands) {
+  Bench b;
+  b.in.operator_land = true;
+  EXPECT_EQ(b.cycle(true, false, false).mode, FlightMode::kLand);
+}
+
 }  // namespace
 }  // namespace coflow::agent

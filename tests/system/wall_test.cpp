@@ -76,10 +76,10 @@ class Team {
     fs::create_directories(out_);
     scenario_ = out_ / "scenario.yaml";
     std::ofstream(scenario_) << slurp(fs::path(COFLOW_SOURCE_DIR) / "tests/system/failsafe_hop.yaml") << extra_yaml;
+    domain_ = std::to_string(coflow::testing::test_domain_id());
+    prefix_ = coflow::testing::unique_topic_prefix() + tag + "/";
     const std::vector<std::string> common = {"--scenario", scenario_.string(), "--out", out_.string(),
-                                             "--clock", "wall", "--domain",
-                                             std::to_string(coflow::testing::test_domain_id()),
-                                             "--topic-prefix", coflow::testing::unique_topic_prefix() + tag + "/"};
+                                             "--clock", "wall", "--domain", domain_, "--topic-prefix", prefix_};
     auto with = [&](std::vector<std::string> a) {
       a.insert(a.end(), common.begin(), common.end());
       return a;
@@ -112,6 +112,13 @@ class Team {
   Child& bridge() { return *bridge_; }
   Child& agent(int id) { return *agents_[static_cast<std::size_t>(id - 1)]; }
   const fs::path& out() const { return out_; }
+  // `coflow mission <command>` to this team (planner and both agents); its exit code.
+  int mission(const std::string& command) {
+    Child m(coflow::testing::binary("tools/coflow"),
+            {"mission", command, "--expect", "3", "--domain", domain_, "--topic-prefix", prefix_});
+    const auto code = m.wait_exit(15s);
+    return code ? *code : -1;
+  }
   // Blocks until the leader cruises (the team is flying at speed).
   // Then records the shared memory every process maps (a killed one leaves it behind).
   bool cruising() {
@@ -133,6 +140,7 @@ class Team {
   coflow::testing::ShmJanitor janitor_;
   fs::path out_;
   fs::path scenario_;
+  std::string domain_, prefix_;
   std::vector<std::unique_ptr<Child>> agents_;
   std::unique_ptr<Child> planner_, bridge_, sim_;
 };
@@ -231,6 +239,41 @@ TEST(WallFailsafe, GivenAPeerIsLostThenTheOtherHoldsAndResumesWhenItReturns) {
   EXPECT_LE(s.value("max_rotor_speed_ratio", 2.0), 1.0);
   EXPECT_EQ(team.summary("coflow_agent_1_summary.json").value("final_mode", ""), "nominal");
   EXPECT_GE(team.summary("planner_summary.json").value("team_holds", 0), 1);
+}
+
+// GIVEN a cruising team WHEN a person sends HOLD, then GO, then LAND (`coflow mission`)
+// THEN the agents hold, resume, and land down to land_altitude_m.
+TEST(WallFailsafe, GivenAnOperatorsHoldGoAndLandThenTheTeamObeys) {
+  Team team("mission", "", false);
+  ASSERT_TRUE(team.cruising()) << "the team never got going";
+  std::size_t from = mark(team.agent(1));
+  std::int64_t sent_ns = monotonic_ns();
+  ASSERT_EQ(team.mission("hold"), 0);
+  std::string line;
+  const double hold_ms = failsafe_ms(team.agent(1), "hold", sent_ns, from, &line);
+  ASSERT_GE(hold_ms, 0.0) << "no hold after the operator's HOLD";
+  EXPECT_NE(line.find("faults=operator"), std::string::npos) << line;
+  EXPECT_LE(hold_ms, kDetectBoundMs) << line;
+  from = mark(team.agent(1));
+  sent_ns = monotonic_ns();
+  ASSERT_EQ(team.mission("go"), 0);
+  const double go_ms = failsafe_ms(team.agent(1), "nominal", sent_ns, from, &line);
+  ASSERT_GE(go_ms, 0.0) << "no resume after GO";
+  EXPECT_GE(go_ms, 200.0 - 10.0) << line;  // the resume delay
+  from = mark(team.agent(2));
+  sent_ns = monotonic_ns();
+  ASSERT_EQ(team.mission("land"), 0);
+  const double land_ms = failsafe_ms(team.agent(2), "land", sent_ns, from, &line);
+  ASSERT_GE(land_ms, 0.0) << "no landing after LAND";
+  EXPECT_LE(land_ms, kDetectBoundMs) << line;
+  RecordProperty("operator_hold_ms", static_cast<int>(hold_ms));
+  RecordProperty("operator_land_ms", static_cast<int>(land_ms));
+  ASSERT_TRUE(team.finish());
+  const Truth t = read_truth(team.out() / "truth.csv");
+  ASSERT_GT(t.rows.size(), 200u);
+  EXPECT_NEAR(t.rows.back()[static_cast<std::size_t>(t.col("payload_z"))], 0.4, 0.05);
+  EXPECT_EQ(team.summary("coflow_agent_1_summary.json").value("final_mode", ""), "land");
+  EXPECT_EQ(team.summary("coflow_agent_2_summary.json").value("final_mode", ""), "land");
 }
 
 // GIVEN the hardware pose path (sim -> NatNet -> bridge -> DDS) WHEN the bridge freezes THEN

@@ -59,6 +59,17 @@ int main(int argc, char** argv) {
   add_dds_options(hz, topic_args.participant);
 
   std::string mocap_file, up_axis = "y";
+  coflow::tools::MissionArgs mission_args;
+  auto* mission = app.add_subcommand("mission", "tell a flying team to hold, go on, land or abort (land now)");
+  mission->add_option("command", mission_args.command, "go, hold, land or abort")
+      ->required()
+      ->check(CLI::IsMember({"go", "hold", "land", "abort"}));
+  mission->add_option("--expect", mission_args.expect, "readers to reach first: the planner plus every agent")
+      ->check(CLI::Range(1, 100));
+  mission->add_option("--timeout", mission_args.timeout_s, "seconds for discovery and acknowledgement")
+      ->check(CLI::PositiveNumber);
+  add_dds_options(mission, mission_args.participant);
+
   auto* mocap = app.add_subcommand("mocap", "motion-capture tools");
   mocap->require_subcommand(1);
   auto* decode = mocap->add_subcommand("decode", "decode a NatNet packet or pcap/pcapng capture to CSV");
@@ -84,6 +95,7 @@ int main(int argc, char** argv) {
     if (*echo) return coflow::tools::topic_echo(topic_args);
     if (*hz) return coflow::tools::topic_hz(topic_args);
     if (*decode) return coflow::tools::mocap_decode(mocap_file, up_axis);
+    if (*mission) return coflow::tools::mission_send(mission_args);
     if (*plot) return coflow::tools::plot(plot_dir);
   } catch (const std::exception& e) {
     std::cerr << "coflow: " << e.what() << '\n';

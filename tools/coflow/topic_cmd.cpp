@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "coflow/dds/endpoints.hpp"
+#include "coflow/runtime/clock.hpp"
 #include "coflow/runtime/process.hpp"
 #include "msg_text.hpp"
 
@@ -106,6 +107,42 @@ int topic_hz(const TopicArgs& args) {
     }
     return 0;
   });
+}
+
+}  // namespace coflow::tools
+
+namespace coflow::tools {
+
+int mission_send(const MissionArgs& args) {
+  std::uint8_t command = msg::MISSION_HOLD;
+  if (args.command == "go") command = msg::MISSION_GO;
+  else if (args.command == "hold") command = msg::MISSION_HOLD;
+  else if (args.command == "land") command = msg::MISSION_LAND;
+  else if (args.command == "abort") command = msg::MISSION_ABORT;
+  else {
+    std::cerr << "coflow mission: unknown command '" << args.command << "' (go, hold, land, abort)\n";
+    return 2;
+  }
+  dds::Waiter waiter;
+  dds::Participant p(args.participant);
+  dds::Writer<decltype(dds::kMissionTopic)> writer(p, dds::kMissionTopic);
+  // The planner and every agent read missions; wait until as many as expected matched.
+  if (!writer.wait_matched(args.expect, std::chrono::milliseconds(static_cast<int>(args.timeout_s * 1000)), waiter)) {
+    std::cerr << "coflow mission: " << writer.matched() << " of " << args.expect
+              << " coflow processes found within " << args.timeout_s << " s; nothing sent\n";
+    return 1;
+  }
+  msg::Mission m;
+  const auto now = std::chrono::system_clock::now().time_since_epoch();
+  m.sequence_number(static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::milliseconds>(now).count()));
+  m.sample_time_ns(static_cast<std::uint64_t>(runtime::WallClock().now_ns()));
+  m.command(command);
+  writer.write(m);
+  // Transient local: a reader still matching gets it from the history while we wait.
+  const bool acked = writer.wait_acked(std::chrono::milliseconds(static_cast<int>(args.timeout_s * 1000)));
+  std::printf("mission %s sent to %d readers%s\n", args.command.c_str(), writer.matched(),
+              acked ? ", all acknowledged" : ", NOT all acknowledged");
+  return acked ? 0 : 1;
 }
 
 }  // namespace coflow::tools

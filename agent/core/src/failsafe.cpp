@@ -29,7 +29,8 @@ const char* fault_names(std::uint32_t faults, char* buf, std::size_t size) {
       {kFaultMocap, "mocap"},
       {kFaultPeer, "peer"},
       {kFaultPeerLanding, "peer_landing"},
-      {kFaultSetpointJump, "setpoint_jump"}};
+      {kFaultSetpointJump, "setpoint_jump"},
+      {kFaultOperator, "operator"}};
   if (size == 0) return buf;
   buf[0] = '\0';
   for (const auto& [bit, name] : kNames) {
@@ -65,6 +66,7 @@ std::uint32_t Failsafe::detect(const FailsafeInputs& in) {
   std::uint32_t f = 0;
   if (stale(in.setpoint_heard_ns, p_.setpoint_timeout_s) || !in.setpoint_alive) f |= kFaultSetpoint;
   if (p_.monitor_mocap && stale(in.mocap_heard_ns, p_.mocap_timeout_s)) f |= kFaultMocap;
+  if (in.operator_hold) f |= kFaultOperator;
   for (int i = 0; i < agents_; ++i) {
     if (i == self_) continue;
     const auto idx = static_cast<std::size_t>(i);
@@ -141,7 +143,8 @@ const FailsafeOutput& Failsafe::step(const FailsafeInputs& in, double dt_s) {
   if (mode != FlightMode::kLand) {
     const bool pose_gone = mocap_stale_since_ns_ >= 0 && in.now_ns - mocap_stale_since_ns_ >= to_ns(p_.land_after_s);
     // Before the team first flew, nothing lands: it waits (in hold) for its inputs.
-    if (ever_nominal_ && ((faults & kFaultPeerLanding) != 0 || pose_gone)) {
+    // A person's LAND is obeyed whenever it comes.
+    if (in.operator_land || (ever_nominal_ && ((faults & kFaultPeerLanding) != 0 || pose_gone))) {
       mode = FlightMode::kLand;
     } else if (faults != 0) {
       mode = FlightMode::kHold;

@@ -10,9 +10,9 @@
 //            follows that), and if the leader itself is silent, brake to rest from its
 //            last setpoint. Back to nominal once every input has been fresh for
 //            resume_after_s;
-//   land     the pose stream stayed stale for land_after_s, or a peer is landing (the
-//            payload is shared rigidly, so one lands, all land): descend to
-//            land_altitude_m. Latched: only a new mission leaves it.
+//   land     the pose stream stayed stale for land_after_s, a peer is landing (the
+//            payload is shared rigidly, so one lands, all land), or a person asked for
+//            it (mission LAND or ABORT): descend to land_altitude_m. Latched.
 // Peers' holds are not copied (the leader coordinates them; copying would make two
 // agents hold each other forever); peers' landings are.
 
@@ -32,6 +32,7 @@ enum FaultBit : std::uint32_t {
   kFaultPeer = 1u << 2,           // a peer's state is stale (or its writer is gone)
   kFaultPeerLanding = 1u << 3,    // a peer reports landing
   kFaultSetpointJump = 1u << 4,   // the returning setpoint is far from where we held
+  kFaultOperator = 1u << 5,       // a person asked the team to hold (mission HOLD)
 };
 // "setpoint,peer" style list of the set bits ("none" when 0).
 const char* fault_names(std::uint32_t faults, char* buf, std::size_t size);
@@ -68,6 +69,8 @@ struct FailsafeInputs {
   std::array<std::int64_t, kMaxAgents> peer_heard_ns{};  // by agent index; -1: never
   std::array<bool, kMaxAgents> peer_alive{};
   std::array<FlightMode, kMaxAgents> peer_mode{};        // as the peer last reported it
+  bool operator_hold{false};  // mission HOLD in force (until GO)
+  bool operator_land{false};  // mission LAND or ABORT received
 };
 
 struct FailsafeOutput {

@@ -112,12 +112,15 @@ class Team {
   Child& bridge() { return *bridge_; }
   Child& agent(int id) { return *agents_[static_cast<std::size_t>(id - 1)]; }
   const fs::path& out() const { return out_; }
-  // `coflow mission <command>` to this team (planner and both agents); its exit code.
-  int mission(const std::string& command) {
+  // `coflow mission <command>` to this team (planner and both agents): when it was
+  // written (CLOCK_MONOTONIC, as the tool reports it), or -1 when it failed.
+  std::int64_t mission(const std::string& command) {
     Child m(coflow::testing::binary("tools/coflow"),
             {"mission", command, "--expect", "3", "--domain", domain_, "--topic-prefix", prefix_});
     const auto code = m.wait_exit(15s);
-    return code ? *code : -1;
+    const auto sent = m.wait_for_line("sent t_ns=", 0ms);
+    if (!code || *code != 0 || !sent) return -1;
+    return line_field(*sent, "t_ns");
   }
   // Blocks until the leader cruises (the team is flying at speed).
   // Then records the shared memory every process maps (a killed one leaves it behind).
@@ -246,23 +249,25 @@ TEST(WallFailsafe, GivenAPeerIsLostThenTheOtherHoldsAndResumesWhenItReturns) {
 TEST(WallFailsafe, GivenAnOperatorsHoldGoAndLandThenTheTeamObeys) {
   Team team("mission", "", false);
   ASSERT_TRUE(team.cruising()) << "the team never got going";
+  // Measured from the command's write (the tool's discovery of the team is not the
+  // team's reaction time).
   std::size_t from = mark(team.agent(1));
-  std::int64_t sent_ns = monotonic_ns();
-  ASSERT_EQ(team.mission("hold"), 0);
+  std::int64_t sent_ns = team.mission("hold");
+  ASSERT_GT(sent_ns, 0) << "coflow mission hold failed";
   std::string line;
   const double hold_ms = failsafe_ms(team.agent(1), "hold", sent_ns, from, &line);
   ASSERT_GE(hold_ms, 0.0) << "no hold after the operator's HOLD";
   EXPECT_NE(line.find("faults=operator"), std::string::npos) << line;
   EXPECT_LE(hold_ms, kDetectBoundMs) << line;
   from = mark(team.agent(1));
-  sent_ns = monotonic_ns();
-  ASSERT_EQ(team.mission("go"), 0);
+  sent_ns = team.mission("go");
+  ASSERT_GT(sent_ns, 0) << "coflow mission go failed";
   const double go_ms = failsafe_ms(team.agent(1), "nominal", sent_ns, from, &line);
   ASSERT_GE(go_ms, 0.0) << "no resume after GO";
   EXPECT_GE(go_ms, 200.0 - 10.0) << line;  // the resume delay
   from = mark(team.agent(2));
-  sent_ns = monotonic_ns();
-  ASSERT_EQ(team.mission("land"), 0);
+  sent_ns = team.mission("land");
+  ASSERT_GT(sent_ns, 0) << "coflow mission land failed";
   const double land_ms = failsafe_ms(team.agent(2), "land", sent_ns, from, &line);
   ASSERT_GE(land_ms, 0.0) << "no landing after LAND";
   EXPECT_LE(land_ms, kDetectBoundMs) << line;

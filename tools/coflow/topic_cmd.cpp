@@ -135,13 +135,14 @@ int mission_send(const MissionArgs& args) {
   msg::Mission m;
   const auto now = std::chrono::system_clock::now().time_since_epoch();
   m.sequence_number(static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::milliseconds>(now).count()));
-  m.sample_time_ns(static_cast<std::uint64_t>(runtime::WallClock().now_ns()));
+  const std::int64_t sent_ns = runtime::WallClock().now_ns();
+  m.sample_time_ns(static_cast<std::uint64_t>(sent_ns));
   m.command(command);
   writer.write(m);
   // Transient local: a reader still matching gets it from the history while we wait.
   const bool acked = writer.wait_acked(std::chrono::milliseconds(static_cast<int>(args.timeout_s * 1000)));
-  std::printf("mission %s sent to %d readers%s\n", args.command.c_str(), writer.matched(),
-              acked ? ", all acknowledged" : ", NOT all acknowledged");
+  std::printf("mission %s sent t_ns=%lld to %d readers%s\n", args.command.c_str(), static_cast<long long>(sent_ns),
+              writer.matched(), acked ? ", all acknowledged" : ", NOT all acknowledged");
   return acked ? 0 : 1;
 }
 

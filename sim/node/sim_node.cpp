@@ -159,7 +159,9 @@ int run_sim_node(node::NodeContext& ctx) {
   std::string end_reason = "time limit";
   const auto wall_start = Clock::now();
   std::uint64_t k = 0;
-  schedule = runtime::LoopSchedule(wall.now_ns(), static_cast<std::int64_t>(tick_s * 1e9));
+  // Wall clock: sim time t is CLOCK_MONOTONIC wall_start_ns + t (the ticks are paced on it).
+  const std::int64_t wall_start_ns = wall.now_ns();
+  schedule = runtime::LoopSchedule(wall_start_ns, static_cast<std::int64_t>(tick_s * 1e9));
   for (;; ++k) {
     if (!ctx.lockstep()) {
       // Wall clock: tick k starts at its absolute deadline (CLOCK_MONOTONIC, which
@@ -349,6 +351,7 @@ int run_sim_node(node::NodeContext& ctx) {
   j["ticks"] = k;
   j["sim_wall_time_s"] = wall_s;
   j["realtime_factor"] = wall_s > 0 ? sim.time_s() / wall_s : 0.0;
+  if (!ctx.lockstep()) j["wall_start_ns"] = wall_start_ns;
   j["end"] = end_reason;
   j["lockstep_timeouts"] = lockstep_timeouts;
   j["resent_ticks"] = resent_ticks;

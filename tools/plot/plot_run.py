@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Plot a `coflow run` folder like the paper's figures 6-8: top view with obstacles
 (physical and inflated) and the paths of every agent and the payload; payload speed and
-commanded curvature with their limits; internal force; rotor speed against omega_max.
+commanded curvature with their limits; internal force and payload altitude; rotor speed
+against omega_max. The failsafe mode changes of the agents (summary.json "agents") are
+marked on the speed plot.
 
 Usage: plot_run.py DIR  (reads DIR/truth.csv, DIR/summary.json and the scenario file named
 in it; writes DIR/run.png). Needs Debian's python3-matplotlib and python3-yaml.
@@ -77,6 +79,20 @@ def main():
     ax2 = ax.twinx()
     ax2.plot(t, kap, "m", lw=0.8, label="|kappa| setpoint")
     ax2.axhline(k_max, color="m", ls=":", label="$\\kappa_{max}$")
+    # Failsafe mode changes: t_ns is sim time in lockstep, CLOCK_MONOTONIC on the wall clock
+    # (sim time 0 at wall_start_ns).
+    colours = {"nominal": "g", "hold": "orange", "land": "r"}
+    origin_ns = summary.get("wall_start_ns", 0) if summary.get("clock") == "wall" else 0
+    marked = set()
+    for a in summary.get("agents") or []:
+        for e in (a or {}).get("failsafe_events", []):
+            te = 1e-9 * (e["t_ns"] - origin_ns)
+            mode = e.get("mode", "")
+            if te < 0.05 and mode == "nominal":
+                continue  # the start-up handshake
+            lbl = f"agents: {mode}" if mode not in marked else None
+            marked.add(mode)
+            ax.axvline(te, color=colours.get(mode, "k"), lw=0.8, ls="-.", label=lbl)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("speed [m/s]")
     ax2.set_ylabel("curvature [1/m]")
@@ -84,9 +100,14 @@ def main():
     ax2.legend(loc="upper right", fontsize=7)
 
     ax = fig.add_subplot(2, 3, 5)
-    ax.plot(t, col("internal_force_n"))
+    ax.plot(t, col("internal_force_n"), label="internal force")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("internal force [N]")
+    ax2 = ax.twinx()
+    ax2.plot(t, col("payload_z"), "k", lw=0.8, label="payload altitude")
+    ax2.set_ylabel("payload altitude [m]")
+    ax.legend(loc="upper left", fontsize=7)
+    ax2.legend(loc="upper right", fontsize=7)
 
     ax = fig.add_subplot(2, 3, 6)
     ax.plot(t, col("max_rotor_speed_ratio"), label="max $\\omega / \\omega_{max}$")

@@ -35,6 +35,7 @@
 #include "coflow/mocap/natnet_decoder.hpp"
 #include "coflow/mocap/natnet_encoder.hpp"
 #include "coflow/runtime/clock.hpp"
+#include "peer_process.hpp"
 #include "ten_bodies.hpp"
 
 extern char** environ;
@@ -89,34 +90,12 @@ int run_peer(int domain) {
 
 // The other process, started on first use and stopped (stdin closed) at exit.
 struct Peer {
-  Peer() {
-    int fds[2];
-    if (pipe(fds) != 0) throw std::runtime_error("pipe");
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_adddup2(&fa, fds[0], STDIN_FILENO);
-    posix_spawn_file_actions_addclose(&fa, fds[1]);
-    const std::string dom = "--peer=" + std::to_string(bench_domain());
-    const std::string pf = "--profile_file=" + g_profile_file;
-    const std::string pr = "--profile=" + g_profile;
-    std::vector<char*> argv{const_cast<char*>(g_self.c_str()), const_cast<char*>(dom.c_str()),
-                            const_cast<char*>(pf.c_str()), const_cast<char*>(pr.c_str()), nullptr};
-    if (posix_spawn(&pid, g_self.c_str(), &fa, nullptr, argv.data(), environ) != 0) {
-      throw std::runtime_error("posix_spawn");
-    }
-    posix_spawn_file_actions_destroy(&fa);
-    close(fds[0]);
-    stdin_w = fds[1];
-  }
+  Peer() : process(g_self, bench_domain(), g_profile_file, g_profile) {}
   ~Peer() {
     std::fprintf(stderr, "bench_bridge: wrote %llu samples to the remote reader\n",
                  static_cast<unsigned long long>(written));
-    close(stdin_w);
-    int st = 0;
-    waitpid(pid, &st, 0);
   }
-  pid_t pid{-1};
-  int stdin_w{-1};
+  coflow::bench::PeerProcess process;
   std::uint64_t written{0};
 };
 
@@ -145,10 +124,12 @@ struct Dds {
   std::unique_ptr<Peer> peer;
 };
 
+// One participant per case, alive until main() releases them: left to static
+// destruction, they would outlive Fast DDS's own singletons and crash at exit.
+std::unique_ptr<Dds> g_dds[3];
+
 Dds& dds(Where w) {
-  // One participant per case, alive until exit (destroyed in reverse order).
-  static std::unique_ptr<Dds> d[3];
-  auto& slot = d[static_cast<int>(w)];
+  auto& slot = g_dds[static_cast<int>(w)];
   if (!slot) slot = std::make_unique<Dds>(w);
   return *slot;
 }
@@ -260,20 +241,12 @@ void BM_DecodeAndPublish10Bodies_RemoteReader_1kHz(benchmark::State& state) {
 }
 BENCHMARK(BM_DecodeAndPublish10Bodies_RemoteReader_1kHz)->UseManualTime()->Iterations(3000);
 
-bool take_flag(const char* arg, const char* name, std::string& out) {
-  const std::size_t n = std::strlen(name);
-  if (std::strncmp(arg, name, n) != 0 || arg[n] != '=') return false;
-  out = arg + n + 1;
-  return true;
-}
+using coflow::bench::take_flag;
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  g_self = "/proc/self/exe";
-  char buf[4096];
-  const ssize_t len = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
-  if (len > 0) g_self.assign(buf, static_cast<std::size_t>(len));
+  g_self = coflow::bench::self_exe();
   std::string peer;
   std::vector<char*> rest;
   for (int i = 0; i < argc; ++i) {
@@ -289,5 +262,6 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(rest_argc, rest.data())) return 1;
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+  for (auto& d : g_dds) d.reset();
   return 0;
 }

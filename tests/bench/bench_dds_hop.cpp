@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "coflow/dds/endpoints.hpp"
+#include "peer_process.hpp"
 
 extern char** environ;
 
@@ -80,12 +81,7 @@ void set_seq(msg::MocapPose& p, std::uint64_t s) {
   p.valid(true);
 }
 
-bool stdin_closed() {
-  pollfd fd{STDIN_FILENO, POLLIN, 0};
-  if (poll(&fd, 1, 0) <= 0) return false;
-  char c;
-  return read(STDIN_FILENO, &c, 1) <= 0;
-}
+using coflow::bench::stdin_closed;
 
 // The echo: every ping taken is answered at once on the pong topic.
 int run_peer(int domain) {
@@ -111,32 +107,8 @@ int run_peer(int domain) {
 }
 
 struct Peer {
-  Peer() {
-    int fds[2];
-    if (pipe(fds) != 0) throw std::runtime_error("pipe");
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_adddup2(&fa, fds[0], STDIN_FILENO);
-    posix_spawn_file_actions_addclose(&fa, fds[1]);
-    const std::string dom = "--peer=" + std::to_string(bench_domain());
-    const std::string pf = "--profile_file=" + g_profile_file;
-    const std::string pr = "--profile=" + g_profile;
-    std::vector<char*> argv{const_cast<char*>(g_self.c_str()), const_cast<char*>(dom.c_str()),
-                            const_cast<char*>(pf.c_str()), const_cast<char*>(pr.c_str()), nullptr};
-    if (posix_spawn(&pid, g_self.c_str(), &fa, nullptr, argv.data(), environ) != 0) {
-      throw std::runtime_error("posix_spawn");
-    }
-    posix_spawn_file_actions_destroy(&fa);
-    close(fds[0]);
-    stdin_w = fds[1];
-  }
-  ~Peer() {
-    close(stdin_w);
-    int st = 0;
-    waitpid(pid, &st, 0);
-  }
-  pid_t pid{-1};
-  int stdin_w{-1};
+  Peer() : process(g_self, bench_domain(), g_profile_file, g_profile) {}
+  coflow::bench::PeerProcess process;
 };
 
 struct Side {
@@ -210,19 +182,12 @@ BENCHMARK(BM_RoundTrip_Clock)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_RoundTrip_Command)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_RoundTrip_Sensor)->MeasureProcessCPUTime()->UseRealTime();
 
-bool take_flag(const char* arg, const char* name, std::string& out) {
-  const std::size_t n = std::strlen(name);
-  if (std::strncmp(arg, name, n) != 0 || arg[n] != '=') return false;
-  out = arg + n + 1;
-  return true;
-}
+using coflow::bench::take_flag;
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  char buf[4096];
-  const ssize_t len = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
-  g_self = len > 0 ? std::string(buf, static_cast<std::size_t>(len)) : std::string("/proc/self/exe");
+  g_self = coflow::bench::self_exe();
   std::string peer;
   std::vector<char*> rest;
   for (int i = 0; i < argc; ++i) {

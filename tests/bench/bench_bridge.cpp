@@ -241,27 +241,11 @@ void BM_DecodeAndPublish10Bodies_RemoteReader_1kHz(benchmark::State& state) {
 }
 BENCHMARK(BM_DecodeAndPublish10Bodies_RemoteReader_1kHz)->UseManualTime()->Iterations(3000);
 
-using coflow::bench::take_flag;
-
 }  // namespace
 
 int main(int argc, char** argv) {
   g_self = coflow::bench::self_exe();
-  std::string peer;
-  std::vector<char*> rest;
-  for (int i = 0; i < argc; ++i) {
-    if (i > 0 && (take_flag(argv[i], "--peer", peer) || take_flag(argv[i], "--profile_file", g_profile_file) ||
-                  take_flag(argv[i], "--profile", g_profile))) {
-      continue;
-    }
-    rest.push_back(argv[i]);
-  }
-  if (!peer.empty()) return run_peer(std::stoi(peer));
-  int rest_argc = static_cast<int>(rest.size());
-  benchmark::Initialize(&rest_argc, rest.data());
-  if (benchmark::ReportUnrecognizedArguments(rest_argc, rest.data())) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  for (auto& d : g_dds) d.reset();
-  return 0;
+  return coflow::bench::main_with_peer(argc, argv, g_profile_file, g_profile, run_peer, [] {
+    for (auto& d : g_dds) d.reset();
+  });
 }

@@ -182,26 +182,9 @@ BENCHMARK(BM_RoundTrip_Clock)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_RoundTrip_Command)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_RoundTrip_Sensor)->MeasureProcessCPUTime()->UseRealTime();
 
-using coflow::bench::take_flag;
-
 }  // namespace
 
 int main(int argc, char** argv) {
   g_self = coflow::bench::self_exe();
-  std::string peer;
-  std::vector<char*> rest;
-  for (int i = 0; i < argc; ++i) {
-    if (i > 0 && (take_flag(argv[i], "--peer", peer) || take_flag(argv[i], "--profile_file", g_profile_file) ||
-                  take_flag(argv[i], "--profile", g_profile))) {
-      continue;
-    }
-    rest.push_back(argv[i]);
-  }
-  if (!peer.empty()) return run_peer(std::stoi(peer));
-  int rest_argc = static_cast<int>(rest.size());
-  benchmark::Initialize(&rest_argc, rest.data());
-  if (benchmark::ReportUnrecognizedArguments(rest_argc, rest.data())) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return coflow::bench::main_with_peer(argc, argv, g_profile_file, g_profile, run_peer);
 }

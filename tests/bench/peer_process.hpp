@@ -2,6 +2,7 @@
 // A benchmark binary re-run as its own peer process (the reader or echo "in another
 // process"): started with --peer=<domain> and the profile flags, stopped by closing its
 // stdin, which the peer polls.
+#include <benchmark/benchmark.h>
 #include <poll.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -71,6 +72,31 @@ inline std::string self_exe() {
   char buf[4096];
   const ssize_t len = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
   return len > 0 ? std::string(buf, static_cast<std::size_t>(len)) : std::string("/proc/self/exe");
+}
+
+// main() of a benchmark that can be its own peer: --peer=<domain> runs `peer(domain)`,
+// --profile_file= and --profile= are taken out for the participants, the rest goes to
+// Google Benchmark; `release` (optional) runs after the benchmarks, before static
+// destruction.
+inline int main_with_peer(int argc, char** argv, std::string& profile_file, std::string& profile,
+                          int (*peer)(int), void (*release)() = nullptr) {
+  std::string peer_domain;
+  std::vector<char*> rest;
+  for (int i = 0; i < argc; ++i) {
+    if (i > 0 && (take_flag(argv[i], "--peer", peer_domain) || take_flag(argv[i], "--profile_file", profile_file) ||
+                  take_flag(argv[i], "--profile", profile))) {
+      continue;
+    }
+    rest.push_back(argv[i]);
+  }
+  if (!peer_domain.empty()) return peer(std::stoi(peer_domain));
+  int rest_argc = static_cast<int>(rest.size());
+  benchmark::Initialize(&rest_argc, rest.data());
+  if (benchmark::ReportUnrecognizedArguments(rest_argc, rest.data())) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  if (release != nullptr) release();
+  return 0;
 }
 
 }  // namespace coflow::bench

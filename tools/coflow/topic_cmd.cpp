@@ -16,9 +16,9 @@ namespace {
 using namespace std::chrono_literals;
 
 int topic_list_impl() {
-  std::printf("%-26s %-32s %-8s %-9s %s\n", "topic", "type", "qos", "period_s", "from -> to");
+  std::printf("%-26s %-32s %-10s %-9s %s\n", "topic", "type", "qos", "period_s", "from -> to");
   for (const auto& t : dds::kAllTopics) {
-    std::printf("%-26.*s %-32.*s %-8.*s %-9g %.*s\n", static_cast<int>(t.name.size()), t.name.data(),
+    std::printf("%-26.*s %-32.*s %-10.*s %-9g %.*s\n", static_cast<int>(t.name.size()), t.name.data(),
                 static_cast<int>(t.type_name.size()), t.type_name.data(),
                 static_cast<int>(dds::to_string(t.qos).size()), dds::to_string(t.qos).data(),
                 t.period_s, static_cast<int>(t.route.size()), t.route.data());

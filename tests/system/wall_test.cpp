@@ -30,7 +30,6 @@ using namespace coflow::testing::system;
 // Upper bound on fault -> failsafe: the 50 ms input time-out, one 5 ms control period and
 // up to 245 ms of scheduling delay on a loaded 2-core CI machine.
 constexpr double kDetectBoundMs = 300.0;
-constexpr double kTimeoutMs = 50.0;
 
 using coflow::testing::line_field;
 using coflow::testing::monotonic_ns;
@@ -189,8 +188,9 @@ TEST(WallFailsafe, GivenTheLeaderDiesThenTheAgentsHoldPositionInBoundedTime) {
   ASSERT_GE(ms2, 0.0) << "agent 2 never held";
   EXPECT_NE(l1.find("faults=setpoint"), std::string::npos) << l1;
   EXPECT_NE(l2.find("faults=setpoint"), std::string::npos) << l2;
-  // No sooner than the time-out less the one setpoint period that may precede the kill.
-  EXPECT_GE(ms1, kTimeoutMs - 10.0) << l1;
+  // No lower bound: the time-out runs from the last setpoint received, which a planner
+  // already late before the kill makes older. The exact timing (the first cycle past
+  // 50 ms) is pinned in sim time by tests/agent/failsafe_test.cpp.
   EXPECT_LE(ms1, kDetectBoundMs) << l1;
   EXPECT_LE(ms2, kDetectBoundMs) << l2;
   RecordProperty("leader_lost_to_hold_ms", static_cast<int>(std::max(ms1, ms2)));

@@ -142,7 +142,7 @@ TEST_F(Dds, NonFiniteSampleIsDroppedAndCounted) {
   ASSERT_TRUE(wait_until(w, 5000ms, [&] { return reader.matched() >= 1; }));
   msg::MocapPose bad = pose(1);
   bad.position_m().y(std::nan(""));
-  msg::MocapPose got;
+  msg::MocapPose got = pose(7);  // what the caller had: a rejected sample must not touch it
   // Resend (best effort) until the reader has seen and dropped at least one.
   for (int i = 0; i < 50 && reader.stats().dropped_invalid.load() == 0; ++i) {
     writer.write(bad);
@@ -150,6 +150,8 @@ TEST_F(Dds, NonFiniteSampleIsDroppedAndCounted) {
   }
   EXPECT_GE(reader.stats().dropped_invalid.load(), 1u);
   EXPECT_EQ(reader.stats().samples.load(), 0u) << "a NaN pose reached the application";
+  EXPECT_EQ(got.frame_number(), 7u);
+  EXPECT_TRUE(std::isfinite(got.position_m().y())) << "the rejected sample was left in the caller's variable";
 }
 
 // GIVEN a 100 Hz sensor stream WHEN the writer stops THEN the reader's requested

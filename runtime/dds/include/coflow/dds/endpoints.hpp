@@ -74,12 +74,20 @@ class Writer {
   // Bounded wait for discovery; true when at least `n` readers are matched.
   bool wait_matched(int n, std::chrono::milliseconds timeout, Waiter& waiter) {
     const auto until = std::chrono::steady_clock::now() + timeout;
+    // Installed before the first look, so that a match landing in between still wakes
+    // us; removed after, so that the listener never holds a waiter that has gone.
+    listener_.waiter = &waiter;
+    bool ok = false;
     for (;;) {
       const auto seen = waiter.generation();
-      if (matched() >= n) return true;
-      listener_.waiter = &waiter;
-      if (!waiter.wait_until(seen, until) && matched() < n) return false;
+      if (matched() >= n) {
+        ok = true;
+        break;
+      }
+      if (!waiter.wait_until(seen, until) && matched() < n) break;
     }
+    listener_.waiter = nullptr;
+    return ok;
   }
   const std::string& name() const { return name_; }
 
@@ -133,18 +141,19 @@ class Reader {
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
-  // Takes the next valid sample; false when there is none. Invalid ones are dropped
-  // and counted on the way.
+  // Takes the next valid sample; false when there is none (then `out` is unchanged).
+  // Invalid ones are dropped and counted on the way, and never reach `out`.
   bool take(T& out, eprosima::fastdds::dds::SampleInfo* info_out = nullptr) {
     eprosima::fastdds::dds::SampleInfo info;
-    while (reader_->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK) {
+    while (reader_->take_next_sample(&scratch_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;  // disposal or unregistration notice
-      if (const char* why = invalid_reason(out)) {
+      if (const char* why = invalid_reason(scratch_)) {
         stats_.dropped_invalid.fetch_add(1, std::memory_order_relaxed);
         report_drop(name_, why);
         continue;
       }
       stats_.samples.fetch_add(1, std::memory_order_relaxed);
+      out = scratch_;
       if (info_out != nullptr) *info_out = info;
       return true;
     }
@@ -153,11 +162,7 @@ class Reader {
   // Takes everything pending, keeping the newest valid sample in `out`.
   bool take_latest(T& out) {
     bool any = false;
-    T tmp;
-    while (take(tmp)) {
-      out = tmp;
-      any = true;
-    }
+    while (take(out)) any = true;
     return any;
   }
   const EndpointStats& stats() const { return stats_; }
@@ -197,6 +202,7 @@ class Reader {
     Waiter* waiter;
   };
 
+  T scratch_;  // what take_next_sample fills; copied out only when valid
   std::string name_;
   EndpointStats stats_;
   Listener listener_;

@@ -110,6 +110,24 @@ TEST(System, MisspeltFailsafeKeyStopsTheAgentWithExit2) {
   fs::remove(bad);
 }
 
+// GIVEN a DDS profile that does not exist, or an --out that cannot be made, WHEN a process
+// starts THEN it exits 2 with one line saying which, instead of aborting.
+TEST(System, BadProfileOrOutFolderIsAClearExit2) {
+  const std::string scenario = std::string(COFLOW_SOURCE_DIR) + "/tests/system/short_hop.yaml";
+  for (const auto& extra : std::vector<std::vector<std::string>>{{"--profile", "no_such_profile"},
+                                                                  {"--out", "/proc/coflow/cannot"}}) {
+    std::vector<std::string> args = {"--scenario", scenario, "--domain",
+                                     std::to_string(coflow::testing::test_domain_id())};
+    args.insert(args.end(), extra.begin(), extra.end());
+    coflow::testing::Child planner(coflow::testing::binary("planner/node/coflow_planner"), args);
+    const auto code = planner.wait_exit(10s);
+    ASSERT_TRUE(code);
+    EXPECT_EQ(*code, 2) << extra[0];
+    ASSERT_FALSE(planner.lines().empty());
+    EXPECT_NE(planner.lines().back().find(extra[1]), std::string::npos) << planner.lines().back();
+  }
+}
+
 // GIVEN a running flight WHEN the launcher gets SIGINT THEN every process stops and the
 // launcher exits with the reason, within a few seconds.
 TEST(System, SigintStopsTheWholeRun) {

@@ -35,7 +35,8 @@ std::unique_ptr<NodeContext> NodeContext::create(int argc, char** argv, const st
   app.add_option("--scenario", o.scenario_file, "scenario YAML file")->required();
   app.add_option("--out", o.out_dir, "folder for summaries and recordings");
   app.add_option("--clock", clock, "lockstep or wall")->check(CLI::IsMember({"lockstep", "wall"}));
-  app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error");
+  app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   app.add_option("--domain", o.dds.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--profile", o.dds.profile, "DDS participant profile name");
   app.add_option("--profile-file", o.dds.profile_file, "Fast DDS XML profiles file");
@@ -65,9 +66,23 @@ std::unique_ptr<NodeContext> NodeContext::create(int argc, char** argv, const st
     exit_code = 2;
     return nullptr;
   }
-  if (!o.out_dir.empty()) std::filesystem::create_directories(o.out_dir);
+  // A folder that cannot be made or a DDS profile that does not load is bad input, said
+  // in one line like the rest, never an abort.
+  std::error_code ec;
+  if (!o.out_dir.empty()) std::filesystem::create_directories(o.out_dir, ec);
+  if (ec) {
+    std::cerr << ctx->name_ << ": --out " << o.out_dir << ": " << ec.message() << '\n';
+    exit_code = 2;
+    return nullptr;
+  }
   dds::log_dropped_samples();
-  ctx->participant_ = std::make_unique<dds::Participant>(o.dds);
+  try {
+    ctx->participant_ = std::make_unique<dds::Participant>(o.dds);
+  } catch (const dds::DdsError& e) {
+    std::cerr << ctx->name_ << ": " << e.what() << '\n';
+    exit_code = 2;
+    return nullptr;
+  }
   spdlog::info("{} up: scenario {}, clock {}, domain {}", ctx->name_, ctx->scenario_.name,
                runtime::to_string(o.clock), o.dds.domain_id);
   exit_code = 0;

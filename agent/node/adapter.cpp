@@ -5,33 +5,25 @@
 namespace coflow::agent::adapter {
 
 namespace {
-Eigen::Vector3d v3(const msg::Vec3& m) { return {m.x(), m.y(), m.z()}; }
-msg::Vec3 v3(const Eigen::Vector3d& v) {
-  msg::Vec3 m;
-  m.x(v.x());
-  m.y(v.y());
-  m.z(v.z());
-  return m;
-}
+using dds::to_eigen;
+using dds::to_msg;
 }  // namespace
 
 CentroidSetpoint from_msg(const msg::CentroidSetpoint& m) {
   CentroidSetpoint s;
-  s.position_m = v3(m.position_m());
-  s.velocity_mps = v3(m.velocity_mps());
-  s.acceleration_mps2 = v3(m.acceleration_mps2());
+  s.position_m = to_eigen(m.position_m());
+  s.velocity_mps = to_eigen(m.velocity_mps());
+  s.acceleration_mps2 = to_eigen(m.acceleration_mps2());
   s.payload_yaw_rad = m.payload_yaw_rad();
   return s;
 }
 
 ControlState from_msg(const msg::OnboardState& m, int arm_dof) {
   ControlState s;
-  s.position_m = v3(m.position_m());
-  s.velocity_mps = v3(m.velocity_mps());
-  const Eigen::Quaterniond q(m.orientation().w(), m.orientation().x(), m.orientation().y(),
-                             m.orientation().z());
-  s.rotation = q.normalized().toRotationMatrix();
-  s.angular_velocity_rad_s = v3(m.angular_velocity_rad_s());
+  s.position_m = to_eigen(m.position_m());
+  s.velocity_mps = to_eigen(m.velocity_mps());
+  s.rotation = to_eigen(m.orientation()).normalized().toRotationMatrix();
+  s.angular_velocity_rad_s = to_eigen(m.angular_velocity_rad_s());
   const int n = std::min<int>(arm_dof, m.joint_count());
   s.joints_rad = VectorJ::Zero(arm_dof);
   s.joint_rates_rad_s = VectorJ::Zero(arm_dof);
@@ -42,7 +34,33 @@ ControlState from_msg(const msg::OnboardState& m, int arm_dof) {
   return s;
 }
 
-Eigen::Vector3d target_of(const msg::AgentState& m) { return v3(m.target_m()); }
+Eigen::Vector3d target_of(const msg::AgentState& m) { return to_eigen(m.target_m()); }
+
+Eigen::Vector3d position_of(const msg::MocapPose& m) { return to_eigen(m.position_m()); }
+
+FlightMode mode_of(std::uint8_t health) {
+  if (health == msg::HEALTH_LANDING) return FlightMode::kLand;
+  if (health == msg::HEALTH_OK) return FlightMode::kNominal;
+  return FlightMode::kHold;  // HEALTH_HOLD, and HEALTH_FAULT: not flying its formation
+}
+
+std::uint8_t health_of(FlightMode m) {
+  switch (m) {
+    case FlightMode::kNominal:
+      return msg::HEALTH_OK;
+    case FlightMode::kHold:
+      return msg::HEALTH_HOLD;
+    case FlightMode::kLand:
+      return msg::HEALTH_LANDING;
+  }
+  return msg::HEALTH_FAULT;
+}
+
+void apply_mission(const msg::Mission& m, bool& operator_hold, bool& operator_land) {
+  if (m.command() == msg::MISSION_HOLD) operator_hold = true;
+  if (m.command() == msg::MISSION_GO) operator_hold = false;
+  if (m.command() == msg::MISSION_LAND || m.command() == msg::MISSION_ABORT) operator_land = true;
+}
 
 msg::ActuatorCommand to_msg(const ActuatorCommand& c, std::uint32_t id, std::uint64_t step,
                             std::uint64_t t_ns, std::uint8_t health) {
@@ -70,13 +88,9 @@ msg::AgentState state_msg(const ActuatorCommand& c, const ControlState& s, std::
   m.agent_id(id);
   m.step(step);
   m.sample_time_ns(t_ns);
-  m.target_m(v3(c.formation_target_m));
-  m.position_m(v3(s.position_m));
-  const Eigen::Quaterniond q(s.rotation);
-  m.orientation().w(q.w());
-  m.orientation().x(q.x());
-  m.orientation().y(q.y());
-  m.orientation().z(q.z());
+  m.target_m(to_msg(c.formation_target_m));
+  m.position_m(to_msg(s.position_m));
+  m.orientation(to_msg(Eigen::Quaterniond(s.rotation)));
   const int n = static_cast<int>(s.joints_rad.size());
   m.joint_count(static_cast<std::uint8_t>(n));
   for (int j = 0; j < n && j < msg::MAX_JOINTS; ++j) m.joints_rad()[static_cast<std::size_t>(j)] = s.joints_rad[j];

@@ -47,24 +47,6 @@ FailsafeParams load_failsafe(const config::Node& root) {
   return p;
 }
 
-FlightMode mode_of(std::uint8_t health) {
-  if (health == msg::HEALTH_LANDING) return FlightMode::kLand;
-  if (health == msg::HEALTH_OK) return FlightMode::kNominal;
-  return FlightMode::kHold;
-}
-
-std::uint8_t health_of(FlightMode m) {
-  switch (m) {
-    case FlightMode::kNominal:
-      return msg::HEALTH_OK;
-    case FlightMode::kHold:
-      return msg::HEALTH_HOLD;
-    case FlightMode::kLand:
-      return msg::HEALTH_LANDING;
-  }
-  return msg::HEALTH_FAULT;
-}
-
 }  // namespace
 
 int run_agent_node(node::NodeContext& ctx) {
@@ -141,11 +123,9 @@ int run_agent_node(node::NodeContext& ctx) {
     }
     msg::Mission mission;
     while (mission_r.take(mission)) {
-      const auto c = mission.command();
-      if (c == msg::MISSION_HOLD) fin.operator_hold = true;
-      if (c == msg::MISSION_GO) fin.operator_hold = false;
-      if (c == msg::MISSION_LAND || c == msg::MISSION_ABORT) fin.operator_land = true;
-      spdlog::warn("MISSION agent={} seq={} command={}", id, mission.sequence_number(), static_cast<int>(c));
+      adapter::apply_mission(mission, fin.operator_hold, fin.operator_land);
+      spdlog::warn("MISSION agent={} seq={} command={}", id, mission.sequence_number(),
+                   static_cast<int>(mission.command()));
     }
     msg::OnboardState o;
     while (onboard_r.take(o)) {
@@ -173,10 +153,10 @@ int run_agent_node(node::NodeContext& ctx) {
       const auto slot = static_cast<std::size_t>(peer_msg.step() % 2);
       peer_target[idx][slot] = adapter::target_of(peer_msg);
       peer_slot_step[idx][slot] = static_cast<std::int64_t>(peer_msg.step());
-      peer_slot_mode[idx][slot] = mode_of(peer_msg.health());
+      peer_slot_mode[idx][slot] = adapter::mode_of(peer_msg.health());
       if (static_cast<std::int64_t>(peer_msg.step()) > peer_step[idx]) {
         peer_step[idx] = static_cast<std::int64_t>(peer_msg.step());
-        peer_mode_now[idx] = mode_of(peer_msg.health());
+        peer_mode_now[idx] = adapter::mode_of(peer_msg.health());
       }
       peer_heard_now[idx] = now_ns;
     }
@@ -249,13 +229,13 @@ int run_agent_node(node::NodeContext& ctx) {
     // On the wall clock the pose is the position; the onboard estimate stands in for it
     // only while the pose is stale (and the failsafe is holding or landing).
     if (pose_fresh) {
-      in.state.position_m = {own_pose.position_m().x(), own_pose.position_m().y(), own_pose.position_m().z()};
+      in.state.position_m = adapter::position_of(own_pose);
     }
     in.setpoint = fs.setpoint;
     if (ticks == 0) core.reset(in.state);
     const ActuatorCommand c = core.step(in, dt_s);
     if (c.saturation_flags != 0) ++saturated_ticks;
-    const std::uint8_t health = health_of(fs.mode);
+    const std::uint8_t health = adapter::health_of(fs.mode);
     last_state = adapter::state_msg(c, in.state, static_cast<std::uint32_t>(id), step, t_ns, health);
     last_command = adapter::to_msg(c, static_cast<std::uint32_t>(id), step, t_ns, health);
     last_command.source_pose_time_ns(pose_fresh ? own_pose.sample_time_ns() : 0);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "coflow/dds/eigen.hpp"
+
 namespace coflow::mocap::adapter {
 
 msg::MocapPose to_msg(const BodyPose& p, std::int64_t now_ns) {
@@ -12,13 +14,8 @@ msg::MocapPose to_msg(const BodyPose& p, std::int64_t now_ns) {
   m.sample_time_ns(static_cast<std::uint64_t>(now_ns));
   // Exposure -> publication on this host (Motive's system latency plus transit and us).
   m.latency_s(std::max(0.0, 1e-9 * static_cast<double>(now_ns - p.exposure_time_ns)));
-  m.position_m().x(p.position_m.x());
-  m.position_m().y(p.position_m.y());
-  m.position_m().z(p.position_m.z());
-  m.orientation().w(p.orientation.w());
-  m.orientation().x(p.orientation.x());
-  m.orientation().y(p.orientation.y());
-  m.orientation().z(p.orientation.z());
+  m.position_m(dds::to_msg(p.position_m));
+  m.orientation(dds::to_msg(p.orientation));
   m.valid(p.valid);
   return m;
 }

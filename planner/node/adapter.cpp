@@ -21,20 +21,19 @@ msg::CentroidSetpoint to_msg(const Setpoint& sp, const Eigen::Vector2d& desired_
   msg::CentroidSetpoint m;
   m.sample_time_ns(t_ns);
   m.step(step);
-  m.position_m().x(sp.position_m.x());
-  m.position_m().y(sp.position_m.y());
-  m.position_m().z(altitude_m);
-  m.velocity_mps().x(sp.velocity_mps.x());
-  m.velocity_mps().y(sp.velocity_mps.y());
-  m.acceleration_mps2().x(sp.acceleration_mps2.x());
-  m.acceleration_mps2().y(sp.acceleration_mps2.y());
+  m.position_m(dds::to_msg(Eigen::Vector3d(sp.position_m.x(), sp.position_m.y(), altitude_m)));
+  m.velocity_mps(dds::to_msg(Eigen::Vector3d(sp.velocity_mps.x(), sp.velocity_mps.y(), 0.0)));
+  m.acceleration_mps2(dds::to_msg(Eigen::Vector3d(sp.acceleration_mps2.x(), sp.acceleration_mps2.y(), 0.0)));
   // The payload keeps its heading: the team carries it like a rigid body in formation.
   m.payload_yaw_rad(0.0);
   m.kappa_per_m(sp.kappa_per_m);
   m.status(to_msg(sp.status));
-  m.desired_position_m().x(desired_m.x());
-  m.desired_position_m().y(desired_m.y());
+  m.desired_position_m(dds::to_msg(desired_m));
   return m;
 }
+
+scenario::Obstacle from_msg(const msg::Obstacle& m) { return {dds::to_eigen(m.center_m()), m.radius_m()}; }
+
+Eigen::Vector2d position_xy(const msg::MocapPose& m) { return dds::to_eigen(m.position_m()).head<2>(); }
 
 }  // namespace coflow::planner::adapter

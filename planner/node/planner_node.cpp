@@ -66,7 +66,7 @@ int run_planner_node(node::NodeContext& ctx) {
     while (obstacle_r.take(ob)) {
       ++obstacles_seen;
       if (ob.id() >= sc.obstacles.size() + 1000u) ++unknown_obstacle_ids;
-      scenario::Obstacle o{{ob.center_m().x(), ob.center_m().y()}, ob.radius_m()};
+      const scenario::Obstacle o = adapter::from_msg(ob);
       if (planner.add_obstacle(static_cast<int>(ob.id()), o.center_m, scenario::inflated_radius_m(sc, o))) {
         spdlog::info("obstacle {} known at ({:.2f}, {:.2f}) r={:.2f} m; replans {}, status {}",
                      ob.id(), o.center_m.x(), o.center_m.y(), o.radius_m, planner.replans(),
@@ -151,8 +151,7 @@ int run_planner_node(node::NodeContext& ctx) {
     while (poses_r.take(pose)) {
       if (pose.body_id() != 0 || !pose.valid()) continue;
       ++payload_poses;
-      const Eigen::Vector2d at(pose.position_m().x(), pose.position_m().y());
-      payload_lag_max_m = std::max(payload_lag_max_m, (at - sp.position_m).norm());
+      payload_lag_max_m = std::max(payload_lag_max_m, (adapter::position_xy(pose) - sp.position_m).norm());
     }
     last_msg = adapter::to_msg(sp, planner.desired_position_m(), sc.altitude_m, step, t_ns);
     have_last = true;

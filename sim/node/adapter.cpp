@@ -3,26 +3,13 @@
 namespace coflow::sim::adapter {
 
 namespace {
-msg::Vec3 v3(const Eigen::Vector3d& v) {
-  msg::Vec3 m;
-  m.x(v.x());
-  m.y(v.y());
-  m.z(v.z());
-  return m;
-}
-msg::Quat quat(const Eigen::Quaterniond& q) {
-  msg::Quat m;
-  m.w(q.w());
-  m.x(q.x());
-  m.y(q.y());
-  m.z(q.z());
-  return m;
-}
+using dds::to_msg;
+
 msg::BodyTruth body(const RigidBodyState& b) {
   msg::BodyTruth t;
-  t.position_m(v3(b.position_m));
-  t.orientation(quat(b.orientation.normalized()));
-  t.velocity_mps(v3(b.velocity_mps));
+  t.position_m(to_msg(b.position_m));
+  t.orientation(to_msg(b.orientation.normalized()));
+  t.velocity_mps(to_msg(b.velocity_mps));
   return t;
 }
 }  // namespace
@@ -34,8 +21,8 @@ msg::MocapPose to_msg(const MocapFrame& frame, const MocapSample& s) {
   m.exposure_time_ns(static_cast<std::uint64_t>(frame.exposure_time_ns));
   m.sample_time_ns(static_cast<std::uint64_t>(frame.release_time_ns));
   m.latency_s(frame.latency_s);
-  m.position_m(v3(s.position_m));
-  m.orientation(quat(s.orientation.normalized()));
+  m.position_m(to_msg(s.position_m));
+  m.orientation(to_msg(s.orientation.normalized()));
   m.valid(s.valid);
   return m;
 }
@@ -43,8 +30,7 @@ msg::MocapPose to_msg(const MocapFrame& frame, const MocapSample& s) {
 msg::Obstacle to_msg(const ObstacleDetection& d) {
   msg::Obstacle m;
   m.id(d.id);
-  m.center_m().x(d.center_m.x());
-  m.center_m().y(d.center_m.y());
+  m.center_m(to_msg(d.center_m));
   m.radius_m(d.radius_m);
   m.first_seen_ns(static_cast<std::uint64_t>(d.first_seen_ns));
   m.sample_time_ns(static_cast<std::uint64_t>(d.first_seen_ns));
@@ -59,10 +45,10 @@ msg::OnboardState onboard(const Simulator& sim, int agent_id, std::uint64_t step
   m.step(step);
   // The simulator stands in for the flight controller's estimator (PX4's EKF fusing
   // motion capture): it reports the truth, without estimation error.
-  m.position_m(v3(a.body.position_m));
-  m.velocity_mps(v3(a.body.velocity_mps));
-  m.orientation(quat(a.body.orientation.normalized()));
-  m.angular_velocity_rad_s(v3(a.body.angular_velocity_rad_s));
+  m.position_m(to_msg(a.body.position_m));
+  m.velocity_mps(to_msg(a.body.velocity_mps));
+  m.orientation(to_msg(a.body.orientation.normalized()));
+  m.angular_velocity_rad_s(to_msg(a.body.angular_velocity_rad_s));
   const int n = sim.params().arm_dof;
   m.joint_count(static_cast<std::uint8_t>(n));
   for (int j = 0; j < n; ++j) {
@@ -100,5 +86,9 @@ void from_msg(const msg::ActuatorCommand& c, RotorVector& rotors, ArmCommand& ar
     arm.feedforward_nm[j] = c.joint_torque_nm()[j];
   }
 }
+
+Eigen::Vector2d position_xy(const msg::CentroidSetpoint& m) { return dds::to_eigen(m.position_m()).head<2>(); }
+
+Eigen::Vector2d desired_xy(const msg::CentroidSetpoint& m) { return dds::to_eigen(m.desired_position_m()); }
 
 }  // namespace coflow::sim::adapter

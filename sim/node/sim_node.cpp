@@ -283,7 +283,7 @@ int run_sim_node(node::NodeContext& ctx) {
     s.internal_force_n = sim.internal_force_norm_n();
     s.max_rotor_speed_ratio = sim.max_rotor_speed_ratio();
     s.have_setpoint = have_sp;
-    s.setpoint_m = {sp.position_m().x(), sp.position_m().y()};
+    s.setpoint_m = adapter::position_xy(sp);
     s.planner_arrived = have_sp && sp.status() == msg::PLAN_ARRIVED;
     metrics.update(s);
     if (k % ticks_per_record == 0) {
@@ -315,7 +315,7 @@ int run_sim_node(node::NodeContext& ctx) {
     if (have_sp) {
       const Eigen::Vector3d from =
           sense_from_payload ? sim.payload().position_m
-                             : Eigen::Vector3d(sp.desired_position_m().x(), sp.desired_position_m().y(), 0.0);
+                             : (Eigen::Vector3d() << adapter::desired_xy(sp), 0.0).finished();
       sensor.update(sim.time_ns(), from);
     }
 

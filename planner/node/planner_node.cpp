@@ -88,8 +88,6 @@ int run_planner_node(node::NodeContext& ctx) {
   agent_heard_ns.fill(-1);
   std::uint64_t unknown_agent_ids = 0, holds = 0, payload_poses = 0;
   double payload_lag_max_m = 0.0;
-  // Silent this long (wall clock), an agent is lost: the same bound the agents use for peers.
-  const auto agent_timeout_ns = static_cast<std::int64_t>(0.05e9);
   auto take_agents = [&](std::int64_t now_ns) {
     msg::AgentState a;
     while (agents_r.take(a)) {
@@ -105,11 +103,14 @@ int run_planner_node(node::NodeContext& ctx) {
       }
     }
   };
-  auto team_flying = [&](std::int64_t now_ns) {
+  // Every agent heard and nominal. On the wall clock an agent that has gone silent is
+  // told by its state writer's liveliness (the topic's lease, qos.cpp), not by a time-out
+  // of our own; its peers also report it, and hold. Lockstep waits for the states anyway.
+  auto team_flying = [&] {
+    if (!ctx.lockstep() && agents_r.stats().alive_writers.load() < n) return false;
     for (int i = 0; i < n; ++i) {
       const auto idx = static_cast<std::size_t>(i);
       if (agent_heard_ns[idx] < 0 || agent_health[idx] != msg::HEALTH_OK) return false;
-      if (!ctx.lockstep() && now_ns - agent_heard_ns[idx] > agent_timeout_ns) return false;
     }
     return true;
   };
@@ -129,7 +130,7 @@ int run_planner_node(node::NodeContext& ctx) {
       spdlog::info("mission seq={} command={}: {}", mission.sequence_number(), static_cast<int>(c),
                    operator_hold ? "holding" : "released by the operator");
     }
-    const bool hold = operator_hold || !team_flying(now_ns);
+    const bool hold = operator_hold || !team_flying();
     if (hold != planner.hold_requested()) {
       if (hold && ticks > 0) ++holds;
       spdlog::info("team {} at t_ns={} step={}", hold ? "not flying: holding" : "flying: released", now_ns, step);

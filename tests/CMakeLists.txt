@@ -1,4 +1,5 @@
 # One folder per component; each is added when it exists.
+add_subdirectory(alloc)
 foreach(dir runtime planner agent sim mocap_bridge system interop bench)
   if(NOT dir IN_LIST COFLOW_COMPONENTS AND NOT dir MATCHES "^(runtime|system|interop|bench)$")
     continue()

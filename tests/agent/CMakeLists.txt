@@ -1,9 +1,3 @@
-# The allocation counter interposes malloc, which the sanitizers own: left out there.
-if(COFLOW_SANITIZE)
-  set(agent_malloc_counter malloc_counter_stub.cpp)
-else()
-  set(agent_malloc_counter malloc_counter.cpp)
-endif()
 coflow_add_test(NAME agent_tests
   SOURCES
     mixer_test.cpp
@@ -13,8 +7,7 @@ coflow_add_test(NAME agent_tests
     controller_test.cpp
     agent_core_test.cpp
     failsafe_test.cpp
-    ${agent_malloc_counter}
-  LIBS coflow::agent_core)
+  LIBS coflow::agent_core coflow::malloc_counter)
 
 # Agreement of the agent's decentralized model with the simulator's coupled truth
 # (only when sim/core is part of the build).

@@ -6,7 +6,7 @@
 
 #include "coflow/agent/agent_core.hpp"
 #include "coflow/agent/rotation.hpp"
-#include "malloc_counter.hpp"
+#include "coflow/testing/malloc_counter.hpp"
 #include "test_plant.hpp"
 #include "test_support.hpp"
 
@@ -75,7 +75,7 @@ INSTANTIATE_TEST_SUITE_P(
                       std::make_tuple(scenario::Airframe::kQuadX, 2, 4)));
 
 TEST(AgentCore, CycleDoesNotAllocate) {
-  if (!test::malloc_counter_available()) GTEST_SKIP() << "no allocation counter in sanitizer builds";
+  if (!coflow::testing::malloc_counter_available()) GTEST_SKIP() << "no allocation counter in sanitizer builds";
   const scenario::Scenario sc = make_scenario(scenario::Airframe::kHex, 2, 3);
   AgentCore agent(make_agent_config(sc, 1));
   AgentInput in;
@@ -86,24 +86,24 @@ TEST(AgentCore, CycleDoesNotAllocate) {
   in.peer_target_m[0] = Eigen::Vector3d(-0.7, 0.0, 1.0);
   in.peer_target_m[2] = Eigen::Vector3d(0.3, -0.6, 1.0);
   agent.step(in, 0.01);
-  test::arm_malloc_counter();
+  coflow::testing::arm_malloc_counter();
   ActuatorCommand cmd;
   for (int k = 0; k < 10; ++k) cmd = agent.step(in, 0.01);
-  const long allocations = test::disarm_malloc_counter();
+  const long allocations = coflow::testing::disarm_malloc_counter();
   EXPECT_EQ(allocations, 0);
   EXPECT_EQ(cmd.rotor_count, 6);
 }
 
 TEST(AgentCore, MallocCounterSeesAllocations) {
-  if (!test::malloc_counter_available()) GTEST_SKIP() << "no allocation counter in sanitizer builds";
+  if (!coflow::testing::malloc_counter_available()) GTEST_SKIP() << "no allocation counter in sanitizer builds";
   // The no-allocation test above is only meaningful if the counter counts.
-  test::arm_malloc_counter();
+  coflow::testing::arm_malloc_counter();
   {
     Eigen::VectorXd v(1000);
     double* data = v.data();
     asm volatile("" : : "g"(data) : "memory");  // keep the compiler from eliding it
   }
-  const long allocations = test::disarm_malloc_counter();
+  const long allocations = coflow::testing::disarm_malloc_counter();
   EXPECT_GE(allocations, 1);
 }
 

@@ -3,7 +3,7 @@ set(_planner_test_sources
   test_flow_field.cpp
   test_planner.cpp
   test_properties.cpp)
-set(_planner_test_libs coflow::planner_core)
+set(_planner_test_libs coflow::planner_core coflow::malloc_counter)
 # `coflow plan` (run_plan_command) needs the config library (yaml-cpp).
 if(TARGET coflow::planner_offline)
   list(APPEND _planner_test_sources test_plan_command.cpp)

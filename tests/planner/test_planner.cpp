@@ -2,36 +2,15 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
-#include <new>
 #include <random>
 
 #include "coflow/planner/activation.hpp"
 #include "coflow/planner/filter.hpp"
 #include "coflow/planner/offline.hpp"
 #include "coflow/planner/planner.hpp"
-
-// Counts heap allocations so that a test can check that step() makes none. Sanitizer
-// builds bring their own operator new, so the count (and its test) is left out there.
-#if defined(__SANITIZE_ADDRESS__)
-#define COFLOW_COUNT_ALLOCATIONS 0
-#else
-#define COFLOW_COUNT_ALLOCATIONS 1
-#endif
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-#if COFLOW_COUNT_ALLOCATIONS
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#endif
+#include "coflow/testing/malloc_counter.hpp"
 
 namespace coflow::planner {
 namespace {
@@ -173,14 +152,14 @@ TEST(Planner, GivenSameMissionWhenSteppedOnlineThenPathEqualsOffline) {
 }
 
 TEST(Planner, GivenAKnownObstacleWhenSteppingThenNoHeapAllocation) {
-  if (!COFLOW_COUNT_ALLOCATIONS) GTEST_SKIP() << "sanitizer build: operator new not counted";
+  if (!coflow::testing::malloc_counter_available()) GTEST_SKIP() << "no allocation counter in sanitizer builds";
   const scenario::Scenario s = single_obstacle();
   const PlannerConfig c = planner_config_from(s);
   Planner p(c);
   ASSERT_TRUE(p.add_obstacle(0, {3.0, 0.1}, 1.3));
-  const long before = g_allocations.load();
+  coflow::testing::arm_malloc_counter();
   for (int k = 0; k < 3000; ++k) p.step(c.dt_s);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(coflow::testing::disarm_malloc_counter(), 0);
   EXPECT_FALSE(p.add_obstacle(0, {3.0, 0.1}, 1.3));  // known id: not new
 }
 

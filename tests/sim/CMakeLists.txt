@@ -7,7 +7,7 @@ coflow_add_test(NAME sim_tests
     test_sensors.cpp
   LIBS coflow::sim_core)
 
-# Separate binary: it replaces the global operator new to count allocations.
+# Separate binary: it interposes malloc to count allocations.
 coflow_add_test(NAME sim_alloc_tests
   SOURCES test_no_alloc.cpp
-  LIBS coflow::sim_core)
+  LIBS coflow::sim_core coflow::malloc_counter)

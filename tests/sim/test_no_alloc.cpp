@@ -1,27 +1,9 @@
 // GIVEN a constructed simulator WHEN it steps, is commanded and polled THEN nothing is
-// allocated on the heap (counted by replacing the global operator new in this binary).
+// allocated on the heap (counted at malloc, which operator new and Eigen both reach).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+#include "coflow/testing/malloc_counter.hpp"
 #include "sim_test_util.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace coflow::sim {
 namespace {
@@ -39,7 +21,8 @@ TEST(SimNoAllocation, StepCommandAndPollAllocateNothing) {
   ObstacleDetection det;
   ArmCommand arm;
   arm.value = sim.hover(1).joint_rad;
-  const long before = g_allocations.load();
+  if (!coflow::testing::malloc_counter_available()) GTEST_SKIP() << "no allocation counter in sanitizer builds";
+  coflow::testing::arm_malloc_counter();
   for (int tick = 0; tick < 200; ++tick) {
     for (int id = 1; id <= 2; ++id)
       sim.apply_command(id, sim.hover(id).rotor_speed_rad_s * (1.0 + 0.01 * id), arm);
@@ -49,7 +32,7 @@ TEST(SimNoAllocation, StepCommandAndPollAllocateNothing) {
     while (sim.poll_obstacles(det)) {
     }
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(coflow::testing::disarm_malloc_counter(), 0);
   EXPECT_GT(sim.internal_force_norm_n(), 0.0);  // the loop did real work
 }
 

@@ -1,6 +1,6 @@
 // Counts heap allocations while armed, by interposing malloc (glibc exports
 // __libc_malloc). Used to check that a control cycle allocates nothing.
-#include "malloc_counter.hpp"
+#include "coflow/testing/malloc_counter.hpp"
 
 #include <atomic>
 #include <cstddef>
@@ -17,7 +17,7 @@ extern "C" void* malloc(std::size_t size) {  // NOLINT: deliberate interposition
   return __libc_malloc(size);
 }
 
-namespace coflow::agent::test {
+namespace coflow::testing {
 bool malloc_counter_available() { return true; }
 void arm_malloc_counter() {
   g_count = 0;
@@ -27,4 +27,4 @@ long disarm_malloc_counter() {
   g_armed = false;
   return g_count.load();
 }
-}  // namespace coflow::agent::test
+}  // namespace coflow::testing

@@ -61,8 +61,9 @@ TEST(MultiProcess, LockstepTicksArriveInOrderAndAKilledPeerIsNoticed) {
   EXPECT_EQ(agent1.wait_exit(5s), 0);
   EXPECT_EQ(clock.wait_exit(5s), 4);
   EXPECT_EQ(agent2.wait_exit(5s), 128 + SIGKILL);
+  // Removes what the killed agent left in /dev/shm (segments a live process still maps
+  // are kept); a clean-up for the next test, not a check.
   janitor.clean();
-  // Nothing the killed agent had mapped is left, unless a live process still uses it.
 }
 
 }  // namespace

@@ -154,30 +154,3 @@ TEST(System, SigintStopsTheWholeRun) {
 
 }  // namespace
 
-namespace {
-
-// GIVEN a coflow process waiting for the simulator WHEN it gets SIGTERM THEN it stops
-// within one second, cleanly, with its log flushed (its last line is in the log file).
-TEST(System, SigtermStopsAProcessWithinOneSecondWithItsLogFlushed) {
-  coflow::testing::ShmJanitor janitor;
-  const fs::path out = out_dir("sigterm");
-  coflow::testing::Child planner(
-      coflow::testing::binary("planner/node/coflow_planner"),
-      {"--scenario", scenario_file("single_obstacle"), "--out", out.string(), "--domain",
-       std::to_string(coflow::testing::test_domain_id()), "--topic-prefix",
-       coflow::testing::unique_topic_prefix()});
-  ASSERT_TRUE(planner.wait_for_line("coflow_planner up", 10s));
-  const auto sent = std::chrono::steady_clock::now();
-  planner.signal(SIGTERM);
-  const auto code = planner.wait_exit(5s);
-  const double stop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
-  ASSERT_TRUE(code) << "still running 5 s after SIGTERM";
-  EXPECT_EQ(*code, 0);
-  EXPECT_LT(stop_s, 1.0) << "the contract: stop within one second";
-  ASSERT_FALSE(planner.lines().empty());
-  EXPECT_NE(planner.lines().back().find("planner done"), std::string::npos) << planner.lines().back();
-  EXPECT_TRUE(fs::exists(out / "planner_summary.json"));
-  fs::remove_all(out);
-}
-
-}  // namespace

@@ -1,5 +1,6 @@
-// Wall-clock system tests, run alone (they measure real-time behaviour): a flight in real
-// time, the hardware pose path over NatNet, and failsafes with real faults in real
+// Wall-clock system tests, run alone (they measure real-time behaviour): the contract's
+// SIGTERM stop within 1 s, a flight in real time, the hardware pose path over NatNet,
+// and failsafes with real faults in real
 // processes: the leader killed, a peer agent frozen (SIGSTOP) and thawed, the motion-capture
 // bridge frozen. Each failsafe test measures the time from the fault to the agents'
 // failsafe (CLOCK_MONOTONIC in both the test and the agents) and checks in truth.csv what
@@ -309,8 +310,12 @@ TEST(WallFailsafe, GivenThePosesGoStaleThenTheAgentsHoldThenLand) {
   const double land2 = failsafe_ms(team.agent(2), "land", fault_ns, from2, &d2);
   ASSERT_GE(land1, 0.0) << "agent 1 never landed";
   ASSERT_GE(land2, 0.0) << "agent 2 never landed";
-  // land_after_s counts from the first stale cycle, which is the hold.
-  EXPECT_NEAR(land1 - hold1, 500.0, 10.0) << d1;
+  // land_after_s counts from the first stale cycle, which is the hold (both are stamps of
+  // the same agent's cycles): the land cycle is the first at least 500 ms later, and a
+  // starved loop can only make it later, by up to the scheduling allowance.
+  EXPECT_GE(land1 - hold1, 500.0) << d1;
+  EXPECT_LE(land1 - hold1, 500.0 + kDetectBoundMs) << d1;
+  EXPECT_GE(land2 - hold2, 500.0) << d2;
   EXPECT_LE(land2 - hold2, 500.0 + kDetectBoundMs) << d2;
   RecordProperty("pose_stale_to_hold_ms", static_cast<int>(std::max(hold1, hold2)));
   RecordProperty("pose_stale_to_land_ms", static_cast<int>(std::max(land1, land2)));
@@ -399,6 +404,34 @@ TEST(System, NatNetHardwarePathDeliversPosesInTheZUpWorld) {
   EXPECT_EQ(b.value("rejected_packets", 1), 0);
   fs::remove_all(out);
   fs::remove(scenario);
+}
+
+}  // namespace
+
+namespace {
+
+// GIVEN a coflow process waiting for the simulator WHEN it gets SIGTERM THEN it stops
+// within one second, cleanly, with its log flushed (its last line is in the log file).
+TEST(System, SigtermStopsAProcessWithinOneSecondWithItsLogFlushed) {
+  coflow::testing::ShmJanitor janitor;
+  const fs::path out = out_dir("sigterm");
+  coflow::testing::Child planner(
+      coflow::testing::binary("planner/node/coflow_planner"),
+      {"--scenario", scenario_file("single_obstacle"), "--out", out.string(), "--domain",
+       std::to_string(coflow::testing::test_domain_id()), "--topic-prefix",
+       coflow::testing::unique_topic_prefix()});
+  ASSERT_TRUE(planner.wait_for_line("coflow_planner up", 10s));
+  const auto sent = std::chrono::steady_clock::now();
+  planner.signal(SIGTERM);
+  const auto code = planner.wait_exit(5s);
+  const double stop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+  ASSERT_TRUE(code) << "still running 5 s after SIGTERM";
+  EXPECT_EQ(*code, 0);
+  EXPECT_LT(stop_s, 1.0) << "the contract: stop within one second";
+  ASSERT_FALSE(planner.lines().empty());
+  EXPECT_NE(planner.lines().back().find("planner done"), std::string::npos) << planner.lines().back();
+  EXPECT_TRUE(fs::exists(out / "planner_summary.json"));
+  fs::remove_all(out);
 }
 
 }  // namespace

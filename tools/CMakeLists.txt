@@ -3,7 +3,7 @@ if(COFLOW_WITH_DDS)
   find_package(CLI11 REQUIRED)
   add_executable(coflow coflow/main.cpp coflow/commands.cpp coflow/run_cmd.cpp
                         coflow/topic_cmd.cpp coflow/msg_text.cpp coflow/launcher.cpp)
-  target_link_libraries(coflow PRIVATE coflow::dds coflow::runtime coflow::config CLI11::CLI11
+  target_link_libraries(coflow PRIVATE coflow::dds coflow::runtime coflow::config coflow::node CLI11::CLI11
                                        coflow::warnings)
   find_package(nlohmann_json REQUIRED)
   target_link_libraries(coflow PRIVATE nlohmann_json::nlohmann_json)

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "coflow/config/scenario_loader.hpp"
+#include "coflow/node/node.hpp"
 #include "coflow/dds/endpoints.hpp"
 #include "commands.hpp"
 #include "launcher.hpp"
@@ -165,7 +166,7 @@ int run(const RunArgs& args) {
   if (!r.ok) summary["failure"] = r.failure;
   if (summary.contains("arrival_time_s") && r.wall_time_s > 0.0 && summary["arrival_time_s"].is_number())
     summary["realtime_factor"] = summary.value("sim_time_s", 0.0) / r.wall_time_s;
-  std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
+  node::write_text_file((out / "summary.json").string(), summary.dump(2) + "\n");  // atomic, like every summary
   std::cout << summary.dump(2) << "\n";
   if (!r.ok) {
     std::cerr << "coflow run: failed: " << r.failure << "\n";

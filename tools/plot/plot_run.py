@@ -69,7 +69,7 @@ def main():
     ax.legend(loc="best", fontsize=8)
     ax.set_title(f"{sc.get('name', '')}: reached={summary.get('reached')} "
                  f"arrival {summary.get('arrival_time_s', 0):.1f} s, "
-                 f"min clearance {summary.get('min_clearance_m') or float('nan'):.2f} m")
+                 f"min clearance {float('nan') if summary.get('min_clearance_m') is None else summary['min_clearance_m']:.2f} m")
 
     ax = fig.add_subplot(2, 3, 4)
     speed = [math.hypot(a, b) for a, b in zip(col("payload_vx"), col("payload_vy"))]

@@ -173,7 +173,7 @@ int run_agent_node(node::NodeContext& ctx) {
     return true;
   };
 
-  msg::AgentState last_state;
+  msg::AgentState last_state, prev_state;  // our states of the last two answered ticks
   msg::ActuatorCommand last_command;
   // One control cycle at `now_ns` (the run's clock), answering `step`.
   auto cycle = [&](std::int64_t now_ns, std::uint64_t step, std::uint64_t t_ns) {
@@ -236,6 +236,7 @@ int run_agent_node(node::NodeContext& ctx) {
     const ActuatorCommand c = core.step(in, dt_s);
     if (c.saturation_flags != 0) ++saturated_ticks;
     const std::uint8_t health = adapter::health_of(fs.mode);
+    prev_state = last_state;
     last_state = adapter::state_msg(c, in.state, static_cast<std::uint32_t>(id), step, t_ns, health);
     last_command = adapter::to_msg(c, static_cast<std::uint32_t>(id), step, t_ns, health);
     last_command.source_pose_time_ns(pose_fresh ? own_pose.sample_time_ns() : 0);
@@ -256,7 +257,11 @@ int run_agent_node(node::NodeContext& ctx) {
       }
       if (tick.finished()) break;
       if (static_cast<std::int64_t>(tick.step()) <= last_answered) {
-        // A repeated tick: the simulator or a peer lost our answer; say it again.
+        // A repeated tick: the simulator or a peer lost our answer; say it again. A peer
+        // still on this tick needs our state of the tick before, and the writer keeps only
+        // the last two samples, so repeat both in order (repeating only the newest would
+        // push out the very sample the peer is missing).
+        if (ticks > 1) state_w.write(prev_state);
         state_w.write(last_state);
         command_w.write(last_command);
         continue;

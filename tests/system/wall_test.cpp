@@ -125,7 +125,10 @@ class Team {
   // Blocks until the leader cruises (the team is flying at speed).
   // Then records the shared memory every process maps (a killed one leaves it behind).
   bool cruising() {
-    if (!planner_->wait_for_line("-> cruising", 30s)) return false;
+    if (!planner_->wait_for_line("-> cruising", 30s)) {
+      ADD_FAILURE() << "the team never got going:\n" << tails();
+      return false;
+    }
     for (Child* c : all()) janitor_.track(c->pid());
     return true;
   }
@@ -133,6 +136,19 @@ class Team {
   bool finish() {
     const auto code = sim_->wait_exit(40s);
     return code && *code == 0;
+  }
+  // The last lines of every process, to say why a run went wrong.
+  std::string tails() {
+    std::string s;
+    const char* names[] = {"sim", "planner", "agent 1", "agent 2", "bridge"};
+    std::size_t k = 0;
+    for (Child* c : all()) {
+      c->drain();
+      const auto& l = c->lines();
+      s += std::string("-- ") + names[k++] + "\n";
+      for (std::size_t i = l.size() > 8 ? l.size() - 8 : 0; i < l.size(); ++i) s += l[i] + "\n";
+    }
+    return s;
   }
   nlohmann::json summary(const std::string& file) const {
     std::ifstream in(out_ / file);
@@ -311,11 +327,15 @@ TEST(WallFailsafe, GivenThePosesGoStaleThenTheAgentsHoldThenLand) {
   ASSERT_GE(land1, 0.0) << "agent 1 never landed";
   ASSERT_GE(land2, 0.0) << "agent 2 never landed";
   // land_after_s counts from the first stale cycle, which is the hold (both are stamps of
-  // the same agent's cycles): the land cycle is the first at least 500 ms later, and a
-  // starved loop can only make it later, by up to the scheduling allowance.
-  EXPECT_GE(land1 - hold1, 500.0) << d1;
+  // the same agent's cycles): the first agent to land does so at least 500 ms after its
+  // own hold, and a starved loop can only make it later, by up to the scheduling
+  // allowance. The other lands on its own time-out or when it hears its peer land,
+  // whichever comes first, so possibly a little under 500 ms after its own later hold.
+  const bool one_first = land1 <= land2;
+  EXPECT_GE(one_first ? land1 - hold1 : land2 - hold2, 500.0) << (one_first ? d1 : d2);
+  EXPECT_GE(land1, std::min(hold1 + 500.0, land2)) << d1;
+  EXPECT_GE(land2, std::min(hold2 + 500.0, land1)) << d2;
   EXPECT_LE(land1 - hold1, 500.0 + kDetectBoundMs) << d1;
-  EXPECT_GE(land2 - hold2, 500.0) << d2;
   EXPECT_LE(land2 - hold2, 500.0 + kDetectBoundMs) << d2;
   RecordProperty("pose_stale_to_hold_ms", static_cast<int>(std::max(hold1, hold2)));
   RecordProperty("pose_stale_to_land_ms", static_cast<int>(std::max(land1, land2)));

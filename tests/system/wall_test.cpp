@@ -13,6 +13,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -100,7 +101,12 @@ class Team {
     planner_.reset();
     bridge_.reset();
     janitor_.clean();
-    fs::remove_all(out_);
+    // A failed run's recording and logs stay, for the post-mortem.
+    if (::testing::Test::HasFailure()) {
+      std::cerr << "kept the run's recording in " << out_.string() << "\n";
+    } else {
+      fs::remove_all(out_);
+    }
   }
   std::vector<Child*> all() {
     std::vector<Child*> v = {sim_.get(), planner_.get(), agents_[0].get(), agents_[1].get()};

@@ -114,12 +114,20 @@ int run_agent_node(node::NodeContext& ctx) {
   std::vector<double> pose_to_command_s;
   pose_to_command_s.reserve(1u << 16);
   nlohmann::json events = nlohmann::json::array();
+  // The reader's liveliness epoch when the newest sample of each writer was taken: a
+  // sample taken since the last loss proves its writer alive (Reader::liveliness_epoch).
+  constexpr std::uint64_t kNever = ~std::uint64_t{0};
+  std::uint64_t sp_epoch = kNever;
+  std::array<std::uint64_t, kMaxAgents> peer_epoch{};
+  peer_epoch.fill(kNever);
 
   // Drains the readers; `now_ns` stamps what arrived (sim time in lockstep).
   auto take_inputs = [&](std::int64_t now_ns) {
+    const std::uint64_t sp_e = setpoint_r.liveliness_epoch();
     if (setpoint_r.take_latest(sp_msg)) {
       have_sp = true;
       fin.setpoint_heard_ns = now_ns;
+      sp_epoch = sp_e;
     }
     msg::Mission mission;
     while (mission_r.take(mission)) {
@@ -140,6 +148,7 @@ int run_agent_node(node::NodeContext& ctx) {
       have_pose = new_pose = true;
       fin.mocap_heard_ns = now_ns;
     }
+    const std::uint64_t peers_e = peers_r.liveliness_epoch();
     while (peers_r.take(peer_msg)) {
       const auto pid = peer_msg.agent_id();
       if (pid < 1 || static_cast<int>(pid) > n) {
@@ -148,6 +157,7 @@ int run_agent_node(node::NodeContext& ctx) {
       }
       if (static_cast<int>(pid) == id) continue;
       const auto idx = static_cast<std::size_t>(pid - 1);
+      peer_epoch[idx] = peers_e;
       // Kept by step parity: at tick k a fast peer may already have answered k, but
       // tick k must use its state of k-1 (lockstep determinism).
       const auto slot = static_cast<std::size_t>(peer_msg.step() % 2);
@@ -173,6 +183,9 @@ int run_agent_node(node::NodeContext& ctx) {
     return true;
   };
 
+  std::uint32_t logged_faults = 0;
+  std::uint64_t liveliness_overrides = 0;  // cycles a fresh sample outvoted a liveliness count
+  int overridden_run = 0;
   msg::AgentState last_state, prev_state;  // our states of the last two answered ticks
   msg::ActuatorCommand last_command;
   // One control cycle at `now_ns` (the run's clock), answering `step`.
@@ -181,11 +194,18 @@ int run_agent_node(node::NodeContext& ctx) {
     fin.setpoint = adapter::from_msg(sp_msg);
     // Liveliness on the wall clock only: a lockstep process may legitimately wait for a
     // tick longer than a lease, and its inputs of tick k are waited for anyway.
-    fin.setpoint_alive = lockstep || setpoint_r.stats().alive_writers.load() > 0;
+    // A writer is alive if liveliness says so or a sample of it came since the last loss
+    // (the count can be stuck low, Reader::liveliness_epoch); a dead one is still caught
+    // by its samples' age.
+    const bool sp_count_ok = lockstep || setpoint_r.stats().alive_writers.load() > 0;
+    fin.setpoint_alive = sp_count_ok || sp_epoch == setpoint_r.liveliness_epoch();
     const bool peers_alive = lockstep || peers_r.stats().alive_writers.load() >= n;  // ours included
+    const std::uint64_t peers_epoch_now = peers_r.liveliness_epoch();
+    bool overridden = fin.setpoint_alive && !sp_count_ok;
     for (int i = 0; i < n; ++i) {
       const auto idx = static_cast<std::size_t>(i);
-      fin.peer_alive[idx] = peers_alive;
+      fin.peer_alive[idx] = peers_alive || peer_epoch[idx] == peers_epoch_now;
+      overridden = overridden || (i + 1 != id && fin.peer_alive[idx] && !peers_alive);
       if (!lockstep) fin.peer_mode[idx] = peer_mode_now[idx];
       if (lockstep) {
         // Tick k sees a peer exactly as its state of k-1 says (never a faster peer's k).
@@ -199,6 +219,12 @@ int run_agent_node(node::NodeContext& ctx) {
         fin.peer_heard_ns[idx] = peer_heard_now[idx];
       }
     }
+    // Ten cycles in a row is no callback still in flight: the count is stuck.
+    overridden_run = overridden ? overridden_run + 1 : 0;
+    if (overridden) ++liveliness_overrides;
+    if (overridden_run == 10) {
+      spdlog::warn("a liveliness count says a writer is gone while its samples keep coming: trusting the samples");
+    }
     const FailsafeOutput& fs = failsafe.step(fin, dt_s);
     if (fs.changed) {
       char names[96];
@@ -206,7 +232,14 @@ int run_agent_node(node::NodeContext& ctx) {
       spdlog::warn("FAILSAFE agent={} mode={} faults={} t_ns={} step={}", id, to_string(fs.mode), names, now_ns,
                    step);
       events.push_back({{"t_ns", now_ns}, {"step", step}, {"mode", to_string(fs.mode)}, {"faults", names}});
+    } else if (fs.faults != logged_faults) {
+      // Same mode, other causes (say, holding at start-up for a peer, then for the
+      // leader): an operator asking why the team will not go reads it here.
+      char names[96];
+      fault_names(fs.faults, names, sizeof names);
+      spdlog::info("agent {} still {}, faults now {} t_ns={} step={}", id, to_string(fs.mode), names, now_ns, step);
     }
+    logged_faults = fs.faults;
     if (!have_onboard || !fs.have_setpoint) return false;  // nothing to control from yet
     // Peers: lockstep uses each peer's state of tick k-1; wall uses the newest fresh one.
     for (int i = 1; i <= n; ++i) {
@@ -330,7 +363,12 @@ int run_agent_node(node::NodeContext& ctx) {
   j["deadline_misses"] = setpoint_r.stats().deadline_missed.load() + onboard_r.stats().deadline_missed.load();
   j["dropped_invalid"] = setpoint_r.stats().dropped_invalid.load() + onboard_r.stats().dropped_invalid.load() +
                          peers_r.stats().dropped_invalid.load() + (mocap_r ? mocap_r->stats().dropped_invalid.load() : 0);
+  j["liveliness_overrides"] = liveliness_overrides;
   j["final_mode"] = to_string(failsafe.output().mode);
+  {
+    char names[96];
+    j["final_faults"] = fault_names(failsafe.output().faults, names, sizeof names);
+  }
   j["failsafe_events"] = events;
   if (!lockstep) {
     j["loop"] = {{"pose_cycles", pose_cycles}, {"timer_cycles", timer_cycles}, {"overruns", overruns}};

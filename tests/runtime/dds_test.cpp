@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <thread>
 
@@ -15,6 +16,7 @@ namespace {
 using namespace std::chrono_literals;
 using coflow::dds::Participant;
 using coflow::dds::ParticipantOptions;
+using coflow::dds::QosTiming;
 using coflow::dds::Reader;
 using coflow::dds::Waiter;
 using coflow::dds::Writer;
@@ -204,6 +206,46 @@ TEST_F(Dds, LostLivelinessIsDetectedWithinItsBound) {
   EXPECT_EQ(reader.stats().alive_writers.load(), 0);
   EXPECT_LT(detect_ms, 800) << "lease 50 ms; noticed after " << detect_ms << " ms";
   RecordProperty("liveliness_detect_ms", static_cast<int>(detect_ms));
+}
+
+// GIVEN a command writer alive on a reader WHEN its lease lapses, it writes again, and
+// it is deleted THEN the reader's liveliness epoch moves on at the loss and at the
+// deletion, and not at the re-assertion (a sample taken since the last move proves its
+// writer alive, Reader::liveliness_epoch). A 1 s lease (200 periods), so that a loaded
+// machine cannot lapse it again between a write and the next step.
+TEST_F(Dds, LivelinessEpochMovesOnEveryLossAndOnAWriterGone) {
+  Participant p(options());
+  Waiter w;
+  QosTiming timing;
+  timing.lease_periods = 200.0;
+  auto writer = std::make_unique<Writer<decltype(coflow::dds::kCommandTopic)>>(p, coflow::dds::kCommandTopic, timing);
+  Reader<decltype(coflow::dds::kCommandTopic)> reader(p, coflow::dds::kCommandTopic, &w, timing);
+  ASSERT_TRUE(wait_until(w, 5000ms, [&] { return reader.matched() >= 1; }));
+  msg::ActuatorCommand c;
+  c.agent_id(1);
+  c.rotor_count(4);
+  msg::ActuatorCommand got;
+  std::uint64_t epoch_when_alive = 0;
+  auto assert_alive = [&] {
+    c.step(c.step() + 1);
+    writer->write(c);
+    return wait_until(w, 1000ms, [&] {
+      while (reader.take(got)) {
+      }
+      epoch_when_alive = reader.liveliness_epoch();
+      return reader.stats().alive_writers.load() == 1;
+    });
+  };
+  ASSERT_TRUE(assert_alive());
+  const std::uint64_t e0 = epoch_when_alive;
+  ASSERT_TRUE(wait_until(w, 5000ms, [&] { return reader.stats().alive_writers.load() == 0; }));  // lease lapsed
+  const std::uint64_t e1 = reader.liveliness_epoch();
+  EXPECT_GT(e1, e0);
+  ASSERT_TRUE(assert_alive());
+  EXPECT_EQ(epoch_when_alive, e1);
+  writer.reset();
+  ASSERT_TRUE(wait_until(w, 3000ms, [&] { return reader.stats().alive_writers.load() == 0; }));
+  EXPECT_GT(reader.liveliness_epoch(), e1);
 }
 
 TEST_F(Dds, MissingProfileFileIsAClearError) {

@@ -27,6 +27,7 @@ struct EndpointStats {
   std::atomic<std::uint64_t> dropped_invalid{0};   // rejected by is_valid()
   std::atomic<std::uint64_t> deadline_missed{0};   // requested/offered deadline misses
   std::atomic<std::uint64_t> liveliness_lost{0};   // alive -> not alive transitions seen
+  std::atomic<std::uint64_t> liveliness_drops{0};  // reports of fewer alive writers (lost or gone)
   std::atomic<int> alive_writers{0};               // readers: writers currently alive
   std::atomic<int> matched{0};                     // current matches
 };
@@ -168,6 +169,14 @@ class Reader {
   const EndpointStats& stats() const { return stats_; }
   int matched() const { return stats_.matched.load(); }
   const std::string& name() const { return name_; }
+  // How many times this reader was told of fewer alive writers (a lease lost, a writer
+  // gone). Read it before a take: a sample taken while it is unchanged was taken after
+  // the last such report, so its writer lives,
+  // whatever `stats().alive_writers` says. Fast DDS 2.9.1 can leave that count wrong
+  // until the next change: when a lease expires just as the writer re-asserts, its
+  // LivelinessManager reports both from two threads without a lock (the timer's and the
+  // receiver's), and the older count can be the last one stored (docs/failsafe.md).
+  std::uint64_t liveliness_epoch() const { return stats_.liveliness_drops.load(); }
 
  private:
   static eprosima::fastdds::dds::StatusMask status_mask() {
@@ -195,6 +204,7 @@ class Reader {
     void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
                                const eprosima::fastdds::dds::LivelinessChangedStatus& st) override {
       if (st.not_alive_count_change > 0) stats.liveliness_lost.fetch_add(st.not_alive_count_change);
+      if (st.not_alive_count_change > 0 || st.alive_count_change < 0) stats.liveliness_drops.fetch_add(1);
       stats.alive_writers.store(st.alive_count);
       wake();
     }

@@ -184,6 +184,8 @@ int run_agent_node(node::NodeContext& ctx) {
   };
 
   std::uint32_t logged_faults = 0;
+  constexpr std::int64_t kFaultLogInterval_ns = 100'000'000;
+  std::int64_t faults_logged_ns = -kFaultLogInterval_ns;
   std::uint64_t liveliness_overrides = 0;  // cycles a fresh sample outvoted a liveliness count
   int overridden_run = 0;
   msg::AgentState last_state, prev_state;  // our states of the last two answered ticks
@@ -232,14 +234,19 @@ int run_agent_node(node::NodeContext& ctx) {
       spdlog::warn("FAILSAFE agent={} mode={} faults={} t_ns={} step={}", id, to_string(fs.mode), names, now_ns,
                    step);
       events.push_back({{"t_ns", now_ns}, {"step", step}, {"mode", to_string(fs.mode)}, {"faults", names}});
-    } else if (fs.faults != logged_faults) {
+      logged_faults = fs.faults;
+      faults_logged_ns = now_ns;
+    } else if (fs.faults != logged_faults && now_ns - faults_logged_ns >= kFaultLogInterval_ns) {
       // Same mode, other causes (say, holding at start-up for a peer, then for the
-      // leader): an operator asking why the team will not go reads it here.
+      // leader): an operator asking why the team will not go reads it here. At most one
+      // line per interval, with the set as it is then, so a flickering input cannot
+      // flood the log.
       char names[96];
       fault_names(fs.faults, names, sizeof names);
       spdlog::info("agent {} still {}, faults now {} t_ns={} step={}", id, to_string(fs.mode), names, now_ns, step);
+      logged_faults = fs.faults;
+      faults_logged_ns = now_ns;
     }
-    logged_faults = fs.faults;
     if (!have_onboard || !fs.have_setpoint) return false;  // nothing to control from yet
     // Peers: lockstep uses each peer's state of tick k-1; wall uses the newest fresh one.
     for (int i = 1; i <= n; ++i) {

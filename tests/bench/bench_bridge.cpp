@@ -135,18 +135,8 @@ Dds& dds(Where w) {
 }
 
 void BM_DecodeOnly10Bodies(benchmark::State& state) {
-  const auto pkt = ten_body_packet({4, 1});
-  NatNetDecoder dec;
-  dec.set_version({4, 1});
-  dec.set_clock_frequency(1000000000);
-  PosePipeline pipe({UpAxis::kY, 1.0}, ten_agents());
-  MocapFrame mf;
-  PoseArray poses;
-  for (auto _ : state) {
-    dec.decode(pkt.data(), pkt.size());
-    to_mocap_frame(dec.frame(), 1000000000, 2'000'000, nullptr, mf);
-    benchmark::DoNotOptimize(pipe.process(mf, poses));
-  }
+  TenBodyFrame f({4, 1}, 1000000000);
+  for (auto _ : state) benchmark::DoNotOptimize(f.decode(2'000'000));
 }
 BENCHMARK(BM_DecodeOnly10Bodies);
 
@@ -173,23 +163,21 @@ BENCHMARK(BM_OneDdsWrite_NoReader)->MeasureProcessCPUTime();
 BENCHMARK(BM_OneDdsWrite_LocalReader)->MeasureProcessCPUTime();
 BENCHMARK(BM_OneDdsWrite_RemoteReader)->MeasureProcessCPUTime();
 
+// The bridge's loop body: the frame's work, then its poses written (bridge_node.cpp).
+std::size_t decode_and_write(TenBodyFrame& f, Dds& d, coflow::runtime::WallClock& clock) {
+  const std::int64_t now = clock.now_ns();
+  const std::size_t n = f.decode(now);
+  for (std::size_t i = 0; i < n; ++i) d.writer.write(adapter::to_msg(f.poses[i], now));
+  if (d.peer) d.peer->written += n;
+  return n;
+}
+
 void decode_and_publish(benchmark::State& state, Where w) {
   Dds& d = dds(w);
-  const auto pkt = ten_body_packet({4, 1});
-  NatNetDecoder dec;
-  dec.set_version({4, 1});
-  dec.set_clock_frequency(1000000000);
-  PosePipeline pipe({UpAxis::kY, 1.0}, ten_agents());
-  MocapFrame mf;
-  PoseArray poses;
+  TenBodyFrame f({4, 1}, 1000000000);
   coflow::runtime::WallClock clock;
   for (auto _ : state) {
-    dec.decode(pkt.data(), pkt.size());
-    const std::int64_t now = clock.now_ns();
-    to_mocap_frame(dec.frame(), 1000000000, now, nullptr, mf);
-    const std::size_t n = pipe.process(mf, poses);
-    for (std::size_t i = 0; i < n; ++i) d.writer.write(adapter::to_msg(poses[i], now));
-    if (d.peer) d.peer->written += n;
+    if (decode_and_write(f, d, clock) == 0) state.SkipWithError("decode");
     if (w == Where::kLocal) {
       state.PauseTiming();
       d.drain();
@@ -211,13 +199,7 @@ BENCHMARK(BM_DecodeAndPublish10Bodies_RemoteReader)->MeasureProcessCPUTime();
 // whole process's CPU over the run divided by the frames, the sending thread included.
 void BM_DecodeAndPublish10Bodies_RemoteReader_1kHz(benchmark::State& state) {
   Dds& d = dds(Where::kRemote);
-  const auto pkt = ten_body_packet({4, 1});
-  NatNetDecoder dec;
-  dec.set_version({4, 1});
-  dec.set_clock_frequency(1000000000);
-  PosePipeline pipe({UpAxis::kY, 1.0}, ten_agents());
-  MocapFrame mf;
-  PoseArray poses;
+  TenBodyFrame f({4, 1}, 1000000000);
   coflow::runtime::WallClock clock;
   using SteadyClock = std::chrono::steady_clock;
   auto next = SteadyClock::now();
@@ -227,12 +209,7 @@ void BM_DecodeAndPublish10Bodies_RemoteReader_1kHz(benchmark::State& state) {
     next += std::chrono::milliseconds(1);
     std::this_thread::sleep_until(next);
     const auto t0 = SteadyClock::now();
-    dec.decode(pkt.data(), pkt.size());
-    const std::int64_t now = clock.now_ns();
-    to_mocap_frame(dec.frame(), 1000000000, now, nullptr, mf);
-    const std::size_t n = pipe.process(mf, poses);
-    for (std::size_t i = 0; i < n; ++i) d.writer.write(adapter::to_msg(poses[i], now));
-    d.peer->written += n;
+    if (decode_and_write(f, d, clock) == 0) state.SkipWithError("decode");
     state.SetIterationTime(std::chrono::duration<double>(SteadyClock::now() - t0).count());
     ++frames;
   }

@@ -19,41 +19,25 @@ using namespace coflow::mocap;
 void BM_DecodeAndConvert10Bodies(benchmark::State& state) {
   const NatNetVersion v{static_cast<std::uint8_t>(state.range(0)),
                         static_cast<std::uint8_t>(state.range(1))};
-  const auto pkt = ten_body_packet(v);
-  NatNetDecoder dec;
-  dec.set_version(v);
-  dec.set_clock_frequency(3312787);
-  PosePipeline pipe({UpAxis::kY, 1.0}, ten_agents());
-  MocapFrame mf;
-  PoseArray poses;
+  TenBodyFrame f(v, 3312787);
   std::int64_t t = 0;
   for (auto _ : state) {
-    if (dec.decode(pkt.data(), pkt.size()) != ParseError::kOk) state.SkipWithError("decode");
-    to_mocap_frame(dec.frame(), dec.clock_frequency_hz(), t++, nullptr, mf);
-    benchmark::DoNotOptimize(pipe.process(mf, poses));
-    benchmark::DoNotOptimize(poses[9].position_m);
+    if (f.decode(t++) == 0) state.SkipWithError("decode");
+    benchmark::DoNotOptimize(f.poses[9].position_m);
   }
-  state.SetLabel(std::to_string(pkt.size()) + " B packet");
+  state.SetLabel(std::to_string(f.packet.size()) + " B packet");
 }
 BENCHMARK(BM_DecodeAndConvert10Bodies)->Args({3, 0})->Args({4, 1});
 
 // Per-frame wall time of decode + convert, each timed on its own (steady clock, which adds
 // ~20-50 ns), reporting the worst and the 99th percentile over the run.
 void BM_DecodeAndConvert10BodiesWorstCase(benchmark::State& state) {
-  const auto pkt = ten_body_packet({4, 1});
-  NatNetDecoder dec;
-  dec.set_version({4, 1});
-  dec.set_clock_frequency(3312787);
-  PosePipeline pipe({UpAxis::kY, 1.0}, ten_agents());
-  MocapFrame mf;
-  PoseArray poses;
+  TenBodyFrame f({4, 1}, 3312787);
   std::vector<double> ns;
   ns.reserve(1 << 20);
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    dec.decode(pkt.data(), pkt.size());
-    to_mocap_frame(dec.frame(), dec.clock_frequency_hz(), 0, nullptr, mf);
-    benchmark::DoNotOptimize(pipe.process(mf, poses));
+    benchmark::DoNotOptimize(f.decode(0));
     const auto t1 = std::chrono::steady_clock::now();
     if (ns.size() < ns.capacity())
       ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());

@@ -1,10 +1,13 @@
 #pragma once
-// The benchmarks' NatNet frame: 10 tracked rigid bodies, encoded in version `v`, and the
-// map that sends body i to agent i.
+// The benchmarks' NatNet frame: 10 tracked rigid bodies, encoded in version `v`, the map
+// that sends body i to agent i, and the bridge's per-frame work on it.
 #include <vector>
 
 #include "coflow/mocap/body_map.hpp"
+#include "coflow/mocap/mocap_frame.hpp"
+#include "coflow/mocap/natnet_decoder.hpp"
 #include "coflow/mocap/natnet_encoder.hpp"
+#include "coflow/mocap/pose_pipeline.hpp"
 
 namespace coflow::mocap {
 
@@ -37,5 +40,26 @@ inline RigidBodyMap ten_agents() {
   for (std::int32_t i = 1; i <= 10; ++i) e.push_back({i, i});
   return RigidBodyMap(e);
 }
+
+// What the bridge does with each frame, before it publishes: parse, Motive's clocks to
+// an exposure time, the Z-up world, the body map. The poses are poses[0, n).
+struct TenBodyFrame {
+  TenBodyFrame(NatNetVersion v, std::uint32_t clock_hz)
+      : packet(ten_body_packet(v)), pipe({UpAxis::kY, 1.0}, ten_agents()) {
+    dec.set_version(v);
+    dec.set_clock_frequency(clock_hz);
+  }
+  // Returns n, or 0 when the packet did not decode.
+  std::size_t decode(std::int64_t receive_ns) {
+    if (dec.decode(packet.data(), packet.size()) != ParseError::kOk) return 0;
+    to_mocap_frame(dec.frame(), dec.clock_frequency_hz(), receive_ns, nullptr, mf);
+    return pipe.process(mf, poses);
+  }
+  std::vector<std::uint8_t> packet;
+  NatNetDecoder dec;
+  PosePipeline pipe;
+  MocapFrame mf;
+  PoseArray poses;
+};
 
 }  // namespace coflow::mocap

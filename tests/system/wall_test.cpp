@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -196,27 +197,33 @@ std::size_t mark(Child& c) {
   return c.lines().size();
 }
 
+// Both agents' first change to hold after `fault_ns` (each from its line `from[i]` on):
+// within the bound, and its FAILSAFE line (in `line`) naming `fault`.
+void both_hold(Team& team, const std::string& fault, std::int64_t fault_ns, const std::array<std::size_t, 2>& from,
+               std::array<double, 2>& ms, std::array<std::string, 2>& line) {
+  for (std::size_t i = 0; i < 2; ++i) {
+    ms[i] = failsafe_ms(team.agent(static_cast<int>(i) + 1), "hold", fault_ns, from[i], &line[i]);
+    ASSERT_GE(ms[i], 0.0) << "agent " << i + 1 << " never held";
+    EXPECT_NE(line[i].find("faults=" + fault), std::string::npos) << line[i];
+    EXPECT_LE(ms[i], kDetectBoundMs) << line[i];
+  }
+}
+
 // GIVEN a team cruising WHEN the leader is killed THEN both agents hold within the bound,
 // brake to rest where they are, and stay there, short of the goal, at altitude.
 TEST(WallFailsafe, GivenTheLeaderDiesThenTheAgentsHoldPositionInBoundedTime) {
   Team team("leader", "", false);
   ASSERT_TRUE(team.cruising()) << "the team never got going";
-  const std::size_t from1 = mark(team.agent(1)), from2 = mark(team.agent(2));
+  const std::array<std::size_t, 2> from = {mark(team.agent(1)), mark(team.agent(2))};
   const std::int64_t fault_ns = monotonic_ns();
   team.planner().signal(SIGKILL);
-  std::string l1, l2;
-  const double ms1 = failsafe_ms(team.agent(1), "hold", fault_ns, from1, &l1);
-  const double ms2 = failsafe_ms(team.agent(2), "hold", fault_ns, from2, &l2);
-  ASSERT_GE(ms1, 0.0) << "agent 1 never held";
-  ASSERT_GE(ms2, 0.0) << "agent 2 never held";
-  EXPECT_NE(l1.find("faults=setpoint"), std::string::npos) << l1;
-  EXPECT_NE(l2.find("faults=setpoint"), std::string::npos) << l2;
+  std::array<double, 2> ms{};
+  std::array<std::string, 2> line;
+  ASSERT_NO_FATAL_FAILURE(both_hold(team, "setpoint", fault_ns, from, ms, line));
   // No lower bound: the time-out runs from the last setpoint received, which a planner
   // already late before the kill makes older. The exact timing (the first cycle past
   // 50 ms) is pinned in sim time by tests/agent/failsafe_test.cpp.
-  EXPECT_LE(ms1, kDetectBoundMs) << l1;
-  EXPECT_LE(ms2, kDetectBoundMs) << l2;
-  RecordProperty("leader_lost_to_hold_ms", static_cast<int>(std::max(ms1, ms2)));
+  RecordProperty("leader_lost_to_hold_ms", static_cast<int>(std::max(ms[0], ms[1])));
   ASSERT_TRUE(team.finish());
   const Truth t = read_truth(team.out() / "truth.csv");
   ASSERT_GT(t.rows.size(), 200u);
@@ -316,17 +323,14 @@ TEST(WallFailsafe, GivenThePosesGoStaleThenTheAgentsHoldThenLand) {
                              "\n  up_axis: y\n  bodies:\n    - {rigid_body: 1, agent: 1}\n    - {rigid_body: 2, agent: 2}\n";
   Team team("mocap", natnet, true);
   ASSERT_TRUE(team.cruising()) << "the team never got going";
-  const std::size_t from1 = mark(team.agent(1)), from2 = mark(team.agent(2));
+  const std::array<std::size_t, 2> from = {mark(team.agent(1)), mark(team.agent(2))};
+  const std::size_t from1 = from[0], from2 = from[1];
   const std::int64_t fault_ns = monotonic_ns();
   team.bridge().signal(SIGSTOP);
-  std::string h1, h2;
-  const double hold1 = failsafe_ms(team.agent(1), "hold", fault_ns, from1, &h1);
-  const double hold2 = failsafe_ms(team.agent(2), "hold", fault_ns, from2, &h2);
-  ASSERT_GE(hold1, 0.0) << "agent 1 never held";
-  ASSERT_GE(hold2, 0.0) << "agent 2 never held";
-  EXPECT_NE(h1.find("faults=mocap"), std::string::npos) << h1;
-  EXPECT_LE(hold1, kDetectBoundMs) << h1;
-  EXPECT_LE(hold2, kDetectBoundMs) << h2;
+  std::array<double, 2> hold{};
+  std::array<std::string, 2> hold_line;
+  ASSERT_NO_FATAL_FAILURE(both_hold(team, "mocap", fault_ns, from, hold, hold_line));
+  const double hold1 = hold[0], hold2 = hold[1];
   std::string d1, d2;
   const double land1 = failsafe_ms(team.agent(1), "land", fault_ns, from1, &d1);
   const double land2 = failsafe_ms(team.agent(2), "land", fault_ns, from2, &d2);

@@ -114,20 +114,12 @@ int run_agent_node(node::NodeContext& ctx) {
   std::vector<double> pose_to_command_s;
   pose_to_command_s.reserve(1u << 16);
   nlohmann::json events = nlohmann::json::array();
-  // The reader's liveliness epoch when the newest sample of each writer was taken: a
-  // sample taken since the last loss proves its writer alive (Reader::liveliness_epoch).
-  constexpr std::uint64_t kNever = ~std::uint64_t{0};
-  std::uint64_t sp_epoch = kNever;
-  std::array<std::uint64_t, kMaxAgents> peer_epoch{};
-  peer_epoch.fill(kNever);
 
   // Drains the readers; `now_ns` stamps what arrived (sim time in lockstep).
   auto take_inputs = [&](std::int64_t now_ns) {
-    const std::uint64_t sp_e = setpoint_r.liveliness_epoch();
     if (setpoint_r.take_latest(sp_msg)) {
       have_sp = true;
       fin.setpoint_heard_ns = now_ns;
-      sp_epoch = sp_e;
     }
     msg::Mission mission;
     while (mission_r.take(mission)) {
@@ -148,7 +140,6 @@ int run_agent_node(node::NodeContext& ctx) {
       have_pose = new_pose = true;
       fin.mocap_heard_ns = now_ns;
     }
-    const std::uint64_t peers_e = peers_r.liveliness_epoch();
     while (peers_r.take(peer_msg)) {
       const auto pid = peer_msg.agent_id();
       if (pid < 1 || static_cast<int>(pid) > n) {
@@ -157,7 +148,6 @@ int run_agent_node(node::NodeContext& ctx) {
       }
       if (static_cast<int>(pid) == id) continue;
       const auto idx = static_cast<std::size_t>(pid - 1);
-      peer_epoch[idx] = peers_e;
       // Kept by step parity: at tick k a fast peer may already have answered k, but
       // tick k must use its state of k-1 (lockstep determinism).
       const auto slot = static_cast<std::size_t>(peer_msg.step() % 2);
@@ -196,18 +186,14 @@ int run_agent_node(node::NodeContext& ctx) {
     fin.setpoint = adapter::from_msg(sp_msg);
     // Liveliness on the wall clock only: a lockstep process may legitimately wait for a
     // tick longer than a lease, and its inputs of tick k are waited for anyway.
-    // A writer is alive if liveliness says so or a sample of it came since the last loss
-    // (the count can be stuck low, Reader::liveliness_epoch); a dead one is still caught
-    // by its samples' age.
-    const bool sp_count_ok = lockstep || setpoint_r.stats().alive_writers.load() > 0;
-    fin.setpoint_alive = sp_count_ok || sp_epoch == setpoint_r.liveliness_epoch();
-    const bool peers_alive = lockstep || peers_r.stats().alive_writers.load() >= n;  // ours included
-    const std::uint64_t peers_epoch_now = peers_r.liveliness_epoch();
-    bool overridden = fin.setpoint_alive && !sp_count_ok;
+    // Reader::alive_writers: liveliness, or samples since its last report of a loss; a
+    // writer gone is also caught by its samples' age.
+    fin.setpoint_alive = lockstep || setpoint_r.alive_writers() > 0;
+    const bool peers_alive = lockstep || peers_r.alive_writers() >= n;  // ours included
+    const bool overridden = !lockstep && (setpoint_r.liveliness_outvoted() || peers_r.liveliness_outvoted());
     for (int i = 0; i < n; ++i) {
       const auto idx = static_cast<std::size_t>(i);
-      fin.peer_alive[idx] = peers_alive || peer_epoch[idx] == peers_epoch_now;
-      overridden = overridden || (i + 1 != id && fin.peer_alive[idx] && !peers_alive);
+      fin.peer_alive[idx] = peers_alive;
       if (!lockstep) fin.peer_mode[idx] = peer_mode_now[idx];
       if (lockstep) {
         // Tick k sees a peer exactly as its state of k-1 says (never a faster peer's k).

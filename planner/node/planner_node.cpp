@@ -88,19 +88,14 @@ int run_planner_node(node::NodeContext& ctx) {
   agent_heard_ns.fill(-1);
   std::uint64_t unknown_agent_ids = 0, holds = 0, payload_poses = 0;
   double payload_lag_max_m = 0.0;
-  // The reader's liveliness epoch at each agent's newest state (Reader::liveliness_epoch).
-  std::array<std::uint64_t, 64> agent_epoch{};
-  agent_epoch.fill(~std::uint64_t{0});
   auto take_agents = [&](std::int64_t now_ns) {
     msg::AgentState a;
-    const std::uint64_t epoch = agents_r.liveliness_epoch();
     while (agents_r.take(a)) {
       if (a.agent_id() < 1 || static_cast<int>(a.agent_id()) > n) {
         ++unknown_agent_ids;
         continue;
       }
       const auto idx = static_cast<std::size_t>(a.agent_id() - 1);
-      agent_epoch[idx] = epoch;
       if (static_cast<std::int64_t>(a.step()) >= agent_step[idx] || !ctx.lockstep()) {
         agent_step[idx] = static_cast<std::int64_t>(a.step());
         agent_health[idx] = a.health();
@@ -112,14 +107,10 @@ int run_planner_node(node::NodeContext& ctx) {
   // told by its state writer's liveliness (the topic's lease, qos.cpp), not by a time-out
   // of our own; its peers also report it, and hold. Lockstep waits for the states anyway.
   auto team_flying = [&] {
-    // A state taken since the last loss of liveliness also proves its writer alive (the
-    // count can be stuck low, Reader::liveliness_epoch).
-    const bool count_ok = ctx.lockstep() || agents_r.stats().alive_writers.load() >= n;
-    const std::uint64_t epoch_now = agents_r.liveliness_epoch();
+    if (!ctx.lockstep() && agents_r.alive_writers() < n) return false;  // Reader::alive_writers
     for (int i = 0; i < n; ++i) {
       const auto idx = static_cast<std::size_t>(i);
       if (agent_heard_ns[idx] < 0 || agent_health[idx] != msg::HEALTH_OK) return false;
-      if (!count_ok && agent_epoch[idx] != epoch_now) return false;
     }
     return true;
   };

@@ -208,12 +208,11 @@ TEST_F(Dds, LostLivelinessIsDetectedWithinItsBound) {
   RecordProperty("liveliness_detect_ms", static_cast<int>(detect_ms));
 }
 
-// GIVEN a command writer alive on a reader WHEN its lease lapses, it writes again, and
-// it is deleted THEN the reader's liveliness epoch moves on at the loss and at the
-// deletion, and not at the re-assertion (a sample taken since the last move proves its
-// writer alive, Reader::liveliness_epoch). A 1 s lease (200 periods), so that a loaded
-// machine cannot lapse it again between a write and the next step.
-TEST_F(Dds, LivelinessEpochMovesOnEveryLossAndOnAWriterGone) {
+// GIVEN a command writer heard by a reader WHEN its lease lapses, it writes again, and it
+// is deleted THEN Reader::alive_writers follows: a sample taken before a loss does not
+// keep a writer alive (only one taken after it outvotes Fast DDS's count). A 1 s lease
+// (200 periods), so that a loaded machine cannot lapse it between a write and a check.
+TEST_F(Dds, AliveWritersCountsNoWriterHeardOnlyBeforeItsLoss) {
   Participant p(options());
   Waiter w;
   QosTiming timing;
@@ -225,27 +224,21 @@ TEST_F(Dds, LivelinessEpochMovesOnEveryLossAndOnAWriterGone) {
   c.agent_id(1);
   c.rotor_count(4);
   msg::ActuatorCommand got;
-  std::uint64_t epoch_when_alive = 0;
-  auto assert_alive = [&] {
+  auto write_and_take = [&] {
     c.step(c.step() + 1);
     writer->write(c);
-    return wait_until(w, 1000ms, [&] {
-      while (reader.take(got)) {
-      }
-      epoch_when_alive = reader.liveliness_epoch();
-      return reader.stats().alive_writers.load() == 1;
-    });
+    return wait_until(w, 1000ms, [&] { return reader.take(got) && reader.stats().alive_writers.load() == 1; });
   };
-  ASSERT_TRUE(assert_alive());
-  const std::uint64_t e0 = epoch_when_alive;
+  ASSERT_TRUE(write_and_take());
+  EXPECT_EQ(reader.alive_writers(), 1);
   ASSERT_TRUE(wait_until(w, 5000ms, [&] { return reader.stats().alive_writers.load() == 0; }));  // lease lapsed
-  const std::uint64_t e1 = reader.liveliness_epoch();
-  EXPECT_GT(e1, e0);
-  ASSERT_TRUE(assert_alive());
-  EXPECT_EQ(epoch_when_alive, e1);
+  EXPECT_EQ(reader.alive_writers(), 0) << "a sample from before the loss kept its writer alive";
+  ASSERT_TRUE(write_and_take());
+  EXPECT_EQ(reader.alive_writers(), 1);
+  EXPECT_FALSE(reader.liveliness_outvoted());
   writer.reset();
   ASSERT_TRUE(wait_until(w, 3000ms, [&] { return reader.stats().alive_writers.load() == 0; }));
-  EXPECT_GT(reader.liveliness_epoch(), e1);
+  EXPECT_EQ(reader.alive_writers(), 0) << "a deleted writer still counted";
 }
 
 TEST_F(Dds, MissingProfileFileIsAClearError) {

@@ -8,7 +8,6 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
-#include <map>
 #include <sstream>
 
 #include "coflow/dds/endpoints.hpp"
@@ -67,7 +66,6 @@ int run_clock(cdds::Participant& p, cdds::Waiter& w, const std::vector<std::uint
   tick.dt_s(0.005);
   using Clock = std::chrono::steady_clock;
   Clock::time_point lost_since{};
-  std::map<std::uint32_t, std::uint64_t> heard_at_epoch;  // liveliness epoch at each agent's last command
   for (std::uint64_t k = 0; !stop.stop_requested(); ++k) {
     barrier.begin(k);
     tick.step(k);
@@ -77,24 +75,13 @@ int run_clock(cdds::Participant& p, cdds::Waiter& w, const std::vector<std::uint
     auto resend_at = std::chrono::steady_clock::now() + 100ms;
     while (!barrier.complete()) {
       const auto seen = w.generation();
-      const std::uint64_t epoch = commands.liveliness_epoch();
-      while (commands.take(cmd)) {
-        barrier.arrive(cmd.agent_id(), cmd.step());
-        heard_at_epoch[cmd.agent_id()] = epoch;
-      }
+      while (commands.take(cmd)) barrier.arrive(cmd.agent_id(), cmd.step());
       if (barrier.complete()) break;
       // A peer whose liveliness is gone will not answer: report it once the loss has
       // lasted three 50 ms leases (a live process starved on a loaded machine comes back
-      // within that; a killed one does not). A missing peer heard since the last loss is
-      // alive whatever the count says (Reader::liveliness_epoch).
-      auto missing_unheard = [&] {
-        for (auto id : barrier.missing()) {
-          const auto it = heard_at_epoch.find(id);
-          if (it == heard_at_epoch.end() || it->second != commands.liveliness_epoch()) return true;
-        }
-        return false;
-      };
-      if (commands.stats().alive_writers.load() < n && commands.stats().liveliness_lost > 0 && missing_unheard()) {
+      // within that; a killed one does not). Reader::alive_writers counts a writer heard
+      // since the last loss, whatever Fast DDS's count says.
+      if (commands.alive_writers() < n && commands.stats().liveliness_lost > 0) {
         if (lost_since == Clock::time_point{}) lost_since = Clock::now();
         if (Clock::now() - lost_since >= 150ms) return peer_lost("liveliness", k);
       } else {

@@ -9,6 +9,8 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -146,6 +148,8 @@ class Reader {
   // Invalid ones are dropped and counted on the way, and never reach `out`.
   bool take(T& out, eprosima::fastdds::dds::SampleInfo* info_out = nullptr) {
     eprosima::fastdds::dds::SampleInfo info;
+    // Read before the take: a report racing it makes the sample count as older.
+    const std::uint64_t epoch = stats_.liveliness_drops.load();
     while (reader_->take_next_sample(&scratch_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;  // disposal or unregistration notice
       if (const char* why = invalid_reason(scratch_)) {
@@ -153,6 +157,7 @@ class Reader {
         report_drop(name_, why);
         continue;
       }
+      heard(info.publication_handle, epoch);
       stats_.samples.fetch_add(1, std::memory_order_relaxed);
       out = scratch_;
       if (info_out != nullptr) *info_out = info;
@@ -169,14 +174,21 @@ class Reader {
   const EndpointStats& stats() const { return stats_; }
   int matched() const { return stats_.matched.load(); }
   const std::string& name() const { return name_; }
-  // How many times this reader was told of fewer alive writers (a lease lost, a writer
-  // gone). Read it before a take: a sample taken while it is unchanged was taken after
-  // the last such report, so its writer lives,
-  // whatever `stats().alive_writers` says. Fast DDS 2.9.1 can leave that count wrong
-  // until the next change: when a lease expires just as the writer re-asserts, its
-  // LivelinessManager reports both from two threads without a lock (the timer's and the
-  // receiver's), and the older count can be the last one stored (docs/failsafe.md).
-  std::uint64_t liveliness_epoch() const { return stats_.liveliness_drops.load(); }
+  // Writers alive: those liveliness counts, or, when more, those a valid sample was taken
+  // from since the last report of fewer alive writers (a lease lost, a writer gone). Fast
+  // DDS 2.9.1 can leave its count short until the next change - when a lease expires just
+  // as the writer re-asserts it, its LivelinessManager reports both from two threads
+  // without a lock, and the older count can be the last one stored - while the samples
+  // keep coming (docs/failsafe.md). A writer that is really gone sends nothing after the
+  // report, so it is not counted; the age of its last sample is the caller's to judge.
+  int alive_writers() const {
+    const std::uint64_t now = stats_.liveliness_drops.load();
+    int heard_since = 0;
+    for (std::size_t i = 0; i < heard_n_; ++i) heard_since += heard_[i].epoch == now ? 1 : 0;
+    return std::max(stats_.alive_writers.load(), heard_since);
+  }
+  // The liveliness count is short of the writers heard since the last report.
+  bool liveliness_outvoted() const { return alive_writers() > stats_.alive_writers.load(); }
 
  private:
   static eprosima::fastdds::dds::StatusMask status_mask() {
@@ -211,6 +223,30 @@ class Reader {
     EndpointStats& stats;
     Waiter* waiter;
   };
+
+  // Each writer a sample was taken from, with the report count (epoch) then; a fixed
+  // table, so that a take never allocates (past its size the oldest entry is reused).
+  struct Heard {
+    eprosima::fastdds::dds::InstanceHandle_t writer;
+    std::uint64_t epoch;
+  };
+  void heard(const eprosima::fastdds::dds::InstanceHandle_t& writer, std::uint64_t epoch) {
+    std::size_t oldest = 0;
+    for (std::size_t i = 0; i < heard_n_; ++i) {
+      if (heard_[i].writer == writer) {
+        heard_[i].epoch = epoch;
+        return;
+      }
+      if (heard_[i].epoch < heard_[oldest].epoch) oldest = i;
+    }
+    if (heard_n_ < heard_.size()) {
+      heard_[heard_n_++] = {writer, epoch};
+    } else {
+      heard_[oldest] = {writer, epoch};
+    }
+  }
+  std::array<Heard, 32> heard_{};
+  std::size_t heard_n_{0};
 
   T scratch_;  // what take_next_sample fills; copied out only when valid
   std::string name_;

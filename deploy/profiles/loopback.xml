@@ -22,8 +22,14 @@
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
-        <!-- planner + N agents + sim + bridge + tools on one host: room for 32 participants -->
-        <maxInitialPeersRange>32</maxInitialPeersRange>
+        <!-- planner + N agents + sim + bridges + tools on one host: room for 64 participants -->
+        <maxInitialPeersRange>64</maxInitialPeersRange>
+        <!-- A tick is a burst (N onboard states to N agents, N states to N peers): the
+             kernel's default 208 KiB receive buffer overflowed for a team of 11 (1090 datagrams
+             dropped in 20 s, each repaired only by the next heartbeat). Capped by
+             net.core.rmem_max / wmem_max. -->
+        <receiveBufferSize>4194304</receiveBufferSize>
+        <sendBufferSize>4194304</sendBufferSize>
       </transport_descriptor>
     </transport_descriptors>
 

@@ -20,6 +20,11 @@ std::string_view to_string(QosClass q) {
 
 namespace {
 
+// Keys per topic: agent ids 1..16 (scenario::kMaxTeamSize), the payload's body 0, and the
+// obstacles a planner can know (planner::kMaxObstacles = 128), with room to spare. Only a
+// limit: Fast DDS allocates samples as they come, not up to it.
+constexpr int kMaxInstances = 256;
+
 eprosima::fastrtps::Duration_t seconds(double s) {
   const double whole = std::floor(s);
   return eprosima::fastrtps::Duration_t(static_cast<int32_t>(whole),
@@ -77,6 +82,12 @@ void common(Qos& q, const TopicInfo& t, double deadline_periods, const QosTiming
       break;
   }
   if (timing.history_depth > 0) q.history().depth = timing.history_depth;
+  // Room for every key a team can have: Fast DDS's default is 10 instances, so the 11th
+  // agent's onboard state, command and state were refused by the writer and the reader
+  // (a team of 11 stalled at tick 0), and an 11th obstacle would have been refused too.
+  q.resource_limits().max_instances = kMaxInstances;
+  q.resource_limits().max_samples_per_instance = q.history().depth;
+  q.resource_limits().max_samples = kMaxInstances * q.history().depth;
   if (t.period_s > 0.0 &&
       (t.qos == QosClass::kSensor || t.qos == QosClass::kCommand || t.qos == QosClass::kPeerState)) {
     q.deadline().period = seconds(deadline_periods * t.period_s);

@@ -17,7 +17,11 @@ using SteadyClock = std::chrono::steady_clock;
 using ClockReader = dds::Reader<decltype(dds::kClockTopic)>;
 
 // Well within the shortest manual-liveliness lease (10 periods of the 5 ms agent topics).
-constexpr auto kKeepAlivePeriod = 10ms;
+// An answer's writes assert liveliness already: keep_alive() only after this long without
+// one (each assertion is a heartbeat to every matched reader: asserting every 10 ms from
+// every waiting agent of a team of 11 made 24 000 datagrams a second and slowed the run
+// twentyfold).
+constexpr auto kKeepAlivePeriod = 15ms;
 // A lockstep tick that waits this long is said in the log (with what it waits for).
 constexpr auto kSlowTick = 250ms;
 
@@ -37,7 +41,7 @@ class LockstepDriver {
           spdlog::error("the simulator's clock writer is gone: ending");
           break;
         }
-        steps_.keep_alive();
+        keep_alive();
         w.wait_for(seen, kKeepAlivePeriod);
         if (last_answered_ >= 0 && !said_slow_ && SteadyClock::now() - answered_at_ >= kSlowTick) {
           said_slow_ = true;
@@ -73,7 +77,7 @@ class LockstepDriver {
       const auto seen = w.generation();
       steps_.take_inputs(t.now_ns);
       if (steps_.inputs_complete(t)) break;
-      steps_.keep_alive();
+      keep_alive();
       if (!said_slow && SteadyClock::now() >= slow_at) {
         said_slow = true;  // once a tick: a diagnosis, not a flood
         spdlog::info("tick {}: still waiting after {} ms for {}", t.step,
@@ -89,10 +93,16 @@ class LockstepDriver {
     }
     if (ctx_.stop_requested()) return;
     if (steps_.answer(t)) {
-      answered_at_ = SteadyClock::now();
+      answered_at_ = alive_at_ = SteadyClock::now();
       last_answered_ = static_cast<std::int64_t>(t.step);
       ++stats_.answered;
     }
+  }
+  void keep_alive() {
+    const auto now = SteadyClock::now();
+    if (now - alive_at_ < kKeepAlivePeriod) return;
+    steps_.keep_alive();
+    alive_at_ = now;
   }
   // The simulator was matched and is no more (killed, or its participant's lease ran out).
   bool clock_gone() {
@@ -106,6 +116,7 @@ class LockstepDriver {
   msg::Clock tick_;
   std::int64_t last_answered_{-1};
   SteadyClock::time_point answered_at_{};
+  SteadyClock::time_point alive_at_{};  // the last liveliness assertion (an answer's writes, or keep_alive)
   bool said_slow_{false};
   bool matched_once_{false};
   FollowStats stats_;

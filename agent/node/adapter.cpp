@@ -36,6 +36,8 @@ ControlState from_msg(const msg::OnboardState& m, int arm_dof) {
 
 Eigen::Vector3d target_of(const msg::AgentState& m) { return to_eigen(m.target_m()); }
 
+Eigen::Vector3d target_of(const msg::TeamAnswer& a) { return to_eigen(a.formation_target_m()); }
+
 Eigen::Vector3d position_of(const msg::MocapPose& m) { return to_eigen(m.position_m()); }
 
 FlightMode mode_of(std::uint8_t health) {
@@ -68,6 +70,7 @@ msg::ActuatorCommand to_msg(const ActuatorCommand& c, std::uint32_t id, std::uin
   m.agent_id(id);
   m.step(step);
   m.sample_time_ns(t_ns);
+  m.formation_target_m(to_msg(c.formation_target_m));
   m.rotor_count(static_cast<std::uint8_t>(c.rotor_count));
   for (int k = 0; k < c.rotor_count && k < msg::MAX_ROTORS; ++k) {
     m.rotor_speed_rad_s()[static_cast<std::size_t>(k)] = c.rotor_speed_rad_s[static_cast<std::size_t>(k)];

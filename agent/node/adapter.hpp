@@ -10,6 +10,8 @@ namespace coflow::agent::adapter {
 CentroidSetpoint from_msg(const msg::CentroidSetpoint& m);
 ControlState from_msg(const msg::OnboardState& m, int arm_dof);
 Eigen::Vector3d target_of(const msg::AgentState& m);
+// A peer's answer as the lockstep clock carries it (the same target as its agent state).
+Eigen::Vector3d target_of(const msg::TeamAnswer& a);
 Eigen::Vector3d position_of(const msg::MocapPose& m);
 // A peer's reported health as the failsafe's mode, and ours for the wire.
 FlightMode mode_of(std::uint8_t health);

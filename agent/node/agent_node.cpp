@@ -15,7 +15,7 @@ constexpr std::int64_t kFaultLogInterval_ns = 100'000'000;
 
 InputPolicy policy_for(const node::NodeContext& ctx) {
   const bool lockstep = ctx.lockstep();
-  return InputPolicy{lockstep, !lockstep, !lockstep};
+  return InputPolicy{lockstep, !lockstep, !lockstep, lockstep, lockstep};
 }
 
 FailsafeParams failsafe_params(const node::NodeContext& ctx, const InputPolicy& policy) {
@@ -35,14 +35,22 @@ AgentNode::AgentNode(node::NodeContext& ctx)
       core_(load_agent_config(ctx.config_root(), ctx.scenario(), id_ - 1)),
       arm_dof_(ctx.scenario().manipulator.arm_dof),
       setpoint_r_(ctx.participant(), dds::kSetpointTopic, &ctx.waiter()),
-      onboard_r_(ctx.participant(), dds::kOnboardTopic, &ctx.waiter()),
-      // Depth 4 per peer: a fast peer's answer to tick k must not push out its k-1.
-      peers_r_(ctx.participant(), dds::kAgentStateTopic, &ctx.waiter(), dds::QosTiming{2.0, 3.0, 10.0, 4}),
       mission_r_(ctx.participant(), dds::kMissionTopic, &ctx.waiter()),
       state_w_(ctx.participant(), dds::kAgentStateTopic),
       command_w_(ctx.participant(), dds::kCommandTopic),
       peers_(n_),
       faults_logged_ns_(-kFaultLogInterval_ns) {
+  // No reader where the tick's sample carries it: no deliveries wake this process. (A
+  // reader of the onboard or peer topic receives every agent's samples, N per tick.)
+  if (!policy_.onboard_from_clock) {
+    onboard_r_ = std::make_unique<dds::Reader<decltype(dds::kOnboardTopic)>>(ctx.participant(), dds::kOnboardTopic,
+                                                                             &ctx.waiter());
+  }
+  if (!policy_.peers_from_clock) {
+    // Depth 4 per peer: a fast peer's answer to tick k must not push out its k-1.
+    peers_r_ = std::make_unique<dds::Reader<decltype(dds::kAgentStateTopic)>>(
+        ctx.participant(), dds::kAgentStateTopic, &ctx.waiter(), dds::QosTiming{2.0, 3.0, 10.0, 4});
+  }
   // No pose reader when there is no stream to watch: no deliveries wake this process.
   if (policy_.watch_mocap) {
     mocap_r_ = std::make_unique<dds::Reader<decltype(dds::kMocapPoseTopic)>>(ctx.participant(), dds::kMocapPoseTopic,
@@ -58,6 +66,23 @@ int AgentNode::run() {
   return 0;
 }
 
+void AgentNode::take_tick(const msg::Clock& tick) {
+  const auto now_ns = static_cast<std::int64_t>(tick.sample_time_ns());
+  const auto own = static_cast<std::size_t>(id_ - 1);
+  if (policy_.onboard_from_clock && tick.onboard_included() && own < tick.team_count()) {
+    onboard_msg_ = tick.onboard()[own];
+    have_onboard_ = true;
+  }
+  for (std::size_t i = 0; policy_.peers_from_clock && i < tick.team_count(); ++i) {
+    const msg::TeamAnswer& a = tick.team()[i];
+    if (i == own || !a.answered()) continue;
+    const PeerSample s{adapter::target_of(a), adapter::mode_of(a.health())};
+    if (peers_.put(static_cast<int>(i), a.step(), s, now_ns) == runtime::PeerBuffer<PeerSample, kMaxAgents>::Put::kOutOfRange) {
+      ++dropped_other_ids_;
+    }
+  }
+}
+
 void AgentNode::take_inputs(std::int64_t now_ns) {
   if (setpoint_r_.take_latest(sp_msg_)) {
     have_sp_ = true;
@@ -70,7 +95,7 @@ void AgentNode::take_inputs(std::int64_t now_ns) {
                  static_cast<int>(mission.command()));
   }
   msg::OnboardState o;
-  while (onboard_r_.take(o)) {
+  while (onboard_r_ && onboard_r_->take(o)) {
     if (o.agent_id() != static_cast<std::uint32_t>(id_)) continue;
     onboard_msg_ = o;
     have_onboard_ = true;
@@ -87,7 +112,7 @@ void AgentNode::take_inputs(std::int64_t now_ns) {
 
 void AgentNode::take_peers(std::int64_t now_ns) {
   msg::AgentState m;
-  while (peers_r_.take(m)) {
+  while (peers_r_ && peers_r_->take(m)) {
     const auto pid = m.agent_id();
     if (pid == static_cast<std::uint32_t>(id_)) continue;
     const PeerSample s{adapter::target_of(m), adapter::mode_of(m.health())};
@@ -132,8 +157,8 @@ void AgentNode::read_failsafe_inputs(const node::Tick& t) {
   // writer gone is also caught by its samples' age.
   const bool trust = policy_.trust_liveliness;
   fin_.setpoint_alive = !trust || setpoint_r_.alive_writers() > 0;
-  const bool peers_alive = !trust || peers_r_.alive_writers() >= n_;  // ours included
-  const bool overridden = trust && (setpoint_r_.liveliness_outvoted() || peers_r_.liveliness_outvoted());
+  const bool peers_alive = !trust || (peers_r_ && peers_r_->alive_writers() >= n_);  // ours included
+  const bool overridden = trust && (setpoint_r_.liveliness_outvoted() || (peers_r_ && peers_r_->liveliness_outvoted()));
   for (int i = 0; i < n_; ++i) {
     const auto idx = static_cast<std::size_t>(i);
     fin_.peer_alive[idx] = peers_alive;
@@ -233,9 +258,11 @@ nlohmann::json AgentNode::summary(const node::FollowStats& follow) const {
   follow.to_json(j);
   j["saturated_ticks"] = saturated_ticks_;
   j["dropped_unknown_peer_ids"] = dropped_other_ids_;
-  j["deadline_misses"] = setpoint_r_.stats().deadline_missed.load() + onboard_r_.stats().deadline_missed.load();
-  j["dropped_invalid"] = setpoint_r_.stats().dropped_invalid.load() + onboard_r_.stats().dropped_invalid.load() +
-                         peers_r_.stats().dropped_invalid.load() + mission_r_.stats().dropped_invalid.load() +
+  j["deadline_misses"] = setpoint_r_.stats().deadline_missed.load() +
+                         (onboard_r_ ? onboard_r_->stats().deadline_missed.load() : 0);
+  j["dropped_invalid"] = setpoint_r_.stats().dropped_invalid.load() +
+                         (onboard_r_ ? onboard_r_->stats().dropped_invalid.load() : 0) +
+                         (peers_r_ ? peers_r_->stats().dropped_invalid.load() : 0) + mission_r_.stats().dropped_invalid.load() +
                          (mocap_r_ ? mocap_r_->stats().dropped_invalid.load() : 0);
   j["liveliness_overrides"] = liveliness_overrides_;
   j["final_mode"] = to_string(failsafe_.output().mode);

@@ -35,6 +35,10 @@ struct InputPolicy {
   bool trust_liveliness;     // DDS liveliness says whether a writer is alive (wall; a lockstep
                              // process may wait longer than a lease, and waits for its inputs anyway)
   bool watch_mocap;          // a pose stream to read and watch (wall; lockstep flies the onboard state)
+  // Lockstep: the peers' answers to k-1 and (when the simulator is the onboard source) the
+  // own onboard state come in the tick's sample: one sample a tick, not one per agent.
+  bool peers_from_clock;
+  bool onboard_from_clock;
 };
 
 class AgentNode final : public node::TickSteps {
@@ -42,6 +46,7 @@ class AgentNode final : public node::TickSteps {
   explicit AgentNode(node::NodeContext& ctx);
   int run();
 
+  void take_tick(const msg::Clock& tick) override;
   void take_inputs(std::int64_t now_ns) override;
   bool inputs_complete(const node::Tick& t) const override;
   std::string missing_inputs(const node::Tick& t) const override;
@@ -68,9 +73,9 @@ class AgentNode final : public node::TickSteps {
   const int arm_dof_;
 
   dds::Reader<decltype(dds::kSetpointTopic)> setpoint_r_;
-  dds::Reader<decltype(dds::kOnboardTopic)> onboard_r_;
+  std::unique_ptr<dds::Reader<decltype(dds::kOnboardTopic)>> onboard_r_;  // none when onboard_from_clock
   std::unique_ptr<dds::Reader<decltype(dds::kMocapPoseTopic)>> mocap_r_;
-  dds::Reader<decltype(dds::kAgentStateTopic)> peers_r_;
+  std::unique_ptr<dds::Reader<decltype(dds::kAgentStateTopic)>> peers_r_;  // none when peers_from_clock
   dds::Reader<decltype(dds::kMissionTopic)> mission_r_;
   dds::Writer<decltype(dds::kAgentStateTopic)> state_w_;
   dds::Writer<decltype(dds::kCommandTopic)> command_w_;

@@ -27,7 +27,9 @@ PlannerNode::PlannerNode(node::NodeContext& ctx)
       team_(ctx.scenario().team.agents, ctx.lockstep()),
       trust_liveliness_(!ctx.lockstep()),
       obstacle_r_(ctx.participant(), dds::kObstacleTopic, &ctx.waiter()),
-      agents_r_(ctx.participant(), dds::kAgentStateTopic, &ctx.waiter()),
+      agents_r_(ctx.lockstep() ? nullptr
+                               : std::make_unique<dds::Reader<decltype(dds::kAgentStateTopic)>>(
+                                     ctx.participant(), dds::kAgentStateTopic, &ctx.waiter())),
       poses_r_(ctx.participant(), dds::kMocapPoseTopic, nullptr),
       mission_r_(ctx.participant(), dds::kMissionTopic, &ctx.waiter()),
       setpoint_w_(ctx.participant(), dds::kSetpointTopic),
@@ -40,6 +42,16 @@ int PlannerNode::run() {
   spdlog::info("planner done: {} after {} ticks, {} replans", to_string(planner_.status()), ticks_,
                planner_.replans());
   return 0;
+}
+
+void PlannerNode::take_tick(const msg::Clock& tick) {
+  for (std::size_t i = 0; i < tick.team_count(); ++i) {
+    const msg::TeamAnswer& a = tick.team()[i];
+    if (!a.answered()) continue;
+    if (!team_.report(static_cast<int>(i), static_cast<std::int64_t>(a.step()), adapter::health_of(a.health()))) {
+      ++unknown_agent_ids_;
+    }
+  }
 }
 
 void PlannerNode::take_inputs(std::int64_t) {
@@ -67,7 +79,7 @@ void PlannerNode::take_obstacles() {
 
 void PlannerNode::take_agents() {
   msg::AgentState a;
-  while (agents_r_.take(a)) {
+  while (agents_r_ && agents_r_->take(a)) {
     const auto id = a.agent_id();
     if (id < 1 || !team_.report(static_cast<int>(id) - 1, static_cast<std::int64_t>(a.step()),
                                 adapter::health_of(a.health()))) {
@@ -105,7 +117,7 @@ std::string PlannerNode::missing_inputs(const node::Tick& t) const {
 void PlannerNode::decide_hold(const node::Tick& t) {
   take_missions();
   // Reader::alive_writers: liveliness, or samples since its last report of a loss.
-  const bool hold = team_.must_hold(trust_liveliness_ ? agents_r_.alive_writers() : -1);
+  const bool hold = team_.must_hold(trust_liveliness_ && agents_r_ ? agents_r_->alive_writers() : -1);
   if (hold != planner_.hold_requested()) {
     if (hold && ticks_ > 0) ++holds_;
     spdlog::info("team {} at t_ns={} step={}", hold ? "not flying: holding" : "flying: released", t.now_ns, t.step);
@@ -160,8 +172,8 @@ nlohmann::json PlannerNode::summary(const node::FollowStats& follow) const {
   j["hold_events"] = events_;
   j["dropped_unknown_agent_ids"] = unknown_agent_ids_;
   // The agents' states are the leader's per-tick input; a missed deadline is one late.
-  j["deadline_misses"] = agents_r_.stats().deadline_missed.load();
-  j["dropped_invalid"] = obstacle_r_.stats().dropped_invalid.load() + agents_r_.stats().dropped_invalid.load() +
+  j["deadline_misses"] = agents_r_ ? agents_r_->stats().deadline_missed.load() : 0;
+  j["dropped_invalid"] = obstacle_r_.stats().dropped_invalid.load() + (agents_r_ ? agents_r_->stats().dropped_invalid.load() : 0) +
                          mission_r_.stats().dropped_invalid.load() + poses_r_.stats().dropped_invalid.load();
   return j;
 }

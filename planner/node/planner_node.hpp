@@ -3,7 +3,7 @@
 // tick, driven by the tick protocol (coflow/node/ticks.hpp). The agents' states say
 // whether the team is flying (planner/core TeamWatch): until every agent reports nominal
 // the leader holds, braking along its path. Lockstep: tick k waits for the obstacles the
-// simulator reported before it and for the agents' states of k-1.
+// simulator reported before it; the agents' answers to k-1 come in the tick's sample.
 #include <nlohmann/json.hpp>
 
 #include "coflow/dds/endpoints.hpp"
@@ -21,6 +21,7 @@ class PlannerNode final : public node::TickSteps {
   explicit PlannerNode(node::NodeContext& ctx);
   int run();
 
+  void take_tick(const msg::Clock& tick) override;
   void take_inputs(std::int64_t now_ns) override;
   bool inputs_complete(const node::Tick& t) const override;
   std::string missing_inputs(const node::Tick& t) const override;
@@ -44,7 +45,8 @@ class PlannerNode final : public node::TickSteps {
   const bool trust_liveliness_;  // wall: a silent agent is told by its writer's liveliness
 
   dds::Reader<decltype(dds::kObstacleTopic)> obstacle_r_;
-  dds::Reader<decltype(dds::kAgentStateTopic)> agents_r_;
+  // Wall clock only: in lockstep the tick's sample carries every agent's answer to k-1.
+  std::unique_ptr<dds::Reader<decltype(dds::kAgentStateTopic)>> agents_r_;
   // The payload's pose (body 0), when motion capture tracks it: how far it lags the path.
   dds::Reader<decltype(dds::kMocapPoseTopic)> poses_r_;
   dds::Reader<decltype(dds::kMissionTopic)> mission_r_;

@@ -67,7 +67,8 @@ int SimNode::run() {
   // Every agent answers ticks, the planner and the agents read them, and tick 0's record
   // must not depend on who matched first: the leader's setpoint too.
   const bool ready = source_.wait_discovery(
-      n_ + 1, [&] { return onboard_w_.matched() >= n_ && setpoint_r_.matched() >= 1; },
+      // Lockstep agents take their onboard state from the tick's sample, not the topic.
+      n_ + 1, [&] { return (ctx_.lockstep() || onboard_w_.matched() >= n_) && setpoint_r_.matched() >= 1; },
       [&] { return ", " + std::to_string(setpoint_r_.matched()) + " setpoint writers"; });
   if (!ready) return ctx_.stop_requested() ? 0 : 1;
   spdlog::info("discovery complete: {} agents and the planner", n_);
@@ -110,8 +111,17 @@ int SimNode::run() {
 }
 
 // The inputs of tick k, then the tick itself (whose counters say what came before it).
-msg::Clock SimNode::publish_inputs(std::uint64_t k) {
-  for (int i = 1; i <= n_; ++i) onboard_w_.write(adapter::onboard(sim_, i, k));
+const msg::Clock& SimNode::publish_inputs(std::uint64_t k) {
+  msg::Clock& tick = tick_msg_;
+  const bool team = ctx_.lockstep();
+  tick.team_count(team ? static_cast<std::uint8_t>(n_) : 0);
+  tick.onboard_included(team);
+  for (int i = 1; i <= n_; ++i) {
+    // The topic too, so that the tools see it; in lockstep no agent reads it.
+    msg::OnboardState& o = tick.onboard()[static_cast<std::size_t>(i - 1)];
+    o = adapter::onboard(sim_, i, k);
+    onboard_w_.write(o);
+  }
   if (natnet_tx_) natnet_tx_->service_commands();
   while (sim_.poll_mocap(frame_)) {
     publish_frame(frame_);
@@ -123,7 +133,6 @@ msg::Clock SimNode::publish_inputs(std::uint64_t k) {
     spdlog::info("obstacle {} sensed at t={:.2f} s ({:.2f} m from its surface)", det_.id,
                  1e-9 * static_cast<double>(det_.first_seen_ns), det_.surface_distance_m);
   }
-  msg::Clock tick;
   tick.step(k);
   tick.sample_time_ns(static_cast<std::uint64_t>(sim_.time_ns()));
   tick.dt_s(tick_s_);
@@ -164,6 +173,15 @@ void SimNode::publish_frame(const MocapFrame& frame) {
 }
 
 void SimNode::apply(const msg::ActuatorCommand& c) {
+  // The answer goes into the next tick's sample (the barrier accepts ids 1..N only).
+  const auto idx = static_cast<std::size_t>(c.agent_id() - 1);
+  if (idx < tick_msg_.team().size()) {
+    msg::TeamAnswer& a = tick_msg_.team()[idx];
+    a.answered(true);
+    a.step(c.step());
+    a.formation_target_m(c.formation_target_m());
+    a.health(c.health());
+  }
   adapter::from_msg(c, rotors_, arm_);
   if (sim_.apply_command(static_cast<int>(c.agent_id()), rotors_, arm_) != CommandResult::kOk) ++command_faults_;
 }

@@ -29,7 +29,7 @@ class SimNode {
   int run();
 
  private:
-  msg::Clock publish_inputs(std::uint64_t k);
+  const msg::Clock& publish_inputs(std::uint64_t k);
   void publish_frame(const MocapFrame& frame);
   void apply(const msg::ActuatorCommand& c);
   void take_setpoint(std::uint64_t k);
@@ -76,6 +76,9 @@ class SimNode {
   bool have_sp_{false};
   RotorVector rotors_;
   ArmCommand arm_;
+  // The tick's sample, reused (it is large): in lockstep it carries each agent's answer to
+  // the previous tick and each onboard state of this one (idl/clock.idl).
+  msg::Clock tick_msg_;
   std::uint64_t mocap_frame_{0};
   std::uint32_t obstacles_known_{0};
   std::uint64_t command_faults_{0};

@@ -101,6 +101,15 @@ TEST(AgentAdapter, CommandAndStateCarryTheCycleAndPassValidation) {
   EXPECT_EQ(m.saturation_flags(), 0b100u);
   EXPECT_EQ(m.health(), msg::HEALTH_HOLD);
   EXPECT_EQ(invalid_reason(m), nullptr);
+  // The command carries the same formation target as the state: the lockstep clock hands
+  // it to the peers from there.
+  msg::TeamAnswer a;
+  a.answered(true);
+  a.formation_target_m(m.formation_target_m());
+  EXPECT_EQ(coflow::agent::adapter::target_of(a), c.formation_target_m);
+  msg::ActuatorCommand bad = m;
+  bad.formation_target_m().y(std::nan(""));
+  EXPECT_NE(invalid_reason(bad), nullptr);
   coflow::agent::ControlState s;
   s.joints_rad = coflow::agent::VectorJ::Constant(2, 0.25);
   const msg::AgentState st = coflow::agent::adapter::state_msg(c, s, 2, 17, 85000000, msg::HEALTH_OK);
@@ -108,6 +117,41 @@ TEST(AgentAdapter, CommandAndStateCarryTheCycleAndPassValidation) {
   EXPECT_EQ(st.joint_count(), 2);
   EXPECT_EQ(st.joints_rad()[1], 0.25);
   EXPECT_EQ(invalid_reason(st), nullptr);
+}
+
+// The lockstep clock's team part is checked like the samples it stands in for: a bad
+// answer or onboard state never reaches an agent or the planner.
+TEST(ClockValidation, TheTeamAndOnboardPartsAreCheckedLikeTheirTopics) {
+  msg::Clock c;
+  c.dt_s(0.005);
+  c.team_count(3);
+  c.onboard_included(true);
+  for (std::uint32_t i = 0; i < 3; ++i) {
+    c.onboard()[i].agent_id(i + 1);
+    c.onboard()[i].orientation().w(1.0);
+    c.team()[i].answered(true);
+  }
+  EXPECT_EQ(invalid_reason(c), nullptr);
+  msg::Clock past = c;
+  past.team_count(17);
+  EXPECT_NE(invalid_reason(past), nullptr);
+  msg::Clock nan_target = c;
+  nan_target.team()[2].formation_target_m().x(std::nan(""));
+  EXPECT_NE(invalid_reason(nan_target), nullptr);
+  msg::Clock health = c;
+  health.team()[1].health(9);
+  EXPECT_NE(invalid_reason(health), nullptr);
+  msg::Clock swapped = c;
+  swapped.onboard()[0].agent_id(2);
+  EXPECT_NE(invalid_reason(swapped), nullptr);
+  msg::Clock bad_onboard = c;
+  bad_onboard.onboard()[1].velocity_mps().z(std::nan(""));
+  EXPECT_NE(invalid_reason(bad_onboard), nullptr);
+  // Not included: the onboard part is not looked at; unanswered entries are not either.
+  bad_onboard.onboard_included(false);
+  EXPECT_EQ(invalid_reason(bad_onboard), nullptr);
+  nan_target.team()[2].answered(false);
+  EXPECT_EQ(invalid_reason(nan_target), nullptr);
 }
 
 // --- planner ------------------------------------------------------------------------

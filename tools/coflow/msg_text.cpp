@@ -32,7 +32,14 @@ std::string to_text(const msg::Clock& m) {
   std::ostringstream s;
   s << "{step: " << m.step() << ", t_ns: " << m.sample_time_ns() << ", dt_s: " << num(m.dt_s())
     << ", lockstep: " << m.lockstep() << ", finished: " << m.finished()
-    << ", mocap_frame: " << m.mocap_frame() << ", obstacles_known: " << m.obstacles_known() << "}";
+    << ", mocap_frame: " << m.mocap_frame() << ", obstacles_known: " << m.obstacles_known()
+    << ", team: " << static_cast<int>(m.team_count()) << ", onboard_included: " << m.onboard_included();
+  // Which answers to the previous tick it carries (their states are on coflow/agent/state).
+  s << ", answered: [";
+  for (std::size_t i = 0; i < m.team_count() && i < m.team().size(); ++i) {
+    s << (i ? ", " : "") << (m.team()[i].answered() ? static_cast<long long>(m.team()[i].step()) : -1LL);
+  }
+  s << "]}";
   return s.str();
 }
 std::string to_text(const msg::MocapPose& m) {
@@ -91,7 +98,7 @@ std::string to_text(const msg::ActuatorCommand& m) {
     << ", rotor_speed_rad_s: " << arr(m.rotor_speed_rad_s(), m.rotor_count())
     << ", joint_command_rad: " << arr(m.joint_command_rad(), m.joint_count())
     << ", saturation: 0x" << std::hex << m.saturation_flags() << std::dec
-    << ", health: " << static_cast<int>(m.health()) << "}";
+    << ", health: " << static_cast<int>(m.health()) << ", formation_target_m: " << v3(m.formation_target_m()) << "}";
   return s.str();
 }
 std::string to_text(const msg::Truth& m) {

@@ -38,6 +38,20 @@ bool finite_prefix(const std::array<double, N>& a, unsigned count) {
 
 const char* invalid_reason(const msg::Clock& m) {
   if (!finite(m.dt_s()) || m.dt_s() < 0.0) return "non-finite or negative dt_s";
+  if (m.team_count() > m.team().size()) return "team count past the array";
+  for (std::size_t i = 0; i < m.team_count(); ++i) {
+    const msg::TeamAnswer& a = m.team()[i];
+    if (!a.answered()) continue;
+    if (!finite(a.formation_target_m())) return "non-finite formation target in the team";
+    if (a.health() > msg::HEALTH_FAULT) return "unknown health in the team";
+  }
+  if (m.onboard_included()) {
+    for (std::size_t i = 0; i < m.team_count(); ++i) {
+      const msg::OnboardState& o = m.onboard()[i];
+      if (o.agent_id() != i + 1) return "onboard state under another agent's index";
+      if (const char* why = invalid_reason(o)) return why;
+    }
+  }
   return nullptr;
 }
 
@@ -109,6 +123,7 @@ const char* invalid_reason(const msg::ActuatorCommand& m) {
       !finite_prefix(m.joint_torque_nm(), m.joint_count()))
     return "bad joint count or command";
   if (m.health() > msg::HEALTH_FAULT) return "unknown health";
+  if (!finite(m.formation_target_m())) return "non-finite formation target";
   return nullptr;
 }
 

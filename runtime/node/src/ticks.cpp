@@ -58,6 +58,7 @@ class LockstepDriver {
       // A tick answered already (delivered again with the writer's history): nothing to do.
       if (static_cast<std::int64_t>(tick_.step()) <= last_answered_) continue;
       const double dt_s = tick_.dt_s() > 0.0 ? tick_.dt_s() : 1.0 / ctx_.run().control_rate_hz;
+      steps_.take_tick(tick_);
       serve(Tick{tick_.step(), static_cast<std::int64_t>(tick_.sample_time_ns()), dt_s,
                  tick_.obstacles_known()});
     }

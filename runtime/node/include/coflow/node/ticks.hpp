@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <string>
 
+#include "coflow/msg/clock.h"
 #include "coflow/node/context.hpp"
 
 namespace coflow::node {
@@ -35,6 +36,10 @@ struct Tick {
 class TickSteps {
  public:
   virtual ~TickSteps() = default;
+  // Lockstep: the tick's own sample, once, before its inputs are taken. It carries the
+  // team's part of tick k's inputs (each agent's answer to k-1, the onboard states of k:
+  // idl/clock.idl), so that no process waits for one sample per agent.
+  virtual void take_tick(const msg::Clock& /*tick*/) {}
   // Drains the readers; `now_ns` stamps what arrived (the run's clock).
   virtual void take_inputs(std::int64_t now_ns) = 0;
   // Lockstep: every input of tick k is here.

@@ -1,12 +1,12 @@
 coflow_add_test(NAME mocap_tests
   SOURCES
-    test_natnet_decoder.cpp
-    test_sample_client.cpp
-    test_frame_convention.cpp
-    test_encoder.cpp
-    test_capture.cpp
-    test_fuzz.cpp
-    test_sources.cpp
+    natnet_decoder_test.cpp
+    sample_client_test.cpp
+    frame_convention_test.cpp
+    encoder_test.cpp
+    capture_test.cpp
+    fuzz_test.cpp
+    sources_test.cpp
     replay_pacer_test.cpp
   LIBS coflow::mocap_io coflow::mocap_core
   LABELS mocap)

@@ -1,13 +1,13 @@
 set(_planner_test_sources
-  test_activation.cpp
-  test_flow_field.cpp
-  test_planner.cpp
-  test_properties.cpp
+  activation_test.cpp
+  flow_field_test.cpp
+  planner_test.cpp
+  properties_test.cpp
   team_watch_test.cpp)
 set(_planner_test_libs coflow::planner_core coflow::malloc_counter)
 # `coflow plan` (run_plan_command) needs the config library (yaml-cpp).
 if(TARGET coflow::planner_offline)
-  list(APPEND _planner_test_sources test_plan_command.cpp)
+  list(APPEND _planner_test_sources plan_command_test.cpp)
   find_package(nlohmann_json 3 REQUIRED)
   list(APPEND _planner_test_libs coflow::planner_offline nlohmann_json::nlohmann_json)
 endif()

@@ -1,16 +1,16 @@
 coflow_add_test(NAME sim_tests
   SOURCES
-    test_conservation.cpp
-    test_grasp.cpp
-    test_hover.cpp
-    test_model.cpp
-    test_sensors.cpp
+    conservation_test.cpp
+    grasp_test.cpp
+    hover_test.cpp
+    model_test.cpp
+    sensors_test.cpp
     team_test.cpp
   LIBS coflow::sim_core)
 
 # Separate binary: it interposes malloc to count allocations.
 coflow_add_test(NAME sim_alloc_tests
-  SOURCES test_no_alloc.cpp
+  SOURCES no_alloc_test.cpp
   LIBS coflow::sim_core coflow::malloc_counter)
 
 # RunMetrics (sim/metrics); its library is defined with the sim process (DDS builds).

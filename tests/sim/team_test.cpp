@@ -89,7 +89,7 @@ TEST_P(SimTeam, DefaultStepNeedsNoSubsteps) {
 
 // GIVEN every default (mocap noise and downwash on: side by side, downwash is exactly 1)
 // WHEN commanded the hover inputs for 3 s THEN the team stays put: rounding only, as for
-// two agents (test_hover.cpp): 1e-9 m, internal force at rounding, each grasp m_o g / N.
+// two agents (hover_test.cpp): 1e-9 m, internal force at rounding, each grasp m_o g / N.
 TEST_P(SimTeam, HoverHoldsWithEveryDefault) {
   const int n = GetParam();
   const scenario::Scenario s = team_scenario(n);
@@ -110,7 +110,7 @@ TEST_P(SimTeam, HoverHoldsWithEveryDefault) {
 
 // GIVEN gravity, thrust and damping off WHEN the grasped team drifts and spins THEN
 // momentum and energy are conserved to first order, as for two agents
-// (test_conservation.cpp: below 1e-3 relative at 1 ms, halving with the step).
+// (conservation_test.cpp: below 1e-3 relative at 1 ms, halving with the step).
 TEST_P(SimTeam, MomentumAndEnergyWithoutExternalForces) {
   const int n = GetParam();
   scenario::Scenario s = team_scenario(n);

@@ -1,6 +1,6 @@
 #pragma once
 // Typed RAII writer and reader for a coflow topic. QoS comes from qos.cpp by the
-// topic's class; samples that fail is_valid() are dropped and counted, never handed on.
+// topic's class; samples that fail invalid_reason() (validate.hpp) are dropped and counted, never handed on.
 
 #include <fastdds/dds/core/status/DeadlineMissedStatus.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -26,7 +26,7 @@ namespace coflow::dds {
 // Counters of one endpoint; read from any thread.
 struct EndpointStats {
   std::atomic<std::uint64_t> samples{0};           // written or accepted
-  std::atomic<std::uint64_t> dropped_invalid{0};   // rejected by is_valid()
+  std::atomic<std::uint64_t> dropped_invalid{0};   // rejected by invalid_reason()
   std::atomic<std::uint64_t> deadline_missed{0};   // requested/offered deadline misses
   std::atomic<std::uint64_t> liveliness_lost{0};   // alive -> not alive transitions seen
   std::atomic<std::uint64_t> liveliness_drops{0};  // reports of fewer alive writers (lost or gone)
@@ -34,7 +34,7 @@ struct EndpointStats {
   std::atomic<int> matched{0};                     // current matches
 };
 
-// Called on a dropped sample; rate limiting is the caller's (runtime/log.hpp).
+// Called on a dropped sample; rate limiting is the caller's (log_drops.hpp).
 using DropHook = void (*)(const std::string& topic, const char* why);
 void set_drop_hook(DropHook hook);
 void report_drop(const std::string& topic, const char* why);

@@ -70,6 +70,24 @@ scenario::Scenario k35(int agents) {
   return s;
 }
 
+// tests/system/team_course.yaml with N agents: two obstacles, 9 m, grasp distance 1 m.
+scenario::Scenario team_course(int agents) {
+  scenario::Scenario s;
+  s.name = "team-course";
+  s.start_m = {0.0, 0.0};
+  s.goal_m = {9.0, 0.0};
+  s.altitude_m = 1.0;
+  s.constraints.v_max_mps = 0.8;
+  s.constraints.kappa_max_per_m = 2.5;
+  s.obstacles = {{{2.5, 0.2}, 0.3}, {{6.5, -0.3}, 0.3}};
+  s.sensing_range_m = 3.0;
+  s.team.agents = agents;
+  s.team.grasp_distance_m = 1.0;
+  s.team.robot_radius_m = 0.3;
+  s.payload = scenario::default_payload(s.team);
+  return s;
+}
+
 struct Flight {
   bool arrived{false};
   double time_s{0.0};
@@ -106,11 +124,16 @@ struct Options {
   double agent_share_inertia_scale{1.0};
   bool hover{false};  // hold the start instead of flying the planner's path
   double duration_s{60.0};
+  bool team_course{false};  // tests/system/team_course.yaml instead of multi_obstacle_k35
+  int follow_roll{-1};      // grasp_follows_roll: -1 as make_agent_config, 0 off, 1 on
+  // > 0: the agents' model carries c_i J_o times this at the end-effector (paper (4), the
+  // share before the plate dropped it), whatever make_agent_config says.
+  double explicit_share_inertia_scale{0.0};
 };
 
 Flight fly(const Options& opt) {
   const int agents = opt.agents;
-  const scenario::Scenario sc = k35(agents);
+  const scenario::Scenario sc = opt.team_course ? team_course(agents) : k35(agents);
   sim::SimConfig sim_config;  // every default: mocap noise (unused here), downwash on
   sim_config.grasp.rot_stiffness_nm_per_rad *= opt.rot_stiffness_scale;
   sim::Simulator simulator(sc, sim_config);
@@ -123,6 +146,11 @@ Flight fly(const Options& opt) {
   for (int i = 0; i < agents; ++i) {
     AgentConfig ac = make_agent_config(sc, i);
     ac.payload.inertia_kgm2 *= opt.agent_share_inertia_scale;
+    if (opt.explicit_share_inertia_scale > 0.0) {
+      ac.payload.inertia_kgm2 = (opt.explicit_share_inertia_scale / agents) *
+                                Eigen::Matrix3d(sc.payload.inertia_kgm2.asDiagonal());
+    }
+    if (opt.follow_roll >= 0) ac.grasp_follows_roll = opt.follow_roll == 1;
     cores.push_back(std::make_unique<AgentCore>(ac));
   }
   const int dof = sc.manipulator.arm_dof;
@@ -359,6 +387,44 @@ TEST(TeamHover, EightAgentsHoldTheStartWhenTheModelCarriesNoShareOfThePlatesIner
   EXPECT_LT(four.max_internal_n, 1e-6);
   EXPECT_LT(four.max_tracking_m, 1e-6);
 }
+
+}  // namespace
+}  // namespace coflow::agent
+
+namespace coflow::agent {
+namespace {
+
+// The team course (tests/system/team_course.yaml) for N = 2..8: every default against
+// the agents as they were before the plate's fixes (grasp targets held level, c_i J_o
+// at the end-effector), and each fix alone.
+class TeamCourseFlight : public ::testing::TestWithParam<int> {};
+
+TEST_P(TeamCourseFlight, PlateTeamsFlyAsWellAsTwo) {
+  const int n = GetParam();
+  Options o;
+  o.agents = n;
+  o.team_course = true;
+  const Flight f = fly(o);
+  print(n, "team course, every default", f);
+  if (n >= 3) {
+    Options before = o;
+    before.follow_roll = 0;
+    before.explicit_share_inertia_scale = 1.0;
+    print(n, "team course, before (level targets, c_i J_o)", fly(before));
+    Options level = o;
+    level.follow_roll = 0;
+    print(n, "team course, level targets, no c_i J_o", fly(level));
+  }
+  const double weight_n = scenario::default_payload(team_course(n).team).mass_kg * 9.81;
+  RecordProperty("max_internal_force_n", std::to_string(f.max_internal_n));
+  EXPECT_TRUE(f.arrived);
+  EXPECT_LE(f.max_internal_n, 0.1 * weight_n);
+}
+
+INSTANTIATE_TEST_SUITE_P(Teams, TeamCourseFlight, ::testing::Values(2, 3, 4, 6, 8),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                           return "N" + std::to_string(i.param);
+                         });
 
 }  // namespace
 }  // namespace coflow::agent

@@ -16,6 +16,8 @@ AgentConfig make_agent_config(const scenario::Scenario& s, int agent_index) {
   // Bodies keep the payload's yaw (the simulator's initial layout), so the payload frame
   // is not turned in the end-effector frame.
   c.payload = payload_share_from(s.payload, s.team, 0.0);
+  // A plate rolls with its end-effectors; a bar rolls freely about its own axis.
+  c.grasp_follows_roll = s.team.agents >= 3;
   // Default posture for a level grasp (used when adopt_initial_posture is off): arm
   // forward, elbow down, so the body rides a little above and behind the grasp point.
   const int n = c.manipulator.arm.dof;
@@ -89,8 +91,38 @@ ActuatorCommand AgentCore::step(const AgentInput& in, double dt_s) {
 
   // 2. End-effector target (28) and IK; the arm's plane turns to the centroid, roll and
   //    pitch are the attitude the thrust direction asked for in the previous cycle.
+  // Plate: the vertex rolled with the arm's plane (grasp_follows_roll). The roll is the
+  //    one the setpoint's acceleration asks of the thrust (the same for every agent, so
+  //    the N targets stay a rigid polygon), about the body x axis: the one axis the arm
+  //    cannot take out of the end-effector's orientation. Measured (docs/results.md,
+  //    "Teams"): the commanded or measured attitude's roll instead, or no rate term,
+  //    leaves 1.1-2.6 N or diverges; this leaves 0.6-0.8 N for N = 3..6.
+  Eigen::Vector3d grasp_target_m = target.target_m;
+  Eigen::Vector3d grasp_velocity_mps = target.target_velocity_mps;
+  if (config_.grasp_follows_roll) {
+    const Eigen::Vector3d offset =
+        formation_.offset_m(config_.formation.agent_index, in.setpoint.payload_yaw_rad);
+    const Eigen::Vector3d b3 =
+        (in.setpoint.acceleration_mps2 + Eigen::Vector3d(0.0, 0.0, config_.manipulator.gravity_mps2))
+            .normalized();
+    const double yaw_rad = euler_from_rotation(attitude_for_ik_).z();
+    const Eigen::Vector3d b1c(std::cos(yaw_rad), std::sin(yaw_rad), 0.0);
+    const Eigen::Vector3d b2 = b3.cross(b1c).normalized();
+    Eigen::Matrix3d r_thrust;
+    r_thrust.col(0) = b2.cross(b3);
+    r_thrust.col(1) = b2;
+    r_thrust.col(2) = b3;
+    const double roll_rad = euler_from_rotation(r_thrust).x();
+    const Eigen::Vector3d shift =
+        Eigen::AngleAxisd(roll_rad, r_thrust.col(0)) * offset - offset;
+    grasp_target_m += shift;
+    if (have_roll_shift_ && dt_s > 0.0) grasp_velocity_mps += (shift - roll_shift_m_) / dt_s;
+    roll_shift_m_ = shift;
+    have_roll_shift_ = true;
+  }
+
   EndEffectorTarget ee;
-  ee.position_m = target.target_m;
+  ee.position_m = grasp_target_m;
   ee.pitch_rad = ee_pitch_rad_;
   if (yaw_offset_pending_) {
     yaw_offset_rad_ = wrap_pi(reset_yaw_rad_ - in.setpoint.payload_yaw_rad);
@@ -109,7 +141,7 @@ ActuatorCommand AgentCore::step(const AgentInput& in, double dt_s) {
   // 3. Tracking control on (6).
   ControlReference ref;
   ref.position_m = ik.body_position_m;
-  ref.velocity_mps = target.target_velocity_mps;
+  ref.velocity_mps = grasp_velocity_mps;
   ref.acceleration_mps2 = in.setpoint.acceleration_mps2;
   ref.yaw_rad = ik.yaw_rad;
   ref.joints_rad = ik.joints_rad;

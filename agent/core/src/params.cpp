@@ -60,8 +60,19 @@ PayloadShare payload_share_from(const scenario::Payload& p, const scenario::Team
   const double c = std::cos(payload_yaw_in_ee_rad), sn = std::sin(payload_yaw_in_ee_rad);
   Eigen::Matrix3d r_ee_payload;
   r_ee_payload << c, -sn, 0.0, sn, c, 0.0, 0.0, 0.0, 1.0;
-  s.inertia_kgm2 =
-      s.share * r_ee_payload * p.inertia_kgm2.asDiagonal() * r_ee_payload.transpose();
+  // A plate (N >= 3): no c_i J_o at the end-effector. The N shares c_i m_o at the
+  // vertices already carry m_o R^2 about z (and m_o R^2 / 2 in plane), more than the
+  // plate's own m_o R^2 (1 + 2 cos^2(pi/N)) / 6, so the rotational share counts it twice;
+  // and rigidly at each end-effector (where the simulator has a link tied to the plate
+  // by the rotational spring) it made the loop of N >= 6 unstable from rounding
+  // (docs/sim.md "Teams", TeamHover in tests/agent/team_flight_test.cpp). The bar of
+  // N = 2 keeps it: two-agent flights are unchanged.
+  if (team.agents <= 2) {
+    s.inertia_kgm2 =
+        s.share * r_ee_payload * p.inertia_kgm2.asDiagonal() * r_ee_payload.transpose();
+  } else {
+    s.inertia_kgm2.setZero();
+  }
   s.com_in_ee_m.setZero();
   return s;
 }

@@ -32,6 +32,14 @@ struct AgentConfig {
   // ee_pitch_rad and the measured yaw (less the first setpoint's payload yaw) as the
   // yaw offset, so that the agent holds whatever grasp it starts in.
   bool adopt_initial_posture{true};
+  // Plate payload (N >= 3): the grasp-point target turns with the roll of the arm's
+  // plane. The arm pitches about body y only, so an end-effector rolls with its
+  // multirotor; the rotational grasp turns the plate with it, and targets held level
+  // then push back (docs/results.md, "Teams"). With this on, each target is the vertex of
+  // the polygon rolled by the roll that the setpoint's acceleration asks of the thrust,
+  // and the vertex's rate is added to the velocity reference (make_agent_config: on for
+  // N >= 3, off for the bar of N = 2, which rolls freely about its own axis).
+  bool grasp_follows_roll{false};
 };
 
 // Config for agent `agent_index` (0 .. N-1) of a scenario, with the default gains.
@@ -109,6 +117,8 @@ class AgentCore {
   double yaw_offset_rad_{0.0};
   double reset_yaw_rad_{0.0};
   bool yaw_offset_pending_{false};
+  Eigen::Vector3d roll_shift_m_{Eigen::Vector3d::Zero()};  // [m; world] last cycle's
+  bool have_roll_shift_{false};
   ControlOutput control_;
   ActuatorCommand last_;
   bool started_{false};

@@ -129,11 +129,13 @@ struct Options {
   // > 0: the agents' model carries c_i J_o times this at the end-effector (paper (4), the
   // share before the plate dropped it), whatever make_agent_config says.
   double explicit_share_inertia_scale{0.0};
+  bool pole{false};  // the team course's second obstacle a pole of 0.05 m (team_test.cpp)
 };
 
 Flight fly(const Options& opt) {
   const int agents = opt.agents;
-  const scenario::Scenario sc = opt.team_course ? team_course(agents) : k35(agents);
+  scenario::Scenario sc = opt.team_course ? team_course(agents) : k35(agents);
+  if (opt.pole) sc.obstacles[1].radius_m = 0.05;
   sim::SimConfig sim_config;  // every default: mocap noise (unused here), downwash on
   sim_config.grasp.rot_stiffness_nm_per_rad *= opt.rot_stiffness_scale;
   sim::Simulator simulator(sc, sim_config);

@@ -27,3 +27,7 @@ if(TARGET coflow_mocap_bridge)
   add_dependencies(system_tests coflow_mocap_bridge)
   add_dependencies(wall_tests coflow_mocap_bridge)
 endif()
+# Plate teams (N = 3, 4) through obstacles in lockstep (issue 12).
+coflow_add_test(NAME team_system_tests SOURCES team_test.cpp
+  LIBS coflow::config coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 300 LABELS system)
+add_dependencies(team_system_tests coflow coflow_sim coflow_agent coflow_planner)

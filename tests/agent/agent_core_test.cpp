@@ -165,5 +165,55 @@ TEST(AgentCore, ClosedLoopSettlesTheEndEffectorOnItsFormationVertex) {
   EXPECT_NEAR(ee.pitch_rad, 0.0, 1e-3);
 }
 
+// GIVEN a plate (N >= 3) WHEN the agents are configured THEN each carries c_i m_o but no
+// c_i J_o and rolls its grasp target; a bar (N = 2) keeps c_i J_o and level targets.
+TEST(AgentPlate, PlateSharesCarryNoInertiaAndRollTheirTargets) {
+  for (int agents : {2, 3, 4, 8}) {
+    scenario::Scenario sc = make_scenario(scenario::Airframe::kQuadX, 2, agents);
+    sc.payload = scenario::default_payload(sc.team);
+    const AgentConfig c = make_agent_config(sc, 0);
+    EXPECT_DOUBLE_EQ(c.payload.mass_kg, sc.payload.mass_kg / agents) << agents;
+    EXPECT_EQ(c.grasp_follows_roll, agents >= 3) << agents;
+    if (agents == 2) {
+      EXPECT_DOUBLE_EQ(c.payload.inertia_kgm2(1, 1), 0.5 * sc.payload.inertia_kgm2.y());
+    } else {
+      EXPECT_EQ(c.payload.inertia_kgm2, Eigen::Matrix3d::Zero()) << agents;
+    }
+  }
+}
+
+// GIVEN agent 1 of four (vertex on payload +y) hovering on its vertex WHEN the setpoint
+// accelerates towards +y THEN its grasp target is the vertex rolled about body x by the
+// thrust's feed-forward roll (down by R a / sqrt(a^2 + g^2)); with level targets it is not.
+TEST(AgentPlate, GraspTargetRollsWithTheThrustsFeedForwardRoll) {
+  scenario::Scenario sc = make_scenario(scenario::Airframe::kQuadX, 2, 4);
+  sc.payload = scenario::default_payload(sc.team);
+  const double a = 1.0;
+  auto body_target = [&](bool follow) {
+    AgentConfig c = make_agent_config(sc, 1);
+    c.grasp_follows_roll = follow;
+    AgentCore agent(c);
+    AgentInput in;
+    in.setpoint.position_m = Eigen::Vector3d(0.0, 0.0, sc.altitude_m);
+    in.setpoint.acceleration_mps2 = Eigen::Vector3d(0.0, a, 0.0);
+    in.state = hover_state(agent, in.setpoint);
+    for (int k = 0; k < 4; ++k) {
+      in.peer_target_m[static_cast<std::size_t>(k)] =
+          in.setpoint.position_m + agent.formation().offset_m(k, 0.0);
+      in.peer_valid[static_cast<std::size_t>(k)] = k != 1;
+    }
+    return agent.step(in, 0.005).body_target_m;
+  };
+  const Eigen::Vector3d level = body_target(false);
+  const Eigen::Vector3d rolled = body_target(true);
+  const double g = make_agent_config(sc, 1).manipulator.gravity_mps2;
+  const double r = scenario::formation_radius_m(sc.team);
+  const double sin_roll = a / std::hypot(a, g);
+  const double cos_roll = g / std::hypot(a, g);
+  EXPECT_NEAR(rolled.x() - level.x(), 0.0, 1e-12);
+  EXPECT_NEAR(rolled.y() - level.y(), r * (cos_roll - 1.0), 1e-12);
+  EXPECT_NEAR(rolled.z() - level.z(), -r * sin_roll, 1e-12);
+}
+
 }  // namespace
 }  // namespace coflow::agent

@@ -36,7 +36,8 @@ std::string replace_once(std::string s, const std::string& from, const std::stri
 fs::path team_scenario(int n) {
   std::string text = slurp(fs::path(COFLOW_SOURCE_DIR) / "tests/system/team_course.yaml");
   text = replace_once(text, "agents: 2", "agents: " + std::to_string(n));
-  text = replace_once(text, "{center: [6.5, -0.3], radius: 0.3}", "{center: [6.5, -0.3], radius: 0.05}");
+  text = replace_once(text, "{center: [6.5, -0.3], radius: 0.3}",
+                      "{center: [6.5, -0.3], radius: 0.05}");
   const fs::path file = out_dir("team_n" + std::to_string(n) + ".yaml");
   std::ofstream(file) << text;
   return file;
@@ -84,7 +85,8 @@ TEST_P(TeamCourse, PlateTeamReachesTheGoalThroughObstaclesWithinTheLimits) {
   // No contact: agents (robot radius included) and the plate's polygon, pole included.
   EXPECT_GT(s.value("min_clearance_m", -1.0), 0.0);
   EXPECT_GT(s.value("min_payload_clearance_m", -1.0), 0.0);
-  EXPECT_LE(s["planner"].value("max_setpoint_speed_mps", 1e9), sc.constraints.v_max_mps * (1 + 1e-9));
+  EXPECT_LE(s["planner"].value("max_setpoint_speed_mps", 1e9),
+            sc.constraints.v_max_mps * (1 + 1e-9));
   EXPECT_LE(s["planner"].value("max_kappa", 1e9), sc.constraints.kappa_max_per_m);
   // The same allowances as two agents (PaperScenario): 5 % over v_max, 10 cm tracking.
   EXPECT_LE(s.value("max_speed_mps", 1e9), 1.05 * sc.constraints.v_max_mps);

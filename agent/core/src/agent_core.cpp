@@ -102,9 +102,9 @@ ActuatorCommand AgentCore::step(const AgentInput& in, double dt_s) {
   if (config_.grasp_follows_roll) {
     const Eigen::Vector3d offset =
         formation_.offset_m(config_.formation.agent_index, in.setpoint.payload_yaw_rad);
-    const Eigen::Vector3d b3 =
-        (in.setpoint.acceleration_mps2 + Eigen::Vector3d(0.0, 0.0, config_.manipulator.gravity_mps2))
-            .normalized();
+    const Eigen::Vector3d b3 = (in.setpoint.acceleration_mps2 +
+                                Eigen::Vector3d(0.0, 0.0, config_.manipulator.gravity_mps2))
+                                   .normalized();
     const double yaw_rad = euler_from_rotation(attitude_for_ik_).z();
     const Eigen::Vector3d b1c(std::cos(yaw_rad), std::sin(yaw_rad), 0.0);
     const Eigen::Vector3d b2 = b3.cross(b1c).normalized();
@@ -113,8 +113,7 @@ ActuatorCommand AgentCore::step(const AgentInput& in, double dt_s) {
     r_thrust.col(1) = b2;
     r_thrust.col(2) = b3;
     const double roll_rad = euler_from_rotation(r_thrust).x();
-    const Eigen::Vector3d shift =
-        Eigen::AngleAxisd(roll_rad, r_thrust.col(0)) * offset - offset;
+    const Eigen::Vector3d shift = Eigen::AngleAxisd(roll_rad, r_thrust.col(0)) * offset - offset;
     grasp_target_m += shift;
     if (have_roll_shift_ && dt_s > 0.0) grasp_velocity_mps += (shift - roll_shift_m_) / dt_s;
     roll_shift_m_ = shift;

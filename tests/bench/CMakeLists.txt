@@ -9,11 +9,13 @@ if(TARGET coflow_mocap_node)
 endif()
 if(TARGET coflow_sim AND TARGET coflow_agent AND TARGET coflow_planner AND TARGET coflow::test_support)
   find_package(nlohmann_json REQUIRED)
-  coflow_add_benchmark(NAME bench_pipeline SOURCES bench_pipeline.cpp
-    LIBS coflow::dds coflow::runtime coflow::test_support nlohmann_json::nlohmann_json)
+  # run_registry.cpp: the bench finds its run's partition as the tools do.
+  coflow_add_benchmark(NAME bench_pipeline SOURCES bench_pipeline.cpp ${PROJECT_SOURCE_DIR}/tools/coflow/run_registry.cpp
+    LIBS coflow::dds coflow::runtime coflow::test_support coflow::security_tool nlohmann_json::nlohmann_json)
   if(TARGET bench_pipeline)
     target_compile_definitions(bench_pipeline PRIVATE COFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                       COFLOW_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    target_include_directories(bench_pipeline PRIVATE ${PROJECT_SOURCE_DIR}/tools/coflow)
     add_dependencies(bench_pipeline coflow coflow_sim coflow_agent coflow_planner)
   endif()
 endif()

@@ -8,8 +8,12 @@
 //       actuator pose publication -> that command's receipt here (what a flight-controller
 //                bridge would see: two DDS hops and the agent's cycle).
 //   BM_LockstepSpeedup  `coflow run` of the paper's single-obstacle case in lockstep:
-//     simulated time over wall time, 2 agents at 200 Hz.
+//     simulated time over wall time, 2 agents at 200 Hz; CPU of every process per tick.
+// Each runs plain (secure:0) and with DDS Security (secure:1: keys made here by the
+// library behind `coflow security init`, `coflow run --security`, the bench's own
+// participant as the operator identity), so the cost of security is measured in one run.
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,13 +22,16 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <vector>
 
 #include "coflow/dds/endpoints.hpp"
 #include "coflow/runtime/stats.hpp"
 #include "coflow/runtime/clock.hpp"
+#include "coflow/security/folder.hpp"
 #include "coflow/testing/support.hpp"
+#include "run_registry.hpp"
 
 namespace {
 
@@ -42,7 +49,39 @@ struct Flight {
   fs::path out;
   std::string domain;
   std::string prefix;
+  std::string name;  // the run's, by which its DDS partition is found (run_registry.hpp)
 };
+
+// One security folder for the whole benchmark run, removed at exit.
+struct Keys {
+  Keys() {
+    char tmpl[] = "/tmp/coflow_bench_pipeline_sec_XXXXXX";
+    if (mkdtemp(tmpl) == nullptr) throw std::runtime_error("mkdtemp");
+    root = tmpl;
+    coflow::security::InitOptions o;
+    o.dir = (root / "keys").string();
+    o.agents = 2;
+    coflow::security::init(o);
+  }
+  ~Keys() {
+    std::error_code ec;
+    fs::remove_all(root, ec);
+  }
+  fs::path dir() const { return root / "keys"; }
+  fs::path root;
+};
+const Keys& keys() {
+  static const Keys k;
+  return k;
+}
+
+// CPU time (user + system) of every child waited for so far, this process's included.
+double children_cpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_CHILDREN, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 
 Flight flight(const std::string& tag) {
   Flight f;
@@ -50,23 +89,47 @@ Flight flight(const std::string& tag) {
   fs::remove_all(f.out);
   f.domain = std::to_string(20 + getpid() % 200);
   f.prefix = "bench" + std::to_string(getpid()) + "_" + tag + "/";
+  f.name = "bench_" + std::to_string(getpid()) + "_" + tag;
   return f;
 }
 
-coflow::testing::Child start(const Flight& f, const std::string& scenario, const std::string& clock) {
-  return coflow::testing::Child(coflow::testing::binary("tools/coflow"),
-                                {"run", "--scenario", scenario, "--out", f.out.string(), "--clock", clock,
-                                 "--domain", f.domain, "--topic-prefix", f.prefix, "--quiet"});
+coflow::testing::Child start(const Flight& f, const std::string& scenario, const std::string& clock, bool secure) {
+  std::vector<std::string> args = {"run",    "--scenario", scenario, "--out",          f.out.string(),
+                                   "--clock", clock,     "--domain", f.domain,         "--topic-prefix",
+                                   f.prefix,  "--name",  f.name,     "--quiet"};
+  if (secure) {
+    args.push_back("--security");
+    args.push_back(keys().dir().string());
+  }
+  return coflow::testing::Child(coflow::testing::binary("tools/coflow"), args);
 }
 
 void BM_WallPipelineLatency(benchmark::State& state) {
+  const bool secure = state.range(0) != 0;
   std::vector<double> floor_us, actuator_us;
   double compute_p50_us = -1.0, compute_p99_us = -1.0;
   for (auto _ : state) {
-    const Flight f = flight("wall");
+    const Flight f = flight(secure ? "wall_sec" : "wall");
+    coflow::testing::Child run =
+        start(f, std::string(COFLOW_SOURCE_DIR) + "/tests/system/short_hop.yaml", "wall", secure);
+    // The run's partition is its own: join it as the tools do (coflow topic --run).
+    if (!run.wait_for_line("coflow run: " + f.name + ":", 20s)) {
+      state.SkipWithError("the wall-clock run did not start");
+      break;
+    }
+    const auto rec = coflow::tools::find_run(f.name);
+    if (!rec) {
+      state.SkipWithError("the wall-clock run is not in the run registry");
+      break;
+    }
     cdds::ParticipantOptions o;
-    o.domain_id = std::stoi(f.domain);
-    o.topic_prefix = f.prefix;
+    o.domain_id = rec->domain_id;
+    o.partition = rec->partition;
+    o.topic_prefix = rec->topic_prefix;
+    if (secure) {
+      o.security_dir = keys().dir().string();
+      o.security_identity = "operator";
+    }
     cdds::Participant p(o);
     cdds::Waiter w;
     cdds::Reader<decltype(cdds::kMocapPoseTopic)> poses(p, cdds::kMocapPoseTopic, &w);
@@ -75,7 +138,6 @@ void BM_WallPipelineLatency(benchmark::State& state) {
     floor_us.reserve(4096);
     actuator_us.reserve(8192);
     const auto t0 = std::chrono::steady_clock::now();
-    coflow::testing::Child run = start(f, std::string(COFLOW_SOURCE_DIR) + "/tests/system/short_hop.yaml", "wall");
     coflow::msg::MocapPose pose;
     coflow::msg::ActuatorCommand cmd;
     std::array<std::uint64_t, 17> last_source{};
@@ -120,25 +182,83 @@ void BM_WallPipelineLatency(benchmark::State& state) {
   state.counters["poses"] = static_cast<double>(floor_us.size());
   state.counters["commands"] = static_cast<double>(actuator_us.size());
 }
-BENCHMARK(BM_WallPipelineLatency)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_WallPipelineLatency)->ArgName("secure")->Arg(0)->Arg(1)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
 
 void BM_LockstepSpeedup(benchmark::State& state) {
-  double factor = 0.0, sim_s = 0.0;
+  const bool secure = state.range(0) != 0;
+  double factor = 0.0, sim_s = 0.0, cpu_per_tick_us = 0.0, tick_us = 0.0;
   for (auto _ : state) {
-    const Flight f = flight("lockstep");
+    const Flight f = flight(secure ? "lockstep_sec" : "lockstep");
+    const double cpu0 = children_cpu_s();
     const auto t0 = std::chrono::steady_clock::now();
-    coflow::testing::Child run = start(f, std::string(COFLOW_SOURCE_DIR) + "/deploy/scenarios/single_obstacle.yaml", "lockstep");
+    coflow::testing::Child run =
+        start(f, std::string(COFLOW_SOURCE_DIR) + "/deploy/scenarios/single_obstacle.yaml", "lockstep", secure);
     run.wait_exit(300s);
-    state.SetIterationTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    state.SetIterationTime(wall_s);
     const auto s = read_json(f.out / "summary.json");
     if (!s.is_object() || !s.value("reached", false)) state.SkipWithError("the lockstep flight did not arrive");
     factor = s.is_object() ? s.value("realtime_factor", 0.0) : 0.0;
     sim_s = s.is_object() ? s.value("sim_time_s", 0.0) : 0.0;
+    // 200 Hz control: every process's CPU (coflow run waits for each) per tick.
+    const double ticks = sim_s * 200.0;
+    if (ticks > 0.0) {
+      cpu_per_tick_us = 1e6 * (children_cpu_s() - cpu0) / ticks;
+      tick_us = 1e6 * wall_s / ticks;
+    }
     fs::remove_all(f.out);
   }
   state.counters["realtime_factor"] = factor;
   state.counters["sim_time_s"] = sim_s;
+  state.counters["cpu_per_tick_us"] = cpu_per_tick_us;
+  state.counters["wall_per_tick_us"] = tick_us;
 }
-BENCHMARK(BM_LockstepSpeedup)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_LockstepSpeedup)->ArgName("secure")->Arg(0)->Arg(1)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+
+// Lockstep by team size (issue #12): single_obstacle with `team.agents` N, 20 s of sim time
+// (arrival is reported, not required: the point is the tick's cost as N grows).
+void BM_LockstepTeam(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  double factor = 0.0, cpu_per_tick_us = 0.0, tick_us = 0.0, reached = 0.0;
+  for (auto _ : state) {
+    const Flight f = flight("team" + std::to_string(n));
+    std::ifstream in(std::string(COFLOW_SOURCE_DIR) + "/deploy/scenarios/single_obstacle.yaml");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string yaml = text.str();
+    const std::string from = "agents: 2";
+    const auto at = yaml.find(from);
+    if (at == std::string::npos) {
+      state.SkipWithError("single_obstacle.yaml has no 'agents: 2'");
+      break;
+    }
+    yaml.replace(at, from.size(), "agents: " + std::to_string(n));
+    yaml += "run: {max_sim_time_s: 20}\n";
+    const fs::path scenario = fs::temp_directory_path() / ("coflow_bench_team_" + std::to_string(getpid()) + ".yaml");
+    std::ofstream(scenario) << yaml;
+    const double cpu0 = children_cpu_s();
+    const auto t0 = std::chrono::steady_clock::now();
+    coflow::testing::Child run = start(f, scenario.string(), "lockstep", false);
+    run.wait_exit(600s);
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    state.SetIterationTime(wall_s);
+    const auto s = read_json(f.out / "summary.json");
+    if (!s.is_object()) state.SkipWithError("the lockstep run wrote no summary");
+    factor = s.is_object() ? s.value("realtime_factor", 0.0) : 0.0;
+    reached = s.is_object() && s.value("reached", false) ? 1.0 : 0.0;
+    const double ticks = (s.is_object() ? s.value("sim_time_s", 0.0) : 0.0) * 200.0;
+    if (ticks > 0.0) {
+      cpu_per_tick_us = 1e6 * (children_cpu_s() - cpu0) / ticks;
+      tick_us = 1e6 * wall_s / ticks;
+    }
+    fs::remove(scenario);
+    fs::remove_all(f.out);
+  }
+  state.counters["realtime_factor"] = factor;
+  state.counters["cpu_per_tick_us"] = cpu_per_tick_us;
+  state.counters["wall_per_tick_us"] = tick_us;
+  state.counters["reached"] = reached;
+}
+BENCHMARK(BM_LockstepTeam)->ArgName("agents")->Arg(2)->Arg(4)->Arg(8)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
 
 }  // namespace

@@ -12,6 +12,9 @@ namespace {
 // Fault-set changes within a mode are logged at most this often (run clock), so that a
 // flickering input cannot flood the log.
 constexpr std::int64_t kFaultLogInterval_ns = 100'000'000;
+// Wall clock: an onboard state older than this means its publisher (the simulator or the
+// flight-controller bridge, both at the control rate) is gone.
+constexpr std::int64_t kOnboardTimeout_ns = 250'000'000;
 
 InputPolicy policy_for(const node::NodeContext& ctx) {
   const bool lockstep = ctx.lockstep();
@@ -74,6 +77,7 @@ void AgentNode::take_inputs(std::int64_t now_ns) {
     if (o.agent_id() != static_cast<std::uint32_t>(id_)) continue;
     onboard_msg_ = o;
     have_onboard_ = true;
+    onboard_heard_ns_ = now_ns;
   }
   msg::MocapPose pose;
   while (mocap_r_ && mocap_r_->take(pose)) {
@@ -128,6 +132,13 @@ void AgentNode::keep_alive() {
 void AgentNode::read_failsafe_inputs(const node::Tick& t) {
   fin_.now_ns = t.now_ns;
   fin_.setpoint = adapter::from_msg(sp_msg_);
+  // The onboard hardware's own verdict (a flight-controller bridge's; the simulator's is
+  // always OK). On the wall clock a bridge that went silent is a fault too: nothing carries
+  // this agent's commands to the motors any more.
+  fin_.onboard_health = have_onboard_ ? onboard_msg_.health() : msg::HEALTH_OK;
+  if (!policy_.exact_previous_step && have_onboard_ && t.now_ns - onboard_heard_ns_ > kOnboardTimeout_ns) {
+    fin_.onboard_health = msg::HEALTH_FAULT;
+  }
   // Reader::alive_writers: liveliness, or samples since its last report of a loss; a
   // writer gone is also caught by its samples' age.
   const bool trust = policy_.trust_liveliness;

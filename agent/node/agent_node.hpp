@@ -78,6 +78,7 @@ class AgentNode final : public node::TickSteps {
   msg::CentroidSetpoint sp_msg_;
   msg::OnboardState onboard_msg_;
   msg::MocapPose own_pose_;
+  std::int64_t onboard_heard_ns_{0};
   bool have_sp_{false}, have_onboard_{false}, have_pose_{false}, new_pose_{false};
   runtime::PeerBuffer<PeerSample, kMaxAgents> peers_;
   AgentInput in_;

@@ -79,6 +79,8 @@ void PlannerNode::take_agents() {
 void PlannerNode::take_missions() {
   msg::Mission mission;
   while (mission_r_.take(mission)) {
+    // Arming and disarming are the flight-controller bridges' business, not the plan's.
+    if (mission.command() == msg::MISSION_ARM || mission.command() == msg::MISSION_DISARM) continue;
     team_.command(adapter::command_of(mission));
     spdlog::info("mission seq={} command={}: {}", mission.sequence_number(), static_cast<int>(mission.command()),
                  team_.operator_hold() ? "holding" : "released by the operator");

@@ -31,6 +31,7 @@ node::SourceSettings source_settings(const node::NodeContext& ctx) {
 SimNode::SimNode(node::NodeContext& ctx)
     : ctx_(ctx),
       settings_(load_sim_settings(ctx.config_root())),
+      px4_settings_(px4::node::load_px4_settings(ctx.config_root())),
       sim_(ctx.scenario(), settings_.sim),
       n_(sim_.agent_count()),
       tick_s_(1.0 / ctx.run().control_rate_hz),
@@ -58,6 +59,10 @@ SimNode::SimNode(node::NodeContext& ctx)
     spdlog::info("NatNet: streaming to 127.0.0.1:{}, commands on {}", nc.data_port, nc.command_port);
   }
   poses_by_bridge_ = ctx.config_root().optional_child("mocap").has("source");
+  if (px4_settings_.enabled) {
+    px4_ = make_px4_side(ctx, px4_settings_);
+    arm_state_w_ = std::make_unique<dds::Writer<decltype(dds::kArmStateTopic)>>(ctx.participant(), dds::kArmStateTopic);
+  }
   if (!ctx.out_path("truth.csv").empty()) {
     truth_csv_ = std::make_unique<runtime::CsvRecorder>(ctx.out_path("truth.csv"), truth_header(n_));
   }
@@ -66,11 +71,16 @@ SimNode::SimNode(node::NodeContext& ctx)
 int SimNode::run() {
   // Every agent answers ticks, the planner and the agents read them, and tick 0's record
   // must not depend on who matched first: the leader's setpoint too.
+  // The PX4 path: the bridges read the clock too, and take the onboard state's place.
   const bool ready = source_.wait_discovery(
-      n_ + 1, [&] { return onboard_w_.matched() >= n_ && setpoint_r_.matched() >= 1; },
-      [&] { return ", " + std::to_string(setpoint_r_.matched()) + " setpoint writers"; });
+      px4_ ? 2 * n_ + 1 : n_ + 1,
+      [&] {
+        if (px4_) return px4_->matched() && arm_state_w_->matched() >= n_ && setpoint_r_.matched() >= 1;
+        return onboard_w_.matched() >= n_ && setpoint_r_.matched() >= 1;
+      },
+      [&] { return ", " + std::to_string(setpoint_r_.matched()) + " setpoint writers" + (px4_ ? px4_->describe_matching() : ""); });
   if (!ready) return ctx_.stop_requested() ? 0 : 1;
-  spdlog::info("discovery complete: {} agents and the planner", n_);
+  spdlog::info("discovery complete: {} agents and the planner{}", n_, px4_ ? ", and a PX4 bridge each" : "");
   const auto wall_start = std::chrono::steady_clock::now();
   std::uint64_t k = 0;
   for (;; ++k) {
@@ -81,6 +91,15 @@ int SimNode::run() {
     }
     source_.publish(publish_inputs(k));
     const node::Collected c = source_.collect(k, [&](const msg::ActuatorCommand& cmd) { apply(cmd); });
+    if (px4_ && c == node::Collected::kComplete) {
+      // The rotors follow PX4's setpoints (from the bridges), the arms the agents' commands.
+      px4_->take(run_ns(), sim_);
+      for (int i = 1; i <= n_; ++i) {
+        if (sim_.apply_command(i, px4_->rotors(i), arm_cmd_[static_cast<std::size_t>(i - 1)]) != CommandResult::kOk) {
+          ++command_faults_;
+        }
+      }
+    }
     if (c != node::Collected::kComplete) {
       end_ = c == node::Collected::kStopped ? "stopped by a signal"
                                              : std::string("lockstep ") + source_.why(c) + " (agents " + source_.missing() + ")";
@@ -89,6 +108,18 @@ int SimNode::run() {
       break;
     }
     take_setpoint(k);
+    if (px4_ && !px4_->all_flying()) {
+      // On the stand: the dynamics wait for PX4 to be armed in OFFBOARD everywhere.
+      preflight_ns_ += static_cast<std::int64_t>(std::llround(tick_s_ * 1e9));
+      if (1e-9 * static_cast<double>(preflight_ns_) > px4_settings_.arm_within_s) {
+        end_ = "PX4 not armed in offboard within px4.arm_within_s";
+        failed_ = true;
+        spdlog::error("{}", end_);
+        break;
+      }
+      source_.tick_done();
+      continue;
+    }
     if (record(k)) break;
     sense();
     if (sim_.advance(tick_s_) != AdvanceResult::kOk) {
@@ -99,7 +130,7 @@ int SimNode::run() {
     }
     source_.tick_done();
   }
-  source_.finish(k, static_cast<std::uint64_t>(sim_.time_ns()));
+  source_.finish(k, static_cast<std::uint64_t>(run_ns()));
   if (truth_csv_) truth_csv_->flush();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   node::write_text_file(ctx_.out_path("sim_summary.json"), summary(wall_s, k).dump(2));
@@ -111,7 +142,13 @@ int SimNode::run() {
 
 // The inputs of tick k, then the tick itself (whose counters say what came before it).
 msg::Clock SimNode::publish_inputs(std::uint64_t k) {
-  for (int i = 1; i <= n_; ++i) onboard_w_.write(adapter::onboard(sim_, i, k));
+  if (px4_) {
+    // PX4's odometry and status of tick k, and the arm's joints (the arm bridge's part).
+    px4_->publish(run_ns(), sim_);
+    for (int i = 1; i <= n_; ++i) arm_state_w_->write(adapter::onboard(sim_, i, k));
+  } else {
+    for (int i = 1; i <= n_; ++i) onboard_w_.write(adapter::onboard(sim_, i, k));
+  }
   if (natnet_tx_) natnet_tx_->service_commands();
   while (sim_.poll_mocap(frame_)) {
     publish_frame(frame_);
@@ -125,7 +162,7 @@ msg::Clock SimNode::publish_inputs(std::uint64_t k) {
   }
   msg::Clock tick;
   tick.step(k);
-  tick.sample_time_ns(static_cast<std::uint64_t>(sim_.time_ns()));
+  tick.sample_time_ns(static_cast<std::uint64_t>(run_ns()));
   tick.dt_s(tick_s_);
   tick.lockstep(ctx_.lockstep());
   tick.mocap_frame(mocap_frame_);
@@ -165,6 +202,12 @@ void SimNode::publish_frame(const MocapFrame& frame) {
 
 void SimNode::apply(const msg::ActuatorCommand& c) {
   adapter::from_msg(c, rotors_, arm_);
+  if (px4_) {
+    // The rotor speeds go through the bridge and PX4; the arm is commanded directly.
+    const auto idx = static_cast<std::size_t>(c.agent_id() - 1);
+    if (idx < arm_cmd_.size()) arm_cmd_[idx] = arm_;
+    return;
+  }
   if (sim_.apply_command(static_cast<int>(c.agent_id()), rotors_, arm_) != CommandResult::kOk) ++command_faults_;
 }
 
@@ -262,6 +305,10 @@ nlohmann::json SimNode::summary(double wall_s, std::uint64_t ticks) const {
   j["deadline_misses"] = source_.deadline_misses();
   j["dropped_invalid_commands"] = source_.dropped_invalid();
   j["dropped_invalid_setpoints"] = setpoint_r_.stats().dropped_invalid.load();
+  if (px4_) {
+    j["px4"] = px4_->summary();
+    j["preflight_s"] = 1e-9 * static_cast<double>(preflight_ns_);
+  }
   j["loop"] = {{"overruns", source_.loop_stats().overruns}, {"jitter_max_s", source_.loop_stats().jitter_max_s}};
   return j;
 }

@@ -19,6 +19,8 @@
 #include "coflow/runtime/csv_recorder.hpp"
 #include "coflow/sim/run_metrics.hpp"
 #include "coflow/sim/simulator.hpp"
+#include "px4_side.hpp"
+#include "px4_settings.hpp"
 #include "sim_settings.hpp"
 
 namespace coflow::sim {
@@ -38,8 +40,12 @@ class SimNode {
   void sense();
   nlohmann::json summary(double wall_s, std::uint64_t ticks) const;
 
+  // The run's clock: sim time, plus the time the team waited on its stand for PX4 to arm.
+  std::int64_t run_ns() const { return preflight_ns_ + sim_.time_ns(); }
+
   node::NodeContext& ctx_;
   const SimSettings settings_;
+  const px4::node::Px4Settings px4_settings_;
   Simulator sim_;
   const int n_;
   const double tick_s_;
@@ -61,6 +67,14 @@ class SimNode {
   std::unique_ptr<mocap::FrameConverter> natnet_convention_;
   mocap::NatNetFrame natnet_frame_;
   std::array<mocap::EmitterPose, kMaxAgents> natnet_poses_{};
+
+  // The PX4 path (`px4:`): PX4's side per vehicle, and the arm's joints for the bridges
+  // (standing in for the arm bridge). Until every vehicle is armed in OFFBOARD the team
+  // sits on its stand: the dynamics wait, the run's clock goes on.
+  std::unique_ptr<Px4Side> px4_;
+  std::unique_ptr<dds::Writer<decltype(dds::kArmStateTopic)>> arm_state_w_;
+  std::array<ArmCommand, kMaxAgents> arm_cmd_{};
+  std::int64_t preflight_ns_{0};
 
   std::unique_ptr<runtime::CsvRecorder> truth_csv_;
   std::vector<double> row_;

@@ -11,6 +11,7 @@
 #include "coflow/planner/offline.hpp"
 #include "coflow/planner/plan_command.hpp"
 #include "coflow/sim/simulator.hpp"
+#include "px4_settings.hpp"
 #include "sim_settings.hpp"
 
 namespace coflow::check {
@@ -106,6 +107,11 @@ CheckedScenario check_scenario_file(const std::string& path) {
     if (!out.uses_bridge) root.child("mocap").fail("source", "is required (natnet, pcap or csv)");
     mocap::parse_bridge_config(root, s.team.agents);
   }
+  const px4::node::Px4Settings px4s = px4::node::load_px4_settings(root);
+  out.uses_px4 = px4s.enabled;
+  out.px4_release = px4s.release_text;
+  out.px4_mode = px4s.mode_text;
+  out.px4_namespace = px4s.namespace_prefix;
   return out;
 }
 

@@ -17,6 +17,10 @@ struct CheckedScenario {
   scenario::Scenario scenario;
   config::RunSettings run;
   bool uses_bridge{false};  // a `mocap: {source: ...}` section: coflow run starts the bridge
+  // A `px4:` section: coflow run starts one coflow_px4_bridge per agent with these options
+  // (vehicle i's namespace is "<px4_namespace>_<i>").
+  bool uses_px4{false};
+  std::string px4_release, px4_mode, px4_namespace;
 };
 
 CheckedScenario check_scenario_file(const std::string& path);

@@ -94,6 +94,16 @@ std::vector<ProcessSpec> process_specs(const RunArgs& args, const check::Checked
   if (c.uses_bridge) {
     specs.push_back({"coflow_mocap_bridge", find_executable("coflow_mocap_bridge"), with_security, false});
   }
+  // The PX4 path: the scenario's `px4:` section asks for one flight-controller bridge per agent.
+  for (int i = 1; c.uses_px4 && i <= c.scenario.team.agents; ++i) {
+    auto a = with_security;
+    for (const std::string& s : {std::string("--id"), std::to_string(i), std::string("--px4-release"), c.px4_release,
+                                 std::string("--mode"), c.px4_mode, std::string("--namespace"),
+                                 c.px4_namespace + "_" + std::to_string(i)}) {
+      a.push_back(s);
+    }
+    specs.push_back({"coflow_px4_bridge_" + std::to_string(i), find_executable("coflow_px4_bridge"), a, false});
+  }
   return specs;
 }
 
@@ -121,6 +131,12 @@ json merge_summaries(const fs::path& out, int agents) {
   }
   const json bridge = read_json(out / "mocap_bridge_summary.json");
   if (bridge.is_object()) summary["mocap_bridge"] = bridge;
+  json px4 = json::array();
+  for (int i = 1; i <= agents; ++i) {
+    const json b = read_json(out / ("coflow_px4_bridge_" + std::to_string(i) + "_summary.json"));
+    if (b.is_object()) px4.push_back(b);
+  }
+  if (!px4.empty()) summary["px4_bridges"] = px4;
   summary["agents"] = team;
   summary["deadline_misses"] = deadline_misses;
   summary["input_timeouts"] = input_timeouts;
@@ -145,6 +161,7 @@ int run(const RunArgs& args) {
     std::vector<std::string> ids = {"sim", "planner", "operator"};
     for (int i = 1; i <= sc.team.agents; ++i) ids.push_back("agent_" + std::to_string(i));
     if (checked.uses_bridge) ids.push_back("mocap_bridge");
+    for (int i = 1; checked.uses_px4 && i <= sc.team.agents; ++i) ids.push_back("px4_bridge_" + std::to_string(i));
     try {
       for (const std::string& id : ids) dds::check_security_files(dds::security_files(args.security_dir, id), domain_id);
     } catch (const dds::DdsError& e) {

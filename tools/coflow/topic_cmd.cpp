@@ -44,6 +44,7 @@ int with_topic(const TopicArgs& args, F&& body) {
   attempt(dds::kClockTopic);
   attempt(dds::kMocapPoseTopic);
   attempt(dds::kOnboardTopic);
+  attempt(dds::kArmStateTopic);
   attempt(dds::kObstacleTopic);
   attempt(dds::kSetpointTopic);
   attempt(dds::kPathTopic);
@@ -171,8 +172,10 @@ int mission_send(const MissionArgs& args) {
   else if (args.command == "hold") command = msg::MISSION_HOLD;
   else if (args.command == "land") command = msg::MISSION_LAND;
   else if (args.command == "abort") command = msg::MISSION_ABORT;
+  else if (args.command == "arm") command = msg::MISSION_ARM;
+  else if (args.command == "disarm") command = msg::MISSION_DISARM;
   else {
-    std::cerr << "coflow mission: unknown command '" << args.command << "' (go, hold, land, abort)\n";
+    std::cerr << "coflow mission: unknown command '" << args.command << "' (go, hold, land, abort, arm, disarm)\n";
     return 2;
   }
   dds::Waiter waiter;

@@ -30,7 +30,8 @@ const char* fault_names(std::uint32_t faults, char* buf, std::size_t size) {
       {kFaultPeer, "peer"},
       {kFaultPeerLanding, "peer_landing"},
       {kFaultSetpointJump, "setpoint_jump"},
-      {kFaultOperator, "operator"}};
+      {kFaultOperator, "operator"},
+      {kFaultHardware, "hardware"}};
   if (size == 0) return buf;
   buf[0] = '\0';
   for (const auto& [bit, name] : kNames) {
@@ -75,6 +76,7 @@ std::uint32_t Failsafe::detect(const FailsafeInputs& in) {
   if (stale(in.setpoint_heard_ns, p_.setpoint_timeout_s) || !in.setpoint_alive) f |= kFaultSetpoint;
   if (p_.monitor_mocap && stale(in.mocap_heard_ns, p_.mocap_timeout_s)) f |= kFaultMocap;
   if (in.operator_hold) f |= kFaultOperator;
+  if (in.onboard_health != 0) f |= kFaultHardware;
   for (int i = 0; i < agents_; ++i) {
     if (i == self_) continue;
     const auto idx = static_cast<std::size_t>(i);

@@ -57,6 +57,7 @@ const char* invalid_reason(const msg::OnboardState& m) {
   if (!finite_prefix(m.joints_rad(), m.joint_count()) ||
       !finite_prefix(m.joint_rates_rad_s(), m.joint_count()))
     return "bad joint count or joint value";
+  if (m.health() > msg::HEALTH_FAULT) return "unknown health";
   return nullptr;
 }
 
@@ -85,7 +86,7 @@ const char* invalid_reason(const msg::PlannedPath& m) {
 }
 
 const char* invalid_reason(const msg::Mission& m) {
-  if (m.command() > msg::MISSION_ABORT) return "unknown command";
+  if (m.command() > msg::MISSION_DISARM) return "unknown command";
   if (m.command() == msg::MISSION_GO && !finite(m.goal_m())) return "non-finite goal";
   return nullptr;
 }

@@ -33,6 +33,9 @@ enum FaultBit : std::uint32_t {
   kFaultPeerLanding = 1u << 3,    // a peer reports landing
   kFaultSetpointJump = 1u << 4,   // the returning setpoint is far from where we held
   kFaultOperator = 1u << 5,       // a person asked the team to hold (mission HOLD)
+  kFaultHardware = 1u << 6,       // the onboard hardware is not fit to follow (OnboardState
+                                  // health not OK: PX4 flying itself or failing safe, a servo
+                                  // not answering, the flight-controller bridge silent)
 };
 // "setpoint,peer" style list of the set bits ("none" when 0).
 const char* fault_names(std::uint32_t faults, char* buf, std::size_t size);
@@ -71,6 +74,7 @@ struct FailsafeInputs {
   std::array<FlightMode, kMaxAgents> peer_mode{};        // as the peer last reported it
   bool operator_hold{false};  // mission HOLD in force (until GO)
   bool operator_land{false};  // mission LAND or ABORT received
+  std::uint8_t onboard_health{0};  // HEALTH_* of the onboard hardware (0: OK)
 };
 
 struct FailsafeOutput {

@@ -49,6 +49,12 @@ inline constexpr Topic<msg::MocapPose, msg::MocapPosePubSubType> kMocapPoseTopic
 inline constexpr Topic<msg::OnboardState, msg::OnboardStatePubSubType> kOnboardTopic{
     {"coflow/agent/onboard", "coflow::msg::OnboardState", QosClass::kCommand, 0.005,
      "sim or flight-controller bridge -> agent"}};
+// The arm's joints as its servos report them, with the servo bus's health: the arm bridge (or
+// the simulator speaking PX4) -> the flight-controller bridge, which folds it into the
+// agent's onboard state. Body fields unused.
+inline constexpr Topic<msg::OnboardState, msg::OnboardStatePubSubType> kArmStateTopic{
+    {"coflow/agent/arm_state", "coflow::msg::OnboardState", QosClass::kCommand, 0.005,
+     "arm bridge or sim (PX4 path) -> flight-controller bridge"}};
 inline constexpr Topic<msg::Obstacle, msg::ObstaclePubSubType> kObstacleTopic{
     {"coflow/obstacles", "coflow::msg::Obstacle", QosClass::kState, 0.0,
      "sim (leader's sensing) or perception -> planner"}};
@@ -70,8 +76,8 @@ inline constexpr Topic<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> kCo
 inline constexpr Topic<msg::Truth, msg::TruthPubSubType> kTruthTopic{
     {"coflow/sim/truth", "coflow::msg::Truth", QosClass::kSensor, 0.01, "sim -> tools, tests"}};
 
-inline constexpr std::array<TopicInfo, 10> kAllTopics{
-    kClockTopic.info,   kMocapPoseTopic.info, kOnboardTopic.info, kObstacleTopic.info,
+inline constexpr std::array<TopicInfo, 11> kAllTopics{
+    kClockTopic.info,   kMocapPoseTopic.info, kOnboardTopic.info, kArmStateTopic.info, kObstacleTopic.info,
     kSetpointTopic.info, kPathTopic.info,     kMissionTopic.info,
     kAgentStateTopic.info, kCommandTopic.info, kTruthTopic.info};
 

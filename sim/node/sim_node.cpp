@@ -150,6 +150,24 @@ msg::Clock SimNode::publish_inputs(std::uint64_t k) {
     for (int i = 1; i <= n_; ++i) onboard_w_.write(adapter::onboard(sim_, i, k));
   }
   if (natnet_tx_) natnet_tx_->service_commands();
+  if (px4_ && !px4_->all_flying() && !ctx_.lockstep() && !natnet_tx_ && !poses_by_bridge_) {
+    // On the stand the emulated cameras still see the team (the dynamics, and with them the
+    // emulator's clock, wait): its poses each tick, stamped now, so that the agents are
+    // healthy enough for the bridges to arm.
+    const std::int64_t now_ns = runtime::WallClock().now_ns();
+    for (int b = 0; b <= n_; ++b) {
+      const RigidBodyState& body = b == 0 ? sim_.payload() : sim_.agent(b).body;
+      msg::MocapPose pose;
+      pose.body_id(static_cast<std::uint32_t>(b));
+      pose.frame_number(k);
+      pose.exposure_time_ns(static_cast<std::uint64_t>(now_ns));
+      pose.sample_time_ns(static_cast<std::uint64_t>(now_ns));
+      pose.position_m(dds::to_msg(body.position_m));
+      pose.orientation(dds::to_msg(body.orientation.normalized()));
+      pose.valid(true);
+      mocap_w_.write(pose);
+    }
+  }
   while (sim_.poll_mocap(frame_)) {
     publish_frame(frame_);
     mocap_frame_ = frame_.frame_number;

@@ -38,3 +38,19 @@ if(TARGET coflow::px4_standin)
     LIBS coflow::px4_core coflow::px4_standin coflow::dynamixel_core coflow::malloc_counter
     LABELS hardware)
 endif()
+
+# The processes: coflow_arm_bridge against the pty servo emulator; coflow_px4_bridge's bad input.
+if(TARGET coflow_arm_bridge)
+  coflow_add_test(NAME arm_bridge_tests
+    SOURCES arm_bridge_test.cpp servo_emulator.cpp
+    LIBS coflow::dynamixel_core coflow::dds coflow::msgs coflow::test_support nlohmann_json::nlohmann_json Threads::Threads
+    LABELS hardware TIMEOUT 180)
+  add_dependencies(arm_bridge_tests coflow_arm_bridge)
+endif()
+if(TARGET coflow_px4_bridge)
+  coflow_add_test(NAME px4_bridge_tests
+    SOURCES px4_bridge_test.cpp
+    LIBS coflow::px4_io coflow::test_support nlohmann_json::nlohmann_json
+    LABELS hardware TIMEOUT 120)
+  add_dependencies(px4_bridge_tests coflow_px4_bridge)
+endif()

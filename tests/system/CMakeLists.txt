@@ -27,3 +27,10 @@ if(TARGET coflow_mocap_bridge)
   add_dependencies(system_tests coflow_mocap_bridge)
   add_dependencies(wall_tests coflow_mocap_bridge)
 endif()
+# The PX4 path: bridges, the simulator speaking PX4 with the stand-in, a lockstep flight and a
+# bridge killed on the wall clock (timing, so alone).
+if(TARGET coflow_px4_bridge)
+  coflow_add_test(NAME px4_system_tests SOURCES px4_test.cpp
+    LIBS coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 600 LABELS system SERIAL)
+  add_dependencies(px4_system_tests coflow coflow_sim coflow_agent coflow_planner coflow_px4_bridge)
+endif()

@@ -1,0 +1,6 @@
+#include "arm_bridge_node.hpp"
+#include "coflow/node/main.hpp"
+
+int main(int argc, char** argv) {
+  return coflow::node::node_main<coflow::dynamixel::node::ArmBridgeNode>(argc, argv, {"coflow_arm_bridge", true});
+}

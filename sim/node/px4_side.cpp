@@ -1,5 +1,6 @@
 #include "px4_side.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <vector>
@@ -145,7 +146,11 @@ class Px4SideImpl final : public Px4Side {
   void take(std::int64_t now_ns, const Simulator& sim) override {
     const auto us = static_cast<std::uint64_t>(now_ns / 1000);
     drain(now_ns);
-    if (ctx_.lockstep()) {
+    // Tick 0 has no answer to wait for: a bridge streams once it has the agent's command of
+    // the tick before.
+    const bool first = first_take_;
+    first_take_ = false;
+    if (ctx_.lockstep() && !first) {
       const auto until = std::chrono::steady_clock::now() +
                          std::chrono::milliseconds(static_cast<int>(ctx_.run().lockstep_timeout_s * 1000));
       dds::Waiter& w = ctx_.waiter();
@@ -264,9 +269,9 @@ class Px4SideImpl final : public Px4Side {
       while (v.command_r.take(cm)) {
         px4::Px4Command c;
         io::to_core(cm, c);
-        const CommandResult r = v.standin.on_vehicle_command(now_ns, c);
+        const Px4CommandResult r = v.standin.on_vehicle_command(now_ns, c);
         ++v.commands;
-        if (r != CommandResult::kAccepted && r != CommandResult::kNotForUs) ++v.commands_rejected;
+        if (r != Px4CommandResult::kAccepted && r != Px4CommandResult::kNotForUs) ++v.commands_rejected;
         spdlog::info("PX4 stand-in {}: command {} param1 {} -> result {}", i + 1, c.command, c.param1,
                      static_cast<int>(r));
       }
@@ -329,6 +334,7 @@ class Px4SideImpl final : public Px4Side {
   const px4::WrenchNormaliser normaliser_;
   px4::MotorMap map_{};
   std::vector<std::unique_ptr<Vehicle>> vehicles_;
+  bool first_take_{true};
 };
 
 }  // namespace

@@ -40,6 +40,7 @@ if(TARGET coflow::px4_standin)
 endif()
 
 # The processes: coflow_arm_bridge against the pty servo emulator; coflow_px4_bridge's bad input.
+find_package(nlohmann_json REQUIRED)
 if(TARGET coflow_arm_bridge)
   coflow_add_test(NAME arm_bridge_tests
     SOURCES arm_bridge_test.cpp servo_emulator.cpp

@@ -12,7 +12,7 @@
 namespace {
 
 using namespace coflow::px4;
-using coflow::sim::CommandResult;
+using coflow::sim::Px4CommandResult;
 using coflow::sim::OffboardLossAction;
 using coflow::sim::Px4StandIn;
 using coflow::sim::Px4StandInParams;
@@ -54,10 +54,10 @@ TEST(Px4StandIn, OffboardIsAcceptedOnlyAfterMoreThanOneSecondOfSignal) {
   Px4StandIn px4;
   std::int64_t t = stream(px4, 0, 0.5);
   EXPECT_EQ(px4.on_vehicle_command(t, set_mode(cmd::kMainModeOffboard)),
-            CommandResult::kTemporarilyRejected);
+            Px4CommandResult::kTemporarilyRejected);
   EXPECT_EQ(px4.nav_state(), nav::kPosition);
   t = stream(px4, t, 0.6);
-  EXPECT_EQ(px4.on_vehicle_command(t, set_mode(cmd::kMainModeOffboard)), CommandResult::kAccepted);
+  EXPECT_EQ(px4.on_vehicle_command(t, set_mode(cmd::kMainModeOffboard)), Px4CommandResult::kAccepted);
   EXPECT_EQ(px4.nav_state(), nav::kOffboard);
   EXPECT_FALSE(px4.armed()) << "a mode switch never arms";
 }
@@ -70,12 +70,12 @@ TEST(Px4StandIn, ArmsOnlyOnCommandAndOnlyWhenChecksPass) {
   Px4StandInParams bad;
   bad.pre_flight_checks_pass = false;
   Px4StandIn failing(bad);
-  EXPECT_EQ(failing.on_vehicle_command(t, arm(true)), CommandResult::kDenied);
-  EXPECT_EQ(px4.on_vehicle_command(t, arm(true)), CommandResult::kAccepted);
+  EXPECT_EQ(failing.on_vehicle_command(t, arm(true)), Px4CommandResult::kDenied);
+  EXPECT_EQ(px4.on_vehicle_command(t, arm(true)), Px4CommandResult::kAccepted);
   EXPECT_TRUE(px4.armed());
   Px4Command other = arm(true);
   other.target_system = 7;
-  EXPECT_EQ(failing.on_vehicle_command(t, other), CommandResult::kNotForUs);
+  EXPECT_EQ(failing.on_vehicle_command(t, other), Px4CommandResult::kNotForUs);
 }
 
 TEST(Px4StandIn, OffboardLossFailsafeAfterComOfLossT) {
@@ -86,8 +86,8 @@ TEST(Px4StandIn, OffboardLossFailsafeAfterComOfLossT) {
     Px4StandIn px4(p);
     std::int64_t t = stream(px4, 0, 1.5);
     ASSERT_EQ(px4.on_vehicle_command(t, set_mode(cmd::kMainModeOffboard)),
-              CommandResult::kAccepted);
-    ASSERT_EQ(px4.on_vehicle_command(t, arm(true)), CommandResult::kAccepted);
+              Px4CommandResult::kAccepted);
+    ASSERT_EQ(px4.on_vehicle_command(t, arm(true)), Px4CommandResult::kAccepted);
     t = stream(px4, t, 1.0, false);  // flying
     EXPECT_EQ(px4.control(t), StandInControl::kOffboardMotors);
     const std::int64_t last_signal = t;
@@ -118,10 +118,10 @@ TEST(Px4StandIn, DisarmOnlyWhenLandedUnlessForced) {
   std::int64_t t = stream(px4, 0, 1.5);
   px4.on_vehicle_command(t, arm(true));
   t = stream(px4, t, 0.5, false);
-  EXPECT_EQ(px4.on_vehicle_command(t, arm(false)), CommandResult::kDenied);
+  EXPECT_EQ(px4.on_vehicle_command(t, arm(false)), Px4CommandResult::kDenied);
   EXPECT_TRUE(px4.armed());
   EXPECT_EQ(px4.on_vehicle_command(t, arm(false, cmd::kForceDisarmMagic)),
-            CommandResult::kAccepted);
+            Px4CommandResult::kAccepted);
   EXPECT_FALSE(px4.armed());
 }
 
@@ -152,7 +152,7 @@ struct Loop {
   bool landed{true};
   std::uint32_t seq{0};
   std::vector<Refusal> refusals;
-  std::vector<CommandResult> results;
+  std::vector<Px4CommandResult> results;
 
   explicit Loop(const ArmingParams& bp = {}, const Px4StandInParams& sp = {})
       : bridge(bp), px4(sp) {
@@ -208,7 +208,7 @@ TEST(Px4BridgeAgainstStandIn, ArmsOnlyOnRequestAndFliesInOffboard) {
   EXPECT_TRUE(out.publish_setpoints);
   EXPECT_EQ(loop.px4.control(loop.t), StandInControl::kOffboardMotors);
   EXPECT_EQ(loop.results,
-            (std::vector<CommandResult>{CommandResult::kAccepted, CommandResult::kAccepted}));
+            (std::vector<Px4CommandResult>{Px4CommandResult::kAccepted, Px4CommandResult::kAccepted}));
 }
 
 TEST(Px4BridgeAgainstStandIn, AShortWarmupIsRejectedByPx4AndRetriedUntilAccepted) {
@@ -219,7 +219,7 @@ TEST(Px4BridgeAgainstStandIn, AShortWarmupIsRejectedByPx4AndRetriedUntilAccepted
   loop.request(OperatorCommand::kArm);
   loop.run(1.5);
   ASSERT_FALSE(loop.results.empty());
-  EXPECT_EQ(loop.results.front(), CommandResult::kTemporarilyRejected);
+  EXPECT_EQ(loop.results.front(), Px4CommandResult::kTemporarilyRejected);
   EXPECT_TRUE(loop.px4.armed()) << "the re-sends within the attempt got through once PX4 was ready";
   EXPECT_EQ(loop.bridge.phase(), ArmingPhase::kFlying);
 }

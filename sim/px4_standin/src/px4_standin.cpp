@@ -40,62 +40,62 @@ void Px4StandIn::disarm() {
   taken_off_ = false;
 }
 
-CommandResult Px4StandIn::set_mode(std::int64_t now_ns, const px4::Px4Command& c) {
+Px4CommandResult Px4StandIn::set_mode(std::int64_t now_ns, const px4::Px4Command& c) {
   if (std::lround(c.param1) != std::lround(cmd::kBaseModeCustomEnabled))
-    return CommandResult::kUnsupported;
+    return Px4CommandResult::kUnsupported;
   const long main = std::lround(c.param2);
   if (main == std::lround(cmd::kMainModeOffboard)) {
     if (!offboard_signal_present(now_ns) ||
         now_ns - signal_since_ns_ <= ns(p_.offboard_signal_min_s))
-      return CommandResult::kTemporarilyRejected;
+      return Px4CommandResult::kTemporarilyRejected;
     enter(nav::kOffboard, false, now_ns);
-    return CommandResult::kAccepted;
+    return Px4CommandResult::kAccepted;
   }
   if (main == std::lround(cmd::kMainModePosition)) {
     enter(nav::kPosition, false, now_ns);
-    return CommandResult::kAccepted;
+    return Px4CommandResult::kAccepted;
   }
   if (main == std::lround(cmd::kMainModeAuto)) {
     const long sub = std::lround(c.param3);
     if (sub == std::lround(cmd::kAutoSubModeLoiter)) {
       enter(nav::kAutoLoiter, false, now_ns);
-      return CommandResult::kAccepted;
+      return Px4CommandResult::kAccepted;
     }
     if (sub == std::lround(cmd::kAutoSubModeLand)) {
       enter(nav::kAutoLand, false, now_ns);
-      return CommandResult::kAccepted;
+      return Px4CommandResult::kAccepted;
     }
   }
-  return CommandResult::kUnsupported;
+  return Px4CommandResult::kUnsupported;
 }
 
-CommandResult Px4StandIn::arm_disarm(std::int64_t now_ns, const px4::Px4Command& c) {
+Px4CommandResult Px4StandIn::arm_disarm(std::int64_t now_ns, const px4::Px4Command& c) {
   const long action = std::lround(c.param1);
   if (action == 1) {
-    if (armed_) return CommandResult::kAccepted;
-    if (!p_.pre_flight_checks_pass) return CommandResult::kDenied;
+    if (armed_) return Px4CommandResult::kAccepted;
+    if (!p_.pre_flight_checks_pass) return Px4CommandResult::kDenied;
     if (nav_state_ == nav::kOffboard && !offboard_signal_present(now_ns))
-      return CommandResult::kDenied;
+      return Px4CommandResult::kDenied;
     armed_ = true;
     armed_ns_ = now_ns;
     taken_off_ = false;
-    return CommandResult::kAccepted;
+    return Px4CommandResult::kAccepted;
   }
   if (action == 0) {
-    if (!armed_) return CommandResult::kAccepted;
+    if (!armed_) return Px4CommandResult::kAccepted;
     const bool forced = std::lround(c.param2) == std::lround(cmd::kForceDisarmMagic);
-    if (!landed_ && !forced) return CommandResult::kDenied;
+    if (!landed_ && !forced) return Px4CommandResult::kDenied;
     disarm();
-    return CommandResult::kAccepted;
+    return Px4CommandResult::kAccepted;
   }
-  return CommandResult::kUnsupported;
+  return Px4CommandResult::kUnsupported;
 }
 
-CommandResult Px4StandIn::on_vehicle_command(std::int64_t now_ns, const px4::Px4Command& c) {
-  if (c.target_system != p_.system_id && c.target_system != 0) return CommandResult::kNotForUs;
+Px4CommandResult Px4StandIn::on_vehicle_command(std::int64_t now_ns, const px4::Px4Command& c) {
+  if (c.target_system != p_.system_id && c.target_system != 0) return Px4CommandResult::kNotForUs;
   if (c.command == cmd::kDoSetMode) return set_mode(now_ns, c);
   if (c.command == cmd::kComponentArmDisarm) return arm_disarm(now_ns, c);
-  return CommandResult::kUnsupported;
+  return Px4CommandResult::kUnsupported;
 }
 
 void Px4StandIn::step(std::int64_t now_ns, bool landed) {

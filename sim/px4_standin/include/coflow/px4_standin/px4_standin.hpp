@@ -44,7 +44,7 @@ struct Px4StandInParams {
 };
 
 // VehicleCommandAck results (VEHICLE_CMD_RESULT_*), plus "not addressed to this vehicle".
-enum class CommandResult : std::uint8_t {
+enum class Px4CommandResult : std::uint8_t {
   kAccepted = 0,
   kTemporarilyRejected = 1,
   kDenied = 2,
@@ -66,7 +66,7 @@ class Px4StandIn {
   explicit Px4StandIn(const Px4StandInParams& p = {});
 
   void on_offboard_control_mode(std::int64_t now_ns, const px4::OffboardModeFlags& flags);
-  CommandResult on_vehicle_command(std::int64_t now_ns, const px4::Px4Command& c);
+  Px4CommandResult on_vehicle_command(std::int64_t now_ns, const px4::Px4Command& c);
   // Advances failsafes and auto-disarm; `landed` from the simulator's truth.
   void step(std::int64_t now_ns, bool landed);
 
@@ -80,8 +80,8 @@ class Px4StandIn {
   std::int64_t last_failsafe_ns() const { return failsafe_ns_; }
 
  private:
-  CommandResult set_mode(std::int64_t now_ns, const px4::Px4Command& c);
-  CommandResult arm_disarm(std::int64_t now_ns, const px4::Px4Command& c);
+  Px4CommandResult set_mode(std::int64_t now_ns, const px4::Px4Command& c);
+  Px4CommandResult arm_disarm(std::int64_t now_ns, const px4::Px4Command& c);
   void enter(std::uint8_t nav_state, bool failsafe, std::int64_t now_ns);
   void disarm();
   static std::int64_t ns(double s) { return static_cast<std::int64_t>(s * 1e9); }

@@ -169,7 +169,9 @@ TEST(ArmBridgeProcess, GoalsPositionsAndEveryBadReplyReachTheHealth) {
   ASSERT_TRUE(s.is_object());
   EXPECT_GE(s["servos"][0].value("bad_crc", 0), 1);
   EXPECT_GE(s["servos"][1].value("malformed", 0), 1);
-  EXPECT_GE(s["servos"][1].value("timeouts", 0), 3);
+  // Not answering after max_missed (3) misses in a row: time-outs, and the malformed reply
+  // when it fell into the same run.
+  EXPECT_GE(s["servos"][1].value("timeouts", 0), 2);
   EXPECT_GE(s.value("joints_clamped", 0), 1);
   EXPECT_GE(s.value("fault_cycles", 0), 1);
   EXPECT_TRUE(s["servos"][1].value("answering", false));

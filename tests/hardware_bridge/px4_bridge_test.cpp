@@ -67,6 +67,7 @@ class Px4Bench {
         mode_r_(participant_, io::topic_name(io::Px4Topic::kOffboardControlMode, px4::Release::kV1_16, "uav_1"),
                 &waiter_, io::px4_side_reader_qos()),
         agent_w_(participant_, coflow::dds::kCommandTopic),
+        arm_w_(participant_, coflow::dds::kArmStateTopic),
         mission_w_(participant_, coflow::dds::kMissionTopic),
         onboard_r_(participant_, coflow::dds::kOnboardTopic, &waiter_) {
     fs::remove_all(out_);
@@ -104,7 +105,19 @@ class Px4Bench {
     for (int k = 0; k < 4; ++k) c.rotor_speed_rad_s()[static_cast<std::size_t>(k)] = 600.0;
     c.health(coflow::msg::HEALTH_OK);
     agent_w_.write(c);
+    // The arm bridge's part: two joints and the servo bus's health.
+    coflow::msg::OnboardState a;
+    a.agent_id(1);
+    a.orientation().w(1.0);
+    a.joint_count(2);
+    a.joints_rad()[0] = 0.25;
+    a.joints_rad()[1] = -0.5;
+    a.health(arm_health_);
+    a.hardware_faults(arm_faults_);
+    arm_w_.write(a);
   }
+  std::uint8_t arm_health_{coflow::msg::HEALTH_OK};
+  std::uint32_t arm_faults_{0};
 
   // Runs cycles every 10 ms for `duration` (or until `stop` says so), taking what the bridge
   // sends; returns whether `stop` held.
@@ -165,6 +178,7 @@ class Px4Bench {
   io::Px4Reader<W::VehicleCommand, W::VehicleCommandType> command_r_;
   io::Px4Reader<W::OffboardControlMode, W::OffboardControlModeType> mode_r_;
   coflow::dds::Writer<decltype(coflow::dds::kCommandTopic)> agent_w_;
+  coflow::dds::Writer<decltype(coflow::dds::kArmStateTopic)> arm_w_;
   coflow::dds::Writer<decltype(coflow::dds::kMissionTopic)> mission_w_;
   coflow::dds::Reader<decltype(coflow::dds::kOnboardTopic)> onboard_r_;
   std::unique_ptr<Child> bridge_;
@@ -187,8 +201,23 @@ TEST(Px4BridgeProcess, BadSamplesNeverReachTheAgentAndStaleOdometryNeverArms) {
   })) << "no onboard state";
   EXPECT_NEAR(b.onboard_.back().position_m().x(), 1.0, 1e-5);
   EXPECT_NEAR(b.onboard_.back().position_m().z(), 0.5, 1e-5);
-  EXPECT_EQ(b.onboard_.back().health(), coflow::msg::HEALTH_OK);
+  ASSERT_TRUE(b.run(10s, true, good, [&] { return b.onboard_.back().health() == coflow::msg::HEALTH_OK; }))
+      << "health " << static_cast<int>(b.onboard_.back().health()) << " faults " << b.onboard_.back().hardware_faults();
+  // The arm's joints come from the arm bridge's state.
+  ASSERT_EQ(b.onboard_.back().joint_count(), 2);
+  EXPECT_DOUBLE_EQ(b.onboard_.back().joints_rad()[0], 0.25);
+  EXPECT_DOUBLE_EQ(b.onboard_.back().joints_rad()[1], -0.5);
   EXPECT_TRUE(b.commands_.empty()) << "a command before the operator asked";
+  // A servo that stops answering (the arm bridge's health) is the agent's onboard health.
+  b.arm_health_ = coflow::msg::HEALTH_FAULT;
+  b.arm_faults_ = coflow::msg::HW_FAULT_SERVO_NOT_ANSWERING;
+  ASSERT_TRUE(b.run(10s, true, good, [&] {
+    return b.onboard_.back().health() == coflow::msg::HEALTH_FAULT &&
+           (b.onboard_.back().hardware_faults() & coflow::msg::HW_FAULT_SERVO_NOT_ANSWERING) != 0;
+  }));
+  b.arm_health_ = coflow::msg::HEALTH_OK;
+  b.arm_faults_ = 0;
+  ASSERT_TRUE(b.run(10s, true, good, [&] { return b.onboard_.back().health() == coflow::msg::HEALTH_OK; }));
   // NaN and out-of-range samples: dropped, counted, flagged; the agent keeps the good state.
   px4::Px4Odometry nan = good;
   nan.position[0] = std::numeric_limits<float>::quiet_NaN();
@@ -198,8 +227,11 @@ TEST(Px4BridgeProcess, BadSamplesNeverReachTheAgentAndStaleOdometryNeverArms) {
   spin.angular_velocity[0] = 100.0F;
   const std::size_t from = b.onboard_.size();
   for (const px4::Px4Odometry& bad : {nan, far, spin}) {
+    // A good sample between: each bad one is flagged by a state of its own.
+    b.run(100ms, true, good, [] { return false; });
+    const std::size_t this_from = b.onboard_.size();
     ASSERT_TRUE(b.run(10s, true, bad, [&] {
-      for (std::size_t i = from; i < b.onboard_.size(); ++i) {
+      for (std::size_t i = this_from; i < b.onboard_.size(); ++i) {
         if ((b.onboard_[i].hardware_faults() & coflow::msg::HW_FAULT_PX4_SAMPLES_DROPPED) != 0) return true;
       }
       return false;

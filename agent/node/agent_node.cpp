@@ -231,7 +231,12 @@ bool AgentNode::answer(const node::Tick& t) {
 void AgentNode::publish(const ActuatorCommand& c, const FailsafeOutput& fs, const node::Tick& t, bool pose_used) {
   const std::uint8_t health = adapter::health_of(fs.mode);
   const auto t_ns = static_cast<std::uint64_t>(t.now_ns);
-  state_w_.write(adapter::state_msg(c, in_.state, static_cast<std::uint32_t>(id_), t.step, t_ns, health));
+  // A vehicle not flying yet (disarmed on its stand, PX4 arming): the agent is fine (its
+  // commands say OK, which arming needs), but its state says HOLD, so that the planner keeps
+  // the team at the start until every vehicle flies.
+  const bool not_flying = have_onboard_ && (onboard_msg_.hardware_faults() & msg::HW_NOT_FLYING) != 0;
+  const std::uint8_t state_health = not_flying && health == msg::HEALTH_OK ? msg::HEALTH_HOLD : health;
+  state_w_.write(adapter::state_msg(c, in_.state, static_cast<std::uint32_t>(id_), t.step, t_ns, state_health));
   msg::ActuatorCommand cmd = adapter::to_msg(c, static_cast<std::uint32_t>(id_), t.step, t_ns, health);
   cmd.source_pose_time_ns(pose_used ? own_pose_.sample_time_ns() : 0);
   command_w_.write(cmd);

@@ -248,6 +248,10 @@ void Px4BridgeNode<R>::publish_onboard(const coflow::node::Tick& t, const Arming
   if ((out.faults & fault::kPx4Failsafe) != 0) faults |= msg::HW_FAULT_PX4_FAILSAFE;
   if ((out.faults & fault::kPx4InControl) != 0) faults |= msg::HW_FAULT_PX4_IN_CONTROL;
   if (dropped_since_state_) faults |= msg::HW_FAULT_PX4_SAMPLES_DROPPED;
+  if (out.phase == ArmingPhase::kDisarmed || out.phase == ArmingPhase::kSwitchingToOffboard ||
+      out.phase == ArmingPhase::kArming || out.phase == ArmingPhase::kDisarming) {
+    faults |= msg::HW_NOT_FLYING;
+  }
   dropped_since_state_ = false;
   if (arm_dof_ > 0) {
     const bool stale = !have_arm_ || (!ctx_.lockstep() && t.now_ns - arm_rx_ns_ > kArmStateTimeout_ns);

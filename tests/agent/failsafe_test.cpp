@@ -259,6 +259,25 @@ TEST(Failsafe, GivenOperatorHoldGoAndLandThenItObeysEach) {
   for (int i = 0; i < 50; ++i) EXPECT_EQ(b.cycle().mode, FlightMode::kLand);
 }
 
+// GIVEN a cruising team WHEN the onboard hardware reports anything but OK (PX4 failing safe, a
+// servo not answering, the flight-controller bridge gone) THEN the agent holds at once with the
+// fault `hardware`, and resumes after the resume delay once the hardware is OK again.
+TEST(Failsafe, GivenTheOnboardHardwareIsNotOkThenItHoldsAndResumesWhenItIs) {
+  Bench b;
+  for (int i = 0; i < 5; ++i) b.cycle();
+  for (const std::uint8_t health : {std::uint8_t{1}, std::uint8_t{3}}) {
+    b.in.onboard_health = health;
+    EXPECT_EQ(b.cycle().mode, FlightMode::kHold);
+    EXPECT_EQ(b.fs.output().faults, kFaultHardware);
+    char names[96];
+    EXPECT_STREQ(fault_names(b.fs.output().faults, names, sizeof names), "hardware");
+    b.in.onboard_health = 0;
+    int to_resume = 0;
+    while (b.cycle().mode != FlightMode::kNominal) ++to_resume;
+    EXPECT_EQ(to_resume, 40);  // 0.2 s of fresh inputs at 5 ms
+  }
+}
+
 TEST(Failsafe, GivenOperatorLandBeforeTheTeamFlewThenItLands) {
   Bench b;
   b.in.operator_land = true;

@@ -58,6 +58,35 @@ bool arm_team(Flying flying, Mission mission, std::chrono::seconds timeout) {
   return flying(1) && flying(2);
 }
 
+// GIVEN a px4 section with a bad value WHEN coflow run checks it THEN exit 2, one line naming
+// the key, and nothing starts.
+TEST(Px4Section, GivenABadPx4SectionThenCoflowRunIsExitTwoNamingTheKey) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"px4:\n  release: \"1.13\"\n", "px4.release"},
+      {"px4:\n  release: \"1.14\"\n  mode: actuator_motors\n", "px4.mode"},
+      {"px4:\n  namespace: \"9uav\"\n", "px4.namespace"},
+      {"px4:\n  loss_action: descend\n", "px4.loss_action"},
+      {"px4:\n  com_of_loss: 1.0\n", "com_of_loss"},
+  };
+  int k = 0;
+  for (const auto& [yaml, key] : cases) {
+    const fs::path scenario = fs::temp_directory_path() / ("coflow_px4_bad_" + std::to_string(getpid()) + "_" +
+                                                           std::to_string(k++) + ".yaml");
+    std::ofstream(scenario) << slurp(scenario_file("single_obstacle")) << yaml;
+    const fs::path out = out_dir("px4_bad_" + std::to_string(k));
+    Child c(coflow::testing::binary("tools/coflow"),
+            {"run", "--scenario", scenario.string(), "--out", out.string(), "--quiet"});
+    const auto code = c.wait_exit(60s);
+    ASSERT_TRUE(code.has_value());
+    EXPECT_EQ(*code, 2) << yaml;
+    ASSERT_FALSE(c.lines().empty()) << yaml;
+    EXPECT_NE(c.lines().back().find(key), std::string::npos) << c.lines().back();
+    EXPECT_FALSE(fs::exists(out / "logs")) << "a process started";
+    fs::remove(scenario);
+    fs::remove_all(out);
+  }
+}
+
 // GIVEN single_obstacle (shipped) with a px4 section WHEN coflow run flies it in lockstep and
 // the operator arms THEN the bridges arm only then, and the team reaches the goal through PX4.
 TEST(Px4Lockstep, GivenAPx4SectionWhenTheOperatorArmsThenTheTeamFliesThroughPx4ToTheGoal) {

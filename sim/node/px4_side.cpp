@@ -55,13 +55,13 @@ class Px4SideImpl final : public Px4Side {
   using W = io::Wire<R>;
 
   struct Vehicle {
-    Vehicle(dds::Participant& p, const std::string& ns, const Px4StandInParams& sp, dds::Waiter* w, bool motors)
+    Vehicle(dds::Participant& p, const std::string& ns, const Px4StandInParams& sp, dds::Waiter* w, bool direct_actuator)
         : standin(sp),
           odometry_w(p, io::topic_name(io::Px4Topic::kVehicleOdometry, R, ns), io::px4_side_writer_qos()),
           status_w(p, io::topic_name(io::Px4Topic::kVehicleStatus, R, ns), io::px4_side_writer_qos()),
           mode_r(p, io::topic_name(io::Px4Topic::kOffboardControlMode, R, ns), w, io::px4_side_reader_qos()),
           command_r(p, io::topic_name(io::Px4Topic::kVehicleCommand, R, ns), w, io::px4_side_reader_qos()) {
-      if (motors) {
+      if (direct_actuator) {
         motors_r = std::make_unique<std::remove_reference_t<decltype(*motors_r)>>(
             p, io::topic_name(io::Px4Topic::kActuatorMotors, R, ns), w, io::px4_side_reader_qos());
       } else {

@@ -136,7 +136,8 @@ void AgentNode::read_failsafe_inputs(const node::Tick& t) {
   // always OK). On the wall clock a bridge that went silent is a fault too: nothing carries
   // this agent's commands to the motors any more.
   fin_.onboard_health = have_onboard_ ? onboard_msg_.health() : msg::HEALTH_OK;
-  if (!policy_.exact_previous_step && have_onboard_ && t.now_ns - onboard_heard_ns_ > kOnboardTimeout_ns) {
+  if (!policy_.exact_previous_step && have_onboard_ &&
+      t.now_ns - onboard_heard_ns_ > kOnboardTimeout_ns) {
     fin_.onboard_health = msg::HEALTH_FAULT;
   }
   // Reader::alive_writers: liveliness, or samples since its last report of a loss; a
@@ -234,9 +235,12 @@ void AgentNode::publish(const ActuatorCommand& c, const FailsafeOutput& fs, cons
   // A vehicle not flying yet (disarmed on its stand, PX4 arming): the agent is fine (its
   // commands say OK, which arming needs), but its state says HOLD, so that the planner keeps
   // the team at the start until every vehicle flies.
-  const bool not_flying = have_onboard_ && (onboard_msg_.hardware_faults() & msg::HW_NOT_FLYING) != 0;
-  const std::uint8_t state_health = not_flying && health == msg::HEALTH_OK ? msg::HEALTH_HOLD : health;
-  state_w_.write(adapter::state_msg(c, in_.state, static_cast<std::uint32_t>(id_), t.step, t_ns, state_health));
+  const bool not_flying =
+      have_onboard_ && (onboard_msg_.hardware_faults() & msg::HW_NOT_FLYING) != 0;
+  const std::uint8_t state_health =
+      not_flying && health == msg::HEALTH_OK ? msg::HEALTH_HOLD : health;
+  state_w_.write(adapter::state_msg(c, in_.state, static_cast<std::uint32_t>(id_), t.step, t_ns,
+                                    state_health));
   msg::ActuatorCommand cmd = adapter::to_msg(c, static_cast<std::uint32_t>(id_), t.step, t_ns, health);
   cmd.source_pose_time_ns(pose_used ? own_pose_.sample_time_ns() : 0);
   command_w_.write(cmd);

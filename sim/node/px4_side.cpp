@@ -55,20 +55,27 @@ class Px4SideImpl final : public Px4Side {
   using W = io::Wire<R>;
 
   struct Vehicle {
-    Vehicle(dds::Participant& p, const std::string& ns, const Px4StandInParams& sp, dds::Waiter* w, bool direct_actuator)
+    Vehicle(dds::Participant& p, const std::string& ns, const Px4StandInParams& sp, dds::Waiter* w,
+            bool direct_actuator)
         : standin(sp),
-          odometry_w(p, io::topic_name(io::Px4Topic::kVehicleOdometry, R, ns), io::px4_side_writer_qos()),
-          status_w(p, io::topic_name(io::Px4Topic::kVehicleStatus, R, ns), io::px4_side_writer_qos()),
-          mode_r(p, io::topic_name(io::Px4Topic::kOffboardControlMode, R, ns), w, io::px4_side_reader_qos()),
-          command_r(p, io::topic_name(io::Px4Topic::kVehicleCommand, R, ns), w, io::px4_side_reader_qos()) {
+          odometry_w(p, io::topic_name(io::Px4Topic::kVehicleOdometry, R, ns),
+                     io::px4_side_writer_qos()),
+          status_w(p, io::topic_name(io::Px4Topic::kVehicleStatus, R, ns),
+                   io::px4_side_writer_qos()),
+          mode_r(p, io::topic_name(io::Px4Topic::kOffboardControlMode, R, ns), w,
+                 io::px4_side_reader_qos()),
+          command_r(p, io::topic_name(io::Px4Topic::kVehicleCommand, R, ns), w,
+                    io::px4_side_reader_qos()) {
       if (direct_actuator) {
         motors_r = std::make_unique<std::remove_reference_t<decltype(*motors_r)>>(
             p, io::topic_name(io::Px4Topic::kActuatorMotors, R, ns), w, io::px4_side_reader_qos());
       } else {
         thrust_r = std::make_unique<std::remove_reference_t<decltype(*thrust_r)>>(
-            p, io::topic_name(io::Px4Topic::kVehicleThrustSetpoint, R, ns), w, io::px4_side_reader_qos());
+            p, io::topic_name(io::Px4Topic::kVehicleThrustSetpoint, R, ns), w,
+            io::px4_side_reader_qos());
         torque_r = std::make_unique<std::remove_reference_t<decltype(*torque_r)>>(
-            p, io::topic_name(io::Px4Topic::kVehicleTorqueSetpoint, R, ns), w, io::px4_side_reader_qos());
+            p, io::topic_name(io::Px4Topic::kVehicleTorqueSetpoint, R, ns), w,
+            io::px4_side_reader_qos());
       }
     }
     Px4StandIn standin;
@@ -76,21 +83,27 @@ class Px4SideImpl final : public Px4Side {
     io::Px4Writer<typename W::VehicleStatus, typename W::VehicleStatusType> status_w;
     io::Px4Reader<typename W::OffboardControlMode, typename W::OffboardControlModeType> mode_r;
     io::Px4Reader<typename W::VehicleCommand, typename W::VehicleCommandType> command_r;
-    std::unique_ptr<io::Px4Reader<typename W::ActuatorMotors, typename W::ActuatorMotorsType>> motors_r;
-    std::unique_ptr<io::Px4Reader<typename W::VehicleThrustSetpoint, typename W::VehicleThrustSetpointType>> thrust_r;
-    std::unique_ptr<io::Px4Reader<typename W::VehicleTorqueSetpoint, typename W::VehicleTorqueSetpointType>> torque_r;
+    std::unique_ptr<io::Px4Reader<typename W::ActuatorMotors, typename W::ActuatorMotorsType>>
+        motors_r;
+    std::unique_ptr<
+        io::Px4Reader<typename W::VehicleThrustSetpoint, typename W::VehicleThrustSetpointType>>
+        thrust_r;
+    std::unique_ptr<
+        io::Px4Reader<typename W::VehicleTorqueSetpoint, typename W::VehicleTorqueSetpointType>>
+        torque_r;
 
     std::uint64_t mode_us{0};      // stamp of the newest OffboardControlMode
     std::uint64_t setpoint_us{0};  // stamp of the newest setpoint (thrust and torque: both)
     std::uint64_t thrust_us{0}, torque_us{0};
-    bool expect_setpoint{false};   // the status just published said armed in OFFBOARD
+    bool expect_setpoint{false};  // the status just published said armed in OFFBOARD
     bool have_setpoint{false};
     px4::MotorSetpoint motors{};
     px4::ThrustTorqueSetpoint tt{};
     RotorVector rotors{RotorVector::Zero()};
     StandInControl control{StandInControl::kStopped};
     bool ever_offboard{false};
-    std::uint64_t modes{0}, setpoints{0}, commands{0}, commands_rejected{0}, lockstep_waits_timed_out{0};
+    std::uint64_t modes{0}, setpoints{0}, commands{0}, commands_rejected{0},
+        lockstep_waits_timed_out{0};
     std::int64_t last_signal_ns{-1}, first_offboard_ns{-1}, failsafe_ns{-1}, hold_ns{-1};
     nlohmann::json events = nlohmann::json::array();
   };
@@ -103,8 +116,9 @@ class Px4SideImpl final : public Px4Side {
         normaliser_(rotors_) {
     const bool motors = s.mode == px4::ControlMode::kDirectActuator;
     if (motors) {
-      const px4::MotorMapResult m =
-          px4::make_motor_map(rotors_, px4::with_reversed_spins(px4::px4_default_geometry(ctx.scenario().manipulator.airframe)));
+      const px4::MotorMapResult m = px4::make_motor_map(
+          rotors_,
+          px4::with_reversed_spins(px4::px4_default_geometry(ctx.scenario().manipulator.airframe)));
       map_ = m.map;
     }
     for (int i = 1; i <= ctx.scenario().team.agents; ++i) {
@@ -113,10 +127,11 @@ class Px4SideImpl final : public Px4Side {
       p.com_of_loss_t_s = s.com_of_loss_t_s;
       p.loss_action = loss_action(s.loss_action);
       p.system_id = static_cast<std::uint8_t>(i);
-      vehicles_.push_back(std::make_unique<Vehicle>(ctx.participant(), s.vehicle_namespace(i), p, &ctx.waiter(), motors));
+      vehicles_.push_back(std::make_unique<Vehicle>(ctx.participant(), s.vehicle_namespace(i), p,
+                                                    &ctx.waiter(), motors));
     }
-    spdlog::info("speaking PX4 {} ({}) for {} vehicles on rt/{}_<i>/fmu/...", px4::to_string(R), s.mode_text,
-                 vehicles_.size(), s.namespace_prefix);
+    spdlog::info("speaking PX4 {} ({}) for {} vehicles on rt/{}_<i>/fmu/...", px4::to_string(R),
+                 s.mode_text, vehicles_.size(), s.namespace_prefix);
   }
 
   void publish(std::int64_t now_ns, const Simulator& sim) override {
@@ -151,8 +166,9 @@ class Px4SideImpl final : public Px4Side {
     const bool first = first_take_;
     first_take_ = false;
     if (ctx_.lockstep() && !first) {
-      const auto until = std::chrono::steady_clock::now() +
-                         std::chrono::milliseconds(static_cast<int>(ctx_.run().lockstep_timeout_s * 1000));
+      const auto until =
+          std::chrono::steady_clock::now() +
+          std::chrono::milliseconds(static_cast<int>(ctx_.run().lockstep_timeout_s * 1000));
       dds::Waiter& w = ctx_.waiter();
       while (!answered(us) && std::chrono::steady_clock::now() < until && !ctx_.stop_requested()) {
         const auto seen = w.generation();
@@ -170,9 +186,11 @@ class Px4SideImpl final : public Px4Side {
       veh.standin.step(now_ns, landed(sim, id));
       const StandInControl c = veh.standin.control(now_ns);
       if (c != veh.control) {
-        spdlog::warn("PX4 stand-in {}: {} -> {} (nav_state {}, failsafe {}) t_ns={}", id, to_string(veh.control),
-                     to_string(c), static_cast<int>(veh.standin.nav_state()), veh.standin.failsafe(), now_ns);
-        veh.events.push_back({{"t_ns", now_ns}, {"control", to_string(c)}, {"failsafe", veh.standin.failsafe()}});
+        spdlog::warn("PX4 stand-in {}: {} -> {} (nav_state {}, failsafe {}) t_ns={}", id,
+                     to_string(veh.control), to_string(c),
+                     static_cast<int>(veh.standin.nav_state()), veh.standin.failsafe(), now_ns);
+        veh.events.push_back(
+            {{"t_ns", now_ns}, {"control", to_string(c)}, {"failsafe", veh.standin.failsafe()}});
         if (c == StandInControl::kHold || c == StandInControl::kLand) veh.hold_ns = now_ns;
         if (veh.standin.failsafe() && veh.failsafe_ns < 0) veh.failsafe_ns = now_ns;
         veh.control = c;
@@ -196,7 +214,9 @@ class Px4SideImpl final : public Px4Side {
     }
   }
 
-  const RotorVector& rotors(int agent_id) const override { return vehicles_[static_cast<std::size_t>(agent_id - 1)]->rotors; }
+  const RotorVector& rotors(int agent_id) const override {
+    return vehicles_[static_cast<std::size_t>(agent_id - 1)]->rotors;
+  }
 
   bool all_flying() const override {
     for (const auto& v : vehicles_) {
@@ -207,7 +227,8 @@ class Px4SideImpl final : public Px4Side {
 
   bool matched() const override {
     for (const auto& v : vehicles_) {
-      if (v->mode_r.matched() < 1 || v->odometry_w.matched() < 1 || v->status_w.matched() < 1) return false;
+      if (v->mode_r.matched() < 1 || v->odometry_w.matched() < 1 || v->status_w.matched() < 1)
+        return false;
     }
     return true;
   }
@@ -215,7 +236,8 @@ class Px4SideImpl final : public Px4Side {
   std::string describe_matching() const override {
     std::string s;
     for (std::size_t v = 0; v < vehicles_.size(); ++v) {
-      s += ", PX4 " + std::to_string(v + 1) + ": " + std::to_string(vehicles_[v]->mode_r.matched()) + " bridges";
+      s += ", PX4 " + std::to_string(v + 1) + ": " +
+           std::to_string(vehicles_[v]->mode_r.matched()) + " bridges";
     }
     return s;
   }
@@ -271,9 +293,10 @@ class Px4SideImpl final : public Px4Side {
         io::to_core(cm, c);
         const Px4CommandResult r = v.standin.on_vehicle_command(now_ns, c);
         ++v.commands;
-        if (r != Px4CommandResult::kAccepted && r != Px4CommandResult::kNotForUs) ++v.commands_rejected;
-        spdlog::info("PX4 stand-in {}: command {} param1 {} -> result {}", i + 1, c.command, c.param1,
-                     static_cast<int>(r));
+        if (r != Px4CommandResult::kAccepted && r != Px4CommandResult::kNotForUs)
+          ++v.commands_rejected;
+        spdlog::info("PX4 stand-in {}: command {} param1 {} -> result {}", i + 1, c.command,
+                     c.param1, static_cast<int>(r));
       }
       if (v.motors_r) {
         typename W::ActuatorMotors m;
@@ -317,13 +340,17 @@ class Px4SideImpl final : public Px4Side {
     RotorVector w = RotorVector::Zero();
     if (c == StandInControl::kOffboardMotors) {
       for (int k = 0; k < rotors_.count; ++k) {
-        const float u = v.motors.control[static_cast<std::size_t>(map_.px4_of_coflow[static_cast<std::size_t>(k)])];
-        w[k] = std::isfinite(u) ? px4::omega_from_relative_thrust(std::clamp(static_cast<double>(u), 0.0, 1.0), rotors_)
+        const float u =
+            v.motors
+                .control[static_cast<std::size_t>(map_.px4_of_coflow[static_cast<std::size_t>(k)])];
+        w[k] = std::isfinite(u) ? px4::omega_from_relative_thrust(
+                                      std::clamp(static_cast<double>(u), 0.0, 1.0), rotors_)
                                 : 0.0;  // NaN: PX4 stops the motor
       }
     } else {
       const agent::VectorR u = normaliser_.relative_thrusts(v.tt);
-      for (int k = 0; k < rotors_.count && k < u.size(); ++k) w[k] = px4::omega_from_relative_thrust(u[k], rotors_);
+      for (int k = 0; k < rotors_.count && k < u.size(); ++k)
+        w[k] = px4::omega_from_relative_thrust(u[k], rotors_);
     }
     return w;
   }

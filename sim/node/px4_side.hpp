@@ -13,9 +13,8 @@
 // Lockstep: the bridges stamp what they send with the tick's time; tick k waits for every
 // vehicle's OffboardControlMode of tick k (and its setpoint, when the status of tick k said
 // armed in OFFBOARD), at most run.lockstep_timeout_s.
-#include <nlohmann/json.hpp>
-
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "coflow/node/context.hpp"
 #include "coflow/sim/simulator.hpp"

@@ -61,7 +61,8 @@ SimNode::SimNode(node::NodeContext& ctx)
   poses_by_bridge_ = ctx.config_root().optional_child("mocap").has("source");
   if (px4_settings_.enabled) {
     px4_ = make_px4_side(ctx, px4_settings_);
-    arm_state_w_ = std::make_unique<dds::Writer<decltype(dds::kArmStateTopic)>>(ctx.participant(), dds::kArmStateTopic);
+    arm_state_w_ = std::make_unique<dds::Writer<decltype(dds::kArmStateTopic)>>(
+        ctx.participant(), dds::kArmStateTopic);
   }
   if (!ctx.out_path("truth.csv").empty()) {
     truth_csv_ = std::make_unique<runtime::CsvRecorder>(ctx.out_path("truth.csv"), truth_header(n_));
@@ -75,12 +76,17 @@ int SimNode::run() {
   const bool ready = source_.wait_discovery(
       px4_ ? 2 * n_ + 1 : n_ + 1,
       [&] {
-        if (px4_) return px4_->matched() && arm_state_w_->matched() >= n_ && setpoint_r_.matched() >= 1;
+        if (px4_)
+          return px4_->matched() && arm_state_w_->matched() >= n_ && setpoint_r_.matched() >= 1;
         return onboard_w_.matched() >= n_ && setpoint_r_.matched() >= 1;
       },
-      [&] { return ", " + std::to_string(setpoint_r_.matched()) + " setpoint writers" + (px4_ ? px4_->describe_matching() : ""); });
+      [&] {
+        return ", " + std::to_string(setpoint_r_.matched()) + " setpoint writers" +
+               (px4_ ? px4_->describe_matching() : "");
+      });
   if (!ready) return ctx_.stop_requested() ? 0 : 1;
-  spdlog::info("discovery complete: {} agents and the planner{}", n_, px4_ ? ", and a PX4 bridge each" : "");
+  spdlog::info("discovery complete: {} agents and the planner{}", n_,
+               px4_ ? ", and a PX4 bridge each" : "");
   const auto wall_start = std::chrono::steady_clock::now();
   std::uint64_t k = 0;
   for (;; ++k) {
@@ -95,7 +101,8 @@ int SimNode::run() {
       // The rotors follow PX4's setpoints (from the bridges), the arms the agents' commands.
       px4_->take(run_ns(), sim_);
       for (int i = 1; i <= n_; ++i) {
-        if (sim_.apply_command(i, px4_->rotors(i), arm_cmd_[static_cast<std::size_t>(i - 1)]) != CommandResult::kOk) {
+        if (sim_.apply_command(i, px4_->rotors(i), arm_cmd_[static_cast<std::size_t>(i - 1)]) !=
+            CommandResult::kOk) {
           ++command_faults_;
         }
       }

@@ -3,9 +3,8 @@
 // motion-capture poses or NatNet frames, obstacle detections), then the tick itself, takes
 // the agents' commands of tick k (lockstep: waits for every one, node::TickSource), records
 // truth and advances the dynamics. Writes truth.csv and sim_summary.json.
-#include <nlohmann/json.hpp>
-
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -19,8 +18,8 @@
 #include "coflow/runtime/csv_recorder.hpp"
 #include "coflow/sim/run_metrics.hpp"
 #include "coflow/sim/simulator.hpp"
-#include "px4_side.hpp"
 #include "px4_settings.hpp"
+#include "px4_side.hpp"
 #include "sim_settings.hpp"
 
 namespace coflow::sim {

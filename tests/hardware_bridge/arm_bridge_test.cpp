@@ -58,9 +58,9 @@ class ArmBridgeBench {
         *participant_, coflow::dds::kArmStateTopic, &waiter_);
     bridge_ = std::make_unique<Child>(
         coflow::testing::binary("hardware_bridge/dynamixel/node/coflow_arm_bridge"),
-        std::vector<std::string>{"--id", "1", "--scenario", scenario.string(), "--clock", "wall", "--out",
-                                 out_.string(), "--domain", std::to_string(o.domain_id), "--topic-prefix",
-                                 o.topic_prefix});
+        std::vector<std::string>{"--id", "1", "--scenario", scenario.string(), "--clock", "wall",
+                                 "--out", out_.string(), "--domain", std::to_string(o.domain_id),
+                                 "--topic-prefix", o.topic_prefix});
   }
   ~ArmBridgeBench() {
     bridge_.reset();
@@ -68,7 +68,8 @@ class ArmBridgeBench {
   }
 
   // Publishes the joint command and takes arm states until `pred` holds for one (bounded).
-  bool command_until(const std::array<double, 2>& q, const std::function<bool(const coflow::msg::OnboardState&)>& pred,
+  bool command_until(const std::array<double, 2>& q,
+                     const std::function<bool(const coflow::msg::OnboardState&)>& pred,
                      std::chrono::seconds timeout) {
     coflow::msg::ActuatorCommand c;
     c.agent_id(1);
@@ -113,7 +114,8 @@ class ArmBridgeBench {
 };
 
 constexpr std::int32_t ticks(double rad, int direction) {
-  return 2048 + static_cast<std::int32_t>(direction * rad * 4096.0 / (2.0 * M_PI) + (rad * direction >= 0 ? 0.5 : -0.5));
+  return 2048 + static_cast<std::int32_t>(direction * rad * 4096.0 / (2.0 * M_PI) +
+                                          (rad * direction >= 0 ? 0.5 : -0.5));
 }
 
 TEST(ArmBridgeProcess, GoalsPositionsAndEveryBadReplyReachTheHealth) {
@@ -121,22 +123,25 @@ TEST(ArmBridgeProcess, GoalsPositionsAndEveryBadReplyReachTheHealth) {
   // Normal cycle: goals out (joint 1 within its limits), positions in, health OK.
   b.emulator().set(11, 132, static_cast<std::uint32_t>(2048 + 512), 4);  // +pi/4
   b.emulator().set(12, 132, static_cast<std::uint32_t>(2048 + 256), 4);  // direction -1: -pi/8
-  ASSERT_TRUE(b.command_until({0.5, -0.3},
-                              [&](const coflow::msg::OnboardState& s) {
-                                return s.health() == coflow::msg::HEALTH_OK && s.joint_count() == 2 &&
-                                       std::fabs(s.joints_rad()[0] - M_PI / 4) < 1e-9 &&
-                                       std::fabs(s.joints_rad()[1] + M_PI / 8) < 1e-9 &&
-                                       static_cast<std::int32_t>(b.emulator().get(11, 116, 4)) == ticks(0.5, 1);
-                              },
-                              20s))
-      << "goal " << b.emulator().get(11, 116, 4) << ", health " << static_cast<int>(b.last().health());
+  ASSERT_TRUE(b.command_until(
+      {0.5, -0.3},
+      [&](const coflow::msg::OnboardState& s) {
+        return s.health() == coflow::msg::HEALTH_OK && s.joint_count() == 2 &&
+               std::fabs(s.joints_rad()[0] - M_PI / 4) < 1e-9 &&
+               std::fabs(s.joints_rad()[1] + M_PI / 8) < 1e-9 &&
+               static_cast<std::int32_t>(b.emulator().get(11, 116, 4)) == ticks(0.5, 1);
+      },
+      20s))
+      << "goal " << b.emulator().get(11, 116, 4) << ", health "
+      << static_cast<int>(b.last().health());
   EXPECT_EQ(static_cast<std::int32_t>(b.emulator().get(12, 116, 4)), ticks(-0.3, -1));
   // A joint command past the joint limit is clamped before it is sent.
-  ASSERT_TRUE(b.command_until({50.0, -0.3},
-                              [&](const coflow::msg::OnboardState&) {
-                                return static_cast<std::int32_t>(b.emulator().get(11, 116, 4)) != ticks(0.5, 1);
-                              },
-                              20s));
+  ASSERT_TRUE(b.command_until(
+      {50.0, -0.3},
+      [&](const coflow::msg::OnboardState&) {
+        return static_cast<std::int32_t>(b.emulator().get(11, 116, 4)) != ticks(0.5, 1);
+      },
+      20s));
   const auto clamped = static_cast<std::int32_t>(b.emulator().get(11, 116, 4));
   EXPECT_GT(clamped, 2048);
   EXPECT_LT(clamped, 4096) << "a goal outside the servo's range went out";
@@ -150,17 +155,19 @@ TEST(ArmBridgeProcess, GoalsPositionsAndEveryBadReplyReachTheHealth) {
   ASSERT_TRUE(b.command_until({0.5, -0.3}, dropped_flag, 20s));
   // A servo that stops answering: time-outs, then HEALTH_FAULT with SERVO_NOT_ANSWERING.
   b.emulator().mute(12, true);
-  ASSERT_TRUE(b.command_until({0.5, -0.3},
-                              [](const coflow::msg::OnboardState& s) {
-                                return s.health() == coflow::msg::HEALTH_FAULT &&
-                                       (s.hardware_faults() & coflow::msg::HW_FAULT_SERVO_NOT_ANSWERING) != 0;
-                              },
-                              30s));
+  ASSERT_TRUE(b.command_until(
+      {0.5, -0.3},
+      [](const coflow::msg::OnboardState& s) {
+        return s.health() == coflow::msg::HEALTH_FAULT &&
+               (s.hardware_faults() & coflow::msg::HW_FAULT_SERVO_NOT_ANSWERING) != 0;
+      },
+      30s));
   // ... and back to OK once it answers again.
   b.emulator().mute(12, false);
-  ASSERT_TRUE(b.command_until({0.5, -0.3},
-                              [](const coflow::msg::OnboardState& s) { return s.health() == coflow::msg::HEALTH_OK; },
-                              30s));
+  ASSERT_TRUE(b.command_until(
+      {0.5, -0.3},
+      [](const coflow::msg::OnboardState& s) { return s.health() == coflow::msg::HEALTH_OK; },
+      30s));
   b.bridge().signal(SIGINT);
   const auto code = b.bridge().wait_exit(20s);
   ASSERT_TRUE(code.has_value());

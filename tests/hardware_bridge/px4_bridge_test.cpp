@@ -33,7 +33,9 @@ namespace px4 = coflow::px4;
 namespace io = coflow::px4::io;
 using W = io::Wire<px4::Release::kV1_16>;
 
-std::string short_hop() { return (fs::path(COFLOW_SOURCE_DIR) / "tests/system/short_hop.yaml").string(); }
+std::string short_hop() {
+  return (fs::path(COFLOW_SOURCE_DIR) / "tests/system/short_hop.yaml").string();
+}
 
 int exit_code_of(const std::vector<std::string>& extra) {
   std::vector<std::string> args = {"--id", "1", "--scenario", short_hop(), "--clock", "wall"};
@@ -49,8 +51,9 @@ TEST(Px4BridgeProcess, UnknownReleaseNamespaceOrModeIsExitTwo) {
   EXPECT_EQ(exit_code_of({"--px4-release", "1.16", "--namespace", "9uav"}), 2);
   EXPECT_EQ(exit_code_of({"--px4-release", "1.16", "--namespace", "uav/1"}), 2);
   EXPECT_EQ(exit_code_of({"--px4-release", "1.16", "--mode", "attitude"}), 2);
-  EXPECT_EQ(exit_code_of({"--px4-release", "1.14", "--mode", "actuator_motors"}), 2);  // 1.14 has no direct actuator
-  EXPECT_EQ(exit_code_of({"--namespace", "uav_1"}), 2);                                // no release
+  EXPECT_EQ(exit_code_of({"--px4-release", "1.14", "--mode", "actuator_motors"}),
+            2);                                          // 1.14 has no direct actuator
+  EXPECT_EQ(exit_code_of({"--namespace", "uav_1"}), 2);  // no release
 }
 
 class Px4Bench {
@@ -58,13 +61,17 @@ class Px4Bench {
   Px4Bench()
       : out_(fs::temp_directory_path() / ("coflow_px4_bridge_" + std::to_string(getpid()))),
         participant_(options()),
-        odometry_w_(participant_, io::topic_name(io::Px4Topic::kVehicleOdometry, px4::Release::kV1_16, "uav_1"),
+        odometry_w_(participant_,
+                    io::topic_name(io::Px4Topic::kVehicleOdometry, px4::Release::kV1_16, "uav_1"),
                     io::px4_side_writer_qos()),
-        status_w_(participant_, io::topic_name(io::Px4Topic::kVehicleStatus, px4::Release::kV1_16, "uav_1"),
+        status_w_(participant_,
+                  io::topic_name(io::Px4Topic::kVehicleStatus, px4::Release::kV1_16, "uav_1"),
                   io::px4_side_writer_qos()),
-        command_r_(participant_, io::topic_name(io::Px4Topic::kVehicleCommand, px4::Release::kV1_16, "uav_1"),
+        command_r_(participant_,
+                   io::topic_name(io::Px4Topic::kVehicleCommand, px4::Release::kV1_16, "uav_1"),
                    &waiter_, io::px4_side_reader_qos()),
-        mode_r_(participant_, io::topic_name(io::Px4Topic::kOffboardControlMode, px4::Release::kV1_16, "uav_1"),
+        mode_r_(participant_,
+                io::topic_name(io::Px4Topic::kOffboardControlMode, px4::Release::kV1_16, "uav_1"),
                 &waiter_, io::px4_side_reader_qos()),
         agent_w_(participant_, coflow::dds::kCommandTopic),
         arm_w_(participant_, coflow::dds::kArmStateTopic),
@@ -74,9 +81,10 @@ class Px4Bench {
     fs::create_directories(out_);
     bridge_ = std::make_unique<Child>(
         coflow::testing::binary("hardware_bridge/px4/node/coflow_px4_bridge"),
-        std::vector<std::string>{"--id", "1", "--scenario", short_hop(), "--clock", "wall", "--out", out_.string(),
-                                 "--domain", std::to_string(o_.domain_id), "--topic-prefix", o_.topic_prefix,
-                                 "--px4-release", "1.16", "--mode", "actuator_motors", "--namespace", "uav_1"});
+        std::vector<std::string>{"--id", "1", "--scenario", short_hop(), "--clock", "wall", "--out",
+                                 out_.string(), "--domain", std::to_string(o_.domain_id),
+                                 "--topic-prefix", o_.topic_prefix, "--px4-release", "1.16",
+                                 "--mode", "actuator_motors", "--namespace", "uav_1"});
   }
   ~Px4Bench() {
     bridge_.reset();
@@ -122,7 +130,8 @@ class Px4Bench {
   // Runs cycles every 10 ms for `duration` (or until `stop` says so), taking what the bridge
   // sends; returns whether `stop` held.
   template <class Stop>
-  bool run(std::chrono::milliseconds duration, bool odometry, const px4::Px4Odometry& o, Stop stop) {
+  bool run(std::chrono::milliseconds duration, bool odometry, const px4::Px4Odometry& o,
+           Stop stop) {
     const auto until = std::chrono::steady_clock::now() + duration;
     while (std::chrono::steady_clock::now() < until) {
       const auto seen = waiter_.generation();
@@ -188,7 +197,8 @@ class Px4Bench {
 px4::Px4Odometry odometry_at(const Eigen::Vector3d& enu_m) {
   px4::OnboardEstimate e;
   e.position_m = enu_m;
-  return px4::from_onboard(e, static_cast<std::uint64_t>(coflow::runtime::WallClock().now_ns() / 1000));
+  return px4::from_onboard(
+      e, static_cast<std::uint64_t>(coflow::runtime::WallClock().now_ns() / 1000));
 }
 
 TEST(Px4BridgeProcess, BadSamplesNeverReachTheAgentAndStaleOdometryNeverArms) {
@@ -201,8 +211,10 @@ TEST(Px4BridgeProcess, BadSamplesNeverReachTheAgentAndStaleOdometryNeverArms) {
   })) << "no onboard state";
   EXPECT_NEAR(b.onboard_.back().position_m().x(), 1.0, 1e-5);
   EXPECT_NEAR(b.onboard_.back().position_m().z(), 0.5, 1e-5);
-  ASSERT_TRUE(b.run(10s, true, good, [&] { return b.onboard_.back().health() == coflow::msg::HEALTH_OK; }))
-      << "health " << static_cast<int>(b.onboard_.back().health()) << " faults " << b.onboard_.back().hardware_faults();
+  ASSERT_TRUE(
+      b.run(10s, true, good, [&] { return b.onboard_.back().health() == coflow::msg::HEALTH_OK; }))
+      << "health " << static_cast<int>(b.onboard_.back().health()) << " faults "
+      << b.onboard_.back().hardware_faults();
   // The arm's joints come from the arm bridge's state.
   ASSERT_EQ(b.onboard_.back().joint_count(), 2);
   EXPECT_DOUBLE_EQ(b.onboard_.back().joints_rad()[0], 0.25);
@@ -217,7 +229,8 @@ TEST(Px4BridgeProcess, BadSamplesNeverReachTheAgentAndStaleOdometryNeverArms) {
   }));
   b.arm_health_ = coflow::msg::HEALTH_OK;
   b.arm_faults_ = 0;
-  ASSERT_TRUE(b.run(10s, true, good, [&] { return b.onboard_.back().health() == coflow::msg::HEALTH_OK; }));
+  ASSERT_TRUE(
+      b.run(10s, true, good, [&] { return b.onboard_.back().health() == coflow::msg::HEALTH_OK; }));
   // NaN and out-of-range samples: dropped, counted, flagged; the agent keeps the good state.
   px4::Px4Odometry nan = good;
   nan.position[0] = std::numeric_limits<float>::quiet_NaN();
@@ -232,7 +245,8 @@ TEST(Px4BridgeProcess, BadSamplesNeverReachTheAgentAndStaleOdometryNeverArms) {
     const std::size_t this_from = b.onboard_.size();
     ASSERT_TRUE(b.run(10s, true, bad, [&] {
       for (std::size_t i = this_from; i < b.onboard_.size(); ++i) {
-        if ((b.onboard_[i].hardware_faults() & coflow::msg::HW_FAULT_PX4_SAMPLES_DROPPED) != 0) return true;
+        if ((b.onboard_[i].hardware_faults() & coflow::msg::HW_FAULT_PX4_SAMPLES_DROPPED) != 0)
+          return true;
       }
       return false;
     }));
@@ -248,7 +262,8 @@ TEST(Px4BridgeProcess, BadSamplesNeverReachTheAgentAndStaleOdometryNeverArms) {
   const std::size_t lines = (b.bridge().drain(), b.bridge().lines().size());
   ASSERT_FALSE(b.run(2s, false, good, [] { return false; }));
   b.mission(coflow::msg::MISSION_ARM);
-  ASSERT_TRUE(b.bridge().wait_for_line("REFUSED px4_bridge=1 odometry stale", 10s, lines).has_value());
+  ASSERT_TRUE(
+      b.bridge().wait_for_line("REFUSED px4_bridge=1 odometry stale", 10s, lines).has_value());
   b.run(1s, false, good, [] { return false; });
   EXPECT_TRUE(b.commands_.empty()) << "a vehicle command with stale odometry";
   // Fresh odometry again: the same kind of request now switches PX4 to offboard.

@@ -12,8 +12,8 @@
 namespace {
 
 using namespace coflow::px4;
-using coflow::sim::Px4CommandResult;
 using coflow::sim::OffboardLossAction;
+using coflow::sim::Px4CommandResult;
 using coflow::sim::Px4StandIn;
 using coflow::sim::Px4StandInParams;
 using coflow::sim::StandInControl;
@@ -57,7 +57,8 @@ TEST(Px4StandIn, OffboardIsAcceptedOnlyAfterMoreThanOneSecondOfSignal) {
             Px4CommandResult::kTemporarilyRejected);
   EXPECT_EQ(px4.nav_state(), nav::kPosition);
   t = stream(px4, t, 0.6);
-  EXPECT_EQ(px4.on_vehicle_command(t, set_mode(cmd::kMainModeOffboard)), Px4CommandResult::kAccepted);
+  EXPECT_EQ(px4.on_vehicle_command(t, set_mode(cmd::kMainModeOffboard)),
+            Px4CommandResult::kAccepted);
   EXPECT_EQ(px4.nav_state(), nav::kOffboard);
   EXPECT_FALSE(px4.armed()) << "a mode switch never arms";
 }
@@ -207,8 +208,8 @@ TEST(Px4BridgeAgainstStandIn, ArmsOnlyOnRequestAndFliesInOffboard) {
   EXPECT_EQ(out.phase, ArmingPhase::kFlying);
   EXPECT_TRUE(out.publish_setpoints);
   EXPECT_EQ(loop.px4.control(loop.t), StandInControl::kOffboardMotors);
-  EXPECT_EQ(loop.results,
-            (std::vector<Px4CommandResult>{Px4CommandResult::kAccepted, Px4CommandResult::kAccepted}));
+  EXPECT_EQ(loop.results, (std::vector<Px4CommandResult>{Px4CommandResult::kAccepted,
+                                                         Px4CommandResult::kAccepted}));
 }
 
 TEST(Px4BridgeAgainstStandIn, AShortWarmupIsRejectedByPx4AndRetriedUntilAccepted) {

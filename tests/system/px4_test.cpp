@@ -39,7 +39,9 @@ px4:
   arm_within_s: 60
 )";
 
-bool file_has(const fs::path& p, const std::string& needle) { return slurp(p).find(needle) != std::string::npos; }
+bool file_has(const fs::path& p, const std::string& needle) {
+  return slurp(p).find(needle) != std::string::npos;
+}
 
 // `coflow mission arm` until every bridge reports it flies (a request before the bridges'
 // 1.5 s of proof of life is refused, and the operator asks again). Readers: the planner, two
@@ -50,7 +52,8 @@ bool arm_team(Flying flying, Mission mission, std::chrono::seconds timeout) {
   while (std::chrono::steady_clock::now() < until) {
     if (flying(1) && flying(2)) return true;
     mission();
-    for (auto wait_until = std::chrono::steady_clock::now() + 3s; std::chrono::steady_clock::now() < wait_until;) {
+    for (auto wait_until = std::chrono::steady_clock::now() + 3s;
+         std::chrono::steady_clock::now() < wait_until;) {
       if (flying(1) && flying(2)) return true;
       std::this_thread::sleep_for(50ms);  // polling log files: no event to wait on
     }
@@ -70,8 +73,9 @@ TEST(Px4Section, GivenABadPx4SectionThenCoflowRunIsExitTwoNamingTheKey) {
   };
   int k = 0;
   for (const auto& [yaml, key] : cases) {
-    const fs::path scenario = fs::temp_directory_path() / ("coflow_px4_bad_" + std::to_string(getpid()) + "_" +
-                                                           std::to_string(k++) + ".yaml");
+    const fs::path scenario =
+        fs::temp_directory_path() /
+        ("coflow_px4_bad_" + std::to_string(getpid()) + "_" + std::to_string(k++) + ".yaml");
     std::ofstream(scenario) << slurp(scenario_file("single_obstacle")) << yaml;
     const fs::path out = out_dir("px4_bad_" + std::to_string(k));
     Child c(coflow::testing::binary("tools/coflow"),
@@ -94,15 +98,18 @@ TEST(Px4Lockstep, GivenAPx4SectionWhenTheOperatorArmsThenTheTeamFliesThroughPx4T
   const fs::path out = out_dir("px4_lockstep");
   fs::remove_all(out);
   fs::create_directories(out.parent_path());
-  const fs::path scenario = fs::temp_directory_path() / ("coflow_px4_" + std::to_string(getpid()) + ".yaml");
+  const fs::path scenario =
+      fs::temp_directory_path() / ("coflow_px4_" + std::to_string(getpid()) + ".yaml");
   std::ofstream(scenario) << slurp(scenario_file("single_obstacle")) << kPx4Section;
   const std::string domain = std::to_string(coflow::testing::test_domain_id());
   const std::string prefix = coflow::testing::unique_topic_prefix() + "px4/";
   const std::string name = "px4-" + std::to_string(getpid());
   Child run(coflow::testing::binary("tools/coflow"),
-            {"run", "--scenario", scenario.string(), "--out", out.string(), "--clock", "lockstep", "--domain", domain,
-             "--topic-prefix", prefix, "--name", name, "--quiet"});
-  auto log = [&](int i) { return out / "logs" / ("coflow_px4_bridge_" + std::to_string(i) + ".log"); };
+            {"run", "--scenario", scenario.string(), "--out", out.string(), "--clock", "lockstep",
+             "--domain", domain, "--topic-prefix", prefix, "--name", name, "--quiet"});
+  auto log = [&](int i) {
+    return out / "logs" / ("coflow_px4_bridge_" + std::to_string(i) + ".log");
+  };
   auto flying = [&](int i) { return file_has(log(i), "phase=flying"); };
   // Nothing arms by itself: the bridges stream, PX4 stays disarmed until asked.
   const auto until = std::chrono::steady_clock::now() + 60s;
@@ -111,16 +118,18 @@ TEST(Px4Lockstep, GivenAPx4SectionWhenTheOperatorArmsThenTheTeamFliesThroughPx4T
     std::this_thread::sleep_for(50ms);
   }
   ASSERT_TRUE(file_has(log(1), "phase=disarmed")) << slurp(log(1));
-  EXPECT_FALSE(file_has(log(1), "VEHICLE_COMMAND")) << "a bridge sent a command before the operator asked";
+  EXPECT_FALSE(file_has(log(1), "VEHICLE_COMMAND"))
+      << "a bridge sent a command before the operator asked";
   int missions = 0;
-  const bool armed = arm_team(flying,
-                              [&] {
-                                Child m(coflow::testing::binary("tools/coflow"),
-                                        {"mission", "arm", "--run", name, "--expect", "5", "--timeout", "10"});
-                                m.wait_exit(20s);
-                                ++missions;
-                              },
-                              90s);
+  const bool armed = arm_team(
+      flying,
+      [&] {
+        Child m(coflow::testing::binary("tools/coflow"),
+                {"mission", "arm", "--run", name, "--expect", "5", "--timeout", "10"});
+        m.wait_exit(20s);
+        ++missions;
+      },
+      90s);
   ASSERT_TRUE(armed) << slurp(log(1)) << slurp(log(2));
   const auto code = run.wait_exit(400s);
   ASSERT_TRUE(code.has_value());
@@ -167,11 +176,13 @@ TEST(Px4Wall, GivenABridgeKilledMidFlightThenPx4FailsSafeAfterComOfLossTAndTheAg
   fs::remove_all(out);
   fs::create_directories(out);
   const fs::path scenario = out / "scenario.yaml";
-  std::ofstream(scenario) << slurp(fs::path(COFLOW_SOURCE_DIR) / "tests/system/failsafe_hop.yaml") << kPx4Section;
+  std::ofstream(scenario) << slurp(fs::path(COFLOW_SOURCE_DIR) / "tests/system/failsafe_hop.yaml")
+                          << kPx4Section;
   const std::string domain = std::to_string(coflow::testing::test_domain_id());
   const std::string prefix = coflow::testing::unique_topic_prefix() + "px4w/";
-  const std::vector<std::string> common = {"--scenario", scenario.string(), "--out", out.string(),
-                                           "--clock", "wall", "--domain", domain, "--topic-prefix", prefix};
+  const std::vector<std::string> common = {
+      "--scenario", scenario.string(), "--out", out.string(),     "--clock",
+      "wall",       "--domain",        domain,  "--topic-prefix", prefix};
   auto with = [&](std::vector<std::string> a) {
     a.insert(a.end(), common.begin(), common.end());
     return a;
@@ -185,8 +196,8 @@ TEST(Px4Wall, GivenABridgeKilledMidFlightThenPx4FailsSafeAfterComOfLossTAndTheAg
   for (int i = 1; i <= 2; ++i) {
     bridge[static_cast<std::size_t>(i - 1)] = std::make_unique<Child>(
         binary("hardware_bridge/px4/node/coflow_px4_bridge"),
-        with({"--id", std::to_string(i), "--px4-release", "1.16", "--mode", "actuator_motors", "--namespace",
-              "uav_" + std::to_string(i)}));
+        with({"--id", std::to_string(i), "--px4-release", "1.16", "--mode", "actuator_motors",
+              "--namespace", "uav_" + std::to_string(i)}));
   }
   auto sim = std::make_unique<Child>(binary("sim/node/coflow_sim"), with({}));
   auto flying = [&](int i) {
@@ -197,25 +208,28 @@ TEST(Px4Wall, GivenABridgeKilledMidFlightThenPx4FailsSafeAfterComOfLossTAndTheAg
     }
     return false;
   };
-  const bool armed = arm_team(flying,
-                              [&] {
-                                Child m(binary("tools/coflow"), {"mission", "arm", "--expect", "5", "--domain", domain,
-                                                                 "--topic-prefix", prefix, "--timeout", "10"});
-                                m.wait_exit(20s);
-                              },
-                              60s);
+  const bool armed = arm_team(
+      flying,
+      [&] {
+        Child m(binary("tools/coflow"), {"mission", "arm", "--expect", "5", "--domain", domain,
+                                         "--topic-prefix", prefix, "--timeout", "10"});
+        m.wait_exit(20s);
+      },
+      60s);
   ASSERT_TRUE(armed);
   // Mid-flight: the stand-ins fly the bridges' motor setpoints; the planner is on its way.
   ASSERT_TRUE(sim->wait_for_line("-> offboard_motors", 10s));
   ASSERT_TRUE(planner->wait_for_line("-> cruising", 20s));
-  for (Child* c : {agent1.get(), agent2.get(), planner.get(), sim.get(), bridge[0].get(), bridge[1].get()}) {
+  for (Child* c :
+       {agent1.get(), agent2.get(), planner.get(), sim.get(), bridge[0].get(), bridge[1].get()}) {
     janitor.track(c->pid());
   }
   agent1->drain();
   const std::size_t from = agent1->lines().size();
   const std::int64_t kill_ns = monotonic_ns();
   bridge[0]->signal(SIGKILL);
-  ASSERT_TRUE(sim->wait_for_line("PX4 stand-in 1: offboard_motors -> hold", 5s)) << "no offboard-loss failsafe";
+  ASSERT_TRUE(sim->wait_for_line("PX4 stand-in 1: offboard_motors -> hold", 5s))
+      << "no offboard-loss failsafe";
   const auto hold = agent1->wait_for_line("mode=hold ", 5s, from);
   ASSERT_TRUE(hold.has_value()) << "agent 1 never held";
   EXPECT_NE(hold->find("hardware"), std::string::npos) << *hold;
@@ -227,7 +241,8 @@ TEST(Px4Wall, GivenABridgeKilledMidFlightThenPx4FailsSafeAfterComOfLossTAndTheAg
   ASSERT_TRUE(s.is_object());
   const json& v1 = s["px4"]["vehicles"][0];
   const double loss_t = v1.value("com_of_loss_t_s", -1.0);
-  const double failsafe_after_s = v1.value("offboard_failsafe_t_s", -1.0) - v1.value("last_offboard_signal_t_s", 0.0);
+  const double failsafe_after_s =
+      v1.value("offboard_failsafe_t_s", -1.0) - v1.value("last_offboard_signal_t_s", 0.0);
   // The stand-in's rule in its own (run) clock: the first tick past COM_OF_LOSS_T.
   EXPECT_GE(failsafe_after_s, loss_t) << v1.dump(2);
   EXPECT_LE(failsafe_after_s, loss_t + 0.011) << v1.dump(2);
@@ -239,8 +254,10 @@ TEST(Px4Wall, GivenABridgeKilledMidFlightThenPx4FailsSafeAfterComOfLossTAndTheAg
   EXPECT_EQ(s["px4"]["vehicles"][1].value("offboard_losses", 1), 0);
   RecordProperty("px4_failsafe_after_last_signal_ms", static_cast<int>(failsafe_after_s * 1000));
   RecordProperty("bridge_killed_to_agent_hold_ms", static_cast<int>(hold_s * 1000));
-  std::printf("PX4 failsafe %.3f s after the last OffboardControlMode (COM_OF_LOSS_T %.1f s); agent hold %.3f s after the kill\n",
-              failsafe_after_s, loss_t, hold_s);
+  std::printf(
+      "PX4 failsafe %.3f s after the last OffboardControlMode (COM_OF_LOSS_T %.1f s); agent hold "
+      "%.3f s after the kill\n",
+      failsafe_after_s, loss_t, hold_s);
   if (!::testing::Test::HasFailure()) fs::remove_all(out);
 }
 

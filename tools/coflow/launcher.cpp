@@ -22,8 +22,12 @@ std::string find_executable(const std::string& name) {
     if (fs::exists(beside)) return beside.string();
   }
   // Build tree: <build>/tools/coflow -> <build>/<component>/node/<name>
-  static const char* kDirs[] = {"planner/node", "agent/node", "sim/node", "mocap_bridge/node",  // NOLINT
-                                "hardware_bridge/px4/node", "hardware_bridge/dynamixel/node"};
+  static const char* kDirs[] = {"planner/node",
+                                "agent/node",
+                                "sim/node",
+                                "mocap_bridge/node",  // NOLINT
+                                "hardware_bridge/px4/node",
+                                "hardware_bridge/dynamixel/node"};
   for (const char* d : kDirs) {
     const fs::path p = fs::path(COFLOW_BINARY_DIR) / d / name;
     if (fs::exists(p)) return p.string();

@@ -127,8 +127,12 @@ int main(int argc, char** argv) {
   std::string mocap_file, up_axis = "y";
   coflow::tools::MissionArgs mission_args;
   Target mission_target;
-  auto* mission = app.add_subcommand("mission", "tell a flying team to hold, go on, land or abort (land now); arm or disarm its PX4s");
-  mission->add_option("command", mission_args.command, "go, hold, land, abort, arm (PX4 bridges) or disarm (landed)")
+  auto* mission = app.add_subcommand(
+      "mission",
+      "tell a flying team to hold, go on, land or abort (land now); arm or disarm its PX4s");
+  mission
+      ->add_option("command", mission_args.command,
+                   "go, hold, land, abort, arm (PX4 bridges) or disarm (landed)")
       ->required()
       ->check(CLI::IsMember({"go", "hold", "land", "abort", "arm", "disarm"}));
   mission->add_option("--expect", mission_args.expect, "readers to reach first: the planner plus every agent")

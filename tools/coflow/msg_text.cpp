@@ -48,8 +48,9 @@ std::string to_text(const msg::OnboardState& m) {
   s << "{agent_id: " << m.agent_id() << ", step: " << m.step()
     << ", velocity_mps: " << v3(m.velocity_mps()) << ", q_wxyz: " << q(m.orientation())
     << ", rates_rad_s: " << v3(m.angular_velocity_rad_s())
-    << ", joints_rad: " << arr(m.joints_rad(), m.joint_count()) << ", health: " << static_cast<int>(m.health())
-    << ", hardware_faults: " << m.hardware_faults() << "}";
+    << ", joints_rad: " << arr(m.joints_rad(), m.joint_count())
+    << ", health: " << static_cast<int>(m.health()) << ", hardware_faults: " << m.hardware_faults()
+    << "}";
   return s.str();
 }
 std::string to_text(const msg::Obstacle& m) {

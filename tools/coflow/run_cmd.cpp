@@ -97,12 +97,14 @@ std::vector<ProcessSpec> process_specs(const RunArgs& args, const check::Checked
   // The PX4 path: the scenario's `px4:` section asks for one flight-controller bridge per agent.
   for (int i = 1; c.uses_px4 && i <= c.scenario.team.agents; ++i) {
     auto a = with_security;
-    for (const std::string& s : {std::string("--id"), std::to_string(i), std::string("--px4-release"), c.px4_release,
-                                 std::string("--mode"), c.px4_mode, std::string("--namespace"),
-                                 c.px4_namespace + "_" + std::to_string(i)}) {
+    for (const std::string& s :
+         {std::string("--id"), std::to_string(i), std::string("--px4-release"), c.px4_release,
+          std::string("--mode"), c.px4_mode, std::string("--namespace"),
+          c.px4_namespace + "_" + std::to_string(i)}) {
       a.push_back(s);
     }
-    specs.push_back({"coflow_px4_bridge_" + std::to_string(i), find_executable("coflow_px4_bridge"), a, false});
+    specs.push_back(
+        {"coflow_px4_bridge_" + std::to_string(i), find_executable("coflow_px4_bridge"), a, false});
   }
   return specs;
 }
@@ -161,7 +163,8 @@ int run(const RunArgs& args) {
     std::vector<std::string> ids = {"sim", "planner", "operator"};
     for (int i = 1; i <= sc.team.agents; ++i) ids.push_back("agent_" + std::to_string(i));
     if (checked.uses_bridge) ids.push_back("mocap_bridge");
-    for (int i = 1; checked.uses_px4 && i <= sc.team.agents; ++i) ids.push_back("px4_bridge_" + std::to_string(i));
+    for (int i = 1; checked.uses_px4 && i <= sc.team.agents; ++i)
+      ids.push_back("px4_bridge_" + std::to_string(i));
     try {
       for (const std::string& id : ids) dds::check_security_files(dds::security_files(args.security_dir, id), domain_id);
     } catch (const dds::DdsError& e) {

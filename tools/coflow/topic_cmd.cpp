@@ -172,10 +172,13 @@ int mission_send(const MissionArgs& args) {
   else if (args.command == "hold") command = msg::MISSION_HOLD;
   else if (args.command == "land") command = msg::MISSION_LAND;
   else if (args.command == "abort") command = msg::MISSION_ABORT;
-  else if (args.command == "arm") command = msg::MISSION_ARM;
-  else if (args.command == "disarm") command = msg::MISSION_DISARM;
+  else if (args.command == "arm")
+    command = msg::MISSION_ARM;
+  else if (args.command == "disarm")
+    command = msg::MISSION_DISARM;
   else {
-    std::cerr << "coflow mission: unknown command '" << args.command << "' (go, hold, land, abort, arm, disarm)\n";
+    std::cerr << "coflow mission: unknown command '" << args.command
+              << "' (go, hold, land, abort, arm, disarm)\n";
     return 2;
   }
   dds::Waiter waiter;

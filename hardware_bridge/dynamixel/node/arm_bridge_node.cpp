@@ -30,16 +30,19 @@ ArmBridgeNode::ArmBridgeNode(coflow::node::NodeContext& ctx)
   if (!arm_->check_models(bad)) {
     // A servo that does not answer now may later: reported as a fault, not a refusal to start.
     spdlog::warn("arm servo of joint {} (id {}) did not answer the ping or is not a {}", bad,
-                 bad >= 0 ? static_cast<int>(config_.ids[static_cast<std::size_t>(bad)]) : -1, config_.model->name);
+                 bad >= 0 ? static_cast<int>(config_.ids[static_cast<std::size_t>(bad)]) : -1,
+                 config_.model->name);
   }
   if (!arm_->enable_torque(true)) spdlog::warn("torque enable not acknowledged by every servo");
-  spdlog::info("arm bridge {}: {} servos on {} at {} bit/s", id_, config_.joint_count, config_.port, config_.baud);
+  spdlog::info("arm bridge {}: {} servos on {} at {} bit/s", id_, config_.joint_count, config_.port,
+               config_.baud);
 }
 
 int ArmBridgeNode::run() {
   const coflow::node::FollowStats follow = coflow::node::follow_ticks(ctx_, *this);
   arm_->enable_torque(false);
-  coflow::node::write_text_file(ctx_.out_path(ctx_.name() + "_summary.json"), summary(follow).dump(2));
+  coflow::node::write_text_file(ctx_.out_path(ctx_.name() + "_summary.json"),
+                                summary(follow).dump(2));
   spdlog::info("arm bridge {} done after {} ticks", id_, follow.answered);
   return 0;
 }
@@ -73,7 +76,8 @@ std::uint64_t ArmBridgeNode::dropped_replies() const {
 bool ArmBridgeNode::answer(const coflow::node::Tick& t) {
   // Goals first (clamped to the joint limits inside ArmBus before anything is sent), then
   // this cycle's positions.
-  if (have_cmd_ && cmd_.joint_count() == config_.joint_count) arm_->send_goals(cmd_.joint_command_rad().data());
+  if (have_cmd_ && cmd_.joint_count() == config_.joint_count)
+    arm_->send_goals(cmd_.joint_command_rad().data());
   arm_->read_positions(joints_.data(), valid_.data());
   msg::OnboardState s;
   s.agent_id(static_cast<std::uint32_t>(id_));
@@ -115,9 +119,10 @@ bool ArmBridgeNode::answer(const coflow::node::Tick& t) {
   state_w_.write(s);
   ++states_;
   if (health != logged_health_) {
-    spdlog::warn("ARM arm_bridge={} health={} faults={} dropped_replies={} t_ns={}", id_, static_cast<int>(health),
-                 faults, dropped, t.now_ns);
-    events_.push_back({{"t_ns", t.now_ns}, {"health", health}, {"faults", faults}, {"dropped_replies", dropped}});
+    spdlog::warn("ARM arm_bridge={} health={} faults={} dropped_replies={} t_ns={}", id_,
+                 static_cast<int>(health), faults, dropped, t.now_ns);
+    events_.push_back(
+        {{"t_ns", t.now_ns}, {"health", health}, {"faults", faults}, {"dropped_replies", dropped}});
     logged_health_ = health;
   }
   return true;

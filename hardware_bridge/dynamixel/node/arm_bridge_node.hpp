@@ -9,9 +9,8 @@
 // stops answering, and replies dropped for a wrong CRC, a malformed packet or a time-out, reach
 // the agent's health (OnboardState.health, hardware_faults). A tick-driven process
 // (coflow/node/ticks.hpp): on hardware the wall clock at the control rate.
-#include <nlohmann/json.hpp>
-
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "coflow/dds/endpoints.hpp"
 #include "coflow/dynamixel/io/arm_bus.hpp"

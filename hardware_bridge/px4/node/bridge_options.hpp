@@ -13,7 +13,7 @@
 namespace coflow::px4::node {
 
 struct BridgeOptions {
-  std::string ns;                                      // vehicle namespace, "" for none
+  std::string ns;  // vehicle namespace, "" for none
   Release release{Release::kV1_16};
   ControlMode mode{ControlMode::kDirectActuator};
 };

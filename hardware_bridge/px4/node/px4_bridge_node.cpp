@@ -17,9 +17,9 @@ constexpr std::int64_t kArmStateTimeout_ns = 250'000'000;
 constexpr double kMissionMaxAge_s = 2.0;
 
 std::uint64_t system_clock_us() {
-  return static_cast<std::uint64_t>(
-      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
-          .count());
+  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
+                                        std::chrono::system_clock::now().time_since_epoch())
+                                        .count());
 }
 
 OperatorCommand operator_command(std::uint8_t mission) {
@@ -38,13 +38,15 @@ OperatorCommand operator_command(std::uint8_t mission) {
 
 std::uint8_t worse(std::uint8_t a, std::uint8_t b) { return a > b ? a : b; }
 
-MotorMap motor_map_for(const agent::RotorParams& rotors, scenario::Airframe airframe, ControlMode mode) {
+MotorMap motor_map_for(const agent::RotorParams& rotors, scenario::Airframe airframe,
+                       ControlMode mode) {
   if (mode != ControlMode::kDirectActuator) return {};
   // Direct actuator control flies a vehicle built with coflow's spins (docs/hardware.md).
-  const MotorMapResult m = make_motor_map(rotors, with_reversed_spins(px4_default_geometry(airframe)));
+  const MotorMapResult m =
+      make_motor_map(rotors, with_reversed_spins(px4_default_geometry(airframe)));
   if (m.error != MotorMapError::kNone) {
-    throw coflow::node::BadInput(std::string("coflow_px4_bridge: motor map: ") + to_string(m.error) + " (rotor " +
-                                 std::to_string(m.rotor) + ")");
+    throw coflow::node::BadInput(std::string("coflow_px4_bridge: motor map: ") +
+                                 to_string(m.error) + " (rotor " + std::to_string(m.rotor) + ")");
   }
   return m.map;
 }
@@ -64,8 +66,10 @@ Px4BridgeNode<R>::Px4BridgeNode(coflow::node::NodeContext& ctx, const BridgeOpti
       mission_r_(ctx.participant(), dds::kMissionTopic, &ctx.waiter()),
       arm_r_(ctx.participant(), dds::kArmStateTopic, &ctx.waiter()),
       onboard_w_(ctx.participant(), dds::kOnboardTopic),
-      odometry_r_(ctx.participant(), io::topic_name(io::Px4Topic::kVehicleOdometry, R, options.ns), &ctx.waiter()),
-      status_r_(ctx.participant(), io::topic_name(io::Px4Topic::kVehicleStatus, R, options.ns), &ctx.waiter()),
+      odometry_r_(ctx.participant(), io::topic_name(io::Px4Topic::kVehicleOdometry, R, options.ns),
+                  &ctx.waiter()),
+      status_r_(ctx.participant(), io::topic_name(io::Px4Topic::kVehicleStatus, R, options.ns),
+                &ctx.waiter()),
       mode_w_(ctx.participant(), io::topic_name(io::Px4Topic::kOffboardControlMode, R, options.ns)),
       vcmd_w_(ctx.participant(), io::topic_name(io::Px4Topic::kVehicleCommand, R, options.ns)) {
   if (opt_.mode == ControlMode::kDirectActuator) {
@@ -77,15 +81,17 @@ Px4BridgeNode<R>::Px4BridgeNode(coflow::node::NodeContext& ctx, const BridgeOpti
     torque_w_ = std::make_unique<std::remove_reference_t<decltype(*torque_w_)>>(
         ctx.participant(), io::topic_name(io::Px4Topic::kVehicleTorqueSetpoint, R, opt_.ns));
   }
-  spdlog::info("PX4 {} vehicle '{}', mode {}: reading {} and {}", to_string(R), opt_.ns, to_string(opt_.mode),
-               odometry_r_.name(), status_r_.name());
+  spdlog::info("PX4 {} vehicle '{}', mode {}: reading {} and {}", to_string(R), opt_.ns,
+               to_string(opt_.mode), odometry_r_.name(), status_r_.name());
 }
 
 template <Release R>
 int Px4BridgeNode<R>::run() {
   const coflow::node::FollowStats follow = coflow::node::follow_ticks(ctx_, *this);
-  coflow::node::write_text_file(ctx_.out_path(ctx_.name() + "_summary.json"), summary(follow).dump(2));
-  spdlog::info("px4 bridge {} done after {} ticks (phase {})", id_, follow.answered, to_string(arming_.phase()));
+  coflow::node::write_text_file(ctx_.out_path(ctx_.name() + "_summary.json"),
+                                summary(follow).dump(2));
+  spdlog::info("px4 bridge {} done after {} ticks (phase {})", id_, follow.answered,
+               to_string(arming_.phase()));
   return 0;
 }
 
@@ -97,7 +103,8 @@ void Px4BridgeNode<R>::take_px4(std::int64_t now_ns) {
     io::to_core(om, o);
     if (const char* why = invalid_reason(o)) {
       // PX4 marks invalid data with NaN: such a sample never reaches the agent.
-      if (n_.odometry_dropped++ % 100 == 0) spdlog::warn("PX4 odometry dropped ({}), {} so far", why, n_.odometry_dropped);
+      if (n_.odometry_dropped++ % 100 == 0)
+        spdlog::warn("PX4 odometry dropped ({}), {} so far", why, n_.odometry_dropped);
       dropped_since_state_ = true;
       continue;
     }
@@ -111,7 +118,8 @@ void Px4BridgeNode<R>::take_px4(std::int64_t now_ns) {
     Px4Status s;
     const char* why = nullptr;
     if (!io::to_core(sm, s, &why) || (why = invalid_reason(R, s)) != nullptr) {
-      if (n_.status_dropped++ % 100 == 0) spdlog::warn("PX4 status dropped ({}), {} so far", why, n_.status_dropped);
+      if (n_.status_dropped++ % 100 == 0)
+        spdlog::warn("PX4 status dropped ({}), {} so far", why, n_.status_dropped);
       dropped_since_state_ = true;
       continue;
     }
@@ -131,13 +139,15 @@ void Px4BridgeNode<R>::take_mission(std::int64_t now_ns) {
     // coflow mission stamps with the host's monotonic clock; its age on that clock says
     // whether this is the operator now or a replay. On the run clock the request is then
     // as old as that (lockstep: issued when it arrived).
-    const double age_s = 1e-9 * static_cast<double>(wall_now_ns - static_cast<std::int64_t>(m.sample_time_ns()));
+    const double age_s =
+        1e-9 * static_cast<double>(wall_now_ns - static_cast<std::int64_t>(m.sample_time_ns()));
     in_.request.valid = true;
     in_.request.sequence = m.sequence_number();
     in_.request.command = c;
-    in_.request.issued_ns = age_s > kMissionMaxAge_s || age_s < -1.0 ? now_ns - static_cast<std::int64_t>(1e10)
-                            : ctx_.lockstep()                         ? now_ns
-                                                                      : now_ns - static_cast<std::int64_t>(age_s * 1e9);
+    in_.request.issued_ns = age_s > kMissionMaxAge_s || age_s < -1.0
+                                ? now_ns - static_cast<std::int64_t>(1e10)
+                            : ctx_.lockstep() ? now_ns
+                                              : now_ns - static_cast<std::int64_t>(age_s * 1e9);
     spdlog::warn("MISSION px4_bridge={} seq={} command={} age_s={:.3f}", id_, m.sequence_number(),
                  static_cast<int>(m.command()), age_s);
   }
@@ -153,9 +163,11 @@ void Px4BridgeNode<R>::take_inputs(std::int64_t now_ns) {
       ++n_.other_ids;
       continue;
     }
-    for (int k = 0; k < agent::kMaxRotors; ++k) omega_[static_cast<std::size_t>(k)] = c.rotor_speed_rad_s()[static_cast<std::size_t>(k)];
+    for (int k = 0; k < agent::kMaxRotors; ++k)
+      omega_[static_cast<std::size_t>(k)] = c.rotor_speed_rad_s()[static_cast<std::size_t>(k)];
     if (const char* why = builder_->invalid_reason(omega_.data(), c.rotor_count())) {
-      if (n_.commands_dropped++ % 100 == 0) spdlog::warn("agent command not sent ({}), {} so far", why, n_.commands_dropped);
+      if (n_.commands_dropped++ % 100 == 0)
+        spdlog::warn("agent command not sent ({}), {} so far", why, n_.commands_dropped);
       continue;
     }
     cmd_ = c;
@@ -185,8 +197,11 @@ bool Px4BridgeNode<R>::inputs_complete(const coflow::node::Tick& t) const {
 
 template <Release R>
 std::string Px4BridgeNode<R>::missing_inputs(const coflow::node::Tick& t) const {
-  std::string s = "odometry " + (in_.odometry_seen ? std::to_string(odom_.timestamp_sample_us) + " us" : std::string("none"));
-  s += ", status " + (in_.status_seen ? std::to_string(in_.status.timestamp_us) + " us" : std::string("none"));
+  std::string s =
+      "odometry " +
+      (in_.odometry_seen ? std::to_string(odom_.timestamp_sample_us) + " us" : std::string("none"));
+  s += ", status " +
+       (in_.status_seen ? std::to_string(in_.status.timestamp_us) + " us" : std::string("none"));
   s += ", arm state " + (have_arm_ ? std::to_string(arm_.step()) : std::string("none"));
   s += ", agent command " + (in_.command_seen ? std::to_string(cmd_.step()) : std::string("none"));
   s += " (tick " + std::to_string(t.step) + " at " + std::to_string(t.now_ns / 1000) + " us)";
@@ -203,19 +218,21 @@ std::uint64_t Px4BridgeNode<R>::stamp_us(const coflow::node::Tick& t) const {
 template <Release R>
 void Px4BridgeNode<R>::send_vehicle_command(Px4Request r, std::uint64_t us) {
   if (r == Px4Request::kNone) return;
-  const Px4Command c = r == Px4Request::kSetOffboard ? io::set_offboard_command(in_.status)
-                                                     : io::arm_command(in_.status, r == Px4Request::kArm);
+  const Px4Command c = r == Px4Request::kSetOffboard
+                           ? io::set_offboard_command(in_.status)
+                           : io::arm_command(in_.status, r == Px4Request::kArm);
   typename W::VehicleCommand m;
   if (!io::from_core(c, us, m)) return;
   vcmd_w_.write(m);
   ++n_.vehicle_commands_sent;
-  spdlog::info("VEHICLE_COMMAND px4_bridge={} command={} param1={} to system {}", id_, c.command, c.param1,
-               static_cast<int>(c.target_system));
+  spdlog::info("VEHICLE_COMMAND px4_bridge={} command={} param1={} to system {}", id_, c.command,
+               c.param1, static_cast<int>(c.target_system));
 }
 
 template <Release R>
 void Px4BridgeNode<R>::send_setpoints(std::uint64_t us) {
-  for (int k = 0; k < agent::kMaxRotors; ++k) omega_[static_cast<std::size_t>(k)] = cmd_.rotor_speed_rad_s()[static_cast<std::size_t>(k)];
+  for (int k = 0; k < agent::kMaxRotors; ++k)
+    omega_[static_cast<std::size_t>(k)] = cmd_.rotor_speed_rad_s()[static_cast<std::size_t>(k)];
   if (motors_w_) {
     typename W::ActuatorMotors m;
     io::from_core(builder_->motors(omega_.data()), us, m);
@@ -254,7 +271,8 @@ void Px4BridgeNode<R>::publish_onboard(const coflow::node::Tick& t, const Arming
   }
   dropped_since_state_ = false;
   if (arm_dof_ > 0) {
-    const bool stale = !have_arm_ || (!ctx_.lockstep() && t.now_ns - arm_rx_ns_ > kArmStateTimeout_ns);
+    const bool stale =
+        !have_arm_ || (!ctx_.lockstep() && t.now_ns - arm_rx_ns_ > kArmStateTimeout_ns);
     if (stale) {
       ++n_.arm_states_stale;
       faults |= msg::HW_FAULT_ARM_STATE_STALE;
@@ -280,8 +298,8 @@ void Px4BridgeNode<R>::log_transitions(const ArmingOutput& out, const coflow::no
     events_.push_back({{"t_ns", t.now_ns}, {"refused", to_string(out.refusal)}});
   }
   if (out.phase != logged_phase_ || out.health != logged_health_ || first_answer_) {
-    spdlog::warn("PX4 px4_bridge={} phase={} health={} faults={} t_ns={} step={}", id_, to_string(out.phase),
-                 static_cast<int>(out.health), out.faults, t.now_ns, t.step);
+    spdlog::warn("PX4 px4_bridge={} phase={} health={} faults={} t_ns={} step={}", id_,
+                 to_string(out.phase), static_cast<int>(out.health), out.faults, t.now_ns, t.step);
     events_.push_back({{"t_ns", t.now_ns},
                        {"step", t.step},
                        {"phase", to_string(out.phase)},
@@ -296,7 +314,8 @@ void Px4BridgeNode<R>::log_transitions(const ArmingOutput& out, const coflow::no
 template <Release R>
 bool Px4BridgeNode<R>::answer(const coflow::node::Tick& t) {
   in_.now_ns = t.now_ns;
-  if (in_.odometry_seen) in_.landed = land_.update(t.now_ns, estimate_.position_m, estimate_.velocity_mps);
+  if (in_.odometry_seen)
+    in_.landed = land_.update(t.now_ns, estimate_.position_m, estimate_.velocity_mps);
   const ArmingOutput out = arming_.step(in_);
   if (out.armed_event) land_.set_ground(estimate_.position_m.z());
   log_transitions(out, t);
@@ -338,8 +357,9 @@ nlohmann::json Px4BridgeNode<R>::summary(const coflow::node::FollowStats& follow
   j["requests_accepted"] = arming_.counters().requests_accepted;
   j["requests_refused"] = arming_.counters().requests_refused;
   j["attempts_failed"] = arming_.counters().attempts_failed;
-  j["incompatible_qos"] = odometry_r_.stats().incompatible_qos.load() + status_r_.stats().incompatible_qos.load() +
-                          mode_w_.stats().incompatible_qos.load() + vcmd_w_.stats().incompatible_qos.load();
+  j["incompatible_qos"] =
+      odometry_r_.stats().incompatible_qos.load() + status_r_.stats().incompatible_qos.load() +
+      mode_w_.stats().incompatible_qos.load() + vcmd_w_.stats().incompatible_qos.load();
   j["events"] = events_;
   return j;
 }

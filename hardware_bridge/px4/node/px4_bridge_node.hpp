@@ -14,9 +14,8 @@
 // PX4's odometry and status of tick k (the simulator's stand-in stamps them with the tick's
 // time) and the agent's command of tick k-1: the bridge's own latency on hardware is one
 // cycle too, and it keeps every tick's inputs exact. Wall clock: the newest of each.
-#include <nlohmann/json.hpp>
-
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "bridge_options.hpp"
 #include "coflow/dds/endpoints.hpp"
@@ -35,15 +34,15 @@ namespace coflow::px4::node {
 
 // What the bridge counts, for its summary and its log.
 struct BridgeCounters {
-  std::uint64_t odometry_dropped{0};   // NaN, unknown frame, out of range
-  std::uint64_t status_dropped{0};     // a value the release does not define
-  std::uint64_t commands_dropped{0};   // an agent command that cannot be sent
-  std::uint64_t other_ids{0};          // commands or arm states of another agent
+  std::uint64_t odometry_dropped{0};  // NaN, unknown frame, out of range
+  std::uint64_t status_dropped{0};    // a value the release does not define
+  std::uint64_t commands_dropped{0};  // an agent command that cannot be sent
+  std::uint64_t other_ids{0};         // commands or arm states of another agent
   std::uint64_t setpoints_sent{0};
   std::uint64_t offboard_modes_sent{0};
   std::uint64_t vehicle_commands_sent{0};
   std::uint64_t onboard_published{0};
-  std::uint64_t arm_states_stale{0};   // cycles without a fresh arm state (arm_dof > 0)
+  std::uint64_t arm_states_stale{0};  // cycles without a fresh arm state (arm_dof > 0)
 };
 
 template <Release R>
@@ -88,10 +87,13 @@ class Px4BridgeNode final : public coflow::node::TickSteps {
   io::Px4Reader<typename W::VehicleStatus, typename W::VehicleStatusType> status_r_;
   io::Px4Writer<typename W::OffboardControlMode, typename W::OffboardControlModeType> mode_w_;
   io::Px4Writer<typename W::VehicleCommand, typename W::VehicleCommandType> vcmd_w_;
-  std::unique_ptr<io::Px4Writer<typename W::ActuatorMotors, typename W::ActuatorMotorsType>> motors_w_;
-  std::unique_ptr<io::Px4Writer<typename W::VehicleThrustSetpoint, typename W::VehicleThrustSetpointType>>
+  std::unique_ptr<io::Px4Writer<typename W::ActuatorMotors, typename W::ActuatorMotorsType>>
+      motors_w_;
+  std::unique_ptr<
+      io::Px4Writer<typename W::VehicleThrustSetpoint, typename W::VehicleThrustSetpointType>>
       thrust_w_;
-  std::unique_ptr<io::Px4Writer<typename W::VehicleTorqueSetpoint, typename W::VehicleTorqueSetpointType>>
+  std::unique_ptr<
+      io::Px4Writer<typename W::VehicleTorqueSetpoint, typename W::VehicleTorqueSetpointType>>
       torque_w_;
 
   ArmingInputs in_;

@@ -32,7 +32,9 @@ struct Px4Settings {
   LossAction loss_action{LossAction::kPosition};
   double arm_within_s{60.0};
   // Vehicle `agent_id`'s namespace: "<prefix>_<id>".
-  std::string vehicle_namespace(int agent_id) const { return namespace_prefix + "_" + std::to_string(agent_id); }
+  std::string vehicle_namespace(int agent_id) const {
+    return namespace_prefix + "_" + std::to_string(agent_id);
+  }
 };
 
 // Throws config::ConfigError naming the key.

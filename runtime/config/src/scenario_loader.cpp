@@ -8,11 +8,25 @@ namespace {
 
 // Keys of the scenario file; component sections are read by their own loaders.
 const std::vector<std::string> kTopKeys = {
-    "name",    "start",       "goal",    "altitude", "constraints", "obstacles",
-    "sensing_range", "team",  "obstacle_margin", "manipulator", "payload",
-    "planner", "agent",       "sim",     "mocap",    "run",    "failsafe",
-    "arm_servos",   // arm_servos: hardware_bridge/dynamixel/io (arm_servos_loader.hpp)
-    "px4"};         // px4: hardware_bridge/px4/node (px4_settings.hpp)
+    "name",
+    "start",
+    "goal",
+    "altitude",
+    "constraints",
+    "obstacles",
+    "sensing_range",
+    "team",
+    "obstacle_margin",
+    "manipulator",
+    "payload",
+    "planner",
+    "agent",
+    "sim",
+    "mocap",
+    "run",
+    "failsafe",
+    "arm_servos",  // arm_servos: hardware_bridge/dynamixel/io (arm_servos_loader.hpp)
+    "px4"};        // px4: hardware_bridge/px4/node (px4_settings.hpp)
 
 scenario::Manipulator load_manipulator(const Node& n, scenario::Manipulator m) {
   n.reject_unknown({"airframe", "body_mass", "body_inertia", "rotor_arm", "k_f", "k_m",

@@ -27,15 +27,15 @@ enum class FlightMode : std::uint8_t { kNominal = 0, kHold = 1, kLand = 2 };
 const char* to_string(FlightMode m);
 
 enum FaultBit : std::uint32_t {
-  kFaultSetpoint = 1u << 0,       // no fresh setpoint from the leader (or its writer is gone)
-  kFaultMocap = 1u << 1,          // own pose stale or tracking lost
-  kFaultPeer = 1u << 2,           // a peer's state is stale (or its writer is gone)
-  kFaultPeerLanding = 1u << 3,    // a peer reports landing
-  kFaultSetpointJump = 1u << 4,   // the returning setpoint is far from where we held
-  kFaultOperator = 1u << 5,       // a person asked the team to hold (mission HOLD)
-  kFaultHardware = 1u << 6,       // the onboard hardware is not fit to follow (OnboardState
-                                  // health not OK: PX4 flying itself or failing safe, a servo
-                                  // not answering, the flight-controller bridge silent)
+  kFaultSetpoint = 1u << 0,      // no fresh setpoint from the leader (or its writer is gone)
+  kFaultMocap = 1u << 1,         // own pose stale or tracking lost
+  kFaultPeer = 1u << 2,          // a peer's state is stale (or its writer is gone)
+  kFaultPeerLanding = 1u << 3,   // a peer reports landing
+  kFaultSetpointJump = 1u << 4,  // the returning setpoint is far from where we held
+  kFaultOperator = 1u << 5,      // a person asked the team to hold (mission HOLD)
+  kFaultHardware = 1u << 6,      // the onboard hardware is not fit to follow (OnboardState
+                                 // health not OK: PX4 flying itself or failing safe, a servo
+                                 // not answering, the flight-controller bridge silent)
 };
 // "setpoint,peer" style list of the set bits ("none" when 0).
 const char* fault_names(std::uint32_t faults, char* buf, std::size_t size);

@@ -77,8 +77,8 @@ inline constexpr Topic<msg::Truth, msg::TruthPubSubType> kTruthTopic{
     {"coflow/sim/truth", "coflow::msg::Truth", QosClass::kSensor, 0.01, "sim -> tools, tests"}};
 
 inline constexpr std::array<TopicInfo, 11> kAllTopics{
-    kClockTopic.info,   kMocapPoseTopic.info, kOnboardTopic.info, kArmStateTopic.info, kObstacleTopic.info,
-    kSetpointTopic.info, kPathTopic.info,     kMissionTopic.info,
-    kAgentStateTopic.info, kCommandTopic.info, kTruthTopic.info};
+    kClockTopic.info,      kMocapPoseTopic.info, kOnboardTopic.info, kArmStateTopic.info,
+    kObstacleTopic.info,   kSetpointTopic.info,  kPathTopic.info,    kMissionTopic.info,
+    kAgentStateTopic.info, kCommandTopic.info,   kTruthTopic.info};
 
 }  // namespace coflow::dds

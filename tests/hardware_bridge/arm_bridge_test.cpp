@@ -146,11 +146,18 @@ TEST(ArmBridgeProcess, GoalsPositionsAndEveryBadReplyReachTheHealth) {
   EXPECT_GT(clamped, 2048);
   EXPECT_LT(clamped, 4096) << "a goal outside the servo's range went out";
   // A wrong CRC, then a malformed reply: dropped, counted, flagged in hardware_faults.
-  auto dropped_flag = [](const coflow::msg::OnboardState& s) {
-    return (s.hardware_faults() & coflow::msg::HW_FAULT_SERVO_REPLY_DROPPED) != 0;
+  // Each waits for a state flagged after the emulator has handled two more transactions (a
+  // sync write and the sync read whose reply it spoiled): a reply dropped for another reason
+  // on a loaded machine (a late one) must not stand in for it.
+  std::uint64_t handled = 0;
+  auto dropped_flag = [&](const coflow::msg::OnboardState& s) {
+    return b.emulator().instructions() >= handled + 2 &&
+           (s.hardware_faults() & coflow::msg::HW_FAULT_SERVO_REPLY_DROPPED) != 0;
   };
+  handled = b.emulator().instructions();
   b.emulator().corrupt_crc(11, 1);
   ASSERT_TRUE(b.command_until({0.5, -0.3}, dropped_flag, 20s));
+  handled = b.emulator().instructions();
   b.emulator().malformed(12, 1);
   ASSERT_TRUE(b.command_until({0.5, -0.3}, dropped_flag, 20s));
   // A servo that stops answering: time-outs, then HEALTH_FAULT with SERVO_NOT_ANSWERING.

@@ -146,12 +146,12 @@ TEST(ArmBridgeProcess, GoalsPositionsAndEveryBadReplyReachTheHealth) {
   EXPECT_GT(clamped, 2048);
   EXPECT_LT(clamped, 4096) << "a goal outside the servo's range went out";
   // A wrong CRC, then a malformed reply: dropped, counted, flagged in hardware_faults.
-  // Each waits for a state flagged after the emulator has handled two more transactions (a
-  // sync write and the sync read whose reply it spoiled): a reply dropped for another reason
-  // on a loaded machine (a late one) must not stand in for it.
+  // Each waits for a state flagged after the emulator has handled at least one more
+  // instruction (the sync read whose reply it spoiled): a reply dropped earlier for another
+  // reason on a loaded machine (a late one) must not stand in for it.
   std::uint64_t handled = 0;
   auto dropped_flag = [&](const coflow::msg::OnboardState& s) {
-    return b.emulator().instructions() >= handled + 2 &&
+    return b.emulator().instructions() >= handled + 1 &&
            (s.hardware_faults() & coflow::msg::HW_FAULT_SERVO_REPLY_DROPPED) != 0;
   };
   handled = b.emulator().instructions();

@@ -71,6 +71,7 @@ msg::ActuatorCommand to_msg(const ActuatorCommand& c, std::uint32_t id, std::uin
   m.step(step);
   m.sample_time_ns(t_ns);
   m.formation_target_m(to_msg(c.formation_target_m));
+  m.state_health(health);
   m.rotor_count(static_cast<std::uint8_t>(c.rotor_count));
   for (int k = 0; k < c.rotor_count && k < msg::MAX_ROTORS; ++k) {
     m.rotor_speed_rad_s()[static_cast<std::size_t>(k)] = c.rotor_speed_rad_s[static_cast<std::size_t>(k)];

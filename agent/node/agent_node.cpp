@@ -12,10 +12,15 @@ namespace {
 // Fault-set changes within a mode are logged at most this often (run clock), so that a
 // flickering input cannot flood the log.
 constexpr std::int64_t kFaultLogInterval_ns = 100'000'000;
+// Wall clock: an onboard state older than this means its publisher (the simulator or the
+// flight-controller bridge, both at the control rate) is gone.
+constexpr std::int64_t kOnboardTimeout_ns = 250'000'000;
 
 InputPolicy policy_for(const node::NodeContext& ctx) {
   const bool lockstep = ctx.lockstep();
-  return InputPolicy{lockstep, !lockstep, !lockstep, lockstep, lockstep};
+  // Through PX4 (a `px4:` section) the onboard state is the bridge's, on its topic.
+  const bool onboard_by_bridge = ctx.config_root().has("px4");
+  return InputPolicy{lockstep, !lockstep, !lockstep, lockstep, lockstep && !onboard_by_bridge};
 }
 
 FailsafeParams failsafe_params(const node::NodeContext& ctx, const InputPolicy& policy) {
@@ -72,6 +77,7 @@ void AgentNode::take_tick(const msg::Clock& tick) {
   if (policy_.onboard_from_clock && tick.onboard_included() && own < tick.team_count()) {
     onboard_msg_ = tick.onboard()[own];
     have_onboard_ = true;
+    onboard_heard_ns_ = now_ns;
   }
   for (std::size_t i = 0; policy_.peers_from_clock && i < tick.team_count(); ++i) {
     const msg::TeamAnswer& a = tick.team()[i];
@@ -99,6 +105,7 @@ void AgentNode::take_inputs(std::int64_t now_ns) {
     if (o.agent_id() != static_cast<std::uint32_t>(id_)) continue;
     onboard_msg_ = o;
     have_onboard_ = true;
+    onboard_heard_ns_ = now_ns;
   }
   msg::MocapPose pose;
   while (mocap_r_ && mocap_r_->take(pose)) {
@@ -153,6 +160,14 @@ void AgentNode::keep_alive() {
 void AgentNode::read_failsafe_inputs(const node::Tick& t) {
   fin_.now_ns = t.now_ns;
   fin_.setpoint = adapter::from_msg(sp_msg_);
+  // The onboard hardware's own verdict (a flight-controller bridge's; the simulator's is
+  // always OK). On the wall clock a bridge that went silent is a fault too: nothing carries
+  // this agent's commands to the motors any more.
+  fin_.onboard_health = have_onboard_ ? onboard_msg_.health() : msg::HEALTH_OK;
+  if (!policy_.exact_previous_step && have_onboard_ &&
+      t.now_ns - onboard_heard_ns_ > kOnboardTimeout_ns) {
+    fin_.onboard_health = msg::HEALTH_FAULT;
+  }
   // Reader::alive_writers: liveliness, or samples since its last report of a loss; a
   // writer gone is also caught by its samples' age.
   const bool trust = policy_.trust_liveliness;
@@ -245,9 +260,18 @@ bool AgentNode::answer(const node::Tick& t) {
 void AgentNode::publish(const ActuatorCommand& c, const FailsafeOutput& fs, const node::Tick& t, bool pose_used) {
   const std::uint8_t health = adapter::health_of(fs.mode);
   const auto t_ns = static_cast<std::uint64_t>(t.now_ns);
-  state_w_.write(adapter::state_msg(c, in_.state, static_cast<std::uint32_t>(id_), t.step, t_ns, health));
+  // A vehicle not flying yet (disarmed on its stand, PX4 arming): the agent is fine (its
+  // commands say OK, which arming needs), but its state says HOLD, so that the planner keeps
+  // the team at the start until every vehicle flies.
+  const bool not_flying =
+      have_onboard_ && (onboard_msg_.hardware_faults() & msg::HW_NOT_FLYING) != 0;
+  const std::uint8_t state_health =
+      not_flying && health == msg::HEALTH_OK ? msg::HEALTH_HOLD : health;
+  state_w_.write(adapter::state_msg(c, in_.state, static_cast<std::uint32_t>(id_), t.step, t_ns,
+                                    state_health));
   msg::ActuatorCommand cmd = adapter::to_msg(c, static_cast<std::uint32_t>(id_), t.step, t_ns, health);
   cmd.source_pose_time_ns(pose_used ? own_pose_.sample_time_ns() : 0);
+  cmd.state_health(state_health);  // what the team sees of it (the lockstep clock's copy)
   command_w_.write(cmd);
 }
 

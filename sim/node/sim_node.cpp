@@ -31,6 +31,7 @@ node::SourceSettings source_settings(const node::NodeContext& ctx) {
 SimNode::SimNode(node::NodeContext& ctx)
     : ctx_(ctx),
       settings_(load_sim_settings(ctx.config_root())),
+      px4_settings_(px4::node::load_px4_settings(ctx.config_root())),
       sim_(ctx.scenario(), settings_.sim),
       n_(sim_.agent_count()),
       tick_s_(1.0 / ctx.run().control_rate_hz),
@@ -58,6 +59,11 @@ SimNode::SimNode(node::NodeContext& ctx)
     spdlog::info("NatNet: streaming to 127.0.0.1:{}, commands on {}", nc.data_port, nc.command_port);
   }
   poses_by_bridge_ = ctx.config_root().optional_child("mocap").has("source");
+  if (px4_settings_.enabled) {
+    px4_ = make_px4_side(ctx, px4_settings_);
+    arm_state_w_ = std::make_unique<dds::Writer<decltype(dds::kArmStateTopic)>>(
+        ctx.participant(), dds::kArmStateTopic);
+  }
   if (!ctx.out_path("truth.csv").empty()) {
     truth_csv_ = std::make_unique<runtime::CsvRecorder>(ctx.out_path("truth.csv"), truth_header(n_));
   }
@@ -66,12 +72,22 @@ SimNode::SimNode(node::NodeContext& ctx)
 int SimNode::run() {
   // Every agent answers ticks, the planner and the agents read them, and tick 0's record
   // must not depend on who matched first: the leader's setpoint too.
+  // The PX4 path: the bridges read the clock too, and take the onboard state's place.
   const bool ready = source_.wait_discovery(
-      // Lockstep agents take their onboard state from the tick's sample, not the topic.
-      n_ + 1, [&] { return (ctx_.lockstep() || onboard_w_.matched() >= n_) && setpoint_r_.matched() >= 1; },
-      [&] { return ", " + std::to_string(setpoint_r_.matched()) + " setpoint writers"; });
+      px4_ ? 2 * n_ + 1 : n_ + 1,
+      [&] {
+        if (px4_)
+          return px4_->matched() && arm_state_w_->matched() >= n_ && setpoint_r_.matched() >= 1;
+        // Lockstep agents take their onboard state from the tick's sample, not the topic.
+        return (ctx_.lockstep() || onboard_w_.matched() >= n_) && setpoint_r_.matched() >= 1;
+      },
+      [&] {
+        return ", " + std::to_string(setpoint_r_.matched()) + " setpoint writers" +
+               (px4_ ? px4_->describe_matching() : "");
+      });
   if (!ready) return ctx_.stop_requested() ? 0 : 1;
-  spdlog::info("discovery complete: {} agents and the planner", n_);
+  spdlog::info("discovery complete: {} agents and the planner{}", n_,
+               px4_ ? ", and a PX4 bridge each" : "");
   const auto wall_start = std::chrono::steady_clock::now();
   std::uint64_t k = 0;
   for (;; ++k) {
@@ -82,6 +98,16 @@ int SimNode::run() {
     }
     source_.publish(publish_inputs(k));
     const node::Collected c = source_.collect(k, [&](const msg::ActuatorCommand& cmd) { apply(cmd); });
+    if (px4_ && c == node::Collected::kComplete) {
+      // The rotors follow PX4's setpoints (from the bridges), the arms the agents' commands.
+      px4_->take(run_ns(), sim_);
+      for (int i = 1; i <= n_; ++i) {
+        if (sim_.apply_command(i, px4_->rotors(i), arm_cmd_[static_cast<std::size_t>(i - 1)]) !=
+            CommandResult::kOk) {
+          ++command_faults_;
+        }
+      }
+    }
     if (c != node::Collected::kComplete) {
       end_ = c == node::Collected::kStopped ? "stopped by a signal"
                                              : std::string("lockstep ") + source_.why(c) + " (agents " + source_.missing() + ")";
@@ -90,6 +116,18 @@ int SimNode::run() {
       break;
     }
     take_setpoint(k);
+    if (px4_ && !px4_->all_flying()) {
+      // On the stand: the dynamics wait for PX4 to be armed in OFFBOARD everywhere.
+      preflight_ns_ += static_cast<std::int64_t>(std::llround(tick_s_ * 1e9));
+      if (1e-9 * static_cast<double>(preflight_ns_) > px4_settings_.arm_within_s) {
+        end_ = "PX4 not armed in offboard within px4.arm_within_s";
+        failed_ = true;
+        spdlog::error("{}", end_);
+        break;
+      }
+      source_.tick_done();
+      continue;
+    }
     if (record(k)) break;
     sense();
     if (sim_.advance(tick_s_) != AdvanceResult::kOk) {
@@ -100,7 +138,7 @@ int SimNode::run() {
     }
     source_.tick_done();
   }
-  source_.finish(k, static_cast<std::uint64_t>(sim_.time_ns()));
+  source_.finish(k, static_cast<std::uint64_t>(run_ns()));
   if (truth_csv_) truth_csv_->flush();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   node::write_text_file(ctx_.out_path("sim_summary.json"), summary(wall_s, k).dump(2));
@@ -115,14 +153,39 @@ const msg::Clock& SimNode::publish_inputs(std::uint64_t k) {
   msg::Clock& tick = tick_msg_;
   const bool team = ctx_.lockstep();
   tick.team_count(team ? static_cast<std::uint8_t>(n_) : 0);
-  tick.onboard_included(team);
-  for (int i = 1; i <= n_; ++i) {
-    // The topic too, so that the tools see it; in lockstep no agent reads it.
-    msg::OnboardState& o = tick.onboard()[static_cast<std::size_t>(i - 1)];
-    o = adapter::onboard(sim_, i, k);
-    onboard_w_.write(o);
+  // Through PX4 the onboard state is the bridges' (from PX4's odometry), not ours.
+  tick.onboard_included(team && !px4_);
+  if (px4_) {
+    // PX4's odometry and status of tick k, and the arm's joints (the arm bridge's part).
+    px4_->publish(run_ns(), sim_);
+    for (int i = 1; i <= n_; ++i) arm_state_w_->write(adapter::onboard(sim_, i, k));
+  } else {
+    for (int i = 1; i <= n_; ++i) {
+      // The topic too, so that the tools see it; in lockstep no agent reads it.
+      msg::OnboardState& o = tick.onboard()[static_cast<std::size_t>(i - 1)];
+      o = adapter::onboard(sim_, i, k);
+      onboard_w_.write(o);
+    }
   }
   if (natnet_tx_) natnet_tx_->service_commands();
+  if (px4_ && !px4_->all_flying() && !ctx_.lockstep() && !natnet_tx_ && !poses_by_bridge_) {
+    // On the stand the emulated cameras still see the team (the dynamics, and with them the
+    // emulator's clock, wait): its poses each tick, stamped now, so that the agents are
+    // healthy enough for the bridges to arm.
+    const std::int64_t now_ns = runtime::WallClock().now_ns();
+    for (int b = 0; b <= n_; ++b) {
+      const RigidBodyState& body = b == 0 ? sim_.payload() : sim_.agent(b).body;
+      msg::MocapPose pose;
+      pose.body_id(static_cast<std::uint32_t>(b));
+      pose.frame_number(k);
+      pose.exposure_time_ns(static_cast<std::uint64_t>(now_ns));
+      pose.sample_time_ns(static_cast<std::uint64_t>(now_ns));
+      pose.position_m(dds::to_msg(body.position_m));
+      pose.orientation(dds::to_msg(body.orientation.normalized()));
+      pose.valid(true);
+      mocap_w_.write(pose);
+    }
+  }
   while (sim_.poll_mocap(frame_)) {
     publish_frame(frame_);
     mocap_frame_ = frame_.frame_number;
@@ -134,7 +197,7 @@ const msg::Clock& SimNode::publish_inputs(std::uint64_t k) {
                  1e-9 * static_cast<double>(det_.first_seen_ns), det_.surface_distance_m);
   }
   tick.step(k);
-  tick.sample_time_ns(static_cast<std::uint64_t>(sim_.time_ns()));
+  tick.sample_time_ns(static_cast<std::uint64_t>(run_ns()));
   tick.dt_s(tick_s_);
   tick.lockstep(ctx_.lockstep());
   tick.mocap_frame(mocap_frame_);
@@ -180,9 +243,14 @@ void SimNode::apply(const msg::ActuatorCommand& c) {
     a.answered(true);
     a.step(c.step());
     a.formation_target_m(c.formation_target_m());
-    a.health(c.health());
+    a.health(c.state_health());
   }
   adapter::from_msg(c, rotors_, arm_);
+  if (px4_) {
+    // The rotor speeds go through the bridge and PX4; the arm is commanded directly.
+    if (idx < arm_cmd_.size()) arm_cmd_[idx] = arm_;
+    return;
+  }
   if (sim_.apply_command(static_cast<int>(c.agent_id()), rotors_, arm_) != CommandResult::kOk) ++command_faults_;
 }
 
@@ -280,6 +348,10 @@ nlohmann::json SimNode::summary(double wall_s, std::uint64_t ticks) const {
   j["deadline_misses"] = source_.deadline_misses();
   j["dropped_invalid_commands"] = source_.dropped_invalid();
   j["dropped_invalid_setpoints"] = setpoint_r_.stats().dropped_invalid.load();
+  if (px4_) {
+    j["px4"] = px4_->summary();
+    j["preflight_s"] = 1e-9 * static_cast<double>(preflight_ns_);
+  }
   j["loop"] = {{"overruns", source_.loop_stats().overruns}, {"jitter_max_s", source_.loop_stats().jitter_max_s}};
   return j;
 }

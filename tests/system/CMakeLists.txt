@@ -31,3 +31,10 @@ endif()
 coflow_add_test(NAME team_system_tests SOURCES team_test.cpp
   LIBS coflow::config coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 300 LABELS system)
 add_dependencies(team_system_tests coflow coflow_sim coflow_agent coflow_planner)
+# The PX4 path: bridges, the simulator speaking PX4 with the stand-in, a lockstep flight and a
+# bridge killed on the wall clock (timing, so alone).
+if(TARGET coflow_px4_bridge)
+  coflow_add_test(NAME px4_system_tests SOURCES px4_test.cpp
+    LIBS coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 600 LABELS system SERIAL)
+  add_dependencies(px4_system_tests coflow coflow_sim coflow_agent coflow_planner coflow_px4_bridge)
+endif()

@@ -11,10 +11,13 @@ foreach(idl ${COFLOW_IDL_FILES})
   get_filename_component(stem "${idl}" NAME_WE)
   set(outs "${gen_dir}/${stem}.h" "${gen_dir}/${stem}.cxx"
            "${gen_dir}/${stem}PubSubTypes.h" "${gen_dir}/${stem}PubSubTypes.cxx")
+  # Its own temporary folder: fastddsgen preprocesses into <temp>/<file name>.cc (/tmp by
+  # default), which two builds at once would share (idl/px4/CMakeLists.txt).
+  set(tmp_dir "${gen_dir}/.fastddsgen_${stem}")
   add_custom_command(
     OUTPUT ${outs}
-    COMMAND ${CMAKE_COMMAND} -E make_directory "${gen_dir}"
-    COMMAND ${FASTDDSGEN} -replace -d "${gen_dir}" -I "${CMAKE_CURRENT_SOURCE_DIR}" "${idl}"
+    COMMAND ${CMAKE_COMMAND} -E make_directory "${gen_dir}" "${tmp_dir}"
+    COMMAND ${FASTDDSGEN} -replace -d "${gen_dir}" -t "${tmp_dir}" -I "${CMAKE_CURRENT_SOURCE_DIR}" "${idl}"
     DEPENDS "${idl}" ${COFLOW_IDL_FILES}
     COMMENT "fastddsgen ${stem}.idl"
     VERBATIM)

@@ -48,6 +48,25 @@ if(COFLOW_WITH_DDS)
     COFLOW_INSTALL_DEPLOY_DIR="${COFLOW_INSTALL_DEPLOY_DIR}")
 endif()
 
+# coflow_version: the version and a hash of the wire contract (every idl/ file), so that
+# `coflow launch` can refuse a team whose computers would not understand each other. The
+# hash is taken at configure time; a changed .idl re-runs the configure step.
+file(GLOB_RECURSE COFLOW_IDL_FILES "${PROJECT_SOURCE_DIR}/idl/*.idl")
+list(SORT COFLOW_IDL_FILES)
+set(_idl_text "")
+foreach(f ${COFLOW_IDL_FILES})
+  file(RELATIVE_PATH _rel "${PROJECT_SOURCE_DIR}" "${f}")
+  file(READ "${f}" _content)
+  string(APPEND _idl_text "${_rel}\n${_content}\n")
+endforeach()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${COFLOW_IDL_FILES})
+string(SHA256 COFLOW_IDL_SHA256 "${_idl_text}")
+string(SUBSTRING "${COFLOW_IDL_SHA256}" 0 16 COFLOW_IDL_HASH)
+configure_file(process/version.hpp.in "${PROJECT_BINARY_DIR}/generated/coflow/version.hpp" @ONLY)
+add_library(coflow_version INTERFACE)
+add_library(coflow::version ALIAS coflow_version)
+target_include_directories(coflow_version INTERFACE $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
+
 if(COFLOW_WITH_DDS)
   # coflow_node: the common start of every process (options, logging, scenario, DDS).
   find_package(CLI11 REQUIRED)
@@ -56,5 +75,5 @@ if(COFLOW_WITH_DDS)
   target_include_directories(coflow_node PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/node/include>)
   find_package(nlohmann_json REQUIRED)
   target_link_libraries(coflow_node PUBLIC coflow::dds coflow::config coflow::runtime nlohmann_json::nlohmann_json
-                                    PRIVATE CLI11::CLI11 coflow::warnings)
+                                    PRIVATE CLI11::CLI11 coflow::version coflow::warnings)
 endif()

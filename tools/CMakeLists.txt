@@ -3,9 +3,12 @@ if(COFLOW_WITH_DDS)
   add_subdirectory(security)
   find_package(CLI11 REQUIRED)
   add_executable(coflow coflow/main.cpp coflow/commands.cpp coflow/run_cmd.cpp coflow/topic_cmd.cpp
-                        coflow/msg_text.cpp coflow/launcher.cpp coflow/out_dir.cpp coflow/run_registry.cpp)
+                        coflow/msg_text.cpp coflow/launcher.cpp coflow/out_dir.cpp coflow/run_registry.cpp
+                        coflow/summaries.cpp coflow/team.cpp coflow/launch_cmd.cpp coflow/remote_cmd.cpp)
   target_link_libraries(coflow PRIVATE coflow::dds coflow::runtime coflow::config coflow::node CLI11::CLI11
-                                       coflow::security_tool coflow::warnings)
+                                       coflow::security_tool coflow::version coflow::warnings)
+  find_package(OpenSSL REQUIRED)
+  target_link_libraries(coflow PRIVATE OpenSSL::Crypto)  # sha256 of the files coflow launch copies
   find_package(nlohmann_json REQUIRED)
   target_link_libraries(coflow PRIVATE nlohmann_json::nlohmann_json)
   target_compile_definitions(coflow PRIVATE COFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

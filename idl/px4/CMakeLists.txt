@@ -17,10 +17,15 @@ foreach(release 1.14 1.15 1.16)
     get_filename_component(stem "${idl}" NAME_WE)
     set(outs "${gen_dir}/${stem}.h" "${gen_dir}/${stem}.cxx"
              "${gen_dir}/${stem}PubSubTypes.h" "${gen_dir}/${stem}PubSubTypes.cxx")
+    # A temporary folder of its own: fastddsgen preprocesses into <temp>/<file name>.cc,
+    # /tmp by default, and the releases share file names (VehicleStatus.idl three times), so
+    # two runs at once read each other's (a type generated from another release's layout,
+    # or no PubSubTypes at all: seen in a parallel build).
+    set(tmp_dir "${gen_dir}/.fastddsgen_${stem}")
     add_custom_command(
       OUTPUT ${outs}
-      COMMAND ${CMAKE_COMMAND} -E make_directory "${gen_dir}"
-      COMMAND ${FASTDDSGEN} -replace -d "${gen_dir}" "${idl}"
+      COMMAND ${CMAKE_COMMAND} -E make_directory "${gen_dir}" "${tmp_dir}"
+      COMMAND ${FASTDDSGEN} -replace -d "${gen_dir}" -t "${tmp_dir}" "${idl}"
       DEPENDS "${idl}"
       COMMENT "fastddsgen px4 ${release}/${stem}.idl"
       VERBATIM)

@@ -27,3 +27,9 @@ if(TARGET coflow_mocap_bridge)
   add_dependencies(system_tests coflow_mocap_bridge)
   add_dependencies(wall_tests coflow_mocap_bridge)
 endif()
+# coflow launch over real OpenSSH between three network namespaces on a bridge, an sshd
+# in each (needs root and openssh-server; skips otherwise). Alone: it creates and removes
+# interfaces. The LaunchInventory tests need neither.
+coflow_add_test(NAME launch_tests SOURCES launch_test.cpp
+  LIBS coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 400 LABELS system SERIAL)
+add_dependencies(launch_tests coflow coflow_sim coflow_agent coflow_planner)

@@ -4,7 +4,10 @@
 #include <iostream>
 
 #include "coflow/security/command.hpp"
+#include "coflow/version.hpp"
 #include "commands.hpp"
+#include "launch.hpp"
+#include "remote.hpp"
 #include "topic_cmd.hpp"
 #if COFLOW_HAVE_PLANNER
 #include "coflow/planner/compare.hpp"
@@ -57,6 +60,7 @@ int main(int argc, char** argv) {
   CLI::App app{"coflow: cooperative aerial manipulators carrying one payload through obstacles"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "help for every subcommand");
+  app.set_version_flag("--version", COFLOW_VERSION_LINE);  // coflow launch compares it across computers
 
   std::string scenario, out;
   auto* plan = app.add_subcommand("plan", "plan offline (planner core alone, no DDS)");
@@ -98,6 +102,44 @@ int main(int argc, char** argv) {
   run->add_option("--topic-prefix", run_args.topic_prefix, "prefix of every topic name");
   run->add_option("--security", run_args.security_dir, "DDS Security folder (coflow security init); default plain");
   run->add_flag("--quiet", run_args.quiet, "no progress line");
+
+  coflow::tools::LaunchArgs launch_args;
+  auto* launch = app.add_subcommand("launch", "fly a team across its onboard computers over ssh (docs/deployment.md)");
+  launch->add_option("--team", launch_args.team, "team inventory YAML (deploy/teams/)")->required();
+  launch->add_option("--scenario", launch_args.scenario, "scenario YAML file")->required();
+  launch->add_option("--out", launch_args.out, "output folder on this computer (logs, summaries, recordings)");
+  launch->add_option("--clock", launch_args.clock, "lockstep (with the simulator) or wall")
+      ->check(CLI::IsMember({"lockstep", "wall"}));
+  launch->add_option("--name", launch_args.name, "the run's name (default: launch-<pid>)");
+  launch->add_flag("--dry-run", launch_args.dry_run, "print what would be copied and run where, contact nobody");
+  launch->add_flag("--detach", launch_args.detach, "leave the processes running when the launcher exits");
+  launch->add_flag("--verbose", launch_args.verbose, "every process's log lines on the terminal too");
+  launch->add_option("--grace", launch_args.grace_s, "seconds a process has to stop when told")
+      ->check(CLI::Range(0.1, 60.0));
+  launch->add_option("--timeout", launch_args.timeout_s, "seconds the whole flight may take")
+      ->check(CLI::Range(1.0, 1e6));
+  launch->add_option("--install-units", launch_args.install_units,
+                     "write systemd units per computer into this folder instead of flying");
+
+  // The onboard computer's side of coflow launch (remote.hpp); not for people.
+  coflow::tools::RemoteArgs remote_args;
+  auto* remote = app.add_subcommand("remote", "what coflow launch runs on each computer")->group("");
+  remote->require_subcommand(1);
+  auto* r_exec = remote->add_subcommand("exec", "run a process until stdin closes");
+  r_exec->add_option("--log", remote_args.log, "copy of its output");
+  r_exec->add_option("--grace", remote_args.grace_s, "seconds to stop before SIGKILL")->check(CLI::Range(0.1, 60.0));
+  r_exec->add_flag("--detach", remote_args.detach, "outlive the session");
+  r_exec->add_option("command", remote_args.command, "-- program args...")->required();
+  auto* r_versions = remote->add_subcommand("versions", "--version of coflow and of each binary");
+  r_versions->add_option("binaries", remote_args.binaries, "full paths");
+  auto* r_probe = remote->add_subcommand("probe", "DDS discovery probe");
+  r_probe->add_option("--profile-file", remote_args.profile_file)->required();
+  r_probe->add_option("--profile", remote_args.profile)->required();
+  r_probe->add_option("--domain", remote_args.domain_id)->check(CLI::Range(0, 232));
+  r_probe->add_option("--partition", remote_args.partition)->required();
+  r_probe->add_option("--expect", remote_args.expect)->check(CLI::Range(0, 1000));
+  r_probe->add_option("--timeout", remote_args.timeout_s)->check(CLI::Range(0.1, 600.0));
+  auto* r_clock = remote->add_subcommand("clock", "answer each line on stdin with CLOCK_REALTIME");
 
   auto* demo = app.add_subcommand("demo", "the main job: fly the default scenario, print the summary, plot it");
   demo->add_option("--out", run_args.out, "output folder")->required();
@@ -156,6 +198,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
     return usage_error(e);  // bad input: exit 2 as the contract says
   }
@@ -172,6 +216,17 @@ int main(int argc, char** argv) {
 #endif
     if (*run) return coflow::tools::run(run_args);
     if (*demo) return coflow::tools::demo(run_args);
+    if (*launch) {
+      if (launch_args.out.empty() && !launch_args.dry_run && launch_args.install_units.empty()) {
+        std::cerr << "coflow: launch: --out is required (unless --dry-run or --install-units)\n";
+        return 2;
+      }
+      return coflow::tools::launch(launch_args);
+    }
+    if (*r_exec) return coflow::tools::remote_exec(remote_args);
+    if (*r_versions) return coflow::tools::remote_versions(remote_args);
+    if (*r_probe) return coflow::tools::remote_probe(remote_args);
+    if (*r_clock) return coflow::tools::remote_clock();
     if (*list) return coflow::tools::topic_list(topic_args);
     if (*echo || *hz) {
       if (!resolve(topic_target, topic_args.participant, topic_args.described)) return 2;

@@ -12,24 +12,61 @@ namespace {
 
 constexpr const char* kMarker = ".coflow";
 
-// What coflow writes in an output folder (a run or a plan: either may replace the other).
-bool ours(const fs::directory_entry& e) {
+bool our_file(const std::string& name) {
   static const std::regex kFiles(
       R"((truth\.csv|summary\.json|sim_summary\.json|planner_summary\.json|mocap_bridge_summary\.json|)"
       R"(coflow_agent_[0-9]+_summary\.json|coflow_(px4|arm)_bridge_[0-9]+_summary\.json|run\.png|)"
       R"(centroid\.csv|plan\.png|[A-Za-z0-9_.]+\.json\.tmp|\.coflow))");
+  return std::regex_match(name, kFiles);
+}
+
+// A folder that holds only regular files `ok` accepts (and, when `logs_inside`, a logs/ of ours).
+bool folder_of(const fs::path& dir, bool (*ok)(const std::string&), bool logs_inside);
+
+bool log_name(const std::string& name) {
+  // coflow run: <process>.log; coflow launch: team.log and <computer>.<process>.log.
+  static const std::regex kLog(R"([A-Za-z0-9_][A-Za-z0-9_.-]*\.log)");
+  return std::regex_match(name, kLog);
+}
+
+bool profile_name(const std::string& name) {
+  static const std::regex kXml(R"([A-Za-z0-9_][A-Za-z0-9_.-]*\.xml)");
+  return std::regex_match(name, kXml);
+}
+
+bool folder_of(const fs::path& dir, bool (*ok)(const std::string&), bool logs_inside) {
+  std::error_code ec;
+  for (const auto& l : fs::directory_iterator(dir, ec)) {
+    const std::string name = l.path().filename().string();
+    if (logs_inside && name == "logs" && l.is_directory(ec)) {
+      if (!folder_of(l.path(), log_name, false)) return false;
+      continue;
+    }
+    if (!l.is_regular_file(ec) || !ok(name)) return false;
+  }
+  return !ec;
+}
+
+// coflow launch: computers/<name>/ holds what each computer's processes wrote.
+bool computers_folder(const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& c : fs::directory_iterator(dir, ec)) {
+    if (!c.is_directory(ec) || !folder_of(c.path(), our_file, true)) return false;
+  }
+  return !ec;
+}
+
+// What coflow writes in an output folder (a run, a launch or a plan: either may replace the other).
+bool ours(const fs::directory_entry& e) {
   const std::string name = e.path().filename().string();
   std::error_code ec;
   if (e.is_directory(ec)) {
-    if (name != "logs") return false;
-    // logs/ holds the processes' logs and nothing else.
-    static const std::regex kLog(R"([A-Za-z0-9_]+\.log)");
-    for (const auto& l : fs::directory_iterator(e.path(), ec)) {
-      if (!l.is_regular_file(ec) || !std::regex_match(l.path().filename().string(), kLog)) return false;
-    }
-    return !ec;
+    if (name == "logs") return folder_of(e.path(), log_name, false);  // the processes' logs, nothing else
+    if (name == "profiles") return folder_of(e.path(), profile_name, false);
+    if (name == "computers") return computers_folder(e.path());
+    return false;
   }
-  return e.is_regular_file(ec) && std::regex_match(name, kFiles);
+  return e.is_regular_file(ec) && our_file(name);
 }
 
 }  // namespace
@@ -60,7 +97,7 @@ std::string prepare_out_dir(const fs::path& dir, OutKind kind) {
     if (ec) return dir.string() + ": cannot replace its earlier files (" + ec.message() + ")";
   }
   std::ofstream marker(dir / kMarker);
-  marker << (kind == OutKind::kRun ? "coflow run\n" : "coflow plan\n");
+  marker << (kind == OutKind::kRun ? "coflow run\n" : kind == OutKind::kLaunch ? "coflow launch\n" : "coflow plan\n");
   if (!marker) return dir.string() + ": cannot be written";
   return {};
 }

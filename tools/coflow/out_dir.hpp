@@ -8,7 +8,7 @@
 
 namespace coflow::tools {
 
-enum class OutKind { kRun, kPlan };
+enum class OutKind { kRun, kPlan, kLaunch };
 
 // "" when `dir` is ready (created, or emptied of coflow's earlier files, marked); else one
 // line saying why not (nothing was changed then).

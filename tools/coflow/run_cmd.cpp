@@ -18,6 +18,7 @@
 #include "out_dir.hpp"
 #include "run_registry.hpp"
 #include "scenario_check.hpp"
+#include "summaries.hpp"
 
 namespace coflow::tools {
 
@@ -52,12 +53,6 @@ class Progress {
   msg::Truth latest_;
   bool have_{false};
 };
-
-json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) return json();
-  return json::parse(in, nullptr, false);
-}
 
 // A partition no other run on this host can have: the run's name is unique among the live
 // runs (run_registry.hpp), and the boot-time stamp among every run since the host started.
@@ -95,36 +90,6 @@ std::vector<ProcessSpec> process_specs(const RunArgs& args, const check::Checked
     specs.push_back({"coflow_mocap_bridge", find_executable("coflow_mocap_bridge"), with_security, false});
   }
   return specs;
-}
-
-// Every process's summary into one, the counters that matter summed over the team.
-json merge_summaries(const fs::path& out, int agents) {
-  json summary = read_json(out / "sim_summary.json");
-  if (!summary.is_object()) summary = json::object();
-  std::uint64_t deadline_misses = summary.value("deadline_misses", 0ULL);
-  std::uint64_t input_timeouts = 0;
-  const json planner = read_json(out / "planner_summary.json");
-  if (planner.is_object()) {
-    summary["planner"] = planner;
-    deadline_misses += planner.value("deadline_misses", 0ULL);
-    input_timeouts += planner.value("input_timeouts", 0ULL);
-    if (planner.contains("max_kappa")) summary["max_kappa"] = planner["max_kappa"];
-  }
-  json team = json::array();
-  for (int i = 1; i <= agents; ++i) {
-    const json a = read_json(out / ("coflow_agent_" + std::to_string(i) + "_summary.json"));
-    if (a.is_object()) {
-      deadline_misses += a.value("deadline_misses", 0ULL);
-      input_timeouts += a.value("input_timeouts", 0ULL);
-    }
-    team.push_back(a);
-  }
-  const json bridge = read_json(out / "mocap_bridge_summary.json");
-  if (bridge.is_object()) summary["mocap_bridge"] = bridge;
-  summary["agents"] = team;
-  summary["deadline_misses"] = deadline_misses;
-  summary["input_timeouts"] = input_timeouts;
-  return summary;
 }
 
 }  // namespace

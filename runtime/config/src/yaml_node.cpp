@@ -263,6 +263,19 @@ std::vector<double> Node::optional_doubles(const std::string& key,
   return v;
 }
 
+std::vector<std::string> Node::optional_strings(const std::string& key,
+                                                const std::vector<std::string>& fallback) const {
+  if (!has(key)) return fallback;
+  const YAML::Node v = (*node_)[key];
+  if (!v.IsSequence()) fail(key, "must be a list of strings");
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!v[i].IsScalar()) fail(key + "[" + std::to_string(i) + "]", "must be a string");
+    out.push_back(v[i].Scalar());
+  }
+  return out;
+}
+
 void Node::reject_unknown(const std::vector<std::string>& known) const {
   if (!node_->IsMap()) return;
   for (const auto& kv : *node_) {

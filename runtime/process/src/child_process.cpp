@@ -29,7 +29,12 @@ int open_pidfd(pid_t pid) { return static_cast<int>(::syscall(SYS_pidfd_open, pi
     // The parent died before the line above: nobody will ever send the signal.
     if (::getppid() != parent) ::_exit(126);
   }
-  if (null_fd >= 0) ::dup2(null_fd, STDIN_FILENO);
+  if (o.stdin_fd >= 0) {
+    ::dup2(o.stdin_fd, STDIN_FILENO);
+  } else if (null_fd >= 0) {
+    ::dup2(null_fd, STDIN_FILENO);
+  }
+  if (o.stdout_fd >= 0) out_fd = o.stdout_fd;
   if (out_fd >= 0) {
     ::dup2(out_fd, STDOUT_FILENO);
     ::dup2(out_fd, STDERR_FILENO);

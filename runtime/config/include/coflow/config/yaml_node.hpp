@@ -61,6 +61,10 @@ class Node {
   std::vector<double> optional_doubles(const std::string& key, const std::vector<double>& fallback,
                                        double min = -1e300, double max = 1e300) const;
 
+  // A list of plain strings, such as `processes: [planner, agent 1]`.
+  std::vector<std::string> optional_strings(const std::string& key,
+                                            const std::vector<std::string>& fallback) const;
+
   // Throws a ConfigError for `key` under this node (for checks that span keys).
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
   // Rejects keys not in `known`: a misspelt key must not silently take a default.

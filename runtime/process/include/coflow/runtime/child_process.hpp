@@ -24,6 +24,12 @@ struct SpawnOptions {
   std::string error_path;          // stderr to this file instead (truncated); "" as stdout
   bool own_process_group{true};    // a Ctrl-C in the terminal reaches only the parent
   bool die_with_parent{true};      // SIGTERM when the parent dies (PR_SET_PDEATHSIG)
+  // Descriptors the caller keeps owning (make them O_CLOEXEC), handed to the child: its
+  // stdin instead of /dev/null, and its stdout and stderr instead of output_path. The
+  // launcher over ssh uses them for a stdin whose end is the launcher's life and for
+  // output it reads line by line.
+  int stdin_fd{-1};
+  int stdout_fd{-1};
 };
 
 class ChildProcess {

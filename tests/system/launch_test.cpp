@@ -1,0 +1,477 @@
+// `coflow launch` over real OpenSSH between real computers' stand-ins: three network
+// namespaces on one bridge (in a fourth, the operator's, which also runs the launcher),
+// each with its own sshd (openssh-server) bound to its address only, host and user keys
+// made by the test. Every DDS participant is bound to its namespace's address by the
+// shipped team profile (deploy/profiles/team.xml, no shared memory), so the flight's
+// traffic crosses the bridge. Everything is made and removed by the test; nothing outside
+// the 10.77.x.0/24 of the namespaces is addressed. Needs root (skips otherwise).
+// The LaunchInventory tests need neither root nor ssh.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "coflow/testing/support.hpp"
+#include "system_support.hpp"
+
+namespace {
+
+using namespace coflow::testing::system;
+using coflow::testing::Child;
+
+constexpr const char* kIp = "/usr/sbin/ip";
+constexpr const char* kSshd = "/usr/sbin/sshd";
+constexpr const char* kKeygen = "/usr/bin/ssh-keygen";
+
+int sh(const std::string& cmd) { return std::system((cmd + " >/dev/null 2>&1").c_str()); }
+
+std::string source(const std::string& rel) { return std::string(COFLOW_SOURCE_DIR) + "/" + rel; }
+
+// The coflow processes anywhere on this machine whose command line mentions `needle`
+// (the namespaces share one process table: this sees every "computer").
+std::vector<std::string> processes_mentioning(const std::string& needle) {
+  std::vector<std::string> found;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string pid = e.path().filename().string();
+    if (pid.find_first_not_of("0123456789") != std::string::npos || pid == std::to_string(getpid())) continue;
+    std::string cmd = slurp(e.path() / "cmdline");
+    for (char& ch : cmd) ch = ch == '\0' ? ' ' : ch;
+    if (cmd.find(needle) != std::string::npos && cmd.find("coflow") != std::string::npos)
+      found.push_back(pid + ": " + cmd);
+  }
+  return found;
+}
+
+pid_t pid_of(const std::string& needle_a, const std::string& needle_b) {
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string pid = e.path().filename().string();
+    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string cmd = slurp(e.path() / "cmdline");
+    for (char& ch : cmd) ch = ch == '\0' ? ' ' : ch;
+    if (cmd.find(needle_a) != std::string::npos && cmd.find(needle_b) != std::string::npos &&
+        cmd.find("remote exec") == std::string::npos && cmd.find("ssh ") == std::string::npos)
+      return static_cast<pid_t>(std::stol(pid));
+  }
+  return -1;
+}
+
+// Three computers c1..c3 (10.77.N.1..3) and the operator (10.77.N.254) on one bridge.
+class Team3 {
+ public:
+  explicit Team3(const fs::path& dir) : dir_(dir) {
+    const std::string p = std::to_string(getpid());
+    net_ = std::to_string(200 + getpid() % 50);
+    hub_ = "cflh" + p;
+    bool ok = sh(std::string(kIp) + " netns add " + hub_) == 0 &&
+              sh(std::string(kIp) + " -n " + hub_ + " link add br0 type bridge") == 0 &&
+              sh(std::string(kIp) + " -n " + hub_ + " addr add " + address(254) + "/24 dev br0") == 0 &&
+              sh(std::string(kIp) + " -n " + hub_ + " link set br0 up") == 0 &&
+              sh(std::string(kIp) + " -n " + hub_ + " link set lo up") == 0;
+    for (int i = 1; ok && i <= 3; ++i) {
+      const std::string ns = "cfl" + std::to_string(i) + "_" + p, v = "v" + std::to_string(i) + "_" + p,
+                        h = "h" + std::to_string(i) + "_" + p;
+      names_.push_back(ns);
+      ok = sh(std::string(kIp) + " netns add " + ns) == 0 &&
+           sh(std::string(kIp) + " link add " + v + " netns " + ns + " type veth peer name " + h + " netns " + hub_) == 0 &&
+           sh(std::string(kIp) + " -n " + hub_ + " link set " + h + " master br0") == 0 &&
+           sh(std::string(kIp) + " -n " + hub_ + " link set " + h + " up") == 0 &&
+           sh(std::string(kIp) + " -n " + ns + " addr add " + address(i) + "/24 dev " + v) == 0 &&
+           sh(std::string(kIp) + " -n " + ns + " link set " + v + " up") == 0 &&
+           sh(std::string(kIp) + " -n " + ns + " link set lo up") == 0;
+    }
+    ok_ = ok && make_keys() && start_sshds();
+  }
+  ~Team3() {
+    sshd_.clear();  // SIGKILL + reap
+    for (const std::string& ns : names_) sh(std::string(kIp) + " netns del " + ns);
+    sh(std::string(kIp) + " netns del " + hub_);
+  }
+  bool ok() const { return ok_; }
+  const std::string& why() const { return why_; }
+  std::string address(int i) const { return "10.77." + net_ + "." + std::to_string(i); }
+  const std::string& hub() const { return hub_; }
+  const fs::path& dir() const { return dir_; }
+  // Arguments of `ip` that run coflow in the operator's namespace.
+  std::vector<std::string> launcher(std::vector<std::string> args) const {
+    std::vector<std::string> v = {"netns", "exec", hub_, coflow::testing::binary("tools/coflow"), "launch"};
+    v.insert(v.end(), args.begin(), args.end());
+    return v;
+  }
+  // An install folder: bin/ links to the built executables (what `cmake --install` puts there).
+  fs::path install(const std::string& tag, bool with_agent = true) const {
+    const fs::path bin = dir_ / ("install_" + tag) / "bin";
+    fs::create_directories(bin);
+    const std::vector<std::pair<std::string, std::string>> exes = {
+        {"coflow", "tools/coflow"}, {"coflow_sim", "sim/node/coflow_sim"},
+        {"coflow_planner", "planner/node/coflow_planner"}, {"coflow_agent", "agent/node/coflow_agent"}};
+    for (const auto& [name, rel] : exes) {
+      if (name == "coflow_agent" && !with_agent) continue;
+      fs::create_symlink(coflow::testing::binary(rel), bin / name);
+    }
+    return bin.parent_path();
+  }
+  // The team file: c1 runs the simulator, c2 the planner and agent 1, c3 (an ssh alias) agent 2.
+  fs::path team_file(const std::string& tag, const std::array<fs::path, 3>& installs, const std::string& c2_host = "",
+                     const std::string& scenario_agents_c3 = "agent 2") const {
+    const fs::path f = dir_ / ("team_" + tag + ".yaml");
+    std::ofstream o(f);
+    o << "name: test-" << tag << "\n"
+      << "domain: " << coflow::testing::test_domain_id() << "\n"
+      << "ssh_config: " << (dir_ / "ssh_config").string() << "\n"
+      << "connect_timeout_s: 3\nprobe_timeout_s: 10\n"
+      << "computers:\n";
+    const std::array<std::string, 3> procs = {"[sim]", "[planner, agent 1]", "[" + scenario_agents_c3 + "]"};
+    for (int i = 1; i <= 3; ++i) {
+      o << "  - name: c" << i << "\n";
+      if (i == 3) {
+        o << "    ssh: {alias: c3alias}\n";
+      } else {
+        o << "    ssh: {host: " << (i == 2 && !c2_host.empty() ? c2_host : address(i))
+          << ", user: root, port: 22, key: " << (dir_ / "user_key").string() << "}\n";
+      }
+      o << "    install: " << installs[static_cast<std::size_t>(i - 1)].string() << "\n"
+        << "    work: " << (dir_ / ("work_c" + std::to_string(i))).string() << "\n"
+        << "    address: " << address(i) << "\n"
+        << "    profile: {file: " << source("deploy/profiles/team.xml") << ", name: coflow_team}\n"
+        << "    processes: " << procs[static_cast<std::size_t>(i - 1)] << "\n";
+    }
+    return f;
+  }
+
+ private:
+  bool make_keys() {
+    const fs::path d = dir_;
+    bool ok = sh(std::string(kKeygen) + " -q -t ed25519 -N '' -f " + (d / "user_key").string()) == 0;
+    fs::copy_file(d / "user_key.pub", d / "authorized_keys");
+    std::ofstream known(d / "known_hosts");
+    for (int i = 1; ok && i <= 3; ++i) {
+      const fs::path key = d / ("host_key_" + std::to_string(i));
+      ok = sh(std::string(kKeygen) + " -q -t ed25519 -N '' -f " + key.string()) == 0;
+      std::string pub = slurp(key.string() + ".pub");
+      pub = pub.substr(0, pub.rfind(' '));  // drop the comment
+      known << address(i) << " " << pub << "\n";
+      std::ofstream cfg(d / ("sshd_config_" + std::to_string(i)));
+      cfg << "ListenAddress " << address(i) << "\nPort 22\nHostKey " << key.string() << "\nPidFile "
+          << (d / ("sshd_" + std::to_string(i) + ".pid")).string() << "\nAuthorizedKeysFile "
+          << (d / "authorized_keys").string()
+          << "\nPermitRootLogin prohibit-password\nPasswordAuthentication no\nKbdInteractiveAuthentication no\n"
+          << "UsePAM no\nStrictModes no\nSubsystem sftp /usr/lib/openssh/sftp-server\n"
+          << "ClientAliveInterval 2\nClientAliveCountMax 3\nLogLevel INFO\n";
+    }
+    std::ofstream ssh(d / "ssh_config");
+    ssh << "Host c3alias\n  HostName " << address(3) << "\n  User root\n  IdentityFile " << (d / "user_key").string()
+        << "\n  IdentitiesOnly yes\n"
+        << "Host *\n  UserKnownHostsFile " << (d / "known_hosts").string()
+        << "\n  GlobalKnownHostsFile /dev/null\n  StrictHostKeyChecking yes\n  LogLevel ERROR\n";
+    if (!ok) why_ = "ssh-keygen failed";
+    return ok;
+  }
+  bool start_sshds() {
+    std::error_code ec;
+    fs::create_directories("/run/sshd", ec);  // sshd's privilege-separation folder
+    for (int i = 1; i <= 3; ++i) {
+      sshd_.push_back(std::make_unique<Child>(
+          kIp, std::vector<std::string>{"netns", "exec", names_[static_cast<std::size_t>(i - 1)], kSshd, "-D", "-e", "-f",
+                                        (dir_ / ("sshd_config_" + std::to_string(i))).string()}));
+    }
+    for (auto& s : sshd_) {
+      if (!s->wait_for_line("Server listening on", 10s)) {
+        why_ = "sshd did not start: " + (s->lines().empty() ? std::string("(no output)") : s->lines().back());
+        return false;
+      }
+    }
+    return true;
+  }
+
+  fs::path dir_;
+  std::string net_, hub_, why_;
+  std::vector<std::string> names_;
+  std::vector<std::unique_ptr<Child>> sshd_;
+  bool ok_{false};
+};
+
+class Launch : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (geteuid() != 0 || !fs::exists(kIp)) GTEST_SKIP() << "needs root and iproute2 to make network namespaces";
+    if (!fs::exists(kSshd)) GTEST_SKIP() << "needs openssh-server (deploy/scripts/packages.txt)";
+    dir_ = out_dir("launch");
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    ::chmod(dir_.c_str(), 0700);
+    team_ = std::make_unique<Team3>(dir_);
+    if (!team_->ok()) GTEST_FAIL() << "cannot make the three computers: " << team_->why();
+  }
+  void TearDown() override {
+    team_.reset();
+    EXPECT_TRUE(processes_mentioning(dir_.string()).empty()) << "a coflow process outlived the test";
+    fs::remove_all(dir_);
+  }
+  std::array<fs::path, 3> installs() const {
+    return {team_->install("c1"), team_->install("c2"), team_->install("c3")};
+  }
+  std::unique_ptr<Team3> team_;
+  fs::path dir_;
+};
+
+std::string all(const Child& c) {
+  std::string s;
+  for (const auto& l : c.lines()) s += l + "\n";
+  return s;
+}
+
+// GIVEN three computers WHEN a lockstep flight is launched across them THEN it arrives,
+// its truth is byte for byte that of `coflow run` of the same scenario, each computer's
+// summaries came home, and the files were copied only once.
+TEST_F(Launch, LockstepFlightAcrossThreeComputersIsByteIdenticalToCoflowRun) {
+  const std::string scenario = source("tests/system/short_hop.yaml");
+  const FlightResult local = fly(scenario, "launch_local");
+  ASSERT_EQ(local.exit_code, 0) << tail(local);
+  const fs::path team = team_->team_file("lockstep", installs());
+  const fs::path out = dir_ / "out";
+  Child c(kIp, team_->launcher({"--team", team.string(), "--scenario", scenario, "--out", out.string(), "--clock",
+                                "lockstep"}));
+  const auto code = c.wait_exit(180s);
+  ASSERT_TRUE(code && *code == 0) << all(c);
+  const json s = json::parse(slurp(out / "summary.json"), nullptr, false);
+  EXPECT_TRUE(s.value("reached", false)) << s.dump();
+  const std::string truth = slurp(out / "truth.csv");
+  ASSERT_FALSE(truth.empty());
+  EXPECT_TRUE(truth == slurp(local.out / "truth.csv")) << "the launched flight's truth differs from coflow run's";
+  for (const char* f : {"planner_summary.json", "coflow_agent_1_summary.json", "coflow_agent_2_summary.json"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  EXPECT_TRUE(fs::exists(out / "computers" / "c3" / "logs" / "agent_2.log"));
+  const std::string team_log = slurp(out / "logs" / "team.log");
+  EXPECT_NE(team_log.find("c3/agent 2: "), std::string::npos);
+  EXPECT_NE(all(c).find("pre-flight: DDS discovery between every pair"), std::string::npos) << all(c);
+  // Again: nothing to copy (content-addressed), and the same truth.
+  const fs::path out2 = dir_ / "out2";
+  Child again(kIp, team_->launcher({"--team", team.string(), "--scenario", scenario, "--out", out2.string()}));
+  const auto code2 = again.wait_exit(180s);
+  ASSERT_TRUE(code2 && *code2 == 0) << all(again);
+  EXPECT_NE(all(again).find("(0 files copied"), std::string::npos) << all(again);
+  EXPECT_TRUE(slurp(out2 / "truth.csv") == truth);
+  fs::remove_all(local.out);
+}
+
+// GIVEN three computers WHEN a wall-clock flight is launched THEN it arrives.
+TEST_F(Launch, WallClockFlightArrives) {
+  const fs::path out = dir_ / "out";
+  Child c(kIp, team_->launcher({"--team", team_->team_file("wall", installs()).string(), "--scenario",
+                                source("tests/system/short_hop.yaml"), "--out", out.string(), "--clock", "wall"}));
+  const auto code = c.wait_exit(120s);
+  ASSERT_TRUE(code && *code == 0) << all(c);
+  const json s = json::parse(slurp(out / "summary.json"), nullptr, false);
+  EXPECT_TRUE(s.value("reached", false)) << s.dump();
+  EXPECT_EQ(s.value("clock", ""), "wall");
+  ASSERT_TRUE(s.contains("clock_offsets") && s["clock_offsets"].contains("c2")) << s.dump();
+}
+
+// GIVEN a team cruising WHEN agent 2's process is killed on its computer THEN the launcher
+// reports it at once, the others hold (the team's failsafes), and the launch fails naming it.
+TEST_F(Launch, KillingAnAgentMakesTheOthersHoldAndIsReported) {
+  const fs::path out = dir_ / "out";
+  Child c(kIp, team_->launcher({"--team", team_->team_file("kill", installs()).string(), "--scenario",
+                                source("tests/system/failsafe_hop.yaml"), "--out", out.string(), "--clock", "wall",
+                                "--verbose"}));
+  ASSERT_TRUE(c.wait_for_line("-> cruising", 60s)) << all(c);
+  const pid_t agent2 = pid_of("coflow_agent", "--id 2");
+  ASSERT_GT(agent2, 0);
+  const std::size_t from = c.lines().size();
+  ASSERT_EQ(::kill(agent2, SIGKILL), 0);
+  const auto lost = c.wait_for_line("coflow launch: lost c3/agent 2: killed by SIGKILL", 10s, from);
+  EXPECT_TRUE(lost) << all(c);
+  EXPECT_TRUE(c.wait_for_line("c2/agent 1: ", 10s, from));
+  const auto hold = c.wait_for_line("mode=hold", 10s, from);
+  ASSERT_TRUE(hold) << all(c);
+  EXPECT_NE(hold->find("c2/agent 1"), std::string::npos) << *hold;
+  EXPECT_TRUE(c.wait_for_line("c2/planner: ", 10s, from));
+  const auto code = c.wait_exit(60s);
+  ASSERT_TRUE(code) << all(c);
+  EXPECT_EQ(*code, 1);
+  const json s = json::parse(slurp(out / "summary.json"), nullptr, false);
+  EXPECT_NE(s.value("failure", "").find("c3/agent 2"), std::string::npos) << s.dump();
+  EXPECT_EQ(json::parse(slurp(out / "coflow_agent_1_summary.json"), nullptr, false).value("final_mode", ""), "hold");
+  EXPECT_GE(json::parse(slurp(out / "planner_summary.json"), nullptr, false).value("team_holds", 0), 1);
+}
+
+// GIVEN a team flying WHEN the launcher gets SIGINT THEN it exits and no coflow process is
+// left on any computer.
+TEST_F(Launch, SigintLeavesNoCoflowProcessOnAnyComputer) {
+  const fs::path out = dir_ / "out";
+  Child c(kIp, team_->launcher({"--team", team_->team_file("sigint", installs()).string(), "--scenario",
+                                source("tests/system/failsafe_hop.yaml"), "--out", out.string(), "--clock", "wall",
+                                "--verbose"}));
+  ASSERT_TRUE(c.wait_for_line("-> cruising", 60s)) << all(c);
+  ASSERT_GT(pid_of("coflow_agent", "--id 2"), 0);
+  ASSERT_GE(processes_mentioning(dir_.string()).size(), 4u);
+  // `ip netns exec` runs the launcher as its own process (exec): the signal reaches it.
+  c.signal(SIGINT);
+  const auto code = c.wait_exit(30s);
+  ASSERT_TRUE(code) << all(c);
+  EXPECT_EQ(*code, 1);
+  EXPECT_NE(all(c).find("stopped by SIGINT"), std::string::npos) << all(c);
+  const auto left = processes_mentioning(dir_.string());
+  EXPECT_TRUE(left.empty()) << left.front();
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+}
+
+// The pre-flight failures: one line naming the computer, exit 1, nothing started.
+void expect_preflight_failure(Team3& t, const fs::path& team, const std::string& expected, const fs::path& out) {
+  Child c(kIp, t.launcher({"--team", team.string(), "--scenario", source("tests/system/short_hop.yaml"), "--out",
+                           out.string()}));
+  const auto code = c.wait_exit(60s);
+  ASSERT_TRUE(code) << all(c);
+  EXPECT_EQ(*code, 1) << all(c);
+  ASSERT_EQ(c.lines().size(), 1u) << all(c);
+  EXPECT_EQ(c.lines()[0].rfind("coflow launch: pre-flight: " + expected, 0), 0u) << c.lines()[0];
+  EXPECT_FALSE(fs::exists(out / "logs")) << "something started";
+  EXPECT_TRUE(processes_mentioning(t.dir().string()).empty());
+}
+
+TEST_F(Launch, MissingBinaryFailsPreflightNamingTheComputer) {
+  const fs::path team = team_->team_file("missing", {team_->install("c1"), team_->install("c2"),
+                                                     team_->install("c3", /*with_agent=*/false)});
+  expect_preflight_failure(*team_, team, "c3: " + (dir_ / "install_c3/bin/coflow_agent").string() + " is missing",
+                           dir_ / "out");
+}
+
+TEST_F(Launch, WrongVersionFailsPreflightNamingTheComputer) {
+  // An older coflow on c2: what an installation of an earlier release answers.
+  const fs::path old = dir_ / "install_old" / "bin";
+  fs::create_directories(old);
+  std::ofstream(old / "coflow") << "#!/bin/sh\necho 'coflow: coflow 0.0.1 idl 0123456789abcdef'\n";
+  fs::permissions(old / "coflow", fs::perms::owner_all);
+  const fs::path team = team_->team_file("version", {team_->install("c1"), old.parent_path(), team_->install("c3")});
+  expect_preflight_failure(*team_, team, "c2: " + (old / "coflow").string() + " is 'coflow 0.0.1 idl 0123456789abcdef'",
+                           dir_ / "out");
+}
+
+TEST_F(Launch, UnreachableComputerFailsPreflightNamingTheComputer) {
+  // c2's address moved to one that nobody on the bridge has.
+  const fs::path team = team_->team_file("unreachable", installs(), team_->address(99));
+  expect_preflight_failure(*team_, team, "c2: unreachable", dir_ / "out");
+}
+
+// ---------------------------------------------------------------- no root, no ssh
+
+fs::path write_team(const std::string& tag, const std::string& text) {
+  const fs::path f = out_dir("team_" + tag) / "team.yaml";
+  fs::create_directories(f.parent_path());
+  std::ofstream(f) << text;
+  return f;
+}
+
+const char* kGoodTeam = R"(name: t
+computers:
+  - name: a
+    ssh: {host: 10.77.0.1, user: root}
+    address: 10.77.0.1
+    profile: {file: PROFILE, name: coflow_team}
+    processes: [sim, planner]
+  - name: b
+    ssh: {alias: bee}
+    address: 10.77.0.2
+    profile: {file: PROFILE, name: coflow_team}
+    processes: [agent 1, agent 2]
+)";
+
+std::string good_team() {
+  std::string t = kGoodTeam;
+  for (auto p = t.find("PROFILE"); p != std::string::npos; p = t.find("PROFILE")) t.replace(p, 7, source("deploy/profiles/team.xml"));
+  return t;
+}
+
+struct BadTeam {
+  std::string from, to, key;
+};
+
+// GIVEN a team file with one mistake WHEN launched THEN exit 2 with one line naming the
+// file and the key, and nobody is contacted.
+TEST(LaunchInventory, EveryMistakeIsOneLineNamingTheKey) {
+  const std::vector<BadTeam> cases = {
+      {"name: t\n", "name: t\nplanes: 2\n", "planes"},
+      {"processes: [agent 1, agent 2]", "processes: [agent 1, agent 2, ufo]", "computers[1].processes[2]"},
+      {"processes: [agent 1, agent 2]", "processes: [agent 1, agent 1]", "computers[1].processes[1]"},
+      {"ssh: {alias: bee}", "ssh: {alias: bee, user: x}", "computers[1].ssh.alias"},
+      {"ssh: {alias: bee}", "ssh: {port: 22}", "computers[1].ssh.host"},
+      {"ssh: {host: 10.77.0.1, user: root}", "ssh: {host: 10.77.0.1, port: 70000}", "computers[0].ssh.port"},
+      {"name: b\n", "name: a\n", "computers[1].name"},
+      {"    address: 10.77.0.2\n", "    address: \"10.77.0.2; rm -rf /\"\n", "computers[1].address"},
+      {"processes: [sim, planner]", "processes: [sim, planner, px4_bridge]", "computers[0].processes[2]"},
+  };
+  int n = 0;
+  for (const BadTeam& bad : cases) {
+    std::string text = good_team();
+    const auto at = text.find(bad.from);
+    ASSERT_NE(at, std::string::npos) << bad.from;
+    text.replace(at, bad.from.size(), bad.to);
+    const fs::path f = write_team("bad" + std::to_string(n++), text);
+    Child c(coflow::testing::binary("tools/coflow"),
+            {"launch", "--team", f.string(), "--scenario", source("tests/system/short_hop.yaml"), "--dry-run"});
+    const auto code = c.wait_exit(20s);
+    ASSERT_TRUE(code);
+    EXPECT_EQ(*code, 2) << bad.to << "\n" << all(c);
+    ASSERT_EQ(c.lines().size(), 1u) << bad.to << "\n" << all(c);
+    EXPECT_EQ(c.lines()[0].rfind(f.string() + ": " + bad.key + ": ", 0), 0u) << c.lines()[0];
+    fs::remove_all(f.parent_path());
+  }
+}
+
+// GIVEN a team without the scenario's agent 2 WHEN launched THEN exit 2 naming it.
+TEST(LaunchInventory, AProcessTheScenarioNeedsOnNoComputerIsRefused) {
+  std::string text = good_team();
+  text.replace(text.find("[agent 1, agent 2]"), 18, "[agent 1]");
+  const fs::path f = write_team("noagent2", text);
+  Child c(coflow::testing::binary("tools/coflow"),
+          {"launch", "--team", f.string(), "--scenario", source("tests/system/short_hop.yaml"), "--dry-run"});
+  const auto code = c.wait_exit(20s);
+  ASSERT_TRUE(code);
+  EXPECT_EQ(*code, 2);
+  ASSERT_EQ(c.lines().size(), 1u) << all(c);
+  EXPECT_NE(c.lines()[0].find("no computer runs 'agent 2'"), std::string::npos) << c.lines()[0];
+  fs::remove_all(f.parent_path());
+}
+
+// GIVEN the shipped teams WHEN dry-run THEN each process is shown on its computer with
+// the content-addressed copies, and nobody is contacted (no network here at all).
+TEST(LaunchInventory, ShippedTeamsDryRun) {
+  for (const char* t : {"deploy/teams/demo.yaml", "deploy/teams/rehearsal_localhost.yaml"}) {
+    Child c(coflow::testing::binary("tools/coflow"), {"launch", "--team", source(t), "--scenario",
+                                                      source("deploy/scenarios/single_obstacle.yaml"), "--dry-run"});
+    const auto code = c.wait_exit(20s);
+    ASSERT_TRUE(code);
+    EXPECT_EQ(*code, 0) << all(c);
+    const std::string o = all(c);
+    EXPECT_NE(o.find("agent 2: "), std::string::npos) << o;
+    EXPECT_NE(o.find("remote exec"), std::string::npos) << o;
+    EXPECT_NE(o.find("/files/"), std::string::npos) << o;
+  }
+}
+
+// Every executable says its version and the IDL hash, the same line for all.
+TEST(LaunchInventory, EveryExecutableSaysTheSameVersionLine) {
+  std::string first;
+  for (const char* b : {"tools/coflow", "sim/node/coflow_sim", "planner/node/coflow_planner", "agent/node/coflow_agent"}) {
+    Child c(coflow::testing::binary(b), {"--version"});
+    const auto code = c.wait_exit(20s);
+    ASSERT_TRUE(code && *code == 0) << b;
+    ASSERT_EQ(c.lines().size(), 1u) << b << ": " << all(c);
+    EXPECT_EQ(c.lines()[0].rfind("coflow ", 0), 0u) << c.lines()[0];
+    EXPECT_NE(c.lines()[0].find(" idl "), std::string::npos) << c.lines()[0];
+    if (first.empty()) first = c.lines()[0];
+    EXPECT_EQ(c.lines()[0], first) << b;
+  }
+}
+
+}  // namespace

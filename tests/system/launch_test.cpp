@@ -46,7 +46,8 @@ std::vector<std::string> processes_mentioning(const std::string& needle) {
     if (pid.find_first_not_of("0123456789") != std::string::npos || pid == std::to_string(getpid())) continue;
     std::string cmd = slurp(e.path() / "cmdline");
     for (char& ch : cmd) ch = ch == '\0' ? ' ' : ch;
-    if (cmd.find(needle) != std::string::npos && cmd.find("coflow") != std::string::npos)
+    // The installed executables (and ssh clients running them) live under <dir>/install_*/bin/.
+    if (cmd.find(needle) != std::string::npos && cmd.find("/bin/coflow") != std::string::npos)
       found.push_back(pid + ": " + cmd);
   }
   return found;
@@ -291,11 +292,17 @@ TEST_F(Launch, KillingAnAgentMakesTheOthersHoldAndIsReported) {
   ASSERT_EQ(::kill(agent2, SIGKILL), 0);
   const auto lost = c.wait_for_line("coflow launch: lost c3/agent 2: killed by SIGKILL", 10s, from);
   EXPECT_TRUE(lost) << all(c);
-  EXPECT_TRUE(c.wait_for_line("c2/agent 1: ", 10s, from));
-  const auto hold = c.wait_for_line("mode=hold", 10s, from);
-  ASSERT_TRUE(hold) << all(c);
-  EXPECT_NE(hold->find("c2/agent 1"), std::string::npos) << *hold;
-  EXPECT_TRUE(c.wait_for_line("c2/planner: ", 10s, from));
+  // Agent 1 (on c2) holds for the lost peer; the leader (also on c2) holds the team.
+  bool agent1_held = false;
+  for (std::size_t i = from; !agent1_held;) {
+    const auto hold = c.wait_for_line("mode=hold", 10s, i);
+    if (!hold) break;
+    agent1_held = hold->find("c2/agent 1: ") != std::string::npos;
+    while (i < c.lines().size() && c.lines()[i] != *hold) ++i;
+    ++i;
+  }
+  EXPECT_TRUE(agent1_held) << all(c);
+  EXPECT_TRUE(c.wait_for_line("holding", 10s, from)) << "the leader did not hold";
   const auto code = c.wait_exit(60s);
   ASSERT_TRUE(code) << all(c);
   EXPECT_EQ(*code, 1);
@@ -423,7 +430,7 @@ TEST(LaunchInventory, EveryMistakeIsOneLineNamingTheKey) {
     ASSERT_TRUE(code);
     EXPECT_EQ(*code, 2) << bad.to << "\n" << all(c);
     ASSERT_EQ(c.lines().size(), 1u) << bad.to << "\n" << all(c);
-    EXPECT_EQ(c.lines()[0].rfind(f.string() + ": " + bad.key + ": ", 0), 0u) << c.lines()[0];
+    EXPECT_EQ(c.lines()[0].rfind("coflow: " + f.string() + ": " + bad.key + ": ", 0), 0u) << c.lines()[0];
     fs::remove_all(f.parent_path());
   }
 }

@@ -66,6 +66,8 @@ std::string slurp(const fs::path& p) {
 
 // One word for the remote user's shell (ssh hands the command line to it).
 std::string shq(const std::string& s) {
+  const bool plain = !s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_./:=@%+,-") == std::string::npos;
+  if (plain) return s;
   std::string out = "'";
   for (const char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
   return out + "'";
@@ -86,6 +88,12 @@ std::string which(const std::string& name) {
     if (::access(p.c_str(), X_OK) == 0) return p.string();
   }
   return "/usr/bin/" + name;
+}
+
+std::string fmt_s(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", s);
+  return buf;
 }
 
 double now_s() { return std::chrono::duration<double>(SteadyClock::now().time_since_epoch()).count(); }
@@ -441,7 +449,7 @@ void probe_discovery(std::vector<ComputerPlan>& plans, const Team& team, const s
     s->open(ssh_path, p.ssh->command({p.c->bin("coflow"), "remote", "probe", "--profile-file", p.profile.remote,
                                       "--profile", p.c->profile_name, "--domain", std::to_string(team.domain_id),
                                       "--partition", partition, "--expect", std::to_string(expect), "--timeout",
-                                      std::to_string(team.probe_timeout_s)}));
+                                      fmt_s(team.probe_timeout_s)}));
     probes.push_back(std::move(s));
   }
   const double until = now_s() + team.probe_timeout_s + team.connect_timeout_s + 2.0;
@@ -711,7 +719,7 @@ int launch(const LaunchArgs& a) {
     p.run_dir = c.work + "/runs/" + id;
     for (const TeamProcess& tp : c.processes) {
       std::vector<std::string> cmd = {c.bin("coflow"), "remote", "exec", "--log",
-                                      p.run_dir + "/logs/" + tp.name() + ".log", "--grace", std::to_string(a.grace_s)};
+                                      p.run_dir + "/logs/" + tp.name() + ".log", "--grace", fmt_s(a.grace_s)};
       if (a.detach) cmd.push_back("--detach");
       cmd.insert(cmd.end(), {"--", c.bin(tp.binary()), "--scenario", p.scenario.remote, "--out", p.run_dir, "--clock",
                              a.clock, "--domain", std::to_string(team.domain_id), "--partition", partition,
@@ -735,9 +743,10 @@ int launch(const LaunchArgs& a) {
                 << p.c->address << ")\n";
       std::cout << "  copy " << p.scenario.local << " -> " << p.scenario.remote << "\n";
       std::cout << "  copy " << p.c->profile_file << " (rendered) -> " << p.profile.remote << "\n";
-      for (const auto& [tp, cmd] : p.commands) {
-        std::cout << "  " << tp.label() << ": " << ssh_path << " " << shell_line(p.ssh->command(cmd)) << "\n";
-      }
+      std::vector<std::string> ssh_argv = p.ssh->command({});
+      ssh_argv.resize(ssh_argv.size() - 1);  // without the (empty) command line
+      std::cout << "  over: " << ssh_path << " " << shell_line(ssh_argv) << " <command>\n";
+      for (const auto& [tp, cmd] : p.commands) std::cout << "  " << tp.label() << ": " << shell_line(cmd) << "\n";
     }
     return 0;
   }

@@ -224,6 +224,7 @@ Captured capture(const std::string& path, const std::vector<std::string>& args, 
     }
   }
   ::close(out[0]);
+  if (r.timed_out) r.out += "\n(no answer in " + fmt_s(timeout_s) + " s)";
   if (r.timed_out || r.signal != 0) {
     child->stop(std::chrono::milliseconds(1000));
   } else {
@@ -762,7 +763,8 @@ int launch(const LaunchArgs& a) {
   }
 
   // Pre-flight: nothing starts unless every computer passes every check.
-  const double t_s = team.connect_timeout_s + 10.0;
+  // A loaded computer may take long to answer a command; a dead one is found by ConnectTimeout.
+  const double t_s = team.connect_timeout_s + 60.0;
   json offsets = json::object();
   int copied = 0;
   try {
@@ -927,7 +929,7 @@ int launch_units(const LaunchArgs& a, const Team& team, std::vector<ComputerPlan
     std::ofstream(p.profile.local, std::ios::binary) << rendered.at(p.c->name);
   }
   const std::string ssh_path = which("ssh"), scp_path = which("scp");
-  const double t_s = team.connect_timeout_s + 10.0;
+  const double t_s = team.connect_timeout_s + 60.0;
   try {
     for (const ComputerPlan& p : plans) check_versions(p, ssh_path, t_s, stop);
     for (const ComputerPlan& p : plans) copy_files(p, ssh_path, scp_path, t_s, stop);

@@ -8,7 +8,9 @@
 // The LaunchInventory tests need neither root nor ssh.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <poll.h>
 #include <sys/stat.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
 #include <array>
@@ -346,6 +348,65 @@ TEST_F(Launch, SigintLeavesNoCoflowProcessOnAnyComputer) {
   const auto left = processes_mentioning(dir_.string());
   EXPECT_TRUE(left.empty()) << left.front();
   EXPECT_TRUE(fs::exists(out / "summary.json"));
+}
+
+// GIVEN --detach WHEN launched THEN the launcher exits once every process is started, the
+// processes run on without it, and SIGTERM to a printed pid stops its process.
+TEST_F(Launch, DetachedProcessesRunOnWithoutTheLauncher) {
+  const fs::path out = dir_ / "out";
+  Child c(kIp, team_->launcher({"--team", team_->team_file("detach", installs()).string(), "--scenario",
+                                source("tests/system/failsafe_hop.yaml"), "--out", out.string(), "--clock", "wall",
+                                "--detach"}));
+  const auto code = c.wait_exit(240s);
+  ASSERT_TRUE(code && *code == 0) << all(c);
+  // Each process's pid, from the launcher's "c1/sim: detached pid N (logs in ...)".
+  std::vector<pid_t> pids;
+  std::string sim_logs;
+  for (const std::string& l : c.lines()) {
+    const auto at = l.find("detached pid ");
+    if (at == std::string::npos) continue;
+    pids.push_back(static_cast<pid_t>(std::stol(l.substr(at + 13))));
+    if (l.find("c1/sim: ") != std::string::npos) sim_logs = l.substr(l.find("(logs in ") + 9);
+  }
+  ASSERT_EQ(pids.size(), 4u) << all(c);
+  ASSERT_FALSE(sim_logs.empty()) << all(c);
+  sim_logs.pop_back();  // ")"
+  std::vector<int> fds;
+  for (const pid_t p : pids) {
+    const int fd = static_cast<int>(::syscall(SYS_pidfd_open, p, 0));
+    EXPECT_GE(fd, 0) << "pid " << p << " did not outlive the launcher";
+    if (fd >= 0) fds.push_back(fd);
+  }
+  EXPECT_GE(processes_mentioning(dir_.string()).size(), 8u) << "4 wrappers and their 4 processes";
+  for (const pid_t p : pids) ::kill(p, SIGTERM);
+  for (const int fd : fds) {
+    pollfd pf{fd, POLLIN, 0};
+    EXPECT_EQ(::poll(&pf, 1, 30000), 1) << "a detached process did not stop on SIGTERM";
+    ::close(fd);
+  }
+  EXPECT_NE(slurp(fs::path(sim_logs) / "sim.log").find("coflow-remote: exited with status"), std::string::npos);
+}
+
+// GIVEN a team WHEN --install-units THEN one systemd unit per process, on the wall clock,
+// reading the files the pre-flight copied to its computer.
+TEST_F(Launch, InstallUnitsWritesOneUnitPerProcess) {
+  const fs::path units = dir_ / "units";
+  Child c(kIp, team_->launcher({"--team", team_->team_file("units", installs()).string(), "--scenario",
+                                source("tests/system/short_hop.yaml"), "--install-units", units.string()}));
+  const auto code = c.wait_exit(240s);
+  ASSERT_TRUE(code && *code == 0) << all(c);
+  const std::string agent2 = slurp(units / "c3" / "coflow-test-units-agent_2.service");
+  ASSERT_FALSE(agent2.empty()) << all(c);
+  EXPECT_NE(agent2.find("ExecStart=" + (dir_ / "install_c3/bin/coflow_agent").string() + " --scenario "),
+            std::string::npos) << agent2;
+  EXPECT_NE(agent2.find("--clock wall"), std::string::npos) << agent2;
+  EXPECT_NE(agent2.find("--id 2"), std::string::npos) << agent2;
+  EXPECT_TRUE(fs::exists(units / "c1" / "coflow-test-units-sim.service"));
+  EXPECT_TRUE(fs::exists(units / "c2" / "coflow-test-units-planner.service"));
+  EXPECT_TRUE(fs::exists(units / "c2" / "coflow-test-units-agent_1.service"));
+  // The scenario it names is on c3 (copied by the pre-flight).
+  const auto at = agent2.find("--scenario ") + 11;
+  EXPECT_TRUE(fs::exists(agent2.substr(at, agent2.find(' ', at) - at)));
 }
 
 // The pre-flight failures: one line naming the computer, exit 1, nothing started.

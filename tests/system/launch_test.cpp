@@ -7,8 +7,8 @@
 // the 10.77.x.0/24 of the namespaces is addressed. Needs root (skips otherwise).
 // The LaunchInventory tests need neither root nor ssh.
 #include <gtest/gtest.h>
-#include <signal.h>
 #include <poll.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -45,7 +45,8 @@ std::vector<std::string> processes_mentioning(const std::string& needle) {
   std::vector<std::string> found;
   for (const auto& e : fs::directory_iterator("/proc")) {
     const std::string pid = e.path().filename().string();
-    if (pid.find_first_not_of("0123456789") != std::string::npos || pid == std::to_string(getpid())) continue;
+    if (pid.find_first_not_of("0123456789") != std::string::npos || pid == std::to_string(getpid()))
+      continue;
     std::string cmd = slurp(e.path() / "cmdline");
     for (char& ch : cmd) ch = ch == '\0' ? ' ' : ch;
     // The installed executables (and ssh clients running them) live under <dir>/install_*/bin/.
@@ -75,17 +76,20 @@ class Team3 {
     const std::string p = std::to_string(getpid());
     net_ = std::to_string(200 + getpid() % 50);
     hub_ = "cflh" + p;
-    bool ok = sh(std::string(kIp) + " netns add " + hub_) == 0 &&
-              sh(std::string(kIp) + " -n " + hub_ + " link add br0 type bridge") == 0 &&
-              sh(std::string(kIp) + " -n " + hub_ + " addr add " + address(254) + "/24 dev br0") == 0 &&
-              sh(std::string(kIp) + " -n " + hub_ + " link set br0 up") == 0 &&
-              sh(std::string(kIp) + " -n " + hub_ + " link set lo up") == 0;
+    bool ok =
+        sh(std::string(kIp) + " netns add " + hub_) == 0 &&
+        sh(std::string(kIp) + " -n " + hub_ + " link add br0 type bridge") == 0 &&
+        sh(std::string(kIp) + " -n " + hub_ + " addr add " + address(254) + "/24 dev br0") == 0 &&
+        sh(std::string(kIp) + " -n " + hub_ + " link set br0 up") == 0 &&
+        sh(std::string(kIp) + " -n " + hub_ + " link set lo up") == 0;
     for (int i = 1; ok && i <= 3; ++i) {
-      const std::string ns = "cfl" + std::to_string(i) + "_" + p, v = "v" + std::to_string(i) + "_" + p,
+      const std::string ns = "cfl" + std::to_string(i) + "_" + p,
+                        v = "v" + std::to_string(i) + "_" + p,
                         h = "h" + std::to_string(i) + "_" + p;
       names_.push_back(ns);
       ok = sh(std::string(kIp) + " netns add " + ns) == 0 &&
-           sh(std::string(kIp) + " link add " + v + " netns " + ns + " type veth peer name " + h + " netns " + hub_) == 0 &&
+           sh(std::string(kIp) + " link add " + v + " netns " + ns + " type veth peer name " + h +
+              " netns " + hub_) == 0 &&
            sh(std::string(kIp) + " -n " + hub_ + " link set " + h + " master br0") == 0 &&
            sh(std::string(kIp) + " -n " + hub_ + " link set " + h + " up") == 0 &&
            sh(std::string(kIp) + " -n " + ns + " addr add " + address(i) + "/24 dev " + v) == 0 &&
@@ -106,7 +110,8 @@ class Team3 {
   const fs::path& dir() const { return dir_; }
   // Arguments of `ip` that run coflow in the operator's namespace.
   std::vector<std::string> launcher(std::vector<std::string> args) const {
-    std::vector<std::string> v = {"netns", "exec", hub_, coflow::testing::binary("tools/coflow"), "launch"};
+    std::vector<std::string> v = {"netns", "exec", hub_, coflow::testing::binary("tools/coflow"),
+                                  "launch"};
     v.insert(v.end(), args.begin(), args.end());
     return v;
   }
@@ -115,8 +120,10 @@ class Team3 {
     const fs::path bin = dir_ / ("install_" + tag) / "bin";
     fs::create_directories(bin);
     const std::vector<std::pair<std::string, std::string>> exes = {
-        {"coflow", "tools/coflow"}, {"coflow_sim", "sim/node/coflow_sim"},
-        {"coflow_planner", "planner/node/coflow_planner"}, {"coflow_agent", "agent/node/coflow_agent"}};
+        {"coflow", "tools/coflow"},
+        {"coflow_sim", "sim/node/coflow_sim"},
+        {"coflow_planner", "planner/node/coflow_planner"},
+        {"coflow_agent", "agent/node/coflow_agent"}};
     for (const auto& [name, rel] : exes) {
       if (name == "coflow_agent" && !with_agent) continue;
       fs::create_symlink(coflow::testing::binary(rel), bin / name);
@@ -124,17 +131,20 @@ class Team3 {
     return bin.parent_path();
   }
   // The team file: c1 runs the simulator, c2 the planner and agent 1, c3 (an ssh alias) agent 2.
-  fs::path team_file(const std::string& tag, const std::array<fs::path, 3>& installs, const std::string& c2_host = "",
+  fs::path team_file(const std::string& tag, const std::array<fs::path, 3>& installs,
+                     const std::string& c2_host = "",
                      const std::string& scenario_agents_c3 = "agent 2") const {
     const fs::path f = dir_ / ("team_" + tag + ".yaml");
     std::ofstream o(f);
     o << "name: test-" << tag << "\n"
       << "domain: " << coflow::testing::test_domain_id() << "\n"
-      << "ssh_config: " << (dir_ / "ssh_config").string() << "\n"
+      << "ssh_config: " << (dir_ / "ssh_config").string()
+      << "\n"
       // Generous: on a loaded test machine sshd may take seconds to send its banner.
       << "connect_timeout_s: 30\nprobe_timeout_s: 30\n"
       << "computers:\n";
-    const std::array<std::string, 3> procs = {"[sim]", "[planner, agent 1]", "[" + scenario_agents_c3 + "]"};
+    const std::array<std::string, 3> procs = {"[sim]", "[planner, agent 1]",
+                                              "[" + scenario_agents_c3 + "]"};
     for (int i = 1; i <= 3; ++i) {
       o << "  - name: c" << i << "\n";
       if (i == 3) {
@@ -155,7 +165,8 @@ class Team3 {
  private:
   bool make_keys() {
     const fs::path d = dir_;
-    bool ok = sh(std::string(kKeygen) + " -q -t ed25519 -N '' -f " + (d / "user_key").string()) == 0;
+    bool ok =
+        sh(std::string(kKeygen) + " -q -t ed25519 -N '' -f " + (d / "user_key").string()) == 0;
     fs::copy_file(d / "user_key.pub", d / "authorized_keys");
     std::ofstream known(d / "known_hosts");
     for (int i = 1; ok && i <= 3; ++i) {
@@ -168,13 +179,14 @@ class Team3 {
       cfg << "ListenAddress " << address(i) << "\nPort 22\nHostKey " << key.string() << "\nPidFile "
           << (d / ("sshd_" + std::to_string(i) + ".pid")).string() << "\nAuthorizedKeysFile "
           << (d / "authorized_keys").string()
-          << "\nPermitRootLogin prohibit-password\nPasswordAuthentication no\nKbdInteractiveAuthentication no\n"
+          << "\nPermitRootLogin prohibit-password\nPasswordAuthentication "
+             "no\nKbdInteractiveAuthentication no\n"
           << "UsePAM no\nStrictModes no\nSubsystem sftp /usr/lib/openssh/sftp-server\n"
           << "ClientAliveInterval 2\nClientAliveCountMax 3\nLogLevel INFO\n";
     }
     std::ofstream ssh(d / "ssh_config");
-    ssh << "Host c3alias\n  HostName " << address(3) << "\n  User root\n  IdentityFile " << (d / "user_key").string()
-        << "\n  IdentitiesOnly yes\n"
+    ssh << "Host c3alias\n  HostName " << address(3) << "\n  User root\n  IdentityFile "
+        << (d / "user_key").string() << "\n  IdentitiesOnly yes\n"
         << "Host *\n  UserKnownHostsFile " << (d / "known_hosts").string()
         << "\n  GlobalKnownHostsFile /dev/null\n  StrictHostKeyChecking yes\n  LogLevel ERROR\n";
     if (!ok) why_ = "ssh-keygen failed";
@@ -185,12 +197,14 @@ class Team3 {
     fs::create_directories("/run/sshd", ec);  // sshd's privilege-separation folder
     for (int i = 1; i <= 3; ++i) {
       sshd_.push_back(std::make_unique<Child>(
-          kIp, std::vector<std::string>{"netns", "exec", names_[static_cast<std::size_t>(i - 1)], kSshd, "-D", "-e", "-f",
+          kIp, std::vector<std::string>{"netns", "exec", names_[static_cast<std::size_t>(i - 1)],
+                                        kSshd, "-D", "-e", "-f",
                                         (dir_ / ("sshd_config_" + std::to_string(i))).string()}));
     }
     for (auto& s : sshd_) {
       if (!s->wait_for_line("Server listening on", 10s)) {
-        why_ = "sshd did not start: " + (s->lines().empty() ? std::string("(no output)") : s->lines().back());
+        why_ = "sshd did not start: " +
+               (s->lines().empty() ? std::string("(no output)") : s->lines().back());
         return false;
       }
     }
@@ -207,7 +221,8 @@ class Team3 {
 class Launch : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (geteuid() != 0 || !fs::exists(kIp)) GTEST_SKIP() << "needs root and iproute2 to make network namespaces";
+    if (geteuid() != 0 || !fs::exists(kIp))
+      GTEST_SKIP() << "needs root and iproute2 to make network namespaces";
     if (!fs::exists(kSshd)) GTEST_SKIP() << "needs openssh-server (deploy/scripts/packages.txt)";
     dir_ = out_dir("launch");
     fs::remove_all(dir_);
@@ -220,7 +235,8 @@ class Launch : public ::testing::Test {
     team_.reset();
     // After a failed test whose launcher was killed, its computers may still be stopping
     // their processes: nothing of this test's may be left running either way.
-    for (const std::string& p : processes_mentioning(dir_.string())) ::kill(static_cast<pid_t>(std::stol(p)), SIGKILL);
+    for (const std::string& p : processes_mentioning(dir_.string()))
+      ::kill(static_cast<pid_t>(std::stol(p)), SIGKILL);
     std::error_code ec;
     fs::remove_all(dir_, ec);
   }
@@ -244,7 +260,8 @@ std::string team_log_tail(const fs::path& out) {
   std::string l;
   while (std::getline(in, l)) lines.push_back(l);
   std::string s = "team.log:\n";
-  for (std::size_t i = lines.size() > 25 ? lines.size() - 25 : 0; i < lines.size(); ++i) s += lines[i] + "\n";
+  for (std::size_t i = lines.size() > 25 ? lines.size() - 25 : 0; i < lines.size(); ++i)
+    s += lines[i] + "\n";
   return s;
 }
 
@@ -257,24 +274,28 @@ TEST_F(Launch, LockstepFlightAcrossThreeComputersIsByteIdenticalToCoflowRun) {
   ASSERT_EQ(local.exit_code, 0) << tail(local);
   const fs::path team = team_->team_file("lockstep", installs());
   const fs::path out = dir_ / "out";
-  Child c(kIp, team_->launcher({"--team", team.string(), "--scenario", scenario, "--out", out.string(), "--clock",
-                                "lockstep"}));
+  Child c(kIp, team_->launcher({"--team", team.string(), "--scenario", scenario, "--out",
+                                out.string(), "--clock", "lockstep"}));
   const auto code = c.wait_exit(180s);
   ASSERT_TRUE(code && *code == 0) << all(c);
   const json s = json::parse(slurp(out / "summary.json"), nullptr, false);
   EXPECT_TRUE(s.value("reached", false)) << s.dump();
   const std::string truth = slurp(out / "truth.csv");
   ASSERT_FALSE(truth.empty());
-  EXPECT_TRUE(truth == slurp(local.out / "truth.csv")) << "the launched flight's truth differs from coflow run's";
-  for (const char* f : {"planner_summary.json", "coflow_agent_1_summary.json", "coflow_agent_2_summary.json"})
+  EXPECT_TRUE(truth == slurp(local.out / "truth.csv"))
+      << "the launched flight's truth differs from coflow run's";
+  for (const char* f :
+       {"planner_summary.json", "coflow_agent_1_summary.json", "coflow_agent_2_summary.json"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   EXPECT_TRUE(fs::exists(out / "computers" / "c3" / "logs" / "agent_2.log"));
   const std::string team_log = slurp(out / "logs" / "team.log");
   EXPECT_NE(team_log.find("c3/agent 2: "), std::string::npos);
-  EXPECT_NE(all(c).find("pre-flight: DDS discovery between every pair"), std::string::npos) << all(c);
+  EXPECT_NE(all(c).find("pre-flight: DDS discovery between every pair"), std::string::npos)
+      << all(c);
   // Again: nothing to copy (content-addressed), and the same truth.
   const fs::path out2 = dir_ / "out2";
-  Child again(kIp, team_->launcher({"--team", team.string(), "--scenario", scenario, "--out", out2.string()}));
+  Child again(kIp, team_->launcher(
+                       {"--team", team.string(), "--scenario", scenario, "--out", out2.string()}));
   const auto code2 = again.wait_exit(180s);
   ASSERT_TRUE(code2 && *code2 == 0) << all(again);
   EXPECT_NE(all(again).find("(0 files copied"), std::string::npos) << all(again);
@@ -285,8 +306,9 @@ TEST_F(Launch, LockstepFlightAcrossThreeComputersIsByteIdenticalToCoflowRun) {
 // GIVEN three computers WHEN a wall-clock flight is launched THEN it arrives.
 TEST_F(Launch, WallClockFlightArrives) {
   const fs::path out = dir_ / "out";
-  Child c(kIp, team_->launcher({"--team", team_->team_file("wall", installs()).string(), "--scenario",
-                                source("tests/system/short_hop.yaml"), "--out", out.string(), "--clock", "wall"}));
+  Child c(kIp, team_->launcher({"--team", team_->team_file("wall", installs()).string(),
+                                "--scenario", source("tests/system/short_hop.yaml"), "--out",
+                                out.string(), "--clock", "wall"}));
   const auto code = c.wait_exit(300s);
   ASSERT_TRUE(code && *code == 0) << all(c) << team_log_tail(out);
   const json s = json::parse(slurp(out / "summary.json"), nullptr, false);
@@ -299,9 +321,9 @@ TEST_F(Launch, WallClockFlightArrives) {
 // reports it at once, the others hold (the team's failsafes), and the launch fails naming it.
 TEST_F(Launch, KillingAnAgentMakesTheOthersHoldAndIsReported) {
   const fs::path out = dir_ / "out";
-  Child c(kIp, team_->launcher({"--team", team_->team_file("kill", installs()).string(), "--scenario",
-                                source("tests/system/failsafe_hop.yaml"), "--out", out.string(), "--clock", "wall",
-                                "--verbose"}));
+  Child c(kIp, team_->launcher({"--team", team_->team_file("kill", installs()).string(),
+                                "--scenario", source("tests/system/failsafe_hop.yaml"), "--out",
+                                out.string(), "--clock", "wall", "--verbose"}));
   ASSERT_TRUE(c.wait_for_line("-> cruising", 240s)) << all(c) << team_log_tail(out);
   const pid_t agent2 = pid_of("coflow_agent", "--id 2");
   ASSERT_GT(agent2, 0);
@@ -325,17 +347,20 @@ TEST_F(Launch, KillingAnAgentMakesTheOthersHoldAndIsReported) {
   EXPECT_EQ(*code, 1);
   const json s = json::parse(slurp(out / "summary.json"), nullptr, false);
   EXPECT_NE(s.value("failure", "").find("c3/agent 2"), std::string::npos) << s.dump();
-  EXPECT_EQ(json::parse(slurp(out / "coflow_agent_1_summary.json"), nullptr, false).value("final_mode", ""), "hold");
-  EXPECT_GE(json::parse(slurp(out / "planner_summary.json"), nullptr, false).value("team_holds", 0), 1);
+  EXPECT_EQ(json::parse(slurp(out / "coflow_agent_1_summary.json"), nullptr, false)
+                .value("final_mode", ""),
+            "hold");
+  EXPECT_GE(json::parse(slurp(out / "planner_summary.json"), nullptr, false).value("team_holds", 0),
+            1);
 }
 
 // GIVEN a team flying WHEN the launcher gets SIGINT THEN it exits and no coflow process is
 // left on any computer.
 TEST_F(Launch, SigintLeavesNoCoflowProcessOnAnyComputer) {
   const fs::path out = dir_ / "out";
-  Child c(kIp, team_->launcher({"--team", team_->team_file("sigint", installs()).string(), "--scenario",
-                                source("tests/system/failsafe_hop.yaml"), "--out", out.string(), "--clock", "wall",
-                                "--verbose"}));
+  Child c(kIp, team_->launcher({"--team", team_->team_file("sigint", installs()).string(),
+                                "--scenario", source("tests/system/failsafe_hop.yaml"), "--out",
+                                out.string(), "--clock", "wall", "--verbose"}));
   ASSERT_TRUE(c.wait_for_line("-> cruising", 240s)) << all(c) << team_log_tail(out);
   ASSERT_GT(pid_of("coflow_agent", "--id 2"), 0);
   ASSERT_GE(processes_mentioning(dir_.string()).size(), 4u);
@@ -354,9 +379,9 @@ TEST_F(Launch, SigintLeavesNoCoflowProcessOnAnyComputer) {
 // processes run on without it, and SIGTERM to a printed pid stops its process.
 TEST_F(Launch, DetachedProcessesRunOnWithoutTheLauncher) {
   const fs::path out = dir_ / "out";
-  Child c(kIp, team_->launcher({"--team", team_->team_file("detach", installs()).string(), "--scenario",
-                                source("tests/system/failsafe_hop.yaml"), "--out", out.string(), "--clock", "wall",
-                                "--detach"}));
+  Child c(kIp, team_->launcher({"--team", team_->team_file("detach", installs()).string(),
+                                "--scenario", source("tests/system/failsafe_hop.yaml"), "--out",
+                                out.string(), "--clock", "wall", "--detach"}));
   const auto code = c.wait_exit(240s);
   ASSERT_TRUE(code && *code == 0) << all(c);
   // Each process's pid, from the launcher's "c1/sim: detached pid N (logs in ...)".
@@ -384,21 +409,25 @@ TEST_F(Launch, DetachedProcessesRunOnWithoutTheLauncher) {
     EXPECT_EQ(::poll(&pf, 1, 30000), 1) << "a detached process did not stop on SIGTERM";
     ::close(fd);
   }
-  EXPECT_NE(slurp(fs::path(sim_logs) / "sim.log").find("coflow-remote: exited with status"), std::string::npos);
+  EXPECT_NE(slurp(fs::path(sim_logs) / "sim.log").find("coflow-remote: exited with status"),
+            std::string::npos);
 }
 
 // GIVEN a team WHEN --install-units THEN one systemd unit per process, on the wall clock,
 // reading the files the pre-flight copied to its computer.
 TEST_F(Launch, InstallUnitsWritesOneUnitPerProcess) {
   const fs::path units = dir_ / "units";
-  Child c(kIp, team_->launcher({"--team", team_->team_file("units", installs()).string(), "--scenario",
-                                source("tests/system/short_hop.yaml"), "--install-units", units.string()}));
+  Child c(kIp, team_->launcher({"--team", team_->team_file("units", installs()).string(),
+                                "--scenario", source("tests/system/short_hop.yaml"),
+                                "--install-units", units.string()}));
   const auto code = c.wait_exit(240s);
   ASSERT_TRUE(code && *code == 0) << all(c);
   const std::string agent2 = slurp(units / "c3" / "coflow-test-units-agent_2.service");
   ASSERT_FALSE(agent2.empty()) << all(c);
-  EXPECT_NE(agent2.find("ExecStart=" + (dir_ / "install_c3/bin/coflow_agent").string() + " --scenario "),
-            std::string::npos) << agent2;
+  EXPECT_NE(
+      agent2.find("ExecStart=" + (dir_ / "install_c3/bin/coflow_agent").string() + " --scenario "),
+      std::string::npos)
+      << agent2;
   EXPECT_NE(agent2.find("--clock wall"), std::string::npos) << agent2;
   EXPECT_NE(agent2.find("--id 2"), std::string::npos) << agent2;
   EXPECT_TRUE(fs::exists(units / "c1" / "coflow-test-units-sim.service"));
@@ -410,9 +439,10 @@ TEST_F(Launch, InstallUnitsWritesOneUnitPerProcess) {
 }
 
 // The pre-flight failures: one line naming the computer, exit 1, nothing started.
-void expect_preflight_failure(Team3& t, const fs::path& team, const std::string& expected, const fs::path& out) {
-  Child c(kIp, t.launcher({"--team", team.string(), "--scenario", source("tests/system/short_hop.yaml"), "--out",
-                           out.string()}));
+void expect_preflight_failure(Team3& t, const fs::path& team, const std::string& expected,
+                              const fs::path& out) {
+  Child c(kIp, t.launcher({"--team", team.string(), "--scenario",
+                           source("tests/system/short_hop.yaml"), "--out", out.string()}));
   const auto code = c.wait_exit(60s);
   ASSERT_TRUE(code) << all(c);
   EXPECT_EQ(*code, 1) << all(c);
@@ -425,7 +455,8 @@ void expect_preflight_failure(Team3& t, const fs::path& team, const std::string&
 TEST_F(Launch, MissingBinaryFailsPreflightNamingTheComputer) {
   const fs::path team = team_->team_file("missing", {team_->install("c1"), team_->install("c2"),
                                                      team_->install("c3", /*with_agent=*/false)});
-  expect_preflight_failure(*team_, team, "c3: " + (dir_ / "install_c3/bin/coflow_agent").string() + " is missing",
+  expect_preflight_failure(*team_, team,
+                           "c3: " + (dir_ / "install_c3/bin/coflow_agent").string() + " is missing",
                            dir_ / "out");
 }
 
@@ -435,9 +466,11 @@ TEST_F(Launch, WrongVersionFailsPreflightNamingTheComputer) {
   fs::create_directories(old);
   std::ofstream(old / "coflow") << "#!/bin/sh\necho 'coflow: coflow 0.0.1 idl 0123456789abcdef'\n";
   fs::permissions(old / "coflow", fs::perms::owner_all);
-  const fs::path team = team_->team_file("version", {team_->install("c1"), old.parent_path(), team_->install("c3")});
-  expect_preflight_failure(*team_, team, "c2: " + (old / "coflow").string() + " is 'coflow 0.0.1 idl 0123456789abcdef'",
-                           dir_ / "out");
+  const fs::path team =
+      team_->team_file("version", {team_->install("c1"), old.parent_path(), team_->install("c3")});
+  expect_preflight_failure(
+      *team_, team, "c2: " + (old / "coflow").string() + " is 'coflow 0.0.1 idl 0123456789abcdef'",
+      dir_ / "out");
 }
 
 TEST_F(Launch, UnreachableComputerFailsPreflightNamingTheComputer) {
@@ -471,7 +504,8 @@ computers:
 
 std::string good_team() {
   std::string t = kGoodTeam;
-  for (auto p = t.find("PROFILE"); p != std::string::npos; p = t.find("PROFILE")) t.replace(p, 7, source("deploy/profiles/team.xml"));
+  for (auto p = t.find("PROFILE"); p != std::string::npos; p = t.find("PROFILE"))
+    t.replace(p, 7, source("deploy/profiles/team.xml"));
   return t;
 }
 
@@ -484,14 +518,19 @@ struct BadTeam {
 TEST(LaunchInventory, EveryMistakeIsOneLineNamingTheKey) {
   const std::vector<BadTeam> cases = {
       {"name: t\n", "name: t\nplanes: 2\n", "planes"},
-      {"processes: [agent 1, agent 2]", "processes: [agent 1, agent 2, ufo]", "computers[1].processes[2]"},
-      {"processes: [agent 1, agent 2]", "processes: [agent 1, agent 1]", "computers[1].processes[1]"},
+      {"processes: [agent 1, agent 2]", "processes: [agent 1, agent 2, ufo]",
+       "computers[1].processes[2]"},
+      {"processes: [agent 1, agent 2]", "processes: [agent 1, agent 1]",
+       "computers[1].processes[1]"},
       {"ssh: {alias: bee}", "ssh: {alias: bee, user: x}", "computers[1].ssh.alias"},
       {"ssh: {alias: bee}", "ssh: {port: 22}", "computers[1].ssh.host"},
-      {"ssh: {host: 10.77.0.1, user: root}", "ssh: {host: 10.77.0.1, port: 70000}", "computers[0].ssh.port"},
+      {"ssh: {host: 10.77.0.1, user: root}", "ssh: {host: 10.77.0.1, port: 70000}",
+       "computers[0].ssh.port"},
       {"name: b\n", "name: a\n", "computers[1].name"},
-      {"    address: 10.77.0.2\n", "    address: \"10.77.0.2; rm -rf /\"\n", "computers[1].address"},
-      {"processes: [sim, planner]", "processes: [sim, planner, px4_bridge]", "computers[0].processes[2]"},
+      {"    address: 10.77.0.2\n", "    address: \"10.77.0.2; rm -rf /\"\n",
+       "computers[1].address"},
+      {"processes: [sim, planner]", "processes: [sim, planner, px4_bridge]",
+       "computers[0].processes[2]"},
   };
   int n = 0;
   for (const BadTeam& bad : cases) {
@@ -501,12 +540,14 @@ TEST(LaunchInventory, EveryMistakeIsOneLineNamingTheKey) {
     text.replace(at, bad.from.size(), bad.to);
     const fs::path f = write_team("bad" + std::to_string(n++), text);
     Child c(coflow::testing::binary("tools/coflow"),
-            {"launch", "--team", f.string(), "--scenario", source("tests/system/short_hop.yaml"), "--dry-run"});
+            {"launch", "--team", f.string(), "--scenario", source("tests/system/short_hop.yaml"),
+             "--dry-run"});
     const auto code = c.wait_exit(20s);
     ASSERT_TRUE(code);
     EXPECT_EQ(*code, 2) << bad.to << "\n" << all(c);
     ASSERT_EQ(c.lines().size(), 1u) << bad.to << "\n" << all(c);
-    EXPECT_EQ(c.lines()[0].rfind("coflow: " + f.string() + ": " + bad.key + ": ", 0), 0u) << c.lines()[0];
+    EXPECT_EQ(c.lines()[0].rfind("coflow: " + f.string() + ": " + bad.key + ": ", 0), 0u)
+        << c.lines()[0];
     fs::remove_all(f.parent_path());
   }
 }
@@ -517,7 +558,8 @@ TEST(LaunchInventory, AProcessTheScenarioNeedsOnNoComputerIsRefused) {
   text.replace(text.find("[agent 1, agent 2]"), 18, "[agent 1]");
   const fs::path f = write_team("noagent2", text);
   Child c(coflow::testing::binary("tools/coflow"),
-          {"launch", "--team", f.string(), "--scenario", source("tests/system/short_hop.yaml"), "--dry-run"});
+          {"launch", "--team", f.string(), "--scenario", source("tests/system/short_hop.yaml"),
+           "--dry-run"});
   const auto code = c.wait_exit(20s);
   ASSERT_TRUE(code);
   EXPECT_EQ(*code, 2);
@@ -530,8 +572,9 @@ TEST(LaunchInventory, AProcessTheScenarioNeedsOnNoComputerIsRefused) {
 // the content-addressed copies, and nobody is contacted (no network here at all).
 TEST(LaunchInventory, ShippedTeamsDryRun) {
   for (const char* t : {"deploy/teams/demo.yaml", "deploy/teams/rehearsal_localhost.yaml"}) {
-    Child c(coflow::testing::binary("tools/coflow"), {"launch", "--team", source(t), "--scenario",
-                                                      source("deploy/scenarios/single_obstacle.yaml"), "--dry-run"});
+    Child c(coflow::testing::binary("tools/coflow"),
+            {"launch", "--team", source(t), "--scenario",
+             source("deploy/scenarios/single_obstacle.yaml"), "--dry-run"});
     const auto code = c.wait_exit(20s);
     ASSERT_TRUE(code);
     EXPECT_EQ(*code, 0) << all(c);
@@ -545,7 +588,8 @@ TEST(LaunchInventory, ShippedTeamsDryRun) {
 // Every executable says its version and the IDL hash, the same line for all.
 TEST(LaunchInventory, EveryExecutableSaysTheSameVersionLine) {
   std::string first;
-  for (const char* b : {"tools/coflow", "sim/node/coflow_sim", "planner/node/coflow_planner", "agent/node/coflow_agent"}) {
+  for (const char* b : {"tools/coflow", "sim/node/coflow_sim", "planner/node/coflow_planner",
+                        "agent/node/coflow_agent"}) {
     Child c(coflow::testing::binary(b), {"--version"});
     const auto code = c.wait_exit(20s);
     ASSERT_TRUE(code && *code == 0) << b;

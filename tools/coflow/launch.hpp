@@ -20,13 +20,13 @@ struct LaunchArgs {
   std::string scenario;
   std::string out;
   std::string clock{"lockstep"};
-  std::string name;            // the run's name ("" = launch-<pid>)
+  std::string name;  // the run's name ("" = launch-<pid>)
   bool dry_run{false};
   bool detach{false};
-  bool verbose{false};         // every process's lines to the terminal too
-  double grace_s{3.0};         // [s] for a process to stop after it was told to
-  double timeout_s{1800.0};    // [s] the whole flight
-  std::string install_units;   // a folder: write systemd units for the team instead of flying
+  bool verbose{false};               // every process's lines to the terminal too
+  double grace_s{3.0};               // [s] for a process to stop after it was told to
+  double timeout_s{1800.0};          // [s] the whole flight
+  std::string install_units;         // a folder: write systemd units for the team instead of flying
   const StopSignals* stop{nullptr};  // set by launch() itself
 };
 

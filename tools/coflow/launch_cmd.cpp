@@ -66,7 +66,11 @@ std::string slurp(const fs::path& p) {
 
 // One word for the remote user's shell (ssh hands the command line to it).
 std::string shq(const std::string& s) {
-  const bool plain = !s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_./:=@%+,-") == std::string::npos;
+  const bool plain =
+      !s.empty() &&
+      s.find_first_not_of(
+          "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_./:=@%+,-") ==
+          std::string::npos;
   if (plain) return s;
   std::string out = "'";
   for (const char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
@@ -96,7 +100,9 @@ std::string fmt_s(double s) {
   return buf;
 }
 
-double now_s() { return std::chrono::duration<double>(SteadyClock::now().time_since_epoch()).count(); }
+double now_s() {
+  return std::chrono::duration<double>(SteadyClock::now().time_since_epoch()).count();
+}
 
 std::int64_t realtime_ns() {
   timespec ts{};
@@ -128,11 +134,13 @@ class Ssh {
   std::vector<std::string> common(bool scp) const {
     std::vector<std::string> v;
     if (!t_.ssh_config.empty()) v.insert(v.end(), {"-F", t_.ssh_config});
-    v.insert(v.end(), {"-o", "BatchMode=yes", "-o",
-                       "ConnectTimeout=" + std::to_string(std::max(1, static_cast<int>(std::lround(t_.connect_timeout_s)))),
-                       // A link that stops answering is found in ~6 s (the remote side has its
-                       // sshd's ClientAlive settings: docs/deployment.md).
-                       "-o", "ServerAliveInterval=2", "-o", "ServerAliveCountMax=3"});
+    v.insert(v.end(),
+             {"-o", "BatchMode=yes", "-o",
+              "ConnectTimeout=" +
+                  std::to_string(std::max(1, static_cast<int>(std::lround(t_.connect_timeout_s)))),
+              // A link that stops answering is found in ~6 s (the remote side has its
+              // sshd's ClientAlive settings: docs/deployment.md).
+              "-o", "ServerAliveInterval=2", "-o", "ServerAliveCountMax=3"});
     for (const std::string& o : t_.ssh_options) v.insert(v.end(), {"-o", o});
     if (c_.ssh.port != 0) v.insert(v.end(), {scp ? "-P" : "-p", std::to_string(c_.ssh.port)});
     if (!c_.ssh.key.empty()) v.insert(v.end(), {"-i", c_.ssh.key, "-o", "IdentitiesOnly=yes"});
@@ -179,17 +187,18 @@ class Ssh {
 
 // A program run to its end with its output captured, bounded in time, stopped by a stop signal.
 struct Captured {
-  int code{-1};        // exit status; 255: ssh could not connect (or the session broke)
-  std::string out;     // stdout and stderr
+  int code{-1};     // exit status; 255: ssh could not connect (or the session broke)
+  std::string out;  // stdout and stderr
   bool timed_out{false};
-  int signal{0};       // a stop signal that came meanwhile
+  int signal{0};  // a stop signal that came meanwhile
 };
 
 Captured capture(const std::string& path, const std::vector<std::string>& args, double timeout_s,
                  const StopSignals& stop) {
   Captured r;
   int out[2];
-  if (::pipe2(out, O_CLOEXEC) != 0) throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
+  if (::pipe2(out, O_CLOEXEC) != 0)
+    throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
   runtime::SpawnOptions so;
   so.stdout_fd = out[1];
   std::unique_ptr<runtime::ChildProcess> child;
@@ -237,15 +246,15 @@ Captured capture(const std::string& path, const std::vector<std::string>& args, 
 
 // An ssh session kept open: its stdin is ours to write and to close, its output ours to read.
 struct Session {
-  std::string label;                 // "uav1/agent 1"
-  std::string log_name;              // "uav1.agent_1"
+  std::string label;     // "uav1/agent 1"
+  std::string log_name;  // "uav1.agent_1"
   const Computer* computer{nullptr};
   TeamProcess process;
   std::unique_ptr<runtime::ChildProcess> ssh;
   int in_w{-1}, out_r{-1};
   std::string partial;
-  std::string last_line;             // of the process's own output
-  std::string end;                   // the wrapper's "exited with status 0" / "killed by SIGKILL"
+  std::string last_line;  // of the process's own output
+  std::string end;        // the wrapper's "exited with status 0" / "killed by SIGKILL"
   bool up{false}, done{false}, reported{false};
   int code{-1};
   double done_at{0.0};
@@ -253,7 +262,8 @@ struct Session {
 
   void open(const std::string& ssh_path, const std::vector<std::string>& args) {
     int in[2], out[2];
-    if (::pipe2(in, O_CLOEXEC) != 0) throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
+    if (::pipe2(in, O_CLOEXEC) != 0)
+      throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
     if (::pipe2(out, O_CLOEXEC) != 0) {
       ::close(in[0]);
       ::close(in[1]);
@@ -336,33 +346,39 @@ struct Session {
 // ---------------------------------------------------------------- the plan
 
 struct Shipped {
-  std::string local;     // what is copied
-  std::string remote;    // <work>/files/<sha256>/<name>
-  std::string key;       // <sha256>/<name>
+  std::string local;   // what is copied
+  std::string remote;  // <work>/files/<sha256>/<name>
+  std::string key;     // <sha256>/<name>
 };
 
 struct ComputerPlan {
   const Computer* c{nullptr};
   std::unique_ptr<Ssh> ssh;
   Shipped scenario, profile;
-  std::string run_dir;   // <work>/runs/<id>
-  std::vector<std::pair<TeamProcess, std::vector<std::string>>> commands;  // remote argv per process
+  std::string run_dir;  // <work>/runs/<id>
+  std::vector<std::pair<TeamProcess, std::vector<std::string>>>
+      commands;  // remote argv per process
 };
 
-Shipped ship(const std::string& local, const std::string& content, const Computer& c, const std::string& name) {
+Shipped ship(const std::string& local, const std::string& content, const Computer& c,
+             const std::string& name) {
   const std::string key = sha256_hex(content) + "/" + name;
   return {local, c.work + "/files/" + key, key};
 }
 
 std::string file_safe(const std::string& s) {
   std::string out;
-  for (const char ch : s) out += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.') ? ch : '_';
+  for (const char ch : s)
+    out += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.')
+               ? ch
+               : '_';
   return out;
 }
 
 // ---------------------------------------------------------------- pre-flight
 
-void check_versions(const ComputerPlan& p, const std::string& ssh_path, double timeout_s, const StopSignals& stop) {
+void check_versions(const ComputerPlan& p, const std::string& ssh_path, double timeout_s,
+                    const StopSignals& stop) {
   const Computer& c = *p.c;
   std::vector<std::string> argv = {c.bin("coflow"), "remote", "versions"};
   std::set<std::string> bins;
@@ -370,12 +386,15 @@ void check_versions(const ComputerPlan& p, const std::string& ssh_path, double t
   argv.insert(argv.end(), bins.begin(), bins.end());
   const Captured r = capture(ssh_path, p.ssh->command(argv), timeout_s, stop);
   if (r.signal != 0) throw PreflightError("stopped by a signal");
-  if (r.timed_out) throw PreflightError(c.name + ": unreachable: no answer over ssh (" + p.ssh->described() + ") in " +
-                                        std::to_string(static_cast<int>(timeout_s)) + " s");
+  if (r.timed_out)
+    throw PreflightError(c.name + ": unreachable: no answer over ssh (" + p.ssh->described() +
+                         ") in " + std::to_string(static_cast<int>(timeout_s)) + " s");
   if (r.code == 255)
-    throw PreflightError(c.name + ": unreachable over ssh (" + p.ssh->described() + "): " + last_nonempty_line(r.out));
+    throw PreflightError(c.name + ": unreachable over ssh (" + p.ssh->described() +
+                         "): " + last_nonempty_line(r.out));
   if (r.code == 127 || r.code == 126)
-    throw PreflightError(c.name + ": no coflow at " + c.bin("coflow") + " (install: " + c.install + ")");
+    throw PreflightError(c.name + ": no coflow at " + c.bin("coflow") + " (install: " + c.install +
+                         ")");
   std::stringstream in(r.out);
   std::string line;
   bool saw_self = false;
@@ -384,8 +403,8 @@ void check_versions(const ComputerPlan& p, const std::string& ssh_path, double t
       saw_self = true;
       const std::string v = line.substr(8);
       if (v != COFLOW_VERSION_LINE)
-        throw PreflightError(c.name + ": " + c.bin("coflow") + " is '" + v + "', this launcher is '" +
-                             COFLOW_VERSION_LINE + "'");
+        throw PreflightError(c.name + ": " + c.bin("coflow") + " is '" + v +
+                             "', this launcher is '" + COFLOW_VERSION_LINE + "'");
       continue;
     }
     const auto colon = line.find(": ");
@@ -393,21 +412,25 @@ void check_versions(const ComputerPlan& p, const std::string& ssh_path, double t
     const std::string bin = line.substr(0, colon), v = line.substr(colon + 2);
     if (v == "missing") throw PreflightError(c.name + ": " + bin + " is missing");
     if (v != COFLOW_VERSION_LINE)
-      throw PreflightError(c.name + ": " + bin + " is '" + v + "', this launcher is '" + COFLOW_VERSION_LINE + "'");
+      throw PreflightError(c.name + ": " + bin + " is '" + v + "', this launcher is '" +
+                           COFLOW_VERSION_LINE + "'");
   }
   if (!saw_self || r.code != 0)
-    throw PreflightError(c.name + ": " + c.bin("coflow") + " remote versions failed: " + last_nonempty_line(r.out));
+    throw PreflightError(c.name + ": " + c.bin("coflow") +
+                         " remote versions failed: " + last_nonempty_line(r.out));
 }
 
 // Copies what the computer does not have yet; returns how many files went.
-int copy_files(const ComputerPlan& p, const std::string& ssh_path, const std::string& scp_path, double timeout_s,
-               const StopSignals& stop) {
+int copy_files(const ComputerPlan& p, const std::string& ssh_path, const std::string& scp_path,
+               double timeout_s, const StopSignals& stop) {
   const Computer& c = *p.c;
   // One round trip: make the folders, list what is there.
-  const std::string list = "mkdir -p " + shq(c.work + "/files") + " " + shq(p.run_dir + "/logs") + " && cd " +
-                           shq(c.work + "/files") + " && find . -mindepth 2 -maxdepth 2 -type f";
+  const std::string list = "mkdir -p " + shq(c.work + "/files") + " " + shq(p.run_dir + "/logs") +
+                           " && cd " + shq(c.work + "/files") +
+                           " && find . -mindepth 2 -maxdepth 2 -type f";
   const Captured r = capture(ssh_path, p.ssh->shell(list), timeout_s, stop);
-  if (r.code != 0) throw PreflightError(c.name + ": cannot make " + c.work + ": " + last_nonempty_line(r.out));
+  if (r.code != 0)
+    throw PreflightError(c.name + ": cannot make " + c.work + ": " + last_nonempty_line(r.out));
   std::set<std::string> have;
   std::stringstream in(r.out);
   std::string line;
@@ -418,39 +441,50 @@ int copy_files(const ComputerPlan& p, const std::string& ssh_path, const std::st
   for (const Shipped* s : {&p.scenario, &p.profile}) {
     if (have.count(s->key) != 0) continue;
     // Under a temporary name first, then renamed: a half-copied file never has the name.
-    const std::string tmp = c.work + "/files/.incoming-" + std::to_string(getpid()) + "-" + std::to_string(copied);
+    const std::string tmp =
+        c.work + "/files/.incoming-" + std::to_string(getpid()) + "-" + std::to_string(copied);
     Captured cp = capture(scp_path, p.ssh->scp({s->local}, p.ssh->remote(tmp)), timeout_s, stop);
-    if (cp.code != 0) throw PreflightError(c.name + ": cannot copy " + s->local + ": " + last_nonempty_line(cp.out));
+    if (cp.code != 0)
+      throw PreflightError(c.name + ": cannot copy " + s->local + ": " +
+                           last_nonempty_line(cp.out));
     const std::string dir = s->remote.substr(0, s->remote.rfind('/'));
-    cp = capture(ssh_path, p.ssh->shell("mkdir -p " + shq(dir) + " && mv " + shq(tmp) + " " + shq(s->remote)), timeout_s,
-                 stop);
-    if (cp.code != 0) throw PreflightError(c.name + ": cannot place " + s->remote + ": " + last_nonempty_line(cp.out));
+    cp = capture(ssh_path,
+                 p.ssh->shell("mkdir -p " + shq(dir) + " && mv " + shq(tmp) + " " + shq(s->remote)),
+                 timeout_s, stop);
+    if (cp.code != 0)
+      throw PreflightError(c.name + ": cannot place " + s->remote + ": " +
+                           last_nonempty_line(cp.out));
     ++copied;
   }
   return copied;
 }
 
-void check_scenario_there(const ComputerPlan& p, const std::string& ssh_path, double timeout_s, const StopSignals& stop) {
+void check_scenario_there(const ComputerPlan& p, const std::string& ssh_path, double timeout_s,
+                          const StopSignals& stop) {
   const Computer& c = *p.c;
   const Captured r =
-      capture(ssh_path, p.ssh->command({c.bin("coflow"), "check", "--scenario", p.scenario.remote}), timeout_s, stop);
+      capture(ssh_path, p.ssh->command({c.bin("coflow"), "check", "--scenario", p.scenario.remote}),
+              timeout_s, stop);
   if (r.code != 0)
-    throw PreflightError(c.name + ": the scenario does not pass coflow check there: " + last_nonempty_line(r.out));
+    throw PreflightError(
+        c.name + ": the scenario does not pass coflow check there: " + last_nonempty_line(r.out));
 }
 
 // Every computer's probe at once: each must discover all the others with its profile.
-void probe_discovery(std::vector<ComputerPlan>& plans, const Team& team, const std::string& ssh_path,
-                     const std::string& partition, const StopSignals& stop) {
+void probe_discovery(std::vector<ComputerPlan>& plans, const Team& team,
+                     const std::string& ssh_path, const std::string& partition,
+                     const StopSignals& stop) {
   if (plans.size() < 2) return;
   std::vector<std::unique_ptr<Session>> probes;
   const int expect = static_cast<int>(plans.size()) - 1;
   for (ComputerPlan& p : plans) {
     auto s = std::make_unique<Session>();
     s->computer = p.c;
-    s->open(ssh_path, p.ssh->command({p.c->bin("coflow"), "remote", "probe", "--profile-file", p.profile.remote,
-                                      "--profile", p.c->profile_name, "--domain", std::to_string(team.domain_id),
-                                      "--partition", partition, "--expect", std::to_string(expect), "--timeout",
-                                      fmt_s(team.probe_timeout_s)}));
+    s->open(ssh_path,
+            p.ssh->command({p.c->bin("coflow"), "remote", "probe", "--profile-file",
+                            p.profile.remote, "--profile", p.c->profile_name, "--domain",
+                            std::to_string(team.domain_id), "--partition", partition, "--expect",
+                            std::to_string(expect), "--timeout", fmt_s(team.probe_timeout_s)}));
     probes.push_back(std::move(s));
   }
   const double until = now_s() + team.probe_timeout_s + team.connect_timeout_s + 2.0;
@@ -469,11 +503,12 @@ void probe_discovery(std::vector<ComputerPlan>& plans, const Team& team, const s
     if (!seen && failure.empty()) {
       const std::string what = said.rfind("missing ", 0) == 0
                                    ? "saw " + said.substr(8) + " other computers in " +
-                                         std::to_string(static_cast<int>(team.probe_timeout_s)) + " s"
+                                         std::to_string(static_cast<int>(team.probe_timeout_s)) +
+                                         " s"
                                    : (said.empty() ? "no answer" : said);
-      failure = s->computer->name + ": DDS discovery with profile " + s->computer->profile_name + " (" +
-                fs::path(s->computer->profile_file).filename().string() + ", address " + s->computer->address +
-                "): " + what;
+      failure = s->computer->name + ": DDS discovery with profile " + s->computer->profile_name +
+                " (" + fs::path(s->computer->profile_file).filename().string() + ", address " +
+                s->computer->address + "): " + what;
     }
     if (stop.take() != 0) failure = "stopped by a signal";
   }
@@ -503,10 +538,12 @@ ClockOffset measure_clock(const ComputerPlan& p, const std::string& ssh_path, do
     const long long remote = std::strtoll(line.c_str(), &end, 10);
     if (end == line.c_str()) break;
     const double rtt_ms = 1e-6 * static_cast<double>(t1 - t0);
-    if (rtt_ms < best.round_trip_ms) best = {1e-6 * (static_cast<double>(remote) - 0.5 * static_cast<double>(t0 + t1)), rtt_ms};
+    if (rtt_ms < best.round_trip_ms)
+      best = {1e-6 * (static_cast<double>(remote) - 0.5 * static_cast<double>(t0 + t1)), rtt_ms};
   }
   s.finish(3.0);
-  if (best.round_trip_ms > 1e299) throw PreflightError(p.c->name + ": cannot read its clock over ssh");
+  if (best.round_trip_ms > 1e299)
+    throw PreflightError(p.c->name + ": cannot read its clock over ssh");
   return best;
 }
 
@@ -519,11 +556,14 @@ std::string run_id(const std::string& name) {
          std::to_string(static_cast<long long>(ts.tv_sec) * 1000000000LL + ts.tv_nsec);
 }
 
-std::string signal_name(int sig) { return sig == SIGHUP ? "SIGHUP" : sig == SIGINT ? "SIGINT" : "SIGTERM"; }
+std::string signal_name(int sig) {
+  return sig == SIGHUP ? "SIGHUP" : sig == SIGINT ? "SIGINT" : "SIGTERM";
+}
 
 class Flight {
  public:
-  Flight(std::vector<std::unique_ptr<Session>>& s, const LaunchArgs& a, const fs::path& out, const StopSignals& stop)
+  Flight(std::vector<std::unique_ptr<Session>>& s, const LaunchArgs& a, const fs::path& out,
+         const StopSignals& stop)
       : sessions_(s), a_(a), stop_(stop), team_log_(out / "logs" / "team.log") {}
 
   // Supervises until the master ends, the launcher is stopped or the time is up. "" when
@@ -559,7 +599,8 @@ class Flight {
       for (std::size_t i = 0; n > 0 && i < fds.size(); ++i) {
         if (fds[i].revents == 0) continue;
         if (who[i].first == nullptr) {
-          if (const int sig = stop_.take(); sig != 0 && !stopping_) begin_stop("stopped by " + signal_name(sig));
+          if (const int sig = stop_.take(); sig != 0 && !stopping_)
+            begin_stop("stopped by " + signal_name(sig));
           continue;
         }
         Session* s = who[i].first;
@@ -594,7 +635,8 @@ class Flight {
         stop_deadline_ = now_s() + 1e9;
       }
       if (!stopping_ && now_s() - start > a_.timeout_s)
-        begin_stop("the flight took longer than " + std::to_string(static_cast<int>(a_.timeout_s)) + " s");
+        begin_stop("the flight took longer than " + std::to_string(static_cast<int>(a_.timeout_s)) +
+                   " s");
       if (!a_.verbose && now_s() - last_progress >= 1.0) {
         last_progress = now_s();
         progress(last_progress - start);
@@ -610,7 +652,8 @@ class Flight {
     if (line.rfind(tag, 0) == 0) {
       const std::string what = line.substr(tag.size());
       if (what.rfind("pid ", 0) == 0) s.up = true;
-      if (what.rfind("exited ", 0) == 0 || what.rfind("killed ", 0) == 0 || what.rfind("cannot start", 0) == 0)
+      if (what.rfind("exited ", 0) == 0 || what.rfind("killed ", 0) == 0 ||
+          what.rfind("cannot start", 0) == 0)
         s.end = what;
     } else if (!line.empty()) {
       s.last_line = line;
@@ -629,10 +672,11 @@ class Flight {
       return;
     }
     if (clean && (master_done_ || stopping_)) return;
-    if (clean) return;  // judged after the grace (run())
+    if (clean) return;      // judged after the grace (run())
     if (stopping_) return;  // told to stop; how it went is in its log
     if (s.end.empty() && s.code == 255) {
-      lost(s, "lost the ssh session to " + s.computer->name + (s.last_line.empty() ? "" : " (" + s.last_line + ")"));
+      lost(s, "lost the ssh session to " + s.computer->name +
+                  (s.last_line.empty() ? "" : " (" + s.last_line + ")"));
       // A lost session stops everything: nothing flies without its launcher.
       if (!stopping_) begin_stop("");
       return;
@@ -663,8 +707,9 @@ class Flight {
       up += s->up && !s->done ? 1 : 0;
       lost += s->reported ? 1 : 0;
     }
-    std::fprintf(stderr, "\rcoflow launch: %6.1f s  %d/%zu processes up%s%s ", elapsed_s, up, sessions_.size(),
-                 lost > 0 ? ", lost " : "", lost > 0 ? std::to_string(lost).c_str() : "");
+    std::fprintf(stderr, "\rcoflow launch: %6.1f s  %d/%zu processes up%s%s ", elapsed_s, up,
+                 sessions_.size(), lost > 0 ? ", lost " : "",
+                 lost > 0 ? std::to_string(lost).c_str() : "");
     std::fflush(stderr);
   }
 
@@ -694,7 +739,9 @@ int launch(const LaunchArgs& a) {
     return config::report_config_error(e);
   }
   const scenario::Scenario& sc = checked.scenario;
-  if (const std::string why = check_team_against(team, sc.team.agents, checked.uses_bridge, a.clock); !why.empty()) {
+  if (const std::string why =
+          check_team_against(team, sc.team.agents, checked.uses_bridge, a.clock);
+      !why.empty()) {
     std::cerr << why << "\n";
     return 2;
   }
@@ -719,13 +766,20 @@ int launch(const LaunchArgs& a) {
     p.profile = ship("", rendered[c.name], c, c.name + ".xml");
     p.run_dir = c.work + "/runs/" + id;
     for (const TeamProcess& tp : c.processes) {
-      std::vector<std::string> cmd = {c.bin("coflow"), "remote", "exec", "--log",
-                                      p.run_dir + "/logs/" + tp.name() + ".log", "--grace", fmt_s(a.grace_s)};
+      std::vector<std::string> cmd = {c.bin("coflow"),
+                                      "remote",
+                                      "exec",
+                                      "--log",
+                                      p.run_dir + "/logs/" + tp.name() + ".log",
+                                      "--grace",
+                                      fmt_s(a.grace_s)};
       if (a.detach) cmd.push_back("--detach");
-      cmd.insert(cmd.end(), {"--", c.bin(tp.binary()), "--scenario", p.scenario.remote, "--out", p.run_dir, "--clock",
-                             a.clock, "--domain", std::to_string(team.domain_id), "--partition", partition,
-                             "--profile-file", p.profile.remote, "--profile", c.profile_name});
-      if (tp.kind == TeamProcess::Kind::kAgent) cmd.insert(cmd.end(), {"--id", std::to_string(tp.id)});
+      cmd.insert(cmd.end(),
+                 {"--", c.bin(tp.binary()), "--scenario", p.scenario.remote, "--out", p.run_dir,
+                  "--clock", a.clock, "--domain", std::to_string(team.domain_id), "--partition",
+                  partition, "--profile-file", p.profile.remote, "--profile", c.profile_name});
+      if (tp.kind == TeamProcess::Kind::kAgent)
+        cmd.insert(cmd.end(), {"--id", std::to_string(tp.id)});
       p.commands.emplace_back(tp, cmd);
     }
     plans.push_back(std::move(p));
@@ -737,17 +791,18 @@ int launch(const LaunchArgs& a) {
   }
   const std::string ssh_path = which("ssh"), scp_path = which("scp");
   if (a.dry_run) {
-    std::cout << "team " << team.name << " (" << team.file << "), scenario " << sc.name << ", clock " << a.clock
-              << ", domain " << team.domain_id << "\n";
+    std::cout << "team " << team.name << " (" << team.file << "), scenario " << sc.name
+              << ", clock " << a.clock << ", domain " << team.domain_id << "\n";
     for (const ComputerPlan& p : plans) {
-      std::cout << p.c->name << " (" << p.ssh->described() << ", install " << p.c->install << ", address "
-                << p.c->address << ")\n";
+      std::cout << p.c->name << " (" << p.ssh->described() << ", install " << p.c->install
+                << ", address " << p.c->address << ")\n";
       std::cout << "  copy " << p.scenario.local << " -> " << p.scenario.remote << "\n";
       std::cout << "  copy " << p.c->profile_file << " (rendered) -> " << p.profile.remote << "\n";
       std::vector<std::string> ssh_argv = p.ssh->command({});
       ssh_argv.resize(ssh_argv.size() - 1);  // without the (empty) command line
       std::cout << "  over: " << ssh_path << " " << shell_line(ssh_argv) << " <command>\n";
-      for (const auto& [tp, cmd] : p.commands) std::cout << "  " << tp.label() << ": " << shell_line(cmd) << "\n";
+      for (const auto& [tp, cmd] : p.commands)
+        std::cout << "  " << tp.label() << ": " << shell_line(cmd) << "\n";
     }
     return 0;
   }
@@ -769,19 +824,22 @@ int launch(const LaunchArgs& a) {
   int copied = 0;
   try {
     for (const ComputerPlan& p : plans) check_versions(p, ssh_path, t_s, stop);
-    std::cerr << me << "pre-flight: " << plans.size() << " computers reachable, all " << COFLOW_VERSION_LINE << "\n";
+    std::cerr << me << "pre-flight: " << plans.size() << " computers reachable, all "
+              << COFLOW_VERSION_LINE << "\n";
     for (const ComputerPlan& p : plans) copied += copy_files(p, ssh_path, scp_path, t_s, stop);
     for (const ComputerPlan& p : plans) check_scenario_there(p, ssh_path, t_s, stop);
-    std::cerr << me << "pre-flight: scenario valid on every computer (" << copied << " files copied, the rest unchanged)\n";
+    std::cerr << me << "pre-flight: scenario valid on every computer (" << copied
+              << " files copied, the rest unchanged)\n";
     probe_discovery(plans, team, ssh_path, partition + "/probe", stop);
-    if (plans.size() > 1) std::cerr << me << "pre-flight: DDS discovery between every pair of computers\n";
+    if (plans.size() > 1)
+      std::cerr << me << "pre-flight: DDS discovery between every pair of computers\n";
     for (const ComputerPlan& p : plans) {
       const ClockOffset o = measure_clock(p, ssh_path, t_s);
       offsets[p.c->name] = {{"offset_ms", o.offset_ms}, {"round_trip_ms", o.round_trip_ms}};
       const bool warn = std::abs(o.offset_ms) > team.max_clock_offset_ms + 0.5 * o.round_trip_ms;
       char buf[256];
-      std::snprintf(buf, sizeof buf, "%s: clock offset %+.2f ms (round trip %.2f ms)%s", p.c->name.c_str(), o.offset_ms,
-                    o.round_trip_ms, warn ? "" : "");
+      std::snprintf(buf, sizeof buf, "%s: clock offset %+.2f ms (round trip %.2f ms)%s",
+                    p.c->name.c_str(), o.offset_ms, o.round_trip_ms, warn ? "" : "");
       if (warn) {
         std::cerr << me << "warning: " << buf << ", above " << team.max_clock_offset_ms
                   << " ms: wall-clock stamps cross computers (docs/deployment.md: clocks)\n";
@@ -828,9 +886,9 @@ int launch(const LaunchArgs& a) {
       sessions.push_back(std::move(s));
     }
   }
-  std::cerr << me << name << ": " << sc.name << " on " << plans.size() << " computers, " << sessions.size()
-            << " processes, clock " << a.clock << ", domain " << team.domain_id << ", logs in "
-            << (out / "logs").string() << "\n";
+  std::cerr << me << name << ": " << sc.name << " on " << plans.size() << " computers, "
+            << sessions.size() << " processes, clock " << a.clock << ", domain " << team.domain_id
+            << ", logs in " << (out / "logs").string() << "\n";
   if (a.detach) {
     // Each session says the process is detached and ends; the computers keep flying.
     int failed = 0;
@@ -847,8 +905,8 @@ int launch(const LaunchArgs& a) {
         std::cerr << me << s->label << ": did not start: " << said << "\n";
         ++failed;
       } else {
-        std::cerr << me << s->label << ": " << said.substr(std::string(kRemoteTag).size()) << " (logs in "
-                  << s->computer->work << "/runs/" << id << "/logs)\n";
+        std::cerr << me << s->label << ": " << said.substr(std::string(kRemoteTag).size())
+                  << " (logs in " << s->computer->work << "/runs/" << id << "/logs)\n";
       }
     }
     return failed > 0 ? 1 : 0;
@@ -864,14 +922,18 @@ int launch(const LaunchArgs& a) {
     const fs::path dest = out / "computers" / p.c->name;
     std::error_code ec;
     fs::remove_all(dest, ec);
-    const Captured r = capture(scp_path, p.ssh->scp({p.ssh->remote(p.run_dir)}, dest.string()), t_s, stop);
+    const Captured r =
+        capture(scp_path, p.ssh->scp({p.ssh->remote(p.run_dir)}, dest.string()), t_s, stop);
     if (r.code != 0) {
       not_collected.push_back(p.c->name);
-      std::cerr << me << p.c->name << ": could not collect " << p.run_dir << ": " << last_nonempty_line(r.out) << "\n";
+      std::cerr << me << p.c->name << ": could not collect " << p.run_dir << ": "
+                << last_nonempty_line(r.out) << "\n";
       continue;
     }
     for (const auto& e : fs::directory_iterator(dest, ec)) {
-      if (e.is_regular_file()) fs::copy_file(e.path(), out / e.path().filename(), fs::copy_options::overwrite_existing, ec);
+      if (e.is_regular_file())
+        fs::copy_file(e.path(), out / e.path().filename(), fs::copy_options::overwrite_existing,
+                      ec);
     }
   }
   json summary = merge_summaries(out, sc.team.agents);
@@ -916,7 +978,8 @@ int launch_units(const LaunchArgs& a, const Team& team, std::vector<ComputerPlan
   const fs::path dir = a.install_units;
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_empty(dir, ec)) {
-    std::cerr << me << dir.string() << ": is not empty; choose an empty or new folder (nothing was touched)\n";
+    std::cerr << me << dir.string()
+              << ": is not empty; choose an empty or new folder (nothing was touched)\n";
     return 2;
   }
   fs::create_directories(dir / "profiles", ec);
@@ -952,15 +1015,16 @@ int launch_units(const LaunchArgs& a, const Team& team, std::vector<ComputerPlan
       }
       const std::string unit = "coflow-" + team.name + "-" + tp.name() + ".service";
       std::ofstream u(cdir / unit);
-      u << "# Generated by coflow launch --install-units for team " << team.name << ", computer " << p.c->name
-        << ".\n# Install: copy to /etc/systemd/system/ on " << p.c->name
+      u << "# Generated by coflow launch --install-units for team " << team.name << ", computer "
+        << p.c->name << ".\n# Install: copy to /etc/systemd/system/ on " << p.c->name
         << ", then systemctl daemon-reload && systemctl enable --now " << unit << "\n"
         << "[Unit]\nDescription=coflow " << tp.label() << " (team " << team.name << ")\n"
         << "After=network-online.target\nWants=network-online.target\n\n[Service]\n";
       if (!p.c->ssh.user.empty()) u << "User=" << p.c->ssh.user << "\n";
       u << "ExecStartPre=/bin/mkdir -p " << p.c->work << "/runs/boot\nExecStart=";
       for (std::size_t i = 0; i < exec.size(); ++i) u << (i ? " " : "") << exec[i];
-      u << "\nRestart=on-failure\n# SIGTERM stops a coflow process within one second with its log flushed.\n"
+      u << "\nRestart=on-failure\n# SIGTERM stops a coflow process within one second with its log "
+           "flushed.\n"
         << "KillSignal=SIGTERM\nTimeoutStopSec=3\n\n[Install]\nWantedBy=multi-user.target\n";
       std::cerr << "coflow launch: " << (cdir / unit).string() << "\n";
     }

@@ -60,7 +60,8 @@ int main(int argc, char** argv) {
   CLI::App app{"coflow: cooperative aerial manipulators carrying one payload through obstacles"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "help for every subcommand");
-  app.set_version_flag("--version", COFLOW_VERSION_LINE);  // coflow launch compares it across computers
+  app.set_version_flag("--version",
+                       COFLOW_VERSION_LINE);  // coflow launch compares it across computers
 
   std::string scenario, out;
   auto* plan = app.add_subcommand("plan", "plan offline (planner core alone, no DDS)");
@@ -104,16 +105,21 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet", run_args.quiet, "no progress line");
 
   coflow::tools::LaunchArgs launch_args;
-  auto* launch = app.add_subcommand("launch", "fly a team across its onboard computers over ssh (docs/deployment.md)");
+  auto* launch = app.add_subcommand(
+      "launch", "fly a team across its onboard computers over ssh (docs/deployment.md)");
   launch->add_option("--team", launch_args.team, "team inventory YAML (deploy/teams/)")->required();
   launch->add_option("--scenario", launch_args.scenario, "scenario YAML file")->required();
-  launch->add_option("--out", launch_args.out, "output folder on this computer (logs, summaries, recordings)");
+  launch->add_option("--out", launch_args.out,
+                     "output folder on this computer (logs, summaries, recordings)");
   launch->add_option("--clock", launch_args.clock, "lockstep (with the simulator) or wall")
       ->check(CLI::IsMember({"lockstep", "wall"}));
   launch->add_option("--name", launch_args.name, "the run's name (default: launch-<pid>)");
-  launch->add_flag("--dry-run", launch_args.dry_run, "print what would be copied and run where, contact nobody");
-  launch->add_flag("--detach", launch_args.detach, "leave the processes running when the launcher exits");
-  launch->add_flag("--verbose", launch_args.verbose, "every process's log lines on the terminal too");
+  launch->add_flag("--dry-run", launch_args.dry_run,
+                   "print what would be copied and run where, contact nobody");
+  launch->add_flag("--detach", launch_args.detach,
+                   "leave the processes running when the launcher exits");
+  launch->add_flag("--verbose", launch_args.verbose,
+                   "every process's log lines on the terminal too");
   launch->add_option("--grace", launch_args.grace_s, "seconds a process has to stop when told")
       ->check(CLI::Range(0.1, 60.0));
   launch->add_option("--timeout", launch_args.timeout_s, "seconds the whole flight may take")
@@ -123,11 +129,13 @@ int main(int argc, char** argv) {
 
   // The onboard computer's side of coflow launch (remote.hpp); not for people.
   coflow::tools::RemoteArgs remote_args;
-  auto* remote = app.add_subcommand("remote", "what coflow launch runs on each computer")->group("");
+  auto* remote =
+      app.add_subcommand("remote", "what coflow launch runs on each computer")->group("");
   remote->require_subcommand(1);
   auto* r_exec = remote->add_subcommand("exec", "run a process until stdin closes");
   r_exec->add_option("--log", remote_args.log, "copy of its output");
-  r_exec->add_option("--grace", remote_args.grace_s, "seconds to stop before SIGKILL")->check(CLI::Range(0.1, 60.0));
+  r_exec->add_option("--grace", remote_args.grace_s, "seconds to stop before SIGKILL")
+      ->check(CLI::Range(0.1, 60.0));
   r_exec->add_flag("--detach", remote_args.detach, "outlive the session");
   r_exec->add_option("command", remote_args.command, "-- program args...")->required();
   auto* r_versions = remote->add_subcommand("versions", "--version of coflow and of each binary");

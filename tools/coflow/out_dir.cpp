@@ -61,7 +61,8 @@ bool ours(const fs::directory_entry& e) {
   const std::string name = e.path().filename().string();
   std::error_code ec;
   if (e.is_directory(ec)) {
-    if (name == "logs") return folder_of(e.path(), log_name, false);  // the processes' logs, nothing else
+    if (name == "logs")
+      return folder_of(e.path(), log_name, false);  // the processes' logs, nothing else
     if (name == "profiles") return folder_of(e.path(), profile_name, false);
     if (name == "computers") return computers_folder(e.path());
     return false;
@@ -97,7 +98,9 @@ std::string prepare_out_dir(const fs::path& dir, OutKind kind) {
     if (ec) return dir.string() + ": cannot replace its earlier files (" + ec.message() + ")";
   }
   std::ofstream marker(dir / kMarker);
-  marker << (kind == OutKind::kRun ? "coflow run\n" : kind == OutKind::kLaunch ? "coflow launch\n" : "coflow plan\n");
+  marker << (kind == OutKind::kRun      ? "coflow run\n"
+             : kind == OutKind::kLaunch ? "coflow launch\n"
+                                        : "coflow plan\n");
   if (!marker) return dir.string() + ": cannot be written";
   return {};
 }

@@ -14,7 +14,8 @@ struct RemoteArgs {
   std::vector<std::string> command;
   std::string log;
   double grace_s{3.0};
-  bool detach{false};  // no lifeline: the process keeps running after the session (coflow launch --detach)
+  bool detach{
+      false};  // no lifeline: the process keeps running after the session (coflow launch --detach)
   // versions: `--version` of each of `binaries` (full paths), one line each.
   std::vector<std::string> binaries;
   // probe: a DDS participant with the computer's profile that says when it has discovered

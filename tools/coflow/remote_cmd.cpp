@@ -7,8 +7,8 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -96,7 +96,8 @@ int remote_exec(const RemoteArgs& a) {
     int timeout_ms = -1;
     if (stopping) {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-          stop_at + std::chrono::milliseconds(static_cast<int>(1000 * a.grace_s)) - std::chrono::steady_clock::now());
+          stop_at + std::chrono::milliseconds(static_cast<int>(1000 * a.grace_s)) -
+          std::chrono::steady_clock::now());
       timeout_ms = static_cast<int>(std::max<long long>(0, left.count()));
     }
     const int r = ::poll(fds, 4, timeout_ms);
@@ -169,7 +170,8 @@ int remote_versions(const RemoteArgs& a) {
       ::close(out[1]);
       char buf[512];
       ssize_t n;
-      while ((n = ::read(out[0], buf, sizeof buf)) > 0 && text.size() < 4096) text.append(buf, static_cast<std::size_t>(n));
+      while ((n = ::read(out[0], buf, sizeof buf)) > 0 && text.size() < 4096)
+        text.append(buf, static_cast<std::size_t>(n));
       c.wait();
     } catch (const std::exception& e) {
       ::close(out[1]);
@@ -196,9 +198,11 @@ int remote_probe(const RemoteArgs& a) {
   dds::Waiter waiter;
   dds::Reader<decltype(dds::kMissionTopic)> reader(p, dds::kMissionTopic, &waiter);
   dds::Writer<decltype(dds::kMissionTopic)> writer(p, dds::kMissionTopic);
-  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(1000 * a.timeout_s));
+  const auto until = std::chrono::steady_clock::now() +
+                     std::chrono::milliseconds(static_cast<int>(1000 * a.timeout_s));
   const auto left = [&] {
-    return std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+    return std::chrono::duration_cast<std::chrono::milliseconds>(until -
+                                                                 std::chrono::steady_clock::now());
   };
   // Both directions: our writer matched their readers, our reader their writers.
   bool ok = writer.wait_matched(a.expect, std::max(std::chrono::milliseconds(0), left()), waiter);
@@ -207,8 +211,8 @@ int remote_probe(const RemoteArgs& a) {
     if (reader.matched() >= a.expect) break;
     if (!waiter.wait_until(seen, until) && reader.matched() < a.expect) ok = false;
   }
-  std::cout << (ok ? "seen " : "missing ") << std::min(writer.matched(), reader.matched()) << " of " << a.expect
-            << std::endl;
+  std::cout << (ok ? "seen " : "missing ") << std::min(writer.matched(), reader.matched()) << " of "
+            << a.expect << std::endl;
   // Stay discoverable until the launcher has heard every computer (stdin closes).
   pollfd fds[2] = {{STDIN_FILENO, POLLIN, 0}, {stop.fd(), POLLIN, 0}};
   char buf[256];

@@ -12,22 +12,32 @@ namespace fs = std::filesystem;
 
 std::string TeamProcess::label() const {
   switch (kind) {
-    case Kind::kSim: return "sim";
-    case Kind::kPlanner: return "planner";
-    case Kind::kMocapBridge: return "mocap_bridge";
-    case Kind::kAgent: break;
+    case Kind::kSim:
+      return "sim";
+    case Kind::kPlanner:
+      return "planner";
+    case Kind::kMocapBridge:
+      return "mocap_bridge";
+    case Kind::kAgent:
+      break;
   }
   return "agent " + std::to_string(id);
 }
 
-std::string TeamProcess::name() const { return kind == Kind::kAgent ? "agent_" + std::to_string(id) : label(); }
+std::string TeamProcess::name() const {
+  return kind == Kind::kAgent ? "agent_" + std::to_string(id) : label();
+}
 
 std::string TeamProcess::binary() const {
   switch (kind) {
-    case Kind::kSim: return "coflow_sim";
-    case Kind::kPlanner: return "coflow_planner";
-    case Kind::kMocapBridge: return "coflow_mocap_bridge";
-    case Kind::kAgent: break;
+    case Kind::kSim:
+      return "coflow_sim";
+    case Kind::kPlanner:
+      return "coflow_planner";
+    case Kind::kMocapBridge:
+      return "coflow_mocap_bridge";
+    case Kind::kAgent:
+      break;
   }
   return "coflow_agent";
 }
@@ -39,8 +49,9 @@ namespace {
 bool plain(const std::string& s, const std::string& extra) {
   if (s.empty()) return false;
   for (const char ch : s) {
-    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
-                    ch == '_' || ch == '-' || extra.find(ch) != std::string::npos;
+    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
+                    (ch >= '0' && ch <= '9') || ch == '_' || ch == '-' ||
+                    extra.find(ch) != std::string::npos;
     if (!ok) return false;
   }
   return true;
@@ -50,7 +61,8 @@ std::string plain_string(const config::Node& n, const std::string& key, const st
                          const std::string& fallback, bool required) {
   const std::string v = required ? n.required_string(key) : n.optional_string(key, fallback);
   if ((required || n.has(key)) && !plain(v, extra))
-    n.fail(key, "'" + v + "' may hold only letters, digits and " + (extra.empty() ? "_-" : "_-" + extra));
+    n.fail(key, "'" + v + "' may hold only letters, digits and " +
+                    (extra.empty() ? "_-" : "_-" + extra));
   return v;
 }
 
@@ -73,12 +85,16 @@ TeamProcess parse_process(const config::Node& n, const std::string& key, const s
     p.kind = TeamProcess::Kind::kMocapBridge;
   } else if (s.rfind("agent ", 0) == 0) {
     const std::string id = s.substr(6);
-    if (id.empty() || id.size() > 3 || id.find_first_not_of("0123456789") != std::string::npos || id == "0")
+    if (id.empty() || id.size() > 3 || id.find_first_not_of("0123456789") != std::string::npos ||
+        id == "0")
       n.fail(key, "'" + s + "': an agent is 'agent <id>' with id 1..999");
     p.kind = TeamProcess::Kind::kAgent;
     p.id = std::stoi(id);
   } else if (s == "px4_bridge" || s == "arm_bridge") {
-    n.fail(key, "'" + s + "' is not a process yet (docs/hardware.md: the libraries exist, the process does not)");
+    n.fail(
+        key,
+        "'" + s +
+            "' is not a process yet (docs/hardware.md: the libraries exist, the process does not)");
   } else {
     n.fail(key, "'" + s + "' is not sim, planner, mocap_bridge or 'agent <id>'");
   }
@@ -93,7 +109,8 @@ Computer load_computer(const config::Node& n, const fs::path& base) {
   ssh.reject_unknown({"alias", "host", "user", "port", "key"});
   c.ssh.alias = plain_string(ssh, "alias", ".", "", false);
   c.ssh.host = plain_string(ssh, "host", ".:", "", false);
-  if (c.ssh.alias.empty() == c.ssh.host.empty()) ssh.fail(c.ssh.alias.empty() ? "host" : "alias", "give either alias or host");
+  if (c.ssh.alias.empty() == c.ssh.host.empty())
+    ssh.fail(c.ssh.alias.empty() ? "host" : "alias", "give either alias or host");
   if (!c.ssh.alias.empty() && (ssh.has("user") || ssh.has("port") || ssh.has("key")))
     ssh.fail("alias", "an alias takes user, port and key from the ssh config; give them there");
   c.ssh.user = plain_string(ssh, "user", ".", "", false);
@@ -103,7 +120,8 @@ Computer load_computer(const config::Node& n, const fs::path& base) {
   }
   c.install = plain_string(n, "install", "/.", "/usr/local", false);
   c.work = plain_string(n, "work", "/.", "/var/tmp/coflow", false);
-  c.address = plain_string(n, "address", ".:", c.ssh.host.empty() ? "127.0.0.1" : c.ssh.host, false);
+  c.address =
+      plain_string(n, "address", ".:", c.ssh.host.empty() ? "127.0.0.1" : c.ssh.host, false);
   const config::Node prof = n.child("profile");
   prof.reject_unknown({"file", "name"});
   c.profile_file = resolve_path(prof.required_string("file"), base);
@@ -120,8 +138,8 @@ Computer load_computer(const config::Node& n, const fs::path& base) {
 
 Team load_team(const std::string& path) {
   const config::Node root = config::Node::load_file(path);
-  root.reject_unknown({"name", "domain", "ssh_config", "ssh_options", "connect_timeout_s", "probe_timeout_s",
-                       "max_clock_offset_ms", "computers"});
+  root.reject_unknown({"name", "domain", "ssh_config", "ssh_options", "connect_timeout_s",
+                       "probe_timeout_s", "max_clock_offset_ms", "computers"});
   const fs::path base = fs::absolute(path).parent_path();
   Team t;
   t.file = path;
@@ -129,7 +147,8 @@ Team load_team(const std::string& path) {
   t.domain_id = root.optional_int("domain", 0, 0, 232);
   if (root.has("ssh_config")) {
     t.ssh_config = resolve_path(root.required_string("ssh_config"), base);
-    if (!fs::is_regular_file(t.ssh_config)) root.fail("ssh_config", t.ssh_config + ": no such file");
+    if (!fs::is_regular_file(t.ssh_config))
+      root.fail("ssh_config", t.ssh_config + ": no such file");
   }
   t.ssh_options = root.optional_strings("ssh_options", {});
   for (std::size_t i = 0; i < t.ssh_options.size(); ++i) {
@@ -140,7 +159,8 @@ Team load_team(const std::string& path) {
   }
   t.connect_timeout_s = root.optional_double("connect_timeout_s", t.connect_timeout_s, 0.5, 120.0);
   t.probe_timeout_s = root.optional_double("probe_timeout_s", t.probe_timeout_s, 0.5, 300.0);
-  t.max_clock_offset_ms = root.optional_double("max_clock_offset_ms", t.max_clock_offset_ms, 0.0, 1e6);
+  t.max_clock_offset_ms =
+      root.optional_double("max_clock_offset_ms", t.max_clock_offset_ms, 0.0, 1e6);
   const std::vector<config::Node> list = root.list("computers", true);
   if (list.empty()) root.fail("computers", "needs at least one computer");
   std::set<std::string> names;
@@ -150,22 +170,25 @@ Team load_team(const std::string& path) {
     if (!names.insert(c.name).second) list[i].fail("name", "'" + c.name + "' is given twice");
     for (std::size_t k = 0; k < c.processes.size(); ++k) {
       if (!seen_processes.insert(c.processes[k].label()).second)
-        list[i].fail("processes[" + std::to_string(k) + "]", "'" + c.processes[k].label() + "' runs on two computers");
+        list[i].fail("processes[" + std::to_string(k) + "]",
+                     "'" + c.processes[k].label() + "' runs on two computers");
     }
     t.computers.push_back(std::move(c));
   }
   return t;
 }
 
-std::string check_team_against(const Team& team, int agents, bool uses_bridge, const std::string& clock) {
+std::string check_team_against(const Team& team, int agents, bool uses_bridge,
+                               const std::string& clock) {
   std::set<std::string> have;
   for (const Computer& c : team.computers) {
     for (const TeamProcess& p : c.processes) {
       if (p.kind == TeamProcess::Kind::kAgent && p.id > agents)
-        return team.file + ": computers: " + c.name + ": 'agent " + std::to_string(p.id) + "' but the scenario has " +
-               std::to_string(agents) + " agents";
+        return team.file + ": computers: " + c.name + ": 'agent " + std::to_string(p.id) +
+               "' but the scenario has " + std::to_string(agents) + " agents";
       if (p.kind == TeamProcess::Kind::kMocapBridge && !uses_bridge)
-        return team.file + ": computers: " + c.name + ": mocap_bridge but the scenario has no mocap source";
+        return team.file + ": computers: " + c.name +
+               ": mocap_bridge but the scenario has no mocap source";
       have.insert(p.label());
     }
   }

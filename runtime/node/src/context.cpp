@@ -19,7 +19,8 @@ std::unique_ptr<NodeContext> NodeContext::create(int argc, char** argv, const st
   // First, before any other thread exists: signals are then taken by one thread only.
   ctx->stop_ = std::make_unique<runtime::SignalStop>([c = ctx.get()] { c->waiter_.notify(); });
   CLI::App app{name};
-  app.set_version_flag("--version", COFLOW_VERSION_LINE);  // coflow launch compares it across computers
+  app.set_version_flag("--version",
+                       COFLOW_VERSION_LINE);  // coflow launch compares it across computers
   CommonOptions& o = ctx->options_;
   std::string clock = "lockstep";
   app.add_option("--scenario", o.scenario_file, "scenario YAML file")->required();

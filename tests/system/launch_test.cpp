@@ -375,6 +375,49 @@ TEST_F(Launch, SigintLeavesNoCoflowProcessOnAnyComputer) {
   EXPECT_TRUE(fs::exists(out / "summary.json"));
 }
 
+// The parent of `pid` (from /proc/<pid>/stat), -1 when it has gone.
+pid_t parent_of(pid_t pid) {
+  const std::string stat = slurp("/proc/" + std::to_string(pid) + "/stat");
+  const auto close = stat.rfind(')');
+  if (close == std::string::npos) return -1;
+  std::istringstream in(stat.substr(close + 2));
+  char state = 0;
+  pid_t ppid = -1;
+  in >> state >> ppid;
+  return ppid;
+}
+
+// GIVEN a team flying WHEN one computer's ssh session dies (its sshd killed) THEN the
+// launcher reports the lost session, every computer stops its processes and none is left.
+TEST_F(Launch, ALostSshSessionStopsEveryComputer) {
+  const fs::path out = dir_ / "out";
+  Child c(kIp, team_->launcher({"--team", team_->team_file("lostssh", installs()).string(),
+                                "--scenario", source("tests/system/failsafe_hop.yaml"), "--out",
+                                out.string(), "--clock", "wall", "--verbose"}));
+  ASSERT_TRUE(c.wait_for_line("-> cruising", 240s)) << all(c) << team_log_tail(out);
+  // agent 2's wrapper on c3, and up from it the sshd process that serves its session.
+  pid_t wrapper = -1;
+  for (const std::string& p : processes_mentioning("agent_2.log")) {
+    if (p.find("remote exec") != std::string::npos && p.find("ssh -T") == std::string::npos)
+      wrapper = static_cast<pid_t>(std::stol(p));
+  }
+  ASSERT_GT(wrapper, 0);
+  pid_t session = parent_of(wrapper);
+  while (session > 1 && slurp("/proc/" + std::to_string(session) + "/comm").rfind("sshd", 0) != 0)
+    session = parent_of(session);
+  ASSERT_GT(session, 1) << "no sshd above the wrapper";
+  const std::size_t from = c.lines().size();
+  ASSERT_EQ(::kill(session, SIGKILL), 0);
+  EXPECT_TRUE(
+      c.wait_for_line("coflow launch: lost c3/agent 2: lost the ssh session to c3", 30s, from))
+      << all(c);
+  const auto code = c.wait_exit(60s);
+  ASSERT_TRUE(code) << all(c);
+  EXPECT_EQ(*code, 1);
+  const auto left = processes_mentioning(dir_.string());
+  EXPECT_TRUE(left.empty()) << left.front();
+}
+
 // GIVEN --detach WHEN launched THEN the launcher exits once every process is started, the
 // processes run on without it, and SIGTERM to a printed pid stops its process.
 TEST_F(Launch, DetachedProcessesRunOnWithoutTheLauncher) {

@@ -206,8 +206,9 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
+  } catch (const CLI::CallForVersion&) {
+    std::cout << COFLOW_VERSION_LINE << '\n';  // one whole line (CLI11's own has no newline)
+    return 0;
   } catch (const CLI::ParseError& e) {
     return usage_error(e);  // bad input: exit 2 as the contract says
   }

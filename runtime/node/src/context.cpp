@@ -38,6 +38,10 @@ std::unique_ptr<NodeContext> NodeContext::create(int argc, char** argv, const st
   if (with_id) app.add_option("--id", o.id, "agent id, 1..N")->required()->check(CLI::PositiveNumber);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForVersion&) {
+    std::cout << COFLOW_VERSION_LINE << '\n';  // one whole line (CLI11's own has no newline)
+    exit_code = 0;
+    return nullptr;
   } catch (const CLI::ParseError& e) {
     exit_code = app.exit(e) == 0 ? 0 : 2;
     return nullptr;

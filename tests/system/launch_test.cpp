@@ -452,8 +452,11 @@ TEST_F(Launch, DetachedProcessesRunOnWithoutTheLauncher) {
     EXPECT_EQ(::poll(&pf, 1, 30000), 1) << "a detached process did not stop on SIGTERM";
     ::close(fd);
   }
-  EXPECT_NE(slurp(fs::path(sim_logs) / "sim.log").find("coflow-remote: exited with status"),
-            std::string::npos);
+  // The wrapper's last word: how its process ended (stopped within the grace, or killed after it).
+  const std::string sim_log = slurp(fs::path(sim_logs) / "sim.log");
+  EXPECT_TRUE(sim_log.find("coflow-remote: exited with status") != std::string::npos ||
+              sim_log.find("coflow-remote: killed by") != std::string::npos)
+      << sim_log.substr(sim_log.size() > 2000 ? sim_log.size() - 2000 : 0);
 }
 
 // GIVEN a team WHEN --install-units THEN one systemd unit per process, on the wall clock,

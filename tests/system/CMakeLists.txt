@@ -38,3 +38,9 @@ if(TARGET coflow_px4_bridge)
     LIBS coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 600 LABELS system SERIAL)
   add_dependencies(px4_system_tests coflow coflow_sim coflow_agent coflow_planner coflow_px4_bridge)
 endif()
+# coflow launch over real OpenSSH between three network namespaces on a bridge, an sshd
+# in each (needs root and openssh-server; skips otherwise). Alone: it creates and removes
+# interfaces. The LaunchInventory tests need neither.
+coflow_add_test(NAME launch_tests SOURCES launch_test.cpp
+  LIBS coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 400 LABELS system SERIAL)
+add_dependencies(launch_tests coflow coflow_sim coflow_agent coflow_planner)

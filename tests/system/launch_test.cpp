@@ -631,6 +631,34 @@ TEST(LaunchInventory, ShippedTeamsDryRun) {
   }
 }
 
+// GIVEN --security WHEN dry-run THEN every process of every computer is started with the
+// team's security folder (each refuses to start without its own valid identity there:
+// tests/security); a relative folder is refused in one line, nothing started.
+TEST(LaunchInventory, TheSecurityFolderReachesEveryProcess) {
+  Child c(coflow::testing::binary("tools/coflow"),
+          {"launch", "--team", source("deploy/teams/demo.yaml"), "--scenario",
+           source("deploy/scenarios/single_obstacle.yaml"), "--dry-run", "--security",
+           "/opt/coflow/keys"});
+  const auto code = c.wait_exit(20s);
+  ASSERT_TRUE(code);
+  EXPECT_EQ(*code, 0) << all(c);
+  int processes = 0;
+  for (const std::string& line : c.lines()) {
+    if (line.find("remote exec") == std::string::npos) continue;
+    ++processes;
+    EXPECT_NE(line.find("--security /opt/coflow/keys"), std::string::npos) << line;
+  }
+  EXPECT_GE(processes, 4) << all(c);  // simulator, planner, two agents
+  Child rel(coflow::testing::binary("tools/coflow"),
+            {"launch", "--team", source("deploy/teams/demo.yaml"), "--scenario",
+             source("deploy/scenarios/single_obstacle.yaml"), "--dry-run", "--security", "keys"});
+  const auto rel_code = rel.wait_exit(20s);
+  ASSERT_TRUE(rel_code);
+  EXPECT_EQ(*rel_code, 2);
+  ASSERT_EQ(rel.lines().size(), 1u) << all(rel);
+  EXPECT_NE(rel.lines()[0].find("--security keys"), std::string::npos) << rel.lines()[0];
+}
+
 // Every executable says its version and the IDL hash, the same line for all.
 TEST(LaunchInventory, EveryExecutableSaysTheSameVersionLine) {
   std::string first;

@@ -730,6 +730,11 @@ int launch_units(const LaunchArgs& a, const Team& team, std::vector<ComputerPlan
 int launch(const LaunchArgs& a) {
   const StopSignals stop;  // first: before any thread exists
   const std::string me = "coflow launch: ";
+  if (!a.security_dir.empty() && a.security_dir.front() != '/') {
+    std::cerr << me << "--security " << a.security_dir
+              << ": must be an absolute path (the folder on every computer)\n";
+    return 2;
+  }
   Team team;
   check::CheckedScenario checked;
   try {
@@ -780,6 +785,8 @@ int launch(const LaunchArgs& a) {
                   partition, "--profile-file", p.profile.remote, "--profile", c.profile_name});
       if (tp.kind == TeamProcess::Kind::kAgent)
         cmd.insert(cmd.end(), {"--id", std::to_string(tp.id)});
+      // Each process finds its own identity in the folder by its name (agent_2, planner, ...).
+      if (!a.security_dir.empty()) cmd.insert(cmd.end(), {"--security", a.security_dir});
       p.commands.emplace_back(tp, cmd);
     }
     plans.push_back(std::move(p));

@@ -126,6 +126,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1.0, 1e6));
   launch->add_option("--install-units", launch_args.install_units,
                      "write systemd units per computer into this folder instead of flying");
+  launch->add_option("--security", launch_args.security_dir,
+                     "DDS Security: the team's security folder, same absolute path on every computer");
 
   // The onboard computer's side of coflow launch (remote.hpp); not for people.
   coflow::tools::RemoteArgs remote_args;

@@ -303,6 +303,45 @@ TEST_F(Launch, LockstepFlightAcrossThreeComputersIsByteIdenticalToCoflowRun) {
   fs::remove_all(local.out);
 }
 
+// GIVEN the team's security folder at one path on every computer WHEN a lockstep flight is
+// launched with --security THEN every process flies authenticated and encrypted and the
+// truth is byte for byte the plain `coflow run`'s.
+TEST_F(Launch, SecureLockstepFlightIsByteIdenticalToPlainCoflowRun) {
+  const std::string scenario = source("tests/system/short_hop.yaml");
+  const FlightResult local = fly(scenario, "launch_secure_local");
+  ASSERT_EQ(local.exit_code, 0) << tail(local);
+  const fs::path keys = dir_ / "keys";
+  Child init(coflow::testing::binary("tools/coflow"),
+             {"security", "init", keys.string(), "--agents", "2"});
+  const auto init_code = init.wait_exit(60s);
+  ASSERT_TRUE(init_code && *init_code == 0) << all(init);
+  const fs::path team = team_->team_file("lockstep", installs());
+  const fs::path out = dir_ / "out";
+  Child c(kIp, team_->launcher({"--team", team.string(),
+                                "--scenario", scenario, "--out", out.string(), "--clock",
+                                "lockstep", "--security", keys.string()}));
+  const auto code = c.wait_exit(240s);
+  ASSERT_TRUE(code && *code == 0) << all(c) << team_log_tail(out);
+  const json s = json::parse(slurp(out / "summary.json"), nullptr, false);
+  EXPECT_TRUE(s.value("reached", false)) << s.dump();
+  EXPECT_TRUE(slurp(out / "truth.csv") == slurp(local.out / "truth.csv"))
+      << "the secure launched flight's truth differs from the plain coflow run's";
+  // The folder is really used: without agent 2's key that agent refuses to start (one line
+  // naming the file) and the launch fails; nothing falls back to plain DDS.
+  const fs::path key = keys / "identities" / "agent_2" / "key.pem";
+  ASSERT_TRUE(fs::remove(key)) << key;
+  const fs::path out2 = dir_ / "out2";
+  Child broken(kIp, team_->launcher({"--team", team.string(),
+                                     "--scenario", scenario, "--out", out2.string(), "--clock",
+                                     "lockstep", "--security", keys.string()}));
+  const auto broken_code = broken.wait_exit(240s);
+  ASSERT_TRUE(broken_code);
+  EXPECT_NE(*broken_code, 0) << all(broken);
+  const std::string said = all(broken) + slurp(out2 / "logs" / "team.log");
+  EXPECT_NE(said.find(key.string()), std::string::npos) << said;
+  fs::remove_all(local.out);
+}
+
 // GIVEN three computers WHEN a wall-clock flight is launched THEN it arrives.
 TEST_F(Launch, WallClockFlightArrives) {
   const fs::path out = dir_ / "out";

@@ -97,7 +97,11 @@ int SimNode::run() {
       break;
     }
     source_.publish(publish_inputs(k));
-    const node::Collected c = source_.collect(k, [&](const msg::ActuatorCommand& cmd) { apply(cmd); });
+    // PX4 streams its topics (best effort): tick k's again while the tick waits, for a
+    // bridge whose reader matched after the first.
+    const node::Collected c = source_.collect(
+        k, [&](const msg::ActuatorCommand& cmd) { apply(cmd); },
+        px4_ ? std::function<void()>([&] { px4_->publish(run_ns(), sim_); }) : std::function<void()>());
     if (px4_ && c == node::Collected::kComplete) {
       // The rotors follow PX4's setpoints (from the bridges), the arms the agents' commands.
       px4_->take(run_ns(), sim_);

@@ -55,7 +55,8 @@ void TickSource::wait_for_tick() {
 }
 
 Collected TickSource::collect(std::uint64_t k,
-                              const std::function<void(const msg::ActuatorCommand&)>& on_command) {
+                              const std::function<void(const msg::ActuatorCommand&)>& on_command,
+                              const std::function<void()>& stream) {
   if (!ctx_.lockstep()) {
     while (command_r_.take(cmd_)) on_command(cmd_);
     return Collected::kComplete;
@@ -66,6 +67,8 @@ Collected TickSource::collect(std::uint64_t k,
   const auto until = SteadyClock::now() + seconds(s_.timeout_s);
   SteadyClock::time_point lost_since{};
   const auto slow_at = SteadyClock::now() + std::chrono::milliseconds(250);
+  constexpr auto kStreamPeriod = std::chrono::milliseconds(100);
+  auto stream_at = SteadyClock::now() + kStreamPeriod;
   bool said_slow = false;
   for (;;) {
     const auto seen = w.generation();
@@ -77,6 +80,10 @@ Collected TickSource::collect(std::uint64_t k,
     // Every answerer asserts its liveliness while it waits; one whose liveliness stays
     // lost is gone (Reader::alive_writers also counts a writer heard since the loss).
     const auto now = SteadyClock::now();
+    if (stream && now >= stream_at) {
+      stream();
+      stream_at = now + kStreamPeriod;
+    }
     if (!said_slow && now >= slow_at) {
       said_slow = true;  // once a tick: a diagnosis, not a flood
       spdlog::info("tick {}: still waiting after 250 ms for agent(s) {} (alive writers {} of {}, by liveliness {})", k,
@@ -96,6 +103,7 @@ Collected TickSource::collect(std::uint64_t k,
       return Collected::kTimedOut;
     }
     auto wake = std::min(until, said_slow ? until : slow_at);
+    if (stream) wake = std::min(wake, stream_at);
     if (lost_since != SteadyClock::time_point{}) wake = std::min(wake, lost_since + seconds(s_.peer_loss_s));
     w.wait_until(seen, wake);
   }

@@ -56,7 +56,12 @@ class TickSource {
   void publish(const msg::Clock& tick) { clock_w_.write(tick); }
   // Lockstep: every expected id's command of tick k; wall: the commands there now. Each
   // accepted command goes to `on_command` (stale, duplicate and unknown ones do not).
-  Collected collect(std::uint64_t k, const std::function<void(const msg::ActuatorCommand&)>& on_command);
+  // `stream` (optional) is called every 100 ms while tick k waits: a process that also speaks
+  // a best-effort protocol of someone else's (PX4's, which streams its topics) repeats tick
+  // k's samples there, since one sent before a reader matched is lost. coflow's own lockstep
+  // inputs are durable and never repeated.
+  Collected collect(std::uint64_t k, const std::function<void(const msg::ActuatorCommand&)>& on_command,
+                    const std::function<void()>& stream = {});
   // Wall clock: the tick's work is done (loop timing statistics).
   void tick_done();
   // The last tick, marked finished; waits (bounded) until every reader acknowledged it.

@@ -74,12 +74,15 @@ msg::ActuatorCommand to_msg(const ActuatorCommand& c, std::uint32_t id, std::uin
   m.state_health(health);
   m.rotor_count(static_cast<std::uint8_t>(c.rotor_count));
   for (int k = 0; k < c.rotor_count && k < msg::MAX_ROTORS; ++k) {
-    m.rotor_speed_rad_s()[static_cast<std::size_t>(k)] = c.rotor_speed_rad_s[static_cast<std::size_t>(k)];
+    m.rotor_speed_rad_s()[static_cast<std::size_t>(k)] =
+        c.rotor_speed_rad_s[static_cast<std::size_t>(k)];
   }
   m.joint_count(static_cast<std::uint8_t>(c.joint_count));
   for (int j = 0; j < c.joint_count && j < msg::MAX_JOINTS; ++j) {
-    m.joint_command_rad()[static_cast<std::size_t>(j)] = c.joint_position_rad[static_cast<std::size_t>(j)];
-    m.joint_torque_nm()[static_cast<std::size_t>(j)] = c.joint_torque_nm[static_cast<std::size_t>(j)];
+    m.joint_command_rad()[static_cast<std::size_t>(j)] =
+        c.joint_position_rad[static_cast<std::size_t>(j)];
+    m.joint_torque_nm()[static_cast<std::size_t>(j)] =
+        c.joint_torque_nm[static_cast<std::size_t>(j)];
   }
   m.saturation_flags(c.saturation_flags);
   m.health(health);
@@ -97,7 +100,8 @@ msg::AgentState state_msg(const ActuatorCommand& c, const ControlState& s, std::
   m.orientation(to_msg(Eigen::Quaterniond(s.rotation)));
   const int n = static_cast<int>(s.joints_rad.size());
   m.joint_count(static_cast<std::uint8_t>(n));
-  for (int j = 0; j < n && j < msg::MAX_JOINTS; ++j) m.joints_rad()[static_cast<std::size_t>(j)] = s.joints_rad[j];
+  for (int j = 0; j < n && j < msg::MAX_JOINTS; ++j)
+    m.joints_rad()[static_cast<std::size_t>(j)] = s.joints_rad[j];
   m.health(health);
   return m;
 }

@@ -48,8 +48,8 @@ AgentNode::AgentNode(node::NodeContext& ctx)
   // No reader where the tick's sample carries it: no deliveries wake this process. (A
   // reader of the onboard or peer topic receives every agent's samples, N per tick.)
   if (!policy_.onboard_from_clock) {
-    onboard_r_ = std::make_unique<dds::Reader<decltype(dds::kOnboardTopic)>>(ctx.participant(), dds::kOnboardTopic,
-                                                                             &ctx.waiter());
+    onboard_r_ = std::make_unique<dds::Reader<decltype(dds::kOnboardTopic)>>(
+        ctx.participant(), dds::kOnboardTopic, &ctx.waiter());
   }
   if (!policy_.peers_from_clock) {
     // Depth 4 per peer: a fast peer's answer to tick k must not push out its k-1.
@@ -58,8 +58,8 @@ AgentNode::AgentNode(node::NodeContext& ctx)
   }
   // No pose reader when there is no stream to watch: no deliveries wake this process.
   if (policy_.watch_mocap) {
-    mocap_r_ = std::make_unique<dds::Reader<decltype(dds::kMocapPoseTopic)>>(ctx.participant(), dds::kMocapPoseTopic,
-                                                                              &ctx.waiter());
+    mocap_r_ = std::make_unique<dds::Reader<decltype(dds::kMocapPoseTopic)>>(
+        ctx.participant(), dds::kMocapPoseTopic, &ctx.waiter());
   }
   pose_to_command_s_.reserve(1u << 16);
 }
@@ -67,7 +67,8 @@ AgentNode::AgentNode(node::NodeContext& ctx)
 int AgentNode::run() {
   const node::FollowStats follow = node::follow_ticks(ctx_, *this);
   node::write_text_file(ctx_.out_path(ctx_.name() + "_summary.json"), summary(follow).dump(2));
-  spdlog::info("agent {} done after {} ticks ({})", id_, follow.answered, to_string(failsafe_.output().mode));
+  spdlog::info("agent {} done after {} ticks ({})", id_, follow.answered,
+               to_string(failsafe_.output().mode));
   return 0;
 }
 
@@ -83,7 +84,8 @@ void AgentNode::take_tick(const msg::Clock& tick) {
     const msg::TeamAnswer& a = tick.team()[i];
     if (i == own || !a.answered()) continue;
     const PeerSample s{adapter::target_of(a), adapter::mode_of(a.health())};
-    if (peers_.put(static_cast<int>(i), a.step(), s, now_ns) == runtime::PeerBuffer<PeerSample, kMaxAgents>::Put::kOutOfRange) {
+    if (peers_.put(static_cast<int>(i), a.step(), s, now_ns) ==
+        runtime::PeerBuffer<PeerSample, kMaxAgents>::Put::kOutOfRange) {
       ++dropped_other_ids_;
     }
   }
@@ -124,7 +126,8 @@ void AgentNode::take_peers(std::int64_t now_ns) {
     if (pid == static_cast<std::uint32_t>(id_)) continue;
     const PeerSample s{adapter::target_of(m), adapter::mode_of(m.health())};
     // An id outside the team never reaches the core.
-    if (pid < 1 || peers_.put(static_cast<int>(pid) - 1, m.step(), s, now_ns) == runtime::PeerBuffer<PeerSample, kMaxAgents>::Put::kOutOfRange) {
+    if (pid < 1 || peers_.put(static_cast<int>(pid) - 1, m.step(), s, now_ns) ==
+                       runtime::PeerBuffer<PeerSample, kMaxAgents>::Put::kOutOfRange) {
       ++dropped_other_ids_;
     }
   }
@@ -135,13 +138,15 @@ bool AgentNode::inputs_complete(const node::Tick& t) const {
   if (!have_sp_ || sp_msg_.step() < t.step) return false;
   // Exactly each peer's state of k-1 (a faster peer's k does not stand in for it).
   for (int i = 0; i < n_ && t.step > 0; ++i) {
-    if (i != id_ - 1 && peers_.at_step(i, static_cast<std::int64_t>(t.step) - 1) == nullptr) return false;
+    if (i != id_ - 1 && peers_.at_step(i, static_cast<std::int64_t>(t.step) - 1) == nullptr)
+      return false;
   }
   return true;
 }
 
 std::string AgentNode::missing_inputs(const node::Tick& t) const {
-  std::string s = "onboard " + (have_onboard_ ? std::to_string(onboard_msg_.step()) : std::string("none")) +
+  std::string s = "onboard " +
+                  (have_onboard_ ? std::to_string(onboard_msg_.step()) : std::string("none")) +
                   ", setpoint " + (have_sp_ ? std::to_string(sp_msg_.step()) : std::string("none"));
   for (int i = 0; i < n_ && t.step > 0; ++i) {
     if (i != id_ - 1 && peers_.at_step(i, static_cast<std::int64_t>(t.step) - 1) == nullptr) {
@@ -172,8 +177,10 @@ void AgentNode::read_failsafe_inputs(const node::Tick& t) {
   // writer gone is also caught by its samples' age.
   const bool trust = policy_.trust_liveliness;
   fin_.setpoint_alive = !trust || setpoint_r_.alive_writers() > 0;
-  const bool peers_alive = !trust || (peers_r_ && peers_r_->alive_writers() >= n_);  // ours included
-  const bool overridden = trust && (setpoint_r_.liveliness_outvoted() || (peers_r_ && peers_r_->liveliness_outvoted()));
+  const bool peers_alive =
+      !trust || (peers_r_ && peers_r_->alive_writers() >= n_);  // ours included
+  const bool overridden =
+      trust && (setpoint_r_.liveliness_outvoted() || (peers_r_ && peers_r_->liveliness_outvoted()));
   for (int i = 0; i < n_; ++i) {
     const auto idx = static_cast<std::size_t>(i);
     fin_.peer_alive[idx] = peers_alive;
@@ -192,7 +199,9 @@ void AgentNode::read_failsafe_inputs(const node::Tick& t) {
   overridden_run_ = overridden ? overridden_run_ + 1 : 0;
   if (overridden) ++liveliness_overrides_;
   if (overridden_run_ == 10) {
-    spdlog::warn("a liveliness count says a writer is gone while its samples keep coming: trusting the samples");
+    spdlog::warn(
+        "a liveliness count says a writer is gone while its samples keep coming: trusting the "
+        "samples");
   }
 }
 
@@ -200,15 +209,16 @@ void AgentNode::log_faults(const FailsafeOutput& fs, const node::Tick& t) {
   char names[96];
   if (fs.changed) {
     fault_names(fs.faults, names, sizeof names);
-    spdlog::warn("FAILSAFE agent={} mode={} faults={} t_ns={} step={}", id_, to_string(fs.mode), names, t.now_ns,
-                 t.step);
-    events_.push_back({{"t_ns", t.now_ns}, {"step", t.step}, {"mode", to_string(fs.mode)}, {"faults", names}});
+    spdlog::warn("FAILSAFE agent={} mode={} faults={} t_ns={} step={}", id_, to_string(fs.mode),
+                 names, t.now_ns, t.step);
+    events_.push_back(
+        {{"t_ns", t.now_ns}, {"step", t.step}, {"mode", to_string(fs.mode)}, {"faults", names}});
   } else if (fs.faults != logged_faults_ && t.now_ns - faults_logged_ns_ >= kFaultLogInterval_ns) {
     // Same mode, other causes (holding at start-up for a peer, then for the leader): an
     // operator asking why the team will not go reads it here.
     fault_names(fs.faults, names, sizeof names);
-    spdlog::info("agent {} still {}, faults now {} t_ns={} step={}", id_, to_string(fs.mode), names, t.now_ns,
-                 t.step);
+    spdlog::info("agent {} still {}, faults now {} t_ns={} step={}", id_, to_string(fs.mode), names,
+                 t.now_ns, t.step);
   } else {
     return;
   }
@@ -241,9 +251,8 @@ bool AgentNode::answer(const node::Tick& t) {
   read_peer_targets(t);
   in_.state = adapter::from_msg(onboard_msg_, arm_dof_);
   const Eigen::Vector3d pose_m = adapter::position_of(own_pose_);
-  const bool pose_used =
-      choose_position(have_pose_ ? &pose_m : nullptr, fin_.mocap_heard_ns, t.now_ns, fp_.mocap_timeout_s,
-                      in_.state.position_m);
+  const bool pose_used = choose_position(have_pose_ ? &pose_m : nullptr, fin_.mocap_heard_ns,
+                                         t.now_ns, fp_.mocap_timeout_s, in_.state.position_m);
   in_.setpoint = fs.setpoint;
   if (cycles_ == 0) core_.reset(in_.state);
   const ActuatorCommand c = core_.step(in_, t.dt_s);
@@ -252,12 +261,14 @@ bool AgentNode::answer(const node::Tick& t) {
   ++cycles_;
   if (pose_cycle && pose_used) {
     pose_to_command_s_.push_back(
-        1e-9 * static_cast<double>(runtime::WallClock().now_ns() - static_cast<std::int64_t>(own_pose_.sample_time_ns())));
+        1e-9 * static_cast<double>(runtime::WallClock().now_ns() -
+                                   static_cast<std::int64_t>(own_pose_.sample_time_ns())));
   }
   return true;
 }
 
-void AgentNode::publish(const ActuatorCommand& c, const FailsafeOutput& fs, const node::Tick& t, bool pose_used) {
+void AgentNode::publish(const ActuatorCommand& c, const FailsafeOutput& fs, const node::Tick& t,
+                        bool pose_used) {
   const std::uint8_t health = adapter::health_of(fs.mode);
   const auto t_ns = static_cast<std::uint64_t>(t.now_ns);
   // A vehicle not flying yet (disarmed on its stand, PX4 arming): the agent is fine (its
@@ -269,7 +280,8 @@ void AgentNode::publish(const ActuatorCommand& c, const FailsafeOutput& fs, cons
       not_flying && health == msg::HEALTH_OK ? msg::HEALTH_HOLD : health;
   state_w_.write(adapter::state_msg(c, in_.state, static_cast<std::uint32_t>(id_), t.step, t_ns,
                                     state_health));
-  msg::ActuatorCommand cmd = adapter::to_msg(c, static_cast<std::uint32_t>(id_), t.step, t_ns, health);
+  msg::ActuatorCommand cmd =
+      adapter::to_msg(c, static_cast<std::uint32_t>(id_), t.step, t_ns, health);
   cmd.source_pose_time_ns(pose_used ? own_pose_.sample_time_ns() : 0);
   cmd.state_health(state_health);  // what the team sees of it (the lockstep clock's copy)
   command_w_.write(cmd);
@@ -286,7 +298,8 @@ nlohmann::json AgentNode::summary(const node::FollowStats& follow) const {
                          (onboard_r_ ? onboard_r_->stats().deadline_missed.load() : 0);
   j["dropped_invalid"] = setpoint_r_.stats().dropped_invalid.load() +
                          (onboard_r_ ? onboard_r_->stats().dropped_invalid.load() : 0) +
-                         (peers_r_ ? peers_r_->stats().dropped_invalid.load() : 0) + mission_r_.stats().dropped_invalid.load() +
+                         (peers_r_ ? peers_r_->stats().dropped_invalid.load() : 0) +
+                         mission_r_.stats().dropped_invalid.load() +
                          (mocap_r_ ? mocap_r_->stats().dropped_invalid.load() : 0);
   j["liveliness_overrides"] = liveliness_overrides_;
   j["final_mode"] = to_string(failsafe_.output().mode);

@@ -8,9 +8,8 @@
 // Wall clock: the agent's own period on CLOCK_MONOTONIC, phase-locked to its motion-
 // capture pose: a new pose is acted on at once (the latency that matters on hardware),
 // and the period runs from there. The simulator's clock only says when a run is over.
-#include <nlohmann/json.hpp>
-
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "coflow/agent/agent_core.hpp"
@@ -25,7 +24,7 @@ namespace coflow::agent {
 // What an agent keeps of a peer's state.
 struct PeerSample {
   Eigen::Vector3d target_m{Eigen::Vector3d::Zero()};  // [m; world] its formation target x_k^d
-  FlightMode mode{FlightMode::kNominal};               // as it reported it
+  FlightMode mode{FlightMode::kNominal};              // as it reported it
 };
 
 // How the inputs of a cycle are read, fixed when the process starts (from the clock kind,
@@ -33,8 +32,8 @@ struct PeerSample {
 struct InputPolicy {
   bool exact_previous_step;  // peers: exactly their state of k-1 (lockstep) or the newest fresh one
   bool trust_liveliness;     // DDS liveliness says whether a writer is alive (wall; a lockstep
-                             // process may wait longer than a lease, and waits for its inputs anyway)
-  bool watch_mocap;          // a pose stream to read and watch (wall; lockstep flies the onboard state)
+                          // process may wait longer than a lease, and waits for its inputs anyway)
+  bool watch_mocap;  // a pose stream to read and watch (wall; lockstep flies the onboard state)
   // Lockstep: the peers' answers to k-1 and (when the simulator is the onboard source) the
   // own onboard state come in the tick's sample: one sample a tick, not one per agent.
   bool peers_from_clock;
@@ -60,7 +59,8 @@ class AgentNode final : public node::TickSteps {
   void read_failsafe_inputs(const node::Tick& t);
   void log_faults(const FailsafeOutput& fs, const node::Tick& t);
   void read_peer_targets(const node::Tick& t);
-  void publish(const ActuatorCommand& c, const FailsafeOutput& fs, const node::Tick& t, bool pose_used);
+  void publish(const ActuatorCommand& c, const FailsafeOutput& fs, const node::Tick& t,
+               bool pose_used);
   nlohmann::json summary(const node::FollowStats& follow) const;
 
   node::NodeContext& ctx_;
@@ -73,9 +73,11 @@ class AgentNode final : public node::TickSteps {
   const int arm_dof_;
 
   dds::Reader<decltype(dds::kSetpointTopic)> setpoint_r_;
-  std::unique_ptr<dds::Reader<decltype(dds::kOnboardTopic)>> onboard_r_;  // none when onboard_from_clock
+  std::unique_ptr<dds::Reader<decltype(dds::kOnboardTopic)>>
+      onboard_r_;  // none when onboard_from_clock
   std::unique_ptr<dds::Reader<decltype(dds::kMocapPoseTopic)>> mocap_r_;
-  std::unique_ptr<dds::Reader<decltype(dds::kAgentStateTopic)>> peers_r_;  // none when peers_from_clock
+  std::unique_ptr<dds::Reader<decltype(dds::kAgentStateTopic)>>
+      peers_r_;  // none when peers_from_clock
   dds::Reader<decltype(dds::kMissionTopic)> mission_r_;
   dds::Writer<decltype(dds::kAgentStateTopic)> state_w_;
   dds::Writer<decltype(dds::kCommandTopic)> command_w_;

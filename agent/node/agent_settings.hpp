@@ -11,6 +11,7 @@ FailsafeParams load_failsafe(const config::Node& root);
 
 // Agent `agent_index`'s core settings: make_agent_config() of the scenario with the
 // `agent:` section's gains, formation and posture on top (docs/agent.md lists the keys).
-AgentConfig load_agent_config(const config::Node& root, const scenario::Scenario& s, int agent_index);
+AgentConfig load_agent_config(const config::Node& root, const scenario::Scenario& s,
+                              int agent_index);
 
 }  // namespace coflow::agent

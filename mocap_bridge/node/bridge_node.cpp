@@ -15,8 +15,8 @@ BridgeNode::BridgeNode(node::NodeContext& ctx)
       last_connect_ns_(clock_.now_ns()),
       pacer_(s_.replay_rate) {
   if (s_.natnet == nullptr) {
-    clock_r_ = std::make_unique<dds::Reader<decltype(dds::kClockTopic)>>(ctx.participant(), dds::kClockTopic,
-                                                                          &ctx.waiter());
+    clock_r_ = std::make_unique<dds::Reader<decltype(dds::kClockTopic)>>(
+        ctx.participant(), dds::kClockTopic, &ctx.waiter());
   }
   spdlog::info("bridge: {} source, up axis {}, {} m per unit", s_.source,
                s_.convention.up_axis == UpAxis::kY ? "y" : "z", s_.convention.length_scale_m);
@@ -25,9 +25,11 @@ BridgeNode::BridgeNode(node::NodeContext& ctx)
 int BridgeNode::run() {
   const bool ended = s_.natnet != nullptr ? run_live() : run_replay();
   if (!ended && !ctx_.stop_requested() && s_.natnet != nullptr) return 1;  // the source failed
-  node::write_text_file(ctx_.out_path("mocap_bridge_summary.json"), summary(replay_ended_ || ended).dump(2));
+  node::write_text_file(ctx_.out_path("mocap_bridge_summary.json"),
+                        summary(replay_ended_ || ended).dump(2));
   const SourceCounters c = s_.make_source->counters();
-  spdlog::info("bridge done: {} frames, {} poses published, {} packets rejected", c.frames, published_, c.rejected);
+  spdlog::info("bridge done: {} frames, {} poses published, {} packets rejected", c.frames,
+               published_, c.rejected);
   return 0;
 }
 
@@ -132,7 +134,8 @@ void BridgeNode::publish(const MocapFrame& frame) {
   }
   if (pipeline_.stats().unknown_bodies > last_unknown_) {
     last_unknown_ = pipeline_.stats().unknown_bodies;
-    unknown_log_.warn("bridge: ignoring rigid body " + std::to_string(pipeline_.stats().last_unknown_body_id) +
+    unknown_log_.warn("bridge: ignoring rigid body " +
+                      std::to_string(pipeline_.stats().last_unknown_body_id) +
                       " (not mapped to an agent)");
   }
 }

@@ -5,9 +5,8 @@
 // (mocap.replay_rate): each frame when the run's clock reaches it (sim time in lockstep,
 // from the simulator's first tick on the wall clock), and the bridge stays up after the
 // recording ends, so that the run goes on (its poses then go stale: the failsafe's call).
-#include <nlohmann/json.hpp>
-
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "bridge_settings.hpp"
 #include "coflow/dds/endpoints.hpp"

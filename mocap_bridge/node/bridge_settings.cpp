@@ -4,7 +4,9 @@
 
 namespace coflow::mocap {
 
-bool scenario_uses_bridge(const config::Node& root) { return root.optional_child("mocap").has("source"); }
+bool scenario_uses_bridge(const config::Node& root) {
+  return root.optional_child("mocap").has("source");
+}
 
 namespace {
 void readable(const config::Node& n, const std::string& key, const std::string& path) {
@@ -16,11 +18,13 @@ void readable(const config::Node& n, const std::string& key, const std::string& 
 BridgeConfig parse_bridge_config(const config::Node& root, int agents) {
   const config::Node m = root.optional_child("mocap");
   m.reject_unknown({"source", "server", "local", "command_port", "data_port", "multicast",
-                    "multicast_group", "up_axis", "units", "bodies", "file", "files", "replay_rate"});
+                    "multicast_group", "up_axis", "units", "bodies", "file", "files",
+                    "replay_rate"});
   BridgeConfig s;
   s.source = m.optional_string("source", "natnet");
   const std::string up = m.optional_string("up_axis", "y");
-  if (!parse_up_axis(up, s.convention.up_axis)) m.fail("up_axis", "must be y or z, not '" + up + "'");
+  if (!parse_up_axis(up, s.convention.up_axis))
+    m.fail("up_axis", "must be y or z, not '" + up + "'");
   const std::string units = m.optional_string("units", "m");
   if (!parse_length_unit(units, s.convention.length_scale_m)) m.fail("units", "must be m or mm");
   for (const config::Node& b : m.list("bodies", false)) {
@@ -41,7 +45,8 @@ BridgeConfig parse_bridge_config(const config::Node& root, int agents) {
     NatNetClientConfig& c = s.natnet;
     c.server_address = m.optional_string("server", c.server_address);
     c.local_address = m.optional_string("local", c.local_address);
-    c.command_port = static_cast<std::uint16_t>(m.optional_int("command_port", c.command_port, 1, 65535));
+    c.command_port =
+        static_cast<std::uint16_t>(m.optional_int("command_port", c.command_port, 1, 65535));
     c.data_port = static_cast<std::uint16_t>(m.optional_int("data_port", c.data_port, 0, 65535));
     c.multicast = m.optional_bool("multicast", c.multicast);
     c.multicast_group = m.optional_string("multicast_group", c.multicast_group);

@@ -5,9 +5,9 @@
 
 #include "coflow/config/yaml_node.hpp"
 #include "coflow/mocap/body_map.hpp"
-#include "coflow/mocap/frame_convention.hpp"
 #include "coflow/mocap/capture_replay_source.hpp"
 #include "coflow/mocap/csv_replay_source.hpp"
+#include "coflow/mocap/frame_convention.hpp"
 #include "coflow/mocap/natnet_udp_client.hpp"
 #include "coflow/mocap/pose_source.hpp"
 
@@ -17,23 +17,23 @@ class NatNetUdpClient;
 
 // The section as read, before anything is opened (the tools check it with this).
 struct BridgeConfig {
-  std::string source{"natnet"};   // natnet | pcap | csv
-  FrameConvention convention;     // up_axis (y), units (m)
+  std::string source{"natnet"};             // natnet | pcap | csv
+  FrameConvention convention;               // up_axis (y), units (m)
   std::vector<RigidBodyMap::Entry> bodies;  // default: agent i = body i
-  NatNetClientConfig natnet;      // source natnet
-  CaptureReplayConfig pcap;       // source pcap
-  CsvReplayConfig csv;            // source csv
-  double replay_rate{1.0};        // replays: capture time runs this many times faster than ours
+  NatNetClientConfig natnet;                // source natnet
+  CaptureReplayConfig pcap;                 // source pcap
+  CsvReplayConfig csv;                      // source csv
+  double replay_rate{1.0};  // replays: capture time runs this many times faster than ours
 };
 // Throws config::ConfigError naming the key (a replay file that cannot be read included).
 BridgeConfig parse_bridge_config(const config::Node& root, int agents);
 
 struct BridgeSettings {
-  std::string source{"natnet"};   // natnet | pcap | csv
-  FrameConvention convention;     // up_axis (y), units (m)
-  RigidBodyMap map;               // bodies: [{rigid_body, agent}]; default: agent i = body i
+  std::string source{"natnet"};  // natnet | pcap | csv
+  FrameConvention convention;    // up_axis (y), units (m)
+  RigidBodyMap map;              // bodies: [{rigid_body, agent}]; default: agent i = body i
   std::unique_ptr<PoseSource> make_source;  // built by load_bridge_settings
-  NatNetUdpClient* natnet{nullptr};   // the same source when it is a live NatNet client
+  NatNetUdpClient* natnet{nullptr};         // the same source when it is a live NatNet client
   double replay_rate{1.0};
 };
 

@@ -1,6 +1,8 @@
-#include "bridge_node.hpp"
 #include "coflow/node/main.hpp"
 
+#include "bridge_node.hpp"
+
 int main(int argc, char** argv) {
-  return coflow::node::node_main<coflow::mocap::BridgeNode>(argc, argv, {"coflow_mocap_bridge", false});
+  return coflow::node::node_main<coflow::mocap::BridgeNode>(argc, argv,
+                                                            {"coflow_mocap_bridge", false});
 }

@@ -9,8 +9,8 @@
 namespace coflow::planner::adapter {
 
 std::uint8_t to_msg(Status s);
-msg::CentroidSetpoint to_msg(const Setpoint& sp, const Eigen::Vector2d& desired_m, double altitude_m,
-                             std::uint64_t step, std::uint64_t t_ns);
+msg::CentroidSetpoint to_msg(const Setpoint& sp, const Eigen::Vector2d& desired_m,
+                             double altitude_m, std::uint64_t step, std::uint64_t t_ns);
 // A sensed obstacle (physical radius; the node inflates it for the scenario).
 scenario::Obstacle from_msg(const msg::Obstacle& m);
 // An agent's reported health (HEALTH_*) and a person's command (MISSION_*), for TeamWatch.

@@ -1,6 +1,8 @@
 #include "coflow/node/main.hpp"
+
 #include "planner_node.hpp"
 
 int main(int argc, char** argv) {
-  return coflow::node::node_main<coflow::planner::PlannerNode>(argc, argv, {"coflow_planner", false});
+  return coflow::node::node_main<coflow::planner::PlannerNode>(argc, argv,
+                                                               {"coflow_planner", false});
 }

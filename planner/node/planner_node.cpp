@@ -14,7 +14,8 @@ PlannerConfig planner_config(const node::NodeContext& ctx) {
   PlannerConfig cfg = planner_config_from(ctx.scenario(), load_planner_config(ctx.config_root()));
   // Online the planner steps once per control tick.
   cfg.dt_s = 1.0 / ctx.run().control_rate_hz;
-  if (const char* bad = validate_config(cfg)) throw node::BadInput(std::string("planner: ") + bad + " is out of range");
+  if (const char* bad = validate_config(cfg))
+    throw node::BadInput(std::string("planner: ") + bad + " is out of range");
   return cfg;
 }
 }  // namespace
@@ -22,7 +23,8 @@ PlannerConfig planner_config(const node::NodeContext& ctx) {
 PlannerNode::PlannerNode(node::NodeContext& ctx)
     : ctx_(ctx),
       cfg_(planner_config(ctx)),
-      planner_owner_(make_planner(load_planner_method(ctx.config_root()), cfg_, load_baseline_config(ctx.config_root()))),
+      planner_owner_(make_planner(load_planner_method(ctx.config_root()), cfg_,
+                                  load_baseline_config(ctx.config_root()))),
       planner_(*planner_owner_),
       team_(ctx.scenario().team.agents, ctx.lockstep()),
       trust_liveliness_(!ctx.lockstep()),
@@ -48,7 +50,8 @@ void PlannerNode::take_tick(const msg::Clock& tick) {
   for (std::size_t i = 0; i < tick.team_count(); ++i) {
     const msg::TeamAnswer& a = tick.team()[i];
     if (!a.answered()) continue;
-    if (!team_.report(static_cast<int>(i), static_cast<std::int64_t>(a.step()), adapter::health_of(a.health()))) {
+    if (!team_.report(static_cast<int>(i), static_cast<std::int64_t>(a.step()),
+                      adapter::health_of(a.health()))) {
       ++unknown_agent_ids_;
     }
   }
@@ -64,11 +67,13 @@ void PlannerNode::take_obstacles() {
   while (obstacle_r_.take(ob)) {
     ++obstacles_seen_;
     const scenario::Obstacle o = adapter::from_msg(ob);
-    if (!planner_.add_obstacle(static_cast<int>(ob.id()), o.center_m, scenario::inflated_radius_m(ctx_.scenario(), o)))
+    if (!planner_.add_obstacle(static_cast<int>(ob.id()), o.center_m,
+                               scenario::inflated_radius_m(ctx_.scenario(), o)))
       continue;  // known already (a repeated report)
     ++obstacles_new_;
-    spdlog::info("obstacle {} known at ({:.2f}, {:.2f}) r={:.2f} m; replans {}, status {}", ob.id(), o.center_m.x(),
-                 o.center_m.y(), o.radius_m, planner_.replans(), to_string(planner_.status()));
+    spdlog::info("obstacle {} known at ({:.2f}, {:.2f}) r={:.2f} m; replans {}, status {}", ob.id(),
+                 o.center_m.x(), o.center_m.y(), o.radius_m, planner_.replans(),
+                 to_string(planner_.status()));
     msg::PlannedPath path;
     path.revision(++path_revision_);
     path.known_obstacles(obstacles_seen_);
@@ -94,7 +99,8 @@ void PlannerNode::take_missions() {
     // Arming and disarming are the flight-controller bridges' business, not the plan's.
     if (mission.command() == msg::MISSION_ARM || mission.command() == msg::MISSION_DISARM) continue;
     team_.command(adapter::command_of(mission));
-    spdlog::info("mission seq={} command={}: {}", mission.sequence_number(), static_cast<int>(mission.command()),
+    spdlog::info("mission seq={} command={}: {}", mission.sequence_number(),
+                 static_cast<int>(mission.command()),
                  team_.operator_hold() ? "holding" : "released by the operator");
   }
 }
@@ -102,11 +108,13 @@ void PlannerNode::take_missions() {
 bool PlannerNode::inputs_complete(const node::Tick& t) const {
   // Every obstacle reported before tick k, and the agents' states of k-1: every run then
   // sees them at the same tick.
-  return obstacles_seen_ >= t.obstacles_known && team_.all_reported(static_cast<std::int64_t>(t.step) - 1);
+  return obstacles_seen_ >= t.obstacles_known &&
+         team_.all_reported(static_cast<std::int64_t>(t.step) - 1);
 }
 
 std::string PlannerNode::missing_inputs(const node::Tick& t) const {
-  std::string s = "obstacles " + std::to_string(obstacles_seen_) + " of " + std::to_string(t.obstacles_known);
+  std::string s =
+      "obstacles " + std::to_string(obstacles_seen_) + " of " + std::to_string(t.obstacles_known);
   for (int i = 0; i < team_.agents(); ++i) {
     if (team_.newest_step(i) + 1 < static_cast<std::int64_t>(t.step)) {
       s += ", agent " + std::to_string(i + 1) + " at " + std::to_string(team_.newest_step(i));
@@ -119,10 +127,12 @@ std::string PlannerNode::missing_inputs(const node::Tick& t) const {
 void PlannerNode::decide_hold(const node::Tick& t) {
   take_missions();
   // Reader::alive_writers: liveliness, or samples since its last report of a loss.
-  const bool hold = team_.must_hold(trust_liveliness_ && agents_r_ ? agents_r_->alive_writers() : -1);
+  const bool hold =
+      team_.must_hold(trust_liveliness_ && agents_r_ ? agents_r_->alive_writers() : -1);
   if (hold != planner_.hold_requested()) {
     if (hold && ticks_ > 0) ++holds_;
-    spdlog::info("team {} at t_ns={} step={}", hold ? "not flying: holding" : "flying: released", t.now_ns, t.step);
+    spdlog::info("team {} at t_ns={} step={}", hold ? "not flying: holding" : "flying: released",
+                 t.now_ns, t.step);
     events_.push_back({{"t_ns", t.now_ns}, {"step", t.step}, {"hold", hold}});
   }
   planner_.set_hold(hold);
@@ -132,16 +142,19 @@ bool PlannerNode::answer(const node::Tick& t) {
   decide_hold(t);
   const std::int64_t t0 = runtime::WallClock().now_ns();
   const Setpoint sp = planner_.step(cfg_.dt_s);
-  busy_max_s_ = std::max(busy_max_s_, 1e-9 * static_cast<double>(runtime::WallClock().now_ns() - t0));
-  if (sp.velocity_mps.norm() >= cfg_.kappa_min_speed_mps) max_kappa_ = std::max(max_kappa_, std::fabs(sp.kappa_per_m));
+  busy_max_s_ =
+      std::max(busy_max_s_, 1e-9 * static_cast<double>(runtime::WallClock().now_ns() - t0));
+  if (sp.velocity_mps.norm() >= cfg_.kappa_min_speed_mps)
+    max_kappa_ = std::max(max_kappa_, std::fabs(sp.kappa_per_m));
   max_speed_ = std::max(max_speed_, sp.velocity_mps.norm());
   if (planner_.status() != last_status_) {
-    spdlog::info("planner {} -> {} at t_ns={}", to_string(last_status_), to_string(planner_.status()), t.now_ns);
+    spdlog::info("planner {} -> {} at t_ns={}", to_string(last_status_),
+                 to_string(planner_.status()), t.now_ns);
     last_status_ = planner_.status();
   }
   take_payload_poses(sp);
-  setpoint_w_.write(adapter::to_msg(sp, planner_.desired_position_m(), ctx_.scenario().altitude_m, t.step,
-                                    static_cast<std::uint64_t>(t.now_ns)));
+  setpoint_w_.write(adapter::to_msg(sp, planner_.desired_position_m(), ctx_.scenario().altitude_m,
+                                    t.step, static_cast<std::uint64_t>(t.now_ns)));
   ++ticks_;
   return true;
 }
@@ -151,7 +164,8 @@ void PlannerNode::take_payload_poses(const Setpoint& sp) {
   while (poses_r_.take(pose)) {
     if (pose.body_id() != 0 || !pose.valid()) continue;
     ++payload_poses_;
-    payload_lag_max_m_ = std::max(payload_lag_max_m_, (adapter::position_xy(pose) - sp.position_m).norm());
+    payload_lag_max_m_ =
+        std::max(payload_lag_max_m_, (adapter::position_xy(pose) - sp.position_m).norm());
   }
 }
 
@@ -175,8 +189,10 @@ nlohmann::json PlannerNode::summary(const node::FollowStats& follow) const {
   j["dropped_unknown_agent_ids"] = unknown_agent_ids_;
   // The agents' states are the leader's per-tick input; a missed deadline is one late.
   j["deadline_misses"] = agents_r_ ? agents_r_->stats().deadline_missed.load() : 0;
-  j["dropped_invalid"] = obstacle_r_.stats().dropped_invalid.load() + (agents_r_ ? agents_r_->stats().dropped_invalid.load() : 0) +
-                         mission_r_.stats().dropped_invalid.load() + poses_r_.stats().dropped_invalid.load();
+  j["dropped_invalid"] = obstacle_r_.stats().dropped_invalid.load() +
+                         (agents_r_ ? agents_r_->stats().dropped_invalid.load() : 0) +
+                         mission_r_.stats().dropped_invalid.load() +
+                         poses_r_.stats().dropped_invalid.load();
   return j;
 }
 

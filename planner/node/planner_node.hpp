@@ -4,13 +4,12 @@
 // whether the team is flying (planner/core TeamWatch): until every agent reports nominal
 // the leader holds, braking along its path. Lockstep: tick k waits for the obstacles the
 // simulator reported before it; the agents' answers to k-1 come in the tick's sample.
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "coflow/dds/endpoints.hpp"
 #include "coflow/node/context.hpp"
 #include "coflow/node/ticks.hpp"
-#include <memory>
-
 #include "coflow/planner/centroid_planner.hpp"
 #include "coflow/planner/team_watch.hpp"
 

@@ -87,8 +87,12 @@ void from_msg(const msg::ActuatorCommand& c, RotorVector& rotors, ArmCommand& ar
   }
 }
 
-Eigen::Vector2d position_xy(const msg::CentroidSetpoint& m) { return dds::to_eigen(m.position_m()).head<2>(); }
+Eigen::Vector2d position_xy(const msg::CentroidSetpoint& m) {
+  return dds::to_eigen(m.position_m()).head<2>();
+}
 
-Eigen::Vector2d desired_xy(const msg::CentroidSetpoint& m) { return dds::to_eigen(m.desired_position_m()); }
+Eigen::Vector2d desired_xy(const msg::CentroidSetpoint& m) {
+  return dds::to_eigen(m.desired_position_m());
+}
 
 }  // namespace coflow::sim::adapter

@@ -1,4 +1,5 @@
 #include "coflow/node/main.hpp"
+
 #include "sim_node.hpp"
 
 int main(int argc, char** argv) {

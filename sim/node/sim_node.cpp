@@ -56,7 +56,8 @@ SimNode::SimNode(node::NodeContext& ctx)
     mocap::FrameConvention fc;
     fc.up_axis = settings_.natnet.up_axis_z ? mocap::UpAxis::kZ : mocap::UpAxis::kY;
     natnet_convention_ = std::make_unique<mocap::FrameConverter>(fc);
-    spdlog::info("NatNet: streaming to 127.0.0.1:{}, commands on {}", nc.data_port, nc.command_port);
+    spdlog::info("NatNet: streaming to 127.0.0.1:{}, commands on {}", nc.data_port,
+                 nc.command_port);
   }
   poses_by_bridge_ = ctx.config_root().optional_child("mocap").has("source");
   if (px4_settings_.enabled) {
@@ -65,7 +66,8 @@ SimNode::SimNode(node::NodeContext& ctx)
         ctx.participant(), dds::kArmStateTopic);
   }
   if (!ctx.out_path("truth.csv").empty()) {
-    truth_csv_ = std::make_unique<runtime::CsvRecorder>(ctx.out_path("truth.csv"), truth_header(n_));
+    truth_csv_ =
+        std::make_unique<runtime::CsvRecorder>(ctx.out_path("truth.csv"), truth_header(n_));
   }
 }
 
@@ -101,7 +103,8 @@ int SimNode::run() {
     // bridge whose reader matched after the first.
     const node::Collected c = source_.collect(
         k, [&](const msg::ActuatorCommand& cmd) { apply(cmd); },
-        px4_ ? std::function<void()>([&] { px4_->publish(run_ns(), sim_); }) : std::function<void()>());
+        px4_ ? std::function<void()>([&] { px4_->publish(run_ns(), sim_); })
+             : std::function<void()>());
     if (px4_ && c == node::Collected::kComplete) {
       // The rotors follow PX4's setpoints (from the bridges), the arms the agents' commands.
       px4_->take(run_ns(), sim_);
@@ -114,7 +117,8 @@ int SimNode::run() {
     }
     if (c != node::Collected::kComplete) {
       end_ = c == node::Collected::kStopped ? "stopped by a signal"
-                                             : std::string("lockstep ") + source_.why(c) + " (agents " + source_.missing() + ")";
+                                            : std::string("lockstep ") + source_.why(c) +
+                                                  " (agents " + source_.missing() + ")";
       failed_ = c != node::Collected::kStopped;
       if (failed_) spdlog::error("lockstep fault at step {}: {}", k, end_);
       break;
@@ -144,10 +148,11 @@ int SimNode::run() {
   }
   source_.finish(k, static_cast<std::uint64_t>(run_ns()));
   if (truth_csv_) truth_csv_->flush();
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   node::write_text_file(ctx_.out_path("sim_summary.json"), summary(wall_s, k).dump(2));
-  spdlog::info("run ended ({}): reached={} sim {:.2f} s in {:.2f} s wall", end_, metrics_.summary().reached,
-               sim_.time_s(), wall_s);
+  spdlog::info("run ended ({}): reached={} sim {:.2f} s in {:.2f} s wall", end_,
+               metrics_.summary().reached, sim_.time_s(), wall_s);
   // A fault ends the run with a failure; the time limit or arrival is a clean end.
   return failed_ ? 1 : 0;
 }
@@ -220,7 +225,8 @@ void SimNode::publish_frame(const MocapFrame& frame) {
         // can measure the pipeline from this publication.
         const std::int64_t now_ns = wall.now_ns();
         pose.sample_time_ns(static_cast<std::uint64_t>(now_ns));
-        pose.exposure_time_ns(static_cast<std::uint64_t>(now_ns - static_cast<std::int64_t>(frame.latency_s * 1e9)));
+        pose.exposure_time_ns(
+            static_cast<std::uint64_t>(now_ns - static_cast<std::int64_t>(frame.latency_s * 1e9)));
       }
       mocap_w_.write(pose);
     }
@@ -230,12 +236,14 @@ void SimNode::publish_frame(const MocapFrame& frame) {
   std::size_t m = 0;
   for (int b = 1; b < frame.body_count && m < natnet_poses_.size(); ++b, ++m) {
     const MocapSample& smp = frame.samples[static_cast<std::size_t>(b)];
-    natnet_poses_[m] = {static_cast<std::int32_t>(smp.body_id), smp.position_m, smp.orientation, smp.valid};
+    natnet_poses_[m] = {static_cast<std::int32_t>(smp.body_id), smp.position_m, smp.orientation,
+                        smp.valid};
   }
-  const mocap::EmitterTiming timing = mocap::emitter_timing(
-      natnet_tx_->ticks_now(), natnet_tx_->clock_hz(), frame.latency_s, 1e-9 * static_cast<double>(frame.exposure_time_ns));
-  mocap::fill_natnet_frame(natnet_poses_.data(), m, *natnet_convention_, static_cast<std::int32_t>(frame.frame_number),
-                           timing, natnet_frame_);
+  const mocap::EmitterTiming timing =
+      mocap::emitter_timing(natnet_tx_->ticks_now(), natnet_tx_->clock_hz(), frame.latency_s,
+                            1e-9 * static_cast<double>(frame.exposure_time_ns));
+  mocap::fill_natnet_frame(natnet_poses_.data(), m, *natnet_convention_,
+                           static_cast<std::int32_t>(frame.frame_number), timing, natnet_frame_);
   natnet_tx_->send_frame(natnet_frame_);
 }
 
@@ -255,7 +263,8 @@ void SimNode::apply(const msg::ActuatorCommand& c) {
     if (idx < arm_cmd_.size()) arm_cmd_[idx] = arm_;
     return;
   }
-  if (sim_.apply_command(static_cast<int>(c.agent_id()), rotors_, arm_) != CommandResult::kOk) ++command_faults_;
+  if (sim_.apply_command(static_cast<int>(c.agent_id()), rotors_, arm_) != CommandResult::kOk)
+    ++command_faults_;
 }
 
 // The setpoint of tick k (lockstep: exactly that one, which the agents have used).
@@ -273,7 +282,8 @@ void SimNode::take_setpoint(std::uint64_t k) {
   if (!ctx_.lockstep() || setpoint_r_.matched() == 0) return;
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(1);
   dds::Waiter& w = ctx_.waiter();
-  while ((!have_sp_ || sp_.step() < k) && std::chrono::steady_clock::now() < until && !ctx_.stop_requested()) {
+  while ((!have_sp_ || sp_.step() < k) && std::chrono::steady_clock::now() < until &&
+         !ctx_.stop_requested()) {
     const auto seen = w.generation();
     take();
     if (have_sp_ && sp_.step() >= k) break;
@@ -318,9 +328,10 @@ bool SimNode::record(std::uint64_t k) {
 // The leader's obstacle sensing, from where it is (before the step).
 void SimNode::sense() {
   if (!have_sp_) return;
-  const Eigen::Vector3d from = settings_.sense_from_payload
-                                   ? sim_.payload().position_m
-                                   : (Eigen::Vector3d() << adapter::desired_xy(sp_), 0.0).finished();
+  const Eigen::Vector3d from =
+      settings_.sense_from_payload
+          ? sim_.payload().position_m
+          : (Eigen::Vector3d() << adapter::desired_xy(sp_), 0.0).finished();
   sensor_.update(sim_.time_ns(), from);
 }
 
@@ -356,7 +367,8 @@ nlohmann::json SimNode::summary(double wall_s, std::uint64_t ticks) const {
     j["px4"] = px4_->summary();
     j["preflight_s"] = 1e-9 * static_cast<double>(preflight_ns_);
   }
-  j["loop"] = {{"overruns", source_.loop_stats().overruns}, {"jitter_max_s", source_.loop_stats().jitter_max_s}};
+  j["loop"] = {{"overruns", source_.loop_stats().overruns},
+               {"jitter_max_s", source_.loop_stats().jitter_max_s}};
   return j;
 }
 

@@ -83,7 +83,7 @@ class SimNode {
   ObstacleSensor sensor_;
   std::vector<Eigen::Vector3d> agent_pos_, grasp_pos_;
 
-  MocapFrame frame_;        // reused: a frame is large
+  MocapFrame frame_;  // reused: a frame is large
   ObstacleDetection det_;
   msg::CentroidSetpoint sp_;
   bool have_sp_{false};

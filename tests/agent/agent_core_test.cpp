@@ -1,10 +1,11 @@
 // One full agent cycle: formation -> IK -> control -> mixing.
+#include "coflow/agent/agent_core.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-#include "coflow/agent/agent_core.hpp"
 #include "coflow/agent/rotation.hpp"
 #include "coflow/testing/malloc_counter.hpp"
 #include "test_plant.hpp"
@@ -23,13 +24,15 @@ scenario::Scenario make_scenario(scenario::Airframe frame, int dof, int agents) 
 // The state in which agent i hovers exactly on its formation vertex with its nominal posture.
 ControlState hover_state(const AgentCore& agent, const CentroidSetpoint& sp) {
   const AgentConfig& c = agent.config();
-  const Eigen::Vector3d offset = agent.formation().offset_m(c.formation.agent_index, sp.payload_yaw_rad);
+  const Eigen::Vector3d offset =
+      agent.formation().offset_m(c.formation.agent_index, sp.payload_yaw_rad);
   EndEffectorTarget t;
   t.position_m = sp.position_m + offset;
   t.pitch_rad = c.ee_pitch_rad;
   t.yaw_rad = c.face_centroid ? std::atan2(-offset.y(), -offset.x()) : sp.payload_yaw_rad;
   VectorJ nominal(c.manipulator.arm.dof);
-  for (int j = 0; j < nominal.size(); ++j) nominal[j] = c.nominal_joints_rad[static_cast<std::size_t>(j)];
+  for (int j = 0; j < nominal.size(); ++j)
+    nominal[j] = c.nominal_joints_rad[static_cast<std::size_t>(j)];
   const IkSolution ik = inverse_kinematics(c.manipulator.arm, t, 0.0, 0.0, nominal);
   ControlState s;
   s.position_m = ik.body_position_m;
@@ -51,7 +54,8 @@ TEST_P(AgentHover, ThrustIsTheManipulatorPlusItsPayloadShare) {
     in.setpoint.payload_yaw_rad = 0.2;
     in.state = hover_state(agent, in.setpoint);
     for (int k = 0; k < agents; ++k) {
-      in.peer_target_m[static_cast<std::size_t>(k)] = in.setpoint.position_m + agent.formation().offset_m(k, 0.2);
+      in.peer_target_m[static_cast<std::size_t>(k)] =
+          in.setpoint.position_m + agent.formation().offset_m(k, 0.2);
       in.peer_valid[static_cast<std::size_t>(k)] = k != i;
     }
     const ActuatorCommand cmd = agent.step(in, 0.01);
@@ -68,14 +72,14 @@ TEST_P(AgentHover, ThrustIsTheManipulatorPlusItsPayloadShare) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Teams, AgentHover,
-    ::testing::Values(std::make_tuple(scenario::Airframe::kQuadX, 2, 2),
-                      std::make_tuple(scenario::Airframe::kHex, 1, 2),
-                      std::make_tuple(scenario::Airframe::kQuadX, 2, 4)));
+INSTANTIATE_TEST_SUITE_P(Teams, AgentHover,
+                         ::testing::Values(std::make_tuple(scenario::Airframe::kQuadX, 2, 2),
+                                           std::make_tuple(scenario::Airframe::kHex, 1, 2),
+                                           std::make_tuple(scenario::Airframe::kQuadX, 2, 4)));
 
 TEST(AgentCore, CycleDoesNotAllocate) {
-  if (!coflow::testing::malloc_counter_available()) GTEST_SKIP() << "no allocation counter in sanitizer builds";
+  if (!coflow::testing::malloc_counter_available())
+    GTEST_SKIP() << "no allocation counter in sanitizer builds";
   const scenario::Scenario sc = make_scenario(scenario::Airframe::kHex, 2, 3);
   AgentCore agent(make_agent_config(sc, 1));
   AgentInput in;
@@ -95,7 +99,8 @@ TEST(AgentCore, CycleDoesNotAllocate) {
 }
 
 TEST(AgentCore, MallocCounterSeesAllocations) {
-  if (!coflow::testing::malloc_counter_available()) GTEST_SKIP() << "no allocation counter in sanitizer builds";
+  if (!coflow::testing::malloc_counter_available())
+    GTEST_SKIP() << "no allocation counter in sanitizer builds";
   // The no-allocation test above is only meaningful if the counter counts.
   coflow::testing::arm_malloc_counter();
   {
@@ -150,7 +155,8 @@ TEST(AgentCore, ClosedLoopSettlesTheEndEffectorOnItsFormationVertex) {
       in.state.joint_rates_rad_s = plant.qd.tail<2>();
       if (k == 0) agent.reset(in.state);
       cmd = agent.step(in, 0.01);
-      for (int r = 0; r < 4; ++r) plant.omega_cmd[r] = cmd.rotor_speed_rad_s[static_cast<std::size_t>(r)];
+      for (int r = 0; r < 4; ++r)
+        plant.omega_cmd[r] = cmd.rotor_speed_rad_s[static_cast<std::size_t>(r)];
       plant.joint_torque << cmd.joint_torque_nm[0], cmd.joint_torque_nm[1];
     }
     plant.step(dt_plant);

@@ -1,9 +1,10 @@
 // Tracking controller on (6): hover statics and closed loop against the test plant.
+#include "coflow/agent/controller.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "coflow/agent/controller.hpp"
 #include "coflow/agent/mixer.hpp"
 #include "coflow/agent/rotation.hpp"
 #include "test_plant.hpp"
@@ -43,7 +44,8 @@ struct Rig {
   }
 };
 
-class AgentHoverThrust : public ::testing::TestWithParam<std::tuple<scenario::Airframe, int, int>> {};
+class AgentHoverThrust : public ::testing::TestWithParam<std::tuple<scenario::Airframe, int, int>> {
+};
 
 TEST_P(AgentHoverThrust, IsExactlyManipulatorPlusPayloadShareWeight) {
   // GIVEN the manipulator at rest exactly on its reference (level, arm in some posture),
@@ -77,12 +79,11 @@ TEST_P(AgentHoverThrust, IsExactlyManipulatorPlusPayloadShareWeight) {
   EXPECT_NEAR(out.moment_body_nm.z(), 0.0, 1e-12);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Configurations, AgentHoverThrust,
-    ::testing::Values(std::make_tuple(scenario::Airframe::kQuadX, 2, 2),
-                      std::make_tuple(scenario::Airframe::kQuadX, 2, 3),
-                      std::make_tuple(scenario::Airframe::kHex, 1, 2),
-                      std::make_tuple(scenario::Airframe::kHex, 3, 4)));
+INSTANTIATE_TEST_SUITE_P(Configurations, AgentHoverThrust,
+                         ::testing::Values(std::make_tuple(scenario::Airframe::kQuadX, 2, 2),
+                                           std::make_tuple(scenario::Airframe::kQuadX, 2, 3),
+                                           std::make_tuple(scenario::Airframe::kHex, 1, 2),
+                                           std::make_tuple(scenario::Airframe::kHex, 3, 4)));
 
 // Runs the controller at 250 Hz on the plant at 1 kHz (zero-order hold).
 template <typename RefFn, typename CheckFn>
@@ -115,7 +116,8 @@ ControlReference hover_ref(const Eigen::Vector3d& p, double yaw, const VectorJ& 
   return r;
 }
 
-class AgentClosedLoopRecovery : public ::testing::TestWithParam<std::tuple<scenario::Airframe, int>> {};
+class AgentClosedLoopRecovery
+    : public ::testing::TestWithParam<std::tuple<scenario::Airframe, int>> {};
 
 TEST_P(AgentClosedLoopRecovery, ReturnsFromAnOffsetToTheReference) {
   // GIVEN the manipulator 0.36 m off its hover reference, tilted, yawed 0.5 rad away and
@@ -133,7 +135,8 @@ TEST_P(AgentClosedLoopRecovery, ReturnsFromAnOffsetToTheReference) {
   }
   const Eigen::Vector3d target(0.0, 0.0, 1.0);
   const double yaw = 0.5;
-  fly(rig, plant, 5.0, [&](double) { return hover_ref(target, yaw, joints); },
+  fly(
+      rig, plant, 5.0, [&](double) { return hover_ref(target, yaw, joints); },
       [](double, const ControlReference&, const ControlOutput&, const MixerOutput&) {});
   // Slowest closed-loop pole of the position PD (kp 6, kv 4) decays as e^{-2t}: the
   // 0.36 m offset is down to ~2e-5 m after 5 s; 1e-3 leaves a factor 50 for the rotor
@@ -159,11 +162,14 @@ TEST(AgentClosedLoop, TracksACircleWithFeedForward) {
   VectorJ joints(1);
   joints << 0.0;
   double worst_m = 0.0;
-  fly(rig, plant, 8.0,
+  fly(
+      rig, plant, 8.0,
       [&](double t) {
-        ControlReference r = hover_ref(Eigen::Vector3d(radius * std::cos(w * t), radius * std::sin(w * t), 1.0), 0.0, joints);
+        ControlReference r = hover_ref(
+            Eigen::Vector3d(radius * std::cos(w * t), radius * std::sin(w * t), 1.0), 0.0, joints);
         r.velocity_mps = Eigen::Vector3d(-speed * std::sin(w * t), speed * std::cos(w * t), 0.0);
-        r.acceleration_mps2 = -w * w * Eigen::Vector3d(radius * std::cos(w * t), radius * std::sin(w * t), 0.0);
+        r.acceleration_mps2 =
+            -w * w * Eigen::Vector3d(radius * std::cos(w * t), radius * std::sin(w * t), 0.0);
         return r;
       },
       [&](double t, const ControlReference& r, const ControlOutput&, const MixerOutput& mix) {

@@ -1,5 +1,7 @@
 // Decentralized dynamics (paper (1)-(8)): structure and agreement with an independent
 // energy computation done here from first principles (finite differences of positions).
+#include "coflow/agent/dynamics.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
@@ -7,7 +9,6 @@
 #include <cmath>
 #include <random>
 
-#include "coflow/agent/dynamics.hpp"
 #include "coflow/agent/rotation.hpp"
 #include "test_support.hpp"
 
@@ -70,7 +71,8 @@ PartPose part_pose(const Fixture& f, const VectorQ& q, int part) {
 
 double part_mass(const Fixture& f, int part) {
   if (part == 0) return f.params.body_mass_kg;
-  if (part <= f.params.arm.dof) return f.params.arm.link_mass_kg[static_cast<std::size_t>(part - 1)];
+  if (part <= f.params.arm.dof)
+    return f.params.arm.link_mass_kg[static_cast<std::size_t>(part - 1)];
   return f.payload.mass_kg;
 }
 
@@ -99,7 +101,8 @@ double kinetic_energy(const Fixture& f, const VectorQ& q, const VectorQ& qd) {
 
 double potential_energy(const Fixture& f, const VectorQ& q) {
   double v = 0.0;
-  for (int b = 0; b < part_count(f); ++b) v += part_mass(f, b) * f.params.gravity_mps2 * part_pose(f, q, b).position.z();
+  for (int b = 0; b < part_count(f); ++b)
+    v += part_mass(f, b) * f.params.gravity_mps2 * part_pose(f, q, b).position.z();
   return v;
 }
 
@@ -194,7 +197,8 @@ TEST_P(AgentDynamicsStructure, PayloadShareThroughTheGraspMatrixAgrees) {
     const VectorQ q = random_q(rng, model.dof());
     DynamicsTerms t;
     model.compute(q, VectorQ::Zero(model.dof()), t);
-    ASSERT_LT((model.payload_share_via_grasp_matrix(q) - t.D_payload).norm(), 1e-12) << "case " << c;
+    ASSERT_LT((model.payload_share_via_grasp_matrix(q) - t.D_payload).norm(), 1e-12)
+        << "case " << c;
   }
 }
 
@@ -220,7 +224,10 @@ TEST(AgentDynamics, HoverStaticsCarryTheManipulatorAndThePayloadShare) {
   const double l = f.params.arm.link_length_m[0], m1 = f.params.arm.link_mass_kg[0];
   const double rho = f.payload.com_in_ee_m.x();
   const double qj = 0.3;
-  EXPECT_NEAR(t.G[6], g * (m1 * l / 2 * std::sin(qj) + f.payload.mass_kg * (l * std::sin(qj) - rho * std::cos(qj))), 1e-12);
+  EXPECT_NEAR(
+      t.G[6],
+      g * (m1 * l / 2 * std::sin(qj) + f.payload.mass_kg * (l * std::sin(qj) - rho * std::cos(qj))),
+      1e-12);
   // Body pitch row carries the same moment (the arm hangs from the body centre).
   EXPECT_NEAR(t.G[4], t.G[6], 1e-12);
 }
@@ -242,7 +249,8 @@ TEST(AgentDynamics, JointArmatureAddsToTheJointDiagonalOnly) {
 
 TEST(AgentDynamics, GraspMatrixMapsEndEffectorWrenchToPayloadCentre) {
   const Eigen::Vector3d r(0.5, 0.0, 0.0);  // end effector 0.5 m along x from the centre
-  const Eigen::Matrix<double, 6, 1> lambda = (Eigen::Matrix<double, 6, 1>() << 0, 0, 1, 0, 0, 0).finished();
+  const Eigen::Matrix<double, 6, 1> lambda =
+      (Eigen::Matrix<double, 6, 1>() << 0, 0, 1, 0, 0, 0).finished();
   const Eigen::Matrix<double, 6, 1> w = grasp_matrix(r) * lambda;
   // 1 N up at +x gives -0.5 N m about y at the centre.
   EXPECT_NEAR(w[2], 1.0, 1e-15);

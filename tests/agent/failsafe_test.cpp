@@ -1,10 +1,10 @@
 // The failsafe supervisor: which faults it sees, when it changes mode, and what it flies.
+#include "coflow/agent/failsafe.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
-
-#include "coflow/agent/failsafe.hpp"
 
 namespace coflow::agent {
 namespace {
@@ -177,7 +177,8 @@ TEST(Failsafe, GivenThePoseStreamStaysStaleThenItHoldsThenLandsAndStaysLanded) {
     if (land_ns < 0) continue;
     const double vz = o.setpoint.velocity_mps.z();
     EXPECT_GE(vz, -p.land_speed_mps - 1e-12);
-    EXPECT_LE(std::fabs(vz - vz_prev), p.land_accel_mps2 * kDt + 1e-12) << "z " << o.setpoint.position_m.z() << " landed " << o.landed;
+    EXPECT_LE(std::fabs(vz - vz_prev), p.land_accel_mps2 * kDt + 1e-12)
+        << "z " << o.setpoint.position_m.z() << " landed " << o.landed;
     EXPECT_LE(o.setpoint.position_m.z(), z_prev + 1e-12);
     vz_prev = vz;
     z_prev = o.setpoint.position_m.z();
@@ -188,7 +189,8 @@ TEST(Failsafe, GivenThePoseStreamStaysStaleThenItHoldsThenLandsAndStaysLanded) {
   EXPECT_EQ(land_ns - hold_ns, 200 * kDtNs);
   EXPECT_EQ(b.fs.output().setpoint.position_m.z(), 0.2);
   EXPECT_EQ(b.fs.output().setpoint.velocity_mps.z(), 0.0);
-  for (int i = 0; i < 100; ++i) EXPECT_EQ(b.cycle().mode, FlightMode::kLand);  // pose back: still landed
+  for (int i = 0; i < 100; ++i)
+    EXPECT_EQ(b.cycle().mode, FlightMode::kLand);  // pose back: still landed
   EXPECT_EQ(b.fs.output().setpoint.position_m.z(), 0.2);
 }
 

@@ -1,4 +1,6 @@
 // Formation (paper (26)-(27), erratum 7).
+#include "coflow/agent/formation.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,7 +8,6 @@
 #include <random>
 #include <vector>
 
-#include "coflow/agent/formation.hpp"
 #include "coflow/scenario/scenario.hpp"
 #include "test_support.hpp"
 
@@ -113,7 +114,8 @@ TEST(AgentFormation, TracksAMovingCentroidAndHoldsTheGraspDistance) {
     return Eigen::Vector3d(-speed * std::sin(w * t), speed * std::cos(w * t), 0.0);
   };
   for (int i = 0; i < n; ++i) {  // start on the vertices
-    const Eigen::Vector3d v0 = centroid(0.0) + team.agents[static_cast<std::size_t>(i)]->offset_m(i, 0.0);
+    const Eigen::Vector3d v0 =
+        centroid(0.0) + team.agents[static_cast<std::size_t>(i)]->offset_m(i, 0.0);
     team.agents[static_cast<std::size_t>(i)]->reset(v0);
     team.published[static_cast<std::size_t>(i)] = v0;
   }
@@ -129,10 +131,12 @@ TEST(AgentFormation, TracksAMovingCentroidAndHoldsTheGraspDistance) {
     mean /= n;
     worst_centroid_err = std::max(worst_centroid_err, (mean - centroid(t + dt)).norm());
     for (int i = 0; i < n; ++i)
-      worst_distance_err = std::max(
-          worst_distance_err,
-          std::fabs((team.agents[static_cast<std::size_t>(i)]->target_m() -
-                     team.agents[static_cast<std::size_t>((i + 1) % n)]->target_m()).norm() - 1.2));
+      worst_distance_err =
+          std::max(worst_distance_err,
+                   std::fabs((team.agents[static_cast<std::size_t>(i)]->target_m() -
+                              team.agents[static_cast<std::size_t>((i + 1) % n)]->target_m())
+                                 .norm() -
+                             1.2));
   }
   // With the velocity feed-forward the only disagreement left is the peers' one-cycle-old
   // targets (displaced by v dt = 8 mm) and the centroid's curvature over one step: the

@@ -1,10 +1,11 @@
 // Forward / inverse kinematics of multirotor + planar arm (paper (28)).
+#include "coflow/agent/kinematics.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "coflow/agent/kinematics.hpp"
 #include "coflow/agent/rotation.hpp"
 #include "test_support.hpp"
 
@@ -74,8 +75,8 @@ TEST_P(AgentKinematicsRoundTrip, FkOfIkReproducesTheTarget) {
     target.yaw_rad = yaw;
     const IkSolution s = inverse_kinematics(arm, target, roll, pitch, nominal);
     ASSERT_EQ(s.status, IkStatus::kOk) << "case " << c;
-    const EndEffectorPose back =
-        forward_kinematics(arm, s.body_position_m, rotation_from_euler(roll, pitch, s.yaw_rad), s.joints_rad);
+    const EndEffectorPose back = forward_kinematics(
+        arm, s.body_position_m, rotation_from_euler(roll, pitch, s.yaw_rad), s.joints_rad);
     // Closed form: only round-off (a few ulps of metres and radians) separates them.
     ASSERT_LT((back.position_m - e.position_m).norm(), 1e-12) << "case " << c;
     // theta_o compared through sin(theta_o) = z_ee . z (asin is ill-conditioned at +-pi/2).
@@ -88,8 +89,10 @@ TEST_P(AgentKinematicsRoundTrip, FkOfIkReproducesTheTarget) {
     // the IK takes the one nearer the nominal, which is within 0.05 rad per joint of q.
     // Where the branches are further apart than that, the joints' sum is q's, and without
     // redundancy (n = 1) the joint and the body position are unique.
-    const double ratio = std::sin(e.pitch_rad) / std::hypot(std::sin(pitch), std::cos(pitch) * std::cos(roll));
-    const bool branches_apart = 2.0 * std::acos(std::fmin(1.0, std::fabs(ratio))) > 2.0 * 0.05 * dof + 0.1;
+    const double ratio =
+        std::sin(e.pitch_rad) / std::hypot(std::sin(pitch), std::cos(pitch) * std::cos(roll));
+    const bool branches_apart =
+        2.0 * std::acos(std::fmin(1.0, std::fabs(ratio))) > 2.0 * 0.05 * dof + 0.1;
     if (branches_apart) {
       ASSERT_NEAR(s.joints_rad.sum(), q.sum(), 1e-9) << "case " << c;
       if (dof == 1) {

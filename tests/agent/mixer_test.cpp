@@ -1,10 +1,11 @@
 // Motor mixing and rotor limits (paper (9)-(11), erratum 8).
+#include "coflow/agent/mixer.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "coflow/agent/mixer.hpp"
 #include "test_support.hpp"
 
 namespace coflow::agent {
@@ -55,7 +56,8 @@ TEST_P(AgentMixer, RoundTripWithinLimitsReproducesTheWrench) {
   const int cases = test::property_cases(500);
   for (int c = 0; c < cases; ++c) {
     VectorR h(rotors_.count);
-    for (int k = 0; k < rotors_.count; ++k) h[k] = test::uniform(rng, lo_ + 0.3 * (hi_ - lo_), hi_ - 0.3 * (hi_ - lo_));
+    for (int k = 0; k < rotors_.count; ++k)
+      h[k] = test::uniform(rng, lo_ + 0.3 * (hi_ - lo_), hi_ - 0.3 * (hi_ - lo_));
     const Eigen::Vector4d w = mixer_.allocation() * h;
     const MixerOutput out = mixer_.mix(w[0], w.tail<3>());
     if (rotors_.count == 4) {
@@ -139,11 +141,10 @@ TEST_P(AgentMixer, AnyCommandStaysWithinRotorLimitsAndYawNeverFlips) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Airframes, AgentMixer,
-                         ::testing::Values(Airframe::kQuadX, Airframe::kHex),
+INSTANTIATE_TEST_SUITE_P(Airframes, AgentMixer, ::testing::Values(Airframe::kQuadX, Airframe::kHex),
                          [](const auto& param_info) {
                            return param_info.param == Airframe::kHex ? std::string("Hex")
-                                                               : std::string("QuadX");
+                                                                     : std::string("QuadX");
                          });
 
 }  // namespace

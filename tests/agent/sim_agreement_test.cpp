@@ -80,18 +80,19 @@ TEST_P(AgentSimStatics, HoverInputsAgree) {
     EXPECT_NEAR(out.thrust_n, hover.thrust_n, 1e-9 * hover.thrust_n) << "agent " << id;
     EXPECT_NEAR(sim_wrench[0], hover.thrust_n, 1e-9 * hover.thrust_n) << "agent " << id;
     for (int a = 0; a < 3; ++a)
-      EXPECT_NEAR(out.moment_body_nm[a], sim_wrench[1 + a], 1e-9) << "agent " << id << " axis " << a;
+      EXPECT_NEAR(out.moment_body_nm[a], sim_wrench[1 + a], 1e-9)
+          << "agent " << id << " axis " << a;
     for (int j = 0; j < k.dof; ++j)
-      EXPECT_NEAR(out.joint_torque_nm[j], hover.joint_torque_nm[j], 1e-9) << "agent " << id << " joint " << j;
+      EXPECT_NEAR(out.joint_torque_nm[j], hover.joint_torque_nm[j], 1e-9)
+          << "agent " << id << " joint " << j;
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Teams, AgentSimStatics,
-    ::testing::Values(Case{scenario::Airframe::kQuadX, 2, 2, {}},
-                      Case{scenario::Airframe::kQuadX, 2, 2, {-0.6, 0.3}},
-                      Case{scenario::Airframe::kHex, 1, 2, {0.4}},
-                      Case{scenario::Airframe::kQuadX, 2, 3, {-0.3, -0.2}}));
+INSTANTIATE_TEST_SUITE_P(Teams, AgentSimStatics,
+                         ::testing::Values(Case{scenario::Airframe::kQuadX, 2, 2, {}},
+                                           Case{scenario::Airframe::kQuadX, 2, 2, {-0.6, 0.3}},
+                                           Case{scenario::Airframe::kHex, 1, 2, {0.4}},
+                                           Case{scenario::Airframe::kQuadX, 2, 3, {-0.3, -0.2}}));
 
 TEST(AgentSimDynamics, SymmetricThrustStepGivesTheModelsVerticalAcceleration) {
   scenario::Scenario sc;  // two quadrotors with 2-DOF arms hanging, the paper's simulation

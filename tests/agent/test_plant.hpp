@@ -29,10 +29,10 @@ class Plant {
     joint_torque.setZero(n_ - 6);
   }
 
-  VectorQ q, qd;            // generalized state
-  VectorR omega;            // [rad/s] rotor speeds
-  VectorR omega_cmd;        // [rad/s] commanded
-  VectorJ joint_torque;     // [N m] commanded
+  VectorQ q, qd;         // generalized state
+  VectorR omega;         // [rad/s] rotor speeds
+  VectorR omega_cmd;     // [rad/s] commanded
+  VectorJ joint_torque;  // [N m] commanded
 
   Eigen::Matrix3d rotation() const { return rotation_from_euler(q[3], q[4], q[5]); }
   Eigen::Vector3d angular_velocity_body() const {
@@ -62,7 +62,8 @@ class Plant {
     for (int k = 0; k < rotors_; ++k) {
       const double a = (hex ? M_PI / 6 : M_PI / 4) + 2 * M_PI * k / rotors_;
       const double spin = k % 2 == 0 ? 1.0 : -1.0;
-      const Eigen::Vector3d at = r * Eigen::Vector3d(m_.rotor_arm_m * std::cos(a), m_.rotor_arm_m * std::sin(a), 0);
+      const Eigen::Vector3d at =
+          r * Eigen::Vector3d(m_.rotor_arm_m * std::cos(a), m_.rotor_arm_m * std::sin(a), 0);
       const Eigen::Vector3d force = m_.k_f * w[k] * w[k] * r.col(2);
       const Eigen::Vector3d drag = -spin * m_.k_m * w[k] * w[k] * r.col(2);
       tau.head<3>() += force;
@@ -78,8 +79,8 @@ class Plant {
     return t.D;
   }
 
-  void derivative(const VectorQ& qq, const VectorQ& vv, const VectorR& ww, VectorQ& dq,
-                  VectorQ& dv, VectorR& dw) const {
+  void derivative(const VectorQ& qq, const VectorQ& vv, const VectorR& ww, VectorQ& dq, VectorQ& dv,
+                  VectorR& dw) const {
     const double h = 1e-6;
     DynamicsTerms t;
     model_.compute(qq, vv, t);

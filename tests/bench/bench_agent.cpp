@@ -58,8 +58,13 @@ void BM_AgentCycle(benchmark::State& state) {
 }
 // rotors, arm DOF, agents: the paper's simulation (quad, 2-DOF, 2), its experiment
 // (hex, 1-DOF, 2), and the largest arm.
-BENCHMARK(BM_AgentCycle)->Args({4, 2, 2})->Args({6, 1, 2})->Args({6, 6, 8})
-    ->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true)
+BENCHMARK(BM_AgentCycle)
+    ->Args({4, 2, 2})
+    ->Args({6, 1, 2})
+    ->Args({6, 6, 8})
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
     ->ComputeStatistics("max", [](const std::vector<double>& v) {
       double m = 0.0;
       for (double x : v) m = std::max(m, x);
@@ -71,7 +76,8 @@ void BM_Dynamics(benchmark::State& state) {
   const auto s = make_scenario(scenario::Airframe::kQuadX, dof, 2);
   const agent::AgentConfig c = agent::make_agent_config(s, 0);
   const agent::DynamicsModel model(c.manipulator, c.payload);
-  agent::VectorQ q = agent::VectorQ::Constant(model.dof(), 0.1), qd = agent::VectorQ::Constant(model.dof(), 0.2);
+  agent::VectorQ q = agent::VectorQ::Constant(model.dof(), 0.1),
+                 qd = agent::VectorQ::Constant(model.dof(), 0.2);
   agent::DynamicsTerms terms;
   for (auto _ : state) {
     model.compute(q, qd, terms);

@@ -21,12 +21,12 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <ctime>
-#include <thread>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "adapter.hpp"
@@ -78,7 +78,8 @@ int run_peer(int domain) {
       if (read(STDIN_FILENO, &c, 1) <= 0) {
         // What the other process wrote and this one took tell whether samples were
         // replaced in the writer's history before they were sent (asynchronous mode).
-        std::fprintf(stderr, "bench_bridge peer: %llu samples arrived (listener calls), %llu taken\n",
+        std::fprintf(stderr,
+                     "bench_bridge peer: %llu samples arrived (listener calls), %llu taken\n",
                      static_cast<unsigned long long>(waiter.generation()),
                      static_cast<unsigned long long>(taken));
         return 0;
@@ -103,9 +104,12 @@ enum class Where { kNone, kLocal, kRemote };
 
 struct Dds {
   explicit Dds(Where w)
-      : p(options(bench_domain(), w == Where::kRemote ? "bench/remote/" : w == Where::kLocal ? "bench/local/" : "bench/none/")),
+      : p(options(bench_domain(), w == Where::kRemote  ? "bench/remote/"
+                                  : w == Where::kLocal ? "bench/local/"
+                                                       : "bench/none/")),
         writer(p, cdds::kMocapPoseTopic) {
-    if (w == Where::kLocal) reader = std::make_unique<cdds::Reader<PoseTopic>>(p, cdds::kMocapPoseTopic, &waiter);
+    if (w == Where::kLocal)
+      reader = std::make_unique<cdds::Reader<PoseTopic>>(p, cdds::kMocapPoseTopic, &waiter);
     if (w == Where::kRemote) peer = std::make_unique<Peer>();
     if (w != Where::kNone && !writer.wait_matched(1, std::chrono::seconds(10), waiter)) {
       throw std::runtime_error("bench_bridge: the reader did not match");
@@ -185,9 +189,15 @@ void decode_and_publish(benchmark::State& state, Where w) {
     }
   }
 }
-void BM_DecodeAndPublish10Bodies_NoReader(benchmark::State& s) { decode_and_publish(s, Where::kNone); }
-void BM_DecodeAndPublish10Bodies_LocalReader(benchmark::State& s) { decode_and_publish(s, Where::kLocal); }
-void BM_DecodeAndPublish10Bodies_RemoteReader(benchmark::State& s) { decode_and_publish(s, Where::kRemote); }
+void BM_DecodeAndPublish10Bodies_NoReader(benchmark::State& s) {
+  decode_and_publish(s, Where::kNone);
+}
+void BM_DecodeAndPublish10Bodies_LocalReader(benchmark::State& s) {
+  decode_and_publish(s, Where::kLocal);
+}
+void BM_DecodeAndPublish10Bodies_RemoteReader(benchmark::State& s) {
+  decode_and_publish(s, Where::kRemote);
+}
 BENCHMARK(BM_DecodeAndPublish10Bodies_NoReader)->MeasureProcessCPUTime();
 BENCHMARK(BM_DecodeAndPublish10Bodies_LocalReader)->MeasureProcessCPUTime();
 BENCHMARK(BM_DecodeAndPublish10Bodies_RemoteReader)->MeasureProcessCPUTime();

@@ -34,8 +34,8 @@ namespace cdds = coflow::dds;
 namespace msg = coflow::msg;
 
 template <class T, class PubSub>
-constexpr cdds::Topic<T, PubSub> bench_topic(std::string_view name, std::string_view type, cdds::QosClass q,
-                                             double period_s) {
+constexpr cdds::Topic<T, PubSub> bench_topic(std::string_view name, std::string_view type,
+                                             cdds::QosClass q, double period_s) {
   return {{name, type, q, period_s, "bench"}};
 }
 constexpr auto kClockPing = bench_topic<msg::Clock, msg::ClockPubSubType>(
@@ -122,7 +122,8 @@ struct Side {
         sensor_r(p, kSensorPong, &w) {
     peer = std::make_unique<Peer>();
     const auto t = std::chrono::seconds(10);
-    if (!clock_w.wait_matched(1, t, w) || !command_w.wait_matched(1, t, w) || !sensor_w.wait_matched(1, t, w)) {
+    if (!clock_w.wait_matched(1, t, w) || !command_w.wait_matched(1, t, w) ||
+        !sensor_w.wait_matched(1, t, w)) {
       throw std::runtime_error("bench_dds_hop: the peer did not match");
     }
     // The answers' writers are matched too once a first round trip has come back.
@@ -146,7 +147,8 @@ Side& side() {
 // One round trip of sample `seq`; false if it did not come back within `timeout` (a
 // best-effort sample may be lost: then the caller says it again).
 template <class W, class R>
-bool round_trip(Side& s, W& writer, R& reader, std::uint64_t seq, std::chrono::milliseconds timeout) {
+bool round_trip(Side& s, W& writer, R& reader, std::uint64_t seq,
+                std::chrono::milliseconds timeout) {
   typename W::T out;
   set_seq(out, seq);
   typename R::T in;

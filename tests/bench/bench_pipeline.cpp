@@ -22,13 +22,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <vector>
 
 #include "coflow/dds/endpoints.hpp"
-#include "coflow/runtime/stats.hpp"
 #include "coflow/runtime/clock.hpp"
+#include "coflow/runtime/stats.hpp"
 #include "coflow/security/folder.hpp"
 #include "coflow/testing/support.hpp"
 #include "run_registry.hpp"
@@ -38,7 +38,6 @@ namespace {
 namespace fs = std::filesystem;
 namespace cdds = coflow::dds;
 using namespace std::chrono_literals;
-
 
 nlohmann::json read_json(const fs::path& p) {
   std::ifstream in(p);
@@ -93,10 +92,11 @@ Flight flight(const std::string& tag) {
   return f;
 }
 
-coflow::testing::Child start(const Flight& f, const std::string& scenario, const std::string& clock, bool secure) {
-  std::vector<std::string> args = {"run",    "--scenario", scenario, "--out",          f.out.string(),
-                                   "--clock", clock,     "--domain", f.domain,         "--topic-prefix",
-                                   f.prefix,  "--name",  f.name,     "--quiet"};
+coflow::testing::Child start(const Flight& f, const std::string& scenario, const std::string& clock,
+                             bool secure) {
+  std::vector<std::string> args = {"run",     "--scenario", scenario,   "--out",  f.out.string(),
+                                   "--clock", clock,        "--domain", f.domain, "--topic-prefix",
+                                   f.prefix,  "--name",     f.name,     "--quiet"};
   if (secure) {
     args.push_back("--security");
     args.push_back(keys().dir().string());
@@ -147,7 +147,10 @@ void BM_WallPipelineLatency(benchmark::State& state) {
       bool any = false;
       while (poses.take(pose)) {
         any = true;
-        if (pose.body_id() >= 1) floor_us.push_back(1e-3 * static_cast<double>(wall.now_ns() - static_cast<std::int64_t>(pose.sample_time_ns())));
+        if (pose.body_id() >= 1)
+          floor_us.push_back(1e-3 *
+                             static_cast<double>(wall.now_ns() -
+                                                 static_cast<std::int64_t>(pose.sample_time_ns())));
       }
       while (commands.take(cmd)) {
         any = true;
@@ -155,13 +158,16 @@ void BM_WallPipelineLatency(benchmark::State& state) {
         const auto id = std::min<std::size_t>(cmd.agent_id(), last_source.size() - 1);
         if (cmd.source_pose_time_ns() > 0 && cmd.source_pose_time_ns() != last_source[id]) {
           last_source[id] = cmd.source_pose_time_ns();
-          actuator_us.push_back(1e-3 * static_cast<double>(wall.now_ns() - static_cast<std::int64_t>(cmd.source_pose_time_ns())));
+          actuator_us.push_back(
+              1e-3 * static_cast<double>(wall.now_ns() -
+                                         static_cast<std::int64_t>(cmd.source_pose_time_ns())));
         }
       }
       if (!any) w.wait_for(seen, 20ms);
     }
     run.wait_exit(5s);
-    state.SetIterationTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    state.SetIterationTime(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     // The agents' own measurement: the worse of the two.
     for (const char* a : {"coflow_agent_1_summary.json", "coflow_agent_2_summary.json"}) {
       const auto j = read_json(f.out / a);
@@ -170,7 +176,8 @@ void BM_WallPipelineLatency(benchmark::State& state) {
       compute_p99_us = std::max(compute_p99_us, 1e6 * j["pose_to_command_s"].value("p99", -1.0));
     }
     const auto s = read_json(f.out / "summary.json");
-    if (!s.is_object() || !s.value("reached", false)) state.SkipWithError("the wall-clock flight did not arrive");
+    if (!s.is_object() || !s.value("reached", false))
+      state.SkipWithError("the wall-clock flight did not arrive");
     fs::remove_all(f.out);
   }
   state.counters["floor_p50_us"] = coflow::runtime::percentile(floor_us, 0.50);
@@ -182,7 +189,13 @@ void BM_WallPipelineLatency(benchmark::State& state) {
   state.counters["poses"] = static_cast<double>(floor_us.size());
   state.counters["commands"] = static_cast<double>(actuator_us.size());
 }
-BENCHMARK(BM_WallPipelineLatency)->ArgName("secure")->Arg(0)->Arg(1)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_WallPipelineLatency)
+    ->ArgName("secure")
+    ->Arg(0)
+    ->Arg(1)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kSecond);
 
 void BM_LockstepSpeedup(benchmark::State& state) {
   const bool secure = state.range(0) != 0;
@@ -192,12 +205,15 @@ void BM_LockstepSpeedup(benchmark::State& state) {
     const double cpu0 = children_cpu_s();
     const auto t0 = std::chrono::steady_clock::now();
     coflow::testing::Child run =
-        start(f, std::string(COFLOW_SOURCE_DIR) + "/deploy/scenarios/single_obstacle.yaml", "lockstep", secure);
+        start(f, std::string(COFLOW_SOURCE_DIR) + "/deploy/scenarios/single_obstacle.yaml",
+              "lockstep", secure);
     run.wait_exit(300s);
-    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     state.SetIterationTime(wall_s);
     const auto s = read_json(f.out / "summary.json");
-    if (!s.is_object() || !s.value("reached", false)) state.SkipWithError("the lockstep flight did not arrive");
+    if (!s.is_object() || !s.value("reached", false))
+      state.SkipWithError("the lockstep flight did not arrive");
     factor = s.is_object() ? s.value("realtime_factor", 0.0) : 0.0;
     sim_s = s.is_object() ? s.value("sim_time_s", 0.0) : 0.0;
     // 200 Hz control: every process's CPU (coflow run waits for each) per tick.
@@ -213,7 +229,13 @@ void BM_LockstepSpeedup(benchmark::State& state) {
   state.counters["cpu_per_tick_us"] = cpu_per_tick_us;
   state.counters["wall_per_tick_us"] = tick_us;
 }
-BENCHMARK(BM_LockstepSpeedup)->ArgName("secure")->Arg(0)->Arg(1)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_LockstepSpeedup)
+    ->ArgName("secure")
+    ->Arg(0)
+    ->Arg(1)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kSecond);
 
 // Lockstep by team size (issue #12): single_obstacle with `team.agents` N, 20 s of sim time
 // (arrival is reported, not required: the point is the tick's cost as N grows).
@@ -234,13 +256,15 @@ void BM_LockstepTeam(benchmark::State& state) {
     }
     yaml.replace(at, from.size(), "agents: " + std::to_string(n));
     yaml += "run: {max_sim_time_s: 20}\n";
-    const fs::path scenario = fs::temp_directory_path() / ("coflow_bench_team_" + std::to_string(getpid()) + ".yaml");
+    const fs::path scenario =
+        fs::temp_directory_path() / ("coflow_bench_team_" + std::to_string(getpid()) + ".yaml");
     std::ofstream(scenario) << yaml;
     const double cpu0 = children_cpu_s();
     const auto t0 = std::chrono::steady_clock::now();
     coflow::testing::Child run = start(f, scenario.string(), "lockstep", false);
     run.wait_exit(600s);
-    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     state.SetIterationTime(wall_s);
     const auto s = read_json(f.out / "summary.json");
     if (!s.is_object()) state.SkipWithError("the lockstep run wrote no summary");
@@ -259,6 +283,13 @@ void BM_LockstepTeam(benchmark::State& state) {
   state.counters["wall_per_tick_us"] = tick_us;
   state.counters["reached"] = reached;
 }
-BENCHMARK(BM_LockstepTeam)->ArgName("agents")->Arg(2)->Arg(4)->Arg(8)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_LockstepTeam)
+    ->ArgName("agents")
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(8)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kSecond);
 
 }  // namespace

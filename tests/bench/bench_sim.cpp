@@ -41,8 +41,8 @@ void run(benchmark::State& state, const coflow::scenario::Scenario& s, int subst
     benchmark::DoNotOptimize(sim.step());
     while (sim.poll_mocap(frame)) benchmark::DoNotOptimize(frame);
   }
-  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                                     benchmark::Counter::kIsRate);
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   // Simulated seconds per wall second = real-time factor.
   state.counters["realtime_factor"] = benchmark::Counter(
       static_cast<double>(state.iterations()) * sim.step_s(), benchmark::Counter::kIsRate);

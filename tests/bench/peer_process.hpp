@@ -17,15 +17,16 @@ namespace coflow::bench {
 
 class PeerProcess {
  public:
-  PeerProcess(const std::string& self, int domain, const std::string& profile_file, const std::string& profile) {
+  PeerProcess(const std::string& self, int domain, const std::string& profile_file,
+              const std::string& profile) {
     int fds[2];
     if (pipe(fds) != 0) throw std::runtime_error("pipe");
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_adddup2(&fa, fds[0], STDIN_FILENO);
     posix_spawn_file_actions_addclose(&fa, fds[1]);
-    std::vector<std::string> args = {self, "--peer=" + std::to_string(domain), "--profile_file=" + profile_file,
-                                     "--profile=" + profile};
+    std::vector<std::string> args = {self, "--peer=" + std::to_string(domain),
+                                     "--profile_file=" + profile_file, "--profile=" + profile};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -83,7 +84,8 @@ inline int main_with_peer(int argc, char** argv, std::string& profile_file, std:
   std::string peer_domain;
   std::vector<char*> rest;
   for (int i = 0; i < argc; ++i) {
-    if (i > 0 && (take_flag(argv[i], "--peer", peer_domain) || take_flag(argv[i], "--profile_file", profile_file) ||
+    if (i > 0 && (take_flag(argv[i], "--peer", peer_domain) ||
+                  take_flag(argv[i], "--profile_file", profile_file) ||
                   take_flag(argv[i], "--profile", profile))) {
       continue;
     }

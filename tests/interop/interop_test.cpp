@@ -32,7 +32,8 @@ TEST(Interop, CycloneSubscriberReceivesCoflowMocapPoses) {
   ASSERT_TRUE(sub.wait_for_line("READY", 10s));
 
   coflow::dds::Participant p(o);
-  coflow::dds::Writer<decltype(coflow::dds::kMocapPoseTopic)> writer(p, coflow::dds::kMocapPoseTopic);
+  coflow::dds::Writer<decltype(coflow::dds::kMocapPoseTopic)> writer(p,
+                                                                     coflow::dds::kMocapPoseTopic);
   coflow::msg::MocapPose m;
   m.body_id(2);
   m.valid(true);

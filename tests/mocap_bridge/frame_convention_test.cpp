@@ -1,10 +1,11 @@
 // Stream frame -> coflow world: always a proper rotation, never a handedness flip.
+#include "coflow/mocap/frame_convention.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <random>
 
-#include "coflow/mocap/frame_convention.hpp"
 #include "coflow/mocap/pose_pipeline.hpp"
 
 namespace coflow::mocap {

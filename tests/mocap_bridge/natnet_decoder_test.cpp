@@ -1,9 +1,10 @@
 // Decoding the real NatNet 3.0 packets recorded from Motive 2.1.
+#include "coflow/mocap/natnet_decoder.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "coflow/mocap/natnet_decoder.hpp"
 #include "coflow/mocap/pose_pipeline.hpp"
 #include "coflow/mocap/timing.hpp"
 #include "testdata.hpp"

@@ -1,7 +1,7 @@
 // mocap::ReplayPacer: a recording's frames due at the run's time, at the recorded pace.
-#include <gtest/gtest.h>
-
 #include "coflow/mocap/replay_pacer.hpp"
+
+#include <gtest/gtest.h>
 
 namespace {
 

@@ -319,7 +319,8 @@ TEST(MocapDecode, ACorruptedFrameInACaptureIsCountedAndExitsTwo) {
   ASSERT_LT(at + 16, bytes.size());
   for (std::size_t k = at + 8; k < at + 12; ++k) bytes[k] = 0xFF;  // a negative count
   const std::string bad = temp_path("corrupt.pcapng");
-  std::ofstream(bad, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<long>(bytes.size()));
+  std::ofstream(bad, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<long>(bytes.size()));
   std::ostringstream out, err;
   EXPECT_EQ(run_mocap_decode(bad, 'y', out, err), 2);
   const auto errs = lines_of(err.str());

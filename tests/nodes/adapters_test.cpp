@@ -61,7 +61,8 @@ TEST(AgentAdapter, OnboardStateTakesOnlyTheJointsTheArmHas) {
 TEST(AgentAdapter, HealthAndModeRoundTripAndAFaultIsNotFlyingItsFormation) {
   using coflow::agent::FlightMode;
   namespace a = coflow::agent::adapter;
-  for (FlightMode m : {FlightMode::kNominal, FlightMode::kHold, FlightMode::kLand}) EXPECT_EQ(a::mode_of(a::health_of(m)), m);
+  for (FlightMode m : {FlightMode::kNominal, FlightMode::kHold, FlightMode::kLand})
+    EXPECT_EQ(a::mode_of(a::health_of(m)), m);
   EXPECT_EQ(a::mode_of(msg::HEALTH_FAULT), FlightMode::kHold);
 }
 
@@ -90,7 +91,8 @@ TEST(AgentAdapter, CommandAndStateCarryTheCycleAndPassValidation) {
   c.joint_torque_nm[0] = 0.7;
   c.saturation_flags = 0b100;
   c.formation_target_m = Eigen::Vector3d(3.0, 0.5, 1.0);
-  const msg::ActuatorCommand m = coflow::agent::adapter::to_msg(c, 2, 17, 85000000, msg::HEALTH_HOLD);
+  const msg::ActuatorCommand m =
+      coflow::agent::adapter::to_msg(c, 2, 17, 85000000, msg::HEALTH_HOLD);
   EXPECT_EQ(m.agent_id(), 2u);
   EXPECT_EQ(m.step(), 17u);
   EXPECT_EQ(m.sample_time_ns(), 85000000u);
@@ -112,7 +114,8 @@ TEST(AgentAdapter, CommandAndStateCarryTheCycleAndPassValidation) {
   EXPECT_NE(invalid_reason(bad), nullptr);
   coflow::agent::ControlState s;
   s.joints_rad = coflow::agent::VectorJ::Constant(2, 0.25);
-  const msg::AgentState st = coflow::agent::adapter::state_msg(c, s, 2, 17, 85000000, msg::HEALTH_OK);
+  const msg::AgentState st =
+      coflow::agent::adapter::state_msg(c, s, 2, 17, 85000000, msg::HEALTH_OK);
   EXPECT_EQ(coflow::agent::adapter::target_of(st), c.formation_target_m);
   EXPECT_EQ(st.joint_count(), 2);
   EXPECT_EQ(st.joints_rad()[1], 0.25);
@@ -163,7 +166,8 @@ TEST(PlannerAdapter, SetpointCarriesTheFilteredAndTheDesiredCentroid) {
   sp.acceleration_mps2 = {0.0, 0.2};
   sp.kappa_per_m = 1.5;
   sp.status = coflow::planner::Status::kCruising;
-  const msg::CentroidSetpoint m = coflow::planner::adapter::to_msg(sp, {1.1, -2.1}, 1.3, 9, 45000000);
+  const msg::CentroidSetpoint m =
+      coflow::planner::adapter::to_msg(sp, {1.1, -2.1}, 1.3, 9, 45000000);
   EXPECT_EQ(m.position_m().z(), 1.3);
   EXPECT_EQ(m.velocity_mps().y(), 0.1);
   EXPECT_EQ(m.velocity_mps().z(), 0.0);

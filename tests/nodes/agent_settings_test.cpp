@@ -1,12 +1,13 @@
 // The `agent:` section reaches the agent core's settings (it was once ignored wholesale: the
 // truth of a run with other gains was byte-identical).
+#include "agent_settings.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <sstream>
 #include <string>
 
-#include "agent_settings.hpp"
 #include "coflow/config/scenario_loader.hpp"
 #include "coflow/config/yaml_node.hpp"
 
@@ -29,7 +30,8 @@ TEST(AgentSettings, TheSectionsGainsFormationAndPostureReachTheCore) {
   const auto plain = config_with("", 0);
   const auto c = config_with(
       "agent: {gains: {position_kp: [5, 5, 7], max_tilt: 0.5, joint_kp: 90}, "
-      "formation: {max_correction: 0.2, centroid_gain: 1.5}, ee_pitch: 0.1, joint_armature: 0.0002}\n",
+      "formation: {max_correction: 0.2, centroid_gain: 1.5}, ee_pitch: 0.1, joint_armature: "
+      "0.0002}\n",
       0);
   EXPECT_EQ(c.gains.position_kp_per_s2, Eigen::Vector3d(5, 5, 7));
   EXPECT_DOUBLE_EQ(c.gains.max_tilt_rad, 0.5);

@@ -13,11 +13,13 @@ namespace {
 TEST(TruthTable, HeaderIsTheContractsAndEveryRowHasAValuePerColumn) {
   const auto h = coflow::sim::truth_header(3);
   ASSERT_GE(h.size(), 14u);
-  const std::vector<std::string> start = {"t",        "payload_x", "payload_y", "payload_z", "agent1_x",
-                                          "agent1_y", "agent1_z",  "agent2_x",  "agent2_y",  "agent2_z",
-                                          "agent3_x", "agent3_y",  "agent3_z",  "internal_force_n"};
+  const std::vector<std::string> start = {"t",        "payload_x",       "payload_y", "payload_z",
+                                          "agent1_x", "agent1_y",        "agent1_z",  "agent2_x",
+                                          "agent2_y", "agent2_z",        "agent3_x",  "agent3_y",
+                                          "agent3_z", "internal_force_n"};
   EXPECT_TRUE(std::equal(start.begin(), start.end(), h.begin()));
-  std::array<Eigen::Vector3d, 3> agents = {Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(4, 5, 6), Eigen::Vector3d(7, 8, 9)};
+  std::array<Eigen::Vector3d, 3> agents = {Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(4, 5, 6),
+                                           Eigen::Vector3d(7, 8, 9)};
   coflow::sim::RunSample s;
   s.t_s = 0.25;
   s.payload_position_m = {0.1, 0.2, 1.0};
@@ -47,7 +49,8 @@ TEST(TruthTable, HeaderIsTheContractsAndEveryRowHasAValuePerColumn) {
 TEST(PositionChoice, GivenAFreshPoseThenItIsTheOneFlownElseTheOnboardEstimate) {
   const Eigen::Vector3d pose(1.0, 2.0, 3.0);
   Eigen::Vector3d p(9.0, 9.0, 9.0);
-  EXPECT_TRUE(coflow::agent::choose_position(&pose, 1000, 1000 + 50000000, 0.05, p));  // at the limit
+  EXPECT_TRUE(
+      coflow::agent::choose_position(&pose, 1000, 1000 + 50000000, 0.05, p));  // at the limit
   EXPECT_EQ(p, pose);
   p = Eigen::Vector3d(9.0, 9.0, 9.0);
   EXPECT_FALSE(coflow::agent::choose_position(&pose, 1000, 1000 + 50000001, 0.05, p));
@@ -62,7 +65,8 @@ TEST(NatNetEmitterTiming, StampsAreInTicksOfTheAnnouncedClockNotNanoseconds) {
   EXPECT_EQ(t.exposure_to_transmit_ticks, 50000u);
   EXPECT_EQ(t.processing_ticks, 25000u);
   EXPECT_EQ(t.timestamp_s, 2.5);
-  EXPECT_EQ(coflow::mocap::emitter_timing(0, 1000000000, 0.005, 0.0).exposure_to_transmit_ticks, 5000000u);
+  EXPECT_EQ(coflow::mocap::emitter_timing(0, 1000000000, 0.005, 0.0).exposure_to_transmit_ticks,
+            5000000u);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 // check::check_scenario_file, the one check of coflow plan, run and check: what no process
 // could fly is refused before anything starts, naming the file and the key.
+#include "scenario_check.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -8,7 +10,6 @@
 #include <sstream>
 
 #include "coflow/config/yaml_node.hpp"
-#include "scenario_check.hpp"
 
 namespace {
 
@@ -23,7 +24,8 @@ std::string shipped() {
 
 // The message for the shipped scenario plus `extra`; "" when it passes.
 std::string refusal(const std::string& extra) {
-  const fs::path f = fs::temp_directory_path() / ("coflow_check_" + std::to_string(getpid()) + ".yaml");
+  const fs::path f =
+      fs::temp_directory_path() / ("coflow_check_" + std::to_string(getpid()) + ".yaml");
   std::ofstream(f) << shipped() << extra;
   std::string msg;
   try {
@@ -52,24 +54,29 @@ TEST_P(Refused, NamingTheKey) {
 
 INSTANTIATE_TEST_SUITE_P(
     WhatNoTeamCouldFly, Refused,
-    ::testing::Values(Case{"StepNotDividingThePeriod", "sim: {step_s: 0.0003}\n", "sim.step_s"},
-                      Case{"RateWithoutWholeNanoseconds", "run: {control_rate_hz: 300}\n", "run.control_rate_hz"},
-                      Case{"RotorsTooWeak", "manipulator: {omega_max: 500}\n", "manipulator.omega_max"},
-                      Case{"IdleTooFast", "manipulator: {omega_min: 900}\n", "manipulator.omega_min"},
-                      Case{"PayloadTooHeavy", "payload: {mass: 10000}\n", "payload.mass"},
-                      Case{"NoGravity", "sim: {gravity: 0}\n", "sim.gravity"},
-                      Case{"MisspeltMocapSource", "mocap: {sourc: natnet}\n", "mocap.source"},
-                      Case{"UnknownAgentKey", "agent: {gains: {position_kp: [6, 6, 8]}, gain: 1}\n", "agent.gain"},
-                      Case{"UnknownGain", "agent: {gains: {kp: 1}}\n", "agent.gains.kp"},
-                      Case{"BadFailsafe", "failsafe: {land_after: 1}\n", "failsafe.land_after"},
-                      Case{"BadPlannerMethod", "planner: {method: astar}\n", "planner.method"},
-                      Case{"UnreadableReplay", "mocap: {source: pcap, file: /nonexistent.pcap}\n", "mocap.file"}),
+    ::testing::Values(
+        Case{"StepNotDividingThePeriod", "sim: {step_s: 0.0003}\n", "sim.step_s"},
+        Case{"RateWithoutWholeNanoseconds", "run: {control_rate_hz: 300}\n", "run.control_rate_hz"},
+        Case{"RotorsTooWeak", "manipulator: {omega_max: 500}\n", "manipulator.omega_max"},
+        Case{"IdleTooFast", "manipulator: {omega_min: 900}\n", "manipulator.omega_min"},
+        Case{"PayloadTooHeavy", "payload: {mass: 10000}\n", "payload.mass"},
+        Case{"NoGravity", "sim: {gravity: 0}\n", "sim.gravity"},
+        Case{"MisspeltMocapSource", "mocap: {sourc: natnet}\n", "mocap.source"},
+        Case{"UnknownAgentKey", "agent: {gains: {position_kp: [6, 6, 8]}, gain: 1}\n",
+             "agent.gain"},
+        Case{"UnknownGain", "agent: {gains: {kp: 1}}\n", "agent.gains.kp"},
+        Case{"BadFailsafe", "failsafe: {land_after: 1}\n", "failsafe.land_after"},
+        Case{"BadPlannerMethod", "planner: {method: astar}\n", "planner.method"},
+        Case{"UnreadableReplay", "mocap: {source: pcap, file: /nonexistent.pcap}\n", "mocap.file"}),
     [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
 
 // The gains the documentation lists are read (they were ignored wholesale).
 TEST(ScenarioCheck, AgentGainsAreRead) {
-  EXPECT_EQ(refusal("agent: {gains: {position_kp: [5, 5, 7], max_tilt: 0.5}, formation: {max_correction: 0.2}}\n"), "");
-  EXPECT_NE(refusal("agent: {gains: {max_tilt: 3}}\n").find("agent.gains.max_tilt"), std::string::npos);
+  EXPECT_EQ(refusal("agent: {gains: {position_kp: [5, 5, 7], max_tilt: 0.5}, formation: "
+                    "{max_correction: 0.2}}\n"),
+            "");
+  EXPECT_NE(refusal("agent: {gains: {max_tilt: 3}}\n").find("agent.gains.max_tilt"),
+            std::string::npos);
 }
 
 }  // namespace

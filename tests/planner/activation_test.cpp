@@ -1,11 +1,11 @@
 // Activation functions (23)-(24) and the finite-time arrival profile that replaces h_g.
 
+#include "coflow/planner/activation.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-
-#include "coflow/planner/activation.hpp"
 
 namespace coflow::planner {
 namespace {

@@ -1,13 +1,14 @@
 // Flow field: analytic oracles (uniform flow past a cylinder, paper-notes.md), the
 // Jacobian against finite differences, non-penetration, and the absence of closed orbits.
 
+#include "coflow/planner/flow_field.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <complex>
 #include <random>
 
-#include "coflow/planner/flow_field.hpp"
 #include "coflow/planner/planner.hpp"
 
 namespace coflow::planner {

@@ -1,6 +1,8 @@
 // `coflow plan` (run_plan_command): outputs of contracts.md, every bad input -> 2 with a
 // one-line message naming file and key, unreachable goal -> 3 with the reason.
 
+#include "coflow/planner/plan_command.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -12,8 +14,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include "coflow/planner/plan_command.hpp"
 
 namespace coflow::planner {
 namespace {

@@ -1,5 +1,7 @@
 // Planner: degenerate cases, arrival, online == offline, no allocation per step, filter.
 
+#include "coflow/planner/planner.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 #include "coflow/planner/activation.hpp"
 #include "coflow/planner/filter.hpp"
 #include "coflow/planner/offline.hpp"
-#include "coflow/planner/planner.hpp"
 #include "coflow/testing/malloc_counter.hpp"
 
 namespace coflow::planner {
@@ -152,7 +153,8 @@ TEST(Planner, GivenSameMissionWhenSteppedOnlineThenPathEqualsOffline) {
 }
 
 TEST(Planner, GivenAKnownObstacleWhenSteppingThenNoHeapAllocation) {
-  if (!coflow::testing::malloc_counter_available()) GTEST_SKIP() << "no allocation counter in sanitizer builds";
+  if (!coflow::testing::malloc_counter_available())
+    GTEST_SKIP() << "no allocation counter in sanitizer builds";
   const scenario::Scenario s = single_obstacle();
   const PlannerConfig c = planner_config_from(s);
   Planner p(c);
@@ -240,7 +242,6 @@ TEST(Filter, GivenAStepInputThenMovingAverageThenLowPassResponse) {
   }
 }
 
-
 // GIVEN a cruising leader WHEN the team asks it to hold THEN it brakes to rest on its path
 // within max_accel, rests there (a hold is not a stall) as long as asked, and on release
 // goes on to arrive.
@@ -258,7 +259,9 @@ TEST(Planner, GivenAHoldWhileCruisingThenItBrakesToRestAndResumesToArrive) {
   const int ramp_ticks = static_cast<int>(std::ceil(1.5 * c.v_max_mps / c.max_accel_mps2 / c.dt_s));
   // The raw point rests after the ramp; the filter's moving average then its low pass
   // (time constant alpha) settle: 10 alpha leave e^-10 of the speed.
-  const int settle_ticks = ramp_ticks + static_cast<int>(std::ceil((c.filter_window_s + 10.0 * c.filter_alpha_s) / c.dt_s));
+  const int settle_ticks =
+      ramp_ticks +
+      static_cast<int>(std::ceil((c.filter_window_s + 10.0 * c.filter_alpha_s) / c.dt_s));
   for (int k = 0; k < settle_ticks; ++k) {
     sp = p.step(c.dt_s);
     a_max = std::max(a_max, sp.acceleration_mps2.norm());

@@ -1,8 +1,8 @@
 // planner::TeamWatch: the leader holds until every agent reports nominal, while a person
 // holds it, and (wall clock) while an agent's writer is not alive.
-#include <gtest/gtest.h>
-
 #include "coflow/planner/team_watch.hpp"
+
+#include <gtest/gtest.h>
 
 namespace {
 
@@ -60,7 +60,8 @@ TEST(TeamWatch, GivenAnOperatorsHoldThenOnlyGoReleasesIt) {
   TeamWatch t(2, true);
   t.report(0, 1, AgentHealth::kNominal);
   t.report(1, 1, AgentHealth::kNominal);
-  for (OperatorCommand c : {OperatorCommand::kHold, OperatorCommand::kLand, OperatorCommand::kAbort}) {
+  for (OperatorCommand c :
+       {OperatorCommand::kHold, OperatorCommand::kLand, OperatorCommand::kAbort}) {
     t.command(c);
     EXPECT_TRUE(t.must_hold(-1));
     t.command(OperatorCommand::kGo);

@@ -1,5 +1,7 @@
 // runtime::ChildProcess: an argument vector (no shell), output to a file, exit status and
 // signals said plainly, bounded waits on a pidfd.
+#include "coflow/runtime/child_process.hpp"
+
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -8,15 +10,15 @@
 #include <fstream>
 #include <sstream>
 
-#include "coflow/runtime/child_process.hpp"
-
 namespace {
 
 using namespace std::chrono_literals;
 using coflow::runtime::ChildProcess;
 namespace fs = std::filesystem;
 
-fs::path temp(const std::string& name) { return fs::temp_directory_path() / ("coflow_child_" + std::to_string(getpid()) + "_" + name); }
+fs::path temp(const std::string& name) {
+  return fs::temp_directory_path() / ("coflow_child_" + std::to_string(getpid()) + "_" + name);
+}
 
 TEST(ChildProcess, GivenAnArgumentWithShellSyntaxThenItIsPassedAsOneArgument) {
   const fs::path out = temp("echo.txt");

@@ -125,8 +125,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"NegativeVmax", "v_max: 0.8", "v_max: -0.8", "constraints.v_max", "must be in"},
         BadCase{"ZeroSensing", "sensing_range: 2.0", "sensing_range: 0", "sensing_range",
                 "must be in"},
-        BadCase{"BadAirframe", "sensing_range: 2.0", "sensing_range: 2.0\nmanipulator: {airframe: octo}",
-                "manipulator.airframe", "quad_x or hex"},
+        BadCase{"BadAirframe", "sensing_range: 2.0",
+                "sensing_range: 2.0\nmanipulator: {airframe: octo}", "manipulator.airframe",
+                "quad_x or hex"},
         BadCase{"LinkCountMismatch", "sensing_range: 2.0",
                 "sensing_range: 2.0\nmanipulator: {arm_dof: 2, link_length: [0.2]}",
                 "manipulator.link_length", "arm_dof entries"},
@@ -134,11 +135,12 @@ INSTANTIATE_TEST_SUITE_P(
                 "obstacles[0]", "mapping"},
         // A second value is never silently ignored, nor is a key without a value taken
         // for its default, nor a second document dropped.
-        BadCase{"DuplicateKey", "altitude: 1.0", "altitude: 1.0\naltitude: -5", "altitude", "given twice"},
-        BadCase{"DuplicateNestedKey", "  v_max: 0.8", "  v_max: 0.8\n  v_max: 0.9", "constraints.v_max",
+        BadCase{"DuplicateKey", "altitude: 1.0", "altitude: 1.0\naltitude: -5", "altitude",
                 "given twice"},
-        BadCase{"NullValue", "sensing_range: 2.0", "sensing_range: 2.0\npayload: {mass: ~}", "payload.mass",
-                "has no value"},
+        BadCase{"DuplicateNestedKey", "  v_max: 0.8", "  v_max: 0.8\n  v_max: 0.9",
+                "constraints.v_max", "given twice"},
+        BadCase{"NullValue", "sensing_range: 2.0", "sensing_range: 2.0\npayload: {mass: ~}",
+                "payload.mass", "has no value"},
         BadCase{"SecondDocument", "sensing_range: 2.0", "sensing_range: 2.0\n---\nname: other", "-",
                 "2 YAML documents"}),
     [](const ::testing::TestParamInfo<BadCase>& i) { return std::string(i.param.name); });
@@ -146,9 +148,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(ScenarioConfig, FileOnDiskLoads) {
   const auto path = std::filesystem::temp_directory_path() /
                     ("coflow_cfg_" + std::to_string(::getpid()) + ".yaml");
-  {
-    std::ofstream(path) << kGood;
-  }
+  { std::ofstream(path) << kGood; }
   const auto s = load_scenario_file(path.string());
   EXPECT_EQ(s.team.agents, 2);
   std::filesystem::remove(path);

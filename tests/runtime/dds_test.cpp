@@ -4,8 +4,8 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <memory>
 #include <cmath>
+#include <memory>
 #include <thread>
 
 #include "coflow/dds/endpoints.hpp"
@@ -86,7 +86,9 @@ void round_trip(const TopicT& topic, Make make) {
   EXPECT_EQ(got, make());
 }
 
-TEST_F(Dds, SensorClassDelivers) { round_trip(coflow::dds::kMocapPoseTopic, [] { return pose(42); }); }
+TEST_F(Dds, SensorClassDelivers) {
+  round_trip(coflow::dds::kMocapPoseTopic, [] { return pose(42); });
+}
 
 TEST_F(Dds, ClockClassDelivers) {
   round_trip(coflow::dds::kClockTopic, [] {
@@ -151,7 +153,8 @@ void reaches_a_reader_that_matched_late(const TopicT& topic, const typename Topi
   fdds::DataReader* volatile_r = pr.subscriber().create_datareader(&pr.topic(topic), vq, &wake);
   ASSERT_NE(volatile_r, nullptr);
   typename TopicT::Type got;
-  ASSERT_TRUE(wait_until(w, 5000ms, [&] { return reader.take(got); })) << "the late reader never got the sample";
+  ASSERT_TRUE(wait_until(w, 5000ms, [&] { return reader.take(got); }))
+      << "the late reader never got the sample";
   EXPECT_EQ(got, first);
   // Once both are matched, a second sample reaches both; the volatile one never saw the first.
   ASSERT_TRUE(wait_until(w, 5000ms, [&] { return writer.matched() >= 2; }));
@@ -220,7 +223,8 @@ TEST_F(Dds, NonFiniteSampleIsDroppedAndCounted) {
   EXPECT_GE(reader.stats().dropped_invalid.load(), 1u);
   EXPECT_EQ(reader.stats().samples.load(), 0u) << "a NaN pose reached the application";
   EXPECT_EQ(got.frame_number(), 7u);
-  EXPECT_TRUE(std::isfinite(got.position_m().y())) << "the rejected sample was left in the caller's variable";
+  EXPECT_TRUE(std::isfinite(got.position_m().y()))
+      << "the rejected sample was left in the caller's variable";
 }
 
 // GIVEN a 100 Hz sensor stream WHEN the writer stops THEN the reader's requested
@@ -239,9 +243,11 @@ TEST_F(Dds, MissedDeadlineIsDetectedWithinItsBound) {
   }
   const auto before = reader.stats().deadline_missed.load();
   const auto stopped = std::chrono::steady_clock::now();
-  ASSERT_TRUE(wait_until(w, 2000ms, [&] { return reader.stats().deadline_missed.load() > before; }));
+  ASSERT_TRUE(
+      wait_until(w, 2000ms, [&] { return reader.stats().deadline_missed.load() > before; }));
   const auto detect_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
-                             std::chrono::steady_clock::now() - stopped).count();
+                             std::chrono::steady_clock::now() - stopped)
+                             .count();
   // The requested deadline is 30 ms; 500 ms leaves room for a loaded 2-core CI machine
   // and is still 4x below the 2 s participant lease that would otherwise be the only cue.
   EXPECT_LT(detect_ms, 500) << "deadline miss noticed after " << detect_ms << " ms";
@@ -269,7 +275,8 @@ TEST_F(Dds, LostLivelinessIsDetectedWithinItsBound) {
   const auto stopped = std::chrono::steady_clock::now();
   ASSERT_TRUE(wait_until(w, 3000ms, [&] { return reader.stats().liveliness_lost.load() >= 1; }));
   const auto detect_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
-                             std::chrono::steady_clock::now() - stopped).count();
+                             std::chrono::steady_clock::now() - stopped)
+                             .count();
   EXPECT_EQ(reader.stats().alive_writers.load(), 0);
   EXPECT_LT(detect_ms, 800) << "lease 50 ms; noticed after " << detect_ms << " ms";
   RecordProperty("liveliness_detect_ms", static_cast<int>(detect_ms));
@@ -284,7 +291,8 @@ TEST_F(Dds, AliveWritersCountsNoWriterHeardOnlyBeforeItsLoss) {
   Waiter w;
   QosTiming timing;
   timing.lease_periods = 200.0;
-  auto writer = std::make_unique<Writer<decltype(coflow::dds::kCommandTopic)>>(p, coflow::dds::kCommandTopic, timing);
+  auto writer = std::make_unique<Writer<decltype(coflow::dds::kCommandTopic)>>(
+      p, coflow::dds::kCommandTopic, timing);
   Reader<decltype(coflow::dds::kCommandTopic)> reader(p, coflow::dds::kCommandTopic, &w, timing);
   ASSERT_TRUE(wait_until(w, 5000ms, [&] { return reader.matched() >= 1; }));
   msg::ActuatorCommand c;
@@ -294,11 +302,13 @@ TEST_F(Dds, AliveWritersCountsNoWriterHeardOnlyBeforeItsLoss) {
   auto write_and_take = [&] {
     c.step(c.step() + 1);
     writer->write(c);
-    return wait_until(w, 1000ms, [&] { return reader.take(got) && reader.stats().alive_writers.load() == 1; });
+    return wait_until(w, 1000ms,
+                      [&] { return reader.take(got) && reader.stats().alive_writers.load() == 1; });
   };
   ASSERT_TRUE(write_and_take());
   EXPECT_EQ(reader.alive_writers(), 1);
-  ASSERT_TRUE(wait_until(w, 5000ms, [&] { return reader.stats().alive_writers.load() == 0; }));  // lease lapsed
+  ASSERT_TRUE(wait_until(
+      w, 5000ms, [&] { return reader.stats().alive_writers.load() == 0; }));  // lease lapsed
   EXPECT_EQ(reader.alive_writers(), 0) << "a sample from before the loss kept its writer alive";
   ASSERT_TRUE(write_and_take());
   EXPECT_EQ(reader.alive_writers(), 1);

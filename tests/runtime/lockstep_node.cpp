@@ -5,7 +5,6 @@
 //   --role agent --id I                answers every tick, checks they arrive in order
 // Readiness and results are printed as single lines the test waits for.
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 #include <sstream>
 
@@ -34,7 +33,8 @@ int run_clock(node::NodeContext& ctx, const std::vector<std::uint32_t>& ids, std
   node::TickSource source(ctx, s);
   const int n = static_cast<int>(ids.size());
   // Every agent both reads ticks and answers them.
-  if (!source.wait_discovery(n, [] { return true; }, [] { return std::string(); })) {
+  if (!source.wait_discovery(
+          n, [] { return true; }, [] { return std::string(); })) {
     say("FAULT discovery clock_readers=" + std::to_string(source.clock_readers()));
     return 3;
   }
@@ -50,8 +50,8 @@ int run_clock(node::NodeContext& ctx, const std::vector<std::uint32_t>& ids, std
     if (c == node::Collected::kStopped) break;
     if (c != node::Collected::kComplete) {
       std::ostringstream line;
-      line << "PEER_LOST via=" << (c == node::Collected::kPeerLost ? "liveliness" : "timeout") << " step=" << k
-           << " t_ns=" << mono_ns() << " missing=" << source.missing();
+      line << "PEER_LOST via=" << (c == node::Collected::kPeerLost ? "liveliness" : "timeout")
+           << " step=" << k << " t_ns=" << mono_ns() << " missing=" << source.missing();
       say(line.str());
       source.finish(k, k * 5000000ULL);
       return 4;
@@ -65,7 +65,8 @@ int run_clock(node::NodeContext& ctx, const std::vector<std::uint32_t>& ids, std
 // Answers every tick at once; counts ticks that skipped one.
 class EchoAgent final : public node::TickSteps {
  public:
-  EchoAgent(node::NodeContext& ctx, std::uint32_t id) : commands_(ctx.participant(), cdds::kCommandTopic) {
+  EchoAgent(node::NodeContext& ctx, std::uint32_t id)
+      : commands_(ctx.participant(), cdds::kCommandTopic) {
     cmd_.agent_id(id);
     cmd_.rotor_count(4);
   }
@@ -96,7 +97,8 @@ int run_agent(node::NodeContext& ctx, std::uint32_t id) {
   say("READY agent=" + std::to_string(id));
   const node::FollowStats st = node::follow_ticks(ctx, agent);
   say("AGENT_DONE agent=" + std::to_string(id) + " answered=" + std::to_string(st.answered) +
-      " out_of_order=" + std::to_string(agent.out_of_order()) + " end=" + st.end + " t_ns=" + std::to_string(mono_ns()));
+      " out_of_order=" + std::to_string(agent.out_of_order()) + " end=" + st.end +
+      " t_ns=" + std::to_string(mono_ns()));
   return 0;
 }
 

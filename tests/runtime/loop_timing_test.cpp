@@ -1,13 +1,14 @@
+#include "coflow/runtime/loop_timing.hpp"
+
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 
 #include "coflow/runtime/clock.hpp"
 #include "coflow/runtime/csv_recorder.hpp"
 #include "coflow/runtime/lockstep.hpp"
-#include "coflow/runtime/loop_timing.hpp"
-
-#include <filesystem>
-#include <fstream>
-#include <unistd.h>
 
 namespace {
 
@@ -89,7 +90,8 @@ TEST(Clock, ModeParsing) {
 }
 
 TEST(CsvRecorder, WritesHeaderAndRowsAndRejectsWrongWidth) {
-  const auto dir = std::filesystem::temp_directory_path() / ("coflow_csv_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("coflow_csv_" + std::to_string(getpid()));
   const auto path = (dir / "sub" / "x.csv").string();
   {
     coflow::runtime::CsvRecorder r(path, {"t", "x"});

@@ -1,8 +1,8 @@
 // runtime::PeerBuffer: a peer's sample of exactly tick k-1 (lockstep) and the newest fresh
 // one (wall clock), whatever order the samples arrive in.
-#include <gtest/gtest.h>
-
 #include "coflow/runtime/peer_buffer.hpp"
+
+#include <gtest/gtest.h>
 
 namespace {
 
@@ -38,7 +38,7 @@ TEST(PeerBuffer, GivenASampleOlderThanItsSlotThenItIsNotKeptButProvesThePeerAliv
   EXPECT_EQ(b.at_step(0, 6), nullptr);
   EXPECT_EQ(b.heard_ns(0), 200);
   EXPECT_EQ(b.put(0, 7, 70, 300), Put::kStored);  // the other slot is free for 7
-  EXPECT_EQ(*b.newest(0), 80);                     // 7 is not newer than 8
+  EXPECT_EQ(*b.newest(0), 80);                    // 7 is not newer than 8
 }
 
 TEST(PeerBuffer, GivenAStalePeerThenTheWallClockViewDropsIt) {

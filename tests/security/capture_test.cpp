@@ -173,7 +173,8 @@ TEST_F(Capture, SecureSetpointLeavesNoPlaintextOnTheWire) {
   EXPECT_FALSE(s.value_in_capture) << "the setpoint's bytes crossed lo in plaintext";
   // What DDS Security 1.1 leaves readable, as docs/security.md says: participant
   // announcements carry the identity token, with the certificate's subject in clear.
-  EXPECT_TRUE(s.subject_in_capture) << "docs/security.md says identity names are visible: update it";
+  EXPECT_TRUE(s.subject_in_capture)
+      << "docs/security.md says identity names are visible: update it";
 }
 
 TEST_F(Capture, PlainSetpointIsReadableOnTheWire) {

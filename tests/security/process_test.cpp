@@ -53,8 +53,8 @@ TEST_F(SecureProcesses, CoflowTopicEchoAsOperatorReadsASecureSetpoint) {
   ASSERT_TRUE(peer.wait_for_line("ready secure=1", 30s)) << joined(peer.lines());
   // --wait: secure discovery (handshakes) can take longer than the default wait for a
   // publisher on a loaded machine; the test is about what is read, not how soon.
-  std::vector<std::string> args = {"topic",      "echo", "coflow/planner/setpoint", "-n", "1",
-                                   "--duration", "30",   "--wait",                  "25"};
+  std::vector<std::string> args = {
+      "topic", "echo", "coflow/planner/setpoint", "-n", "1", "--duration", "30", "--wait", "25"};
   for (const auto& a : dds_args(dir_)) args.push_back(a);
   const CommandResult echo = run_command(coflow_binary(), args, 40s);
   EXPECT_EQ(echo.exit_code, 0);

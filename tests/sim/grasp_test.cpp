@@ -30,7 +30,8 @@ ArmCommand hold_pose(const Simulator& sim, int id) {
 TEST(SimInternalForce, SymmetricStepHasNoneOneSidedStepShowsIt) {
   Simulator both(default_scenario(), quiet_config());
   Simulator one(default_scenario(), quiet_config());
-  for (int id = 1; id <= 2; ++id) both.apply_command(id, scaled_hover(both, id, 1.1), hold_pose(both, id));
+  for (int id = 1; id <= 2; ++id)
+    both.apply_command(id, scaled_hover(both, id, 1.1), hold_pose(both, id));
   one.apply_command(1, scaled_hover(one, 1, 1.1), hold_pose(one, 1));
   double max_both = 0.0;
   double max_one = 0.0;
@@ -40,7 +41,8 @@ TEST(SimInternalForce, SymmetricStepHasNoneOneSidedStepShowsIt) {
     max_both = std::max(max_both, both.internal_force_norm_n());
     max_one = std::max(max_one, one.internal_force_norm_n());
   }
-  std::printf("max internal force: symmetric step %.3e N, one-sided step %.3e N\n", max_both, max_one);
+  std::printf("max internal force: symmetric step %.3e N, one-sided step %.3e N\n", max_both,
+              max_one);
   EXPECT_GT(both.payload().velocity_mps.z(), 0.05);  // the step did lift the team
   EXPECT_LT(max_both, 1e-6);
   // Agent 1 adds ~1.9 N; a share of order one newton must go into squeezing/twisting.
@@ -110,7 +112,10 @@ TEST(SimInternalForce, ProjectionIsTheNullSpaceOfTheGraspMap) {
     std::array<Wrench, kMaxAgents> twice{};
     proj.project(r, internal, &twice);
     for (int i = 0; i < n; ++i)
-      EXPECT_LT((twice[static_cast<std::size_t>(i)].force_n - internal[static_cast<std::size_t>(i)].force_n).norm(), 1e-12);
+      EXPECT_LT((twice[static_cast<std::size_t>(i)].force_n -
+                 internal[static_cast<std::size_t>(i)].force_n)
+                    .norm(),
+                1e-12);
     // ... and the rest (w - w_int) is the minimum-norm wrench set with the same net wrench,
     // hence orthogonal to the internal part.
     double dot = 0.0;
@@ -144,7 +149,9 @@ TEST(SimInternalForce, SqueezeIsInternalPaperDistributionIsNot) {
     s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
     return s;
   };
-  for (int i = 0; i < 2; ++i) pi += 0.5 * skew(g[static_cast<std::size_t>(i)].offset_m) * skew(g[static_cast<std::size_t>(i)].offset_m).transpose();
+  for (int i = 0; i < 2; ++i)
+    pi += 0.5 * skew(g[static_cast<std::size_t>(i)].offset_m) *
+          skew(g[static_cast<std::size_t>(i)].offset_m).transpose();
   const Eigen::Vector3d f_net(1.0, -2.0, 9.0);
   const Eigen::Vector3d t_net(0.3, 0.7, -0.2);
   std::array<Wrench, kMaxAgents> paper{};
@@ -168,10 +175,11 @@ TEST(SimInternalForce, SqueezeIsInternalPaperDistributionIsNot) {
 TEST(SimGrasp, StabilityNumberPredictsDivergence) {
   Simulator ok(default_scenario(), quiet_config());
   const auto& b = ok.stability_breakdown();
-  std::printf("stability number (default grasp): %.3f (stiffness %.3f, damping %.3f, servo %.3f, "
-              "fastest grasp mode %.1f rad/s)\n",
-              ok.stability_number(), b.grasp_stiffness, b.grasp_damping, b.servo_damping,
-              b.fastest_mode_rad_s);
+  std::printf(
+      "stability number (default grasp): %.3f (stiffness %.3f, damping %.3f, servo %.3f, "
+      "fastest grasp mode %.1f rad/s)\n",
+      ok.stability_number(), b.grasp_stiffness, b.grasp_damping, b.servo_damping,
+      b.fastest_mode_rad_s);
   EXPECT_LT(ok.stability_number(), Simulator::kSubstepTarget);
   EXPECT_EQ(ok.substeps(), 1);
   EXPECT_EQ(ok.substep_stability_number(), ok.stability_number());

@@ -36,7 +36,8 @@ TEST(SimHover, HoverThrustIsExactlyTheAgentsShareOfTheWeight) {
       thrust += s.manipulator.k_f * h.rotor_speed_rad_s[r] * h.rotor_speed_rad_s[r];
     EXPECT_NEAR(thrust, expected_n, 1e-12 * expected_n);
     // Arm straight down with a vertical grasp force: no rotor needs to differ.
-    EXPECT_NEAR(h.rotor_speed_rad_s.head(4).maxCoeff(), h.rotor_speed_rad_s.head(4).minCoeff(), 1e-9);
+    EXPECT_NEAR(h.rotor_speed_rad_s.head(4).maxCoeff(), h.rotor_speed_rad_s.head(4).minCoeff(),
+                1e-9);
     EXPECT_NEAR(h.rotor_speed_rad_s[0], std::sqrt(expected_n / (4.0 * s.manipulator.k_f)), 1e-9);
   }
 }
@@ -57,11 +58,13 @@ void expect_hover_holds(const scenario::Scenario& s, const SimConfig& c) {
   EXPECT_LT(max_drift_m(start, sim.state()), 1e-9);
   EXPECT_LT(sim.internal_force_norm_n(), 1e-9);
   for (int id = 1; id <= sim.agent_count(); ++id)
-    EXPECT_NEAR(sim.grasp(id).on_payload.force_n.z(), s.payload.mass_kg * c.gravity_mps2 / s.team.agents,
-                1e-9);
+    EXPECT_NEAR(sim.grasp(id).on_payload.force_n.z(),
+                s.payload.mass_kg * c.gravity_mps2 / s.team.agents, 1e-9);
 }
 
-TEST(SimHover, QuadWithArmDownHoldsPosition) { expect_hover_holds(default_scenario(), quiet_config()); }
+TEST(SimHover, QuadWithArmDownHoldsPosition) {
+  expect_hover_holds(default_scenario(), quiet_config());
+}
 
 TEST(SimHover, QuadWithBentArmHoldsPosition) {
   SimConfig c = quiet_config();

@@ -27,8 +27,8 @@ AgentState random_state(std::mt19937_64& rng, int dof) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   AgentState s;
   s.body.position_m = {u(rng), u(rng), 1.0 + u(rng)};
-  s.body.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(
-      u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()));
+  s.body.orientation = Eigen::Quaterniond(
+      Eigen::AngleAxisd(u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()));
   s.body.velocity_mps = {u(rng), u(rng), u(rng)};
   s.body.angular_velocity_rad_s = {u(rng), u(rng), u(rng)};
   for (int j = 0; j < dof; ++j) {
@@ -79,8 +79,8 @@ TEST(SimAgentModel, MassMatrixMomentumAndBiasConsistency) {
         moved.joint_rad.head(dof) += dt * s.joint_rate_rad_s.head(dof);
         AgentKinematics km;
         compute_kinematics(p, moved, km);
-        return Eigen::MatrixXd(
-            compute_dynamics_terms(p, moved, km, AgentLoads{}, 0.0).mass_matrix.topLeftCorner(d, d));
+        return Eigen::MatrixXd(compute_dynamics_terms(p, moved, km, AgentLoads{}, 0.0)
+                                   .mass_matrix.topLeftCorner(d, d));
       };
       const Eigen::MatrixXd m_dot = (mass_at(eps) - mass_at(-eps)) / (2.0 * eps);
       const double lhs = u.dot(t.bias.head(d));
@@ -107,7 +107,8 @@ TEST(SimAgentModel, GravityAndEndEffectorLoads) {
   EXPECT_NEAR(t.gravity[2], -p.total_mass_kg * 9.81, 1e-12);
   EXPECT_NEAR(t.applied[2], -3.0, 1e-12);
   // Virtual work: the joint-2 generalized force of the EE force is F . d ee / d q2.
-  EXPECT_NEAR(t.applied[7], loads.end_effector.force_n.dot(k.rotation * k.ee_jacobian_b.col(1)), 1e-12);
+  EXPECT_NEAR(t.applied[7], loads.end_effector.force_n.dot(k.rotation * k.ee_jacobian_b.col(1)),
+              1e-12);
   // Finite-difference check of the EE Jacobian.
   const double eps = 1e-7;
   AgentState s2 = s;
@@ -165,7 +166,8 @@ TEST(SimArm, PositionServoReachesCommand) {
   ASSERT_EQ(sim.advance(3.0), AdvanceResult::kOk);
   EXPECT_NEAR(sim.agent(1).joint_rad[1], cmd.value[1], 1e-3);
   EXPECT_NEAR(sim.agent(1).joint_rad[0], cmd.value[0], 1e-3);
-  EXPECT_GT(std::abs(sim.agent(1).body.orientation.angularDistance(sim.agent(2).body.orientation)), 0.01)
+  EXPECT_GT(std::abs(sim.agent(1).body.orientation.angularDistance(sim.agent(2).body.orientation)),
+            0.01)
       << "the body reacts to the arm's motion";
 }
 
@@ -178,7 +180,8 @@ TEST(SimEnvironment, DownwashOnlyBelowAndInsideTheWake) {
   // Beside (same height), above, or outside the widened wake: nothing.
   EXPECT_EQ(downwash_thrust_factor(d, 0.3, above, {0.1, 0.0, 2.0}), 1.0);
   EXPECT_EQ(downwash_thrust_factor(d, 0.3, above, {0.0, 0.0, 2.5}), 1.0);
-  EXPECT_EQ(downwash_thrust_factor(d, 0.3, above, {0.3 + std::tan(d.spread_rad) + 1e-6, 0.0, 1.0}), 1.0);
+  EXPECT_EQ(downwash_thrust_factor(d, 0.3, above, {0.3 + std::tan(d.spread_rad) + 1e-6, 0.0, 1.0}),
+            1.0);
   // Half way out: (1 - 1/2)^2 of it.
   const double r_w = 0.3 + std::tan(d.spread_rad);
   EXPECT_NEAR(downwash_thrust_factor(d, 0.3, above, {0.5 * r_w, 0.0, 1.0}),

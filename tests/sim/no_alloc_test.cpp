@@ -21,7 +21,8 @@ TEST(SimNoAllocation, StepCommandAndPollAllocateNothing) {
   ObstacleDetection det;
   ArmCommand arm;
   arm.value = sim.hover(1).joint_rad;
-  if (!coflow::testing::malloc_counter_available()) GTEST_SKIP() << "no allocation counter in sanitizer builds";
+  if (!coflow::testing::malloc_counter_available())
+    GTEST_SKIP() << "no allocation counter in sanitizer builds";
   coflow::testing::arm_malloc_counter();
   for (int tick = 0; tick < 200; ++tick) {
     for (int id = 1; id <= 2; ++id)

@@ -113,7 +113,8 @@ TEST(SimMocap, RateAndLatency) {
     }
     for (int b = 0; b < 3; ++b) {
       EXPECT_TRUE(frames[i].samples[static_cast<std::size_t>(b)].valid);
-      EXPECT_EQ(frames[i].samples[static_cast<std::size_t>(b)].body_id, static_cast<std::uint32_t>(b));
+      EXPECT_EQ(frames[i].samples[static_cast<std::size_t>(b)].body_id,
+                static_cast<std::uint32_t>(b));
     }
   }
   // Noise off: the payload sample is the truth at exposure (the team hovers in place).
@@ -165,8 +166,8 @@ TEST(SimMocap, DropsOcclusionAndNoiseStatistics) {
         last_valid[bu] = s.position_m;
         have_valid[bu] = true;
         // The team hovers still (quiet dynamics), so the truth is the initial pose.
-        const Eigen::Vector3d truth = b == 0 ? sim.payload().position_m
-                                             : sim.agent(b).body.position_m;
+        const Eigen::Vector3d truth =
+            b == 0 ? sim.payload().position_m : sim.agent(b).body.position_m;
         sum_sq += (s.position_m - truth).squaredNorm();
         noise_n += 3;
       }

@@ -39,10 +39,10 @@ TEST(Isolation, TwoRunsOnOneDomainAtOnceEachEqualARunAlone) {
   const std::string domain = std::to_string(coflow::testing::test_domain_id());
   const std::string prefix = coflow::testing::unique_topic_prefix();
   const fs::path out_a = out_dir("same_a"), out_b = out_dir("same_b");
-  Child a = coflow_run({"--scenario", scenario, "--out", out_a.string(), "--domain", domain, "--topic-prefix", prefix,
-                        "--quiet"});
-  Child b = coflow_run({"--scenario", scenario, "--out", out_b.string(), "--domain", domain, "--topic-prefix", prefix,
-                        "--quiet"});
+  Child a = coflow_run({"--scenario", scenario, "--out", out_a.string(), "--domain", domain,
+                        "--topic-prefix", prefix, "--quiet"});
+  Child b = coflow_run({"--scenario", scenario, "--out", out_b.string(), "--domain", domain,
+                        "--topic-prefix", prefix, "--quiet"});
   const auto ca = a.wait_exit(240s), cb = b.wait_exit(240s);
   ASSERT_TRUE(ca && cb);
   EXPECT_EQ(*ca, 0) << (a.lines().empty() ? "" : a.lines().back());
@@ -83,9 +83,10 @@ class NoOrphans : public ::testing::TestWithParam<int> {};
 TEST_P(NoOrphans, GivenTheLauncherKilledThenEveryChildEnds) {
   coflow::testing::ShmJanitor janitor;
   const fs::path out = out_dir("orphans_" + std::to_string(GetParam()));
-  Child run = coflow_run({"--scenario", scenario_file("single_obstacle"), "--out", out.string(), "--clock", "wall",
-                          "--domain", std::to_string(coflow::testing::test_domain_id()), "--topic-prefix",
-                          coflow::testing::unique_topic_prefix(), "--quiet"});
+  Child run =
+      coflow_run({"--scenario", scenario_file("single_obstacle"), "--out", out.string(), "--clock",
+                  "wall", "--domain", std::to_string(coflow::testing::test_domain_id()),
+                  "--topic-prefix", coflow::testing::unique_topic_prefix(), "--quiet"});
   // The simulator, the planner and two agents are started at once; wait (bounded) for them.
   std::set<pid_t> kids;
   for (int i = 0; i < 200 && kids.size() < 4; ++i) {
@@ -107,7 +108,8 @@ TEST_P(NoOrphans, GivenTheLauncherKilledThenEveryChildEnds) {
   std::size_t gone = 0;
   for (int fd : pidfds) {
     pollfd p{fd, POLLIN, 0};
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        until - std::chrono::steady_clock::now());
     if (poll(&p, 1, static_cast<int>(std::max<std::int64_t>(0, left.count()))) == 1) ++gone;
     close(fd);
   }
@@ -117,7 +119,9 @@ TEST_P(NoOrphans, GivenTheLauncherKilledThenEveryChildEnds) {
 
 INSTANTIATE_TEST_SUITE_P(Signals, NoOrphans, ::testing::Values(SIGKILL, SIGHUP, SIGTERM),
                          [](const ::testing::TestParamInfo<int>& i) {
-                           return std::string(i.param == SIGKILL ? "SIGKILL" : i.param == SIGHUP ? "SIGHUP" : "SIGTERM");
+                           return std::string(i.param == SIGKILL  ? "SIGKILL"
+                                              : i.param == SIGHUP ? "SIGHUP"
+                                                                  : "SIGTERM");
                          });
 
 // GIVEN a folder holding files coflow did not write WHEN a run or a plan is asked to write
@@ -169,7 +173,8 @@ TEST(Isolation, APlotNeverRunsAShell) {
   EXPECT_EQ(*code, 2);
   EXPECT_FALSE(fs::exists(pwned));
   Child p(coflow::testing::binary("tools/coflow"),
-          {"plan", "--scenario", scenario_file("single_obstacle"), "--out", (work / "o'brien's plan").string()});
+          {"plan", "--scenario", scenario_file("single_obstacle"), "--out",
+           (work / "o'brien's plan").string()});
   const auto pc = p.wait_exit(60s);
   ASSERT_TRUE(pc);
   ASSERT_EQ(*pc, 0) << (p.lines().empty() ? "" : p.lines().back());
@@ -233,30 +238,35 @@ TEST(Replay, ARecordingIsReplayedAtTheRunsPaceAndTheRunFlies) {
     for (std::string c; std::getline(s, c, ',');) v.push_back(std::strtod(c.c_str(), nullptr));
     const long long t_ns = std::llround(v[0] * 1e9);
     for (int b = 0; b <= 2; ++b) {
-      body[static_cast<std::size_t>(b)] << t_ns << "," << v[1 + 3 * b] << "," << v[2 + 3 * b] << "," << v[3 + 3 * b]
-                                        << ",1,0,0,0\n";
+      body[static_cast<std::size_t>(b)] << t_ns << "," << v[1 + 3 * b] << "," << v[2 + 3 * b] << ","
+                                        << v[3 + 3 * b] << ",1,0,0,0\n";
     }
   }
   for (auto& f : body) f.close();
   const fs::path scenario = dir / "replay.yaml";
-  std::ofstream(scenario) << slurp(scenario_file("single_obstacle")) << "mocap:\n  source: csv\n  up_axis: z\n"
+  std::ofstream(scenario) << slurp(scenario_file("single_obstacle"))
+                          << "mocap:\n  source: csv\n  up_axis: z\n"
                           << "  files:\n"
                           << "    - {rigid_body: 0, path: " << (dir / "body0.csv").string() << "}\n"
                           << "    - {rigid_body: 1, path: " << (dir / "body1.csv").string() << "}\n"
                           << "    - {rigid_body: 2, path: " << (dir / "body2.csv").string() << "}\n"
-                          << "  bodies: [{rigid_body: 0, agent: 0}, {rigid_body: 1, agent: 1}, {rigid_body: 2, agent: 2}]\n";
+                          << "  bodies: [{rigid_body: 0, agent: 0}, {rigid_body: 1, agent: 1}, "
+                             "{rigid_body: 2, agent: 2}]\n";
   const FlightResult replay = fly(scenario.string(), "replayed");
   ASSERT_EQ(replay.exit_code, 0) << tail(replay);
-  EXPECT_TRUE(slurp(replay.out / "truth.csv") == slurp(first.out / "truth.csv")) << "the replay changed the flight";
+  EXPECT_TRUE(slurp(replay.out / "truth.csv") == slurp(first.out / "truth.csv"))
+      << "the replay changed the flight";
   const auto& planner = replay.summary["planner"];
   EXPECT_GT(planner.value("payload_poses", 0), 100) << planner.dump();
   // Paced: the payload the leader sees is where the recording says, tick by tick (within
   // the flight's own tracking error plus a tick of delivery); a burst would put it metres off.
-  EXPECT_LT(planner.value("payload_to_setpoint_max_m", 1e9), first.summary.value("max_tracking_error_m", 0.0) + 0.05)
+  EXPECT_LT(planner.value("payload_to_setpoint_max_m", 1e9),
+            first.summary.value("max_tracking_error_m", 0.0) + 0.05)
       << planner.dump();
   const auto& bridge = replay.summary["mocap_bridge"];
   EXPECT_EQ(bridge.value("end", ""), "end of stream") << bridge.dump();
-  EXPECT_GE(bridge.value("poses_published", 0), static_cast<int>(3 * (rows.size() / 2)) - 3) << bridge.dump();
+  EXPECT_GE(bridge.value("poses_published", 0), static_cast<int>(3 * (rows.size() / 2)) - 3)
+      << bridge.dump();
   fs::remove_all(first.out);
   fs::remove_all(replay.out);
   fs::remove_all(dir);

@@ -317,9 +317,8 @@ TEST_F(Launch, SecureLockstepFlightIsByteIdenticalToPlainCoflowRun) {
   ASSERT_TRUE(init_code && *init_code == 0) << all(init);
   const fs::path team = team_->team_file("lockstep", installs());
   const fs::path out = dir_ / "out";
-  Child c(kIp, team_->launcher({"--team", team.string(),
-                                "--scenario", scenario, "--out", out.string(), "--clock",
-                                "lockstep", "--security", keys.string()}));
+  Child c(kIp, team_->launcher({"--team", team.string(), "--scenario", scenario, "--out",
+                                out.string(), "--clock", "lockstep", "--security", keys.string()}));
   const auto code = c.wait_exit(240s);
   ASSERT_TRUE(code && *code == 0) << all(c) << team_log_tail(out);
   const json s = json::parse(slurp(out / "summary.json"), nullptr, false);
@@ -331,9 +330,9 @@ TEST_F(Launch, SecureLockstepFlightIsByteIdenticalToPlainCoflowRun) {
   const fs::path key = keys / "identities" / "agent_2" / "key.pem";
   ASSERT_TRUE(fs::remove(key)) << key;
   const fs::path out2 = dir_ / "out2";
-  Child broken(kIp, team_->launcher({"--team", team.string(),
-                                     "--scenario", scenario, "--out", out2.string(), "--clock",
-                                     "lockstep", "--security", keys.string()}));
+  Child broken(
+      kIp, team_->launcher({"--team", team.string(), "--scenario", scenario, "--out", out2.string(),
+                            "--clock", "lockstep", "--security", keys.string()}));
   const auto broken_code = broken.wait_exit(240s);
   ASSERT_TRUE(broken_code);
   EXPECT_NE(*broken_code, 0) << all(broken);

@@ -31,7 +31,8 @@ constexpr const char* kIp = "/usr/sbin/ip";
 int sh(const std::string& cmd) { return std::system((cmd + " >/dev/null 2>&1").c_str()); }
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
-  for (auto pos = s.find(from); pos != std::string::npos; pos = s.find(from, pos + to.size())) s.replace(pos, from.size(), to);
+  for (auto pos = s.find(from); pos != std::string::npos; pos = s.find(from, pos + to.size()))
+    s.replace(pos, from.size(), to);
   return s;
 }
 
@@ -46,8 +47,10 @@ class Lan {
     addr_b_ = "10.77." + std::to_string(n) + ".2";
     const std::string va = "va" + std::to_string(getpid()), vb = "vb" + std::to_string(getpid());
     veth_b_ = vb;
-    ok_ = sh(std::string(kIp) + " netns add " + a_) == 0 && sh(std::string(kIp) + " netns add " + b_) == 0 &&
-          sh(std::string(kIp) + " link add " + va + " netns " + a_ + " type veth peer name " + vb + " netns " + b_) == 0 &&
+    ok_ = sh(std::string(kIp) + " netns add " + a_) == 0 &&
+          sh(std::string(kIp) + " netns add " + b_) == 0 &&
+          sh(std::string(kIp) + " link add " + va + " netns " + a_ + " type veth peer name " + vb +
+             " netns " + b_) == 0 &&
           sh(std::string(kIp) + " -n " + a_ + " addr add " + addr_a_ + "/24 dev " + va) == 0 &&
           sh(std::string(kIp) + " -n " + b_ + " addr add " + addr_b_ + "/24 dev " + vb) == 0 &&
           sh(std::string(kIp) + " -n " + a_ + " link set " + va + " up") == 0 &&
@@ -65,14 +68,16 @@ class Lan {
   }
   bool ok() const { return ok_; }
   // Arguments that run `binary args...` inside namespace `ns`.
-  std::vector<std::string> in(const std::string& ns, const std::string& binary, std::vector<std::string> args) const {
+  std::vector<std::string> in(const std::string& ns, const std::string& binary,
+                              std::vector<std::string> args) const {
     std::vector<std::string> v = {"netns", "exec", ns, binary};
     v.insert(v.end(), args.begin(), args.end());
     return v;
   }
   // Bytes received on the agents' side of the link.
   long long rx_bytes_b() const {
-    const std::string cmd = std::string(kIp) + " netns exec " + b_ + " cat /sys/class/net/" + veth_b_ + "/statistics/rx_bytes";
+    const std::string cmd = std::string(kIp) + " netns exec " + b_ + " cat /sys/class/net/" +
+                            veth_b_ + "/statistics/rx_bytes";
     FILE* f = popen(cmd.c_str(), "r");
     if (f == nullptr) return -1;
     long long v = -1;
@@ -106,11 +111,14 @@ Profiles lan_profiles(const Lan& lan, const fs::path& dir) {
 
 // The shipped discovery-client profile: the server on computer a, each client's own address.
 Profiles discovery_profiles(const Lan& lan, const fs::path& dir) {
-  const std::string text = slurp(fs::path(COFLOW_SOURCE_DIR) / "deploy/profiles/discovery_client.xml");
+  const std::string text =
+      slurp(fs::path(COFLOW_SOURCE_DIR) / "deploy/profiles/discovery_client.xml");
   Profiles p{dir / "ds_a.xml", dir / "ds_b.xml", "coflow_discovery_client"};
   const std::string server = replace_all(text, "10.42.0.1", "SERVER");
-  std::ofstream(p.a) << replace_all(replace_all(server, "10.42.0.2", lan.addr_a()), "SERVER", lan.addr_a());
-  std::ofstream(p.b) << replace_all(replace_all(server, "10.42.0.2", lan.addr_b()), "SERVER", lan.addr_a());
+  std::ofstream(p.a) << replace_all(replace_all(server, "10.42.0.2", lan.addr_a()), "SERVER",
+                                    lan.addr_a());
+  std::ofstream(p.b) << replace_all(replace_all(server, "10.42.0.2", lan.addr_b()), "SERVER",
+                                    lan.addr_a());
   return p;
 }
 
@@ -119,16 +127,22 @@ json fly_across(const Lan& lan, const Profiles& prof, const fs::path& out, long 
   coflow::testing::ShmJanitor janitor;
   const std::string scenario = std::string(COFLOW_SOURCE_DIR) + "/tests/system/short_hop.yaml";
   auto args = [&](const fs::path& profile, std::vector<std::string> extra) {
-    std::vector<std::string> v = {"--scenario", scenario, "--out", out.string(), "--clock", "lockstep",
-                                  "--domain", std::to_string(coflow::testing::test_domain_id()),
-                                  "--profile-file", profile.string(), "--profile", prof.name};
+    std::vector<std::string> v = {
+        "--scenario",     scenario,
+        "--out",          out.string(),
+        "--clock",        "lockstep",
+        "--domain",       std::to_string(coflow::testing::test_domain_id()),
+        "--profile-file", profile.string(),
+        "--profile",      prof.name};
     v.insert(v.end(), extra.begin(), extra.end());
     return v;
   };
   using coflow::testing::binary;
   const long long rx0 = lan.rx_bytes_b();
-  Child agent1(kIp, lan.in(lan.b(), binary("agent/node/coflow_agent"), args(prof.b, {"--id", "1"})));
-  Child agent2(kIp, lan.in(lan.b(), binary("agent/node/coflow_agent"), args(prof.b, {"--id", "2"})));
+  Child agent1(kIp,
+               lan.in(lan.b(), binary("agent/node/coflow_agent"), args(prof.b, {"--id", "1"})));
+  Child agent2(kIp,
+               lan.in(lan.b(), binary("agent/node/coflow_agent"), args(prof.b, {"--id", "2"})));
   Child planner(kIp, lan.in(lan.a(), binary("planner/node/coflow_planner"), args(prof.a, {})));
   Child sim(kIp, lan.in(lan.a(), binary("sim/node/coflow_sim"), args(prof.a, {})));
   const auto code = sim.wait_exit(120s);
@@ -144,7 +158,8 @@ json fly_across(const Lan& lan, const Profiles& prof, const fs::path& out, long 
 class TwoComputers : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (geteuid() != 0 || !fs::exists(kIp)) GTEST_SKIP() << "needs root and iproute2 to make network namespaces";
+    if (geteuid() != 0 || !fs::exists(kIp))
+      GTEST_SKIP() << "needs root and iproute2 to make network namespaces";
     lan_ = std::make_unique<Lan>();
     if (!lan_->ok()) GTEST_SKIP() << "cannot make network namespaces with a veth pair here";
     dir_ = out_dir("netns");
@@ -175,10 +190,13 @@ TEST_F(TwoComputers, DiscoveryServerProfileFliesAcrossTheLink) {
   if (!fs::exists("/usr/bin/fastdds")) GTEST_SKIP() << "fastdds (fastdds-tools) is not installed";
   // The shipped server profile, bound to computer a's LAN address.
   const fs::path server_xml = dir_ / "ds_server.xml";
-  std::ofstream(server_xml) << replace_all(slurp(fs::path(COFLOW_SOURCE_DIR) / "deploy/profiles/discovery_server.xml"),
-                                           "10.42.0.1", lan_->addr_a());
-  Child server(kIp, lan_->in(lan_->a(), "/usr/bin/fastdds", {"discovery", "-x", server_xml.string()}));
-  ASSERT_TRUE(server.wait_for_line("Server is running", 10s)) << (server.lines().empty() ? "" : server.lines().back());
+  std::ofstream(server_xml) << replace_all(
+      slurp(fs::path(COFLOW_SOURCE_DIR) / "deploy/profiles/discovery_server.xml"), "10.42.0.1",
+      lan_->addr_a());
+  Child server(kIp,
+               lan_->in(lan_->a(), "/usr/bin/fastdds", {"discovery", "-x", server_xml.string()}));
+  ASSERT_TRUE(server.wait_for_line("Server is running", 10s))
+      << (server.lines().empty() ? "" : server.lines().back());
   long long rx = 0;
   const json s = fly_across(*lan_, discovery_profiles(*lan_, dir_), dir_ / "ds", &rx);
   ASSERT_TRUE(s.is_object());

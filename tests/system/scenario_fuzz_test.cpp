@@ -40,19 +40,40 @@ class Mutator {
       const std::size_t i = static_cast<std::size_t>(pick(static_cast<int>(l.size())));
       const int op = values_only ? 0 : pick(10);
       switch (op) {
-        case 0: number(l[i], values_only); break;
-        case 1: l.erase(l.begin() + static_cast<long>(i)); break;                     // a key missing
-        case 2: l.insert(l.begin() + static_cast<long>(i), l[i]); break;              // a key twice
-        case 3: l.insert(l.begin() + static_cast<long>(i), indent(l[i]) + "sourc: natnet"); break;  // unknown key
-        case 4: value(l[i], pick_of({"~", "", "[1, 2]", "{a: 1}", "yes", "'3'", "0x10"})); break;
-        case 5: l.push_back("---"); l.push_back("name: second"); break;               // a second document
-        case 6: l[i] = indent(l[i]) + std::string(1, static_cast<char>(pick(32))) + "key\t\n: 1"; break;
-        case 7: l[i] = indent(l[i]) + std::string(static_cast<std::size_t>(20000 + pick(20000)), 'k') + ": 1"; break;
-        case 8: l[i] = "  " + l[i]; break;                                             // broken indentation
+        case 0:
+          number(l[i], values_only);
+          break;
+        case 1:
+          l.erase(l.begin() + static_cast<long>(i));
+          break;  // a key missing
+        case 2:
+          l.insert(l.begin() + static_cast<long>(i), l[i]);
+          break;  // a key twice
+        case 3:
+          l.insert(l.begin() + static_cast<long>(i), indent(l[i]) + "sourc: natnet");
+          break;  // unknown key
+        case 4:
+          value(l[i], pick_of({"~", "", "[1, 2]", "{a: 1}", "yes", "'3'", "0x10"}));
+          break;
+        case 5:
+          l.push_back("---");
+          l.push_back("name: second");
+          break;  // a second document
+        case 6:
+          l[i] = indent(l[i]) + std::string(1, static_cast<char>(pick(32))) + "key\t\n: 1";
+          break;
+        case 7:
+          l[i] = indent(l[i]) + std::string(static_cast<std::size_t>(20000 + pick(20000)), 'k') +
+                 ": 1";
+          break;
+        case 8:
+          l[i] = "  " + l[i];
+          break;  // broken indentation
         default: {
           std::string all;
           for (const auto& x : l) all += x + "\n";
-          return all.substr(0, static_cast<std::size_t>(pick(static_cast<int>(all.size()) + 1)));  // cut short
+          return all.substr(
+              0, static_cast<std::size_t>(pick(static_cast<int>(all.size()) + 1)));  // cut short
         }
       }
       if (l.empty()) break;
@@ -64,15 +85,20 @@ class Mutator {
 
  private:
   int pick(int n) { return n <= 0 ? 0 : std::uniform_int_distribution<int>(0, n - 1)(rng_); }
-  std::string pick_of(std::initializer_list<const char*> v) { return *(v.begin() + pick(static_cast<int>(v.size()))); }
-  static std::string indent(const std::string& line) { return line.substr(0, line.find_first_not_of(" -")); }
+  std::string pick_of(std::initializer_list<const char*> v) {
+    return *(v.begin() + pick(static_cast<int>(v.size())));
+  }
+  static std::string indent(const std::string& line) {
+    return line.substr(0, line.find_first_not_of(" -"));
+  }
   void value(std::string& line, const std::string& v) {
     const auto colon = line.find(':');
     if (colon != std::string::npos) line = line.substr(0, colon + 1) + " " + v;
   }
   // Scales, negates or replaces the first number on the line.
   void number(std::string& line, bool plausible) {
-    const auto at = line.find_first_of("0123456789", line.find(':') == std::string::npos ? 0 : line.find(':'));
+    const auto at =
+        line.find_first_of("0123456789", line.find(':') == std::string::npos ? 0 : line.find(':'));
     if (at == std::string::npos) return;
     auto end = line.find_first_not_of("0123456789.e-", at);
     if (end == std::string::npos) end = line.size();
@@ -99,7 +125,8 @@ struct Outcome {
   std::vector<std::string> err;
 };
 
-Outcome run(const std::vector<std::string>& args, const fs::path& scratch, std::chrono::seconds timeout) {
+Outcome run(const std::vector<std::string>& args, const fs::path& scratch,
+            std::chrono::seconds timeout) {
   coflow::runtime::SpawnOptions o;
   o.output_path = (scratch / "stdout.txt").string();
   o.error_path = (scratch / "stderr.txt").string();
@@ -116,7 +143,8 @@ Outcome run(const std::vector<std::string>& args, const fs::path& scratch, std::
 
 std::vector<std::string> bases() {
   std::vector<std::string> out;
-  for (const char* n : {"single_obstacle", "multi_obstacle_k35", "multi_obstacle_k25", "experiment"}) {
+  for (const char* n :
+       {"single_obstacle", "multi_obstacle_k35", "multi_obstacle_k25", "experiment"}) {
     out.push_back(slurp(scenario_file(n)));
   }
   out.push_back(slurp(fs::path(COFLOW_SOURCE_DIR) / "tests/system/short_hop.yaml"));
@@ -143,8 +171,11 @@ TEST(ScenarioFuzz, PlanEndsWithZeroTwoOrThreeAndOneLineOnTwo) {
     const fs::path file = dir / "mutated.yaml";
     std::ofstream(file, std::ios::binary | std::ios::trunc) << text;
     fs::remove_all(dir / "out");
-    const Outcome o = run({"plan", "--scenario", file.string(), "--out", (dir / "out").string(), "--no-plot"}, dir, 60s);
-    ASSERT_TRUE(o.code == 0 || o.code == 2 || o.code == 3) << "mutation " << i << ": " << describe(o, text);
+    const Outcome o =
+        run({"plan", "--scenario", file.string(), "--out", (dir / "out").string(), "--no-plot"},
+            dir, 60s);
+    ASSERT_TRUE(o.code == 0 || o.code == 2 || o.code == 3)
+        << "mutation " << i << ": " << describe(o, text);
     if (o.code == 2) {
       ++twos;
       ASSERT_EQ(o.err.size(), 1u) << "mutation " << i << ": " << describe(o, text);
@@ -157,7 +188,8 @@ TEST(ScenarioFuzz, PlanEndsWithZeroTwoOrThreeAndOneLineOnTwo) {
   }
   RecordProperty("refused", twos);
   RecordProperty("planned", others);
-  std::cout << "refused " << twos << ", planned " << others << "; kinds of refusal: " << reasons.size() << "\n";
+  std::cout << "refused " << twos << ", planned " << others
+            << "; kinds of refusal: " << reasons.size() << "\n";
   // The mutations are meant to break files: most must be refused, and not all.
   EXPECT_GT(twos, 150);
   EXPECT_LT(twos, 300);
@@ -179,19 +211,23 @@ TEST(ScenarioFuzz, RunEndsWithZeroTwoOrThreeAndOneLineOnTwo) {
     const fs::path file = dir / "mutated.yaml";
     std::ofstream(file, std::ios::binary | std::ios::trunc) << text;
     fs::remove_all(dir / "out");
-    const Outcome o = run({"run", "--scenario", file.string(), "--out", (dir / "out").string(), "--quiet", "--domain",
-                           std::to_string(coflow::testing::test_domain_id()), "--topic-prefix",
-                           coflow::testing::unique_topic_prefix() + std::to_string(i) + "/"},
-                          dir, 240s);
-    ASSERT_TRUE(o.code == 0 || o.code == 2 || o.code == 3) << "mutation " << i << ": " << describe(o, text);
+    const Outcome o =
+        run({"run", "--scenario", file.string(), "--out", (dir / "out").string(), "--quiet",
+             "--domain", std::to_string(coflow::testing::test_domain_id()), "--topic-prefix",
+             coflow::testing::unique_topic_prefix() + std::to_string(i) + "/"},
+            dir, 240s);
+    ASSERT_TRUE(o.code == 0 || o.code == 2 || o.code == 3)
+        << "mutation " << i << ": " << describe(o, text);
     if (o.code == 2) {
       ASSERT_EQ(o.err.size(), 1u) << "mutation " << i << ": " << describe(o, text);
     }
     ++codes[o.code];
   }
   // Most of these files must fly (their numbers moved by at most 30 %).
-  EXPECT_GE(codes[0] + codes[3], 3) << "flown " << codes[0] << ", not reached " << codes[3] << ", refused " << codes[2];
-  std::cout << "flown " << codes[0] << ", not reached " << codes[3] << ", refused " << codes[2] << "\n";
+  EXPECT_GE(codes[0] + codes[3], 3)
+      << "flown " << codes[0] << ", not reached " << codes[3] << ", refused " << codes[2];
+  std::cout << "flown " << codes[0] << ", not reached " << codes[3] << ", refused " << codes[2]
+            << "\n";
   fs::remove_all(dir);
 }
 

@@ -1,12 +1,13 @@
 #pragma once
 // Shared by the system tests: a `coflow run` flight and the files it leaves.
+#include <unistd.h>
+
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "coflow/testing/support.hpp"
@@ -28,15 +29,17 @@ inline fs::path out_dir(const std::string& tag) {
   return fs::temp_directory_path() / ("coflow_system_" + std::to_string(getpid()) + "_" + tag);
 }
 
-inline FlightResult fly(const std::string& scenario, const std::string& tag, const std::string& clock = "lockstep",
-        std::chrono::seconds timeout = 240s) {
+inline FlightResult fly(const std::string& scenario, const std::string& tag,
+                        const std::string& clock = "lockstep",
+                        std::chrono::seconds timeout = 240s) {
   coflow::testing::ShmJanitor janitor;
   FlightResult r;
   r.out = out_dir(tag);
-  coflow::testing::Child c(coflow::testing::binary("tools/coflow"),
-                           {"run", "--scenario", scenario, "--out", r.out.string(), "--clock", clock,
-                            "--domain", std::to_string(coflow::testing::test_domain_id()),
-                            "--topic-prefix", coflow::testing::unique_topic_prefix() + tag + "/", "--quiet"});
+  coflow::testing::Child c(
+      coflow::testing::binary("tools/coflow"),
+      {"run", "--scenario", scenario, "--out", r.out.string(), "--clock", clock, "--domain",
+       std::to_string(coflow::testing::test_domain_id()), "--topic-prefix",
+       coflow::testing::unique_topic_prefix() + tag + "/", "--quiet"});
   const auto code = c.wait_exit(timeout);
   r.exit_code = code ? *code : -1;
   r.lines = c.lines();
@@ -51,7 +54,8 @@ inline std::string scenario_file(const std::string& name) {
 
 inline std::string tail(const FlightResult& r) {
   std::string s;
-  for (std::size_t i = r.lines.size() > 6 ? r.lines.size() - 6 : 0; i < r.lines.size(); ++i) s += r.lines[i] + "\n";
+  for (std::size_t i = r.lines.size() > 6 ? r.lines.size() - 6 : 0; i < r.lines.size(); ++i)
+    s += r.lines[i] + "\n";
   return s;
 }
 

@@ -38,7 +38,8 @@ TEST_P(PaperScenario, ReachesTheGoalSafelyWithinTheLimits) {
   // every physical obstacle surface.
   EXPECT_GT(s.value("min_clearance_m", -1.0), 0.0);
   // The commanded (filtered) centroid path keeps v_max and kappa_max exactly ...
-  EXPECT_LE(s["planner"].value("max_setpoint_speed_mps", 1e9), sc.constraints.v_max_mps * (1 + 1e-9));
+  EXPECT_LE(s["planner"].value("max_setpoint_speed_mps", 1e9),
+            sc.constraints.v_max_mps * (1 + 1e-9));
   EXPECT_LE(s["planner"].value("max_kappa", 1e9), sc.constraints.kappa_max_per_m);
   // ... and the flown payload tracks it: 5 % over v_max is the tracking allowance of the
   // controller (docs/results.md), and the tracking error stays within 10 cm.
@@ -47,21 +48,25 @@ TEST_P(PaperScenario, ReachesTheGoalSafelyWithinTheLimits) {
   EXPECT_LT(s.value("max_rotor_speed_ratio", 1e9), 1.0);
   EXPECT_EQ(s.value("lockstep_timeouts", 1), 0);
   EXPECT_EQ(s.value("command_faults", 1), 0);
-  for (const char* f : {"truth.csv", "summary.json", "logs/coflow_sim.log", "logs/coflow_planner.log",
-                        "logs/coflow_agent_1.log", "logs/coflow_agent_2.log"}) {
+  for (const char* f :
+       {"truth.csv", "summary.json", "logs/coflow_sim.log", "logs/coflow_planner.log",
+        "logs/coflow_agent_1.log", "logs/coflow_agent_2.log"}) {
     EXPECT_TRUE(fs::exists(r.out / f)) << f;
   }
   std::ifstream truth(r.out / "truth.csv");
   std::string header;
   std::getline(truth, header);
-  EXPECT_EQ(header.rfind("t,payload_x,payload_y,payload_z,agent1_x,agent1_y,agent1_z,agent2_x,agent2_y,agent2_z,internal_force_n", 0), 0u) << header;
+  EXPECT_EQ(header.rfind("t,payload_x,payload_y,payload_z,agent1_x,agent1_y,agent1_z,agent2_x,"
+                         "agent2_y,agent2_z,internal_force_n",
+                         0),
+            0u)
+      << header;
   fs::remove_all(r.out);
 }
 
 INSTANTIATE_TEST_SUITE_P(Lockstep, PaperScenario,
                          ::testing::Values("single_obstacle", "multi_obstacle_k35",
                                            "multi_obstacle_k25", "experiment"));
-
 
 // GIVEN the same scenario WHEN flown twice in lockstep THEN truth.csv is byte-identical.
 TEST(System, LockstepRunsAreByteIdentical) {
@@ -79,9 +84,7 @@ TEST(System, LockstepRunsAreByteIdentical) {
 
 TEST(System, BadScenarioIsRejectedBeforeAnythingStarts) {
   const fs::path bad = out_dir("bad.yaml");
-  {
-    std::ofstream(bad) << "start: [0, 0]\ngoal: [1, 0]\n";
-  }
+  { std::ofstream(bad) << "start: [0, 0]\ngoal: [1, 0]\n"; }
   const FlightResult r = fly(bad.string(), "bad");
   EXPECT_EQ(r.exit_code, 2);
   ASSERT_FALSE(r.lines.empty());
@@ -114,8 +117,8 @@ TEST(System, MisspeltFailsafeKeyStopsTheAgentWithExit2) {
 // starts THEN it exits 2 with one line saying which, instead of aborting.
 TEST(System, BadProfileOrOutFolderIsAClearExit2) {
   const std::string scenario = std::string(COFLOW_SOURCE_DIR) + "/tests/system/short_hop.yaml";
-  for (const auto& extra : std::vector<std::vector<std::string>>{{"--profile", "no_such_profile"},
-                                                                  {"--out", "/proc/coflow/cannot"}}) {
+  for (const auto& extra : std::vector<std::vector<std::string>>{
+           {"--profile", "no_such_profile"}, {"--out", "/proc/coflow/cannot"}}) {
     std::vector<std::string> args = {"--scenario", scenario, "--domain",
                                      std::to_string(coflow::testing::test_domain_id())};
     args.insert(args.end(), extra.begin(), extra.end());
@@ -133,10 +136,10 @@ TEST(System, BadProfileOrOutFolderIsAClearExit2) {
 TEST(System, SigintStopsTheWholeRun) {
   coflow::testing::ShmJanitor janitor;
   const fs::path out = out_dir("sigint");
-  coflow::testing::Child c(coflow::testing::binary("tools/coflow"),
-                           {"run", "--scenario", scenario_file("single_obstacle"), "--out", out.string(),
-                            "--clock", "wall", "--domain",
-                            std::to_string(coflow::testing::test_domain_id())});
+  coflow::testing::Child c(
+      coflow::testing::binary("tools/coflow"),
+      {"run", "--scenario", scenario_file("single_obstacle"), "--out", out.string(), "--clock",
+       "wall", "--domain", std::to_string(coflow::testing::test_domain_id())});
   // Progress lines appear once the simulator publishes truth: the run is flying.
   ASSERT_TRUE(c.wait_for_line("coflow run:", 20s));
   std::optional<int> code;
@@ -153,4 +156,3 @@ TEST(System, SigintStopsTheWholeRun) {
 }
 
 }  // namespace
-

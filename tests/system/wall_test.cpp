@@ -77,20 +77,26 @@ class Team {
     fs::remove_all(out_);
     fs::create_directories(out_);
     scenario_ = out_ / "scenario.yaml";
-    std::ofstream(scenario_) << slurp(fs::path(COFLOW_SOURCE_DIR) / "tests/system/failsafe_hop.yaml") << extra_yaml;
+    std::ofstream(scenario_) << slurp(fs::path(COFLOW_SOURCE_DIR) /
+                                      "tests/system/failsafe_hop.yaml")
+                             << extra_yaml;
     domain_ = std::to_string(coflow::testing::test_domain_id());
     prefix_ = coflow::testing::unique_topic_prefix() + tag + "/";
-    const std::vector<std::string> common = {"--scenario", scenario_.string(), "--out", out_.string(),
-                                             "--clock", "wall", "--domain", domain_, "--topic-prefix", prefix_};
+    const std::vector<std::string> common = {
+        "--scenario", scenario_.string(), "--out", out_.string(),    "--clock",
+        "wall",       "--domain",         domain_, "--topic-prefix", prefix_};
     auto with = [&](std::vector<std::string> a) {
       a.insert(a.end(), common.begin(), common.end());
       return a;
     };
     using coflow::testing::binary;
-    agents_.push_back(std::make_unique<Child>(binary("agent/node/coflow_agent"), with({"--id", "1"})));
-    agents_.push_back(std::make_unique<Child>(binary("agent/node/coflow_agent"), with({"--id", "2"})));
+    agents_.push_back(
+        std::make_unique<Child>(binary("agent/node/coflow_agent"), with({"--id", "1"})));
+    agents_.push_back(
+        std::make_unique<Child>(binary("agent/node/coflow_agent"), with({"--id", "2"})));
     planner_ = std::make_unique<Child>(binary("planner/node/coflow_planner"), with({}));
-    if (bridge) bridge_ = std::make_unique<Child>(binary("mocap_bridge/node/coflow_mocap_bridge"), with({}));
+    if (bridge)
+      bridge_ = std::make_unique<Child>(binary("mocap_bridge/node/coflow_mocap_bridge"), with({}));
     sim_ = std::make_unique<Child>(binary("sim/node/coflow_sim"), with({}));
   }
   ~Team() {
@@ -177,7 +183,8 @@ double failsafe_ms(Child& agent, const std::string& mode, std::int64_t fault_ns,
                    std::string* line_out, std::chrono::milliseconds timeout = 5s) {
   const auto until = std::chrono::steady_clock::now() + timeout;
   for (std::size_t i = from;;) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        until - std::chrono::steady_clock::now());
     if (left.count() <= 0) return -1.0;
     const auto hit = agent.wait_for_line("mode=" + mode + " ", left, i);
     if (!hit) return -1.0;
@@ -199,8 +206,9 @@ std::size_t mark(Child& c) {
 
 // Both agents' first change to hold after `fault_ns` (each from its line `from[i]` on):
 // within the bound, and its FAILSAFE line (in `line`) naming `fault`.
-void both_hold(Team& team, const std::string& fault, std::int64_t fault_ns, const std::array<std::size_t, 2>& from,
-               std::array<double, 2>& ms, std::array<std::string, 2>& line) {
+void both_hold(Team& team, const std::string& fault, std::int64_t fault_ns,
+               const std::array<std::size_t, 2>& from, std::array<double, 2>& ms,
+               std::array<std::string, 2>& line) {
   for (std::size_t i = 0; i < 2; ++i) {
     ms[i] = failsafe_ms(team.agent(static_cast<int>(i) + 1), "hold", fault_ns, from[i], &line[i]);
     ASSERT_GE(ms[i], 0.0) << "agent " << i + 1 << " never held";
@@ -229,7 +237,8 @@ TEST(WallFailsafe, GivenTheLeaderDiesThenTheAgentsHoldPositionInBoundedTime) {
   ASSERT_GT(t.rows.size(), 200u);
   // The last second: at rest (the braking takes 0.8 / 1.0 = 0.8 s), short of the goal.
   for (std::size_t r = t.rows.size() - 100; r < t.rows.size(); ++r) {
-    EXPECT_LT(std::hypot(t.at(r, "payload_vx"), t.at(r, "payload_vy")), 0.03) << "t=" << t.at(r, "t");
+    EXPECT_LT(std::hypot(t.at(r, "payload_vx"), t.at(r, "payload_vy")), 0.03)
+        << "t=" << t.at(r, "t");
     EXPECT_NEAR(t.at(r, "payload_z"), 1.0, 0.05);
   }
   EXPECT_LT(t.rows.back()[static_cast<std::size_t>(t.col("payload_x"))], 4.0 - 0.5);
@@ -257,7 +266,8 @@ TEST(WallFailsafe, GivenAPeerIsLostThenTheOtherHoldsAndResumesWhenItReturns) {
   ASSERT_GE(hold_ms, 0.0) << "agent 1 never held";
   EXPECT_NE(hold_line.find("faults=peer"), std::string::npos) << hold_line;
   EXPECT_LE(hold_ms, kDetectBoundMs) << hold_line;
-  EXPECT_TRUE(team.planner().wait_for_line("holding", 2s, from_planner)) << "the leader did not hold";
+  EXPECT_TRUE(team.planner().wait_for_line("holding", 2s, from_planner))
+      << "the leader did not hold";
   std::string resume_line;
   const double resume_ms = failsafe_ms(team.agent(1), "nominal", thaw_ns, after_hold, &resume_line);
   ASSERT_GE(resume_ms, 0.0) << "agent 1 never resumed";
@@ -316,11 +326,15 @@ TEST(WallFailsafe, GivenAnOperatorsHoldGoAndLandThenTheTeamObeys) {
 // land_altitude_m.
 TEST(WallFailsafe, GivenThePosesGoStaleThenTheAgentsHoldThenLand) {
   const int base = 30000 + 2 * static_cast<int>(getpid() % 15000);
-  const std::string ports = "command_port: " + std::to_string(base) + ", data_port: " + std::to_string(base + 1);
-  const std::string natnet = "sim:\n  natnet: {enabled: true, " + ports +
-                             ", up_axis: y}\nmocap:\n  source: natnet\n  server: 127.0.0.1\n  local: 127.0.0.1\n"
-                             "  command_port: " + std::to_string(base) + "\n  data_port: " + std::to_string(base + 1) +
-                             "\n  up_axis: y\n  bodies:\n    - {rigid_body: 1, agent: 1}\n    - {rigid_body: 2, agent: 2}\n";
+  const std::string ports =
+      "command_port: " + std::to_string(base) + ", data_port: " + std::to_string(base + 1);
+  const std::string natnet =
+      "sim:\n  natnet: {enabled: true, " + ports +
+      ", up_axis: y}\nmocap:\n  source: natnet\n  server: 127.0.0.1\n  local: 127.0.0.1\n"
+      "  command_port: " +
+      std::to_string(base) + "\n  data_port: " + std::to_string(base + 1) +
+      "\n  up_axis: y\n  bodies:\n    - {rigid_body: 1, agent: 1}\n    - {rigid_body: 2, agent: "
+      "2}\n";
   Team team("mocap", natnet, true);
   ASSERT_TRUE(team.cruising()) << "the team never got going";
   const std::array<std::size_t, 2> from = {mark(team.agent(1)), mark(team.agent(2))};
@@ -354,7 +368,8 @@ TEST(WallFailsafe, GivenThePosesGoStaleThenTheAgentsHoldThenLand) {
   ASSERT_GT(t.rows.size(), 200u);
   EXPECT_NEAR(t.rows.back()[static_cast<std::size_t>(t.col("payload_z"))], 0.4, 0.05);
   double z_min = 1e9;
-  for (const auto& r : t.rows) z_min = std::min(z_min, r[static_cast<std::size_t>(t.col("payload_z"))]);
+  for (const auto& r : t.rows)
+    z_min = std::min(z_min, r[static_cast<std::size_t>(t.col("payload_z"))]);
   EXPECT_GT(z_min, 0.4 - 0.05) << "the descent overshot land_altitude_m";
   EXPECT_EQ(team.summary("coflow_agent_1_summary.json").value("final_mode", ""), "land");
   EXPECT_EQ(team.summary("coflow_agent_2_summary.json").value("final_mode", ""), "land");
@@ -362,7 +377,8 @@ TEST(WallFailsafe, GivenThePosesGoStaleThenTheAgentsHoldThenLand) {
 
 // GIVEN a short hop WHEN flown on the wall clock THEN it runs in real time and arrives.
 TEST(System, WallClockRunArrivesInRealTime) {
-  const FlightResult r = fly(std::string(COFLOW_SOURCE_DIR) + "/tests/system/short_hop.yaml", "wall", "wall");
+  const FlightResult r =
+      fly(std::string(COFLOW_SOURCE_DIR) + "/tests/system/short_hop.yaml", "wall", "wall");
   ASSERT_EQ(r.exit_code, 0) << tail(r);
   EXPECT_TRUE(r.summary.value("reached", false));
   const double factor = r.summary.value("realtime_factor", 0.0);
@@ -387,7 +403,8 @@ TEST(System, NatNetHardwarePathDeliversPosesInTheZUpWorld) {
   std::string text = slurp(fs::path(COFLOW_SOURCE_DIR) / "tests/system/natnet_hop.yaml");
   for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
            {"41510", std::to_string(base)}, {"41511", std::to_string(base + 1)}}) {
-    for (auto pos = text.find(from); pos != std::string::npos; pos = text.find(from)) text.replace(pos, from.size(), to);
+    for (auto pos = text.find(from); pos != std::string::npos; pos = text.find(from))
+      text.replace(pos, from.size(), to);
   }
   const fs::path scenario = out_dir("natnet.yaml");
   std::ofstream(scenario) << text;
@@ -395,14 +412,15 @@ TEST(System, NatNetHardwarePathDeliversPosesInTheZUpWorld) {
   const std::string domain = std::to_string(coflow::testing::test_domain_id());
   const std::string prefix = coflow::testing::unique_topic_prefix();
   const std::string name = "natnet_" + std::to_string(getpid());
-  coflow::testing::Child run(coflow::testing::binary("tools/coflow"),
-                             {"run", "--scenario", scenario.string(), "--out", out.string(), "--clock", "wall",
-                              "--domain", domain, "--topic-prefix", prefix, "--name", name, "--quiet"});
+  coflow::testing::Child run(
+      coflow::testing::binary("tools/coflow"),
+      {"run", "--scenario", scenario.string(), "--out", out.string(), "--clock", "wall", "--domain",
+       domain, "--topic-prefix", prefix, "--name", name, "--quiet"});
   // The tools find a run by its name (its domain, partition and prefix are its own).
   ASSERT_TRUE(run.wait_for_line("coflow run: " + name + ":", 20s));
   coflow::testing::Child echo(coflow::testing::binary("tools/coflow"),
-                              {"topic", "echo", "coflow/mocap/pose", "-n", "20", "--duration", "25", "--wait", "20",
-                               "--run", name});
+                              {"topic", "echo", "coflow/mocap/pose", "-n", "20", "--duration", "25",
+                               "--wait", "20", "--run", name});
   const auto echo_code = echo.wait_exit(30s);
   ASSERT_TRUE(echo_code);
   EXPECT_EQ(*echo_code, 0);
@@ -413,7 +431,9 @@ TEST(System, NatNetHardwarePathDeliversPosesInTheZUpWorld) {
   for (const auto& line : echo.lines()) {
     if (line.find("body_id:") == std::string::npos) continue;
     ++poses;
-    EXPECT_TRUE(line.find("body_id: 1,") != std::string::npos || line.find("body_id: 2,") != std::string::npos) << line;
+    EXPECT_TRUE(line.find("body_id: 1,") != std::string::npos ||
+                line.find("body_id: 2,") != std::string::npos)
+        << line;
     EXPECT_NE(line.find("valid: 1"), std::string::npos) << line;
     // Z-up world: the multirotors fly at the payload altitude (1 m) plus the arm (0.4 m).
     const auto p = line.find("position_m: [");
@@ -457,12 +477,14 @@ TEST(System, SigtermStopsAProcessWithinOneSecondWithItsLogFlushed) {
   const auto sent = std::chrono::steady_clock::now();
   planner.signal(SIGTERM);
   const auto code = planner.wait_exit(5s);
-  const double stop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+  const double stop_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
   ASSERT_TRUE(code) << "still running 5 s after SIGTERM";
   EXPECT_EQ(*code, 0);
   EXPECT_LT(stop_s, 1.0) << "the contract: stop within one second";
   ASSERT_FALSE(planner.lines().empty());
-  EXPECT_NE(planner.lines().back().find("planner done"), std::string::npos) << planner.lines().back();
+  EXPECT_NE(planner.lines().back().find("planner done"), std::string::npos)
+      << planner.lines().back();
   EXPECT_TRUE(fs::exists(out / "planner_summary.json"));
   fs::remove_all(out);
 }

@@ -36,21 +36,23 @@ void check_hover(const config::Node& root, const scenario::Scenario& s, double g
   const double omega_alone = std::sqrt(m.total_mass_kg() * gravity_mps2 / m.rotor_count() / m.k_f);
   if (omega > limit && omega_alone <= limit) {
     // The aircraft could fly alone: it is the payload the team cannot carry.
-    root.optional_child("payload").fail("mass", "the team of " + std::to_string(s.team.agents) +
-                                                    " cannot carry " + fmt(s.payload.mass_kg) +
-                                                    " kg: each rotor would need " + fmt(omega) +
-                                                    " rad/s, more than " + fmt(100 * kMaxHoverSpeedFraction) +
-                                                    " % of manipulator.omega_max " + fmt(m.omega_max_rad_s));
+    root.optional_child("payload").fail(
+        "mass", "the team of " + std::to_string(s.team.agents) + " cannot carry " +
+                    fmt(s.payload.mass_kg) + " kg: each rotor would need " + fmt(omega) +
+                    " rad/s, more than " + fmt(100 * kMaxHoverSpeedFraction) +
+                    " % of manipulator.omega_max " + fmt(m.omega_max_rad_s));
   }
   if (omega > limit) {
-    man.fail("omega_max", "each rotor needs " + fmt(omega) + " rad/s to hold up its share of the team (" +
-                              fmt(share_kg) + " kg with payload.mass), more than " +
-                              fmt(100 * kMaxHoverSpeedFraction) + " % of omega_max " + fmt(m.omega_max_rad_s) +
-                              ": nothing left to climb or turn");
+    man.fail("omega_max", "each rotor needs " + fmt(omega) +
+                              " rad/s to hold up its share of the team (" + fmt(share_kg) +
+                              " kg with payload.mass), more than " +
+                              fmt(100 * kMaxHoverSpeedFraction) + " % of omega_max " +
+                              fmt(m.omega_max_rad_s) + ": nothing left to climb or turn");
   }
   if (omega < m.omega_min_rad_s) {
-    man.fail("omega_min", "each rotor would need " + fmt(omega) + " rad/s at hover, below its idle speed " +
-                              fmt(m.omega_min_rad_s) + ": the team could not come down");
+    man.fail("omega_min", "each rotor would need " + fmt(omega) +
+                              " rad/s at hover, below its idle speed " + fmt(m.omega_min_rad_s) +
+                              ": the team could not come down");
   }
 }
 
@@ -58,9 +60,9 @@ void check_step(const config::Node& root, const config::RunSettings& run, const 
   const double period_s = 1.0 / run.control_rate_hz;
   const double steps = period_s / c.step_s;
   if (std::fabs(steps - std::round(steps)) > 1e-6 * steps) {
-    root.optional_child("sim").fail("step_s", "must divide the control period 1/run.control_rate_hz (" +
-                                                  fmt(1e3 * period_s) + " ms) into whole steps, not " +
-                                                  fmt(1e3 * c.step_s) + " ms");
+    root.optional_child("sim").fail(
+        "step_s", "must divide the control period 1/run.control_rate_hz (" + fmt(1e3 * period_s) +
+                      " ms) into whole steps, not " + fmt(1e3 * c.step_s) + " ms");
   }
 }
 
@@ -75,7 +77,8 @@ CheckedScenario check_scenario_file(const std::string& path) {
   // The planner, as coflow_planner builds it.
   planner::PlannerConfig pc = planner::planner_config_from(s, planner::load_planner_config(root));
   pc.dt_s = 1.0 / out.run.control_rate_hz;
-  if (const char* bad = planner::validate_config(pc)) root.optional_child("planner").fail(bad, "is out of range");
+  if (const char* bad = planner::validate_config(pc))
+    root.optional_child("planner").fail(bad, "is out of range");
   planner::load_planner_method(root);
   planner::load_baseline_config(root);
   // Each agent, as coflow_agent builds it.
@@ -88,10 +91,12 @@ CheckedScenario check_scenario_file(const std::string& path) {
   // The simulator, as coflow_sim builds it (its own checks: hover, mocap rate, grasp).
   const sim::SimSettings ss = sim::load_sim_settings(root);
   check_step(root, out.run, ss.sim);
-  if (std::fabs(ss.sim.gravity_mps2 - agent::kDefaultGravityMps2) > 0.02 * agent::kDefaultGravityMps2) {
-    root.optional_child("sim").fail("gravity", "the agents' model flies in " + fmt(agent::kDefaultGravityMps2) +
-                                                   " m/s^2; a world of " + fmt(ss.sim.gravity_mps2) +
-                                                   " m/s^2 would throw the team off its path");
+  if (std::fabs(ss.sim.gravity_mps2 - agent::kDefaultGravityMps2) >
+      0.02 * agent::kDefaultGravityMps2) {
+    root.optional_child("sim").fail(
+        "gravity", "the agents' model flies in " + fmt(agent::kDefaultGravityMps2) +
+                       " m/s^2; a world of " + fmt(ss.sim.gravity_mps2) +
+                       " m/s^2 would throw the team off its path");
   }
   check_hover(root, s, ss.sim.gravity_mps2);
   try {

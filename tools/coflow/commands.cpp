@@ -47,9 +47,9 @@ int plan(const std::string& scenario, const std::string& out, bool with_plot) {
 int check(const std::string& scenario) {
   try {
     const check::CheckedScenario c = check::check_scenario_file(scenario);
-    std::cout << scenario << ": ok (" << c.scenario.name << ", " << c.scenario.team.agents << " agents, "
-              << c.scenario.obstacles.size() << " obstacles" << (c.uses_bridge ? ", motion-capture bridge" : "")
-              << ")\n";
+    std::cout << scenario << ": ok (" << c.scenario.name << ", " << c.scenario.team.agents
+              << " agents, " << c.scenario.obstacles.size() << " obstacles"
+              << (c.uses_bridge ? ", motion-capture bridge" : "") << ")\n";
     return 0;
   } catch (const config::ConfigError& e) {
     return config::report_config_error(e);
@@ -79,14 +79,21 @@ int plot(const std::string& dir) {
   if (fs::exists(d / "truth.csv")) {
     args = {runtime::find_tool_file("plot_run.py"), dir};
   } else if (fs::exists(d / "centroid.csv")) {
-    args = {runtime::find_tool_file("plot_plan.py"), "--csv", (d / "centroid.csv").string(), "--summary",
-            (d / "summary.json").string(), "--out", (d / "plan.png").string()};
+    args = {runtime::find_tool_file("plot_plan.py"),
+            "--csv",
+            (d / "centroid.csv").string(),
+            "--summary",
+            (d / "summary.json").string(),
+            "--out",
+            (d / "plan.png").string()};
   } else {
-    std::cerr << "coflow plot: " << dir << ": neither a run (truth.csv) nor a plan (centroid.csv)\n";
+    std::cerr << "coflow plot: " << dir
+              << ": neither a run (truth.csv) nor a plan (centroid.csv)\n";
     return 2;
   }
   if (args[0].empty()) {
-    std::cerr << "coflow plot: the plot scripts are not installed beside this program (share/coflow/tools)\n";
+    std::cerr << "coflow plot: the plot scripts are not installed beside this program "
+                 "(share/coflow/tools)\n";
     return 1;
   }
   const int rc = runtime::run_to_end("/usr/bin/python3", args);

@@ -7,7 +7,7 @@ struct RunArgs {
   std::string scenario;
   std::string out;
   std::string clock{"lockstep"};
-  int domain_id{-1};  // -1: chosen from the process id
+  int domain_id{-1};         // -1: chosen from the process id
   std::string topic_prefix;  // before every topic name (tests isolate themselves)
   std::string name;          // the run's name for the tools' --run; "" = run-<pid>
   std::string security_dir;  // DDS Security folder (coflow security init); "" = plain DDS

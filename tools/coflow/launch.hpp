@@ -23,10 +23,10 @@ struct LaunchArgs {
   std::string name;  // the run's name ("" = launch-<pid>)
   bool dry_run{false};
   bool detach{false};
-  bool verbose{false};               // every process's lines to the terminal too
-  double grace_s{3.0};               // [s] for a process to stop after it was told to
-  double timeout_s{1800.0};          // [s] the whole flight
-  std::string install_units;         // a folder: write systemd units for the team instead of flying
+  bool verbose{false};        // every process's lines to the terminal too
+  double grace_s{3.0};        // [s] for a process to stop after it was told to
+  double timeout_s{1800.0};   // [s] the whole flight
+  std::string install_units;  // a folder: write systemd units for the team instead of flying
   // DDS Security: the team's security folder, the same absolute path on every computer
   // (docs/security.md says which files go where); every process gets --security with it and
   // refuses to start without its own valid files. Empty: plain DDS.

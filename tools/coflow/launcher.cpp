@@ -49,7 +49,9 @@ StopSignals::~StopSignals() {
 
 int StopSignals::take() const {
   signalfd_siginfo info{};
-  return read(fd_, &info, sizeof info) == static_cast<ssize_t>(sizeof info) ? static_cast<int>(info.ssi_signo) : 0;
+  return read(fd_, &info, sizeof info) == static_cast<ssize_t>(sizeof info)
+             ? static_cast<int>(info.ssi_signo)
+             : 0;
 }
 
 namespace {
@@ -67,7 +69,8 @@ std::string last_line(const std::string& path) {
 
 class Supervisor {
  public:
-  Supervisor(const std::vector<ProcessSpec>& specs, const LaunchOptions& o) : specs_(specs), o_(o) {}
+  Supervisor(const std::vector<ProcessSpec>& specs, const LaunchOptions& o)
+      : specs_(specs), o_(o) {}
 
   LaunchResult run(const StopSignals& stop) {
     fs::create_directories(o_.log_dir);
@@ -84,15 +87,21 @@ class Supervisor {
     double last_progress = 0.0;
     while (!all_exited()) {
       const double left_to_progress = 1.0 - (elapsed() - last_progress);
-      const int woke = runtime::wait_any(procs_, stop.fd(),
-                                         std::chrono::milliseconds(static_cast<int>(1000 * std::max(0.0, left_to_progress)) + 1));
+      const int woke = runtime::wait_any(
+          procs_, stop.fd(),
+          std::chrono::milliseconds(static_cast<int>(1000 * std::max(0.0, left_to_progress)) + 1));
       if (woke == -2) {
         const int sig = stop.take();
-        if (sig != 0) return fail(std::string("stopped by ") + (sig == SIGHUP ? "SIGHUP" : sig == SIGINT ? "SIGINT" : "SIGTERM"));
+        if (sig != 0)
+          return fail(std::string("stopped by ") + (sig == SIGHUP   ? "SIGHUP"
+                                                    : sig == SIGINT ? "SIGINT"
+                                                                    : "SIGTERM"));
       }
       if (const std::string f = judge(); !f.empty()) return fail(f);
-      if (master_done_ && elapsed() - master_done_at_ > o_.grace_s) break;  // whoever lingers is stopped, not failed
-      if (elapsed() > o_.timeout_s) return fail("the run took longer than " + std::to_string(o_.timeout_s) + " s");
+      if (master_done_ && elapsed() - master_done_at_ > o_.grace_s)
+        break;  // whoever lingers is stopped, not failed
+      if (elapsed() > o_.timeout_s)
+        return fail("the run took longer than " + std::to_string(o_.timeout_s) + " s");
       if (o_.progress && elapsed() - last_progress >= 1.0) {
         last_progress = elapsed();
         o_.progress(last_progress);
@@ -107,7 +116,9 @@ class Supervisor {
 
  private:
   std::string log_of(const ProcessSpec& s) const { return o_.log_dir + "/" + s.name + ".log"; }
-  double elapsed() const { return std::chrono::duration<double>(SteadyClock::now() - start_).count(); }
+  double elapsed() const {
+    return std::chrono::duration<double>(SteadyClock::now() - start_).count();
+  }
   bool all_exited() {
     for (auto& p : procs_) {
       if (!p.reap()) return false;
@@ -162,8 +173,8 @@ class Supervisor {
 
 }  // namespace
 
-LaunchResult launch_and_supervise(const std::vector<ProcessSpec>& specs, const LaunchOptions& options,
-                                  const StopSignals& stop) {
+LaunchResult launch_and_supervise(const std::vector<ProcessSpec>& specs,
+                                  const LaunchOptions& options, const StopSignals& stop) {
   return Supervisor(specs, options).run(stop);
 }
 

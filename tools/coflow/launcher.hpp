@@ -14,15 +14,15 @@
 namespace coflow::tools {
 
 struct ProcessSpec {
-  std::string name;                // e.g. "coflow_agent_2": its log is logs/<name>.log
-  std::string path;                // executable
+  std::string name;  // e.g. "coflow_agent_2": its log is logs/<name>.log
+  std::string path;  // executable
   std::vector<std::string> args;
-  bool is_master{false};           // its clean exit ends the run (the simulator)
+  bool is_master{false};  // its clean exit ends the run (the simulator)
 };
 
 struct LaunchResult {
   bool ok{false};
-  std::string failure;             // why not, for people
+  std::string failure;  // why not, for people
   double wall_time_s{0.0};
 };
 
@@ -46,15 +46,15 @@ class StopSignals {
 
 struct LaunchOptions {
   std::string log_dir;
-  double timeout_s{1800.0};        // [s] the whole run
-  double grace_s{3.0};             // [s] to stop after the master, or after SIGTERM
+  double timeout_s{1800.0};                        // [s] the whole run
+  double grace_s{3.0};                             // [s] to stop after the master, or after SIGTERM
   std::function<void(double elapsed_s)> progress;  // about once a second, if set
 };
 
 // Blocks until the master exits (then gives the others grace_s to stop) or any process
 // fails, or a stop signal arrives.
-LaunchResult launch_and_supervise(const std::vector<ProcessSpec>& specs, const LaunchOptions& options,
-                                  const StopSignals& stop);
+LaunchResult launch_and_supervise(const std::vector<ProcessSpec>& specs,
+                                  const LaunchOptions& options, const StopSignals& stop);
 
 // Where a coflow executable lives: beside this program when installed, else the build tree.
 std::string find_executable(const std::string& name);

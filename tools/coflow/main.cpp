@@ -1,6 +1,5 @@
 // `coflow`: the one command for people. Each subcommand is a thin call into a library.
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 
 #include "coflow/security/command.hpp"
@@ -28,15 +27,20 @@ struct Target {
 };
 
 void add_dds_options(CLI::App* app, coflow::dds::ParticipantOptions& o, Target& t) {
-  app->add_option("--run", t.run, "the run to talk to (coflow run --name); default: the only one flying");
-  t.explicit_options.push_back(app->add_option("--domain", o.domain_id, "DDS domain id")->check(CLI::Range(0, 232)));
+  app->add_option("--run", t.run,
+                  "the run to talk to (coflow run --name); default: the only one flying");
+  t.explicit_options.push_back(
+      app->add_option("--domain", o.domain_id, "DDS domain id")->check(CLI::Range(0, 232)));
   t.explicit_options.push_back(app->add_option("--partition", o.partition, "DDS partition"));
   app->add_option("--profile", o.profile, "participant profile name (default: loopback only)");
   app->add_option("--profile-file", o.profile_file, "Fast DDS XML profiles file");
-  t.explicit_options.push_back(app->add_option("--topic-prefix", o.topic_prefix, "prefix of every topic name"));
-  app->add_option("--security", o.security_dir, "DDS Security folder (coflow security init); default plain");
+  t.explicit_options.push_back(
+      app->add_option("--topic-prefix", o.topic_prefix, "prefix of every topic name"));
+  app->add_option("--security", o.security_dir,
+                  "DDS Security folder (coflow security init); default plain");
   o.security_identity = "operator";
-  app->add_option("--identity", o.security_identity, "identity in the --security folder")->capture_default_str();
+  app->add_option("--identity", o.security_identity, "identity in the --security folder")
+      ->capture_default_str();
 }
 
 // A usage error is one line (CLI11 would add a second pointing to --help), control
@@ -70,7 +74,8 @@ int main(int argc, char** argv) {
   bool no_plot = false;
   plan->add_flag("--no-plot", no_plot, "no plan.png (centroid.csv and summary.json only)");
 
-  auto* check = app.add_subcommand("check", "check a scenario file as plan and run do, without flying it");
+  auto* check =
+      app.add_subcommand("check", "check a scenario file as plan and run do, without flying it");
   check->add_option("--scenario", scenario, "scenario YAML file")->required();
 #if COFLOW_HAVE_PLANNER
   coflow::planner::CompareOptions compare_args;
@@ -98,10 +103,12 @@ int main(int argc, char** argv) {
   run->add_option("--out", run_args.out, "output folder")->required();
   run->add_option("--clock", run_args.clock, "lockstep (deterministic) or wall")
       ->check(CLI::IsMember({"lockstep", "wall"}));
-  run->add_option("--name", run_args.name, "the run's name, for the tools' --run (default: run-<pid>)");
+  run->add_option("--name", run_args.name,
+                  "the run's name, for the tools' --run (default: run-<pid>)");
   run->add_option("--domain", run_args.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
   run->add_option("--topic-prefix", run_args.topic_prefix, "prefix of every topic name");
-  run->add_option("--security", run_args.security_dir, "DDS Security folder (coflow security init); default plain");
+  run->add_option("--security", run_args.security_dir,
+                  "DDS Security folder (coflow security init); default plain");
   run->add_flag("--quiet", run_args.quiet, "no progress line");
 
   coflow::tools::LaunchArgs launch_args;
@@ -126,8 +133,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1.0, 1e6));
   launch->add_option("--install-units", launch_args.install_units,
                      "write systemd units per computer into this folder instead of flying");
-  launch->add_option("--security", launch_args.security_dir,
-                     "DDS Security: the team's security folder, same absolute path on every computer");
+  launch->add_option(
+      "--security", launch_args.security_dir,
+      "DDS Security: the team's security folder, same absolute path on every computer");
 
   // The onboard computer's side of coflow launch (remote.hpp); not for people.
   coflow::tools::RemoteArgs remote_args;
@@ -151,12 +159,15 @@ int main(int argc, char** argv) {
   r_probe->add_option("--timeout", remote_args.timeout_s)->check(CLI::Range(0.1, 600.0));
   auto* r_clock = remote->add_subcommand("clock", "answer each line on stdin with CLOCK_REALTIME");
 
-  auto* demo = app.add_subcommand("demo", "the main job: fly the default scenario, print the summary, plot it");
+  auto* demo = app.add_subcommand(
+      "demo", "the main job: fly the default scenario, print the summary, plot it");
   demo->add_option("--out", run_args.out, "output folder")->required();
   demo->add_option("--scenario", run_args.scenario, "scenario (default: single_obstacle.yaml)");
-  demo->add_option("--clock", run_args.clock, "lockstep or wall")->check(CLI::IsMember({"lockstep", "wall"}));
+  demo->add_option("--clock", run_args.clock, "lockstep or wall")
+      ->check(CLI::IsMember({"lockstep", "wall"}));
   demo->add_option("--name", run_args.name, "the run's name, for the tools' --run");
-  demo->add_option("--security", run_args.security_dir, "DDS Security folder (coflow security init)");
+  demo->add_option("--security", run_args.security_dir,
+                   "DDS Security folder (coflow security init)");
 
   coflow::tools::TopicArgs topic_args;
   Target topic_target;
@@ -165,15 +176,21 @@ int main(int argc, char** argv) {
   auto* list = topic->add_subcommand("list", "the topic table: name, type, QoS class");
   auto* echo = topic->add_subcommand("echo", "print samples of a topic");
   echo->add_option("topic", topic_args.topic, "topic name, e.g. coflow/mocap/pose")->required();
-  echo->add_option("-n,--count", topic_args.count, "stop after N samples")->check(CLI::Range(0, 1 << 30));
-  echo->add_option("--duration", topic_args.duration_s, "stop after this many seconds")->check(CLI::Range(0.0, 1e6));
-  echo->add_option("--wait", topic_args.wait_s, "seconds to look for a publisher")->check(CLI::Range(0.0, 3600.0));
+  echo->add_option("-n,--count", topic_args.count, "stop after N samples")
+      ->check(CLI::Range(0, 1 << 30));
+  echo->add_option("--duration", topic_args.duration_s, "stop after this many seconds")
+      ->check(CLI::Range(0.0, 1e6));
+  echo->add_option("--wait", topic_args.wait_s, "seconds to look for a publisher")
+      ->check(CLI::Range(0.0, 3600.0));
   add_dds_options(echo, topic_args.participant, topic_target);
   auto* hz = topic->add_subcommand("hz", "measure the rate of a topic");
   hz->add_option("topic", topic_args.topic, "topic name")->required();
-  hz->add_option("--window", topic_args.window_s, "averaging window, s")->check(CLI::Range(0.01, 3600.0));
-  hz->add_option("--duration", topic_args.duration_s, "stop after this many seconds")->check(CLI::Range(0.0, 1e6));
-  hz->add_option("--wait", topic_args.wait_s, "seconds to look for a publisher")->check(CLI::Range(0.0, 3600.0));
+  hz->add_option("--window", topic_args.window_s, "averaging window, s")
+      ->check(CLI::Range(0.01, 3600.0));
+  hz->add_option("--duration", topic_args.duration_s, "stop after this many seconds")
+      ->check(CLI::Range(0.0, 1e6));
+  hz->add_option("--wait", topic_args.wait_s, "seconds to look for a publisher")
+      ->check(CLI::Range(0.0, 3600.0));
   add_dds_options(hz, topic_args.participant, topic_target);
 
   std::string mocap_file, up_axis = "y";
@@ -187,17 +204,22 @@ int main(int argc, char** argv) {
                    "go, hold, land, abort, arm (PX4 bridges) or disarm (landed)")
       ->required()
       ->check(CLI::IsMember({"go", "hold", "land", "abort", "arm", "disarm"}));
-  mission->add_option("--expect", mission_args.expect, "readers to reach first: the planner plus every agent")
+  mission
+      ->add_option("--expect", mission_args.expect,
+                   "readers to reach first: the planner plus every agent")
       ->check(CLI::Range(1, 100));
-  mission->add_option("--timeout", mission_args.timeout_s, "seconds for discovery and acknowledgement")
+  mission
+      ->add_option("--timeout", mission_args.timeout_s, "seconds for discovery and acknowledgement")
       ->check(CLI::Range(0.001, 3600.0));
   add_dds_options(mission, mission_args.participant, mission_target);
 
   auto* mocap = app.add_subcommand("mocap", "motion-capture tools");
   mocap->require_subcommand(1);
-  auto* decode = mocap->add_subcommand("decode", "decode a NatNet packet or pcap/pcapng capture to CSV");
+  auto* decode =
+      mocap->add_subcommand("decode", "decode a NatNet packet or pcap/pcapng capture to CSV");
   decode->add_option("file", mocap_file, "raw NatNet packet or capture")->required();
-  decode->add_option("--up-axis", up_axis, "the stream's up axis")->check(CLI::IsMember({"y", "z"}));
+  decode->add_option("--up-axis", up_axis, "the stream's up axis")
+      ->check(CLI::IsMember({"y", "z"}));
 
   coflow::security::SecurityArgs security_args;
   auto* security = coflow::security::add_security_command(app, security_args);

@@ -33,11 +33,13 @@ std::string to_text(const msg::Clock& m) {
   s << "{step: " << m.step() << ", t_ns: " << m.sample_time_ns() << ", dt_s: " << num(m.dt_s())
     << ", lockstep: " << m.lockstep() << ", finished: " << m.finished()
     << ", mocap_frame: " << m.mocap_frame() << ", obstacles_known: " << m.obstacles_known()
-    << ", team: " << static_cast<int>(m.team_count()) << ", onboard_included: " << m.onboard_included();
+    << ", team: " << static_cast<int>(m.team_count())
+    << ", onboard_included: " << m.onboard_included();
   // Which answers to the previous tick it carries (their states are on coflow/agent/state).
   s << ", answered: [";
   for (std::size_t i = 0; i < m.team_count() && i < m.team().size(); ++i) {
-    s << (i ? ", " : "") << (m.team()[i].answered() ? static_cast<long long>(m.team()[i].step()) : -1LL);
+    s << (i ? ", " : "")
+      << (m.team()[i].answered() ? static_cast<long long>(m.team()[i].step()) : -1LL);
   }
   s << "]}";
   return s.str();
@@ -62,8 +64,8 @@ std::string to_text(const msg::OnboardState& m) {
 }
 std::string to_text(const msg::Obstacle& m) {
   std::ostringstream s;
-  s << "{id: " << m.id() << ", center_m: " << v2(m.center_m()) << ", radius_m: " << num(m.radius_m())
-    << ", first_seen_ns: " << m.first_seen_ns() << "}";
+  s << "{id: " << m.id() << ", center_m: " << v2(m.center_m())
+    << ", radius_m: " << num(m.radius_m()) << ", first_seen_ns: " << m.first_seen_ns() << "}";
   return s.str();
 }
 std::string to_text(const msg::CentroidSetpoint& m) {
@@ -90,7 +92,8 @@ std::string to_text(const msg::Mission& m) {
 std::string to_text(const msg::AgentState& m) {
   std::ostringstream s;
   s << "{agent_id: " << m.agent_id() << ", step: " << m.step() << ", target_m: " << v3(m.target_m())
-    << ", position_m: " << v3(m.position_m()) << ", joints_rad: " << arr(m.joints_rad(), m.joint_count())
+    << ", position_m: " << v3(m.position_m())
+    << ", joints_rad: " << arr(m.joints_rad(), m.joint_count())
     << ", health: " << static_cast<int>(m.health()) << "}";
   return s.str();
 }
@@ -98,9 +101,9 @@ std::string to_text(const msg::ActuatorCommand& m) {
   std::ostringstream s;
   s << "{agent_id: " << m.agent_id() << ", step: " << m.step()
     << ", rotor_speed_rad_s: " << arr(m.rotor_speed_rad_s(), m.rotor_count())
-    << ", joint_command_rad: " << arr(m.joint_command_rad(), m.joint_count())
-    << ", saturation: 0x" << std::hex << m.saturation_flags() << std::dec
-    << ", health: " << static_cast<int>(m.health()) << ", formation_target_m: " << v3(m.formation_target_m()) << "}";
+    << ", joint_command_rad: " << arr(m.joint_command_rad(), m.joint_count()) << ", saturation: 0x"
+    << std::hex << m.saturation_flags() << std::dec << ", health: " << static_cast<int>(m.health())
+    << ", formation_target_m: " << v3(m.formation_target_m()) << "}";
   return s.str();
 }
 std::string to_text(const msg::Truth& m) {

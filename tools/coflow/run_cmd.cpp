@@ -30,7 +30,8 @@ namespace {
 // The progress line: the simulator's truth, read from DDS once a second.
 class Progress {
  public:
-  explicit Progress(const dds::ParticipantOptions& o) : participant_(o), truth_(participant_, dds::kTruthTopic) {}
+  explicit Progress(const dds::ParticipantOptions& o)
+      : participant_(o), truth_(participant_, dds::kTruthTopic) {}
   void print(double elapsed_s) {
     if (truth_.take_latest(latest_)) have_ = true;
     if (!have_) {
@@ -40,9 +41,9 @@ class Progress {
       std::fprintf(stderr,
                    "\rcoflow run: %5.1f s  sim %6.2f s (x%.1f)  payload (%5.2f, %5.2f, %4.2f) m  "
                    "internal force %5.2f N ",
-                   elapsed_s, sim_s, elapsed_s > 0 ? sim_s / elapsed_s : 0.0, latest_.payload().position_m().x(),
-                   latest_.payload().position_m().y(), latest_.payload().position_m().z(),
-                   latest_.internal_force_n());
+                   elapsed_s, sim_s, elapsed_s > 0 ? sim_s / elapsed_s : 0.0,
+                   latest_.payload().position_m().x(), latest_.payload().position_m().y(),
+                   latest_.payload().position_m().z(), latest_.internal_force_n());
     }
     std::fflush(stderr);
   }
@@ -63,12 +64,13 @@ std::string run_partition(const std::string& name) {
          std::to_string(static_cast<long long>(ts.tv_sec) * 1000000000LL + ts.tv_nsec);
 }
 
-std::vector<ProcessSpec> process_specs(const RunArgs& args, const check::CheckedScenario& c, const RunRecord& rec) {
-  const std::vector<std::string> common = {"--scenario",  fs::absolute(args.scenario).string(),
-                                           "--domain",    std::to_string(rec.domain_id),
-                                           "--partition", rec.partition,
-                                           "--clock",     args.clock,
-                                           "--out",       fs::absolute(args.out).string(),
+std::vector<ProcessSpec> process_specs(const RunArgs& args, const check::CheckedScenario& c,
+                                       const RunRecord& rec) {
+  const std::vector<std::string> common = {"--scenario",     fs::absolute(args.scenario).string(),
+                                           "--domain",       std::to_string(rec.domain_id),
+                                           "--partition",    rec.partition,
+                                           "--clock",        args.clock,
+                                           "--out",          fs::absolute(args.out).string(),
                                            "--topic-prefix", args.topic_prefix};
   std::vector<std::string> with_security = common;
   if (!args.security_dir.empty()) {
@@ -83,11 +85,13 @@ std::vector<ProcessSpec> process_specs(const RunArgs& args, const check::Checked
     auto a = with_security;
     a.push_back("--id");
     a.push_back(std::to_string(i));
-    specs.push_back({"coflow_agent_" + std::to_string(i), find_executable("coflow_agent"), a, false});
+    specs.push_back(
+        {"coflow_agent_" + std::to_string(i), find_executable("coflow_agent"), a, false});
   }
   // The hardware path: the scenario's `mocap: {source: ...}` asks for the bridge.
   if (c.uses_bridge) {
-    specs.push_back({"coflow_mocap_bridge", find_executable("coflow_mocap_bridge"), with_security, false});
+    specs.push_back(
+        {"coflow_mocap_bridge", find_executable("coflow_mocap_bridge"), with_security, false});
   }
   // The PX4 path: the scenario's `px4:` section asks for one flight-controller bridge per agent.
   for (int i = 1; c.uses_px4 && i <= c.scenario.team.agents; ++i) {
@@ -125,7 +129,8 @@ int run(const RunArgs& args) {
     for (int i = 1; checked.uses_px4 && i <= sc.team.agents; ++i)
       ids.push_back("px4_bridge_" + std::to_string(i));
     try {
-      for (const std::string& id : ids) dds::check_security_files(dds::security_files(args.security_dir, id), domain_id);
+      for (const std::string& id : ids)
+        dds::check_security_files(dds::security_files(args.security_dir, id), domain_id);
     } catch (const dds::DdsError& e) {
       std::cerr << e.what() << "\n";  // "coflow: security: <file>: <problem>"
       return 2;
@@ -170,8 +175,9 @@ int run(const RunArgs& args) {
     o.security_identity = "operator";  // the tools' identity: it may read the truth
     progress = std::make_unique<Progress>(o);
   }
-  std::cerr << "coflow run: " << name << ": " << sc.name << " with " << sc.team.agents << " agents, clock "
-            << args.clock << ", domain " << rec.domain_id << ", logs in " << logs.string() << "\n";
+  std::cerr << "coflow run: " << name << ": " << sc.name << " with " << sc.team.agents
+            << " agents, clock " << args.clock << ", domain " << rec.domain_id << ", logs in "
+            << logs.string() << "\n";
   LaunchOptions lo;
   lo.log_dir = logs.string();
   if (progress) lo.progress = [&](double elapsed_s) { progress->print(elapsed_s); };
@@ -188,9 +194,11 @@ int run(const RunArgs& args) {
   const bool reached = summary.value("reached", false);
   summary["reached"] = reached && r.ok;
   if (!r.ok) summary["failure"] = r.failure;
-  if (summary.contains("arrival_time_s") && r.wall_time_s > 0.0 && summary["arrival_time_s"].is_number())
+  if (summary.contains("arrival_time_s") && r.wall_time_s > 0.0 &&
+      summary["arrival_time_s"].is_number())
     summary["realtime_factor"] = summary.value("sim_time_s", 0.0) / r.wall_time_s;
-  node::write_text_file((out / "summary.json").string(), summary.dump(2) + "\n");  // atomic, like every summary
+  node::write_text_file((out / "summary.json").string(),
+                        summary.dump(2) + "\n");  // atomic, like every summary
   std::cout << summary.dump(2) << "\n";
   if (!r.ok) {
     std::cerr << "coflow run: failed: " << r.failure << "\n";

@@ -20,8 +20,9 @@ namespace {
 
 fs::path registry_dir() {
   const char* xdg = std::getenv("XDG_RUNTIME_DIR");
-  const fs::path base = xdg != nullptr && *xdg != '\0' ? fs::path(xdg) / "coflow"
-                                                        : fs::path("/tmp") / ("coflow-" + std::to_string(getuid()));
+  const fs::path base = xdg != nullptr && *xdg != '\0'
+                            ? fs::path(xdg) / "coflow"
+                            : fs::path("/tmp") / ("coflow-" + std::to_string(getuid()));
   return base / "runs";
 }
 
@@ -74,9 +75,10 @@ RunRegistration::RunRegistration(const RunRecord& r) {
                              (other ? " (pid " + std::to_string(other->pid) + ")" : std::string()) +
                              "; choose another --name");
   }
-  const json j = {{"name", r.name},         {"domain_id", r.domain_id}, {"partition", r.partition},
-                  {"topic_prefix", r.topic_prefix}, {"out_dir", r.out_dir}, {"scenario", r.scenario},
-                  {"clock", r.clock},       {"pid", r.pid}};
+  const json j = {{"name", r.name},           {"domain_id", r.domain_id},
+                  {"partition", r.partition}, {"topic_prefix", r.topic_prefix},
+                  {"out_dir", r.out_dir},     {"scenario", r.scenario},
+                  {"clock", r.clock},         {"pid", r.pid}};
   const std::string tmp = json_path_ + ".tmp";
   std::ofstream(tmp) << j.dump(2) << "\n";
   fs::rename(tmp, json_path_, ec);
@@ -106,7 +108,8 @@ std::vector<RunRecord> live_runs() {
     const json j = json::parse(in, nullptr, false);
     if (j.is_object()) out.push_back(from_json(j));
   }
-  std::sort(out.begin(), out.end(), [](const RunRecord& a, const RunRecord& b) { return a.name < b.name; });
+  std::sort(out.begin(), out.end(),
+            [](const RunRecord& a, const RunRecord& b) { return a.name < b.name; });
   return out;
 }
 

@@ -13,14 +13,14 @@
 namespace coflow::tools {
 
 struct RunRecord {
-  std::string name;           // [A-Za-z0-9_.-], at most 64 characters
+  std::string name;  // [A-Za-z0-9_.-], at most 64 characters
   int domain_id{0};
-  std::string partition;      // the run's own DDS partition
+  std::string partition;  // the run's own DDS partition
   std::string topic_prefix;
   std::string out_dir;
   std::string scenario;
   std::string clock;
-  pid_t pid{0};               // of its coflow run
+  pid_t pid{0};  // of its coflow run
 };
 
 // "" when `name` can name a run, else why not.

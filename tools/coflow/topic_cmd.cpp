@@ -19,8 +19,8 @@ using namespace std::chrono_literals;
 int topic_list_impl() {
   std::printf("%-26s %-32s %-10s %-9s %s\n", "topic", "type", "qos", "period_s", "from -> to");
   for (const auto& t : dds::kAllTopics) {
-    std::printf("%-26.*s %-32.*s %-10.*s %-9g %.*s\n", static_cast<int>(t.name.size()), t.name.data(),
-                static_cast<int>(t.type_name.size()), t.type_name.data(),
+    std::printf("%-26.*s %-32.*s %-10.*s %-9g %.*s\n", static_cast<int>(t.name.size()),
+                t.name.data(), static_cast<int>(t.type_name.size()), t.type_name.data(),
                 static_cast<int>(dds::to_string(t.qos).size()), dds::to_string(t.qos).data(),
                 t.period_s, static_cast<int>(t.route.size()), t.route.data());
   }
@@ -61,13 +61,14 @@ int with_topic(const TopicArgs& args, F&& body) {
 
 // Waits (bounded) for a publisher of the topic; false after saying there is none.
 template <class ReaderT>
-bool publisher_found(const TopicArgs& args, ReaderT& reader, dds::Waiter& w, runtime::SignalStop& stop) {
+bool publisher_found(const TopicArgs& args, ReaderT& reader, dds::Waiter& w,
+                     runtime::SignalStop& stop) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(args.wait_s);
   while (reader.matched() == 0 && !stop.stop_requested()) {
     const auto seen = w.generation();
     if (std::chrono::steady_clock::now() >= until) {
-      std::cerr << "coflow topic: nothing publishes " << args.topic << " (" << args.described << ") after "
-                << args.wait_s << " s\n";
+      std::cerr << "coflow topic: nothing publishes " << args.topic << " (" << args.described
+                << ") after " << args.wait_s << " s\n";
       return false;
     }
     w.wait_until(seen, until);
@@ -99,7 +100,8 @@ std::string resolve_target(const std::string& run, bool explicit_dds, dds::Parti
     }
     std::string names;
     for (const RunRecord& r : live_runs()) names += (names.empty() ? "" : ", ") + r.name;
-    return "no run named " + run + " is flying" + (names.empty() ? std::string() : " (flying: " + names + ")");
+    return "no run named " + run + " is flying" +
+           (names.empty() ? std::string() : " (flying: " + names + ")");
   }
   if (!explicit_dds) {
     const std::vector<RunRecord> runs = live_runs();
@@ -113,7 +115,8 @@ std::string resolve_target(const std::string& run, bool explicit_dds, dds::Parti
       return "several runs are flying (" + names + "): choose one with --run";
     }
   }
-  described = "domain " + std::to_string(o.domain_id) + (o.partition.empty() ? "" : ", partition " + o.partition);
+  described = "domain " + std::to_string(o.domain_id) +
+              (o.partition.empty() ? "" : ", partition " + o.partition);
   return {};
 }
 
@@ -168,10 +171,14 @@ namespace coflow::tools {
 
 int mission_send(const MissionArgs& args) {
   std::uint8_t command = msg::MISSION_HOLD;
-  if (args.command == "go") command = msg::MISSION_GO;
-  else if (args.command == "hold") command = msg::MISSION_HOLD;
-  else if (args.command == "land") command = msg::MISSION_LAND;
-  else if (args.command == "abort") command = msg::MISSION_ABORT;
+  if (args.command == "go")
+    command = msg::MISSION_GO;
+  else if (args.command == "hold")
+    command = msg::MISSION_HOLD;
+  else if (args.command == "land")
+    command = msg::MISSION_LAND;
+  else if (args.command == "abort")
+    command = msg::MISSION_ABORT;
   else if (args.command == "arm")
     command = msg::MISSION_ARM;
   else if (args.command == "disarm")
@@ -185,7 +192,9 @@ int mission_send(const MissionArgs& args) {
   dds::Participant p(args.participant);
   dds::Writer<decltype(dds::kMissionTopic)> writer(p, dds::kMissionTopic);
   // The planner and every agent read missions; wait until as many as expected matched.
-  if (!writer.wait_matched(args.expect, std::chrono::milliseconds(static_cast<int>(args.timeout_s * 1000)), waiter)) {
+  if (!writer.wait_matched(args.expect,
+                           std::chrono::milliseconds(static_cast<int>(args.timeout_s * 1000)),
+                           waiter)) {
     std::cerr << "coflow mission: " << writer.matched() << " of " << args.expect
               << " coflow processes found within " << args.timeout_s << " s (" << args.described
               << "); nothing sent\n";
@@ -193,15 +202,18 @@ int mission_send(const MissionArgs& args) {
   }
   msg::Mission m;
   const auto now = std::chrono::system_clock::now().time_since_epoch();
-  m.sequence_number(static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::milliseconds>(now).count()));
+  m.sequence_number(static_cast<std::uint32_t>(
+      std::chrono::duration_cast<std::chrono::milliseconds>(now).count()));
   const std::int64_t sent_ns = runtime::WallClock().now_ns();
   m.sample_time_ns(static_cast<std::uint64_t>(sent_ns));
   m.command(command);
   writer.write(m);
   // Transient local: a reader still matching gets it from the history while we wait.
-  const bool acked = writer.wait_acked(std::chrono::milliseconds(static_cast<int>(args.timeout_s * 1000)));
-  std::printf("mission %s sent t_ns=%lld to %d readers%s\n", args.command.c_str(), static_cast<long long>(sent_ns),
-              writer.matched(), acked ? ", all acknowledged" : ", NOT all acknowledged");
+  const bool acked =
+      writer.wait_acked(std::chrono::milliseconds(static_cast<int>(args.timeout_s * 1000)));
+  std::printf("mission %s sent t_ns=%lld to %d readers%s\n", args.command.c_str(),
+              static_cast<long long>(sent_ns), writer.matched(),
+              acked ? ", all acknowledged" : ", NOT all acknowledged");
   return acked ? 0 : 1;
 }
 

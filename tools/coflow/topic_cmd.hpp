@@ -9,12 +9,12 @@ namespace coflow::tools {
 
 struct TopicArgs {
   dds::ParticipantOptions participant;
-  std::string described;    // which system it is, for messages ("run NAME, domain D")
-  double wait_s{3.0};       // echo, hz: how long to look for a publisher before saying there is none
-  std::string topic;        // full name as in the table (without the prefix)
-  int count{0};             // echo: stop after this many samples (0: until Ctrl-C)
-  double duration_s{0.0};   // stop after this long (0: until Ctrl-C)
-  double window_s{1.0};     // hz: averaging window
+  std::string described;   // which system it is, for messages ("run NAME, domain D")
+  double wait_s{3.0};      // echo, hz: how long to look for a publisher before saying there is none
+  std::string topic;       // full name as in the table (without the prefix)
+  int count{0};            // echo: stop after this many samples (0: until Ctrl-C)
+  double duration_s{0.0};  // stop after this long (0: until Ctrl-C)
+  double window_s{1.0};    // hz: averaging window
 };
 
 // `coflow mission go|hold|land|abort`: a person's command to the planner and the agents.
@@ -22,8 +22,8 @@ struct MissionArgs {
   dds::ParticipantOptions participant;
   std::string described;
   std::string command;
-  int expect{1};            // readers (planner + agents) to wait for before sending
-  double timeout_s{5.0};    // for discovery, then for the acknowledgements
+  int expect{1};          // readers (planner + agents) to wait for before sending
+  double timeout_s{5.0};  // for discovery, then for the acknowledgements
 };
 int mission_send(const MissionArgs& args);
 
@@ -31,8 +31,8 @@ int mission_send(const MissionArgs& args);
 // DDS options given (`explicit_dds`: --domain, --partition or --topic-prefix), or else the
 // one run flying on this host, or else a system started by hand (domain 0, no partition).
 // "" when resolved (options and `described` filled), else the one-line reason (exit 2).
-std::string resolve_target(const std::string& run, bool explicit_dds, dds::ParticipantOptions& options,
-                           std::string& described);
+std::string resolve_target(const std::string& run, bool explicit_dds,
+                           dds::ParticipantOptions& options, std::string& described);
 
 int topic_list(const TopicArgs& args);
 int topic_echo(const TopicArgs& args);

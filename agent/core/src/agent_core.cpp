@@ -37,7 +37,8 @@ AgentCore::AgentCore(const AgentConfig& config)
       mixer_(config.manipulator.rotors) {
   const int n = config_.manipulator.arm.dof;
   nominal_joints_rad_.resize(n);
-  for (int j = 0; j < n; ++j) nominal_joints_rad_[j] = config_.nominal_joints_rad[static_cast<std::size_t>(j)];
+  for (int j = 0; j < n; ++j)
+    nominal_joints_rad_[j] = config_.nominal_joints_rad[static_cast<std::size_t>(j)];
   ee_pitch_rad_ = config_.ee_pitch_rad;
   yaw_offset_rad_ = config_.body_yaw_offset_rad;
 }
@@ -128,8 +129,8 @@ ActuatorCommand AgentCore::step(const AgentInput& in, double dt_s) {
     yaw_offset_pending_ = false;
   }
   if (config_.face_centroid) {
-    const Eigen::Vector3d to_centroid = -formation_.offset_m(config_.formation.agent_index,
-                                                             in.setpoint.payload_yaw_rad);
+    const Eigen::Vector3d to_centroid =
+        -formation_.offset_m(config_.formation.agent_index, in.setpoint.payload_yaw_rad);
     ee.yaw_rad = std::atan2(to_centroid.y(), to_centroid.x());
   } else {
     ee.yaw_rad = wrap_pi(in.setpoint.payload_yaw_rad + yaw_offset_rad_);

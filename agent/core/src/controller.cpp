@@ -41,10 +41,12 @@ void TrackingController::update(const ControlState& s, const ControlReference& r
   model_->compute(q, qd, terms_);
 
   // Reference accelerations of position and joints.
-  Eigen::Vector3d feedback = gains_.position_kp_per_s2.cwiseProduct(ref.position_m - s.position_m) +
-                             gains_.velocity_kd_per_s.cwiseProduct(ref.velocity_mps - s.velocity_mps);
+  Eigen::Vector3d feedback =
+      gains_.position_kp_per_s2.cwiseProduct(ref.position_m - s.position_m) +
+      gains_.velocity_kd_per_s.cwiseProduct(ref.velocity_mps - s.velocity_mps);
   const double fb_norm = feedback.norm();
-  if (fb_norm > gains_.max_feedback_accel_mps2) feedback *= gains_.max_feedback_accel_mps2 / fb_norm;
+  if (fb_norm > gains_.max_feedback_accel_mps2)
+    feedback *= gains_.max_feedback_accel_mps2 / fb_norm;
   VectorQ qdd = VectorQ::Zero(n);
   qdd.segment<3>(kPosIdx) = ref.acceleration_mps2 + feedback;
   if (arm > 0) {
@@ -60,8 +62,7 @@ void TrackingController::update(const ControlState& s, const ControlReference& r
   // (D_p,joints q''_joints) into the tilt closes a loop through the relative joint angles
   // (tilt -> joint error -> joint acceleration -> lateral force -> tilt) that the rotor
   // lag makes unstable on a light quadrotor. The full row still sets the thrust magnitude.
-  Eigen::Vector3d force =
-      terms_.D.topLeftCorner<3, 3>() * qdd.segment<3>(kPosIdx) + bias.head<3>();
+  Eigen::Vector3d force = terms_.D.topLeftCorner<3, 3>() * qdd.segment<3>(kPosIdx) + bias.head<3>();
   const double min_up_n = 0.1 * terms_.G[2];  // keep the thrust pointing up
   if (force.z() < min_up_n) force.z() = min_up_n;
   const double horiz = force.head<2>().norm();
@@ -92,7 +93,8 @@ void TrackingController::update(const ControlState& s, const ControlReference& r
   out.attitude_error = e_r;
   const Eigen::Vector3d alpha_body =
       -gains_.attitude_kr_per_s2.cwiseProduct(e_r) - gains_.rate_kw_per_s.cwiseProduct(e_w);
-  const Eigen::Matrix3d t_dot = euler_rate_matrix_dot(pitch_used, eta.z(), eta_dot.y(), eta_dot.z());
+  const Eigen::Matrix3d t_dot =
+      euler_rate_matrix_dot(pitch_used, eta.z(), eta_dot.y(), eta_dot.z());
   qdd.segment<3>(kEulerIdx) = t_inv * (r * alpha_body - t_dot * eta_dot);
 
   out.tau = terms_.D * qdd + bias;

@@ -22,13 +22,13 @@ Matrix6 grasp_matrix(const Eigen::Vector3d& r_m) {
 }
 
 struct DynamicsModel::Kinematics {
-  Eigen::Matrix3d r;      // body -> world
-  Eigen::Matrix3d t;      // Euler rate matrix
+  Eigen::Matrix3d r;  // body -> world
+  Eigen::Matrix3d t;  // Euler rate matrix
   Eigen::Matrix3d t_dot;
   Eigen::Vector3d omega;  // [rad/s; world] body angular velocity
   ArmChain chain;
   std::array<Eigen::Vector3d, kMaxArmDof + 1> origin_dot{};  // [m/s; body] joint origins
-  std::array<double, kMaxArmDof> phi_dot{};                   // [rad/s] cumulative rates
+  std::array<double, kMaxArmDof> phi_dot{};                  // [rad/s] cumulative rates
   VectorQ qd;
 };
 
@@ -42,7 +42,8 @@ DynamicsModel::DynamicsModel(const ManipulatorParams& params, const PayloadShare
   for (int j = 0; j < params_.arm.dof; ++j) {
     Part link;
     link.link = j;
-    link.point_m = Eigen::Vector3d(0.0, 0.0, -0.5 * params_.arm.link_length_m[static_cast<std::size_t>(j)]);
+    link.point_m =
+        Eigen::Vector3d(0.0, 0.0, -0.5 * params_.arm.link_length_m[static_cast<std::size_t>(j)]);
     link.mass_kg = params_.arm.link_mass_kg[static_cast<std::size_t>(j)];
     parts_[static_cast<std::size_t>(part_count_++)] = link;
   }
@@ -50,8 +51,9 @@ DynamicsModel::DynamicsModel(const ManipulatorParams& params, const PayloadShare
     const int last = params_.arm.dof - 1;
     Part load;
     load.link = last;
-    load.point_m = Eigen::Vector3d(0.0, 0.0, -params_.arm.link_length_m[static_cast<std::size_t>(last)]) +
-                   payload_.com_in_ee_m;
+    load.point_m =
+        Eigen::Vector3d(0.0, 0.0, -params_.arm.link_length_m[static_cast<std::size_t>(last)]) +
+        payload_.com_in_ee_m;
     load.mass_kg = payload_.mass_kg;
     load.inertia_kgm2 = payload_.inertia_kgm2;
     load.payload = true;
@@ -82,8 +84,7 @@ void DynamicsModel::kinematics(const VectorQ& q, const VectorQ& qd, Kinematics& 
   }
 }
 
-void DynamicsModel::part_jacobians(const Part& part, const Kinematics& k,
-                                   PartJacobians& pj) const {
+void DynamicsModel::part_jacobians(const Part& part, const Kinematics& k, PartJacobians& pj) const {
   const int n = dof_;
   pj.jv.setZero(3, n);
   pj.jv_dot.setZero(3, n);
@@ -147,10 +148,12 @@ void DynamicsModel::compute(const VectorQ& q, const VectorQ& qd, DynamicsTerms& 
     d.noalias() += part.mass_kg * pj.jv.transpose() * pj.jv;
     d.noalias() += pj.jw.transpose() * (i_world * pj.jw);
     c.noalias() += part.mass_kg * pj.jv.transpose() * pj.jv_dot;
-    c.noalias() += pj.jw.transpose() * (i_world * pj.jw_dot + skew(pj.omega_rad_s) * i_world * pj.jw);
+    c.noalias() +=
+        pj.jw.transpose() * (i_world * pj.jw_dot + skew(pj.omega_rad_s) * i_world * pj.jw);
     g.noalias() += (part.mass_kg * params_.gravity_mps2) * pj.jv.row(2).transpose();
   }
-  for (int j = 0; j < params_.arm.dof; ++j) out.D(kJointIdx + j, kJointIdx + j) += params_.arm.joint_armature_kgm2;
+  for (int j = 0; j < params_.arm.dof; ++j)
+    out.D(kJointIdx + j, kJointIdx + j) += params_.arm.joint_armature_kgm2;
   out.D += out.D_payload;
   out.C += out.C_payload;
   out.G += out.G_payload;
@@ -179,8 +182,9 @@ MatrixQ DynamicsModel::payload_share_via_grasp_matrix(const VectorQ& q) const {
   Kinematics k;
   kinematics(q, VectorQ::Zero(n), k);
   const int last = params_.arm.dof - 1;
-  const Eigen::Matrix3d r_ee = last >= 0 ? Eigen::Matrix3d(k.r * rot_y(k.chain.phi_rad[static_cast<std::size_t>(last)]))
-                                         : k.r;
+  const Eigen::Matrix3d r_ee =
+      last >= 0 ? Eigen::Matrix3d(k.r * rot_y(k.chain.phi_rad[static_cast<std::size_t>(last)]))
+                : k.r;
   // r_i = p_ee - p_payload (world), E_i^-T maps the end-effector twist to the payload's (5).
   const Eigen::Vector3d r_i = -(r_ee * payload_.com_in_ee_m);
   const Matrix6 e = grasp_matrix(r_i);

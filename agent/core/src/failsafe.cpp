@@ -59,8 +59,8 @@ const char* validate(const FailsafeParams& p) {
 
 bool choose_position(const Eigen::Vector3d* pose_m, std::int64_t pose_heard_ns, std::int64_t now_ns,
                      double mocap_timeout_s, Eigen::Vector3d& position_m) {
-  const bool fresh =
-      pose_m != nullptr && now_ns - pose_heard_ns <= static_cast<std::int64_t>(mocap_timeout_s * 1e9);
+  const bool fresh = pose_m != nullptr &&
+                     now_ns - pose_heard_ns <= static_cast<std::int64_t>(mocap_timeout_s * 1e9);
   if (fresh) position_m = *pose_m;
   return fresh;
 }
@@ -151,7 +151,8 @@ const FailsafeOutput& Failsafe::step(const FailsafeInputs& in, double dt_s) {
   const FlightMode before = out_.mode;
   FlightMode mode = before;
   if (mode != FlightMode::kLand) {
-    const bool pose_gone = mocap_stale_since_ns_ >= 0 && in.now_ns - mocap_stale_since_ns_ >= to_ns(p_.land_after_s);
+    const bool pose_gone =
+        mocap_stale_since_ns_ >= 0 && in.now_ns - mocap_stale_since_ns_ >= to_ns(p_.land_after_s);
     // Before the team first flew, nothing lands: it waits (in hold) for its inputs.
     // A person's LAND is obeyed whenever it comes.
     if (in.operator_land || (ever_nominal_ && ((faults & kFaultPeerLanding) != 0 || pose_gone))) {
@@ -161,7 +162,8 @@ const FailsafeOutput& Failsafe::step(const FailsafeInputs& in, double dt_s) {
       clear_since_ns_ = -1;
     } else if (mode == FlightMode::kHold) {
       if (clear_since_ns_ < 0) clear_since_ns_ = in.now_ns;
-      if (!ever_nominal_ || in.now_ns - clear_since_ns_ >= to_ns(p_.resume_after_s)) mode = FlightMode::kNominal;
+      if (!ever_nominal_ || in.now_ns - clear_since_ns_ >= to_ns(p_.resume_after_s))
+        mode = FlightMode::kNominal;
     }
   }
   if (mode == FlightMode::kNominal) {

@@ -18,14 +18,14 @@ Formation::Formation(const FormationParams& params) : params_(params) {
     max_d2 = std::max(max_d2, d * d);
   }
   // Hessian of (|x|^2 - d^2)^2 at |x| = d is 8 d^2 along the bond; one such term per peer.
-  gain_bound_per_s_ = params_.distance_gain_per_m2_s * 8.0 * max_d2 * (n - 1.0) +
-                      params_.centroid_gain_per_s;
+  gain_bound_per_s_ =
+      params_.distance_gain_per_m2_s * 8.0 * max_d2 * (n - 1.0) + params_.centroid_gain_per_s;
 }
 
 Eigen::Vector3d Formation::offset_m(int agent_index, double formation_yaw_rad) const {
-  const double a = 2.0 * M_PI * static_cast<double>(agent_index) /
-                              static_cast<double>(params_.agent_count) +
-                   formation_yaw_rad;
+  const double a =
+      2.0 * M_PI * static_cast<double>(agent_index) / static_cast<double>(params_.agent_count) +
+      formation_yaw_rad;
   return {radius_m_ * std::cos(a), radius_m_ * std::sin(a), 0.0};
 }
 

@@ -110,8 +110,7 @@ IkSolution inverse_kinematics(const ArmParams& arm, const EndEffectorTarget& tar
     }
   }
   const ArmChain c = arm_chain(arm, s.joints_rad);
-  s.body_position_m =
-      target.position_m - r_body * c.origin_m[static_cast<std::size_t>(arm.dof)];
+  s.body_position_m = target.position_m - r_body * c.origin_m[static_cast<std::size_t>(arm.dof)];
   return s;
 }
 

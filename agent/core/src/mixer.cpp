@@ -81,8 +81,8 @@ MixerOutput Mixer::mix(double thrust_n, const Eigen::Vector3d& moment_body_nm) c
   for (int i = 0; i < k; ++i) {
     const double hk = std::clamp(h[i], lo, hi);
     out.thrust_n[i] = hk;
-    out.rotor_speed_rad_s[i] = std::clamp(std::sqrt(hk / rotors_.k_f), rotors_.omega_min_rad_s,
-                                          rotors_.omega_max_rad_s);
+    out.rotor_speed_rad_s[i] =
+        std::clamp(std::sqrt(hk / rotors_.k_f), rotors_.omega_min_rad_s, rotors_.omega_max_rad_s);
   }
   out.achieved = a_ * out.thrust_n;
   return out;

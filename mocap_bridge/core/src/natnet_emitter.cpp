@@ -6,7 +6,8 @@ EmitterTiming emitter_timing(std::uint64_t transmit_ticks, std::uint64_t clock_h
                              double timestamp_s) {
   EmitterTiming t;
   t.transmit_ticks = transmit_ticks;
-  t.exposure_to_transmit_ticks = static_cast<std::uint64_t>(latency_s * static_cast<double>(clock_hz));
+  t.exposure_to_transmit_ticks =
+      static_cast<std::uint64_t>(latency_s * static_cast<double>(clock_hz));
   t.processing_ticks = t.exposure_to_transmit_ticks / 2;
   t.timestamp_s = timestamp_s;
   return t;

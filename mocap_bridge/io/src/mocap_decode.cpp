@@ -53,17 +53,19 @@ class Printer {
 // Packets that looked like NatNet (a valid header) but did not decode: counted, the first
 // one described, reported in one line at the end.
 struct Drops {
-  std::size_t natnet{0};   // NatNet packets seen
+  std::size_t natnet{0};  // NatNet packets seen
   std::size_t dropped{0};
-  std::string first;       // "packet 7 (FrameOfData): <why>"
+  std::string first;  // "packet 7 (FrameOfData): <why>"
   void drop(std::size_t index, MessageId id, ParseError e) {
-    if (dropped++ == 0) first = "packet " + std::to_string(index) + " (" + to_string(id) + "): " + to_string(e);
+    if (dropped++ == 0)
+      first = "packet " + std::to_string(index) + " (" + to_string(id) + "): " + to_string(e);
   }
 };
 
 // Writes rows into `out` (a buffer: nothing reaches the caller's stream for a file that is
 // not NatNet at all). Returns 2 for bad input; `drops` says what was left out.
-int decode_into(const std::string& file, char up_axis, std::ostream& out, std::ostream& err, Drops& drops) {
+int decode_into(const std::string& file, char up_axis, std::ostream& out, std::ostream& err,
+                Drops& drops) {
   const std::string prefix = "coflow mocap decode: " + file + ": ";
   UpAxis up = UpAxis::kY;
   if (!parse_up_axis(std::string(1, up_axis), up)) {

@@ -4,7 +4,8 @@
 
 namespace coflow::planner {
 
-TeamWatch::TeamWatch(int agents, bool by_step) : agents_(std::clamp(agents, 0, kMaxTeam)), by_step_(by_step) {
+TeamWatch::TeamWatch(int agents, bool by_step)
+    : agents_(std::clamp(agents, 0, kMaxTeam)), by_step_(by_step) {
   step_.fill(-1);
   health_.fill(AgentHealth::kNominal);
 }

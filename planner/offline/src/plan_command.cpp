@@ -1,6 +1,5 @@
 #include "coflow/planner/plan_command.hpp"
 
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -81,11 +80,13 @@ void plot(const fs::path& dir) {
   fs::remove(png, ec);  // never leave the plot of an earlier run
   const std::string script = runtime::find_tool_file("plot_plan.py");
   if (script.empty()) {
-    std::cerr << "coflow: warning: plot_plan.py is not installed beside this program (share/coflow/tools); plan.png not written\n";
+    std::cerr << "coflow: warning: plot_plan.py is not installed beside this program "
+                 "(share/coflow/tools); plan.png not written\n";
     return;
   }
-  const int rc = runtime::run_to_end("/usr/bin/python3", {script, "--csv", (dir / "centroid.csv").string(), "--summary",
-                             (dir / "summary.json").string(), "--out", png.string()});
+  const int rc = runtime::run_to_end("/usr/bin/python3",
+                                     {script, "--csv", (dir / "centroid.csv").string(), "--summary",
+                                      (dir / "summary.json").string(), "--out", png.string()});
   if (rc != 0)
     std::cerr << "coflow: warning: /usr/bin/python3 with matplotlib is needed for plan.png ("
               << (rc < 0 ? std::string("python3 not runnable") : "exit " + std::to_string(rc))

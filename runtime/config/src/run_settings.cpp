@@ -15,7 +15,8 @@ RunSettings load_run_settings(const Node& root) {
   s.record_rate_hz = r.optional_double("record_rate_hz", s.record_rate_hz, 1.0, 2000.0);
   s.settle_time_s = r.optional_double("settle_time_s", s.settle_time_s, 0.0, 60.0);
   s.peer_loss_s = r.optional_double("peer_loss_s", s.peer_loss_s, 0.05, 600.0);
-  if (s.record_rate_hz > s.control_rate_hz) r.fail("record_rate_hz", "must not exceed control_rate_hz");
+  if (s.record_rate_hz > s.control_rate_hz)
+    r.fail("record_rate_hz", "must not exceed control_rate_hz");
   // Every control tick is a whole number of nanoseconds (the clock topic carries ns).
   const double period_ns = 1e9 / s.control_rate_hz;
   if (std::fabs(period_ns - std::round(period_ns)) > 1e-6) {

@@ -29,9 +29,9 @@ const std::vector<std::string> kTopKeys = {
     "px4"};        // px4: hardware_bridge/px4/node (px4_settings.hpp)
 
 scenario::Manipulator load_manipulator(const Node& n, scenario::Manipulator m) {
-  n.reject_unknown({"airframe", "body_mass", "body_inertia", "rotor_arm", "k_f", "k_m",
-                    "omega_min", "omega_max", "rotor_time_constant", "arm_dof", "link_length",
-                    "link_mass", "joint_min", "joint_max"});
+  n.reject_unknown({"airframe", "body_mass", "body_inertia", "rotor_arm", "k_f", "k_m", "omega_min",
+                    "omega_max", "rotor_time_constant", "arm_dof", "link_length", "link_mass",
+                    "joint_min", "joint_max"});
   const std::string frame = n.optional_string("airframe", "quad_x");
   if (frame == "quad_x") {
     m.airframe = scenario::Airframe::kQuadX;
@@ -47,8 +47,8 @@ scenario::Manipulator load_manipulator(const Node& n, scenario::Manipulator m) {
   m.k_m = n.optional_double("k_m", m.k_m, 1e-14, 1.0);
   m.omega_min_rad_s = n.optional_double("omega_min", m.omega_min_rad_s, 0.0, 1e5);
   m.omega_max_rad_s = n.optional_double("omega_max", m.omega_max_rad_s, 1.0, 1e5);
-  m.rotor_time_constant_s = n.optional_double("rotor_time_constant", m.rotor_time_constant_s,
-                                              1e-4, 10.0);
+  m.rotor_time_constant_s =
+      n.optional_double("rotor_time_constant", m.rotor_time_constant_s, 1e-4, 10.0);
   const int dof = n.optional_int("arm_dof", m.arm_dof, 1, 6);
   if (dof != m.arm_dof) {
     // A different DOF without explicit links gets equal links of the default length.

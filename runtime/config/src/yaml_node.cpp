@@ -62,15 +62,18 @@ void reject_duplicates(const YAML::Node& n, const std::string& origin, const std
   if (n.IsMap()) {
     std::vector<std::string> seen;
     for (const auto& kv : n) {
-      if (!kv.first.IsScalar()) throw ConfigError(origin, path.empty() ? "-" : path, "a key must be a plain name");
+      if (!kv.first.IsScalar())
+        throw ConfigError(origin, path.empty() ? "-" : path, "a key must be a plain name");
       const std::string k = kv.first.Scalar();
       const std::string p = path.empty() ? k : path + "." + k;
-      if (std::find(seen.begin(), seen.end(), k) != seen.end()) throw ConfigError(origin, p, "is given twice");
+      if (std::find(seen.begin(), seen.end(), k) != seen.end())
+        throw ConfigError(origin, p, "is given twice");
       seen.push_back(k);
       reject_duplicates(kv.second, origin, p);
     }
   } else if (n.IsSequence()) {
-    for (std::size_t i = 0; i < n.size(); ++i) reject_duplicates(n[i], origin, path + "[" + std::to_string(i) + "]");
+    for (std::size_t i = 0; i < n.size(); ++i)
+      reject_duplicates(n[i], origin, path + "[" + std::to_string(i) + "]");
   }
 }
 
@@ -93,7 +96,8 @@ Node Node::load_string(const std::string& text, const std::string& origin) {
     throw ConfigError(origin, "-", "not valid YAML (" + one_line(e.what()) + ")");
   }
   if (docs.size() > 1) {
-    throw ConfigError(origin, "-", "holds " + std::to_string(docs.size()) + " YAML documents; one is expected");
+    throw ConfigError(origin, "-",
+                      "holds " + std::to_string(docs.size()) + " YAML documents; one is expected");
   }
   const YAML::Node root = docs.empty() ? YAML::Node() : docs.front();
   if (!root.IsMap()) throw ConfigError(origin, "-", "must be a YAML mapping of keys");
@@ -126,8 +130,9 @@ Node Node::child(const std::string& key) const {
 }
 
 Node Node::optional_child(const std::string& key) const {
-  if (!has(key)) return Node(std::make_shared<const YAML::Node>(YAML::Node(YAML::NodeType::Map)),
-                             file_, key_path(key));
+  if (!has(key))
+    return Node(std::make_shared<const YAML::Node>(YAML::Node(YAML::NodeType::Map)), file_,
+                key_path(key));
   return child(key);
 }
 

@@ -1,9 +1,8 @@
 #include "coflow/dds/participant.hpp"
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-
 #include <algorithm>
 #include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <filesystem>
 
 #include "coflow/dds/security.hpp"
@@ -22,15 +21,17 @@ std::string deploy_dir() {
     std::error_code ec;
     if (fs::exists(p / "profiles" / "loopback.xml", ec)) return p.string();
   }
-  throw DdsError("coflow: cannot find deploy/profiles/loopback.xml (looked in " COFLOW_SOURCE_DEPLOY_DIR
-                 " and " COFLOW_INSTALL_DEPLOY_DIR "; set COFLOW_DEPLOY_DIR)");
+  throw DdsError(
+      "coflow: cannot find deploy/profiles/loopback.xml (looked in " COFLOW_SOURCE_DEPLOY_DIR
+      " and " COFLOW_INSTALL_DEPLOY_DIR "; set COFLOW_DEPLOY_DIR)");
 }
 
 std::string default_profile_file() { return deploy_dir() + "/profiles/loopback.xml"; }
 
 Participant::Participant(const ParticipantOptions& options) : options_(options) {
   if (options_.domain_id < 0 || options_.domain_id > 232) {
-    throw DdsError("coflow: domain id must be in 0..232, not " + std::to_string(options_.domain_id));
+    throw DdsError("coflow: domain id must be in 0..232, not " +
+                   std::to_string(options_.domain_id));
   }
   // A DEFAULT_FASTRTPS_PROFILES.xml in the working directory would otherwise be loaded
   // and could replace our transports by accident (fastdds-notes.md).

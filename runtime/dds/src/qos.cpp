@@ -8,12 +8,18 @@ namespace fdds = eprosima::fastdds::dds;
 
 std::string_view to_string(QosClass q) {
   switch (q) {
-    case QosClass::kClock: return "clock";
-    case QosClass::kSensor: return "sensor";
-    case QosClass::kCommand: return "command";
-    case QosClass::kPeerState: return "peer_state";
-    case QosClass::kState: return "state";
-    case QosClass::kEvent: return "event";
+    case QosClass::kClock:
+      return "clock";
+    case QosClass::kSensor:
+      return "sensor";
+    case QosClass::kCommand:
+      return "command";
+    case QosClass::kPeerState:
+      return "peer_state";
+    case QosClass::kState:
+      return "state";
+    case QosClass::kEvent:
+      return "event";
   }
   return "?";
 }
@@ -88,8 +94,8 @@ void common(Qos& q, const TopicInfo& t, double deadline_periods, const QosTiming
   q.resource_limits().max_instances = kMaxInstances;
   q.resource_limits().max_samples_per_instance = q.history().depth;
   q.resource_limits().max_samples = kMaxInstances * q.history().depth;
-  if (t.period_s > 0.0 &&
-      (t.qos == QosClass::kSensor || t.qos == QosClass::kCommand || t.qos == QosClass::kPeerState)) {
+  if (t.period_s > 0.0 && (t.qos == QosClass::kSensor || t.qos == QosClass::kCommand ||
+                           t.qos == QosClass::kPeerState)) {
     q.deadline().period = seconds(deadline_periods * t.period_s);
   }
 }

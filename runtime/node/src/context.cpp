@@ -1,7 +1,6 @@
 #include "coflow/node/context.hpp"
 
 #include <CLI/CLI.hpp>
-
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -32,10 +31,12 @@ std::unique_ptr<NodeContext> NodeContext::create(int argc, char** argv, const st
   app.add_option("--profile", o.dds.profile, "DDS participant profile name");
   app.add_option("--profile-file", o.dds.profile_file, "Fast DDS XML profiles file");
   app.add_option("--topic-prefix", o.dds.topic_prefix, "prefix of every topic name");
-  app.add_option("--partition", o.dds.partition, "DDS partition of every endpoint (coflow run: one per run)");
+  app.add_option("--partition", o.dds.partition,
+                 "DDS partition of every endpoint (coflow run: one per run)");
   app.add_option("--security", o.dds.security_dir,
                  "DDS Security folder (coflow security init); default plain");
-  if (with_id) app.add_option("--id", o.id, "agent id, 1..N")->required()->check(CLI::PositiveNumber);
+  if (with_id)
+    app.add_option("--id", o.id, "agent id, 1..N")->required()->check(CLI::PositiveNumber);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForVersion&) {
@@ -87,8 +88,10 @@ std::unique_ptr<NodeContext> NodeContext::create(int argc, char** argv, const st
   return ctx;
 }
 
-std::unique_ptr<NodeContext> NodeContext::make(const std::string& name, const CommonOptions& options,
-                                               const scenario::Scenario& scenario, const RunSettings& run) {
+std::unique_ptr<NodeContext> NodeContext::make(const std::string& name,
+                                               const CommonOptions& options,
+                                               const scenario::Scenario& scenario,
+                                               const RunSettings& run) {
   std::unique_ptr<NodeContext> ctx(new NodeContext());
   ctx->name_ = name;
   ctx->stop_ = std::make_unique<runtime::SignalStop>([c = ctx.get()] { c->waiter_.notify(); });

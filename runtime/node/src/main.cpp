@@ -6,7 +6,8 @@
 
 namespace coflow::node {
 
-int run_main(int argc, char** argv, const NodeSpec& spec, const std::function<int(NodeContext&)>& body) {
+int run_main(int argc, char** argv, const NodeSpec& spec,
+             const std::function<int(NodeContext&)>& body) {
   int rc = 0;
   auto ctx = NodeContext::create(argc, argv, spec.name, spec.with_id, rc);
   if (!ctx) return rc;

@@ -50,7 +50,8 @@ void TickSource::wait_for_tick() {
   // CLOCK_MONOTONIC is steady_clock on Linux: the deadline is absolute.
   const auto deadline = SteadyClock::time_point(std::chrono::nanoseconds(schedule_.deadline_ns()));
   dds::Waiter& w = ctx_.waiter();
-  while (SteadyClock::now() < deadline && !ctx_.stop_requested()) w.wait_until(w.generation(), deadline);
+  while (SteadyClock::now() < deadline && !ctx_.stop_requested())
+    w.wait_until(w.generation(), deadline);
   schedule_.cycle_started(wall_.now_ns());
 }
 
@@ -73,7 +74,8 @@ Collected TickSource::collect(std::uint64_t k,
   for (;;) {
     const auto seen = w.generation();
     while (command_r_.take(cmd_)) {
-      if (barrier_.arrive(cmd_.agent_id(), cmd_.step()) == runtime::Arrival::kAccepted) on_command(cmd_);
+      if (barrier_.arrive(cmd_.agent_id(), cmd_.step()) == runtime::Arrival::kAccepted)
+        on_command(cmd_);
     }
     if (barrier_.complete()) return Collected::kComplete;
     if (ctx_.stop_requested()) return Collected::kStopped;
@@ -86,8 +88,10 @@ Collected TickSource::collect(std::uint64_t k,
     }
     if (!said_slow && now >= slow_at) {
       said_slow = true;  // once a tick: a diagnosis, not a flood
-      spdlog::info("tick {}: still waiting after 250 ms for agent(s) {} (alive writers {} of {}, by liveliness {})", k,
-                   missing(), command_r_.alive_writers(), n, command_r_.stats().alive_writers.load());
+      spdlog::info(
+          "tick {}: still waiting after 250 ms for agent(s) {} (alive writers {} of {}, by "
+          "liveliness {})",
+          k, missing(), command_r_.alive_writers(), n, command_r_.stats().alive_writers.load());
     }
     if (command_r_.alive_writers() < n && command_r_.stats().liveliness_lost.load() > 0) {
       if (lost_since == SteadyClock::time_point{}) lost_since = now;
@@ -104,7 +108,8 @@ Collected TickSource::collect(std::uint64_t k,
     }
     auto wake = std::min(until, said_slow ? until : slow_at);
     if (stream) wake = std::min(wake, stream_at);
-    if (lost_since != SteadyClock::time_point{}) wake = std::min(wake, lost_since + seconds(s_.peer_loss_s));
+    if (lost_since != SteadyClock::time_point{})
+      wake = std::min(wake, lost_since + seconds(s_.peer_loss_s));
     w.wait_until(seen, wake);
   }
 }
@@ -131,10 +136,14 @@ std::string TickSource::missing() const {
 
 const char* TickSource::why(Collected c) const {
   switch (c) {
-    case Collected::kComplete: return "complete";
-    case Collected::kStopped: return "stopped by a signal";
-    case Collected::kPeerLost: return "liveliness lost";
-    case Collected::kTimedOut: return "time-out";
+    case Collected::kComplete:
+      return "complete";
+    case Collected::kStopped:
+      return "stopped by a signal";
+    case Collected::kPeerLost:
+      return "liveliness lost";
+    case Collected::kTimedOut:
+      return "time-out";
   }
   return "?";
 }

@@ -69,8 +69,9 @@ class LockstepDriver {
   // Waits (bounded) for tick k's inputs, then answers it.
   void serve(const Tick& t) {
     dds::Waiter& w = ctx_.waiter();
-    const auto until = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
-                                                std::chrono::duration<double>(ctx_.run().lockstep_timeout_s));
+    const auto until =
+        SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
+                                 std::chrono::duration<double>(ctx_.run().lockstep_timeout_s));
     steps_.take_inputs(t.now_ns);
     const auto slow_at = SteadyClock::now() + kSlowTick;
     bool said_slow = false;
@@ -82,13 +83,14 @@ class LockstepDriver {
       if (!said_slow && SteadyClock::now() >= slow_at) {
         said_slow = true;  // once a tick: a diagnosis, not a flood
         spdlog::info("tick {}: still waiting after {} ms for {}", t.step,
-                     std::chrono::duration_cast<std::chrono::milliseconds>(kSlowTick).count(), steps_.missing_inputs(t));
+                     std::chrono::duration_cast<std::chrono::milliseconds>(kSlowTick).count(),
+                     steps_.missing_inputs(t));
       }
       if (!w.wait_until(seen, std::min(until, SteadyClock::now() + kKeepAlivePeriod)) &&
           SteadyClock::now() >= until) {
         ++stats_.input_timeouts;
-        spdlog::warn("tick {}: inputs incomplete after {} s ({}); answering with what is here", t.step,
-                     ctx_.run().lockstep_timeout_s, steps_.missing_inputs(t));
+        spdlog::warn("tick {}: inputs incomplete after {} s ({}); answering with what is here",
+                     t.step, ctx_.run().lockstep_timeout_s, steps_.missing_inputs(t));
         break;
       }
     }
@@ -117,7 +119,8 @@ class LockstepDriver {
   msg::Clock tick_;
   std::int64_t last_answered_{-1};
   SteadyClock::time_point answered_at_{};
-  SteadyClock::time_point alive_at_{};  // the last liveliness assertion (an answer's writes, or keep_alive)
+  SteadyClock::time_point
+      alive_at_{};  // the last liveliness assertion (an answer's writes, or keep_alive)
   bool said_slow_{false};
   bool matched_once_{false};
   FollowStats stats_;
@@ -160,7 +163,8 @@ class WallDriver {
         ++stats_.answered;
       }
       // An early cycle restarts the period from itself; a late timer cycle never bursts.
-      next_ns = early ? now_ns + period_ns_ : std::max(next_ns + period_ns_, now_ns + period_ns_ / 2);
+      next_ns =
+          early ? now_ns + period_ns_ : std::max(next_ns + period_ns_, now_ns + period_ns_ / 2);
     }
     return stats_;
   }
@@ -182,7 +186,8 @@ void FollowStats::to_json(nlohmann::json& j) const {
   j["input_timeouts"] = input_timeouts;
   j["end"] = end;
   if (early_cycles + timer_cycles > 0) {
-    j["loop"] = {{"early_cycles", early_cycles}, {"timer_cycles", timer_cycles}, {"overruns", overruns}};
+    j["loop"] = {
+        {"early_cycles", early_cycles}, {"timer_cycles", timer_cycles}, {"overruns", overruns}};
   }
 }
 

@@ -21,8 +21,8 @@ namespace {
 int open_pidfd(pid_t pid) { return static_cast<int>(::syscall(SYS_pidfd_open, pid, 0)); }
 
 // Only async-signal-safe calls from here to exec (the parent may have other threads).
-[[noreturn]] void exec_child(const char* path, char* const* argv, pid_t parent, int out_fd, int err_fd,
-                             int null_fd, const SpawnOptions& o) {
+[[noreturn]] void exec_child(const char* path, char* const* argv, pid_t parent, int out_fd,
+                             int err_fd, int null_fd, const SpawnOptions& o) {
   if (o.own_process_group) ::setpgid(0, 0);
   if (o.die_with_parent) {
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
@@ -130,7 +130,8 @@ bool ChildProcess::wait(std::chrono::milliseconds timeout) {
   for (;;) {
     int ms = -1;
     if (timeout.count() >= 0) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+          until - std::chrono::steady_clock::now());
       ms = static_cast<int>(std::max<std::int64_t>(0, left.count()));
     }
     pollfd p{pidfd_, POLLIN, 0};
@@ -159,7 +160,9 @@ std::string describe_wait_status(int status) {
   if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
   if (WIFSIGNALED(status)) {
     const char* abbrev = ::sigabbrev_np(WTERMSIG(status));
-    return std::string("killed by ") + (abbrev != nullptr ? std::string("SIG") + abbrev : "signal " + std::to_string(WTERMSIG(status)));
+    return std::string("killed by ") + (abbrev != nullptr
+                                            ? std::string("SIG") + abbrev
+                                            : "signal " + std::to_string(WTERMSIG(status)));
   }
   return "stopped";
 }

@@ -90,13 +90,14 @@ std::optional<Problem> validate(const Scenario& s) {
       return Problem{"start", "lies inside inflated " + key + " (inflated radius " +
                                   std::to_string(r) + " m)"};
     if ((s.goal_m - o.center_m).norm() <= r)
-      return Problem{"goal", "lies inside inflated " + key + " (inflated radius " +
-                                 std::to_string(r) + " m)"};
+      return Problem{
+          "goal", "lies inside inflated " + key + " (inflated radius " + std::to_string(r) + " m)"};
   }
   const Manipulator& m = s.manipulator;
   const auto n = static_cast<std::size_t>(m.arm_dof);
   if (m.arm_dof < 1 || m.arm_dof > 6) return Problem{"manipulator.arm_dof", "must be 1..6"};
-  if (m.link_length_m.size() != n) return Problem{"manipulator.link_length", "needs arm_dof entries"};
+  if (m.link_length_m.size() != n)
+    return Problem{"manipulator.link_length", "needs arm_dof entries"};
   if (m.link_mass_kg.size() != n) return Problem{"manipulator.link_mass", "needs arm_dof entries"};
   if (m.joint_min_rad.size() != n || m.joint_max_rad.size() != n)
     return Problem{"manipulator.joint_limits", "needs arm_dof entries"};

@@ -53,7 +53,7 @@ Eigen::Matrix<double, 4, kMaxRotors> rotor_allocation(const AgentParams& p) {
   for (int k = 0; k < p.rotor_count; ++k) {
     const Eigen::Vector3d& r = p.rotor_position_m[static_cast<std::size_t>(k)];
     a(0, k) = p.k_f;
-    a(1, k) = p.k_f * r.y();   // r x (0, 0, T) = (y T, -x T, 0)
+    a(1, k) = p.k_f * r.y();  // r x (0, 0, T) = (y T, -x T, 0)
     a(2, k) = -p.k_f * r.x();
     a(3, k) = -p.rotor_spin[static_cast<std::size_t>(k)] * p.k_m;
   }
@@ -96,7 +96,8 @@ void compute_kinematics(const AgentParams& p, const AgentState& s, AgentKinemati
   rot_y << cos_n, 0.0, sin_n, 0.0, 1.0, 0.0, -sin_n, 0.0, cos_n;
   k.ee_rotation = k.rotation * rot_y;
   k.ee_angular_velocity_rad_s =
-      k.rotation * (w + Eigen::Vector3d(0.0, k.theta_rate_rad_s[static_cast<std::size_t>(n - 1)], 0.0));
+      k.rotation *
+      (w + Eigen::Vector3d(0.0, k.theta_rate_rad_s[static_cast<std::size_t>(n - 1)], 0.0));
 }
 
 namespace {
@@ -111,11 +112,11 @@ struct Blocks {
   double m{0.0};
   Eigen::Matrix<double, 3, kR> a;
   Eigen::Matrix<double, kR, kR> b;
-  Eigen::Vector3d bias_v;                 // body frame
+  Eigen::Vector3d bias_v;  // body frame
   Eigen::Matrix<double, kR, 1> bias_r;
-  Eigen::Vector3d gravity_v;              // body frame
+  Eigen::Vector3d gravity_v;  // body frame
   Eigen::Matrix<double, kR, 1> gravity_r;
-  Eigen::Vector3d applied_v;              // body frame
+  Eigen::Vector3d applied_v;  // body frame
   Eigen::Matrix<double, kR, 1> applied_r;
 };
 
@@ -250,7 +251,8 @@ void solve(const Blocks<kN>& t, const Eigen::Matrix3d& r, const AgentLoads& load
   const Eigen::Matrix<double, 3, 3 + kN> a_scaled = inv_m * t.a;
   Eigen::Matrix<double, 3 + kN, 3 + kN> reduced = t.b;
   reduced.noalias() -= t.a.transpose() * a_scaled;
-  for (int j = 0; j < kN; ++j) reduced(3 + j, 3 + j) += step_s * loads.joint_damping_nm_s_per_rad[j];
+  for (int j = 0; j < kN; ++j)
+    reduced(3 + j, 3 + j) += step_s * loads.joint_damping_nm_s_per_rad[j];
   const Eigen::Vector3d f_v = t.gravity_v + t.applied_v - t.bias_v;
   Eigen::Matrix<double, 3 + kN, 1> f_r = t.gravity_r + t.applied_r - t.bias_r;
   f_r.noalias() -= a_scaled.transpose() * f_v;
@@ -292,27 +294,39 @@ double kinetic_impl(const AgentParams& p, const AgentState& s, const AgentKinema
 
 }  // namespace
 
-#define COFLOW_SIM_DISPATCH(CALL)             \
-  switch (p.arm_dof) {                        \
-    case 1: CALL(1); break;                   \
-    case 2: CALL(2); break;                   \
-    case 3: CALL(3); break;                   \
-    case 4: CALL(4); break;                   \
-    case 5: CALL(5); break;                   \
-    default: CALL(6); break;                  \
+#define COFLOW_SIM_DISPATCH(CALL) \
+  switch (p.arm_dof) {            \
+    case 1:                       \
+      CALL(1);                    \
+      break;                      \
+    case 2:                       \
+      CALL(2);                    \
+      break;                      \
+    case 3:                       \
+      CALL(3);                    \
+      break;                      \
+    case 4:                       \
+      CALL(4);                    \
+      break;                      \
+    case 5:                       \
+      CALL(5);                    \
+      break;                      \
+    default:                      \
+      CALL(6);                    \
+      break;                      \
   }
 
 void compute_acceleration(const AgentParams& p, const AgentState& s, const AgentKinematics& k,
                           const AgentLoads& loads, double gravity_mps2, double step_s,
-                          GeneralizedVector& acceleration) {
+                          GeneralizedVector& acceleration){
 #define COFLOW_SIM_ACC(N) acceleration_impl<N>(p, s, k, loads, gravity_mps2, step_s, acceleration)
-  COFLOW_SIM_DISPATCH(COFLOW_SIM_ACC)
+    COFLOW_SIM_DISPATCH(COFLOW_SIM_ACC)
 #undef COFLOW_SIM_ACC
 }
 
-AgentDynamicsTerms compute_dynamics_terms(const AgentParams& p, const AgentState& s,
-                                          const AgentKinematics& k, const AgentLoads& loads,
-                                          double gravity_mps2) {
+AgentDynamicsTerms
+    compute_dynamics_terms(const AgentParams& p, const AgentState& s, const AgentKinematics& k,
+                           const AgentLoads& loads, double gravity_mps2) {
   AgentDynamicsTerms out;
 #define COFLOW_SIM_TERMS(N) terms_impl<N>(p, s, k, loads, gravity_mps2, out)
   COFLOW_SIM_DISPATCH(COFLOW_SIM_TERMS)
@@ -366,7 +380,8 @@ Eigen::Vector3d centre_of_mass_m(const AgentParams& p, const AgentState& s,
                                  const AgentKinematics& k) {
   Eigen::Vector3d acc = p.body_mass_kg * s.body.position_m;
   for (int i = 0; i < p.arm_dof; ++i)
-    acc += p.link_mass_kg[i] * (s.body.position_m + k.rotation * k.link_com_b[static_cast<std::size_t>(i)]);
+    acc += p.link_mass_kg[i] *
+           (s.body.position_m + k.rotation * k.link_com_b[static_cast<std::size_t>(i)]);
   return acc / p.total_mass_kg;
 }
 

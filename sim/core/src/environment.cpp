@@ -4,8 +4,7 @@
 
 namespace coflow::sim {
 
-Wind::Wind(const WindConfig& c, double step_s, std::uint64_t seed)
-    : mean_(c.mean_mps), rng_(seed) {
+Wind::Wind(const WindConfig& c, double step_s, std::uint64_t seed) : mean_(c.mean_mps), rng_(seed) {
   gusty_ = c.gust_std_mps > 0.0 && c.gust_time_constant_s > 0.0;
   if (gusty_) {
     decay_ = std::exp(-step_s / c.gust_time_constant_s);

@@ -16,7 +16,8 @@ GraspEval evaluate_grasp(const GraspConfig& c, const GraspPoint& g, const RigidB
   const Eigen::Vector3d w_o = payload_rotation * payload.angular_velocity_rad_s;
   const Eigen::Vector3d v_g = payload.velocity_mps + w_o.cross(r_w);
   const Eigen::Vector3d d = k.ee_position_m - p_g;
-  const Eigen::Vector3d f_ee = -c.stiffness_n_per_m * d - c.damping_n_s_per_m * (k.ee_velocity_mps - v_g);
+  const Eigen::Vector3d f_ee =
+      -c.stiffness_n_per_m * d - c.damping_n_s_per_m * (k.ee_velocity_mps - v_g);
 
   const Eigen::Matrix3d r_d = payload_rotation * g.rest_rotation;
   const Eigen::Matrix3d rel = r_d.transpose() * k.ee_rotation;
@@ -49,7 +50,8 @@ InternalForceProjector::InternalForceProjector(const std::array<GraspPoint, kMax
     e.block<3, 3>(3, 0) = detail::skew(offsets_[iu]);
     ggt += e * e.transpose();
   }
-  const Eigen::Matrix<double, 6, 6> ggt_inv = ggt.llt().solve(Eigen::Matrix<double, 6, 6>::Identity());
+  const Eigen::Matrix<double, 6, 6> ggt_inv =
+      ggt.llt().solve(Eigen::Matrix<double, 6, 6>::Identity());
   for (int i = 0; i < n_; ++i) {
     Eigen::Matrix<double, 6, 6> e = Eigen::Matrix<double, 6, 6>::Identity();
     e.block<3, 3>(3, 0) = detail::skew(offsets_[static_cast<std::size_t>(i)]);

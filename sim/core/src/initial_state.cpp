@@ -42,7 +42,8 @@ InitialCondition make_initial_condition(const scenario::Scenario& s, const SimCo
     AgentState& a = st.agents[iu];
     a = AgentState{};
     for (int j = 0; j < dof; ++j) {
-      a.joint_rad[j] = c.initial_joint_rad.empty() ? 0.0 : c.initial_joint_rad[static_cast<std::size_t>(j)];
+      a.joint_rad[j] =
+          c.initial_joint_rad.empty() ? 0.0 : c.initial_joint_rad[static_cast<std::size_t>(j)];
       if (a.joint_rad[j] < p.joint_min_rad[j] || a.joint_rad[j] > p.joint_max_rad[j])
         throw std::invalid_argument("sim.initial_joint_rad outside the joint limits");
     }
@@ -66,12 +67,12 @@ InitialCondition make_initial_condition(const scenario::Scenario& s, const SimCo
     const Eigen::Vector3d f_needed_b = -(k.rotation.transpose() * q0.head<3>());
     Eigen::Vector4d wrench(f_needed_b.z(), -q0[3], -q0[4], -q0[5]);
     const Eigen::MatrixXd a_k = alloc.leftCols(k_count);
-    const Eigen::VectorXd w2 =
-        a_k.transpose() * (a_k * a_k.transpose()).llt().solve(wrench);
+    const Eigen::VectorXd w2 = a_k.transpose() * (a_k * a_k.transpose()).llt().solve(wrench);
     HoverInputs& h = ic.hover[iu];
     h.thrust_n = f_needed_b.z();
     for (int r = 0; r < k_count; ++r) {
-      if (!(w2[r] >= 0.0)) throw std::invalid_argument("sim: the team cannot hover (rotor speed^2 < 0)");
+      if (!(w2[r] >= 0.0))
+        throw std::invalid_argument("sim: the team cannot hover (rotor speed^2 < 0)");
       const double w = std::sqrt(w2[r]);
       if (w < p.omega_min_rad_s || w > p.omega_max_rad_s)
         throw std::invalid_argument("sim: hover rotor speed " + std::to_string(w) +

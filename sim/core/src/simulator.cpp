@@ -105,7 +105,8 @@ CommandResult Simulator::apply_command(int agent_id, const RotorVector& rotor_sp
     return CommandResult::kNonFinite;
   const auto iu = static_cast<std::size_t>(agent_id - 1);
   rotor_cmd_[iu].setZero();
-  rotor_cmd_[iu].head(k) = rotor_speed_cmd_rad_s.head(k).cwiseMax(params_.omega_min_rad_s)
+  rotor_cmd_[iu].head(k) = rotor_speed_cmd_rad_s.head(k)
+                               .cwiseMax(params_.omega_min_rad_s)
                                .cwiseMin(params_.omega_max_rad_s);
   arm_cmd_[iu] = arm_command;
   return CommandResult::kOk;
@@ -168,8 +169,10 @@ void Simulator::evaluate_loads(const SimState& s, Scratch& w) const {
         damping += arm.servo_kd_nm_s_per_rad;
       double passive = -arm.joint_viscous_damping_nm_s_per_rad * qd;
       if (q > params_.joint_max_rad[j] || q < params_.joint_min_rad[j]) {
-        const double edge = q > params_.joint_max_rad[j] ? params_.joint_max_rad[j] : params_.joint_min_rad[j];
-        passive -= arm.limit_stiffness_nm_per_rad * (q - edge) + arm.limit_damping_nm_s_per_rad * qd;
+        const double edge =
+            q > params_.joint_max_rad[j] ? params_.joint_max_rad[j] : params_.joint_min_rad[j];
+        passive -=
+            arm.limit_stiffness_nm_per_rad * (q - edge) + arm.limit_damping_nm_s_per_rad * qd;
         damping += arm.limit_damping_nm_s_per_rad;
       }
       l.joint_torque_nm[j] = limited + passive;
@@ -194,8 +197,8 @@ Vector6d Simulator::payload_acceleration(const SimState& s, const Scratch& w) co
     torque_w += r_w.cross(w.on_payload[iu].force_n) + w.on_payload[iu].torque_nm;
   }
   const Eigen::Vector3d& om = p.angular_velocity_rad_s;
-  const Eigen::Vector3d torque_b =
-      w.payload_rotation.transpose() * torque_w - om.cross(Eigen::Vector3d(inertia.cwiseProduct(om)));
+  const Eigen::Vector3d torque_b = w.payload_rotation.transpose() * torque_w -
+                                   om.cross(Eigen::Vector3d(inertia.cwiseProduct(om)));
   Vector6d acc;
   acc.head<3>() = force / m;
   acc.tail<3>() = torque_b.cwiseQuotient(inertia);
@@ -240,10 +243,10 @@ bool Simulator::integrate(double h) {
     if (arm_cmd_[iu].mode == ArmCommandMode::kPosition) {
       for (int j = 0; j < dof; ++j) {
         const double lim = config_.arm.servo_integral_limit_nm;
-        a.servo_integral_nm[j] = std::clamp(
-            a.servo_integral_nm[j] +
-                h * config_.arm.servo_ki_nm_per_rad_s * (arm_cmd_[iu].value[j] - a.joint_rad[j]),
-            -lim, lim);
+        a.servo_integral_nm[j] =
+            std::clamp(a.servo_integral_nm[j] + h * config_.arm.servo_ki_nm_per_rad_s *
+                                                    (arm_cmd_[iu].value[j] - a.joint_rad[j]),
+                       -lim, lim);
       }
     }
     a.body.velocity_mps += h * acc.head<3>();
@@ -319,14 +322,15 @@ double Simulator::mechanical_energy_j() const {
   for (int i = 0; i < n_; ++i) {
     const auto iu = static_cast<std::size_t>(i);
     e += kinetic_energy_j(params_, state_.agents[iu], w.kin[iu]);
-    e += params_.total_mass_kg * g * sim::centre_of_mass_m(params_, state_.agents[iu], w.kin[iu]).z();
+    e += params_.total_mass_kg * g *
+         sim::centre_of_mass_m(params_, state_.agents[iu], w.kin[iu]).z();
     e += w.grasp[iu].potential_energy_j;
   }
   const RigidBodyState& p = state_.payload;
   const double m = scenario_.payload.mass_kg;
   e += 0.5 * m * p.velocity_mps.squaredNorm() +
-       0.5 * p.angular_velocity_rad_s.dot(
-                 Eigen::Vector3d(scenario_.payload.inertia_kgm2.cwiseProduct(p.angular_velocity_rad_s))) +
+       0.5 * p.angular_velocity_rad_s.dot(Eigen::Vector3d(
+                 scenario_.payload.inertia_kgm2.cwiseProduct(p.angular_velocity_rad_s))) +
        m * g * p.position_m.z();
   return e;
 }
@@ -393,11 +397,10 @@ void Simulator::compute_stability_number() {
     for (int q = 0; q < params_.arm_dof; ++q) j.block<3, 1>(3, 6 + q) = k.rotation.col(1);
     const Eigen::MatrixXd minv = m.llt().solve(Eigen::MatrixXd::Identity(dof, dof));
     c.block(6 * i, 6 * i, 6, 6) = j * minv * j.transpose();
-    servo_rate = std::max(servo_rate, (config_.arm.servo_kd_nm_s_per_rad +
-                                       config_.arm.joint_viscous_damping_nm_s_per_rad) *
-                                          minv.bottomRightCorner(params_.arm_dof, params_.arm_dof)
-                                              .diagonal()
-                                              .maxCoeff());
+    servo_rate = std::max(
+        servo_rate,
+        (config_.arm.servo_kd_nm_s_per_rad + config_.arm.joint_viscous_damping_nm_s_per_rad) *
+            minv.bottomRightCorner(params_.arm_dof, params_.arm_dof).diagonal().maxCoeff());
     const Eigen::Vector3d r_w = r_o * initial_.grasps[iu].offset_m;
     jo.block<3, 3>(6 * i, 0) = Eigen::Matrix3d::Identity();
     jo.block<3, 3>(6 * i, 3) = -detail::skew(r_w) * r_o;

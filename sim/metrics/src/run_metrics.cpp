@@ -53,8 +53,9 @@ void RunMetrics::update(const RunSample& x) {
   // plate (N >= 3) spanning its grasp points, so an obstacle inside the plate's polygon
   // counts (negative clearance), not only one near its edges.
   for (int i = 0; i < x.agents; ++i) {
-    s.min_clearance_m = std::min(
-        s.min_clearance_m, clearance_to_obstacles(x.agent_position_m[i], scenario_.team.robot_radius_m));
+    s.min_clearance_m =
+        std::min(s.min_clearance_m,
+                 clearance_to_obstacles(x.agent_position_m[i], scenario_.team.robot_radius_m));
   }
   double payload_c = clearance_to_obstacles(x.payload_position_m, 0.0);
   for (const auto& o : scenario_.obstacles) {

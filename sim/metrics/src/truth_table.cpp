@@ -36,7 +36,8 @@ const Column kTail[] = {
     {"payload_vy", [](const RunSample& s) { return s.payload_velocity_mps.y(); }},
     {"setpoint_x", [](const RunSample& s) { return setpoint_or_nan(s, s.setpoint_m.x()); }},
     {"setpoint_y", [](const RunSample& s) { return setpoint_or_nan(s, s.setpoint_m.y()); }},
-    {"setpoint_kappa", [](const RunSample& s) { return setpoint_or_nan(s, s.setpoint_kappa_per_m); }},
+    {"setpoint_kappa",
+     [](const RunSample& s) { return setpoint_or_nan(s, s.setpoint_kappa_per_m); }},
 };
 
 }  // namespace

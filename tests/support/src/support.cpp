@@ -1,4 +1,3 @@
-#include <ctime>
 #include "coflow/testing/support.hpp"
 
 #include <dirent.h>
@@ -10,6 +9,7 @@
 #include <unistd.h>
 
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -100,7 +100,8 @@ void Child::drain() {
 }
 
 std::optional<std::string> Child::wait_for_line(const std::string& needle,
-                                                std::chrono::milliseconds timeout, std::size_t from) {
+                                                std::chrono::milliseconds timeout,
+                                                std::size_t from) {
   const auto until = std::chrono::steady_clock::now() + timeout;
   std::size_t checked = from;
   for (;;) {
@@ -171,7 +172,8 @@ std::set<unsigned long> socket_inodes(pid_t pid) {
 std::string hex_to_ipv4(const std::string& hex) {
   const unsigned long v = std::stoul(hex, nullptr, 16);  // little-endian in /proc
   std::ostringstream s;
-  s << (v & 0xff) << '.' << ((v >> 8) & 0xff) << '.' << ((v >> 16) & 0xff) << '.' << ((v >> 24) & 0xff);
+  s << (v & 0xff) << '.' << ((v >> 8) & 0xff) << '.' << ((v >> 16) & 0xff) << '.'
+    << ((v >> 24) & 0xff);
   return s.str();
 }
 

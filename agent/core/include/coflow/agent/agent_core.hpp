@@ -76,7 +76,7 @@ struct ActuatorCommand {
   int rotor_count{0};
   std::array<double, kMaxRotors> rotor_speed_rad_s{};  // [rad/s] omega_k^d within limits
   int joint_count{0};
-  std::array<double, kMaxArmDof> joint_torque_nm{};    // [N m] tau_eta
+  std::array<double, kMaxArmDof> joint_torque_nm{};     // [N m] tau_eta
   std::array<double, kMaxArmDof> joint_position_rad{};  // [rad] IK joint target (servo arms)
   std::uint32_t saturation_flags{0};                    // bit k: rotor k saturated
   std::uint32_t status{0};                              // AgentStatusBit

@@ -22,41 +22,41 @@ namespace coflow::agent {
 struct ControlGains {
   Eigen::Vector3d position_kp_per_s2{6.0, 6.0, 8.0};  // [1/s^2; world]
   Eigen::Vector3d velocity_kd_per_s{4.0, 4.0, 5.0};   // [1/s; world]
-  double max_feedback_accel_mps2{6.0};  // [m/s^2] cap on the PD part of p''_ref
-  double max_tilt_rad{0.6};             // [rad] cap on the angle of F from the vertical
+  double max_feedback_accel_mps2{6.0};                // [m/s^2] cap on the PD part of p''_ref
+  double max_tilt_rad{0.6};  // [rad] cap on the angle of F from the vertical
   Eigen::Vector3d attitude_kr_per_s2{120.0, 120.0, 30.0};  // [1/s^2; body] K_R
   Eigen::Vector3d rate_kw_per_s{20.0, 20.0, 10.0};         // [1/s; body] K_W
-  double joint_kp_per_s2{150.0};  // [1/s^2]
-  double joint_kd_per_s{25.0};    // [1/s]
+  double joint_kp_per_s2{150.0};                           // [1/s^2]
+  double joint_kd_per_s{25.0};                             // [1/s]
 };
 
 struct ControlState {
-  Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};             // [m; world] body centre
-  Eigen::Vector3d velocity_mps{Eigen::Vector3d::Zero()};           // [m/s; world]
-  Eigen::Matrix3d rotation{Eigen::Matrix3d::Identity()};           // body -> world
+  Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};              // [m; world] body centre
+  Eigen::Vector3d velocity_mps{Eigen::Vector3d::Zero()};            // [m/s; world]
+  Eigen::Matrix3d rotation{Eigen::Matrix3d::Identity()};            // body -> world
   Eigen::Vector3d angular_velocity_rad_s{Eigen::Vector3d::Zero()};  // [rad/s; body]
-  VectorJ joints_rad;                                              // [rad]
-  VectorJ joint_rates_rad_s;                                       // [rad/s]
+  VectorJ joints_rad;                                               // [rad]
+  VectorJ joint_rates_rad_s;                                        // [rad/s]
 };
 
 struct ControlReference {
-  Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};           // [m; world] body centre q_d
-  Eigen::Vector3d velocity_mps{Eigen::Vector3d::Zero()};         // [m/s; world]
-  Eigen::Vector3d acceleration_mps2{Eigen::Vector3d::Zero()};    // [m/s^2; world] feed-forward
-  double yaw_rad{0.0};                                           // [rad]
-  double yaw_rate_rad_s{0.0};                                    // [rad/s]
-  VectorJ joints_rad;                                            // [rad]
-  VectorJ joint_rates_rad_s;                                     // [rad/s]
-  VectorJ joint_accels_rad_s2;                                   // [rad/s^2]
+  Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};         // [m; world] body centre q_d
+  Eigen::Vector3d velocity_mps{Eigen::Vector3d::Zero()};       // [m/s; world]
+  Eigen::Vector3d acceleration_mps2{Eigen::Vector3d::Zero()};  // [m/s^2; world] feed-forward
+  double yaw_rad{0.0};                                         // [rad]
+  double yaw_rate_rad_s{0.0};                                  // [rad/s]
+  VectorJ joints_rad;                                          // [rad]
+  VectorJ joint_rates_rad_s;                                   // [rad/s]
+  VectorJ joint_accels_rad_s2;                                 // [rad/s^2]
 };
 
 struct ControlOutput {
-  double thrust_n{0.0};                                        // [N] along body z
-  Eigen::Vector3d moment_body_nm{Eigen::Vector3d::Zero()};     // [N m; body]
-  VectorJ joint_torque_nm;                                     // [N m]
+  double thrust_n{0.0};                                           // [N] along body z
+  Eigen::Vector3d moment_body_nm{Eigen::Vector3d::Zero()};        // [N m; body]
+  VectorJ joint_torque_nm;                                        // [N m]
   Eigen::Matrix3d rotation_desired{Eigen::Matrix3d::Identity()};  // R_d, body -> world
-  Eigen::Vector3d attitude_error{Eigen::Vector3d::Zero()};     // e_R [-; body]
-  VectorQ tau;                                                 // [SI] generalized forces
+  Eigen::Vector3d attitude_error{Eigen::Vector3d::Zero()};        // e_R [-; body]
+  VectorQ tau;                                                    // [SI] generalized forces
   bool tilt_limited{false};   // F was tilted more than max_tilt_rad and was capped
   bool near_singular{false};  // |pitch| close to pi/2: Euler rates clamped
 };

@@ -32,12 +32,12 @@ using Jacobian6 = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxDof>;
 Matrix6 grasp_matrix(const Eigen::Vector3d& r_m);
 
 struct DynamicsTerms {
-  MatrixQ D;           // [SI] D_i = M_i + c_i M_o, symmetric positive definite
-  MatrixQ C;           // [SI] C_i (Coriolis/centripetal), C q' is the Coriolis vector
-  VectorQ G;           // [SI] G_i = W_i + c_i W_o
-  MatrixQ D_payload;   // [SI] c_i M_o (part of D)
-  MatrixQ C_payload;   // [SI] c_i (Q_o + J^T E^-1 H_o E^-T J') (part of C)
-  VectorQ G_payload;   // [SI] c_i W_o (part of G)
+  MatrixQ D;          // [SI] D_i = M_i + c_i M_o, symmetric positive definite
+  MatrixQ C;          // [SI] C_i (Coriolis/centripetal), C q' is the Coriolis vector
+  VectorQ G;          // [SI] G_i = W_i + c_i W_o
+  MatrixQ D_payload;  // [SI] c_i M_o (part of D)
+  MatrixQ C_payload;  // [SI] c_i (Q_o + J^T E^-1 H_o E^-T J') (part of C)
+  VectorQ G_payload;  // [SI] c_i W_o (part of G)
 };
 
 class DynamicsModel {
@@ -59,16 +59,16 @@ class DynamicsModel {
 
  private:
   struct Part {
-    int link{-1};                                          // -1: the body, j: arm link j
-    Eigen::Vector3d point_m{Eigen::Vector3d::Zero()};      // [m; link frame, from link origin]
+    int link{-1};                                      // -1: the body, j: arm link j
+    Eigen::Vector3d point_m{Eigen::Vector3d::Zero()};  // [m; link frame, from link origin]
     double mass_kg{0.0};
     Eigen::Matrix3d inertia_kgm2{Eigen::Matrix3d::Zero()};  // [kg m^2; link frame]
     bool payload{false};
   };
   struct PartJacobians {
     Jacobian3 jv, jv_dot, jw, jw_dot;
-    Eigen::Vector3d omega_rad_s;   // [rad/s; world] angular velocity of the part's frame
-    Eigen::Matrix3d rotation;      // part frame -> world
+    Eigen::Vector3d omega_rad_s;  // [rad/s; world] angular velocity of the part's frame
+    Eigen::Matrix3d rotation;     // part frame -> world
   };
   struct Kinematics;  // per-state quantities shared by all parts (defined in the .cpp)
   void kinematics(const VectorQ& q, const VectorQ& qd, Kinematics& k) const;

@@ -71,20 +71,20 @@ struct FailsafeInputs {
   std::int64_t mocap_heard_ns{-1};     // receipt of the newest valid own pose; -1: never
   std::array<std::int64_t, kMaxAgents> peer_heard_ns{};  // by agent index; -1: never
   std::array<bool, kMaxAgents> peer_alive{};
-  std::array<FlightMode, kMaxAgents> peer_mode{};        // as the peer last reported it
-  bool operator_hold{false};  // mission HOLD in force (until GO)
-  bool operator_land{false};  // mission LAND or ABORT received
-  std::uint8_t onboard_health{0};  // HEALTH_* of the onboard hardware (0: OK)
+  std::array<FlightMode, kMaxAgents> peer_mode{};  // as the peer last reported it
+  bool operator_hold{false};                       // mission HOLD in force (until GO)
+  bool operator_land{false};                       // mission LAND or ABORT received
+  std::uint8_t onboard_health{0};                  // HEALTH_* of the onboard hardware (0: OK)
 };
 
 struct FailsafeOutput {
   FlightMode mode{FlightMode::kHold};
-  std::uint32_t faults{0};        // FaultBit, this cycle
-  bool changed{false};            // the mode changed this cycle
-  bool have_setpoint{false};      // false: nothing to fly yet (no setpoint ever)
-  bool self_braking{false};       // flying our own braking setpoint, not the leader's
-  bool landed{false};             // the descent reached land_altitude_m
-  CentroidSetpoint setpoint;      // what to fly
+  std::uint32_t faults{0};    // FaultBit, this cycle
+  bool changed{false};        // the mode changed this cycle
+  bool have_setpoint{false};  // false: nothing to fly yet (no setpoint ever)
+  bool self_braking{false};   // flying our own braking setpoint, not the leader's
+  bool landed{false};         // the descent reached land_altitude_m
+  CentroidSetpoint setpoint;  // what to fly
 };
 
 // The position the controller flies from: the motion-capture pose while it is fresh

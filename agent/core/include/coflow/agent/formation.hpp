@@ -38,7 +38,7 @@ struct FormationInput {
 };
 
 struct FormationOutput {
-  Eigen::Vector3d target_m{Eigen::Vector3d::Zero()};          // [m; world] x_i^d
+  Eigen::Vector3d target_m{Eigen::Vector3d::Zero()};             // [m; world] x_i^d
   Eigen::Vector3d target_velocity_mps{Eigen::Vector3d::Zero()};  // [m/s; world]
   double correction_speed_mps{0.0};  // [m/s] |descent step| / dt after the cap
   double cost{0.0};                  // J_i before the step (distance part in m^4 times k_d)

@@ -19,8 +19,8 @@ namespace coflow::agent {
 // Arm geometry in the body frame for one joint configuration.
 struct ArmChain {
   int dof{0};
-  std::array<double, kMaxArmDof> phi_rad{};                 // [rad] cumulative angle of link j
-  std::array<Eigen::Vector3d, kMaxArmDof + 1> origin_m{};   // [m; body] joint j origin; [dof] = tip
+  std::array<double, kMaxArmDof> phi_rad{};                // [rad] cumulative angle of link j
+  std::array<Eigen::Vector3d, kMaxArmDof + 1> origin_m{};  // [m; body] joint j origin; [dof] = tip
 };
 
 ArmChain arm_chain(const ArmParams& arm, const VectorJ& joints_rad);
@@ -32,8 +32,7 @@ struct EndEffectorPose {
 };
 
 EndEffectorPose forward_kinematics(const ArmParams& arm, const Eigen::Vector3d& body_position_m,
-                                   const Eigen::Matrix3d& body_rotation,
-                                   const VectorJ& joints_rad);
+                                   const Eigen::Matrix3d& body_rotation, const VectorJ& joints_rad);
 
 struct EndEffectorTarget {
   Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};  // [m; world] x_i^d with altitude z_i^d
@@ -49,8 +48,8 @@ enum class IkStatus {
 
 struct IkSolution {
   Eigen::Vector3d body_position_m{Eigen::Vector3d::Zero()};  // [m; world]
-  double yaw_rad{0.0};                                        // [rad]
-  VectorJ joints_rad;                                         // [rad]
+  double yaw_rad{0.0};                                       // [rad]
+  VectorJ joints_rad;                                        // [rad]
   IkStatus status{IkStatus::kOk};
 };
 
@@ -60,7 +59,6 @@ struct IkSolution {
 // then the body is placed so that the tip lands on the target. The end-effector position
 // is always met exactly; theta_o is met unless the status says otherwise.
 IkSolution inverse_kinematics(const ArmParams& arm, const EndEffectorTarget& target,
-                              double roll_rad, double pitch_rad,
-                              const VectorJ& nominal_joints_rad);
+                              double roll_rad, double pitch_rad, const VectorJ& nominal_joints_rad);
 
 }  // namespace coflow::agent

@@ -24,8 +24,8 @@
 namespace coflow::agent {
 
 struct MixerOutput {
-  VectorR rotor_speed_rad_s;  // [rad/s] per rotor, within [omega_min, omega_max]
-  VectorR thrust_n;           // [N] per rotor after desaturation
+  VectorR rotor_speed_rad_s;          // [rad/s] per rotor, within [omega_min, omega_max]
+  VectorR thrust_n;                   // [N] per rotor after desaturation
   std::uint32_t saturation_flags{0};  // bit k: rotor k's unconstrained command was out of range
   double yaw_scale{1.0};              // fraction of the yaw moment kept
   double roll_pitch_scale{1.0};       // fraction of the roll/pitch moments kept

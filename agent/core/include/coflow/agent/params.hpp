@@ -49,11 +49,11 @@ struct RotorParams {
 };
 
 struct ManipulatorParams {
-  double body_mass_kg{1.5};                                // [kg]
-  Eigen::Vector3d body_inertia_kgm2{0.03, 0.03, 0.05};     // [kg m^2; body] principal
+  double body_mass_kg{1.5};                             // [kg]
+  Eigen::Vector3d body_inertia_kgm2{0.03, 0.03, 0.05};  // [kg m^2; body] principal
   ArmParams arm;
   RotorParams rotors;
-  double gravity_mps2{kDefaultGravityMps2};                // [m/s^2]
+  double gravity_mps2{kDefaultGravityMps2};  // [m/s^2]
   double total_mass_kg() const { return body_mass_kg + arm.mass_kg(); }
   int dof() const { return 6 + arm.dof; }
 };
@@ -65,10 +65,10 @@ struct ManipulatorParams {
 // lever-arm moment; putting c_i m_o at the payload centre instead would make every
 // agent hold c_i m_o g rho of moment against the others (an internal wrench).
 struct PayloadShare {
-  double share{0.5};                                   // c_i
-  double mass_kg{0.25};                                // [kg] c_i m_o
+  double share{0.5};                                      // c_i
+  double mass_kg{0.25};                                   // [kg] c_i m_o
   Eigen::Matrix3d inertia_kgm2{Eigen::Matrix3d::Zero()};  // [kg m^2; end-effector frame] c_i J_o
-  Eigen::Vector3d com_in_ee_m{Eigen::Vector3d::Zero()};  // [m; end-effector frame] share's centre
+  Eigen::Vector3d com_in_ee_m{Eigen::Vector3d::Zero()};   // [m; end-effector frame] share's centre
 };
 
 RotorParams rotor_params_from(const scenario::Manipulator& m);

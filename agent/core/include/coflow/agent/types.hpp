@@ -8,9 +8,9 @@
 
 namespace coflow::agent {
 
-constexpr int kMaxRotors = 6;              // hexacopter
-constexpr int kMaxArmDof = 6;              // scenario validation allows 1..6 joints
-constexpr int kMaxDof = 6 + kMaxArmDof;    // q = [position(3), Euler ZYX(3), joints(n)]
+constexpr int kMaxRotors = 6;                       // hexacopter
+constexpr int kMaxArmDof = 6;                       // scenario validation allows 1..6 joints
+constexpr int kMaxDof = 6 + kMaxArmDof;             // q = [position(3), Euler ZYX(3), joints(n)]
 constexpr int kMaxAgents = scenario::kMaxTeamSize;  // team size the formation can hold
 
 constexpr int kPosIdx = 0;    // q[0..2]: body position [m; world]

@@ -1,19 +1,19 @@
 #pragma once
 // Typed RAII writer and reader for a coflow topic. QoS comes from qos.cpp by the
-// topic's class; samples that fail invalid_reason() (validate.hpp) are dropped and counted, never handed on.
-
-#include <fastdds/dds/core/status/DeadlineMissedStatus.hpp>
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/publisher/DataWriterListener.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
+// topic's class; samples that fail invalid_reason() (validate.hpp) are dropped and counted, never
+// handed on.
 
 #include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <fastdds/dds/core/status/DeadlineMissedStatus.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <string>
 
 #include "coflow/dds/participant.hpp"
@@ -98,18 +98,20 @@ class Writer {
  private:
   static eprosima::fastdds::dds::StatusMask status_mask() {
     using eprosima::fastdds::dds::StatusMask;
-    return StatusMask::publication_matched() << StatusMask::offered_deadline_missed() <<
-           StatusMask::liveliness_lost();
+    return StatusMask::publication_matched()
+           << StatusMask::offered_deadline_missed() << StatusMask::liveliness_lost();
   }
   struct Listener : eprosima::fastdds::dds::DataWriterListener {
     explicit Listener(EndpointStats& s) : stats(s) {}
-    void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
-                                const eprosima::fastdds::dds::PublicationMatchedStatus& st) override {
+    void on_publication_matched(
+        eprosima::fastdds::dds::DataWriter*,
+        const eprosima::fastdds::dds::PublicationMatchedStatus& st) override {
       stats.matched.store(st.current_count);
       if (Waiter* w = waiter.load()) w->notify();
     }
-    void on_offered_deadline_missed(eprosima::fastdds::dds::DataWriter*,
-                                    const eprosima::fastdds::dds::OfferedDeadlineMissedStatus&) override {
+    void on_offered_deadline_missed(
+        eprosima::fastdds::dds::DataWriter*,
+        const eprosima::fastdds::dds::OfferedDeadlineMissedStatus&) override {
       stats.deadline_missed.fetch_add(1);
     }
     void on_liveliness_lost(eprosima::fastdds::dds::DataWriter*,
@@ -195,8 +197,9 @@ class Reader {
  private:
   static eprosima::fastdds::dds::StatusMask status_mask() {
     using eprosima::fastdds::dds::StatusMask;
-    return StatusMask::data_available() << StatusMask::subscription_matched() <<
-           StatusMask::requested_deadline_missed() << StatusMask::liveliness_changed();
+    return StatusMask::data_available()
+           << StatusMask::subscription_matched() << StatusMask::requested_deadline_missed()
+           << StatusMask::liveliness_changed();
   }
   struct Listener : eprosima::fastdds::dds::DataReaderListener {
     Listener(EndpointStats& s, Waiter* w) : stats(s), waiter(w) {}
@@ -204,8 +207,9 @@ class Reader {
       if (waiter != nullptr) waiter->notify();
     }
     void on_data_available(eprosima::fastdds::dds::DataReader*) override { wake(); }
-    void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
-                                 const eprosima::fastdds::dds::SubscriptionMatchedStatus& st) override {
+    void on_subscription_matched(
+        eprosima::fastdds::dds::DataReader*,
+        const eprosima::fastdds::dds::SubscriptionMatchedStatus& st) override {
       stats.matched.store(st.current_count);
       wake();
     }
@@ -218,7 +222,8 @@ class Reader {
     void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
                                const eprosima::fastdds::dds::LivelinessChangedStatus& st) override {
       if (st.not_alive_count_change > 0) stats.liveliness_lost.fetch_add(st.not_alive_count_change);
-      if (st.not_alive_count_change > 0 || st.alive_count_change < 0) stats.liveliness_drops.fetch_add(1);
+      if (st.not_alive_count_change > 0 || st.alive_count_change < 0)
+        stats.liveliness_drops.fetch_add(1);
       stats.alive_writers.store(st.alive_count);
       wake();
     }

@@ -7,7 +7,6 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-
 #include <map>
 #include <memory>
 #include <mutex>
@@ -26,11 +25,11 @@ class DdsError : public std::runtime_error {
 inline constexpr const char* kDefaultProfile = "coflow_loopback";
 
 struct ParticipantOptions {
-  int domain_id{0};                   // 0..232 (a higher id makes Fast DDS call exit())
+  int domain_id{0};                      // 0..232 (a higher id makes Fast DDS call exit())
   std::string profile{kDefaultProfile};  // participant profile name
-  std::string profile_file;           // XML file; empty: the shipped deploy/profiles/loopback.xml
-  std::string topic_prefix;           // put before every topic name (tests isolate themselves)
-  std::string name{"coflow"};         // participant name, seen by discovery tools
+  std::string profile_file;    // XML file; empty: the shipped deploy/profiles/loopback.xml
+  std::string topic_prefix;    // put before every topic name (tests isolate themselves)
+  std::string name{"coflow"};  // participant name, seen by discovery tools
   // DDS partition of every endpoint; "" is the default partition. `coflow run` gives each
   // run a partition of its own, so that runs on one host never match each other's
   // endpoints, whatever their domain id.
@@ -75,8 +74,8 @@ class Participant {
   std::string full_name(const TopicInfo& info) const;
 
  private:
-  eprosima::fastdds::dds::Topic& topic_impl(
-      const TopicInfo& info, eprosima::fastdds::dds::TopicDataType* (*make_type)());
+  eprosima::fastdds::dds::Topic& topic_impl(const TopicInfo& info,
+                                            eprosima::fastdds::dds::TopicDataType* (*make_type)());
 
   void create_secure(const std::string& profile_file);
 

@@ -15,12 +15,12 @@ namespace coflow::dds {
 
 // What a topic carries decides how it is delivered (see qos.cpp for the exact QoS).
 enum class QosClass {
-  kClock,    // reliable, transient local, keep last 1: no tick is lost, even to a late match
-  kSensor,   // best effort, volatile, keep last 1, deadline: stale data is worthless
-  kCommand,  // reliable, transient local, keep last 1 per key, deadline, manual liveliness
+  kClock,      // reliable, transient local, keep last 1: no tick is lost, even to a late match
+  kSensor,     // best effort, volatile, keep last 1, deadline: stale data is worthless
+  kCommand,    // reliable, transient local, keep last 1 per key, deadline, manual liveliness
   kPeerState,  // as command, but keep last 2: at tick k a peer may still need our k-1
-  kState,    // reliable, transient local, keep last 1 per key: late joiners get it
-  kEvent,    // reliable, transient local, keep last 8: person or tool commands
+  kState,      // reliable, transient local, keep last 1 per key: late joiners get it
+  kEvent,      // reliable, transient local, keep last 8: person or tool commands
 };
 
 std::string_view to_string(QosClass q);
@@ -29,8 +29,8 @@ struct TopicInfo {
   std::string_view name;       // DDS topic name (a test prefix may be put in front)
   std::string_view type_name;  // registered type name
   QosClass qos;
-  double period_s;             // nominal publication period; 0: event-driven (no deadline)
-  std::string_view route;      // from -> to, for people
+  double period_s;         // nominal publication period; 0: event-driven (no deadline)
+  std::string_view route;  // from -> to, for people
 };
 
 // A topic bound to its IDL type T, whose fastddsgen type support is PubSub.

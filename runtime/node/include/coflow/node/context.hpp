@@ -3,10 +3,9 @@
 // logging and signal handling, load and validate the scenario (exit 2 on bad input) and
 // make the DDS participant. Each process's main.cpp then wires its core.
 
-
 #include <memory>
-#include <stdexcept>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "coflow/config/run_settings.hpp"
@@ -24,11 +23,11 @@ using config::load_run_settings;
 
 struct CommonOptions {
   std::string scenario_file;
-  std::string out_dir;               // summaries and recordings; "" = none
+  std::string out_dir;  // summaries and recordings; "" = none
   std::string log_level{"info"};
   runtime::ClockMode clock{runtime::ClockMode::kLockstep};
   dds::ParticipantOptions dds;
-  int id{0};                         // agents: 1..N
+  int id{0};  // agents: 1..N
 };
 
 class NodeContext {
@@ -40,7 +39,8 @@ class NodeContext {
   // A context from parts already checked (a test node with options of its own): logging,
   // signals and the participant as create() makes them. Throws dds::DdsError.
   static std::unique_ptr<NodeContext> make(const std::string& name, const CommonOptions& options,
-                                           const scenario::Scenario& scenario, const RunSettings& run);
+                                           const scenario::Scenario& scenario,
+                                           const RunSettings& run);
 
   const CommonOptions& options() const { return options_; }
   const scenario::Scenario& scenario() const { return scenario_; }

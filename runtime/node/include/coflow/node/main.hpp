@@ -19,7 +19,8 @@ struct NodeSpec {
   bool with_id;      // takes --id (agents)
 };
 
-int run_main(int argc, char** argv, const NodeSpec& spec, const std::function<int(NodeContext&)>& body);
+int run_main(int argc, char** argv, const NodeSpec& spec,
+             const std::function<int(NodeContext&)>& body);
 
 // `Node(NodeContext&)` builds the process (throws config::ConfigError or BadInput on bad
 // settings); `int Node::run()` runs it to the end and returns the exit code.

@@ -34,10 +34,10 @@ using CommandTopic = decltype(dds::kCommandTopic);
 enum class Collected { kComplete, kStopped, kPeerLost, kTimedOut };
 
 struct SourceSettings {
-  std::vector<std::uint32_t> ids;  // who answers every tick (agent ids)
-  double tick_s{0.005};            // [s] tick period
-  double timeout_s{5.0};           // [s] wall time a lockstep tick may wait for its answers
-  double peer_loss_s{2.0};         // [s] an answerer's liveliness lost this long: it is gone
+  std::vector<std::uint32_t> ids;    // who answers every tick (agent ids)
+  double tick_s{0.005};              // [s] tick period
+  double timeout_s{5.0};             // [s] wall time a lockstep tick may wait for its answers
+  double peer_loss_s{2.0};           // [s] an answerer's liveliness lost this long: it is gone
   double discovery_timeout_s{30.0};  // [s]
 };
 
@@ -60,7 +60,8 @@ class TickSource {
   // a best-effort protocol of someone else's (PX4's, which streams its topics) repeats tick
   // k's samples there, since one sent before a reader matched is lost. coflow's own lockstep
   // inputs are durable and never repeated.
-  Collected collect(std::uint64_t k, const std::function<void(const msg::ActuatorCommand&)>& on_command,
+  Collected collect(std::uint64_t k,
+                    const std::function<void(const msg::ActuatorCommand&)>& on_command,
                     const std::function<void()>& stream = {});
   // Wall clock: the tick's work is done (loop timing statistics).
   void tick_done();

@@ -16,9 +16,8 @@
 // While it waits, the driver keeps the process's manual-liveliness writers alive, so that
 // a waiting process is never mistaken for a dead one, and a dead one is (tick_source.hpp).
 
-#include <nlohmann/json_fwd.hpp>
-
 #include <cstdint>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 
 #include "coflow/msg/clock.h"
@@ -27,9 +26,9 @@
 namespace coflow::node {
 
 struct Tick {
-  std::uint64_t step{0};     // k
-  std::int64_t now_ns{0};    // [ns] the run's clock: sim time (lockstep) or CLOCK_MONOTONIC
-  double dt_s{0.0};          // [s] to the next tick
+  std::uint64_t step{0};             // k
+  std::int64_t now_ns{0};            // [ns] the run's clock: sim time (lockstep) or CLOCK_MONOTONIC
+  double dt_s{0.0};                  // [s] to the next tick
   std::uint32_t obstacles_known{0};  // lockstep: obstacles the simulator reported before tick k
 };
 

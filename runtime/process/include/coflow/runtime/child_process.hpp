@@ -20,10 +20,10 @@
 namespace coflow::runtime {
 
 struct SpawnOptions {
-  std::string output_path;         // stdout and stderr to this file (truncated); "" inherits ours
-  std::string error_path;          // stderr to this file instead (truncated); "" as stdout
-  bool own_process_group{true};    // a Ctrl-C in the terminal reaches only the parent
-  bool die_with_parent{true};      // SIGTERM when the parent dies (PR_SET_PDEATHSIG)
+  std::string output_path;       // stdout and stderr to this file (truncated); "" inherits ours
+  std::string error_path;        // stderr to this file instead (truncated); "" as stdout
+  bool own_process_group{true};  // a Ctrl-C in the terminal reaches only the parent
+  bool die_with_parent{true};    // SIGTERM when the parent dies (PR_SET_PDEATHSIG)
   // Descriptors the caller keeps owning (make them O_CLOEXEC), handed to the child: its
   // stdin instead of /dev/null, and its stdout and stderr instead of output_path. The
   // launcher over ssh uses them for a stdin whose end is the launcher's life and for
@@ -37,7 +37,8 @@ class ChildProcess {
   // Starts `path` with `args` (argv[0] is `path`). Throws std::runtime_error with one line
   // when it cannot be started (fork, or an executable that exec cannot run: its exit
   // status is then 127, reported by the first wait).
-  ChildProcess(const std::string& path, const std::vector<std::string>& args, const SpawnOptions& options = {});
+  ChildProcess(const std::string& path, const std::vector<std::string>& args,
+               const SpawnOptions& options = {});
   ~ChildProcess();  // closes the pidfd; a child still running is left running (stop() it first)
   ChildProcess(ChildProcess&& other) noexcept;
   ChildProcess& operator=(ChildProcess&&) = delete;

@@ -8,12 +8,12 @@ namespace coflow::runtime {
 
 struct LoopStats {
   std::uint64_t cycles{0};
-  std::uint64_t overruns{0};       // cycles that started after the next deadline had passed
-  std::uint64_t skipped{0};        // deadlines dropped to catch up after an overrun
-  double period_mean_s{0.0};       // [s] mean measured start-to-start period
-  double jitter_max_s{0.0};        // [s] max |start - deadline|
-  double jitter_mean_s{0.0};       // [s] mean |start - deadline|
-  double busy_max_s{0.0};          // [s] longest work time in one cycle
+  std::uint64_t overruns{0};  // cycles that started after the next deadline had passed
+  std::uint64_t skipped{0};   // deadlines dropped to catch up after an overrun
+  double period_mean_s{0.0};  // [s] mean measured start-to-start period
+  double jitter_max_s{0.0};   // [s] max |start - deadline|
+  double jitter_mean_s{0.0};  // [s] mean |start - deadline|
+  double busy_max_s{0.0};     // [s] longest work time in one cycle
 };
 
 class LoopSchedule {

@@ -43,7 +43,8 @@ class PeerBuffer {
   // The sample of exactly `step`, or nullptr.
   const T* at_step(int index, std::int64_t step) const {
     if (index < 0 || index >= peers_ || step < 0) return nullptr;
-    const Slot& slot = peer_[static_cast<std::size_t>(index)].slot[static_cast<std::uint64_t>(step) % 2];
+    const Slot& slot =
+        peer_[static_cast<std::size_t>(index)].slot[static_cast<std::uint64_t>(step) % 2];
     return slot.step == step ? &slot.value : nullptr;
   }
   // The sample of the highest step received, or nullptr before the first.

@@ -20,8 +20,8 @@ struct Obstacle {
 };
 
 struct Constraints {
-  double v_max_mps{0.8};         // [m/s] centroid speed limit
-  double kappa_max_per_m{2.5};   // [1/m] curvature limit of the flown (filtered) path
+  double v_max_mps{0.8};        // [m/s] centroid speed limit
+  double kappa_max_per_m{2.5};  // [1/m] curvature limit of the flown (filtered) path
 };
 
 struct Team {
@@ -36,19 +36,19 @@ enum class Airframe { kQuadX, kHex };
 // body y axis (the paper's planar arm). The arm hangs from the body's centre.
 struct Manipulator {
   Airframe airframe{Airframe::kQuadX};
-  double body_mass_kg{1.5};                         // [kg] multirotor without arm
+  double body_mass_kg{1.5};                             // [kg] multirotor without arm
   Eigen::Vector3d body_inertia_kgm2{0.03, 0.03, 0.05};  // [kg m^2] principal, body frame
-  double rotor_arm_m{0.25};        // [m] rotor distance from the body centre
-  double k_f{8.5e-6};              // [N/(rad/s)^2] thrust = k_f omega^2
-  double k_m{1.4e-7};              // [N m/(rad/s)^2] drag torque = k_m omega^2
-  double omega_min_rad_s{100.0};   // [rad/s] idle speed of a rotor
-  double omega_max_rad_s{1100.0};  // [rad/s] maximum speed of a rotor
-  double rotor_time_constant_s{0.02};  // [s] first-order lag of rotor speed
-  int arm_dof{2};                  // n joints
-  std::vector<double> link_length_m{0.2, 0.2};  // [m] one per joint
-  std::vector<double> link_mass_kg{0.1, 0.1};   // [kg] one per joint, mass at link centre
-  std::vector<double> joint_min_rad{-2.6, -2.6};  // [rad]
-  std::vector<double> joint_max_rad{2.6, 2.6};    // [rad]
+  double rotor_arm_m{0.25};                             // [m] rotor distance from the body centre
+  double k_f{8.5e-6};                                   // [N/(rad/s)^2] thrust = k_f omega^2
+  double k_m{1.4e-7};                                   // [N m/(rad/s)^2] drag torque = k_m omega^2
+  double omega_min_rad_s{100.0};                        // [rad/s] idle speed of a rotor
+  double omega_max_rad_s{1100.0};                       // [rad/s] maximum speed of a rotor
+  double rotor_time_constant_s{0.02};                   // [s] first-order lag of rotor speed
+  int arm_dof{2};                                       // n joints
+  std::vector<double> link_length_m{0.2, 0.2};          // [m] one per joint
+  std::vector<double> link_mass_kg{0.1, 0.1};           // [kg] one per joint, mass at link centre
+  std::vector<double> joint_min_rad{-2.6, -2.6};        // [rad]
+  std::vector<double> joint_max_rad{2.6, 2.6};          // [rad]
 
   int rotor_count() const { return airframe == Airframe::kHex ? 6 : 4; }
   double arm_mass_kg() const;
@@ -58,8 +58,8 @@ struct Manipulator {
 // The defaults are the bar of a two-agent team; default_payload() gives the one that
 // follows the team (a plate for N >= 3), which is what the scenario loader starts from.
 struct Payload {
-  double mass_kg{0.5};                                // [kg]
-  Eigen::Vector3d inertia_kgm2{0.002, 0.06, 0.06};    // [kg m^2] principal, payload frame
+  double mass_kg{0.5};                              // [kg]
+  Eigen::Vector3d inertia_kgm2{0.002, 0.06, 0.06};  // [kg m^2] principal, payload frame
 };
 
 // Default payload mass per grasp point: 0.25 kg, the two-agent bar's 0.5 kg shared by two.
@@ -73,10 +73,10 @@ struct Scenario {
   Eigen::Vector2d goal_m{0.0, 0.0};   // [m; world xy] centroid goal
   double altitude_m{1.0};             // [m] flight altitude of the payload
   Constraints constraints;
-  std::vector<Obstacle> obstacles;    // unknown to the planner until sensed
-  double sensing_range_m{2.0};        // [m] from the centroid to an obstacle's surface
+  std::vector<Obstacle> obstacles;  // unknown to the planner until sensed
+  double sensing_range_m{2.0};      // [m] from the centroid to an obstacle's surface
   Team team;
-  double obstacle_margin_m{0.1};      // [m] extra clearance added to every inflated radius
+  double obstacle_margin_m{0.1};  // [m] extra clearance added to every inflated radius
   Manipulator manipulator;
   Payload payload;
 };

@@ -12,15 +12,16 @@ namespace coflow::sim {
 
 // Where agent i holds the payload.
 struct GraspPoint {
-  Eigen::Vector3d offset_m{Eigen::Vector3d::Zero()};        // [m; payload] from the payload's CoM
-  Eigen::Matrix3d rest_rotation{Eigen::Matrix3d::Identity()};  // end-effector frame in payload frame
+  Eigen::Vector3d offset_m{Eigen::Vector3d::Zero()};  // [m; payload] from the payload's CoM
+  Eigen::Matrix3d rest_rotation{
+      Eigen::Matrix3d::Identity()};  // end-effector frame in payload frame
 };
 
 struct GraspEval {
-  Wrench on_payload;                      // at the grasp point [world]; the EE gets the opposite
+  Wrench on_payload;  // at the grasp point [world]; the EE gets the opposite
   Eigen::Vector3d position_error_m{Eigen::Vector3d::Zero()};  // [m; world] EE - grasp point
-  double rotation_trace{3.0};             // [-] tr(R_d^T R_ee); 3 when aligned
-  double potential_energy_j{0.0};         // [J] stored in the spring (damping excluded)
+  double rotation_trace{3.0};                                 // [-] tr(R_d^T R_ee); 3 when aligned
+  double potential_energy_j{0.0};  // [J] stored in the spring (damping excluded)
   // [rad] angle of the EE frame relative to its rest (computed on demand: acos).
   double rotation_error_rad() const;
 };
@@ -42,8 +43,8 @@ class InternalForceProjector {
   InternalForceProjector(const std::array<GraspPoint, kMaxAgents>& grasps, int agent_count);
 
   struct Result {
-    double force_norm_n{0.0};    // [N] norm of the stacked internal forces
-    double torque_norm_nm{0.0};  // [N m] norm of the stacked internal torques
+    double force_norm_n{0.0};               // [N] norm of the stacked internal forces
+    double torque_norm_nm{0.0};             // [N m] norm of the stacked internal torques
     Vector6d net_wrench{Vector6d::Zero()};  // [N, N m; payload frame] G w, about the CoM
   };
   // wrenches[i]: wrench of agent i+1 on the payload at its grasp point [world].

@@ -52,7 +52,7 @@ class Simulator {
   bool poll_obstacles(ObstacleDetection& out) { return obstacles_.poll(out); }
 
   // --- truth ---------------------------------------------------------------------
-  std::int64_t time_ns() const { return time_ns_; }        // [ns] sim time since start
+  std::int64_t time_ns() const { return time_ns_; }  // [ns] sim time since start
   double time_s() const { return 1e-9 * static_cast<double>(time_ns_); }
   std::uint64_t step_count() const { return steps_; }
   double step_s() const { return 1e-9 * static_cast<double>(step_ns_); }
@@ -106,9 +106,9 @@ class Simulator {
   double substep_stability_number() const { return substep_number_; }
   int substeps() const { return substeps_; }
   struct StabilityBreakdown {
-    double grasp_stiffness{0.0};   // (w_max h)^2 / 4, h = step_s
-    double grasp_damping{0.0};     // c_max h / 2, h = step_s
-    double servo_damping{0.0};     // (kd + friction) max(M^-1)_qq h / 2, if it were explicit
+    double grasp_stiffness{0.0};     // (w_max h)^2 / 4, h = step_s
+    double grasp_damping{0.0};       // c_max h / 2, h = step_s
+    double servo_damping{0.0};       // (kd + friction) max(M^-1)_qq h / 2, if it were explicit
     double fastest_mode_rad_s{0.0};  // w_max of the grasp springs
   };
   const StabilityBreakdown& stability_breakdown() const { return stability_; }
@@ -135,10 +135,10 @@ class Simulator {
   InitialCondition initial_;
   InternalForceProjector projector_;
   std::int64_t step_ns_;
-  double h_;                     // [s] step
-  int substeps_{1};              // integration substeps per step
-  double h_sub_{0.0};            // [s] h_ / substeps_
-  double rotor_blend_{0.0};      // 1 - exp(-h_sub / tau_rotor): exact first-order lag per substep
+  double h_;                 // [s] step
+  int substeps_{1};          // integration substeps per step
+  double h_sub_{0.0};        // [s] h_ / substeps_
+  double rotor_blend_{0.0};  // 1 - exp(-h_sub / tau_rotor): exact first-order lag per substep
   double wake_radius_m_;
   double tan_spread_;
 

@@ -16,17 +16,17 @@ namespace coflow::sim {
 constexpr int kMaxArmDof = 6;
 constexpr int kMaxRotors = 6;
 constexpr int kMaxAgents = scenario::kMaxTeamSize;  // largest team (agent ids 1..N)
-constexpr int kMaxGeneralized = 6 + kMaxArmDof;  // body twist + arm joint rates
-constexpr int kPayloadBodyId = 0;                // mocap id of the payload; agents are 1..N
+constexpr int kMaxGeneralized = 6 + kMaxArmDof;     // body twist + arm joint rates
+constexpr int kPayloadBodyId = 0;                   // mocap id of the payload; agents are 1..N
 
-using RotorVector = Eigen::Matrix<double, kMaxRotors, 1>;   // first rotor_count used
-using JointVector = Eigen::Matrix<double, kMaxArmDof, 1>;   // first arm_dof used
+using RotorVector = Eigen::Matrix<double, kMaxRotors, 1>;  // first rotor_count used
+using JointVector = Eigen::Matrix<double, kMaxArmDof, 1>;  // first arm_dof used
 using GeneralizedVector = Eigen::Matrix<double, kMaxGeneralized, 1>;
 using GeneralizedMatrix = Eigen::Matrix<double, kMaxGeneralized, kMaxGeneralized>;
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
 struct RigidBodyState {
-  Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};              // [m; world] centre of mass / body origin
+  Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};  // [m; world] centre of mass / body origin
   Eigen::Quaterniond orientation{Eigen::Quaterniond::Identity()};   // body -> world
   Eigen::Vector3d velocity_mps{Eigen::Vector3d::Zero()};            // [m/s; world]
   Eigen::Vector3d angular_velocity_rad_s{Eigen::Vector3d::Zero()};  // [rad/s; body]
@@ -54,8 +54,8 @@ enum class ArmCommandMode : std::uint8_t { kPosition, kTorque };
 
 struct ArmCommand {
   ArmCommandMode mode{ArmCommandMode::kPosition};
-  JointVector value{JointVector::Zero()};            // [rad] (kPosition) or [N m] (kTorque)
-  JointVector feedforward_nm{JointVector::Zero()};   // [N m] added to the servo output (kPosition)
+  JointVector value{JointVector::Zero()};           // [rad] (kPosition) or [N m] (kTorque)
+  JointVector feedforward_nm{JointVector::Zero()};  // [N m] added to the servo output (kPosition)
 };
 
 // A wrench at a point, world frame.
@@ -80,20 +80,20 @@ struct MocapSample {
 };
 
 struct MocapFrame {
-  std::uint64_t frame_number{0};       // counts every exposure, dropped ones included
-  std::int64_t exposure_time_ns{0};    // [ns] sim time at which the truth was sampled
-  std::int64_t release_time_ns{0};     // [ns] sim time from which the frame is available
-  double latency_s{0.0};               // [s] release - exposure
-  int body_count{0};                   // payload + N agents
+  std::uint64_t frame_number{0};     // counts every exposure, dropped ones included
+  std::int64_t exposure_time_ns{0};  // [ns] sim time at which the truth was sampled
+  std::int64_t release_time_ns{0};   // [ns] sim time from which the frame is available
+  double latency_s{0.0};             // [s] release - exposure
+  int body_count{0};                 // payload + N agents
   std::array<MocapSample, kMaxAgents + 1> samples;  // index = body id
 };
 
 struct ObstacleDetection {
-  std::uint32_t id{0};                                   // index in Scenario::obstacles
-  Eigen::Vector2d center_m{Eigen::Vector2d::Zero()};     // [m; world xy]
-  double radius_m{0.0};                                  // [m] physical radius
-  std::int64_t first_seen_ns{0};                         // [ns] sim time of detection
-  double surface_distance_m{0.0};                        // [m] centroid -> surface at detection
+  std::uint32_t id{0};                                // index in Scenario::obstacles
+  Eigen::Vector2d center_m{Eigen::Vector2d::Zero()};  // [m; world xy]
+  double radius_m{0.0};                               // [m] physical radius
+  std::int64_t first_seen_ns{0};                      // [ns] sim time of detection
+  double surface_distance_m{0.0};                     // [m] centroid -> surface at detection
 };
 
 enum class CommandResult : std::uint8_t { kOk, kUnknownAgent, kNonFinite };

@@ -17,7 +17,7 @@ namespace coflow::sim {
 double payload_outline_distance_m(const Eigen::Vector2d& p, const Eigen::Vector3d* grasp_m, int n);
 
 struct RunSample {
-  double t_s{0.0};                                   // [s] sim time
+  double t_s{0.0};                                              // [s] sim time
   Eigen::Vector3d payload_position_m{Eigen::Vector3d::Zero()};  // [m; world]
   Eigen::Vector3d payload_velocity_mps{Eigen::Vector3d::Zero()};
   const Eigen::Vector3d* agent_position_m{nullptr};  // [m; world] N multirotor centres

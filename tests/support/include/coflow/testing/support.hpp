@@ -36,8 +36,7 @@ class Child {
   // Waits up to `timeout` for a stdout line containing `needle`, at or after line index
   // `from` (lines().size() before an event: only what came after it); returns the line.
   std::optional<std::string> wait_for_line(const std::string& needle,
-                                           std::chrono::milliseconds timeout,
-                                           std::size_t from = 0);
+                                           std::chrono::milliseconds timeout, std::size_t from = 0);
   // Reads whatever output is already waiting in the pipe (then lines().size() counts
   // everything the child printed up to now).
   void drain();

@@ -4,6 +4,8 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/deploy/scripts/setup.sh"
+# The code as .clang-format says (clang-format 14), before anything is built.
+"$root/deploy/scripts/check_format.sh"
 "$root/deploy/scripts/build.sh" "$root/build"
 jobs="$(nproc)"
 run_isolated() {

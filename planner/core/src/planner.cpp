@@ -87,6 +87,8 @@ const char* validate_config(const PlannerConfig& c) {
   if (!(std::isfinite(c.filter_alpha_s) && c.filter_alpha_s >= 0.0)) return "filter_alpha";
   if (!finite_positive(c.vcc_step_m)) return "vcc_step";
   if (!finite_positive(c.vcc_max_offset_m)) return "vcc_max_offset";
+  if (!(c.vcc_max_offset_radii >= 0.0) || !std::isfinite(c.vcc_max_offset_radii))
+    return "vcc_max_offset_radii";
   if (!(c.vcc_kappa_fraction > 0.0 && c.vcc_kappa_fraction <= 1.0)) return "vcc_kappa_fraction";
   if (!finite_positive(c.vcc_rollout_ds_m)) return "vcc_rollout_ds";
   if (!(std::isfinite(c.vcc_clearance_m) && c.vcc_clearance_m >= 0.0)) return "vcc_clearance";
@@ -242,7 +244,9 @@ VccDecision Planner::search_side(std::size_t index, const Eigen::Vector2d& shift
                                  VccDecision d) const {
   const double kappa_target = config_.vcc_kappa_fraction * config_.kappa_max_per_m;
   const double step = config_.vcc_step_m;
-  const double max_b = config_.vcc_max_offset_m + 1e-12;
+  const KnownObstacle& searched = field_.obstacle(index);
+  const double max_b =
+      std::max(config_.vcc_max_offset_m, config_.vcc_max_offset_radii * searched.radius_m) + 1e-12;
   // Alg. 1 lines 8-10: roll the streamline out from x_in and check max kappa (and
   // clearance: the paper's "possibility of collision").
   StreamlineTrace trace;
@@ -288,8 +292,12 @@ VccDecision Planner::search_side(std::size_t index, const Eigen::Vector2d& shift
     const Eigen::Vector2d t_in =
         f_in.norm() > 0.0 ? Eigen::Vector2d(f_in.normalized()) : Eigen::Vector2d::Zero();
     // Moving: keep the current heading. At rest the heading is free: head along the chord
-    // to a point ahead on the new streamline.
-    Eigen::Vector2d heading = raw_dir_;
+    // to a point ahead on the new streamline. At rest is the flown (filtered) speed below
+    // kappa_min_speed, where no curvature is asked of the path: a team held at its start
+    // has crept a few micrometres, and keeping that heading failed a team of 8 whose first
+    // obstacle was sensed there.
+    const bool at_rest = !(last_.velocity_mps.norm() >= config_.kappa_min_speed_mps);
+    Eigen::Vector2d heading = at_rest ? Eigen::Vector2d::Zero() : raw_dir_;
     if (!(heading.norm() > 0.0)) {
       const double guess = std::max(config_.transition_min_length_m, 2.0 * o);
       const Eigen::Vector2d chord = x_in + guess * t_in - q_;
@@ -452,6 +460,7 @@ void Planner::advance_raw(double dt_s) {
   const Eigen::Vector2d dq = q_next - q_;
   const double len = dq.norm();
   raw_dir_ = len > 1e-12 ? Eigen::Vector2d(dq / len) : Eigen::Vector2d::Zero();
+  moved_ = moved_ || len > 0.0;
   q_ = q_next;
 }
 
@@ -467,6 +476,11 @@ Setpoint Planner::step(double dt_s) {
   const double ramp_s = 1.5 * config_.v_max_mps / config_.max_accel_mps2;
   hold_phase_ = std::clamp(hold_phase_ + (hold_requested_ ? dt_s : -dt_s) / ramp_s, 0.0, 1.0);
   speed_factor_ = 1.0 - hold_phase_ * hold_phase_ * (3.0 - 2.0 * hold_phase_);
+  // Held before it ever moved (the team not flying yet): it stays on the start. There is
+  // no motion to ramp down, and h_s ramps the start up once released. Creeping a few
+  // micrometres ahead while held bent the filtered path of the first streamline change:
+  // a team of 8 whose first obstacle was sensed at its start found no streamline.
+  if (hold_requested_ && !moved_) speed_factor_ = 0.0;
   if (status_ != Status::kFailed) advance_raw(dt_s);
 
   const Eigen::Vector2d& f_next = filter_.push(q_, dt_s);

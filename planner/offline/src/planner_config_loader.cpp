@@ -23,6 +23,7 @@ const std::vector<std::string> kKeys = {"dt",
                                         "filter_alpha",
                                         "vcc_step",
                                         "vcc_max_offset",
+                                        "vcc_max_offset_radii",
                                         "vcc_kappa_fraction",
                                         "vcc_rollout_ds",
                                         "vcc_clearance",
@@ -67,6 +68,8 @@ PlannerConfig load_planner_config(const config::Node& root, const PlannerConfig&
   c.filter_alpha_s = n.optional_double("filter_alpha", c.filter_alpha_s, 0.0, 10.0);
   c.vcc_step_m = n.optional_double("vcc_step", c.vcc_step_m, 1e-4, 1.0);
   c.vcc_max_offset_m = n.optional_double("vcc_max_offset", c.vcc_max_offset_m, 1e-3, 100.0);
+  c.vcc_max_offset_radii =
+      n.optional_double("vcc_max_offset_radii", c.vcc_max_offset_radii, 0.0, 100.0);
   c.vcc_kappa_fraction = n.optional_double("vcc_kappa_fraction", c.vcc_kappa_fraction, 1e-3, 1.0);
   c.vcc_rollout_ds_m = n.optional_double("vcc_rollout_ds", c.vcc_rollout_ds_m, 1e-4, 1.0);
   c.vcc_clearance_m = n.optional_double("vcc_clearance", c.vcc_clearance_m, 0.0, 10.0);

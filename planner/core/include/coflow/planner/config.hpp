@@ -39,7 +39,10 @@ struct PlannerConfig {
 
   // VCC (Alg. 1).
   double vcc_step_m{0.02};         // [m] lateral step of the entry waypoint x_in
-  double vcc_max_offset_m{3.0};    // [m] give up beyond this lateral shift
+  double vcc_max_offset_m{3.0};    // [m] give up beyond this lateral shift, or beyond ...
+  double vcc_max_offset_radii{3.0};  // [-] ... this many inflated radii of the obstacle, if
+                                     //     more: the obstacle a team of 8 inflates to 1.9 m
+                                     //     needed a 3.6-4 m shift on the team course
   double vcc_kappa_fraction{1.0};  // [-] raw streamline held to this fraction of kappa_max
   double vcc_rollout_ds_m{0.03};   // [m] arc-length step of the streamline roll-out
   double vcc_clearance_m{0.02};    // [m] clearance to inflated surfaces that VCC keeps

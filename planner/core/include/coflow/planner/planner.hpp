@@ -141,6 +141,7 @@ class Planner {
   bool hold_requested_{false};
   double hold_phase_{0.0};    // 0: free .. 1: stopped, ramped in step()
   double speed_factor_{1.0};  // 1 - smoothstep(hold_phase_)
+  bool moved_{false};         // the raw point has left the start
 
   Eigen::Vector2d velocity_prev_mps_{0.0, 0.0};  // last filtered velocity
   double t_s_{0.0};

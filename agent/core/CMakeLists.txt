@@ -8,7 +8,8 @@ add_library(coflow_agent_core
   src/controller.cpp
   src/mixer.cpp
   src/agent_core.cpp
-  src/failsafe.cpp)
+  src/failsafe.cpp
+  src/carry_forward.cpp)
 add_library(coflow::agent_core ALIAS coflow_agent_core)
 target_include_directories(coflow_agent_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

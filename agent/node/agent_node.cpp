@@ -1,9 +1,11 @@
 #include "agent_node.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "adapter.hpp"
 #include "agent_settings.hpp"
+#include "coflow/agent/carry_forward.hpp"
 #include "coflow/runtime/stats.hpp"
 
 namespace coflow::agent {
@@ -106,7 +108,7 @@ void AgentNode::take_inputs(std::int64_t now_ns) {
   while (onboard_r_ && onboard_r_->take(o)) {
     if (o.agent_id() != static_cast<std::uint32_t>(id_)) continue;
     onboard_msg_ = o;
-    have_onboard_ = true;
+    have_onboard_ = new_onboard_ = true;
     onboard_heard_ns_ = now_ns;
   }
   msg::MocapPose pose;
@@ -227,7 +229,8 @@ void AgentNode::log_faults(const FailsafeOutput& fs, const node::Tick& t) {
 }
 
 // The peers' formation targets the core uses this cycle.
-void AgentNode::read_peer_targets(const node::Tick& t) {
+void AgentNode::read_peer_targets(const node::Tick& t,
+                                  const Eigen::Vector3d& centroid_velocity_mps) {
   const auto timeout_ns = static_cast<std::int64_t>(fp_.peer_timeout_s * 1e9);
   for (int i = 0; i < n_; ++i) {
     const auto idx = static_cast<std::size_t>(i);
@@ -237,25 +240,47 @@ void AgentNode::read_peer_targets(const node::Tick& t) {
                                       : peers_.newest_fresh(i, t.now_ns, timeout_ns);
     }
     in_.peer_valid[idx] = s != nullptr;
-    if (s != nullptr) in_.peer_target_m[idx] = s->target_m;
+    if (s == nullptr) continue;
+    // Lockstep: exactly k-1, as every agent sees it. Wall: as of now.
+    in_.peer_target_m[idx] =
+        policy_.exact_previous_step
+            ? s->target_m
+            : carry_forward(s->target_m, centroid_velocity_mps,
+                            1e-9 * static_cast<double>(t.now_ns - peers_.heard_ns(i)),
+                            fp_.peer_timeout_s);
   }
 }
 
 bool AgentNode::answer(const node::Tick& t) {
   const bool pose_cycle = new_pose_;
   new_pose_ = false;
+  new_onboard_ = false;
   read_failsafe_inputs(t);
   const FailsafeOutput& fs = failsafe_.step(fin_, t.dt_s);
   log_faults(fs, t);
   if (!have_onboard_ || !fs.have_setpoint) return false;  // nothing to control from yet
-  read_peer_targets(t);
+  read_peer_targets(t, fs.setpoint.velocity_mps);
   in_.state = adapter::from_msg(onboard_msg_, arm_dof_);
   const Eigen::Vector3d pose_m = adapter::position_of(own_pose_);
-  const bool pose_used = choose_position(have_pose_ ? &pose_m : nullptr, fin_.mocap_heard_ns,
-                                         t.now_ns, fp_.mocap_timeout_s, in_.state.position_m);
+  // The pose's age: its latency as the bridge stamped it (exposure to publication, one
+  // clock) plus its time here since it was taken (ours); computers' clocks never mix.
+  const double pose_age_s = have_pose_
+                                ? 1e-9 * (static_cast<double>(own_pose_.sample_time_ns()) -
+                                          static_cast<double>(own_pose_.exposure_time_ns()) +
+                                          static_cast<double>(t.now_ns - fin_.mocap_heard_ns))
+                                : 0.0;
+  const bool pose_used =
+      choose_position(have_pose_ ? &pose_m : nullptr, pose_age_s, in_.state.velocity_mps,
+                      fin_.mocap_heard_ns, t.now_ns, fp_.mocap_timeout_s, in_.state.position_m);
   in_.setpoint = fs.setpoint;
+  if (!policy_.exact_previous_step && !fs.self_braking) {
+    // Wall: the leader's setpoint as of now (carry_forward.hpp); lockstep flies exactly k's.
+    in_.setpoint.position_m = carry_forward(
+        fs.setpoint.position_m, fs.setpoint.velocity_mps,
+        1e-9 * static_cast<double>(t.now_ns - fin_.setpoint_heard_ns), fp_.setpoint_timeout_s);
+  }
   if (cycles_ == 0) core_.reset(in_.state);
-  const ActuatorCommand c = core_.step(in_, t.dt_s);
+  const ActuatorCommand c = core_.step(in_, core_dt_s(t));
   if (c.saturation_flags != 0) ++saturated_ticks_;
   publish(c, fs, t, pose_used);
   ++cycles_;
@@ -265,6 +290,22 @@ bool AgentNode::answer(const node::Tick& t) {
                                    static_cast<std::int64_t>(own_pose_.sample_time_ns())));
   }
   return true;
+}
+
+// Lockstep: the tick's dt. Wall: the time the onboard estimator's clock moved since the
+// last cycle (its sample's stamp, plus our time since it came). The vehicle moves on that
+// clock (the simulator's, or the flight controller's), so the formation target integrates
+// the same interval for every agent; differences of one clock's stamps never mix computers.
+double AgentNode::core_dt_s(const node::Tick& t) {
+  if (policy_.exact_previous_step || !have_onboard_) return t.dt_s;
+  const std::int64_t est_ns =
+      static_cast<std::int64_t>(onboard_msg_.sample_time_ns()) + (t.now_ns - onboard_heard_ns_);
+  const std::int64_t last_ns = estimator_ns_;
+  estimator_ns_ = est_ns;
+  if (last_ns < 0) return t.dt_s;
+  // At most 4 periods (a stall, or the estimator restarted its clock); never backwards.
+  const double nominal_s = 1.0 / ctx_.run().control_rate_hz;
+  return std::clamp(1e-9 * static_cast<double>(est_ns - last_ns), 0.0, 4.0 * nominal_s);
 }
 
 void AgentNode::publish(const ActuatorCommand& c, const FailsafeOutput& fs, const node::Tick& t,
@@ -283,7 +324,8 @@ void AgentNode::publish(const ActuatorCommand& c, const FailsafeOutput& fs, cons
   msg::ActuatorCommand cmd =
       adapter::to_msg(c, static_cast<std::uint32_t>(id_), t.step, t_ns, health);
   cmd.source_pose_time_ns(pose_used ? own_pose_.sample_time_ns() : 0);
-  cmd.state_health(state_health);  // what the team sees of it (the lockstep clock's copy)
+  cmd.onboard_step(onboard_msg_.step());  // the wall-clock simulator waits for this one
+  cmd.state_health(state_health);         // what the team sees of it (the lockstep clock's copy)
   command_w_.write(cmd);
 }
 

@@ -50,7 +50,10 @@ class AgentNode final : public node::TickSteps {
   bool inputs_complete(const node::Tick& t) const override;
   std::string missing_inputs(const node::Tick& t) const override;
   bool answer(const node::Tick& t) override;
-  bool due_early() override { return new_pose_; }
+  // Wall clock: a cycle as soon as the onboard state (the flight controller's estimate) or
+  // a pose is new, so that the command answers the newest state (docs/results.md, "Wall
+  // clock": a timer's free phase against the estimator's decided the internal force).
+  bool due_early() override { return new_onboard_; }
   void keep_alive() override;
 
  private:
@@ -58,7 +61,8 @@ class AgentNode final : public node::TickSteps {
   void take_peers(std::int64_t now_ns);
   void read_failsafe_inputs(const node::Tick& t);
   void log_faults(const FailsafeOutput& fs, const node::Tick& t);
-  void read_peer_targets(const node::Tick& t);
+  double core_dt_s(const node::Tick& t);
+  void read_peer_targets(const node::Tick& t, const Eigen::Vector3d& centroid_velocity_mps);
   void publish(const ActuatorCommand& c, const FailsafeOutput& fs, const node::Tick& t,
                bool pose_used);
   nlohmann::json summary(const node::FollowStats& follow) const;
@@ -86,7 +90,9 @@ class AgentNode final : public node::TickSteps {
   msg::OnboardState onboard_msg_;
   msg::MocapPose own_pose_;
   std::int64_t onboard_heard_ns_{0};
-  bool have_sp_{false}, have_onboard_{false}, have_pose_{false}, new_pose_{false};
+  bool have_sp_{false}, have_onboard_{false}, have_pose_{false}, new_pose_{false},
+      new_onboard_{false};
+  std::int64_t estimator_ns_{-1};  // wall: the onboard clock as of the last cycle
   runtime::PeerBuffer<PeerSample, kMaxAgents> peers_;
   AgentInput in_;
   FailsafeInputs fin_;

@@ -17,12 +17,16 @@ std::vector<std::uint32_t> agent_ids(int n) {
   return ids;
 }
 
-node::SourceSettings source_settings(const node::NodeContext& ctx) {
+node::SourceSettings source_settings(const node::NodeContext& ctx, double answer_window) {
   node::SourceSettings s;
   s.ids = agent_ids(ctx.scenario().team.agents);
   s.tick_s = 1.0 / ctx.run().control_rate_hz;
   s.timeout_s = ctx.run().lockstep_timeout_s;
   s.peer_loss_s = ctx.run().peer_loss_s;
+  // Wall clock: the rotors take each agent's answer to the state just published, as a flight
+  // controller takes a setpoint that came within its cycle; without the window a command came
+  // one or two ticks late by the agent's phase (docs/results.md, "Wall clock").
+  s.answer_window_s = answer_window * s.tick_s;
   return s;
 }
 
@@ -37,7 +41,7 @@ SimNode::SimNode(node::NodeContext& ctx)
       tick_s_(1.0 / ctx.run().control_rate_hz),
       ticks_per_record_(static_cast<std::uint64_t>(
           std::max(1.0, std::round(ctx.run().control_rate_hz / ctx.run().record_rate_hz)))),
-      source_(ctx, source_settings(ctx)),
+      source_(ctx, source_settings(ctx, px4_settings_.enabled ? 0.0 : settings_.answer_window)),
       mocap_w_(ctx.participant(), dds::kMocapPoseTopic),
       onboard_w_(ctx.participant(), dds::kOnboardTopic),
       obstacle_w_(ctx.participant(), dds::kObstacleTopic),
@@ -164,6 +168,12 @@ const msg::Clock& SimNode::publish_inputs(std::uint64_t k) {
   tick.team_count(team ? static_cast<std::uint8_t>(n_) : 0);
   // Through PX4 the onboard state is the bridges' (from PX4's odometry), not ours.
   tick.onboard_included(team && !px4_);
+  // The cameras' frame before the onboard estimate of the same instant: a wall-clock agent
+  // cycles on the onboard state (agent_node.hpp) and finds the pose there already.
+  while (sim_.poll_mocap(frame_)) {
+    publish_frame(frame_);
+    mocap_frame_ = frame_.frame_number;
+  }
   if (px4_) {
     // PX4's odometry and status of tick k, and the arm's joints (the arm bridge's part).
     px4_->publish(run_ns(), sim_);
@@ -194,10 +204,6 @@ const msg::Clock& SimNode::publish_inputs(std::uint64_t k) {
       pose.valid(true);
       mocap_w_.write(pose);
     }
-  }
-  while (sim_.poll_mocap(frame_)) {
-    publish_frame(frame_);
-    mocap_frame_ = frame_.frame_number;
   }
   while (sensor_.poll(det_)) {
     obstacle_w_.write(adapter::to_msg(det_));
@@ -366,6 +372,10 @@ nlohmann::json SimNode::summary(double wall_s, std::uint64_t ticks) const {
   if (px4_) {
     j["px4"] = px4_->summary();
     j["preflight_s"] = 1e-9 * static_cast<double>(preflight_ns_);
+  }
+  if (!ctx_.lockstep()) {
+    j["answer_window"] = {{"answered", source_.answered_in_window()},
+                          {"expired", source_.window_expired()}};
   }
   j["loop"] = {{"overruns", source_.loop_stats().overruns},
                {"jitter_max_s", source_.loop_stats().jitter_max_s}};

@@ -21,6 +21,9 @@ struct SimSettings {
   SimConfig sim;
   bool sense_from_payload{false};  // `sense_from: payload` (default `desired`: the planner's x_c^d)
   NatNetEmitterSettings natnet;
+  // Wall clock: how long (in tick periods) a tick waits after publishing the agents' state
+  // for their commands computed from it (`answer_window`; 0: apply whatever is there).
+  double answer_window{0.5};
 };
 // Throws config::ConfigError naming the key.
 SimSettings load_sim_settings(const config::Node& root);

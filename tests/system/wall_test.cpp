@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -389,6 +390,44 @@ TEST(System, WallClockRunArrivesInRealTime) {
   EXPECT_GT(factor, 0.0);
   EXPECT_EQ(r.summary.value("clock", ""), "wall");
   fs::remove_all(r.out);
+}
+
+// p-th quantile of truth.csv's internal force.
+double force_quantile(const fs::path& out, double p) {
+  const Truth t = read_truth(out / "truth.csv");
+  std::vector<double> f;
+  for (std::size_t i = 0; i < t.rows.size(); ++i) f.push_back(t.at(i, "internal_force_n"));
+  if (f.empty()) return -1.0;
+  std::sort(f.begin(), f.end());
+  return f[std::min(f.size() - 1, static_cast<std::size_t>(p * static_cast<double>(f.size())))];
+}
+
+// Issue 16: on the wall clock the agents' loops are not synchronised, and the internal force
+// was 10-16x lockstep's at p99 (1.1-1.7 N against 0.105 N on this course). Each agent now
+// cycles on its onboard state, carries its inputs to now, integrates the estimator's
+// clock, and the simulator's rotors take the answer to the state just published: measured
+// 1.2-2.4x (docs/results.md, "Wall clock"). 4x leaves a loaded CI machine room and still
+// fails the old behaviour by more than half.
+TEST(System, WallClockTeamSqueezesItsPayloadAboutAsLittleAsInLockstep) {
+  const std::string scenario = scenario_file("single_obstacle");
+  const FlightResult lock = fly(scenario, "force_lockstep");
+  ASSERT_EQ(lock.exit_code, 0) << tail(lock);
+  const FlightResult wall = fly(scenario, "force_wall", "wall");
+  ASSERT_EQ(wall.exit_code, 0) << tail(wall);
+  ASSERT_TRUE(wall.summary.value("reached", false));
+  const double p99_lock = force_quantile(lock.out, 0.99);
+  const double p99_wall = force_quantile(wall.out, 0.99);
+  ASSERT_GT(p99_lock, 0.0);
+  EXPECT_LT(p99_wall, 4.0 * p99_lock) << "lockstep p99 " << p99_lock << " N, wall " << p99_wall;
+  // Nearly every tick's rotors took both agents' answers to that tick's state (the ones
+  // that did not: start-up, before every agent flies).
+  std::ifstream in(wall.out / "sim_summary.json");
+  const json sim = json::parse(in);
+  const double answered = sim["answer_window"].value("answered", 0.0);
+  const double expired = sim["answer_window"].value("expired", 0.0);
+  EXPECT_GT(answered, 0.95 * (answered + expired)) << sim.dump();
+  fs::remove_all(lock.out);
+  fs::remove_all(wall.out);
 }
 
 }  // namespace

@@ -1,11 +1,17 @@
 #include "coflow/agent/agent_core.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "coflow/agent/rotation.hpp"
 
 namespace coflow::agent {
+
+namespace {
+// [s] below this a cycle's dt does not divide a change into a rate (lockstep's 5 ms is above).
+constexpr double kMinRateDt_s = 1e-3;
+}  // namespace
 
 AgentConfig make_agent_config(const scenario::Scenario& s, int agent_index) {
   AgentConfig c;
@@ -116,7 +122,9 @@ ActuatorCommand AgentCore::step(const AgentInput& in, double dt_s) {
     const double roll_rad = euler_from_rotation(r_thrust).x();
     const Eigen::Vector3d shift = Eigen::AngleAxisd(roll_rad, r_thrust.col(0)) * offset - offset;
     grasp_target_m += shift;
-    if (have_roll_shift_ && dt_s > 0.0) grasp_velocity_mps += (shift - roll_shift_m_) / dt_s;
+    // (Wall-clock cycles can come a fraction of a period apart: a floor on the divisor.)
+    if (have_roll_shift_ && dt_s > 0.0)
+      grasp_velocity_mps += (shift - roll_shift_m_) / std::max(dt_s, kMinRateDt_s);
     roll_shift_m_ = shift;
     have_roll_shift_ = true;
   }

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "coflow/agent/carry_forward.hpp"
+
 namespace coflow::agent {
 
 namespace {
@@ -57,12 +59,14 @@ const char* validate(const FailsafeParams& p) {
   return nullptr;
 }
 
-bool choose_position(const Eigen::Vector3d* pose_m, std::int64_t pose_heard_ns, std::int64_t now_ns,
-                     double mocap_timeout_s, Eigen::Vector3d& position_m) {
+bool choose_position(const Eigen::Vector3d* pose_m, double pose_age_s,
+                     const Eigen::Vector3d& velocity_mps, std::int64_t pose_heard_ns,
+                     std::int64_t now_ns, double mocap_timeout_s, Eigen::Vector3d& position_m) {
   const bool fresh = pose_m != nullptr &&
                      now_ns - pose_heard_ns <= static_cast<std::int64_t>(mocap_timeout_s * 1e9);
-  if (fresh) position_m = *pose_m;
-  return fresh;
+  if (!fresh) return false;
+  position_m = carry_forward(*pose_m, velocity_mps, pose_age_s, mocap_timeout_s);
+  return true;
 }
 
 Failsafe::Failsafe(const FailsafeParams& params, int agents, int self_index)

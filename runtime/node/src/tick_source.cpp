@@ -58,10 +58,7 @@ void TickSource::wait_for_tick() {
 Collected TickSource::collect(std::uint64_t k,
                               const std::function<void(const msg::ActuatorCommand&)>& on_command,
                               const std::function<void()>& stream) {
-  if (!ctx_.lockstep()) {
-    while (command_r_.take(cmd_)) on_command(cmd_);
-    return Collected::kComplete;
-  }
+  if (!ctx_.lockstep()) return collect_wall(k, on_command);
   barrier_.begin(k);
   dds::Waiter& w = ctx_.waiter();
   const int n = static_cast<int>(s_.ids.size());
@@ -111,6 +108,39 @@ Collected TickSource::collect(std::uint64_t k,
     if (lost_since != SteadyClock::time_point{})
       wake = std::min(wake, lost_since + seconds(s_.peer_loss_s));
     w.wait_until(seen, wake);
+  }
+}
+
+Collected TickSource::collect_wall(
+    std::uint64_t k, const std::function<void(const msg::ActuatorCommand&)>& on_command) {
+  const bool windowed = s_.answer_window_s > 0.0;
+  const auto until = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
+                                              std::chrono::duration<double>(s_.answer_window_s));
+  answered_.assign(s_.ids.size(), 0);
+  std::size_t answered = 0;
+  dds::Waiter& w = ctx_.waiter();
+  for (;;) {
+    const auto seen = w.generation();
+    while (command_r_.take(cmd_)) {
+      on_command(cmd_);
+      // Which tick's state it answers (an agent cycling on a timer may answer an older one).
+      const auto it = std::find(s_.ids.begin(), s_.ids.end(), cmd_.agent_id());
+      if (it == s_.ids.end() || cmd_.onboard_step() < k) continue;
+      char& a = answered_[static_cast<std::size_t>(it - s_.ids.begin())];
+      if (a == 0) ++answered;
+      a = 1;
+    }
+    if (!windowed) return Collected::kComplete;
+    if (answered == s_.ids.size()) {
+      ++answered_in_window_;
+      return Collected::kComplete;
+    }
+    if (ctx_.stop_requested()) return Collected::kStopped;
+    if (SteadyClock::now() >= until) {
+      ++window_expired_;
+      return Collected::kComplete;
+    }
+    w.wait_until(seen, until);
   }
 }
 

@@ -24,6 +24,9 @@ using ClockReader = dds::Reader<decltype(dds::kClockTopic)>;
 constexpr auto kKeepAlivePeriod = 15ms;
 // A lockstep tick that waits this long is said in the log (with what it waits for).
 constexpr auto kSlowTick = 250ms;
+// Wall clock: a cycle's dt is the time since the previous answer, at most this many periods
+// (a stalled process resumes with a bounded step, not with the whole gap).
+constexpr double kMaxWallDtPeriods = 4.0;
 
 // Lockstep: one answer per tick of the simulator's clock.
 class LockstepDriver {
@@ -158,13 +161,24 @@ class WallDriver {
       }
       if (!early && now_ns >= next_ns + period_ns_) ++stats_.overruns;
       early ? ++stats_.early_cycles : ++stats_.timer_cycles;
-      if (steps_.answer(Tick{step, now_ns, dt_s, 0})) {
+      // The time since the previous answer, not the nominal period: early and timer cycles
+      // are not evenly spaced, and an agent that integrates its formation target by the
+      // nominal period per cycle drifts from its peers by (cycles x period - elapsed) x speed.
+      const double elapsed_s = answered_ns_ < 0
+                                   ? dt_s
+                                   : std::clamp(1e-9 * static_cast<double>(now_ns - answered_ns_),
+                                                0.0, kMaxWallDtPeriods * dt_s);
+      if (steps_.answer(Tick{step, now_ns, elapsed_s, 0})) {
         ++step;
         ++stats_.answered;
+        answered_ns_ = now_ns;
       }
-      // An early cycle restarts the period from itself; a late timer cycle never bursts.
-      next_ns =
-          early ? now_ns + period_ns_ : std::max(next_ns + period_ns_, now_ns + period_ns_ / 2);
+      // An early cycle restarts the period from itself, half a period long: the timer stands
+      // in only when the stream that drives the loop misses a sample (at exactly one period
+      // it raced that stream's next sample, and won a tenth of the time with the state
+      // before it). A late timer cycle never bursts.
+      next_ns = early ? now_ns + period_ns_ + period_ns_ / 2
+                      : std::max(next_ns + period_ns_, now_ns + period_ns_ / 2);
     }
     return stats_;
   }
@@ -176,6 +190,7 @@ class WallDriver {
   msg::Clock tick_;
   runtime::WallClock wall_;
   std::int64_t period_ns_;
+  std::int64_t answered_ns_{-1};  // CLOCK_MONOTONIC of the previous answer
   FollowStats stats_;
 };
 

@@ -39,6 +39,10 @@ struct SourceSettings {
   double timeout_s{5.0};             // [s] wall time a lockstep tick may wait for its answers
   double peer_loss_s{2.0};           // [s] an answerer's liveliness lost this long: it is gone
   double discovery_timeout_s{30.0};  // [s]
+  // Wall clock: after publishing tick k, wait up to this long for every id's command computed
+  // from tick k's onboard state (ActuatorCommand.onboard_step), then go on with what is there.
+  // 0: take what is there at once. A command that misses it is the next tick's.
+  double answer_window_s{0.0};
 };
 
 class TickSource {
@@ -54,7 +58,8 @@ class TickSource {
   void wait_for_tick();
   // Publishes tick `tick.step()` (lockstep flag, dt and time are the caller's).
   void publish(const msg::Clock& tick) { clock_w_.write(tick); }
-  // Lockstep: every expected id's command of tick k; wall: the commands there now. Each
+  // Lockstep: every expected id's command of tick k; wall: the commands there now, or (with
+  // an answer window) once every id answered tick k's state or the window ended. Each
   // accepted command goes to `on_command` (stale, duplicate and unknown ones do not).
   // `stream` (optional) is called every 100 ms while tick k waits: a process that also speaks
   // a best-effort protocol of someone else's (PX4's, which streams its topics) repeats tick
@@ -79,6 +84,9 @@ class TickSource {
   std::uint64_t stale_answers() const { return barrier_.stale(); }
   std::int64_t wall_start_ns() const { return wall_start_ns_; }
   const runtime::LoopStats& loop_stats() const { return schedule_.stats(); }
+  // Wall ticks whose answer window closed with every id's answer to it, or ran out.
+  std::uint64_t answered_in_window() const { return answered_in_window_; }
+  std::uint64_t window_expired() const { return window_expired_; }
   int clock_readers() const { return clock_w_.matched(); }
 
  private:
@@ -93,6 +101,11 @@ class TickSource {
   msg::ActuatorCommand cmd_;
   std::uint64_t timeouts_{0};
   std::uint64_t peers_lost_{0};
+  std::vector<char> answered_;  // wall: id index answered this tick's state
+  std::uint64_t answered_in_window_{0};
+  std::uint64_t window_expired_{0};
+  Collected collect_wall(std::uint64_t k,
+                         const std::function<void(const msg::ActuatorCommand&)>& on_command);
 };
 
 }  // namespace coflow::node

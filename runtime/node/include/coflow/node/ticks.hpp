@@ -28,7 +28,7 @@ namespace coflow::node {
 struct Tick {
   std::uint64_t step{0};             // k
   std::int64_t now_ns{0};            // [ns] the run's clock: sim time (lockstep) or CLOCK_MONOTONIC
-  double dt_s{0.0};                  // [s] to the next tick
+  double dt_s{0.0};                  // [s] lockstep: to the next tick; wall: since the last answer
   std::uint32_t obstacles_known{0};  // lockstep: obstacles the simulator reported before tick k
 };
 

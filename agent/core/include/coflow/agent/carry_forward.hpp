@@ -14,7 +14,6 @@ namespace coflow::agent {
 // `max_age_s` (the input's timeout: beyond it the input is stale anyway). A NaN or negative
 // age, or a NaN velocity, carries nothing.
 Eigen::Vector3d carry_forward(const Eigen::Vector3d& position_m,
-                              const Eigen::Vector3d& velocity_mps, double age_s,
-                              double max_age_s);
+                              const Eigen::Vector3d& velocity_mps, double age_s, double max_age_s);
 
 }  // namespace coflow::agent

@@ -38,15 +38,15 @@ struct PlannerConfig {
   double filter_alpha_s{0.5};   // [s] low-pass time constant alpha
 
   // VCC (Alg. 1).
-  double vcc_step_m{0.02};         // [m] lateral step of the entry waypoint x_in
-  double vcc_max_offset_m{3.0};    // [m] give up beyond this lateral shift, or beyond ...
+  double vcc_step_m{0.02};           // [m] lateral step of the entry waypoint x_in
+  double vcc_max_offset_m{3.0};      // [m] give up beyond this lateral shift, or beyond ...
   double vcc_max_offset_radii{3.0};  // [-] ... this many inflated radii of the obstacle, if
                                      //     more: the obstacle a team of 8 inflates to 1.9 m
                                      //     needed a 3.6-4 m shift on the team course
-  double vcc_kappa_fraction{1.0};  // [-] raw streamline held to this fraction of kappa_max
-  double vcc_rollout_ds_m{0.03};   // [m] arc-length step of the streamline roll-out
-  double vcc_clearance_m{0.02};    // [m] clearance to inflated surfaces that VCC keeps
-                                   //     on the raw streamline and the filtered roll-out
+  double vcc_kappa_fraction{1.0};    // [-] raw streamline held to this fraction of kappa_max
+  double vcc_rollout_ds_m{0.03};     // [m] arc-length step of the streamline roll-out
+  double vcc_clearance_m{0.02};      // [m] clearance to inflated surfaces that VCC keeps
+                                     //     on the raw streamline and the filtered roll-out
   // Transition onto the new streamline: the lateral offset x_c^d - x_in fades with a
   // quintic in the ARC LENGTH of the new streamline over L = sqrt(5.77 b / (f kappa_max))
   // (the quintic's own curvature is then about f kappa_max), with the flow slowed so that

@@ -174,6 +174,9 @@ Flight fly(const Options& opt) {
       planner.add_obstacle(static_cast<int>(det.id), o.center_m,
                            scenario::inflated_radius_m(sc, o));
     }
+    // As in a flight: the leader holds until every agent has answered nominal (released at
+    // tick 2 in lockstep, docs/results.md), and a held planner stays on its start.
+    planner.set_hold(tick < 2);
     planner::Setpoint sp = planner.step(dt_s);
     if (opt.hover) {
       sp.position_m = sc.start_m;
@@ -437,9 +440,9 @@ TEST_P(TeamCourseFlight, PlateTeamsFlyAsWellAsTwo) {
   EXPECT_LT(f.max_rotor_ratio, 1.0);
 }
 
-// N = 8 is left out: on this course the planner finds no streamline round the first
-// obstacle inflated by R = 1.31 m (docs/results.md, "Teams"); the agents hold the start.
-INSTANTIATE_TEST_SUITE_P(Teams, TeamCourseFlight, ::testing::Values(2, 3, 4, 6),
+// N = 8 arrives since the planner's shift limit scales with the inflated radius (the first
+// pole is inflated by R = 1.31 m) and a held planner no longer creeps (docs/results.md).
+INSTANTIATE_TEST_SUITE_P(Teams, TeamCourseFlight, ::testing::Values(2, 3, 4, 6, 8),
                          [](const ::testing::TestParamInfo<int>& i) {
                            return "N" + std::to_string(i.param);
                          });

@@ -292,12 +292,8 @@ VccDecision Planner::search_side(std::size_t index, const Eigen::Vector2d& shift
     const Eigen::Vector2d t_in =
         f_in.norm() > 0.0 ? Eigen::Vector2d(f_in.normalized()) : Eigen::Vector2d::Zero();
     // Moving: keep the current heading. At rest the heading is free: head along the chord
-    // to a point ahead on the new streamline. At rest is the flown (filtered) speed below
-    // kappa_min_speed, where no curvature is asked of the path: a team held at its start
-    // has crept a few micrometres, and keeping that heading failed a team of 8 whose first
-    // obstacle was sensed there.
-    const bool at_rest = !(last_.velocity_mps.norm() >= config_.kappa_min_speed_mps);
-    Eigen::Vector2d heading = at_rest ? Eigen::Vector2d::Zero() : raw_dir_;
+    // to a point ahead on the new streamline.
+    Eigen::Vector2d heading = raw_dir_;
     if (!(heading.norm() > 0.0)) {
       const double guess = std::max(config_.transition_min_length_m, 2.0 * o);
       const Eigen::Vector2d chord = x_in + guess * t_in - q_;

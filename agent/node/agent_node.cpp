@@ -1,6 +1,5 @@
 #include "agent_node.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 #include "adapter.hpp"
@@ -262,15 +261,12 @@ bool AgentNode::answer(const node::Tick& t) {
   read_peer_targets(t, fs.setpoint.velocity_mps);
   in_.state = adapter::from_msg(onboard_msg_, arm_dof_);
   const Eigen::Vector3d pose_m = adapter::position_of(own_pose_);
-  // The pose's age: its latency as the bridge stamped it (exposure to publication, one
-  // clock) plus its time here since it was taken (ours); computers' clocks never mix.
-  const double pose_age_s = have_pose_
-                                ? 1e-9 * (static_cast<double>(own_pose_.sample_time_ns()) -
-                                          static_cast<double>(own_pose_.exposure_time_ns()) +
-                                          static_cast<double>(t.now_ns - fin_.mocap_heard_ns))
-                                : 0.0;
+  const double pose_age = have_pose_
+                              ? pose_age_s(own_pose_.exposure_time_ns(), own_pose_.sample_time_ns(),
+                                           fin_.mocap_heard_ns, t.now_ns)
+                              : 0.0;
   const bool pose_used =
-      choose_position(have_pose_ ? &pose_m : nullptr, pose_age_s, in_.state.velocity_mps,
+      choose_position(have_pose_ ? &pose_m : nullptr, pose_age, in_.state.velocity_mps,
                       fin_.mocap_heard_ns, t.now_ns, fp_.mocap_timeout_s, in_.state.position_m);
   in_.setpoint = fs.setpoint;
   if (!policy_.exact_previous_step && !fs.self_braking) {
@@ -292,20 +288,13 @@ bool AgentNode::answer(const node::Tick& t) {
   return true;
 }
 
-// Lockstep: the tick's dt. Wall: the time the onboard estimator's clock moved since the
-// last cycle (its sample's stamp, plus our time since it came). The vehicle moves on that
-// clock (the simulator's, or the flight controller's), so the formation target integrates
-// the same interval for every agent; differences of one clock's stamps never mix computers.
+// Lockstep: the tick's dt. Wall: the interval the onboard estimator's clock moved
+// (carry_forward.hpp, EstimatorClock).
 double AgentNode::core_dt_s(const node::Tick& t) {
   if (policy_.exact_previous_step || !have_onboard_) return t.dt_s;
-  const std::int64_t est_ns =
-      static_cast<std::int64_t>(onboard_msg_.sample_time_ns()) + (t.now_ns - onboard_heard_ns_);
-  const std::int64_t last_ns = estimator_ns_;
-  estimator_ns_ = est_ns;
-  if (last_ns < 0) return t.dt_s;
-  // At most 4 periods (a stall, or the estimator restarted its clock); never backwards.
   const double nominal_s = 1.0 / ctx_.run().control_rate_hz;
-  return std::clamp(1e-9 * static_cast<double>(est_ns - last_ns), 0.0, 4.0 * nominal_s);
+  return estimator_clock_.step(onboard_msg_.sample_time_ns(), onboard_heard_ns_, t.now_ns, t.dt_s,
+                               4.0 * nominal_s);
 }
 
 void AgentNode::publish(const ActuatorCommand& c, const FailsafeOutput& fs, const node::Tick& t,

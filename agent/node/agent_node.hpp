@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "coflow/agent/agent_core.hpp"
+#include "coflow/agent/carry_forward.hpp"
 #include "coflow/agent/failsafe.hpp"
 #include "coflow/dds/endpoints.hpp"
 #include "coflow/node/context.hpp"
@@ -92,7 +93,7 @@ class AgentNode final : public node::TickSteps {
   std::int64_t onboard_heard_ns_{0};
   bool have_sp_{false}, have_onboard_{false}, have_pose_{false}, new_pose_{false},
       new_onboard_{false};
-  std::int64_t estimator_ns_{-1};  // wall: the onboard clock as of the last cycle
+  EstimatorClock estimator_clock_;  // wall: the interval each cycle steps the core by
   runtime::PeerBuffer<PeerSample, kMaxAgents> peers_;
   AgentInput in_;
   FailsafeInputs fin_;

@@ -3,6 +3,7 @@ coflow_add_test(NAME agent_tests
     mixer_test.cpp
     kinematics_test.cpp
     formation_test.cpp
+    carry_forward_test.cpp
     dynamics_test.cpp
     controller_test.cpp
     agent_core_test.cpp

@@ -8,7 +8,6 @@
 #include <random>
 #include <vector>
 
-#include "coflow/agent/carry_forward.hpp"
 #include "coflow/scenario/scenario.hpp"
 #include "test_support.hpp"
 
@@ -195,17 +194,3 @@ TEST(AgentFormation, StepGuardKeepsLargeTimeStepsStable) {
 
 }  // namespace
 }  // namespace coflow::agent
-
-// Wall clock: a peer's target (or the leader's setpoint) heard a while ago, as of now.
-TEST(CarryForward, GivenAnAgeThenThePositionMovesAlongItsVelocityForAtMostTheTimeout) {
-  using coflow::agent::carry_forward;
-  const Eigen::Vector3d p(1.0, -2.0, 1.0);
-  const Eigen::Vector3d v(0.8, 0.1, 0.0);
-  EXPECT_NEAR((carry_forward(p, v, 0.005, 0.05) - (p + 0.005 * v)).norm(), 0.0, 1e-15);
-  EXPECT_NEAR((carry_forward(p, v, 3.0, 0.05) - (p + 0.05 * v)).norm(), 0.0, 1e-15);
-  EXPECT_EQ(carry_forward(p, v, 0.0, 0.05), p);
-  EXPECT_EQ(carry_forward(p, v, -0.01, 0.05), p);  // a clock step backwards: nothing
-  EXPECT_EQ(carry_forward(p, v, std::nan(""), 0.05), p);
-  EXPECT_EQ(carry_forward(p, Eigen::Vector3d(std::nan(""), 0.0, 0.0), 0.01, 0.05), p);
-  EXPECT_EQ(carry_forward(p, v, 0.01, -1.0), p);  // no timeout: nothing counts
-}

@@ -162,8 +162,9 @@ class WallDriver {
       if (!early && now_ns >= next_ns + period_ns_) ++stats_.overruns;
       early ? ++stats_.early_cycles : ++stats_.timer_cycles;
       // The time since the previous answer, not the nominal period: early and timer cycles
-      // are not evenly spaced, and an agent that integrates its formation target by the
-      // nominal period per cycle drifts from its peers by (cycles x period - elapsed) x speed.
+      // are not evenly spaced, and what a process integrates over a cycle (an agent's
+      // failsafe braking) must see the time that passed. (An agent steps its core by its
+      // estimator's clock instead: agent_node.cpp, core_dt_s.)
       const double elapsed_s = answered_ns_ < 0
                                    ? dt_s
                                    : std::clamp(1e-9 * static_cast<double>(now_ns - answered_ns_),

@@ -5,8 +5,10 @@
 // moving quantity one period apart or not, at random: at 0.8 m/s, 4 mm of a peer's target
 // that the formation's distance term turned into a jolt of the velocity reference, which
 // the stiff grasp felt (docs/results.md, "Wall clock"). Each is carried to now along its
-// velocity. Pure.
+// velocity, by an age in which no two computers' clocks are mixed. Pure: the process
+// passes the stamps and its own receipt and cycle times.
 #include <Eigen/Core>
+#include <cstdint>
 
 namespace coflow::agent {
 
@@ -15,5 +17,26 @@ namespace coflow::agent {
 // age, or a NaN velocity, carries nothing.
 Eigen::Vector3d carry_forward(const Eigen::Vector3d& position_m,
                               const Eigen::Vector3d& velocity_mps, double age_s, double max_age_s);
+
+// A pose's age now [s]: its latency as its bridge stamped it (exposure to publication, the
+// bridge's clock) plus the time since it came (`heard_ns` to `now_ns`, ours).
+double pose_age_s(std::uint64_t exposure_ns, std::uint64_t published_ns, std::int64_t heard_ns,
+                  std::int64_t now_ns);
+
+// The interval each cycle steps the core by: how far the onboard estimator's clock (the
+// clock the vehicle moves on: the simulator's, or the flight controller's) moved since the
+// previous cycle, as its last sample's stamp plus our time since that sample came. The
+// formation target then integrates the same interval in every agent, whatever each one's
+// wake-up jitter.
+class EstimatorClock {
+ public:
+  // `first_dt_s` the first time; after that within [0, max_dt_s] (a stall, or an estimator
+  // that restarted its clock, is a bounded step; never backwards).
+  double step(std::uint64_t sample_ns, std::int64_t heard_ns, std::int64_t now_ns,
+              double first_dt_s, double max_dt_s);
+
+ private:
+  std::int64_t last_ns_{-1};
+};
 
 }  // namespace coflow::agent

@@ -1,0 +1,48 @@
+// Wall clock: inputs as of now, and the interval each cycle steps the core by.
+#include "coflow/agent/carry_forward.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace {
+using coflow::agent::carry_forward;
+
+// Wall clock: a peer's target (or the leader's setpoint) heard a while ago, as of now.
+TEST(CarryForward, GivenAnAgeThenThePositionMovesAlongItsVelocityForAtMostTheTimeout) {
+  const Eigen::Vector3d p(1.0, -2.0, 1.0);
+  const Eigen::Vector3d v(0.8, 0.1, 0.0);
+  EXPECT_NEAR((carry_forward(p, v, 0.005, 0.05) - (p + 0.005 * v)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((carry_forward(p, v, 3.0, 0.05) - (p + 0.05 * v)).norm(), 0.0, 1e-15);
+  EXPECT_EQ(carry_forward(p, v, 0.0, 0.05), p);
+  EXPECT_EQ(carry_forward(p, v, -0.01, 0.05), p);  // a clock step backwards: nothing
+  EXPECT_EQ(carry_forward(p, v, std::nan(""), 0.05), p);
+  EXPECT_EQ(carry_forward(p, Eigen::Vector3d(std::nan(""), 0.0, 0.0), 0.01, 0.05), p);
+  EXPECT_EQ(carry_forward(p, v, 0.01, -1.0), p);  // no timeout: nothing counts
+}
+
+TEST(PoseAge, GivenTheBridgesLatencyAndOurTimeSinceThePoseCameThenItIsTheirSum) {
+  // Stamped by a bridge whose clock is 1000 s ahead of ours: only differences count.
+  const std::uint64_t exposure_ns = 1'000'000'000'000ull;
+  const std::uint64_t published_ns = exposure_ns + 5'000'000;  // 5 ms of camera latency
+  const std::int64_t heard_ns = 42'000'000;
+  EXPECT_NEAR(coflow::agent::pose_age_s(exposure_ns, published_ns, heard_ns, heard_ns + 3'000'000),
+              0.008, 1e-12);
+}
+
+TEST(EstimatorClock, GivenCyclesThatWakeUnevenlyThenEachStepsByTheEstimatorsInterval) {
+  coflow::agent::EstimatorClock c;
+  // Samples every 5 ms on the estimator's clock; our cycles wake 0.1 ms, then 0.9 ms after
+  // the sample came: the first step is the caller's, then the estimator's 5 ms plus the
+  // difference of our delays since each sample.
+  EXPECT_EQ(c.step(1'000'000'000, 10'000'000, 10'100'000, 0.005, 0.02), 0.005);
+  EXPECT_NEAR(c.step(1'005'000'000, 15'300'000, 15'400'000, 0.005, 0.02), 0.005, 1e-12);
+  EXPECT_NEAR(c.step(1'010'000'000, 20'000'000, 20'900'000, 0.005, 0.02), 0.0058, 1e-12);
+  // A timer cycle with no new sample: our time since the last one.
+  EXPECT_NEAR(c.step(1'010'000'000, 20'000'000, 27'900'000, 0.005, 0.02), 0.007, 1e-12);
+  // The estimator restarted its clock (backwards): no step; a long stall: at most max.
+  EXPECT_EQ(c.step(5'000'000, 30'000'000, 30'000'000, 0.005, 0.02), 0.0);
+  EXPECT_EQ(c.step(905'000'000, 31'000'000, 31'000'000, 0.005, 0.02), 0.02);
+}
+
+}  // namespace

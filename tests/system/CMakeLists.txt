@@ -16,7 +16,7 @@ coflow_add_test(NAME scenario_fuzz_tests SOURCES scenario_fuzz_test.cpp
 add_dependencies(scenario_fuzz_tests coflow coflow_sim coflow_agent coflow_planner)
 # Wall-clock runs, faults injected into them: timing is what they measure, so they run alone.
 coflow_add_test(NAME wall_tests SOURCES wall_test.cpp
-  LIBS coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 120 LABELS system SERIAL)
+  LIBS coflow::runtime coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 120 LABELS system SERIAL)
 add_dependencies(wall_tests coflow_sim coflow_agent coflow_planner)
 # Two onboard computers as network namespaces joined by a veth pair (needs root; skips
 # itself otherwise). Alone: it creates and removes interfaces.

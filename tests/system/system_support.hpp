@@ -1,5 +1,6 @@
 #pragma once
 // Shared by the system tests: a `coflow run` flight and the files it leaves.
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -57,6 +58,25 @@ inline std::string tail(const FlightResult& r) {
   for (std::size_t i = r.lines.size() > 6 ? r.lines.size() - 6 : 0; i < r.lines.size(); ++i)
     s += r.lines[i] + "\n";
   return s;
+}
+
+// What every flight of a scenario must show in its summary.json ("safely within the
+// limits"): arrived; no agent (robot radius included) nor the payload touched an obstacle;
+// the commanded centroid path kept v_max and kappa_max exactly, and the flown payload
+// tracked it within the controller's allowance (5 % over v_max, 10 cm; docs/results.md);
+// rotors within omega_max; no lockstep fault.
+inline void expect_arrived_within_limits(const json& s, double v_max_mps, double kappa_max_per_m) {
+  ASSERT_TRUE(s.is_object());
+  EXPECT_TRUE(s.value("reached", false));
+  EXPECT_GT(s.value("arrival_time_s", -1.0), 0.0);
+  EXPECT_GT(s.value("min_clearance_m", -1.0), 0.0);
+  EXPECT_LE(s["planner"].value("max_setpoint_speed_mps", 1e9), v_max_mps * (1 + 1e-9));
+  EXPECT_LE(s["planner"].value("max_kappa", 1e9), kappa_max_per_m);
+  EXPECT_LE(s.value("max_speed_mps", 1e9), 1.05 * v_max_mps);
+  EXPECT_LT(s.value("max_tracking_error_m", 1e9), 0.10);
+  EXPECT_LT(s.value("max_rotor_speed_ratio", 1e9), 1.0);
+  EXPECT_EQ(s.value("lockstep_timeouts", 1), 0);
+  EXPECT_EQ(s.value("command_faults", 1), 0);
 }
 
 inline std::string slurp(const fs::path& p) {

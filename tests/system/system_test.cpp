@@ -31,23 +31,7 @@ TEST_P(PaperScenario, ReachesTheGoalSafelyWithinTheLimits) {
   const FlightResult r = fly(file, GetParam());
   ASSERT_EQ(r.exit_code, 0) << tail(r);
   const json& s = r.summary;
-  ASSERT_TRUE(s.is_object());
-  EXPECT_TRUE(s.value("reached", false));
-  EXPECT_GT(s.value("arrival_time_s", -1.0), 0.0);
-  // No contact: every agent (its robot radius included) and the payload stay outside
-  // every physical obstacle surface.
-  EXPECT_GT(s.value("min_clearance_m", -1.0), 0.0);
-  // The commanded (filtered) centroid path keeps v_max and kappa_max exactly ...
-  EXPECT_LE(s["planner"].value("max_setpoint_speed_mps", 1e9),
-            sc.constraints.v_max_mps * (1 + 1e-9));
-  EXPECT_LE(s["planner"].value("max_kappa", 1e9), sc.constraints.kappa_max_per_m);
-  // ... and the flown payload tracks it: 5 % over v_max is the tracking allowance of the
-  // controller (docs/results.md), and the tracking error stays within 10 cm.
-  EXPECT_LE(s.value("max_speed_mps", 1e9), 1.05 * sc.constraints.v_max_mps);
-  EXPECT_LT(s.value("max_tracking_error_m", 1e9), 0.10);
-  EXPECT_LT(s.value("max_rotor_speed_ratio", 1e9), 1.0);
-  EXPECT_EQ(s.value("lockstep_timeouts", 1), 0);
-  EXPECT_EQ(s.value("command_faults", 1), 0);
+  expect_arrived_within_limits(s, sc.constraints.v_max_mps, sc.constraints.kappa_max_per_m);
   for (const char* f :
        {"truth.csv", "summary.json", "logs/coflow_sim.log", "logs/coflow_planner.log",
         "logs/coflow_agent_1.log", "logs/coflow_agent_2.log"}) {

@@ -79,27 +79,15 @@ TEST_P(TeamCourse, PlateTeamReachesTheGoalThroughObstaclesWithinTheLimits) {
   const FlightResult r = fly(file.string(), "team" + std::to_string(n));
   ASSERT_EQ(r.exit_code, 0) << tail(r);
   const json& s = r.summary;
-  ASSERT_TRUE(s.is_object());
-  EXPECT_TRUE(s.value("reached", false));
-  EXPECT_GT(s.value("arrival_time_s", -1.0), 0.0);
-  // No contact: agents (robot radius included) and the plate's polygon, pole included.
-  EXPECT_GT(s.value("min_clearance_m", -1.0), 0.0);
+  expect_arrived_within_limits(s, sc.constraints.v_max_mps, sc.constraints.kappa_max_per_m);
+  // The plate's polygon too, the pole included.
   EXPECT_GT(s.value("min_payload_clearance_m", -1.0), 0.0);
-  EXPECT_LE(s["planner"].value("max_setpoint_speed_mps", 1e9),
-            sc.constraints.v_max_mps * (1 + 1e-9));
-  EXPECT_LE(s["planner"].value("max_kappa", 1e9), sc.constraints.kappa_max_per_m);
-  // The same allowances as two agents (PaperScenario): 5 % over v_max, 10 cm tracking.
-  EXPECT_LE(s.value("max_speed_mps", 1e9), 1.05 * sc.constraints.v_max_mps);
-  EXPECT_LT(s.value("max_tracking_error_m", 1e9), 0.10);
-  EXPECT_LT(s.value("max_rotor_speed_ratio", 1e9), 1.0);
   // Issue 12 asks for at most 10 % of the payload's weight on the team course, which
-  // TeamCourseFlight (tests/agent) asserts for N = 3, 4, 6 and docs/results.md measures in
+  // TeamCourseFlight (tests/agent) asserts for N = 3, 4, 6, 8 and docs/results.md measures in
   // lockstep (6-8 %). With the pole for the second obstacle the path turns harder: N = 3
   // peaks at 0.737 N, 10.02 % of 7.36 N (N = 4: 0.846 N, 8.6 %), so here the bound is
   // 12 %, a margin that still catches the level-target agents (18-19 %).
   EXPECT_LE(s.value("max_internal_force_n", 1e9), 0.12 * sc.payload.mass_kg * 9.81);
-  EXPECT_EQ(s.value("lockstep_timeouts", 1), 0);
-  EXPECT_EQ(s.value("command_faults", 1), 0);
 
   // truth.csv: every agent's columns, and the pole never inside the plate. The grasp
   // points are the agents' centres moved by one common offset (every body holds its

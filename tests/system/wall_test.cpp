@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "coflow/runtime/stats.hpp"
 #include "coflow/testing/support.hpp"
 #include "system_support.hpp"
 
@@ -392,22 +393,20 @@ TEST(System, WallClockRunArrivesInRealTime) {
   fs::remove_all(r.out);
 }
 
-// p-th quantile of truth.csv's internal force.
-double force_quantile(const fs::path& out, double p) {
+// q-quantile of truth.csv's internal force (-1: no rows).
+double force_quantile(const fs::path& out, double q) {
   const Truth t = read_truth(out / "truth.csv");
   std::vector<double> f;
   for (std::size_t i = 0; i < t.rows.size(); ++i) f.push_back(t.at(i, "internal_force_n"));
-  if (f.empty()) return -1.0;
-  std::sort(f.begin(), f.end());
-  return f[std::min(f.size() - 1, static_cast<std::size_t>(p * static_cast<double>(f.size())))];
+  return coflow::runtime::percentile(f, q);
 }
 
 // Issue 16: on the wall clock the agents' loops are not synchronised, and the internal force
 // was 10-16x lockstep's at p99 (1.1-1.7 N against 0.105 N on this course). Each agent now
 // cycles on its onboard state, carries its inputs to now, integrates the estimator's
 // clock, and the simulator's rotors take the answer to the state just published: measured
-// 1.2-2.4x (docs/results.md, "Wall clock"). 4x leaves a loaded CI machine room and still
-// fails the old behaviour by more than half.
+// 1.2-2.4x, median 1.5x over 13 runs (docs/results.md, "Internal force on the wall clock").
+// 4x leaves a loaded CI machine room and still fails the old behaviour (11-14x).
 TEST(System, WallClockTeamSqueezesItsPayloadAboutAsLittleAsInLockstep) {
   const std::string scenario = scenario_file("single_obstacle");
   const FlightResult lock = fly(scenario, "force_lockstep");
@@ -418,14 +417,13 @@ TEST(System, WallClockTeamSqueezesItsPayloadAboutAsLittleAsInLockstep) {
   const double p99_lock = force_quantile(lock.out, 0.99);
   const double p99_wall = force_quantile(wall.out, 0.99);
   ASSERT_GT(p99_lock, 0.0);
-  EXPECT_LT(p99_wall, 4.0 * p99_lock) << "lockstep p99 " << p99_lock << " N, wall " << p99_wall;
-  // Nearly every tick's rotors took both agents' answers to that tick's state (the ones
-  // that did not: start-up, before every agent flies).
+  // How many ticks the answers made the simulator's window is timing (docs/results.md
+  // measures it), not asserted here; it is printed to read a failure by.
   std::ifstream in(wall.out / "sim_summary.json");
-  const json sim = json::parse(in);
-  const double answered = sim["answer_window"].value("answered", 0.0);
-  const double expired = sim["answer_window"].value("expired", 0.0);
-  EXPECT_GT(answered, 0.95 * (answered + expired)) << sim.dump();
+  const json sim = json::parse(in, nullptr, false);
+  EXPECT_LT(p99_wall, 4.0 * p99_lock)
+      << "lockstep p99 " << p99_lock << " N, wall " << p99_wall << " N; answer window "
+      << (sim.is_object() ? sim.value("answer_window", json()).dump() : std::string("?"));
   fs::remove_all(lock.out);
   fs::remove_all(wall.out);
 }

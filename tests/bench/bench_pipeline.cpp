@@ -197,31 +197,46 @@ BENCHMARK(BM_WallPipelineLatency)
     ->UseManualTime()
     ->Unit(benchmark::kSecond);
 
+// One lockstep flight timed whole: wall time, its summary, and per 200 Hz tick the wall
+// time and every process's CPU (coflow run waits for each).
+struct TimedFlight {
+  nlohmann::json summary;
+  double wall_s{0.0};
+  double cpu_per_tick_us{0.0};
+  double wall_per_tick_us{0.0};
+};
+
+TimedFlight timed_lockstep(const Flight& f, const std::string& scenario, bool secure) {
+  TimedFlight r;
+  const double cpu0 = children_cpu_s();
+  const auto t0 = std::chrono::steady_clock::now();
+  coflow::testing::Child run = start(f, scenario, "lockstep", secure);
+  run.wait_exit(600s);
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.summary = read_json(f.out / "summary.json");
+  const double ticks = (r.summary.is_object() ? r.summary.value("sim_time_s", 0.0) : 0.0) * 200.0;
+  if (ticks > 0.0) {
+    r.cpu_per_tick_us = 1e6 * (children_cpu_s() - cpu0) / ticks;
+    r.wall_per_tick_us = 1e6 * r.wall_s / ticks;
+  }
+  return r;
+}
+
 void BM_LockstepSpeedup(benchmark::State& state) {
   const bool secure = state.range(0) != 0;
   double factor = 0.0, sim_s = 0.0, cpu_per_tick_us = 0.0, tick_us = 0.0;
   for (auto _ : state) {
     const Flight f = flight(secure ? "lockstep_sec" : "lockstep");
-    const double cpu0 = children_cpu_s();
-    const auto t0 = std::chrono::steady_clock::now();
-    coflow::testing::Child run =
-        start(f, std::string(COFLOW_SOURCE_DIR) + "/deploy/scenarios/single_obstacle.yaml",
-              "lockstep", secure);
-    run.wait_exit(300s);
-    const double wall_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    state.SetIterationTime(wall_s);
-    const auto s = read_json(f.out / "summary.json");
+    const TimedFlight t = timed_lockstep(
+        f, std::string(COFLOW_SOURCE_DIR) + "/deploy/scenarios/single_obstacle.yaml", secure);
+    state.SetIterationTime(t.wall_s);
+    const nlohmann::json& s = t.summary;
     if (!s.is_object() || !s.value("reached", false))
       state.SkipWithError("the lockstep flight did not arrive");
     factor = s.is_object() ? s.value("realtime_factor", 0.0) : 0.0;
     sim_s = s.is_object() ? s.value("sim_time_s", 0.0) : 0.0;
-    // 200 Hz control: every process's CPU (coflow run waits for each) per tick.
-    const double ticks = sim_s * 200.0;
-    if (ticks > 0.0) {
-      cpu_per_tick_us = 1e6 * (children_cpu_s() - cpu0) / ticks;
-      tick_us = 1e6 * wall_s / ticks;
-    }
+    cpu_per_tick_us = t.cpu_per_tick_us;
+    tick_us = t.wall_per_tick_us;
     fs::remove_all(f.out);
   }
   state.counters["realtime_factor"] = factor;
@@ -259,22 +274,14 @@ void BM_LockstepTeam(benchmark::State& state) {
     const fs::path scenario =
         fs::temp_directory_path() / ("coflow_bench_team_" + std::to_string(getpid()) + ".yaml");
     std::ofstream(scenario) << yaml;
-    const double cpu0 = children_cpu_s();
-    const auto t0 = std::chrono::steady_clock::now();
-    coflow::testing::Child run = start(f, scenario.string(), "lockstep", false);
-    run.wait_exit(600s);
-    const double wall_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    state.SetIterationTime(wall_s);
-    const auto s = read_json(f.out / "summary.json");
+    const TimedFlight t = timed_lockstep(f, scenario.string(), false);
+    state.SetIterationTime(t.wall_s);
+    const nlohmann::json& s = t.summary;
     if (!s.is_object()) state.SkipWithError("the lockstep run wrote no summary");
     factor = s.is_object() ? s.value("realtime_factor", 0.0) : 0.0;
     reached = s.is_object() && s.value("reached", false) ? 1.0 : 0.0;
-    const double ticks = (s.is_object() ? s.value("sim_time_s", 0.0) : 0.0) * 200.0;
-    if (ticks > 0.0) {
-      cpu_per_tick_us = 1e6 * (children_cpu_s() - cpu0) / ticks;
-      tick_us = 1e6 * wall_s / ticks;
-    }
+    cpu_per_tick_us = t.cpu_per_tick_us;
+    tick_us = t.wall_per_tick_us;
     fs::remove(scenario);
     fs::remove_all(f.out);
   }

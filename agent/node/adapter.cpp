@@ -14,6 +14,7 @@ CentroidSetpoint from_msg(const msg::CentroidSetpoint& m) {
   s.position_m = to_eigen(m.position_m());
   s.velocity_mps = to_eigen(m.velocity_mps());
   s.acceleration_mps2 = to_eigen(m.acceleration_mps2());
+  s.jerk_mps3 = to_eigen(m.jerk_mps3());
   s.payload_yaw_rad = m.payload_yaw_rad();
   return s;
 }

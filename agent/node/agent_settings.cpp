@@ -49,7 +49,7 @@ AgentConfig load_agent_config(const config::Node& root, const scenario::Scenario
                     "body_yaw_offset", "adopt_initial_posture", "joint_armature"});
   const config::Node g = a.optional_child("gains");
   g.reject_unknown({"position_kp", "velocity_kd", "max_feedback_accel", "max_tilt", "attitude_kr",
-                    "rate_kw", "joint_kp", "joint_kd"});
+                    "rate_kw", "joint_kp", "joint_kd", "jerk_feedforward"});
   ControlGains& k = c.gains;
   k.position_kp_per_s2 = positive_vec3(g, "position_kp", k.position_kp_per_s2, 1e4);
   k.velocity_kd_per_s = positive_vec3(g, "velocity_kd", k.velocity_kd_per_s, 1e3);
@@ -60,6 +60,7 @@ AgentConfig load_agent_config(const config::Node& root, const scenario::Scenario
   k.rate_kw_per_s = positive_vec3(g, "rate_kw", k.rate_kw_per_s, 1e4);
   k.joint_kp_per_s2 = g.optional_double("joint_kp", k.joint_kp_per_s2, 1e-3, 1e5);
   k.joint_kd_per_s = g.optional_double("joint_kd", k.joint_kd_per_s, 1e-3, 1e4);
+  k.jerk_feedforward = g.optional_bool("jerk_feedforward", k.jerk_feedforward);
   const config::Node f = a.optional_child("formation");
   f.reject_unknown({"distance_gain", "centroid_gain", "max_correction"});
   FormationParams& fp = c.formation;

@@ -36,6 +36,7 @@ msg::CentroidSetpoint to_msg(const Setpoint& sp, const Eigen::Vector2d& desired_
   m.kappa_per_m(sp.kappa_per_m);
   m.status(to_msg(sp.status));
   m.desired_position_m(dds::to_msg(desired_m));
+  m.jerk_mps3(dds::to_msg(Eigen::Vector3d(sp.jerk_mps3.x(), sp.jerk_mps3.y(), 0.0)));
   return m;
 }
 

@@ -172,7 +172,8 @@ TEST(AgentCore, ClosedLoopSettlesTheEndEffectorOnItsFormationVertex) {
 }
 
 // GIVEN a plate (N >= 3) WHEN the agents are configured THEN each carries c_i m_o but no
-// c_i J_o and rolls its grasp target; a bar (N = 2) keeps c_i J_o and level targets.
+// c_i J_o, rolls its grasp target and feeds the jerk forward; a bar (N = 2) keeps c_i J_o,
+// level targets and no jerk feed-forward.
 TEST(AgentPlate, PlateSharesCarryNoInertiaAndRollTheirTargets) {
   for (int agents : {2, 3, 4, 8}) {
     scenario::Scenario sc = make_scenario(scenario::Airframe::kQuadX, 2, agents);
@@ -180,6 +181,7 @@ TEST(AgentPlate, PlateSharesCarryNoInertiaAndRollTheirTargets) {
     const AgentConfig c = make_agent_config(sc, 0);
     EXPECT_DOUBLE_EQ(c.payload.mass_kg, sc.payload.mass_kg / agents) << agents;
     EXPECT_EQ(c.grasp_follows_roll, agents >= 3) << agents;
+    EXPECT_EQ(c.gains.jerk_feedforward, agents >= 3) << agents;
     if (agents == 2) {
       EXPECT_DOUBLE_EQ(c.payload.inertia_kgm2(1, 1), 0.5 * sc.payload.inertia_kgm2.y());
     } else {

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "coflow/agent/mixer.hpp"
 #include "coflow/agent/rotation.hpp"
@@ -20,12 +22,12 @@ struct Rig {
   DynamicsModel model;
   TrackingController controller;
   Mixer mixer;
-  Rig(scenario::Airframe frame, int dof, int agents)
+  Rig(scenario::Airframe frame, int dof, int agents, const ControlGains& gains = ControlGains{})
       : m(test::manipulator(frame, dof)),
         params(manipulator_params_from(m)),
         payload(share(agents)),
         model(params, payload),
-        controller(model, ControlGains{}),
+        controller(model, gains),
         mixer(params.rotors) {}
   static PayloadShare share(int agents) {
     scenario::Team team;
@@ -177,6 +179,51 @@ TEST(AgentClosedLoop, TracksACircleWithFeedForward) {
         if (t > 3.0) worst_m = std::max(worst_m, (plant.q.head<3>() - r.position_m).norm());
       });
   EXPECT_LT(worst_m, 1e-2);
+}
+
+// A tighter, faster circle (0.8 m/s on 0.6 m: 1.07 m/s^2 turning at 1.3 rad/s) flown with
+// and without the jerk's feed-forward of W_d. Without it the rate damping K_W resists the
+// turn of F and the attitude lags it by about K_W / K_R; with it the lag is the rotors'.
+double worst_circle_error_m(bool jerk_feedforward) {
+  ControlGains gains;
+  gains.jerk_feedforward = jerk_feedforward;
+  Rig rig(scenario::Airframe::kHex, 1, 2, gains);
+  test::Plant plant(rig.model, rig.m);
+  const double radius = 0.6, speed = 0.8, w = speed / radius;
+  plant.q << radius, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0;
+  plant.qd << 0.0, speed, 0.0, 0.0, 0.0, 0.0, 0.0;
+  VectorJ joints(1);
+  joints << 0.0;
+  double worst_m = 0.0;
+  fly(
+      rig, plant, 8.0,
+      [&](double t) {
+        const Eigen::Vector3d radial(std::cos(w * t), std::sin(w * t), 0.0);
+        const Eigen::Vector3d along(-std::sin(w * t), std::cos(w * t), 0.0);
+        ControlReference r =
+            hover_ref(radius * radial + Eigen::Vector3d(0.0, 0.0, 1.0), 0.0, joints);
+        r.velocity_mps = speed * along;
+        r.acceleration_mps2 = -w * w * radius * radial;
+        r.jerk_mps3 = -w * w * speed * along;
+        return r;
+      },
+      [&](double t, const ControlReference& r, const ControlOutput&, const MixerOutput& mix) {
+        EXPECT_EQ(mix.saturation_flags, 0u);
+        if (t > 3.0) worst_m = std::max(worst_m, (plant.q.head<3>() - r.position_m).norm());
+      });
+  return worst_m;
+}
+
+TEST(AgentClosedLoop, JerkFeedForwardTakesTheAttitudeLagOutOfATurn) {
+  const double with_m = worst_circle_error_m(true);
+  const double without_m = worst_circle_error_m(false);
+  RecordProperty("worst_error_with_jerk_ff_m", std::to_string(with_m));
+  RecordProperty("worst_error_without_m", std::to_string(without_m));
+  std::printf(
+      "circle 0.8 m/s on 0.6 m: worst error %.2e m with the jerk feed-forward, %.2e m "
+      "without\n",
+      with_m, without_m);
+  EXPECT_LT(with_m, 0.5 * without_m);
 }
 
 }  // namespace

@@ -182,6 +182,7 @@ Flight fly(const Options& opt) {
       sp.position_m = sc.start_m;
       sp.velocity_mps.setZero();
       sp.acceleration_mps2.setZero();
+      sp.jerk_mps3.setZero();
     }
     // As sim/node: sensed from the desired centroid x_c^d of this tick, known next tick.
     sensor.update(simulator.time_ns(), Eigen::Vector3d(planner.desired_position_m().x(),
@@ -190,6 +191,7 @@ Flight fly(const Options& opt) {
     c.position_m = Eigen::Vector3d(sp.position_m.x(), sp.position_m.y(), sc.altitude_m);
     c.velocity_mps = Eigen::Vector3d(sp.velocity_mps.x(), sp.velocity_mps.y(), 0.0);
     c.acceleration_mps2 = Eigen::Vector3d(sp.acceleration_mps2.x(), sp.acceleration_mps2.y(), 0.0);
+    c.jerk_mps3 = Eigen::Vector3d(sp.jerk_mps3.x(), sp.jerk_mps3.y(), 0.0);
     std::array<Eigen::Vector3d, kMaxAgents> target{};
     for (int i = 0; i < agents; ++i) {
       AgentInput in;

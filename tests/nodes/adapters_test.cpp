@@ -164,6 +164,7 @@ TEST(PlannerAdapter, SetpointCarriesTheFilteredAndTheDesiredCentroid) {
   sp.position_m = {1.0, -2.0};
   sp.velocity_mps = {0.5, 0.1};
   sp.acceleration_mps2 = {0.0, 0.2};
+  sp.jerk_mps3 = {-0.3, 0.4};
   sp.kappa_per_m = 1.5;
   sp.status = coflow::planner::Status::kCruising;
   const msg::CentroidSetpoint m =
@@ -172,11 +173,18 @@ TEST(PlannerAdapter, SetpointCarriesTheFilteredAndTheDesiredCentroid) {
   EXPECT_EQ(m.velocity_mps().y(), 0.1);
   EXPECT_EQ(m.velocity_mps().z(), 0.0);
   EXPECT_EQ(m.acceleration_mps2().y(), 0.2);
+  EXPECT_EQ(m.jerk_mps3().x(), -0.3);
+  EXPECT_EQ(m.jerk_mps3().z(), 0.0);
   EXPECT_EQ(m.kappa_per_m(), 1.5);
   EXPECT_EQ(m.status(), msg::PLAN_CRUISING);
   EXPECT_EQ(m.desired_position_m().x(), 1.1);
   EXPECT_EQ(m.step(), 9u);
   EXPECT_EQ(invalid_reason(m), nullptr);
+  // What an agent reads back of it: the jerk it feeds forward.
+  EXPECT_EQ(coflow::agent::adapter::from_msg(m).jerk_mps3, Eigen::Vector3d(-0.3, 0.4, 0.0));
+  msg::CentroidSetpoint nan_jerk = m;
+  nan_jerk.jerk_mps3().y(std::nan(""));
+  EXPECT_NE(invalid_reason(nan_jerk), nullptr);
   // What the simulator reads back of it.
   EXPECT_EQ(coflow::sim::adapter::position_xy(m), Eigen::Vector2d(1.0, -2.0));
   EXPECT_EQ(coflow::sim::adapter::desired_xy(m), Eigen::Vector2d(1.1, -2.1));

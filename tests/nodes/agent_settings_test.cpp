@@ -44,6 +44,9 @@ TEST(AgentSettings, TheSectionsGainsFormationAndPostureReachTheCore) {
   EXPECT_EQ(c.gains.velocity_kd_per_s, plain.gains.velocity_kd_per_s);
   EXPECT_DOUBLE_EQ(c.formation.distance_gain_per_m2_s, plain.formation.distance_gain_per_m2_s);
   EXPECT_NE(c.gains.position_kp_per_s2, plain.gains.position_kp_per_s2);
+  // The jerk's feed-forward: off by default for the shipped two-agent bar, on when asked.
+  EXPECT_FALSE(plain.gains.jerk_feedforward);
+  EXPECT_TRUE(config_with("agent: {gains: {jerk_feedforward: true}}\n", 0).gains.jerk_feedforward);
 }
 
 TEST(AgentSettings, AnUnknownKeyIsNamedWithItsPath) {

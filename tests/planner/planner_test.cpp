@@ -132,6 +132,7 @@ TEST(Planner, GivenSameMissionWhenSteppedOnlineThenPathEqualsOffline) {
   Planner online(c);
   std::vector<bool> reported(world.size(), false);
   std::size_t k = 0;
+  Eigen::Vector2d accel_before_mps2 = Eigen::Vector2d::Zero();
   for (; k < offline.rows.size(); ++k) {
     for (std::size_t i = 0; i < world.size(); ++i) {
       const double gap =
@@ -148,6 +149,9 @@ TEST(Planner, GivenSameMissionWhenSteppedOnlineThenPathEqualsOffline) {
     ASSERT_EQ(sp.position_m.y(), row.y_m) << "tick " << k;
     ASSERT_EQ(sp.velocity_mps.x(), row.vx_mps) << "tick " << k;
     ASSERT_EQ(sp.kappa_per_m, row.kappa_per_m) << "tick " << k;
+    // The jerk the agents feed forward: the backward difference of the acceleration.
+    ASSERT_EQ(sp.jerk_mps3, (sp.acceleration_mps2 - accel_before_mps2) / c.dt_s) << "tick " << k;
+    accel_before_mps2 = sp.acceleration_mps2;
   }
   EXPECT_EQ(online.status(), Status::kArrived);
 }

@@ -24,6 +24,10 @@ AgentConfig make_agent_config(const scenario::Scenario& s, int agent_index) {
   c.payload = payload_share_from(s.payload, s.team, 0.0);
   // A plate rolls with its end-effectors; a bar rolls freely about its own axis.
   c.grasp_follows_roll = s.team.agents >= 3;
+  // Measured (docs/results.md, "Teams"): for a plate the jerk's feed-forward lowers tracking
+  // error, internal force and speed over v_max on every course; for a bar it halves the
+  // tracking error but triples the internal force (0.13 -> 0.37-0.41 N), so it stays off.
+  c.gains.jerk_feedforward = s.team.agents >= 3;
   // Default posture for a level grasp (used when adopt_initial_posture is off): arm
   // forward, elbow down, so the body rides a little above and behind the grasp point.
   const int n = c.manipulator.arm.dof;
@@ -69,8 +73,9 @@ namespace {
 bool finite(const AgentInput& in, int arm_dof) {
   const ControlState& s = in.state;
   return in.setpoint.position_m.allFinite() && in.setpoint.velocity_mps.allFinite() &&
-         in.setpoint.acceleration_mps2.allFinite() && std::isfinite(in.setpoint.payload_yaw_rad) &&
-         s.position_m.allFinite() && s.velocity_mps.allFinite() && s.rotation.allFinite() &&
+         in.setpoint.acceleration_mps2.allFinite() && in.setpoint.jerk_mps3.allFinite() &&
+         std::isfinite(in.setpoint.payload_yaw_rad) && s.position_m.allFinite() &&
+         s.velocity_mps.allFinite() && s.rotation.allFinite() &&
          s.angular_velocity_rad_s.allFinite() && s.joints_rad.head(arm_dof).allFinite() &&
          s.joint_rates_rad_s.head(arm_dof).allFinite();
 }
@@ -151,6 +156,7 @@ ActuatorCommand AgentCore::step(const AgentInput& in, double dt_s) {
   ref.position_m = ik.body_position_m;
   ref.velocity_mps = grasp_velocity_mps;
   ref.acceleration_mps2 = in.setpoint.acceleration_mps2;
+  ref.jerk_mps3 = in.setpoint.jerk_mps3;
   ref.yaw_rad = ik.yaw_rad;
   ref.joints_rad = ik.joints_rad;
   ref.joint_rates_rad_s.setZero(n);

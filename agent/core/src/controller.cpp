@@ -88,7 +88,23 @@ void TrackingController::update(const ControlState& s, const ControlReference& r
   // Geometric attitude law -> body angular acceleration -> Euler accelerations.
   const Eigen::Matrix3d& r = s.rotation;
   const Eigen::Vector3d e_r = 0.5 * vee(r_d.transpose() * r - r.transpose() * r_d);
-  const Eigen::Vector3d omega_d = r_d.transpose() * Eigen::Vector3d(0.0, 0.0, ref.yaw_rate_rad_s);
+  Eigen::Vector3d omega_d = r_d.transpose() * Eigen::Vector3d(0.0, 0.0, ref.yaw_rate_rad_s);
+  if (gains_.jerk_feedforward && !out.tilt_limited && b3.cross(b1c).norm() >= 1e-6) {
+    // W_d = vee(R_d^T R_d') of R_d as built above, with F' = D_pp j_ref (the feedback's own
+    // rate left out: it would differentiate the measurement). All three components: b3's
+    // turn alone leaves out the heading's rate that fixing b1c's direction implies, which
+    // the weak yaw loop then tracks late: a yaw twist at every grasp.
+    const auto d_unit = [](const Eigen::Vector3d& u, const Eigen::Vector3d& u_dot) {
+      const Eigen::Vector3d u1 = u.normalized();
+      return Eigen::Vector3d((u_dot - u1.dot(u_dot) * u1) / u.norm());
+    };
+    const Eigen::Vector3d b3_dot = d_unit(force, terms_.D.topLeftCorner<3, 3>() * ref.jerk_mps3);
+    const Eigen::Vector3d b1c_dot =
+        ref.yaw_rate_rad_s * Eigen::Vector3d(-std::sin(ref.yaw_rad), std::cos(ref.yaw_rad), 0.0);
+    const Eigen::Vector3d b2_dot = d_unit(b3.cross(b1c), b3_dot.cross(b1c) + b3.cross(b1c_dot));
+    const Eigen::Vector3d b1_dot = b2_dot.cross(b3) + b2.cross(b3_dot);
+    omega_d = Eigen::Vector3d(b3.dot(b2_dot), b1.dot(b3_dot), b2.dot(b1_dot));
+  }
   const Eigen::Vector3d e_w = s.angular_velocity_rad_s - r.transpose() * r_d * omega_d;
   out.attitude_error = e_r;
   const Eigen::Vector3d alpha_body =

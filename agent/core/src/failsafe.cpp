@@ -117,6 +117,7 @@ void Failsafe::brake(double dt_s) {
   hold_.position_m += 0.5 * (v + v_next) * dt_s;
   hold_.velocity_mps = v_next;
   hold_.acceleration_mps2 = a;
+  hold_.jerk_mps3.setZero();  // its acceleration steps: nothing smooth to feed forward
 }
 
 void Failsafe::descend(double dt_s) {

@@ -483,6 +483,8 @@ Setpoint Planner::step(double dt_s) {
   sp.velocity_mps = (f_next - f_now) / dt_s;
   sp.acceleration_mps2 = (sp.velocity_mps - velocity_prev_mps_) / dt_s;
   velocity_prev_mps_ = sp.velocity_mps;
+  sp.jerk_mps3 = (sp.acceleration_mps2 - accel_prev_mps2_) / dt_s;
+  accel_prev_mps2_ = sp.acceleration_mps2;
   const double speed = sp.velocity_mps.norm();
   sp.kappa_per_m =
       speed > 1e-9 ? cross(sp.velocity_mps, sp.acceleration_mps2) / (speed * speed * speed) : 0.0;

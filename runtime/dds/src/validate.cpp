@@ -82,8 +82,9 @@ const char* invalid_reason(const msg::Obstacle& m) {
 }
 
 const char* invalid_reason(const msg::CentroidSetpoint& m) {
-  if (!finite(m.position_m()) || !finite(m.velocity_mps()) || !finite(m.acceleration_mps2()))
-    return "non-finite position, velocity or acceleration";
+  if (!finite(m.position_m()) || !finite(m.velocity_mps()) || !finite(m.acceleration_mps2()) ||
+      !finite(m.jerk_mps3()))
+    return "non-finite position, velocity, acceleration or jerk";
   if (!finite(m.payload_yaw_rad()) || !finite(m.kappa_per_m())) return "non-finite yaw or kappa";
   if (!finite(m.desired_position_m())) return "non-finite desired position";
   if (m.status() > msg::PLAN_FAILED) return "unknown status";

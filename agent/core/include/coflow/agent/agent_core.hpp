@@ -49,6 +49,7 @@ struct CentroidSetpoint {
   Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};         // [m; world] x_c^f, z = altitude
   Eigen::Vector3d velocity_mps{Eigen::Vector3d::Zero()};       // [m/s; world]
   Eigen::Vector3d acceleration_mps2{Eigen::Vector3d::Zero()};  // [m/s^2; world]
+  Eigen::Vector3d jerk_mps3{Eigen::Vector3d::Zero()};          // [m/s^3; world]
   double payload_yaw_rad{0.0};  // [rad; world] heading of the formation / payload x axis
 };
 

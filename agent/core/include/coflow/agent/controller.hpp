@@ -28,6 +28,10 @@ struct ControlGains {
   Eigen::Vector3d rate_kw_per_s{20.0, 20.0, 10.0};         // [1/s; body] K_W
   double joint_kp_per_s2{150.0};                           // [1/s^2]
   double joint_kd_per_s{25.0};                             // [1/s]
+  // W_d from the reference jerk (the rate at which R_d must turn): without it the rate
+  // damping K_W resists every tilt change and the attitude lags a ramp by about K_W / K_R.
+  // make_agent_config turns it on for a plate (N >= 3); docs/agent.md says why not for a bar.
+  bool jerk_feedforward{false};
 };
 
 struct ControlState {
@@ -43,6 +47,7 @@ struct ControlReference {
   Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};         // [m; world] body centre q_d
   Eigen::Vector3d velocity_mps{Eigen::Vector3d::Zero()};       // [m/s; world]
   Eigen::Vector3d acceleration_mps2{Eigen::Vector3d::Zero()};  // [m/s^2; world] feed-forward
+  Eigen::Vector3d jerk_mps3{Eigen::Vector3d::Zero()};          // [m/s^3; world] feed-forward
   double yaw_rad{0.0};                                         // [rad]
   double yaw_rate_rad_s{0.0};                                  // [rad/s]
   VectorJ joints_rad;                                          // [rad]

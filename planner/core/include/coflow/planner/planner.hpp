@@ -47,6 +47,7 @@ struct Setpoint {
   Eigen::Vector2d position_m{0.0, 0.0};         // [m; world xy] x_c^f
   Eigen::Vector2d velocity_mps{0.0, 0.0};       // [m/s] (x_f[k+1] - x_f[k]) / dt
   Eigen::Vector2d acceleration_mps2{0.0, 0.0};  // [m/s^2] backward difference of velocity
+  Eigen::Vector2d jerk_mps3{0.0, 0.0};          // [m/s^3] backward difference of acceleration
   double kappa_per_m{0.0};                      // [1/m] signed curvature of x_c^f
   Status status{Status::kStarting};
 };
@@ -144,6 +145,7 @@ class Planner {
   bool moved_{false};         // the raw point has left the start
 
   Eigen::Vector2d velocity_prev_mps_{0.0, 0.0};  // last filtered velocity
+  Eigen::Vector2d accel_prev_mps2_{0.0, 0.0};    // last filtered acceleration
   double t_s_{0.0};
   double stall_s_{0.0};
   Setpoint last_{};

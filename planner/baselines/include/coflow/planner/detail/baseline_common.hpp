@@ -29,6 +29,7 @@ class SetpointTrack {
   void reset(const Eigen::Vector2d& x0_m) {
     x_ = x0_m;
     v_prev_.setZero();
+    a_prev_.setZero();
     t_s_ = 0.0;
     last_ = Setpoint{};
     last_.position_m = x0_m;
@@ -40,6 +41,8 @@ class SetpointTrack {
     sp.velocity_mps = (x_next_m - x_) / dt_s;
     sp.acceleration_mps2 = (sp.velocity_mps - v_prev_) / dt_s;
     v_prev_ = sp.velocity_mps;
+    sp.jerk_mps3 = (sp.acceleration_mps2 - a_prev_) / dt_s;
+    a_prev_ = sp.acceleration_mps2;
     const double speed = sp.velocity_mps.norm();
     sp.kappa_per_m = speed > 1e-9
                          ? cross2(sp.velocity_mps, sp.acceleration_mps2) / (speed * speed * speed)
@@ -58,6 +61,7 @@ class SetpointTrack {
  private:
   Eigen::Vector2d x_{0.0, 0.0};
   Eigen::Vector2d v_prev_{0.0, 0.0};
+  Eigen::Vector2d a_prev_{0.0, 0.0};
   double t_s_{0.0};
   Setpoint last_{};
 };

@@ -27,6 +27,7 @@ InputPolicy policy_for(const node::NodeContext& ctx) {
 FailsafeParams failsafe_params(const node::NodeContext& ctx, const InputPolicy& policy) {
   FailsafeParams p = load_failsafe(ctx.config_root());
   p.monitor_mocap = policy.watch_mocap;
+  p.brake_from_receipt = !policy.exact_previous_step;
   return p;
 }
 }  // namespace

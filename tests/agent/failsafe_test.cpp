@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace coflow::agent {
 namespace {
@@ -33,6 +34,45 @@ struct Bench {
   Failsafe fs;
   FailsafeInputs in;
 };
+
+// Wall clock: GIVEN two agents cruising on the same setpoints WHEN the leader goes silent
+// and one agent notices 50 ms after the other (its process stalled) THEN both fly the same
+// braking setpoint at every instant after, and brake to rest v^2 / 2a beyond the last
+// setpoint. Braking from the cycle each noticed in, they would be ~40 mm apart.
+std::pair<double, double> braking_disagreement_and_travel(bool from_receipt) {
+  FailsafeParams p;
+  p.brake_from_receipt = from_receipt;
+  Bench a(p);
+  Bench b(p);
+  for (int i = 0; i < 20; ++i) {
+    a.cycle();
+    b.cycle();
+  }
+  const Eigen::Vector3d last = a.in.setpoint.position_m;
+  // a notices at the 11th cycle past the last setpoint; b stalls from the 5th to the 20th
+  // (no cycle: nothing noticed) and notices at the 21st, 50 ms later.
+  for (int i = 0; i < 20; ++i) a.cycle(false, true, true);
+  for (int i = 0; i < 4; ++i) b.cycle(false, true, true);
+  b.in.now_ns += 16 * kDtNs;
+  double worst_m = 0.0;
+  for (int i = 0; i < 400; ++i) {
+    const auto& oa = a.cycle(false, true, true);
+    const auto& ob = b.cycle(false, true, true);
+    if (oa.self_braking && ob.self_braking)
+      worst_m = std::max(worst_m, (oa.setpoint.position_m - ob.setpoint.position_m).norm());
+  }
+  EXPECT_EQ(a.fs.output().setpoint.velocity_mps.norm(), 0.0);
+  return {worst_m, (a.fs.output().setpoint.position_m - last).norm()};
+}
+
+TEST(Failsafe, GivenAgentsNoticingASilentLeaderAtDifferentCyclesThenTheyBrakeAsOne) {
+  const auto [apart_m, travel_m] = braking_disagreement_and_travel(true);
+  EXPECT_LT(apart_m, 1e-12);
+  EXPECT_NEAR(travel_m, 0.8 * 0.8 / (2.0 * FailsafeParams{}.brake_decel_mps2), 1e-9);
+  // Braking from the cycle each noticed in (lockstep's rule, where all notice together).
+  const auto [apart_per_cycle_m, travel_per_cycle_m] = braking_disagreement_and_travel(false);
+  EXPECT_GT(apart_per_cycle_m, 0.03);
+}
 
 TEST(Failsafe, GivenNoInputsYetThenItHoldsWithNothingToFly) {
   Bench b;

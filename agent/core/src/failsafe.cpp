@@ -120,6 +120,29 @@ void Failsafe::brake(double dt_s) {
   hold_.jerk_mps3.setZero();  // its acceleration steps: nothing smooth to feed forward
 }
 
+void Failsafe::brake_at(std::int64_t now_ns) {
+  // Closed form of brake(): from brake_start_ at its receipt, at brake_decel_mps2 to rest.
+  Eigen::Vector3d v0 = brake_start_.velocity_mps;
+  v0.z() = 0.0;
+  const double speed = v0.norm();
+  const double tau_s =
+      1e-9 * static_cast<double>(std::max<std::int64_t>(0, now_ns - brake_start_ns_));
+  const double a = p_.brake_decel_mps2;
+  hold_ = brake_start_;
+  hold_.jerk_mps3.setZero();
+  hold_.velocity_mps.setZero();
+  hold_.acceleration_mps2.setZero();
+  if (speed <= 0.0) return;
+  const Eigen::Vector3d u = v0 / speed;
+  const double t_stop_s = speed / a;
+  const double t_s = std::min(tau_s, t_stop_s);
+  hold_.position_m += (speed * t_s - 0.5 * a * t_s * t_s) * u;
+  if (tau_s < t_stop_s) {
+    hold_.velocity_mps = (speed - a * tau_s) * u;
+    hold_.acceleration_mps2 = -a * u;
+  }
+}
+
 void Failsafe::descend(double dt_s) {
   // The fastest of speed up / keep / slow down after which stopping at land_accel_mps2
   // still ends above land_altitude_m: |dv| <= land_accel_mps2 * dt_s, no overshoot.
@@ -186,11 +209,18 @@ const FailsafeOutput& Failsafe::step(const FailsafeInputs& in, double dt_s) {
   if (leader_silent || (faults & kFaultSetpointJump) != 0) {
     if (!out_.self_braking) {
       hold_ = out_.have_setpoint ? out_.setpoint : in.setpoint;
+      brake_start_ = hold_;
+      brake_start_ns_ = out_.have_setpoint ? flown_heard_ns_ : in.setpoint_heard_ns;
       out_.self_braking = true;
     }
-    brake(dt_s);
+    if (p_.brake_from_receipt && brake_start_ns_ >= 0) {
+      brake_at(in.now_ns);
+    } else {
+      brake(dt_s);
+    }
   } else {
     out_.self_braking = false;
+    flown_heard_ns_ = in.setpoint_heard_ns;
   }
   const CentroidSetpoint& fly = out_.self_braking ? hold_ : in.setpoint;
   if (mode == FlightMode::kLand && out_.changed) {

@@ -53,6 +53,12 @@ struct FailsafeParams {
   double land_accel_mps2{0.5};      // [m/s^2] of the descent's start and end
   double land_altitude_m{0.0};      // [m] centroid altitude where the descent ends
   bool monitor_mocap{true};         // false: no pose stream to watch (lockstep)
+  // Wall clock: the setpoint is flown carried to now, and the agents notice a silent leader
+  // at different cycles. Each then brakes along one trajectory, from the last setpoint as
+  // of its receipt, so that they agree whenever each noticed (a team whose agents braked
+  // from the cycle each noticed in, 45 ms apart, squeezed its bar with 5.4 N). false
+  // (lockstep): every agent notices in the same tick and brakes from there.
+  bool brake_from_receipt{false};
 };
 
 // Returns nullptr when usable, else the name of the first bad field.
@@ -109,6 +115,7 @@ class Failsafe {
  private:
   std::uint32_t detect(const FailsafeInputs& in);
   void brake(double dt_s);
+  void brake_at(std::int64_t now_ns);
   void descend(double dt_s);
 
   FailsafeParams p_;
@@ -119,6 +126,9 @@ class Failsafe {
   std::int64_t clear_since_ns_{-1};        // first fault-free cycle while holding
   std::int64_t mocap_stale_since_ns_{-1};  // first cycle of the current pose outage
   CentroidSetpoint hold_;                  // self-braked setpoint
+  CentroidSetpoint brake_start_;           // the setpoint braked from (brake_from_receipt)
+  std::int64_t brake_start_ns_{-1};        // its receipt
+  std::int64_t flown_heard_ns_{-1};        // receipt of the setpoint flown last
   double land_z_m_{0.0};
   double land_vz_mps_{0.0};
 };

@@ -40,6 +40,11 @@ TEST(EstimatorClock, GivenCyclesThatWakeUnevenlyThenEachStepsByTheEstimatorsInte
   EXPECT_NEAR(c.step(1'010'000'000, 20'000'000, 20'900'000, 0.005, 0.02), 0.0058, 1e-12);
   // A timer cycle with no new sample: our time since the last one.
   EXPECT_NEAR(c.step(1'010'000'000, 20'000'000, 27'900'000, 0.005, 0.02), 0.007, 1e-12);
+  // The next sample came late (at 32.9 ms; the timer cycle had carried the estimate to
+  // 1'017.9 ms): it puts the estimator at 1'015.0 ms, behind: no step, and the next cycle
+  // steps from the furthest mark only (the 2.9 ms are not counted twice).
+  EXPECT_EQ(c.step(1'015'000'000, 32'900'000, 32'900'000, 0.005, 0.02), 0.0);
+  EXPECT_NEAR(c.step(1'020'000'000, 35'000'000, 35'100'000, 0.005, 0.02), 0.0022, 1e-12);
   // The estimator restarted its clock (backwards): no step; a long stall: at most max.
   EXPECT_EQ(c.step(5'000'000, 30'000'000, 30'000'000, 0.005, 0.02), 0.0);
   EXPECT_EQ(c.step(905'000'000, 31'000'000, 31'000'000, 0.005, 0.02), 0.02);

@@ -406,9 +406,10 @@ double force_quantile(const fs::path& out, double q) {
 // was 10-16x lockstep's at p99 (1.1-1.7 N against 0.105 N on this course) and 17x at p90
 // (0.46 N against 0.027 N). Each agent now cycles on its onboard state, carries its inputs
 // to now, integrates the estimator's clock, and the simulator's rotors take the answer to
-// the state just published. What that holds, measured over 9 runs on 2026-12-23: p90
-// 2.6-4.9x lockstep's. The tail does not: p99 1.4-7.7x, with the ticks whose answers missed
-// the simulator's window (10-45 of 2800; docs/results.md, "Internal force on the wall
+// the state just published, and the estimator's clock never counts an interval twice.
+// What that holds, measured over 11 runs on 2026-12-23: p90 2.6-4.2x lockstep's. The tail
+// does not quite: p99 1.2-5.9x (median 1.8x), its worst runs those where one process
+// stalled 15 ms on the two shared cores (docs/results.md, "Internal force on the wall
 // clock"); the issue's 2x at p99 is open. So this asserts the p90 (8x: fails the old 17x)
 // and prints the p99.
 TEST(System, WallClockTeamSqueezesItsPayloadAboutAsLittleAsInLockstep) {

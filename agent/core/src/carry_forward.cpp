@@ -21,9 +21,19 @@ double EstimatorClock::step(std::uint64_t sample_ns, std::int64_t heard_ns, std:
                             double first_dt_s, double max_dt_s) {
   const std::int64_t est_ns = static_cast<std::int64_t>(sample_ns) + (now_ns - heard_ns);
   const std::int64_t last_ns = last_ns_;
+  if (last_ns < 0) {
+    last_ns_ = est_ns;
+    return first_dt_s;
+  }
+  const double max_s = std::max(0.0, max_dt_s);
+  const double step_s = 1e-9 * static_cast<double>(est_ns - last_ns);
+  // A little behind the last estimate: a timer cycle carried the last sample's stamp past
+  // where the next (late) sample puts it. Keep the mark: restarting from the lower estimate
+  // counted that stretch twice, and the formation target ran ahead of its peers' by speed
+  // times the overlap (2-6 mm at 0.8 m/s in wall runs, rung by the grasp into 1-2 N).
+  if (step_s < 0.0 && -step_s <= max_s) return 0.0;
   last_ns_ = est_ns;
-  if (last_ns < 0) return first_dt_s;
-  return std::clamp(1e-9 * static_cast<double>(est_ns - last_ns), 0.0, std::max(0.0, max_dt_s));
+  return std::clamp(step_s, 0.0, max_s);
 }
 
 }  // namespace coflow::agent

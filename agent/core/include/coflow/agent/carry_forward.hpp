@@ -31,7 +31,9 @@ double pose_age_s(std::uint64_t exposure_ns, std::uint64_t published_ns, std::in
 class EstimatorClock {
  public:
   // `first_dt_s` the first time; after that within [0, max_dt_s] (a stall, or an estimator
-  // that restarted its clock, is a bounded step; never backwards).
+  // that restarted its clock, is a bounded step; never backwards). An estimate less than
+  // max_dt_s behind the furthest one so far steps by 0 and keeps that mark, so that the
+  // steps add up to the estimator's time however the cycles fall between samples.
   double step(std::uint64_t sample_ns, std::int64_t heard_ns, std::int64_t now_ns,
               double first_dt_s, double max_dt_s);
 

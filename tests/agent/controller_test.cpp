@@ -153,43 +153,13 @@ INSTANTIATE_TEST_SUITE_P(Airframes, AgentClosedLoopRecovery,
                          ::testing::Values(std::make_tuple(scenario::Airframe::kQuadX, 2),
                                            std::make_tuple(scenario::Airframe::kHex, 1)));
 
-TEST(AgentClosedLoop, TracksACircleWithFeedForward) {
-  // Circle of radius 1 m at 0.5 m/s; with the acceleration feed-forward the error left is
-  // the attitude loop's lag on a slowly turning force (~1 mm by a first-order estimate).
-  Rig rig(scenario::Airframe::kHex, 1, 2);
-  test::Plant plant(rig.model, rig.m);
-  const double radius = 1.0, speed = 0.5, w = speed / radius;
-  plant.q << radius, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0;
-  plant.qd << 0.0, speed, 0.0, 0.0, 0.0, 0.0, 0.0;
-  VectorJ joints(1);
-  joints << 0.0;
-  double worst_m = 0.0;
-  fly(
-      rig, plant, 8.0,
-      [&](double t) {
-        ControlReference r = hover_ref(
-            Eigen::Vector3d(radius * std::cos(w * t), radius * std::sin(w * t), 1.0), 0.0, joints);
-        r.velocity_mps = Eigen::Vector3d(-speed * std::sin(w * t), speed * std::cos(w * t), 0.0);
-        r.acceleration_mps2 =
-            -w * w * Eigen::Vector3d(radius * std::cos(w * t), radius * std::sin(w * t), 0.0);
-        return r;
-      },
-      [&](double t, const ControlReference& r, const ControlOutput&, const MixerOutput& mix) {
-        EXPECT_EQ(mix.saturation_flags, 0u);
-        if (t > 3.0) worst_m = std::max(worst_m, (plant.q.head<3>() - r.position_m).norm());
-      });
-  EXPECT_LT(worst_m, 1e-2);
-}
-
-// A tighter, faster circle (0.8 m/s on 0.6 m: 1.07 m/s^2 turning at 1.3 rad/s) flown with
-// and without the jerk's feed-forward of W_d. Without it the rate damping K_W resists the
-// turn of F and the attitude lags it by about K_W / K_R; with it the lag is the rotors'.
-double worst_circle_error_m(bool jerk_feedforward) {
-  ControlGains gains;
-  gains.jerk_feedforward = jerk_feedforward;
+// A hexacopter flying a horizontal circle from on it; the reference carries position,
+// velocity, acceleration and jerk (the jerk is used only with gains.jerk_feedforward).
+// Returns the worst position error after the first 3 s.
+double worst_circle_error_m(double radius, double speed, const ControlGains& gains) {
   Rig rig(scenario::Airframe::kHex, 1, 2, gains);
   test::Plant plant(rig.model, rig.m);
-  const double radius = 0.6, speed = 0.8, w = speed / radius;
+  const double w = speed / radius;
   plant.q << radius, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0;
   plant.qd << 0.0, speed, 0.0, 0.0, 0.0, 0.0, 0.0;
   VectorJ joints(1);
@@ -214,9 +184,20 @@ double worst_circle_error_m(bool jerk_feedforward) {
   return worst_m;
 }
 
+TEST(AgentClosedLoop, TracksACircleWithFeedForward) {
+  // Circle of radius 1 m at 0.5 m/s; with the acceleration feed-forward the error left is
+  // the attitude loop's lag on a slowly turning force (~1 mm by a first-order estimate).
+  EXPECT_LT(worst_circle_error_m(1.0, 0.5, ControlGains{}), 1e-2);
+}
+
+// A tighter, faster circle (0.8 m/s on 0.6 m: 1.07 m/s^2 turning at 1.3 rad/s) flown with
+// and without the jerk's feed-forward of W_d. Without it the rate damping K_W resists the
+// turn of F and the attitude lags it by about K_W / K_R; with it the lag is the rotors'.
 TEST(AgentClosedLoop, JerkFeedForwardTakesTheAttitudeLagOutOfATurn) {
-  const double with_m = worst_circle_error_m(true);
-  const double without_m = worst_circle_error_m(false);
+  ControlGains with_ff;
+  with_ff.jerk_feedforward = true;
+  const double with_m = worst_circle_error_m(0.6, 0.8, with_ff);
+  const double without_m = worst_circle_error_m(0.6, 0.8, ControlGains{});
   RecordProperty("worst_error_with_jerk_ff_m", std::to_string(with_m));
   RecordProperty("worst_error_without_m", std::to_string(without_m));
   std::printf(

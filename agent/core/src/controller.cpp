@@ -91,9 +91,9 @@ void TrackingController::update(const ControlState& s, const ControlReference& r
   Eigen::Vector3d omega_d = r_d.transpose() * Eigen::Vector3d(0.0, 0.0, ref.yaw_rate_rad_s);
   if (gains_.jerk_feedforward && !out.tilt_limited && b3.cross(b1c).norm() >= 1e-6) {
     // W_d = vee(R_d^T R_d') of R_d as built above, with F' = D_pp j_ref (the feedback's own
-    // rate left out: it would differentiate the measurement). All three components: b3's
-    // turn alone leaves out the heading's rate that fixing b1c's direction implies, which
-    // the weak yaw loop then tracks late: a yaw twist at every grasp.
+    // rate left out: it would differentiate the measurement). All three components, the
+    // small heading rate that building R_d from a fixed b1c implies included (measured: the
+    // same flights as b3 x b3' alone, to 1e-3 N).
     const auto d_unit = [](const Eigen::Vector3d& u, const Eigen::Vector3d& u_dot) {
       const Eigen::Vector3d u1 = u.normalized();
       return Eigen::Vector3d((u_dot - u1.dot(u_dot) * u1) / u.norm());

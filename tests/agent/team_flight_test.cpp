@@ -130,6 +130,7 @@ struct Options {
   // share before the plate dropped it), whatever make_agent_config says.
   double explicit_share_inertia_scale{0.0};
   bool pole{false};  // the team course's second obstacle a pole of 0.05 m (team_test.cpp)
+  int jerk_ff{-1};   // gains.jerk_feedforward: -1 as make_agent_config, 0 off, 1 on
 };
 
 Flight fly(const Options& opt) {
@@ -153,6 +154,7 @@ Flight fly(const Options& opt) {
                                 Eigen::Matrix3d(sc.payload.inertia_kgm2.asDiagonal());
     }
     if (opt.follow_roll >= 0) ac.grasp_follows_roll = opt.follow_roll == 1;
+    if (opt.jerk_ff >= 0) ac.gains.jerk_feedforward = opt.jerk_ff == 1;
     cores.push_back(std::make_unique<AgentCore>(ac));
   }
   const int dof = sc.manipulator.arm_dof;
@@ -440,6 +442,24 @@ TEST_P(TeamCourseFlight, PlateTeamsFlyAsWellAsTwo) {
   EXPECT_LE(f.max_tracking_m, 2.0 * 0.048);
   EXPECT_LE(f.max_speed_mps, 1.05 * sc.constraints.v_max_mps);
   EXPECT_LT(f.max_rotor_ratio, 1.0);
+}
+
+// The bar (N = 2) with the jerk fed forward, which make_agent_config leaves off for it:
+// with the joints' rate reference from the tilt's feed-forward rate it squeezes the bar
+// less than without the feed-forward and tracks better (without that joint reference it
+// tripled the force: 0.061 -> 0.222 N here, 0.127 -> 0.374 N on multi_obstacle_k35).
+TEST(TeamCourseFlight, TheBarWithTheJerkFedForwardSqueezesLessAndTracksBetter) {
+  Options o;
+  o.agents = 2;
+  o.team_course = true;
+  const Flight off = fly(o);
+  o.jerk_ff = 1;
+  const Flight on = fly(o);
+  print(2, "team course, the jerk fed forward", on);
+  EXPECT_TRUE(on.arrived);
+  EXPECT_LT(on.max_internal_n, off.max_internal_n);
+  EXPECT_LT(on.max_tracking_m, 0.7 * off.max_tracking_m);
+  EXPECT_LE(on.max_speed_mps, off.max_speed_mps);
 }
 
 // N = 8 arrives since the planner's shift limit scales with the inflated radius (the first

@@ -25,8 +25,9 @@ AgentConfig make_agent_config(const scenario::Scenario& s, int agent_index) {
   // A plate rolls with its end-effectors; a bar rolls freely about its own axis.
   c.grasp_follows_roll = s.team.agents >= 3;
   // Measured (docs/results.md, "Teams"): for a plate the jerk's feed-forward lowers tracking
-  // error, internal force and speed over v_max on every course; for a bar it halves the
-  // tracking error but triples the internal force (0.13 -> 0.37-0.41 N), so it stays off.
+  // error, internal force and speed over v_max on every course. For the bar it does too
+  // (with the joints' rate reference below), but it would change the paper's flights, which
+  // are to be re-measured with it first: off for now.
   c.gains.jerk_feedforward = s.team.agents >= 3;
   // Default posture for a level grasp (used when adopt_initial_posture is off): arm
   // forward, elbow down, so the body rides a little above and behind the grasp point.
@@ -160,6 +161,20 @@ ActuatorCommand AgentCore::step(const AgentInput& in, double dt_s) {
   ref.yaw_rad = ik.yaw_rad;
   ref.joints_rad = ik.joints_rad;
   ref.joint_rates_rad_s.setZero(n);
+  if (config_.gains.jerk_feedforward) {
+    // The arm turns against the body's tilt: its joints' rate reference is the IK's change
+    // with the tilt at the rate the attitude law was asked to turn (last cycle's W_d, its
+    // feed-forward only; small angles). Without it the joint damping resisted that turn and
+    // the end-effectors pitched against the payload (the bar: 0.37 N of internal force with
+    // the jerk fed forward, 0.05 N with this; docs/agent.md). Measured and not kept: the
+    // body position's change with the tilt added to the velocity reference (plates +20-40 %).
+    constexpr double kTiltStep_s = 1e-3;
+    const Eigen::Vector3d w = control_.omega_desired;
+    const IkSolution ahead =
+        inverse_kinematics(arm, ee, tilt.x() + w.x() * kTiltStep_s, tilt.y() + w.y() * kTiltStep_s,
+                           nominal_joints_rad_);
+    ref.joint_rates_rad_s = (ahead.joints_rad.head(n) - ik.joints_rad.head(n)) / kTiltStep_s;
+  }
   ref.joint_accels_rad_s2.setZero(n);
   controller_.update(in.state, ref, control_);
   attitude_for_ik_ = control_.rotation_desired;

@@ -105,6 +105,7 @@ void TrackingController::update(const ControlState& s, const ControlReference& r
     const Eigen::Vector3d b1_dot = b2_dot.cross(b3) + b2.cross(b3_dot);
     omega_d = Eigen::Vector3d(b3.dot(b2_dot), b1.dot(b3_dot), b2.dot(b1_dot));
   }
+  out.omega_desired = omega_d;
   const Eigen::Vector3d e_w = s.angular_velocity_rad_s - r.transpose() * r_d * omega_d;
   out.attitude_error = e_r;
   const Eigen::Vector3d alpha_body =

@@ -61,6 +61,7 @@ struct ControlOutput {
   VectorJ joint_torque_nm;                                        // [N m]
   Eigen::Matrix3d rotation_desired{Eigen::Matrix3d::Identity()};  // R_d, body -> world
   Eigen::Vector3d attitude_error{Eigen::Vector3d::Zero()};        // e_R [-; body]
+  Eigen::Vector3d omega_desired{Eigen::Vector3d::Zero()};         // W_d [rad/s; R_d's body]
   VectorQ tau;                                                    // [SI] generalized forces
   bool tilt_limited{false};   // F was tilted more than max_tilt_rad and was capped
   bool near_singular{false};  // |pitch| close to pi/2: Euler rates clamped

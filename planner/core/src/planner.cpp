@@ -460,6 +460,18 @@ void Planner::advance_raw(double dt_s) {
   q_ = q_next;
 }
 
+void SetpointDifferences::fill(const Eigen::Vector2d& x_now_m, const Eigen::Vector2d& x_next_m,
+                               double dt_s, Setpoint& sp) {
+  sp.velocity_mps = (x_next_m - x_now_m) / dt_s;
+  sp.acceleration_mps2 = (sp.velocity_mps - v_prev_mps_) / dt_s;
+  sp.jerk_mps3 = (sp.acceleration_mps2 - a_prev_mps2_) / dt_s;
+  v_prev_mps_ = sp.velocity_mps;
+  a_prev_mps2_ = sp.acceleration_mps2;
+  const double speed = sp.velocity_mps.norm();
+  sp.kappa_per_m =
+      speed > 1e-9 ? cross(sp.velocity_mps, sp.acceleration_mps2) / (speed * speed * speed) : 0.0;
+}
+
 Setpoint Planner::step(double dt_s) {
   if (!(std::isfinite(dt_s) && dt_s > 0.0)) return last_;
   Setpoint sp;
@@ -480,14 +492,8 @@ Setpoint Planner::step(double dt_s) {
   if (status_ != Status::kFailed) advance_raw(dt_s);
 
   const Eigen::Vector2d& f_next = filter_.push(q_, dt_s);
-  sp.velocity_mps = (f_next - f_now) / dt_s;
-  sp.acceleration_mps2 = (sp.velocity_mps - velocity_prev_mps_) / dt_s;
-  velocity_prev_mps_ = sp.velocity_mps;
-  sp.jerk_mps3 = (sp.acceleration_mps2 - accel_prev_mps2_) / dt_s;
-  accel_prev_mps2_ = sp.acceleration_mps2;
+  differences_.fill(f_now, f_next, dt_s, sp);
   const double speed = sp.velocity_mps.norm();
-  sp.kappa_per_m =
-      speed > 1e-9 ? cross(sp.velocity_mps, sp.acceleration_mps2) / (speed * speed * speed) : 0.0;
 
   if (status_ != Status::kFailed && status_ != Status::kArrived) {
     const bool settled = raw_arrived_ && !(transition_L_m_ > 0.0) &&

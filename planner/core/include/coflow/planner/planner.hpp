@@ -52,6 +52,23 @@ struct Setpoint {
   Status status{Status::kStarting};
 };
 
+// The finite differences every planner forms its setpoints with (Planner::step and the
+// baselines): velocity (x[k+1] - x[k]) / dt, acceleration and jerk backward differences,
+// kappa = (v x a) / |v|^3.
+class SetpointDifferences {
+ public:
+  void reset() { *this = SetpointDifferences{}; }
+  // Fills `sp`'s velocity, acceleration, jerk and curvature for the tick from `x_now_m` to
+  // `x_next_m` (dt_s > 0).
+  void fill(const Eigen::Vector2d& x_now_m, const Eigen::Vector2d& x_next_m, double dt_s,
+            Setpoint& sp);
+  double last_speed_mps() const { return v_prev_mps_.norm(); }
+
+ private:
+  Eigen::Vector2d v_prev_mps_{0.0, 0.0};
+  Eigen::Vector2d a_prev_mps2_{0.0, 0.0};
+};
+
 // Result of the VCC search (Alg. 1) for one newly known obstacle.
 struct VccDecision {
   bool feasible{false};
@@ -144,8 +161,7 @@ class Planner {
   double speed_factor_{1.0};  // 1 - smoothstep(hold_phase_)
   bool moved_{false};         // the raw point has left the start
 
-  Eigen::Vector2d velocity_prev_mps_{0.0, 0.0};  // last filtered velocity
-  Eigen::Vector2d accel_prev_mps2_{0.0, 0.0};    // last filtered acceleration
+  SetpointDifferences differences_;  // of the filtered path
   double t_s_{0.0};
   double stall_s_{0.0};
   Setpoint last_{};

@@ -21,15 +21,13 @@ inline double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
 
 inline bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
 
-// Setpoint of a tick from the position now and at the tick's end, with the same finite
-// differences as Planner::step: velocity (x[k+1] - x[k]) / dt, acceleration its backward
-// difference, kappa = (v x a) / |v|^3.
+// Setpoint of a tick from the position now and at the tick's end, with Planner::step's
+// finite differences (SetpointDifferences).
 class SetpointTrack {
  public:
   void reset(const Eigen::Vector2d& x0_m) {
     x_ = x0_m;
-    v_prev_.setZero();
-    a_prev_.setZero();
+    differences_.reset();
     t_s_ = 0.0;
     last_ = Setpoint{};
     last_.position_m = x0_m;
@@ -38,15 +36,7 @@ class SetpointTrack {
     Setpoint sp;
     sp.t_s = t_s_;
     sp.position_m = x_;
-    sp.velocity_mps = (x_next_m - x_) / dt_s;
-    sp.acceleration_mps2 = (sp.velocity_mps - v_prev_) / dt_s;
-    v_prev_ = sp.velocity_mps;
-    sp.jerk_mps3 = (sp.acceleration_mps2 - a_prev_) / dt_s;
-    a_prev_ = sp.acceleration_mps2;
-    const double speed = sp.velocity_mps.norm();
-    sp.kappa_per_m = speed > 1e-9
-                         ? cross2(sp.velocity_mps, sp.acceleration_mps2) / (speed * speed * speed)
-                         : 0.0;
+    differences_.fill(x_, x_next_m, dt_s, sp);
     sp.status = status;
     t_s_ += dt_s;
     x_ = x_next_m;
@@ -56,12 +46,11 @@ class SetpointTrack {
   const Setpoint& last() const { return last_; }
   const Eigen::Vector2d& position_m() const { return x_; }  // at the next tick's start
   double time_s() const { return t_s_; }
-  double last_speed_mps() const { return v_prev_.norm(); }
+  double last_speed_mps() const { return differences_.last_speed_mps(); }
 
  private:
   Eigen::Vector2d x_{0.0, 0.0};
-  Eigen::Vector2d v_prev_{0.0, 0.0};
-  Eigen::Vector2d a_prev_{0.0, 0.0};
+  SetpointDifferences differences_;
   double t_s_{0.0};
   Setpoint last_{};
 };

@@ -38,7 +38,8 @@ struct Bench {
 // Wall clock: GIVEN two agents cruising on the same setpoints WHEN the leader goes silent
 // and one agent notices 50 ms after the other (its process stalled) THEN both fly the same
 // braking setpoint at every instant after, and brake to rest v^2 / 2a beyond the last
-// setpoint. Braking from the cycle each noticed in, they would be ~40 mm apart.
+// setpoint. Braking from the cycle each last flew the setpoint in (lockstep's rule), they
+// stand apart by what a flew on after b stalled.
 std::pair<double, double> braking_disagreement_and_travel(bool from_receipt) {
   FailsafeParams p;
   p.brake_from_receipt = from_receipt;
@@ -69,9 +70,11 @@ TEST(Failsafe, GivenAgentsNoticingASilentLeaderAtDifferentCyclesThenTheyBrakeAsO
   const auto [apart_m, travel_m] = braking_disagreement_and_travel(true);
   EXPECT_LT(apart_m, 1e-12);
   EXPECT_NEAR(travel_m, 0.8 * 0.8 / (2.0 * FailsafeParams{}.brake_decel_mps2), 1e-9);
-  // Braking from the cycle each noticed in (lockstep's rule, where all notice together).
+  // Lockstep's rule, where every agent notices in the same tick: from the cycle each last
+  // flew the setpoint in. a flew it 6 cycles (30 ms) longer than b, so their brakings run
+  // ~0.8 m/s x 30 ms = 24 mm apart at first, less what braking takes off that (22 mm here).
   const auto [apart_per_cycle_m, travel_per_cycle_m] = braking_disagreement_and_travel(false);
-  EXPECT_GT(apart_per_cycle_m, 0.03);
+  EXPECT_GT(apart_per_cycle_m, 0.015);
 }
 
 TEST(Failsafe, GivenNoInputsYetThenItHoldsWithNothingToFly) {

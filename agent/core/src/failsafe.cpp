@@ -103,25 +103,9 @@ std::uint32_t Failsafe::detect(const FailsafeInputs& in) {
   return f;
 }
 
-void Failsafe::brake(double dt_s) {
-  Eigen::Vector3d v = hold_.velocity_mps;
-  v.z() = 0.0;
-  const double speed = v.norm();
-  const double dv = p_.brake_decel_mps2 * dt_s;
-  Eigen::Vector3d a = Eigen::Vector3d::Zero();
-  Eigen::Vector3d v_next = Eigen::Vector3d::Zero();
-  if (speed > dv) {
-    a = -v / speed * p_.brake_decel_mps2;
-    v_next = v + a * dt_s;
-  }
-  hold_.position_m += 0.5 * (v + v_next) * dt_s;
-  hold_.velocity_mps = v_next;
-  hold_.acceleration_mps2 = a;
-  hold_.jerk_mps3.setZero();  // its acceleration steps: nothing smooth to feed forward
-}
-
-void Failsafe::brake_at(std::int64_t now_ns) {
-  // Closed form of brake(): from brake_start_ at its receipt, at brake_decel_mps2 to rest.
+void Failsafe::brake(std::int64_t now_ns) {
+  // From brake_start_ at brake_start_ns_, at brake_decel_mps2 to rest, in closed form: the
+  // same at every cycle whenever it is evaluated. The acceleration steps: no jerk to feed.
   Eigen::Vector3d v0 = brake_start_.velocity_mps;
   v0.z() = 0.0;
   const double speed = v0.norm();
@@ -208,19 +192,18 @@ const FailsafeOutput& Failsafe::step(const FailsafeInputs& in, double dt_s) {
   const bool leader_silent = (faults & kFaultSetpoint) != 0 || !heard;
   if (leader_silent || (faults & kFaultSetpointJump) != 0) {
     if (!out_.self_braking) {
-      hold_ = out_.have_setpoint ? out_.setpoint : in.setpoint;
-      brake_start_ = hold_;
-      brake_start_ns_ = out_.have_setpoint ? flown_heard_ns_ : in.setpoint_heard_ns;
+      // From the setpoint flown last, where it was flown: as of its receipt when it was
+      // carried to each cycle's instant (wall), else as of the cycle it was flown in.
+      brake_start_ = out_.have_setpoint ? out_.setpoint : in.setpoint;
+      const std::int64_t flown_ns = p_.brake_from_receipt ? flown_heard_ns_ : flown_cycle_ns_;
+      brake_start_ns_ = out_.have_setpoint && flown_ns >= 0 ? flown_ns : in.now_ns;
       out_.self_braking = true;
     }
-    if (p_.brake_from_receipt && brake_start_ns_ >= 0) {
-      brake_at(in.now_ns);
-    } else {
-      brake(dt_s);
-    }
+    brake(in.now_ns);
   } else {
     out_.self_braking = false;
     flown_heard_ns_ = in.setpoint_heard_ns;
+    flown_cycle_ns_ = in.now_ns;
   }
   const CentroidSetpoint& fly = out_.self_braking ? hold_ : in.setpoint;
   if (mode == FlightMode::kLand && out_.changed) {

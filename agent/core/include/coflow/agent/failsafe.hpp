@@ -57,7 +57,7 @@ struct FailsafeParams {
   // at different cycles. Each then brakes along one trajectory, from the last setpoint as
   // of its receipt, so that they agree whenever each noticed (a team whose agents braked
   // from the cycle each noticed in, 45 ms apart, squeezed its bar with 5.4 N). false
-  // (lockstep): every agent notices in the same tick and brakes from there.
+  // (lockstep, setpoints flown as they came): from the cycle the last one was flown in.
   bool brake_from_receipt{false};
 };
 
@@ -114,8 +114,7 @@ class Failsafe {
 
  private:
   std::uint32_t detect(const FailsafeInputs& in);
-  void brake(double dt_s);
-  void brake_at(std::int64_t now_ns);
+  void brake(std::int64_t now_ns);
   void descend(double dt_s);
 
   FailsafeParams p_;
@@ -126,9 +125,10 @@ class Failsafe {
   std::int64_t clear_since_ns_{-1};        // first fault-free cycle while holding
   std::int64_t mocap_stale_since_ns_{-1};  // first cycle of the current pose outage
   CentroidSetpoint hold_;                  // self-braked setpoint
-  CentroidSetpoint brake_start_;           // the setpoint braked from (brake_from_receipt)
-  std::int64_t brake_start_ns_{-1};        // its receipt
+  CentroidSetpoint brake_start_;           // the setpoint braked from
+  std::int64_t brake_start_ns_{-1};        // the instant it stands for
   std::int64_t flown_heard_ns_{-1};        // receipt of the setpoint flown last
+  std::int64_t flown_cycle_ns_{-1};        // the cycle it was flown in
   double land_z_m_{0.0};
   double land_vz_mps_{0.0};
 };

@@ -22,21 +22,27 @@ std::uint8_t to_msg(Status s) {
   return msg::PLAN_FAILED;
 }
 
+namespace {
+// A horizontal vector of the planner's plane on the wire's Vec3 (z = `z`).
+msg::Vec3 xy_to_msg(const Eigen::Vector2d& v, double z = 0.0) {
+  return dds::to_msg(Eigen::Vector3d(v.x(), v.y(), z));
+}
+}  // namespace
+
 msg::CentroidSetpoint to_msg(const Setpoint& sp, const Eigen::Vector2d& desired_m,
                              double altitude_m, std::uint64_t step, std::uint64_t t_ns) {
   msg::CentroidSetpoint m;
   m.sample_time_ns(t_ns);
   m.step(step);
-  m.position_m(dds::to_msg(Eigen::Vector3d(sp.position_m.x(), sp.position_m.y(), altitude_m)));
-  m.velocity_mps(dds::to_msg(Eigen::Vector3d(sp.velocity_mps.x(), sp.velocity_mps.y(), 0.0)));
-  m.acceleration_mps2(
-      dds::to_msg(Eigen::Vector3d(sp.acceleration_mps2.x(), sp.acceleration_mps2.y(), 0.0)));
+  m.position_m(xy_to_msg(sp.position_m, altitude_m));
+  m.velocity_mps(xy_to_msg(sp.velocity_mps));
+  m.acceleration_mps2(xy_to_msg(sp.acceleration_mps2));
   // The payload keeps its heading: the team carries it like a rigid body in formation.
   m.payload_yaw_rad(0.0);
   m.kappa_per_m(sp.kappa_per_m);
   m.status(to_msg(sp.status));
   m.desired_position_m(dds::to_msg(desired_m));
-  m.jerk_mps3(dds::to_msg(Eigen::Vector3d(sp.jerk_mps3.x(), sp.jerk_mps3.y(), 0.0)));
+  m.jerk_mps3(xy_to_msg(sp.jerk_mps3));
   return m;
 }
 

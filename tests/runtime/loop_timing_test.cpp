@@ -37,12 +37,53 @@ TEST(LoopSchedule, OverrunSkipsMissedDeadlinesInsteadOfBursting) {
   s.cycle_started(0);
   s.cycle_finished(35 * kMs);  // overran 3.5 periods
   EXPECT_EQ(s.stats().overruns, 1u);
-  EXPECT_EQ(s.stats().skipped, 2u);  // deadlines 10 and 20 and 30 passed; 10 was "next"
+  // Deadlines 10, 20 and 30 passed without a cycle (the count once said 2, and a stall of
+  // less than a period, which drops one deadline, 0).
+  EXPECT_EQ(s.stats().skipped, 3u);
   EXPECT_EQ(s.deadline_ns(), 40 * kMs);
 }
 
-TEST(LoopSchedule, RejectsNonPositivePeriod) {
+// A simulated world keeps its time with the wall's through a stall (the simulator's wall
+// ticks): every missed deadline is run, back to back, until the loop is on time again.
+TEST(LoopSchedule, WithinItsCatchUpALateLoopRunsEveryMissedDeadline) {
+  LoopSchedule s(0, 10 * kMs, 50 * kMs);
+  s.cycle_started(0);
+  s.cycle_finished(35 * kMs);            // stalled 3.5 periods
+  EXPECT_EQ(s.deadline_ns(), 10 * kMs);  // kept, already passed: the next cycle starts at once
+  std::int64_t now = 35 * kMs;
+  int cycles = 0;
+  while (s.deadline_ns() < now) {  // back to back, 0.5 ms each
+    s.cycle_started(now);
+    now += kMs / 2;
+    s.cycle_finished(now);
+    ++cycles;
+  }
+  EXPECT_EQ(cycles, 3);  // deadlines 10, 20, 30 ms, none dropped
+  EXPECT_EQ(s.deadline_ns(), 40 * kMs);
+  EXPECT_EQ(s.stats().skipped, 0u);
+  EXPECT_EQ(s.stats().caught_up, 3u);  // the stalled cycle and the two run late after it
+}
+
+TEST(LoopSchedule, BeyondItsCatchUpALateLoopDropsTheMissedDeadlines) {
+  LoopSchedule s(0, 10 * kMs, 20 * kMs);
+  s.cycle_started(0);
+  s.cycle_finished(35 * kMs);  // 25 ms behind deadline 10: more than 20
+  EXPECT_EQ(s.stats().caught_up, 0u);
+  EXPECT_EQ(s.stats().skipped, 3u);
+  EXPECT_EQ(s.deadline_ns(), 40 * kMs);
+}
+
+TEST(LoopSchedule, AStallShorterThanAPeriodStillDropsTheDeadlineItMissed) {
+  LoopSchedule s(0, 10 * kMs);
+  s.cycle_started(0);
+  s.cycle_finished(15 * kMs);
+  EXPECT_EQ(s.stats().skipped, 1u);  // deadline 10 got no cycle
+  EXPECT_EQ(s.deadline_ns(), 20 * kMs);
+}
+
+TEST(LoopSchedule, RejectsNonPositivePeriodAndNegativeCatchUp) {
   EXPECT_THROW(LoopSchedule(0, 0), std::invalid_argument);
+  EXPECT_THROW(LoopSchedule(0, kMs, -1), std::invalid_argument);
 }
 
 TEST(LockstepBarrier, CompletesOnlyWhenEveryIdAnsweredTheCurrentStep) {

@@ -6,9 +6,10 @@
 
 namespace coflow::runtime {
 
-LoopSchedule::LoopSchedule(std::int64_t start_ns, std::int64_t period_ns)
-    : period_ns_(period_ns), deadline_ns_(start_ns) {
+LoopSchedule::LoopSchedule(std::int64_t start_ns, std::int64_t period_ns, std::int64_t catch_up_ns)
+    : period_ns_(period_ns), catch_up_ns_(catch_up_ns), deadline_ns_(start_ns) {
   if (period_ns <= 0) throw std::invalid_argument("loop period must be > 0");
+  if (catch_up_ns < 0) throw std::invalid_argument("loop catch-up must be >= 0");
 }
 
 void LoopSchedule::cycle_started(std::int64_t now_ns) {
@@ -32,8 +33,12 @@ void LoopSchedule::cycle_finished(std::int64_t now_ns) {
   deadline_ns_ += period_ns_;
   if (now_ns > deadline_ns_) {
     ++stats_.overruns;
+    if (now_ns - deadline_ns_ <= catch_up_ns_) {
+      ++stats_.caught_up;
+      return;
+    }
     const std::int64_t behind = (now_ns - deadline_ns_) / period_ns_;
-    stats_.skipped += static_cast<std::uint64_t>(behind);
+    stats_.skipped += static_cast<std::uint64_t>(behind + 1);  // D .. D + behind * P
     deadline_ns_ += (behind + 1) * period_ns_;
   }
 }

@@ -4,7 +4,8 @@ if(COFLOW_WITH_DDS)
   find_package(CLI11 REQUIRED)
   add_executable(coflow coflow/main.cpp coflow/commands.cpp coflow/run_cmd.cpp coflow/topic_cmd.cpp
                         coflow/msg_text.cpp coflow/launcher.cpp coflow/out_dir.cpp coflow/run_registry.cpp
-                        coflow/summaries.cpp coflow/team.cpp coflow/launch_cmd.cpp coflow/remote_cmd.cpp)
+                        coflow/summaries.cpp coflow/team.cpp coflow/launch_cmd.cpp coflow/remote_cmd.cpp
+                        coflow/latency_cmd.cpp)
   target_link_libraries(coflow PRIVATE coflow::dds coflow::runtime coflow::config coflow::node CLI11::CLI11
                                        coflow::security_tool coflow::version coflow::warnings)
   find_package(OpenSSL REQUIRED)

@@ -17,7 +17,8 @@ std::vector<std::uint32_t> agent_ids(int n) {
   return ids;
 }
 
-node::SourceSettings source_settings(const node::NodeContext& ctx, double answer_window) {
+node::SourceSettings source_settings(const node::NodeContext& ctx, double answer_window,
+                                     double catch_up_s) {
   node::SourceSettings s;
   s.ids = agent_ids(ctx.scenario().team.agents);
   s.tick_s = 1.0 / ctx.run().control_rate_hz;
@@ -27,6 +28,7 @@ node::SourceSettings source_settings(const node::NodeContext& ctx, double answer
   // controller takes a setpoint that came within its cycle; without the window a command came
   // one or two ticks late by the agent's phase (docs/results.md, "Wall clock").
   s.answer_window_s = answer_window * s.tick_s;
+  s.catch_up_s = catch_up_s;
   return s;
 }
 
@@ -41,7 +43,8 @@ SimNode::SimNode(node::NodeContext& ctx)
       tick_s_(1.0 / ctx.run().control_rate_hz),
       ticks_per_record_(static_cast<std::uint64_t>(
           std::max(1.0, std::round(ctx.run().control_rate_hz / ctx.run().record_rate_hz)))),
-      source_(ctx, source_settings(ctx, px4_settings_.enabled ? 0.0 : settings_.answer_window)),
+      source_(ctx, source_settings(ctx, px4_settings_.enabled ? 0.0 : settings_.answer_window,
+                                   settings_.catch_up_s)),
       mocap_w_(ctx.participant(), dds::kMocapPoseTopic),
       onboard_w_(ctx.participant(), dds::kOnboardTopic),
       obstacle_w_(ctx.participant(), dds::kObstacleTopic),
@@ -72,6 +75,11 @@ SimNode::SimNode(node::NodeContext& ctx)
   if (!ctx.out_path("truth.csv").empty()) {
     truth_csv_ =
         std::make_unique<runtime::CsvRecorder>(ctx.out_path("truth.csv"), truth_header(n_));
+    if (!ctx.lockstep()) {
+      std::vector<std::string> h{"t", "late_ms", "answer_wait_ms"};
+      for (int i = 1; i <= n_; ++i) h.push_back("age_" + std::to_string(i));
+      ticks_csv_ = std::make_unique<runtime::CsvRecorder>(ctx.out_path("ticks.csv"), h);
+    }
   }
 }
 
@@ -97,7 +105,9 @@ int SimNode::run() {
   const auto wall_start = std::chrono::steady_clock::now();
   std::uint64_t k = 0;
   for (;; ++k) {
+    const std::int64_t deadline_ns = source_.deadline_ns();
     source_.wait_for_tick();
+    const std::int64_t started_ns = runtime::WallClock().now_ns();
     if (ctx_.stop_requested()) {
       end_ = "stopped by a signal";
       break;
@@ -127,6 +137,7 @@ int SimNode::run() {
       if (failed_) spdlog::error("lockstep fault at step {}: {}", k, end_);
       break;
     }
+    if (ticks_csv_) record_tick(k, started_ns - deadline_ns, started_ns);
     take_setpoint(k);
     if (px4_ && !px4_->all_flying()) {
       // On the stand: the dynamics wait for PX4 to be armed in OFFBOARD everywhere.
@@ -152,6 +163,7 @@ int SimNode::run() {
   }
   source_.finish(k, static_cast<std::uint64_t>(run_ns()));
   if (truth_csv_) truth_csv_->flush();
+  if (ticks_csv_) ticks_csv_->flush();
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   node::write_text_file(ctx_.out_path("sim_summary.json"), summary(wall_s, k).dump(2));
@@ -263,6 +275,7 @@ void SimNode::apply(const msg::ActuatorCommand& c) {
     a.formation_target_m(c.formation_target_m());
     a.health(c.state_health());
   }
+  if (idx < answered_step_.size()) answered_step_[idx] = c.onboard_step();
   adapter::from_msg(c, rotors_, arm_);
   if (px4_) {
     // The rotor speeds go through the bridge and PX4; the arm is commanded directly.
@@ -271,6 +284,21 @@ void SimNode::apply(const msg::ActuatorCommand& c) {
   }
   if (sim_.apply_command(static_cast<int>(c.agent_id()), rotors_, arm_) != CommandResult::kOk)
     ++command_faults_;
+}
+
+// Wall clock: how the tick went (docs/sim.md, "ticks.csv"): how late it started, how long
+// it waited for the answers, and for each agent how many ticks old the state was that its
+// command in force answers (0: this tick's; more: a stalled agent's rotors fly an old one).
+void SimNode::record_tick(std::uint64_t k, std::int64_t late_ns, std::int64_t started_ns) {
+  tick_row_.assign(3, 0.0);
+  tick_row_[0] = sim_.time_s();
+  tick_row_[1] = 1e-6 * static_cast<double>(late_ns);
+  tick_row_[2] = 1e-6 * static_cast<double>(runtime::WallClock().now_ns() - started_ns);
+  for (int i = 0; i < n_; ++i) {
+    const std::uint64_t answered = answered_step_[static_cast<std::size_t>(i)];
+    tick_row_.push_back(answered > k ? 0.0 : static_cast<double>(k - answered));
+  }
+  ticks_csv_->row(tick_row_);
 }
 
 // The setpoint of tick k (lockstep: exactly that one, which the agents have used).
@@ -378,6 +406,8 @@ nlohmann::json SimNode::summary(double wall_s, std::uint64_t ticks) const {
                           {"expired", source_.window_expired()}};
   }
   j["loop"] = {{"overruns", source_.loop_stats().overruns},
+               {"caught_up", source_.loop_stats().caught_up},
+               {"skipped", source_.loop_stats().skipped},
                {"jitter_max_s", source_.loop_stats().jitter_max_s}};
   return j;
 }

@@ -24,6 +24,10 @@ struct SimSettings {
   // Wall clock: how long (in tick periods) a tick waits after publishing the agents' state
   // for their commands computed from it (`answer_window`; 0: apply whatever is there).
   double answer_window{0.5};
+  // Wall clock: a stall of the simulator (or of the machine) up to this long is caught up,
+  // its ticks run back to back, so that the world's time keeps up with the wall's as the
+  // agents' and the planner's clocks do (`catch_up`; 0: the ticks are dropped).
+  double catch_up_s{0.5};
 };
 // Throws config::ConfigError naming the key.
 SimSettings load_sim_settings(const config::Node& root);

@@ -20,6 +20,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "coflow/runtime/stats.hpp"
 #include "coflow/testing/support.hpp"
@@ -391,6 +392,25 @@ TEST(System, WallClockRunArrivesInRealTime) {
   EXPECT_LT(factor, 1.05);
   EXPECT_GT(factor, 0.0);
   EXPECT_EQ(r.summary.value("clock", ""), "wall");
+  // ticks.csv: one row per tick run (0 .. the last, which the summary counts), each agent's
+  // command age and the tick's lateness, never negative (the tick waits for its deadline).
+  const Truth ticks = read_truth(r.out / "ticks.csv");
+  ASSERT_EQ(ticks.names.size(), 5u);  // t, late_ms, answer_wait_ms, age_1, age_2
+  EXPECT_EQ(ticks.names[3], "age_1");
+  std::ifstream sim_in(r.out / "sim_summary.json");
+  const json sim = json::parse(sim_in, nullptr, false);
+  ASSERT_TRUE(sim.is_object());
+  EXPECT_EQ(ticks.rows.size(), sim.value("ticks", 0u) + 1);
+  std::size_t answered_at_once = 0;
+  for (const auto& row : ticks.rows) {
+    EXPECT_GE(row[1], 0.0);
+    EXPECT_GE(row[3], 0.0);
+    EXPECT_GE(row[4], 0.0);
+    answered_at_once += row[3] == 0.0 && row[4] == 0.0 ? 1 : 0;
+  }
+  // Every tick the window closed on with all answers has every age 0; the other way round
+  // only tick 0 can differ (no answer yet reads as age 0 there).
+  EXPECT_LE(sim.value("answer_window", json::object()).value("answered", 0u), answered_at_once);
   fs::remove_all(r.out);
 }
 
@@ -408,10 +428,11 @@ double force_quantile(const fs::path& out, double q) {
 // to now, integrates the estimator's clock, and the simulator's rotors take the answer to
 // the state just published, and the estimator's clock never counts an interval twice.
 // What that holds, measured over 11 runs on 2026-12-23: p90 2.6-4.2x lockstep's. The tail
-// does not quite: p99 1.2-5.9x (median 1.8x), its worst runs those where one process
-// stalled 15 ms on the two shared cores (docs/results.md, "Internal force on the wall
-// clock"); the issue's 2x at p99 is open. So this asserts the p90 (8x: fails the old 17x)
-// and prints the p99.
+// does not quite: p99 1.2-5.9x (median 1.8x), its worst runs those where an agent was
+// woken 15-50 ms late and its rotors flew an old command (this machine wakes a sleeping
+// thread up to 12-15 ms late a few times in 20 s with nothing else running: `coflow
+// latency`; docs/results.md, "Internal force on the wall clock"). So this asserts the p90
+// (8x: fails the old 17x) and prints the p99.
 TEST(System, WallClockTeamSqueezesItsPayloadAboutAsLittleAsInLockstep) {
   const std::string scenario = scenario_file("single_obstacle");
   const FlightResult lock = fly(scenario, "force_lockstep");
@@ -443,6 +464,55 @@ TEST(System, WallClockTeamSqueezesItsPayloadAboutAsLittleAsInLockstep) {
 }  // namespace
 
 namespace {
+
+// GIVEN `coflow latency` WHEN it measures this computer THEN it reports each CPU's
+// wake-ups (how many, their lateness) and the count over the threshold, whose sum is the
+// last line's; a bad duration is one line and exit 2. What the lateness is, is the
+// machine's: measured in docs/results.md, not asserted.
+TEST(System, LatencyProbeReportsEachCpusWakeUps) {
+  coflow::testing::Child probe(coflow::testing::binary("tools/coflow"),
+                               {"latency", "--duration", "0.2", "--threshold-ms", "0"});
+  const auto code = probe.wait_exit(20s);
+  ASSERT_TRUE(code);
+  EXPECT_EQ(*code, 0);
+  std::size_t cpus = 0;
+  long over_sum = 0;
+  for (const std::string& line : probe.lines()) {
+    unsigned cpu = 0;
+    long wakeups = 0;
+    long over = 0;
+    double period = 0, p50 = 0, p99 = 0, max = 0, threshold = 0;
+    if (std::sscanf(line.c_str(),
+                    "cpu %u: %ld wake-ups after %lf ms sleeps, late p50 %lf ms, p99 %lf ms, max "
+                    "%lf ms, %ld over %lf ms",
+                    &cpu, &wakeups, &period, &p50, &p99, &max, &over, &threshold) == 8) {
+      EXPECT_EQ(cpu, cpus);
+      // 0.2 s of 1 ms sleeps: at most 200 wake-ups, and some however loaded the machine.
+      EXPECT_GT(wakeups, 0);
+      EXPECT_LE(wakeups, 200);
+      EXPECT_LE(p50, p99);
+      EXPECT_LE(p99, max);
+      EXPECT_GE(p50, 0.0);
+      // A threshold of 0: every wake-up that came later than its deadline, i.e. all of them.
+      EXPECT_EQ(over, wakeups);
+      over_sum += over;
+      ++cpus;
+    }
+  }
+  EXPECT_EQ(cpus, static_cast<std::size_t>(std::thread::hardware_concurrency()));
+  ASSERT_FALSE(probe.lines().empty());
+  long total = -1;
+  std::sscanf(probe.lines().back().c_str(), "%ld wake-ups over", &total);
+  EXPECT_EQ(total, over_sum) << probe.lines().back();
+
+  coflow::testing::Child bad(coflow::testing::binary("tools/coflow"),
+                             {"latency", "--duration", "-1"});
+  const auto bad_code = bad.wait_exit(10s);
+  ASSERT_TRUE(bad_code);
+  EXPECT_EQ(*bad_code, 2);
+  ASSERT_EQ(bad.lines().size(), 1u);
+  EXPECT_NE(bad.lines()[0].find("--duration"), std::string::npos) << bad.lines()[0];
+}
 
 // The hardware path: simulator -> NatNet over UDP (Y-up, like Motive) -> coflow_mocap_bridge
 // -> the DDS pose topic -> a subscriber (`coflow topic echo`), all real processes.

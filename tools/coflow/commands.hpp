@@ -14,6 +14,14 @@ struct RunArgs {
   bool quiet{false};
 };
 
+// `coflow latency`: each CPU's wake-up lateness (latency_cmd.cpp).
+struct LatencyArgs {
+  double duration_s{10.0};
+  double period_ms{1.0};
+  double threshold_ms{2.5};  // half a tick at 200 Hz: the simulator's answer window
+};
+int latency(const LatencyArgs& args);
+
 int plan(const std::string& scenario, const std::string& out, bool with_plot = true);
 int check(const std::string& scenario);
 int run(const RunArgs& args);

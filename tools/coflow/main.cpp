@@ -228,6 +228,19 @@ int main(int argc, char** argv) {
   auto* plot = app.add_subcommand("plot", "draw a run or a plan folder as PNG figures");
   plot->add_option("dir", plot_dir, "output folder of coflow run or coflow plan")->required();
 
+  coflow::tools::LatencyArgs latency_args;
+  auto* latency = app.add_subcommand(
+      "latency",
+      "how late this computer wakes a sleeping loop, per CPU (before a wall-clock flight)");
+  latency->add_option("--duration", latency_args.duration_s, "seconds to measure")
+      ->check(CLI::Range(0.01, 3600.0));
+  latency->add_option("--period-ms", latency_args.period_ms, "each sleep, ms")
+      ->check(CLI::Range(0.05, 1000.0));
+  latency
+      ->add_option("--threshold-ms", latency_args.threshold_ms,
+                   "count the wake-ups later than this, ms (default half a 200 Hz tick)")
+      ->check(CLI::Range(0.0, 1000.0));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -264,6 +277,7 @@ int main(int argc, char** argv) {
     if (*r_versions) return coflow::tools::remote_versions(remote_args);
     if (*r_probe) return coflow::tools::remote_probe(remote_args);
     if (*r_clock) return coflow::tools::remote_clock();
+    if (*latency) return coflow::tools::latency(latency_args);
     if (*list) return coflow::tools::topic_list(topic_args);
     if (*echo || *hz) {
       if (!resolve(topic_target, topic_args.participant, topic_args.described)) return 2;

@@ -20,7 +20,12 @@ TickSource::TickSource(NodeContext& ctx, SourceSettings settings)
       command_r_(ctx.participant(), dds::kCommandTopic, &ctx.waiter()),
       barrier_(s_.ids),
       wall_start_ns_(wall_.now_ns()),
-      schedule_(wall_start_ns_, static_cast<std::int64_t>(s_.tick_s * 1e9)) {}
+      schedule_(make_schedule(wall_start_ns_)) {}
+
+runtime::LoopSchedule TickSource::make_schedule(std::int64_t start_ns) const {
+  return runtime::LoopSchedule(start_ns, static_cast<std::int64_t>(s_.tick_s * 1e9),
+                               static_cast<std::int64_t>(s_.catch_up_s * 1e9));
+}
 
 bool TickSource::wait_discovery(int clock_readers, const std::function<bool()>& ready,
                                 const std::function<std::string()>& describe) {
@@ -41,7 +46,7 @@ bool TickSource::wait_discovery(int clock_readers, const std::function<bool()>& 
   }
   // Wall clock: time starts now, with everyone listening.
   wall_start_ns_ = wall_.now_ns();
-  schedule_ = runtime::LoopSchedule(wall_start_ns_, static_cast<std::int64_t>(s_.tick_s * 1e9));
+  schedule_ = make_schedule(wall_start_ns_);
   return true;
 }
 

@@ -43,6 +43,10 @@ struct SourceSettings {
   // from tick k's onboard state (ActuatorCommand.onboard_step), then go on with what is there.
   // 0: take what is there at once. A command that misses it is the next tick's.
   double answer_window_s{0.0};
+  // Wall clock: how far behind its deadlines (a stall of this process or of the machine) the
+  // ticks may fall and all still run, back to back, so that the ticks' time keeps up with the
+  // wall's; further behind they are dropped (runtime::LoopSchedule). 0: always drop.
+  double catch_up_s{0.0};
 };
 
 class TickSource {
@@ -83,6 +87,8 @@ class TickSource {
   std::uint64_t unknown_ids() const { return barrier_.unknown(); }
   std::uint64_t stale_answers() const { return barrier_.stale(); }
   std::int64_t wall_start_ns() const { return wall_start_ns_; }
+  // Wall clock: the next tick's deadline (CLOCK_MONOTONIC).
+  std::int64_t deadline_ns() const { return schedule_.deadline_ns(); }
   const runtime::LoopStats& loop_stats() const { return schedule_.stats(); }
   // Wall ticks whose answer window closed with every id's answer to it, or ran out.
   std::uint64_t answered_in_window() const { return answered_in_window_; }
@@ -104,6 +110,7 @@ class TickSource {
   std::vector<char> answered_;  // wall: id index answered this tick's state
   std::uint64_t answered_in_window_{0};
   std::uint64_t window_expired_{0};
+  runtime::LoopSchedule make_schedule(std::int64_t start_ns) const;
   Collected collect_wall(std::uint64_t k,
                          const std::function<void(const msg::ActuatorCommand&)>& on_command);
 };

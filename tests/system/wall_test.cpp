@@ -451,10 +451,20 @@ TEST(System, WallClockTeamSqueezesItsPayloadAboutAsLittleAsInLockstep) {
   const json sim = json::parse(in, nullptr, false);
   const std::string window =
       sim.is_object() ? sim.value("answer_window", json()).dump() : std::string("?");
+  // And what the tail comes from (docs/results.md): ticks some agent's rotors flew a command
+  // two or more ticks old, and the simulator's own worst lateness.
+  const Truth ticks = read_truth(wall.out / "ticks.csv");
+  int old_commands = 0;
+  double worst_late_ms = 0.0;
+  for (const auto& row : ticks.rows) {
+    old_commands += std::max(row[3], row[4]) >= 2.0 ? 1 : 0;
+    worst_late_ms = std::max(worst_late_ms, row[1]);
+  }
   std::printf(
       "internal force p90 lockstep %.3f N, wall %.3f N; p99 lockstep %.3f N, wall %.3f N; "
-      "answer window %s\n",
-      p90_lock, p90_wall, p99_lock, p99_wall, window.c_str());
+      "answer window %s; %d ticks with a command 2+ ticks old, simulator %.1f ms late at "
+      "worst\n",
+      p90_lock, p90_wall, p99_lock, p99_wall, window.c_str(), old_commands, worst_late_ms);
   RecordProperty("p99_wall_over_lockstep", std::to_string(p99_wall / p99_lock));
   EXPECT_LT(p90_wall, 8.0 * p90_lock) << "answer window " << window;
   fs::remove_all(lock.out);

@@ -261,6 +261,14 @@ bool AgentNode::answer(const node::Tick& t) {
   if (!have_onboard_ || !fs.have_setpoint) return false;  // nothing to control from yet
   read_peer_targets(t, fs.setpoint.velocity_mps);
   in_.state = adapter::from_msg(onboard_msg_, arm_dof_);
+  if (!policy_.exact_previous_step) {
+    // Wall: the state as of now (carry_forward.hpp). A cycle on a new state carries nothing;
+    // a timer cycle, whose state did not come (the stream, or our receiving thread, late),
+    // carries it by the time since it came, up to the pose's time-out, after which the
+    // failsafe acts on stale measurements anyway.
+    carry_state(in_.state, 1e-9 * static_cast<double>(t.now_ns - onboard_heard_ns_),
+                fp_.mocap_timeout_s);
+  }
   const Eigen::Vector3d pose_m = adapter::position_of(own_pose_);
   const double pose_age = have_pose_
                               ? pose_age_s(own_pose_.exposure_time_ns(), own_pose_.sample_time_ns(),

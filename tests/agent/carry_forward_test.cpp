@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 namespace {
@@ -19,6 +20,39 @@ TEST(CarryForward, GivenAnAgeThenThePositionMovesAlongItsVelocityForAtMostTheTim
   EXPECT_EQ(carry_forward(p, v, std::nan(""), 0.05), p);
   EXPECT_EQ(carry_forward(p, Eigen::Vector3d(std::nan(""), 0.0, 0.0), 0.01, 0.05), p);
   EXPECT_EQ(carry_forward(p, v, 0.01, -1.0), p);  // no timeout: nothing counts
+}
+
+// A timer cycle's state, as of now: the attitude turned by the body rates (in the body
+// frame), the joints and the position moved at their rates, for at most the time-out.
+TEST(CarryState, GivenAnAgeThenAttitudeJointsAndPositionMoveAtTheirRates) {
+  coflow::agent::ControlState s;
+  s.position_m = Eigen::Vector3d(1.0, 2.0, 1.0);
+  s.velocity_mps = Eigen::Vector3d(0.8, 0.0, 0.0);
+  s.rotation = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();  // yawed
+  s.angular_velocity_rad_s = Eigen::Vector3d(0.5, 0.0, 0.0);  // rolling, body x
+  s.joints_rad = coflow::agent::VectorJ::Constant(2, 0.2);
+  s.joint_rates_rad_s = coflow::agent::VectorJ::Constant(2, -1.0);
+  coflow::agent::ControlState c = s;
+  coflow::agent::carry_state(c, 0.02, 0.05);
+  EXPECT_NEAR((c.position_m - Eigen::Vector3d(1.016, 2.0, 1.0)).norm(), 0.0, 1e-12);
+  // Rolled 10 mrad about the body's own x axis, which the yaw turned in the world.
+  const Eigen::Matrix3d expected = s.rotation * Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitX());
+  EXPECT_NEAR((c.rotation - expected).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(c.joints_rad[0], 0.18, 1e-12);
+  EXPECT_NEAR(c.joints_rad[1], 0.18, 1e-12);
+  EXPECT_EQ(c.velocity_mps, s.velocity_mps);  // its change is the controller's business
+  EXPECT_EQ(c.angular_velocity_rad_s, s.angular_velocity_rad_s);
+
+  coflow::agent::ControlState capped = s;
+  coflow::agent::carry_state(capped, 1.0, 0.05);  // no more than the time-out
+  EXPECT_NEAR(capped.position_m.x(), 1.04, 1e-12);
+  for (const double age : {0.0, -0.01, std::nan("")}) {
+    coflow::agent::ControlState same = s;
+    coflow::agent::carry_state(same, age, 0.05);
+    EXPECT_EQ(same.position_m, s.position_m) << age;
+    EXPECT_EQ(same.rotation, s.rotation) << age;
+    EXPECT_EQ(same.joints_rad, s.joints_rad) << age;
+  }
 }
 
 TEST(PoseAge, GivenTheBridgesLatencyAndOurTimeSinceThePoseCameThenItIsTheirSum) {

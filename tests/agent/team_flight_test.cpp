@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "coflow/agent/agent_core.hpp"
+#include "coflow/agent/carry_forward.hpp"
 #include "coflow/planner/offline.hpp"
 #include "coflow/planner/planner.hpp"
 #include "coflow/sim/simulator.hpp"
@@ -131,6 +132,13 @@ struct Options {
   double explicit_share_inertia_scale{0.0};
   bool pole{false};  // the team course's second obstacle a pole of 0.05 m (team_test.cpp)
   int jerk_ff{-1};   // gains.jerk_feedforward: -1 as make_agent_config, 0 off, 1 on
+  // Agent `stale_agent` (1-based; 0 none) gets no new state for `stale_s` from `stale_from_s`
+  // (its onboard stream late, as a thread woken late on the wall clock): it goes on cycling
+  // with the last one, carried to now (carry_state) if `carry_stale`, else as it was.
+  int stale_agent{0};
+  double stale_from_s{0.0};
+  double stale_s{0.0};
+  bool carry_stale{false};
 };
 
 Flight fly(const Options& opt) {
@@ -160,6 +168,8 @@ Flight fly(const Options& opt) {
   const int dof = sc.manipulator.arm_dof;
   const sim::InternalForceProjector projector(simulator.initial_condition().grasps, agents);
   std::array<Eigen::Vector3d, kMaxAgents> last_target{};
+  ControlState stale_state;
+  double stale_since_s = -1.0;
   const double k = sim_config.grasp.stiffness_n_per_m;
   const double d = sim_config.grasp.damping_n_s_per_m;
 
@@ -199,6 +209,16 @@ Flight fly(const Options& opt) {
       AgentInput in;
       in.setpoint = c;
       in.state = state_from_sim(simulator.agent(i + 1), dof);
+      const double now_s = simulator.time_s();
+      if (i + 1 == opt.stale_agent && now_s >= opt.stale_from_s &&
+          now_s < opt.stale_from_s + opt.stale_s) {
+        if (stale_since_s < 0.0) {
+          stale_state = in.state;
+          stale_since_s = now_s;
+        }
+        in.state = stale_state;
+        if (opt.carry_stale) carry_state(in.state, now_s - stale_since_s, 0.05);
+      }
       for (int j = 0; j < agents; ++j) {
         in.peer_target_m[static_cast<std::size_t>(j)] =
             last_target[static_cast<std::size_t>(j)] +
@@ -468,6 +488,38 @@ INSTANTIATE_TEST_SUITE_P(Teams, TeamCourseFlight, ::testing::Values(2, 3, 4, 6, 
                          [](const ::testing::TestParamInfo<int>& i) {
                            return "N" + std::to_string(i.param);
                          });
+
+// Issue 16, wall clock: an agent's onboard state comes 20 ms late now and then (a thread
+// woken late: docs/results.md, "Internal force on the wall clock"), while the agent's timer
+// cycles go on. Flown from the last state as it was, the bar's internal force rose 3-4x;
+// carried to now (carry_state) it stays within 2x of the flight without the delay.
+// Measured at 24 instants 0.5 s apart: held 0.256 N worst, carried 0.085 N, none 0.061 N
+// (at these 12, 1 s apart: 0.256 / 0.061 / 0.061). Plates (N = 4) barely feel it either way
+// (0.597 N on time, 0.599 held, 0.598 carried).
+TEST(TeamCourseFlight, ABarAgentWhoseStateComesLateCarriesItToNowAndSqueezesLittle) {
+  Options base;
+  base.agents = 2;
+  base.team_course = true;
+  const Flight none = fly(base);
+  double worst_held = 0.0;
+  double worst_carried = 0.0;
+  for (double from_s = 3.0; from_s < 15.0; from_s += 1.0) {  // cruising, turns included
+    Options o = base;
+    o.stale_agent = 1;
+    o.stale_from_s = from_s;
+    o.stale_s = 0.02;
+    const Flight held = fly(o);
+    o.carry_stale = true;
+    const Flight carried = fly(o);
+    EXPECT_TRUE(carried.arrived) << from_s;
+    worst_held = std::max(worst_held, held.max_internal_n);
+    worst_carried = std::max(worst_carried, carried.max_internal_n);
+  }
+  std::printf("a 20 ms late state: internal force %.3f N held, %.3f N carried, %.3f N on time\n",
+              worst_held, worst_carried, none.max_internal_n);
+  EXPECT_LT(worst_carried, 0.5 * worst_held);
+  EXPECT_LT(worst_carried, 2.0 * none.max_internal_n);
+}
 
 }  // namespace
 }  // namespace coflow::agent

@@ -1,5 +1,6 @@
 #include "coflow/agent/carry_forward.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
@@ -9,6 +10,22 @@ Eigen::Vector3d carry_forward(const Eigen::Vector3d& position_m,
                               const Eigen::Vector3d& velocity_mps, double age_s, double max_age_s) {
   if (!std::isfinite(age_s) || !velocity_mps.allFinite() || !(age_s > 0.0)) return position_m;
   return position_m + std::min(age_s, std::max(0.0, max_age_s)) * velocity_mps;
+}
+
+void carry_state(ControlState& state, double age_s, double max_age_s) {
+  if (!std::isfinite(age_s) || !(age_s > 0.0)) return;
+  const double t = std::min(age_s, std::max(0.0, max_age_s));
+  state.position_m = carry_forward(state.position_m, state.velocity_mps, t, max_age_s);
+  const Eigen::Vector3d turn = state.angular_velocity_rad_s * t;  // body frame
+  if (turn.allFinite() && turn.norm() > 0.0) {
+    state.rotation =
+        state.rotation * Eigen::AngleAxisd(turn.norm(), turn.normalized()).toRotationMatrix();
+  }
+  const int n = static_cast<int>(std::min(state.joints_rad.size(), state.joint_rates_rad_s.size()));
+  for (int j = 0; j < n; ++j) {
+    if (std::isfinite(state.joint_rates_rad_s[j]))
+      state.joints_rad[j] += state.joint_rates_rad_s[j] * t;
+  }
 }
 
 double pose_age_s(std::uint64_t exposure_ns, std::uint64_t published_ns, std::int64_t heard_ns,

@@ -10,6 +10,8 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "coflow/agent/controller.hpp"
+
 namespace coflow::agent {
 
 // `position_m` as of `age_s` later, moving at `velocity_mps`; the age counts up to
@@ -22,6 +24,13 @@ Eigen::Vector3d carry_forward(const Eigen::Vector3d& position_m,
 // bridge's clock) plus the time since it came (`heard_ns` to `now_ns`, ours).
 double pose_age_s(std::uint64_t exposure_ns, std::uint64_t published_ns, std::int64_t heard_ns,
                   std::int64_t now_ns);
+
+// The onboard state as of `age_s` later (at most `max_age_s`): the attitude turned by its
+// body rates, the joints moved at theirs, the position along the velocity. For a cycle
+// whose state did not come (a timer cycle; the onboard stream late): without it the
+// attitude law acts on an attitude that has already moved on, as if its sensors had
+// stopped. The velocities stay: their change is what the controller is working out.
+void carry_state(ControlState& state, double age_s, double max_age_s);
 
 // The interval each cycle steps the core by: how far the onboard estimator's clock (the
 // clock the vehicle moves on: the simulator's, or the flight controller's) moved since the

@@ -76,6 +76,7 @@ SimNode::SimNode(node::NodeContext& ctx)
     truth_csv_ =
         std::make_unique<runtime::CsvRecorder>(ctx.out_path("truth.csv"), truth_header(n_));
     if (!ctx.lockstep()) {
+      answered_step_.fill(kNoAnswer);
       std::vector<std::string> h{"t", "late_ms", "answer_wait_ms"};
       for (int i = 1; i <= n_; ++i) h.push_back("age_" + std::to_string(i));
       ticks_csv_ = std::make_unique<runtime::CsvRecorder>(ctx.out_path("ticks.csv"), h);
@@ -288,7 +289,8 @@ void SimNode::apply(const msg::ActuatorCommand& c) {
 
 // Wall clock: how the tick went (docs/sim.md, "ticks.csv"): how late it started, how long
 // it waited for the answers, and for each agent how many ticks old the state was that its
-// command in force answers (0: this tick's; more: a stalled agent's rotors fly an old one).
+// command in force answers (0: this tick's; more: a stalled agent's rotors fly an old one;
+// -1: none yet).
 void SimNode::record_tick(std::uint64_t k, std::int64_t late_ns, std::int64_t started_ns) {
   tick_row_.assign(3, 0.0);
   tick_row_[0] = sim_.time_s();
@@ -296,7 +298,9 @@ void SimNode::record_tick(std::uint64_t k, std::int64_t late_ns, std::int64_t st
   tick_row_[2] = 1e-6 * static_cast<double>(runtime::WallClock().now_ns() - started_ns);
   for (int i = 0; i < n_; ++i) {
     const std::uint64_t answered = answered_step_[static_cast<std::size_t>(i)];
-    tick_row_.push_back(answered > k ? 0.0 : static_cast<double>(k - answered));
+    tick_row_.push_back(answered == kNoAnswer ? -1.0
+                        : answered > k        ? 0.0
+                                              : static_cast<double>(k - answered));
   }
   ticks_csv_->row(tick_row_);
 }

@@ -102,7 +102,8 @@ class SimNode {
   // Wall clock: ticks.csv, and the onboard step each agent's command in force answered.
   std::unique_ptr<runtime::CsvRecorder> ticks_csv_;
   std::vector<double> tick_row_;
-  std::array<std::uint64_t, kMaxAgents> answered_step_{};
+  static constexpr std::uint64_t kNoAnswer = ~std::uint64_t{0};
+  std::array<std::uint64_t, kMaxAgents> answered_step_;
 };
 
 }  // namespace coflow::sim

@@ -402,15 +402,20 @@ TEST(System, WallClockRunArrivesInRealTime) {
   ASSERT_TRUE(sim.is_object());
   EXPECT_EQ(ticks.rows.size(), sim.value("ticks", 0u) + 1);
   std::size_t answered_at_once = 0;
+  std::array<bool, 2> answered_once{false, false};
   for (const auto& row : ticks.rows) {
     EXPECT_GE(row[1], 0.0);
-    EXPECT_GE(row[3], 0.0);
-    EXPECT_GE(row[4], 0.0);
+    for (std::size_t a = 0; a < 2; ++a) {
+      const double age = row[3 + a];
+      if (age >= 0.0) answered_once[a] = true;
+      // -1 (no answer yet) only before the agent's first answer.
+      EXPECT_TRUE(age >= 0.0 || (age == -1.0 && !answered_once[a])) << age;
+    }
     answered_at_once += row[3] == 0.0 && row[4] == 0.0 ? 1 : 0;
   }
-  // Every tick the window closed on with all answers has every age 0; the other way round
-  // only tick 0 can differ (no answer yet reads as age 0 there).
-  EXPECT_LE(sim.value("answer_window", json::object()).value("answered", 0u), answered_at_once);
+  EXPECT_TRUE(answered_once[0] && answered_once[1]);
+  // A tick the window closed on with every answer is a row with every age 0, and only those.
+  EXPECT_EQ(sim.value("answer_window", json::object()).value("answered", 0u), answered_at_once);
   fs::remove_all(r.out);
 }
 

@@ -16,4 +16,7 @@ run_isolated() {
     unshare -rn -- sh -c 'ip link set lo up && exec "$@"' sh "$@"
   fi
 }
+# A crashing process leaves its core (where core_pattern says; "core": in its working
+# directory), and coflow says "(core dumped)": a rare crash is then more than a line.
+ulimit -c unlimited 2>/dev/null || true
 run_isolated ctest --test-dir "$root/build" --output-on-failure -j "$jobs" --timeout 600 "$@"

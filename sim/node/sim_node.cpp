@@ -72,11 +72,11 @@ SimNode::SimNode(node::NodeContext& ctx)
     arm_state_w_ = std::make_unique<dds::Writer<decltype(dds::kArmStateTopic)>>(
         ctx.participant(), dds::kArmStateTopic);
   }
+  answered_step_.fill(kNoAnswer);
   if (!ctx.out_path("truth.csv").empty()) {
     truth_csv_ =
         std::make_unique<runtime::CsvRecorder>(ctx.out_path("truth.csv"), truth_header(n_));
     if (!ctx.lockstep()) {
-      answered_step_.fill(kNoAnswer);
       std::vector<std::string> h{"t", "late_ms", "answer_wait_ms"};
       for (int i = 1; i <= n_; ++i) h.push_back("age_" + std::to_string(i));
       ticks_csv_ = std::make_unique<runtime::CsvRecorder>(ctx.out_path("ticks.csv"), h);

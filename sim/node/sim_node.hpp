@@ -103,7 +103,7 @@ class SimNode {
   std::unique_ptr<runtime::CsvRecorder> ticks_csv_;
   std::vector<double> tick_row_;
   static constexpr std::uint64_t kNoAnswer = ~std::uint64_t{0};
-  std::array<std::uint64_t, kMaxAgents> answered_step_;
+  std::array<std::uint64_t, kMaxAgents> answered_step_{};  // kNoAnswer until the first
 };
 
 }  // namespace coflow::sim

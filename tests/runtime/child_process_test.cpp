@@ -45,6 +45,13 @@ TEST(ChildProcess, GivenAChildKilledBySignalThenItIsSaidByName) {
   EXPECT_EQ(d.describe(), "exited with status 3");
 }
 
+// Linux's wait status: the signal in the low 7 bits, 0x80 when a core was written.
+TEST(ChildProcess, GivenAWaitStatusWithACoreThenTheDescriptionSaysSo) {
+  EXPECT_EQ(coflow::runtime::describe_wait_status(SIGSEGV | 0x80),
+            "killed by SIGSEGV (core dumped)");
+  EXPECT_EQ(coflow::runtime::describe_wait_status(SIGSEGV), "killed by SIGSEGV");
+}
+
 TEST(ChildProcess, GivenAMissingExecutableThenItExitsWith127) {
   ChildProcess c("/nonexistent/coflow_nothing", {});
   ASSERT_TRUE(c.wait(10s));

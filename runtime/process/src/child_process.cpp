@@ -160,9 +160,12 @@ std::string describe_wait_status(int status) {
   if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
   if (WIFSIGNALED(status)) {
     const char* abbrev = ::sigabbrev_np(WTERMSIG(status));
-    return std::string("killed by ") + (abbrev != nullptr
-                                            ? std::string("SIG") + abbrev
-                                            : "signal " + std::to_string(WTERMSIG(status)));
+    // A core left behind is worth saying: it is the one record of a crash (deploy/test.sh
+    // keeps cores; core_pattern decides where they go).
+    return std::string("killed by ") +
+           (abbrev != nullptr ? std::string("SIG") + abbrev
+                              : "signal " + std::to_string(WTERMSIG(status))) +
+           (WCOREDUMP(status) ? " (core dumped)" : "");
   }
   return "stopped";
 }

@@ -72,7 +72,6 @@ SimNode::SimNode(node::NodeContext& ctx)
     arm_state_w_ = std::make_unique<dds::Writer<decltype(dds::kArmStateTopic)>>(
         ctx.participant(), dds::kArmStateTopic);
   }
-  answered_step_.fill(kNoAnswer);
   if (!ctx.out_path("truth.csv").empty()) {
     truth_csv_ =
         std::make_unique<runtime::CsvRecorder>(ctx.out_path("truth.csv"), truth_header(n_));
@@ -106,9 +105,7 @@ int SimNode::run() {
   const auto wall_start = std::chrono::steady_clock::now();
   std::uint64_t k = 0;
   for (;; ++k) {
-    const std::int64_t deadline_ns = source_.deadline_ns();
     source_.wait_for_tick();
-    const std::int64_t started_ns = runtime::WallClock().now_ns();
     if (ctx_.stop_requested()) {
       end_ = "stopped by a signal";
       break;
@@ -138,7 +135,7 @@ int SimNode::run() {
       if (failed_) spdlog::error("lockstep fault at step {}: {}", k, end_);
       break;
     }
-    if (ticks_csv_) record_tick(k, started_ns - deadline_ns, started_ns);
+    if (ticks_csv_) record_tick(k);
     take_setpoint(k);
     if (px4_ && !px4_->all_flying()) {
       // On the stand: the dynamics wait for PX4 to be armed in OFFBOARD everywhere.
@@ -276,7 +273,6 @@ void SimNode::apply(const msg::ActuatorCommand& c) {
     a.formation_target_m(c.formation_target_m());
     a.health(c.state_health());
   }
-  if (idx < answered_step_.size()) answered_step_[idx] = c.onboard_step();
   adapter::from_msg(c, rotors_, arm_);
   if (px4_) {
     // The rotor speeds go through the bridge and PX4; the arm is commanded directly.
@@ -291,17 +287,14 @@ void SimNode::apply(const msg::ActuatorCommand& c) {
 // it waited for the answers, and for each agent how many ticks old the state was that its
 // command in force answers (0: this tick's; more: a stalled agent's rotors fly an old one;
 // -1: none yet).
-void SimNode::record_tick(std::uint64_t k, std::int64_t late_ns, std::int64_t started_ns) {
+void SimNode::record_tick(std::uint64_t k) {
   tick_row_.assign(3, 0.0);
   tick_row_[0] = sim_.time_s();
-  tick_row_[1] = 1e-6 * static_cast<double>(late_ns);
-  tick_row_[2] = 1e-6 * static_cast<double>(runtime::WallClock().now_ns() - started_ns);
-  for (int i = 0; i < n_; ++i) {
-    const std::uint64_t answered = answered_step_[static_cast<std::size_t>(i)];
-    tick_row_.push_back(answered == kNoAnswer ? -1.0
-                        : answered > k        ? 0.0
-                                              : static_cast<double>(k - answered));
-  }
+  tick_row_[1] = 1e-6 * static_cast<double>(source_.tick_lateness_ns());
+  tick_row_[2] =
+      1e-6 * static_cast<double>(runtime::WallClock().now_ns() - source_.tick_started_ns());
+  for (int i = 0; i < n_; ++i)
+    tick_row_.push_back(static_cast<double>(source_.answer_age(static_cast<std::size_t>(i), k)));
   ticks_csv_->row(tick_row_);
 }
 

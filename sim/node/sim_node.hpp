@@ -36,7 +36,7 @@ class SimNode {
   void take_setpoint(std::uint64_t k);
   // Records tick k; true when the run is over (arrived and settled, or the time limit).
   bool record(std::uint64_t k);
-  void record_tick(std::uint64_t k, std::int64_t late_ns, std::int64_t started_ns);
+  void record_tick(std::uint64_t k);
   void sense();
   nlohmann::json summary(double wall_s, std::uint64_t ticks) const;
 
@@ -99,11 +99,9 @@ class SimNode {
   double arrived_at_s_{-1.0};
   std::string end_{"time limit"};
   bool failed_{false};
-  // Wall clock: ticks.csv, and the onboard step each agent's command in force answered.
+  // Wall clock: ticks.csv (the tick source says how each tick went).
   std::unique_ptr<runtime::CsvRecorder> ticks_csv_;
   std::vector<double> tick_row_;
-  static constexpr std::uint64_t kNoAnswer = ~std::uint64_t{0};
-  std::array<std::uint64_t, kMaxAgents> answered_step_{};  // kNoAnswer until the first
 };
 
 }  // namespace coflow::sim

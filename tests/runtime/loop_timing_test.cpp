@@ -23,6 +23,8 @@ TEST(LoopSchedule, OnTimeCyclesAdvanceByOnePeriodWithMeasuredJitter) {
   for (int k = 0; k < 5; ++k) {
     EXPECT_EQ(s.deadline_ns(), k * 10 * kMs);
     s.cycle_started(k * 10 * kMs + 100000);  // 0.1 ms late
+    EXPECT_EQ(s.started_ns(), k * 10 * kMs + 100000);
+    EXPECT_EQ(s.lateness_ns(), 100000);
     s.cycle_finished(k * 10 * kMs + 2 * kMs);
   }
   EXPECT_EQ(s.stats().cycles, 5u);
@@ -54,6 +56,7 @@ TEST(LoopSchedule, WithinItsCatchUpALateLoopRunsEveryMissedDeadline) {
   int cycles = 0;
   while (s.deadline_ns() < now) {  // back to back, 0.5 ms each
     s.cycle_started(now);
+    EXPECT_EQ(s.lateness_ns(), now - s.deadline_ns());  // 25, then 15.5, then 6 ms late
     now += kMs / 2;
     s.cycle_finished(now);
     ++cycles;

@@ -20,7 +20,8 @@ TickSource::TickSource(NodeContext& ctx, SourceSettings settings)
       command_r_(ctx.participant(), dds::kCommandTopic, &ctx.waiter()),
       barrier_(s_.ids),
       wall_start_ns_(wall_.now_ns()),
-      schedule_(make_schedule(wall_start_ns_)) {}
+      schedule_(make_schedule(wall_start_ns_)),
+      answered_step_(s_.ids.size(), -1) {}
 
 runtime::LoopSchedule TickSource::make_schedule(std::int64_t start_ns) const {
   return runtime::LoopSchedule(start_ns, static_cast<std::int64_t>(s_.tick_s * 1e9),
@@ -130,8 +131,11 @@ Collected TickSource::collect_wall(
       on_command(cmd_);
       // Which tick's state it answers (an agent cycling on a timer may answer an older one).
       const auto it = std::find(s_.ids.begin(), s_.ids.end(), cmd_.agent_id());
-      if (it == s_.ids.end() || cmd_.onboard_step() < k) continue;
-      char& a = answered_[static_cast<std::size_t>(it - s_.ids.begin())];
+      if (it == s_.ids.end()) continue;
+      const auto idx = static_cast<std::size_t>(it - s_.ids.begin());
+      answered_step_[idx] = static_cast<std::int64_t>(cmd_.onboard_step());
+      if (cmd_.onboard_step() < k) continue;
+      char& a = answered_[idx];
       if (a == 0) ++answered;
       a = 1;
     }
@@ -147,6 +151,11 @@ Collected TickSource::collect_wall(
     }
     w.wait_until(seen, until);
   }
+}
+
+std::int64_t TickSource::answer_age(std::size_t i, std::uint64_t k) const {
+  if (i >= answered_step_.size() || answered_step_[i] < 0) return -1;
+  return std::max<std::int64_t>(0, static_cast<std::int64_t>(k) - answered_step_[i]);
 }
 
 void TickSource::tick_done() {

@@ -14,7 +14,8 @@ LoopSchedule::LoopSchedule(std::int64_t start_ns, std::int64_t period_ns, std::i
 
 void LoopSchedule::cycle_started(std::int64_t now_ns) {
   started_ns_ = now_ns;
-  const double jitter_s = static_cast<double>(std::llabs(now_ns - deadline_ns_)) * 1e-9;
+  lateness_ns_ = now_ns - deadline_ns_;
+  const double jitter_s = static_cast<double>(std::llabs(lateness_ns_)) * 1e-9;
   stats_.jitter_max_s = std::max(stats_.jitter_max_s, jitter_s);
   jitter_sum_s_ += jitter_s;
   if (last_start_ns_ >= 0) {

@@ -87,8 +87,12 @@ class TickSource {
   std::uint64_t unknown_ids() const { return barrier_.unknown(); }
   std::uint64_t stale_answers() const { return barrier_.stale(); }
   std::int64_t wall_start_ns() const { return wall_start_ns_; }
-  // Wall clock: the next tick's deadline (CLOCK_MONOTONIC).
-  std::int64_t deadline_ns() const { return schedule_.deadline_ns(); }
+  // Wall clock, the current tick: when it started (CLOCK_MONOTONIC) and how long after its
+  // deadline; and how many ticks old the state is that answerer i's command in force
+  // answered (ActuatorCommand.onboard_step; 0: tick k's own; -1: no answer yet).
+  std::int64_t tick_started_ns() const { return schedule_.started_ns(); }
+  std::int64_t tick_lateness_ns() const { return schedule_.lateness_ns(); }
+  std::int64_t answer_age(std::size_t i, std::uint64_t k) const;
   const runtime::LoopStats& loop_stats() const { return schedule_.stats(); }
   // Wall ticks whose answer window closed with every id's answer to it, or ran out.
   std::uint64_t answered_in_window() const { return answered_in_window_; }
@@ -107,7 +111,8 @@ class TickSource {
   msg::ActuatorCommand cmd_;
   std::uint64_t timeouts_{0};
   std::uint64_t peers_lost_{0};
-  std::vector<char> answered_;  // wall: id index answered this tick's state
+  std::vector<char> answered_;               // wall: id index answered this tick's state
+  std::vector<std::int64_t> answered_step_;  // wall: onboard_step of each id's last command
   std::uint64_t answered_in_window_{0};
   std::uint64_t window_expired_{0};
   runtime::LoopSchedule make_schedule(std::int64_t start_ns) const;

@@ -27,6 +27,10 @@ class LoopSchedule {
   std::int64_t deadline_ns() const { return deadline_ns_; }
   // A cycle started at `now_ns` (after waiting for deadline_ns()).
   void cycle_started(std::int64_t now_ns);
+  // The current cycle's start, and how long after its deadline that was (a stall of the
+  // process or of the machine; < 0 if it started early).
+  std::int64_t started_ns() const { return started_ns_; }
+  std::int64_t lateness_ns() const { return lateness_ns_; }
   // The cycle's work ended at `now_ns`; advances to the next deadline. When the work
   // overran one or more whole periods, those deadlines are skipped (a controller's loop:
   // never a burst of catch-up cycles) and counted, unless the loop is no more than
@@ -40,6 +44,7 @@ class LoopSchedule {
   std::int64_t catch_up_ns_;
   std::int64_t deadline_ns_;
   std::int64_t started_ns_{0};
+  std::int64_t lateness_ns_{0};
   std::int64_t last_start_ns_{-1};
   double period_sum_s_{0.0};
   double jitter_sum_s_{0.0};

@@ -10,10 +10,12 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <thread>
 #include <vector>
 
+#include "coflow/runtime/clock.hpp"
 #include "coflow/runtime/stats.hpp"
 #include "commands.hpp"
 
@@ -21,28 +23,23 @@ namespace coflow::tools {
 
 namespace {
 
-std::int64_t monotonic_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
-}
-
 // Sleeps `period_ns` again and again on `cpu` for `duration_ns`; each wake-up's lateness [s].
 std::vector<double> measure(int cpu, std::int64_t period_ns, std::int64_t duration_ns) {
   cpu_set_t set;
   CPU_ZERO(&set);
   CPU_SET(cpu, &set);
   pthread_setaffinity_np(pthread_self(), sizeof set, &set);  // best effort: else any CPU
+  const runtime::WallClock clock;  // CLOCK_MONOTONIC, as the loops' deadlines
   std::vector<double> late_s;
-  const std::int64_t end_ns = monotonic_ns() + duration_ns;
-  for (std::int64_t now = monotonic_ns(); now < end_ns; now = monotonic_ns()) {
+  const std::int64_t end_ns = clock.now_ns() + duration_ns;
+  for (std::int64_t now = clock.now_ns(); now < end_ns; now = clock.now_ns()) {
     // Absolute deadlines, as the simulator's and the agents' loops sleep.
     const std::int64_t deadline_ns = now + period_ns;
     const timespec d{static_cast<time_t>(deadline_ns / 1000000000),
                      static_cast<long>(deadline_ns % 1000000000)};
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &d, nullptr) != 0) {
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &d, nullptr) == EINTR) {
     }
-    late_s.push_back(1e-9 * static_cast<double>(monotonic_ns() - deadline_ns));
+    late_s.push_back(1e-9 * static_cast<double>(clock.now_ns() - deadline_ns));
   }
   return late_s;
 }

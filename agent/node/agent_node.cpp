@@ -241,13 +241,13 @@ void AgentNode::read_peer_targets(const node::Tick& t,
     }
     in_.peer_valid[idx] = s != nullptr;
     if (s == nullptr) continue;
-    // Lockstep: exactly k-1, as every agent sees it. Wall: as of now.
+    // As of now (the formation compares targets of one instant): lockstep, exactly k-1's,
+    // as every agent sees it, carried over the tick; wall, carried by the time since it came.
+    const double age_s = policy_.exact_previous_step
+                             ? t.dt_s
+                             : 1e-9 * static_cast<double>(t.now_ns - peers_.heard_ns(i));
     in_.peer_target_m[idx] =
-        policy_.exact_previous_step
-            ? s->target_m
-            : carry_forward(s->target_m, centroid_velocity_mps,
-                            1e-9 * static_cast<double>(t.now_ns - peers_.heard_ns(i)),
-                            fp_.peer_timeout_s);
+        carry_forward(s->target_m, centroid_velocity_mps, age_s, fp_.peer_timeout_s);
   }
 }
 

@@ -41,7 +41,8 @@ TEST(AgentFormation, OffsetsFormARegularPolygonAboutTheCentroid) {
 }
 
 // N agents, each with its own Formation, exchanging their targets with one cycle of
-// delay (what the agent-state topic gives at best).
+// delay (what the agent-state topic gives at best), each carried over that cycle along
+// the centroid's velocity as the agent node carries it.
 struct Team {
   std::vector<std::unique_ptr<Formation>> agents;
   std::vector<Eigen::Vector3d> published;
@@ -56,7 +57,7 @@ struct Team {
     in.centroid_velocity_mps = v;
     in.formation_yaw_rad = yaw;
     for (std::size_t k = 0; k < published.size(); ++k) {
-      in.peer_target_m[k] = published[k];
+      in.peer_target_m[k] = published[k] + dt * v;
       in.peer_valid[k] = true;
     }
     double max_speed = 0.0;
@@ -129,7 +130,7 @@ TEST(AgentFormation, TracksAMovingCentroidAndHoldsTheGraspDistance) {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (const auto& a : team.agents) mean += a->target_m();
     mean /= n;
-    worst_centroid_err = std::max(worst_centroid_err, (mean - centroid(t + dt)).norm());
+    worst_centroid_err = std::max(worst_centroid_err, (mean - centroid(t)).norm());
     for (int i = 0; i < n; ++i)
       worst_distance_err =
           std::max(worst_distance_err,
@@ -138,11 +139,56 @@ TEST(AgentFormation, TracksAMovingCentroidAndHoldsTheGraspDistance) {
                                  .norm() -
                              1.2));
   }
-  // With the velocity feed-forward the only disagreement left is the peers' one-cycle-old
-  // targets (displaced by v dt = 8 mm) and the centroid's curvature over one step: the
-  // errors must stay well inside v dt.
-  EXPECT_LT(worst_centroid_err, speed * dt);
-  EXPECT_LT(worst_distance_err, speed * dt);
+  // With the velocity feed-forward the only disagreement left is the centroid's curvature
+  // over one step (the peers' targets carried along a straight line): the errors must stay
+  // well inside v dt = 8 mm.
+  EXPECT_LT(worst_centroid_err, 0.1 * speed * dt);
+  EXPECT_LT(worst_distance_err, 0.1 * speed * dt);
+}
+
+// Wall clock: cycles come late, early, or in bursts, and after a stall the agent node steps
+// the core by no more than its cap. On a steady course the targets must not depend on when
+// each agent cycled: a step that descended from where the last cycle left the target put
+// it ahead of the centroid by v dt, and one that moved it by v dt lost what the cap cut
+// off: either way an agent whose cycle came late stepped off its peers by millimetres
+// (docs/results.md, "Wall clock").
+TEST(AgentFormation, TargetsOnASteadyCourseDoNotDependOnTheCyclesTiming) {
+  const int n = 3;
+  const Eigen::Vector3d v(0.8, -0.2, 0.0);
+  auto centroid = [&](double t) -> Eigen::Vector3d {
+    return Eigen::Vector3d(1.0, 2.0, 1.0) + t * v;
+  };
+  const double cap_s = 0.01;  // the core's step, at most
+  std::vector<std::unique_ptr<Formation>> agents;
+  for (int i = 0; i < n; ++i) agents.push_back(std::make_unique<Formation>(params_for(n, i)));
+  std::mt19937_64 rng(5);
+  std::vector<double> last_s(static_cast<std::size_t>(n), -1.0);  // < 0: not cycled yet
+  std::vector<double> wait_s(static_cast<std::size_t>(n), 0.0);
+  double worst_m = 0.0;
+  int long_steps = 0;
+  for (int ms = 0; ms < 5000; ++ms) {
+    const double t = 1e-3 * ms;
+    for (int i = 0; i < n; ++i) {
+      const auto iu = static_cast<std::size_t>(i);
+      if (last_s[iu] >= 0.0 && t - last_s[iu] < wait_s[iu]) continue;
+      FormationInput in;
+      in.centroid_position_m = centroid(t);
+      in.centroid_velocity_mps = v;
+      for (int k = 0; k < n; ++k) {  // the peers' targets as of now (carried by their age)
+        const auto ku = static_cast<std::size_t>(k);
+        in.peer_valid[ku] = k != i && last_s[ku] >= 0.0;
+        if (in.peer_valid[ku]) in.peer_target_m[ku] = agents[ku]->target_m() + (t - last_s[ku]) * v;
+      }
+      const double interval_s = last_s[iu] >= 0.0 ? t - last_s[iu] : 0.0;
+      if (interval_s > cap_s) ++long_steps;
+      const Eigen::Vector3d target = agents[iu]->step(in, std::min(interval_s, cap_s)).target_m;
+      last_s[iu] = t;
+      wait_s[iu] = 1e-3 * static_cast<double>(std::uniform_int_distribution<int>(1, 25)(rng));
+      worst_m = std::max(worst_m, (target - centroid(t) - agents[iu]->offset_m(i, 0.0)).norm());
+    }
+  }
+  EXPECT_GT(long_steps, 100);
+  EXPECT_LT(worst_m, 1e-9);
 }
 
 TEST(AgentFormation, WithoutPeersTheCentroidTermAlonePlacesTheTarget) {

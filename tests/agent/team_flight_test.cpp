@@ -17,7 +17,8 @@
 // payload), the agents' and the payload's tilt.
 //
 // What it shows (docs/sim.md, "Teams"): the targets stay a rigid, level polygon (their
-// one-tick lag is not it: advancing them by v dt changes nothing), while the plate tilts
+// one-tick lag is not it: left as published, not carried over the tick, they change the
+// force by a few per cent), while the plate tilts
 // by about half the agents' tilt. The arms pitch about body y only, so an end-effector
 // rolls with its multirotor; the grasp's rotational spring k_r turns the plate with the
 // end-effectors and the agents' position loops, which hold their grasp points level,
@@ -117,9 +118,10 @@ struct Flight {
 
 struct Options {
   int agents{2};
-  // Each peer's target of the tick before moved on by the setpoint velocity times dt
-  // (what it is now, to first order): isolates the share of the one-tick lag.
-  bool advance_peers{false};
+  // Each peer's target of the tick before as it was published, not moved on by the
+  // setpoint velocity times dt as the agent node carries it: isolates the share of the
+  // one-tick lag.
+  bool peers_as_published{false};
   double rot_stiffness_scale{1.0};  // the grasp's rotational stiffness k_r times this
   // The agents' model of their payload share: c_i J_o at the end-effector times this.
   double agent_share_inertia_scale{1.0};
@@ -139,6 +141,13 @@ struct Options {
   double stale_from_s{0.0};
   double stale_s{0.0};
   bool carry_stale{false};
+  // Agent `late_agent` (1-based; 0 none) does not cycle for `late_s` from `late_from_s`
+  // (its thread not run, as one woken late on the wall clock): the simulator goes on
+  // applying its last command and its peers carry its last target; its next cycle steps the
+  // core by the interval it missed, at most 20 ms (the agent node's estimator clock).
+  int late_agent{0};
+  double late_from_s{0.0};
+  double late_s{0.0};
 };
 
 Flight fly(const Options& opt) {
@@ -170,6 +179,9 @@ Flight fly(const Options& opt) {
   std::array<Eigen::Vector3d, kMaxAgents> last_target{};
   ControlState stale_state;
   double stale_since_s = -1.0;
+  std::vector<sim::RotorVector> last_w(static_cast<std::size_t>(agents), sim::RotorVector::Zero());
+  std::vector<sim::ArmCommand> last_arm(static_cast<std::size_t>(agents));
+  double late_since_s = -1.0;  // < 0: the late agent's cycles on time
   const double k = sim_config.grasp.stiffness_n_per_m;
   const double d = sim_config.grasp.damping_n_s_per_m;
 
@@ -222,11 +234,26 @@ Flight fly(const Options& opt) {
       for (int j = 0; j < agents; ++j) {
         in.peer_target_m[static_cast<std::size_t>(j)] =
             last_target[static_cast<std::size_t>(j)] +
-            (opt.advance_peers ? dt_s : 0.0) * c.velocity_mps;
+            (opt.peers_as_published ? 0.0 : dt_s) * c.velocity_mps;
         in.peer_valid[static_cast<std::size_t>(j)] = tick > 0 && j != i;
       }
       if (tick == 0) cores[static_cast<std::size_t>(i)]->reset(in.state);
-      const ActuatorCommand cmd = cores[static_cast<std::size_t>(i)]->step(in, dt_s);
+      double step_dt_s = dt_s;
+      if (i + 1 == opt.late_agent) {
+        const auto iu = static_cast<std::size_t>(i);
+        if (now_s >= opt.late_from_s && now_s < opt.late_from_s + opt.late_s) {
+          if (late_since_s < 0.0) late_since_s = now_s;
+          target[iu] = last_target[iu] + dt_s * c.velocity_mps;
+          EXPECT_EQ(simulator.apply_command(i + 1, last_w[iu], last_arm[iu]),
+                    sim::CommandResult::kOk);
+          continue;
+        }
+        if (late_since_s >= 0.0) {
+          step_dt_s = std::min(0.02, now_s - late_since_s + dt_s);
+          late_since_s = -1.0;
+        }
+      }
+      const ActuatorCommand cmd = cores[static_cast<std::size_t>(i)]->step(in, step_dt_s);
       target[static_cast<std::size_t>(i)] = cmd.formation_target_m;
       sim::RotorVector w = sim::RotorVector::Zero();
       for (int r = 0; r < cmd.rotor_count; ++r)
@@ -237,6 +264,8 @@ Flight fly(const Options& opt) {
         arm.feedforward_nm[j] = cmd.joint_torque_nm[static_cast<std::size_t>(j)];
       }
       EXPECT_EQ(simulator.apply_command(i + 1, w, arm), sim::CommandResult::kOk);
+      last_w[static_cast<std::size_t>(i)] = w;
+      last_arm[static_cast<std::size_t>(i)] = arm;
     }
     last_target = target;
     if (simulator.advance(dt_s) != sim::AdvanceResult::kOk) {
@@ -357,26 +386,27 @@ TEST_P(TeamFlight, InternalForceComesFromTheGraspTwistNotTheTargets) {
   o.follow_roll = 0;
   if (n >= 3) o.explicit_share_inertia_scale = 1.0;
   const Flight f = fly(o);
-  o.advance_peers = true;
-  const Flight ahead = fly(o);
-  o.advance_peers = false;
+  o.peers_as_published = true;
+  const Flight lagged = fly(o);
+  o.peers_as_published = false;
   o.rot_stiffness_scale = 0.1;
   const Flight soft = fly(o);
   print(n, "every default (as the lockstep run)", f);
-  print(n, "peers' targets advanced by v dt", ahead);
+  print(n, "peers' targets as published (one tick old)", lagged);
   print(n, "grasp k_r / 10", soft);
   RecordProperty("max_internal_force_n", std::to_string(f.max_internal_n));
   RecordProperty("max_internal_force_soft_twist_n", std::to_string(soft.max_internal_n));
   RecordProperty("max_tracking_error_m", std::to_string(f.max_tracking_m));
-  for (const Flight* x : {&f, &ahead, &soft}) {
+  for (const Flight* x : {&f, &lagged, &soft}) {
     EXPECT_TRUE(x->arrived);
     // The accounting holds to rounding (forces of order 1 N).
     EXPECT_LT(x->max_accounting_n, 1e-9);
     // The peak is the spring's: the damping's share is small.
     EXPECT_LT(x->peak_damping_n, 0.05 * x->peak_spring_n);
   }
-  // The targets' one-tick lag is not the source: without it the force stays.
-  EXPECT_GT(ahead.max_internal_n, 0.8 * f.max_internal_n);
+  // The targets' one-tick lag is not the source: with it the force stays what it is.
+  EXPECT_GT(lagged.max_internal_n, 0.8 * f.max_internal_n);
+  EXPECT_LT(lagged.max_internal_n, 1.2 * f.max_internal_n);
   // The grasp's rotational stiffness is: a tenth of it, under half the force.
   EXPECT_LT(soft.max_internal_n, 0.5 * f.max_internal_n);
   // A plate tilts with its end-effectors (by about half the agents' tilt), a bar does not.
@@ -520,6 +550,41 @@ TEST(TeamCourseFlight, ABarAgentWhoseStateComesLateCarriesItToNowAndSqueezesLitt
   EXPECT_LT(worst_carried, 0.5 * worst_held);
   EXPECT_LT(worst_carried, 2.0 * none.max_internal_n);
 }
+
+// Issue 16, wall clock: an agent's thread woken 10-15 ms late (docs/results.md, "Wall
+// clock"): no cycle, then one over the whole interval. The formation once descended from
+// where its last cycle had left the target, which put the target ahead of the centroid by
+// v dt: the late agent's long step jumped ahead of its peers, and the stiff grasp felt it.
+// Measured at these 12 instants: 1.07 N (10 ms late) and 1.62 N (15 ms) against 0.061 N on
+// time; advanced by the feed-forward first, 0.061 N for both. Plates alike (N = 4).
+class LateCycle : public ::testing::TestWithParam<int> {};
+
+TEST_P(LateCycle, AnAgentWhoseCycleComesLateSqueezesNoMoreThanOnTime) {
+  Options base;
+  base.agents = GetParam();
+  base.team_course = true;
+  const Flight none = fly(base);
+  for (double late_s : {0.01, 0.015}) {
+    double worst = 0.0;
+    for (double from_s = 3.0; from_s < 15.0; from_s += 1.0) {  // cruising, turns included
+      Options o = base;
+      o.late_agent = 1;
+      o.late_from_s = from_s;
+      o.late_s = late_s;
+      const Flight late = fly(o);
+      EXPECT_TRUE(late.arrived) << from_s;
+      worst = std::max(worst, late.max_internal_n);
+    }
+    std::printf("N = %d, one agent's cycle %.0f ms late: internal force %.3f N, %.3f N on time\n",
+                base.agents, 1e3 * late_s, worst, none.max_internal_n);
+    EXPECT_LT(worst, 1.2 * none.max_internal_n) << late_s;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Teams, LateCycle, ::testing::Values(2, 4),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                           return "N" + std::to_string(i.param);
+                         });
 
 }  // namespace
 }  // namespace coflow::agent

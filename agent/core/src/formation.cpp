@@ -36,12 +36,25 @@ double Formation::grasp_distance_between_m(int i, int k) const {
 void Formation::reset(const Eigen::Vector3d& target_m) {
   target_m_ = target_m;
   initialised_ = true;
+  relative_set_ = false;  // taken against the centroid of the next step
 }
 
 FormationOutput Formation::step(const FormationInput& in, double dt_s) {
   const int me = params_.agent_index;
   const Eigen::Vector3d offset = offset_m(me, in.formation_yaw_rad);
   if (!initialised_) reset(in.centroid_position_m + offset);
+
+  // The target rides on the centroid setpoint: what the step keeps is its place relative
+  // to the centroid, which the descent alone moves. (Integrating the feed-forward v_c dt
+  // instead made the target the sum of the agent's own cycle intervals: it led the
+  // centroid by v dt, and a late cycle, or a stall longer than the core's step cap, left
+  // one agent's target millimetres off its peers', which the grasp turned into 1 N of
+  // internal force for half a second; docs/results.md, "Wall clock".)
+  if (!relative_set_) {
+    relative_m_ = target_m_ - in.centroid_position_m;
+    relative_set_ = true;
+  }
+  target_m_ = in.centroid_position_m + relative_m_;
 
   FormationOutput out;
   Eigen::Vector3d gradient = Eigen::Vector3d::Zero();  // dJ_i/dx_i
@@ -68,7 +81,8 @@ FormationOutput Formation::step(const FormationInput& in, double dt_s) {
 
   out.target_velocity_mps = in.centroid_velocity_mps + correction;
   out.correction_speed_mps = correction.norm();
-  if (dt_s > 0.0) target_m_ += dt_s * out.target_velocity_mps;
+  if (dt_s > 0.0) relative_m_ += dt_s * correction;
+  target_m_ = in.centroid_position_m + relative_m_;
   out.target_m = target_m_;
   return out;
 }

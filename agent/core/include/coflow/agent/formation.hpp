@@ -2,14 +2,18 @@
 // Formation of the grasp points about the payload centroid (paper (26)-(27) with
 // erratum 7 of paper-notes.md). Agent i descends
 //   J_i = k_d sum_{k != i} (|x_i - x_k|^2 - d_ik^2)^2 + k_c/2 |x_i - o_i - x_c^f|^2
-// where x_k are the peers' latest published targets, d_ik the grasp distances of the
-// formation shape and o_i agent i's offset about the common centroid (regular polygon
-// of side grasp_distance; vertex k at angle 2 pi k / N from the formation's x axis, as
-// in the simulator; N = 2 is a bar, agent 0 at +x). The offset term generalises the paper's
-// pairwise midpoint to N > 2 and fixes the formation's heading to the payload yaw.
-// The target moves with the centroid setpoint velocity (feed-forward) plus the
-// descent direction, and that correction is capped at max_correction_mps, so
-// |x_i^d'| <= |v_c| + max_correction_mps at every step.
+// where x_k are the peers' targets as of this step (the agent node carries each peer's
+// last one over its age: lockstep one tick, wall clock the time since it came), d_ik the
+// grasp distances of the formation shape and o_i agent i's offset about the common
+// centroid (regular polygon of side grasp_distance; vertex k at angle 2 pi k / N from
+// the formation's x axis, as in the simulator; N = 2 is a bar, agent 0 at +x). The offset term
+// generalises the paper's pairwise midpoint to N > 2 and fixes the formation's heading to the
+// payload yaw. The target moves with the centroid setpoint (feed-forward) plus the descent
+// direction, and that correction is capped at max_correction_mps, so |x_i^d'| <= |v_c| +
+// max_correction_mps at every step. The feed-forward is the centroid's own motion, not
+// v_c dt summed: the step keeps the target relative to the centroid, so that it does not
+// depend on when, or how regularly, the agent cycles (integrating x_i^d' = v_c - grad J_i
+// as x_i^d - x_c, exact where the paper's law is continuous).
 
 #include <array>
 
@@ -33,7 +37,7 @@ struct FormationInput {
   Eigen::Vector3d centroid_position_m{Eigen::Vector3d::Zero()};    // [m; world] x_c^f, z = altitude
   Eigen::Vector3d centroid_velocity_mps{Eigen::Vector3d::Zero()};  // [m/s; world]
   double formation_yaw_rad{0.0};  // [rad; world] heading of the formation (payload yaw)
-  std::array<Eigen::Vector3d, kMaxAgents> peer_target_m{};  // [m; world] by agent index
+  std::array<Eigen::Vector3d, kMaxAgents> peer_target_m{};  // [m; world] by agent index, as of now
   std::array<bool, kMaxAgents> peer_valid{};                // false: not heard yet / stale
 };
 
@@ -64,8 +68,10 @@ class Formation {
   double radius_m_{0.0};
   std::array<double, kMaxAgents> distance_m_{};  // d_ik for this agent i
   double gain_bound_per_s_{0.0};                 // largest curvature of J_i, for the step guard
-  Eigen::Vector3d target_m_{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d target_m_{Eigen::Vector3d::Zero()};    // [m; world] as of the last step
+  Eigen::Vector3d relative_m_{Eigen::Vector3d::Zero()};  // [m] target - centroid, the state
   bool initialised_{false};
+  bool relative_set_{false};
 };
 
 }  // namespace coflow::agent

@@ -432,12 +432,14 @@ double force_quantile(const fs::path& out, double q) {
 // (0.46 N against 0.027 N). Each agent now cycles on its onboard state, carries its inputs
 // to now, integrates the estimator's clock, and the simulator's rotors take the answer to
 // the state just published, and the estimator's clock never counts an interval twice.
-// What that holds, measured over 11 runs on 2026-12-23: p90 2.6-4.2x lockstep's. The tail
-// does not quite: p99 1.2-5.9x (median 1.8x), its worst runs those where an agent was
-// woken 15-50 ms late and its rotors flew an old command (this machine wakes a sleeping
-// thread up to 12-15 ms late a few times in 20 s with nothing else running: `coflow
-// latency`; docs/results.md, "Internal force on the wall clock"). So this asserts the p90
-// (8x: fails the old 17x) and prints the p99.
+// What that held, measured over 11 runs on 2026-12-23: p90 2.6-4.2x lockstep's, p99
+// 1.2-5.9x, its worst runs those where an agent was woken 15-50 ms late (this machine wakes
+// a sleeping thread up to 12-15 ms late a few times in 20 s with nothing else running:
+// `coflow latency`). Since the formation target rides on the centroid setpoint, so that a
+// late cycle no longer leaves one agent's target off its peers' (docs/results.md, "Wall
+// clock", finding 3), 24 runs: p90 2.0-3.2x, p99 1.1-3.3x, 23 of 24 within 2x. The late
+// wake-ups are the machine's, so this asserts the p90 (8x: fails the old 17x) and prints
+// the p99; `LateCycle.*` (team_flight_test.cpp) holds the late cycle exactly.
 TEST(System, WallClockTeamSqueezesItsPayloadAboutAsLittleAsInLockstep) {
   const std::string scenario = scenario_file("single_obstacle");
   const FlightResult lock = fly(scenario, "force_lockstep");

@@ -556,7 +556,10 @@ TEST(TeamCourseFlight, ABarAgentWhoseStateComesLateCarriesItToNowAndSqueezesLitt
 // where its last cycle had left the target, which put the target ahead of the centroid by
 // v dt: the late agent's long step jumped ahead of its peers, and the stiff grasp felt it.
 // Measured at these 12 instants: 1.07 N (10 ms late) and 1.62 N (15 ms) against 0.061 N on
-// time; advanced by the feed-forward first, 0.061 N for both. Plates alike (N = 4).
+// time; with the target kept relative to the centroid, 0.061 N for both, and 0.063 N for
+// 25 ms, past the 20 ms step cap (moving the target by v_c dt first, then descending, gave
+// 0.061 N within the cap and 0.51 N past it). Plates alike (N = 4). Longer stalls are the
+// held rotors' (35 ms: 0.089 N, 50 ms: 0.141 N for the bar).
 class LateCycle : public ::testing::TestWithParam<int> {};
 
 TEST_P(LateCycle, AnAgentWhoseCycleComesLateSqueezesNoMoreThanOnTime) {
@@ -564,7 +567,7 @@ TEST_P(LateCycle, AnAgentWhoseCycleComesLateSqueezesNoMoreThanOnTime) {
   base.agents = GetParam();
   base.team_course = true;
   const Flight none = fly(base);
-  for (double late_s : {0.01, 0.015}) {
+  for (double late_s : {0.01, 0.015, 0.025}) {
     double worst = 0.0;
     for (double from_s = 3.0; from_s < 15.0; from_s += 1.0) {  // cruising, turns included
       Options o = base;

@@ -34,9 +34,9 @@ void carry_state(ControlState& state, double age_s, double max_age_s);
 
 // The interval each cycle steps the core by: how far the onboard estimator's clock (the
 // clock the vehicle moves on: the simulator's, or the flight controller's) moved since the
-// previous cycle, as its last sample's stamp plus our time since that sample came. The
-// formation target then integrates the same interval in every agent, whatever each one's
-// wake-up jitter.
+// previous cycle, as its last sample's stamp plus our time since that sample came. It
+// times the formation's descent and the plate's roll-shift rate; the formation target
+// itself rides on the centroid setpoint and does not sum these intervals (formation.hpp).
 class EstimatorClock {
  public:
   // `first_dt_s` the first time; after that within [0, max_dt_s] (a stall, or an estimator

@@ -32,6 +32,12 @@ FailsafeParams failsafe_params(const node::NodeContext& ctx, const InputPolicy& 
 }
 }  // namespace
 
+// Wall clock: the receipt as of the stream's fastest delivery (carry_forward.hpp,
+// ArrivalClock). Lockstep inputs are exact and carry nothing by time.
+std::int64_t AgentNode::settle(ArrivalClock& c, std::uint64_t stamp_ns, std::int64_t heard_ns) {
+  return policy_.exact_previous_step ? heard_ns : c.settle(stamp_ns, heard_ns);
+}
+
 AgentNode::AgentNode(node::NodeContext& ctx)
     : ctx_(ctx),
       id_(ctx.options().id),
@@ -80,7 +86,7 @@ void AgentNode::take_tick(const msg::Clock& tick) {
   if (policy_.onboard_from_clock && tick.onboard_included() && own < tick.team_count()) {
     onboard_msg_ = tick.onboard()[own];
     have_onboard_ = true;
-    onboard_heard_ns_ = now_ns;
+    onboard_heard_ns_ = onboard_settled_ns_ = now_ns;
   }
   for (std::size_t i = 0; policy_.peers_from_clock && i < tick.team_count(); ++i) {
     const msg::TeamAnswer& a = tick.team()[i];
@@ -97,6 +103,7 @@ void AgentNode::take_inputs(std::int64_t now_ns) {
   if (setpoint_r_.take_latest(sp_msg_)) {
     have_sp_ = true;
     fin_.setpoint_heard_ns = now_ns;
+    setpoint_settled_ns_ = settle(setpoint_arrival_, sp_msg_.sample_time_ns(), now_ns);
   }
   msg::Mission mission;
   while (mission_r_.take(mission)) {
@@ -110,6 +117,7 @@ void AgentNode::take_inputs(std::int64_t now_ns) {
     onboard_msg_ = o;
     have_onboard_ = new_onboard_ = true;
     onboard_heard_ns_ = now_ns;
+    onboard_settled_ns_ = settle(onboard_arrival_, o.sample_time_ns(), now_ns);
   }
   msg::MocapPose pose;
   while (mocap_r_ && mocap_r_->take(pose)) {
@@ -117,6 +125,7 @@ void AgentNode::take_inputs(std::int64_t now_ns) {
     own_pose_ = pose;
     have_pose_ = new_pose_ = true;
     fin_.mocap_heard_ns = now_ns;
+    pose_settled_ns_ = settle(pose_arrival_, pose.sample_time_ns(), now_ns);
   }
   take_peers(now_ns);
 }
@@ -128,8 +137,10 @@ void AgentNode::take_peers(std::int64_t now_ns) {
     if (pid == static_cast<std::uint32_t>(id_)) continue;
     const PeerSample s{adapter::target_of(m), adapter::mode_of(m.health())};
     // An id outside the team never reaches the core.
-    if (pid < 1 || peers_.put(static_cast<int>(pid) - 1, m.step(), s, now_ns) ==
-                       runtime::PeerBuffer<PeerSample, kMaxAgents>::Put::kOutOfRange) {
+    if (pid < 1 || pid > static_cast<std::uint32_t>(kMaxAgents) ||
+        peers_.put(static_cast<int>(pid) - 1, m.step(), s,
+                   settle(peer_arrival_[pid - 1], m.sample_time_ns(), now_ns)) ==
+            runtime::PeerBuffer<PeerSample, kMaxAgents>::Put::kOutOfRange) {
       ++dropped_other_ids_;
     }
   }
@@ -241,11 +252,12 @@ void AgentNode::read_peer_targets(const node::Tick& t,
     }
     in_.peer_valid[idx] = s != nullptr;
     if (s == nullptr) continue;
-    // As of now (the formation compares targets of one instant): lockstep, exactly k-1's,
-    // as every agent sees it, carried over the tick; wall, carried by the time since it came.
+    // As of the cycle's instant (the formation compares targets of one instant): lockstep,
+    // exactly k-1's, as every agent sees it, carried over the tick; wall, carried from when
+    // it came (as of its stream's fastest delivery).
     const double age_s = policy_.exact_previous_step
                              ? t.dt_s
-                             : 1e-9 * static_cast<double>(t.now_ns - peers_.heard_ns(i));
+                             : 1e-9 * static_cast<double>(at_ns_ - peers_.heard_ns(i));
     in_.peer_target_m[idx] =
         carry_forward(s->target_m, centroid_velocity_mps, age_s, fp_.peer_timeout_s);
   }
@@ -253,8 +265,15 @@ void AgentNode::read_peer_targets(const node::Tick& t,
 
 bool AgentNode::answer(const node::Tick& t) {
   const bool pose_cycle = new_pose_;
+  const bool state_cycle = new_onboard_;
   new_pose_ = false;
   new_onboard_ = false;
+  // The instant every input is carried to. Wall: a cycle on a new onboard state answers
+  // that state, so its instant (the state's receipt as of the fastest delivery, the same
+  // instant for every agent cycling on one simulator tick or estimate); a timer cycle, now.
+  // (Carried to each agent's own wake-up instead, two agents 0.1-0.5 ms apart disagreed
+  // by as much at every tick: docs/results.md, "Wall clock", finding 4.)
+  at_ns_ = !policy_.exact_previous_step && state_cycle ? onboard_settled_ns_ : t.now_ns;
   read_failsafe_inputs(t);
   const FailsafeOutput& fs = failsafe_.step(fin_, t.dt_s);
   log_faults(fs, t);
@@ -262,27 +281,27 @@ bool AgentNode::answer(const node::Tick& t) {
   read_peer_targets(t, fs.setpoint.velocity_mps);
   in_.state = adapter::from_msg(onboard_msg_, arm_dof_);
   if (!policy_.exact_previous_step) {
-    // Wall: the state as of now (carry_forward.hpp). A cycle on a new state carries nothing;
-    // a timer cycle, whose state did not come (the stream, or our receiving thread, late),
-    // carries it by the time since it came, up to the pose's time-out, after which the
-    // failsafe acts on stale measurements anyway.
-    carry_state(in_.state, 1e-9 * static_cast<double>(t.now_ns - onboard_heard_ns_),
+    // Wall: the state as of the cycle's instant (carry_forward.hpp). A cycle on a new state
+    // carries nothing; a timer cycle, whose state did not come (the stream, or our receiving
+    // thread, late), carries it by the time since it came, up to the pose's time-out, after
+    // which the failsafe acts on stale measurements anyway.
+    carry_state(in_.state, 1e-9 * static_cast<double>(at_ns_ - onboard_settled_ns_),
                 fp_.mocap_timeout_s);
   }
   const Eigen::Vector3d pose_m = adapter::position_of(own_pose_);
   const double pose_age = have_pose_
                               ? pose_age_s(own_pose_.exposure_time_ns(), own_pose_.sample_time_ns(),
-                                           fin_.mocap_heard_ns, t.now_ns)
+                                           pose_settled_ns_, at_ns_)
                               : 0.0;
   const bool pose_used =
       choose_position(have_pose_ ? &pose_m : nullptr, pose_age, in_.state.velocity_mps,
                       fin_.mocap_heard_ns, t.now_ns, fp_.mocap_timeout_s, in_.state.position_m);
   in_.setpoint = fs.setpoint;
   if (!policy_.exact_previous_step && !fs.self_braking) {
-    // Wall: the leader's setpoint as of now (carry_forward.hpp); lockstep flies exactly k's.
+    // Wall: the leader's setpoint as of the cycle's instant; lockstep flies exactly k's.
     in_.setpoint.position_m = carry_forward(
         fs.setpoint.position_m, fs.setpoint.velocity_mps,
-        1e-9 * static_cast<double>(t.now_ns - fin_.setpoint_heard_ns), fp_.setpoint_timeout_s);
+        1e-9 * static_cast<double>(at_ns_ - setpoint_settled_ns_), fp_.setpoint_timeout_s);
   }
   if (cycles_ == 0) core_.reset(in_.state);
   const ActuatorCommand c = core_.step(in_, core_dt_s(t));
@@ -317,8 +336,9 @@ void AgentNode::publish(const ActuatorCommand& c, const FailsafeOutput& fs, cons
       have_onboard_ && (onboard_msg_.hardware_faults() & msg::HW_NOT_FLYING) != 0;
   const std::uint8_t state_health =
       not_flying && health == msg::HEALTH_OK ? msg::HEALTH_HOLD : health;
-  state_w_.write(adapter::state_msg(c, in_.state, static_cast<std::uint32_t>(id_), t.step, t_ns,
-                                    state_health));
+  // The state's stamp is the instant its target is of, from which peers carry it.
+  state_w_.write(adapter::state_msg(c, in_.state, static_cast<std::uint32_t>(id_), t.step,
+                                    static_cast<std::uint64_t>(at_ns_), state_health));
   msg::ActuatorCommand cmd =
       adapter::to_msg(c, static_cast<std::uint32_t>(id_), t.step, t_ns, health);
   cmd.source_pose_time_ns(pose_used ? own_pose_.sample_time_ns() : 0);

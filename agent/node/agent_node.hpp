@@ -8,6 +8,7 @@
 // Wall clock: the agent's own period on CLOCK_MONOTONIC, phase-locked to its motion-
 // capture pose: a new pose is acted on at once (the latency that matters on hardware),
 // and the period runs from there. The simulator's clock only says when a run is over.
+#include <array>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -94,6 +95,15 @@ class AgentNode final : public node::TickSteps {
   bool have_sp_{false}, have_onboard_{false}, have_pose_{false}, new_pose_{false},
       new_onboard_{false};
   EstimatorClock estimator_clock_;  // wall: the interval each cycle steps the core by
+  // Wall: each stream's receipts as of its fastest delivery (ArrivalClock), from which
+  // inputs are carried. The leader's, the state's and the pose's raw receipts (above) say
+  // whether they are fresh; a peer's freshness is judged by its settled receipt, at most its
+  // delivery's jitter earlier.
+  std::int64_t settle(ArrivalClock& c, std::uint64_t stamp_ns, std::int64_t heard_ns);
+  ArrivalClock onboard_arrival_, setpoint_arrival_, pose_arrival_;
+  std::array<ArrivalClock, kMaxAgents> peer_arrival_{};
+  std::int64_t onboard_settled_ns_{0}, setpoint_settled_ns_{0}, pose_settled_ns_{0};
+  std::int64_t at_ns_{0};  // the instant this cycle's inputs are carried to
   runtime::PeerBuffer<PeerSample, kMaxAgents> peers_;
   AgentInput in_;
   FailsafeInputs fin_;

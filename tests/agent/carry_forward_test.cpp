@@ -84,4 +84,32 @@ TEST(EstimatorClock, GivenCyclesThatWakeUnevenlyThenEachStepsByTheEstimatorsInte
   EXPECT_EQ(c.step(905'000'000, 31'000'000, 31'000'000, 0.005, 0.02), 0.02);
 }
 
+// Wall clock: a sample that took longer to come than the stream's fastest delivery is that
+// much older than the time since it came. The sender's clock is 1000 s ahead of ours, as
+// another computer's would be; only (receipt - stamp) and its minimum are used.
+TEST(ArrivalClock, GivenDeliveriesOfVaryingLatencyThenEachReceiptIsSettledToTheFastest) {
+  coflow::agent::ArrivalClock c;
+  const std::uint64_t base_ns = 1'000'000'000'000ull;
+  // The first sample is its own fastest: its receipt as it came.
+  EXPECT_EQ(c.settle(base_ns, 10'000'000), 10'000'000);
+  // 5 ms later on the sender's clock, delivered 0.4 ms slower: settled back by 0.4 ms.
+  EXPECT_EQ(c.settle(base_ns + 5'000'000, 15'400'000), 15'000'000);
+  // Delivered 0.1 ms faster than the first: the new fastest, as it came.
+  EXPECT_EQ(c.settle(base_ns + 10'000'000, 19'900'000), 19'900'000);
+  EXPECT_EQ(c.settle(base_ns + 15'000'000, 25'000'000), 24'900'000);
+  // The window forgets: after two blocks of slower deliveries (say the route changed, or
+  // the clocks drifted) the fastest is one of those.
+  std::int64_t settled = 0;
+  for (int k = 0; k < 2 * coflow::agent::ArrivalClock::kBlock; ++k) {
+    const std::uint64_t stamp = base_ns + 20'000'000 + 5'000'000ull * static_cast<unsigned>(k);
+    settled = c.settle(stamp, static_cast<std::int64_t>(stamp - base_ns) + 10'000'000 + 300'000);
+  }
+  const std::uint64_t last =
+      base_ns + 20'000'000 +
+      5'000'000ull * static_cast<unsigned>(2 * coflow::agent::ArrivalClock::kBlock - 1);
+  EXPECT_EQ(settled, static_cast<std::int64_t>(last - base_ns) + 10'000'000 + 300'000);
+  // Never later than the receipt itself.
+  EXPECT_LE(c.settle(last + 5'000'000, 1), 1);
+}
+
 }  // namespace

@@ -34,6 +34,21 @@ double pose_age_s(std::uint64_t exposure_ns, std::uint64_t published_ns, std::in
   return 1e-9 * (latency_ns + static_cast<double>(now_ns - heard_ns));
 }
 
+std::int64_t ArrivalClock::settle(std::uint64_t stamp_ns, std::int64_t heard_ns) {
+  const std::int64_t offset_ns = heard_ns - static_cast<std::int64_t>(stamp_ns);
+  if (in_block_ == 0 || offset_ns < current_min_ns_) current_min_ns_ = offset_ns;
+  if (++in_block_ == kBlock) {
+    previous_min_ns_ = current_min_ns_;
+    have_previous_ = true;
+    in_block_ = 0;
+  }
+  const std::int64_t min_ns = have_previous_ && in_block_ != 0
+                                  ? std::min(current_min_ns_, previous_min_ns_)
+                              : have_previous_ ? previous_min_ns_
+                                               : current_min_ns_;
+  return std::min(heard_ns, static_cast<std::int64_t>(stamp_ns) + min_ns);
+}
+
 double EstimatorClock::step(std::uint64_t sample_ns, std::int64_t heard_ns, std::int64_t now_ns,
                             double first_dt_s, double max_dt_s) {
   const std::int64_t est_ns = static_cast<std::int64_t>(sample_ns) + (now_ns - heard_ns);

@@ -1,12 +1,12 @@
 #pragma once
-// Wall clock: an input as of now. On the wall clock every input is some time old when a
-// cycle uses it (a pose its latency, a peer's target or the leader's setpoint the time
-// since it came), and two agents that cycle a fraction of a millisecond apart saw the same
-// moving quantity one period apart or not, at random: at 0.8 m/s, 4 mm of a peer's target
-// that the formation's distance term turned into a jolt of the velocity reference, which
-// the stiff grasp felt (docs/results.md, "Wall clock"). Each is carried to now along its
-// velocity, by an age in which no two computers' clocks are mixed. Pure: the process
-// passes the stamps and its own receipt and cycle times.
+// Wall clock: an input as of the cycle's instant. On the wall clock every input is some time old
+// when a cycle uses it (a pose its latency, a peer's target or the leader's setpoint the time since
+// it came), and two agents that cycle a fraction of a millisecond apart saw the same moving
+// quantity one period apart or not, at random: at 0.8 m/s, 4 mm of a peer's target that the
+// formation's distance term turned into a jolt of the velocity reference, which the stiff grasp
+// felt (docs/results.md, "Wall clock"). Each is carried to the cycle's instant (the onboard
+// state's, or now on a timer cycle) along its velocity, by an age in which no two computers' clocks
+// are mixed. Pure: the process passes the stamps and its own receipt and cycle times.
 #include <Eigen/Core>
 #include <cstdint>
 
@@ -31,6 +31,29 @@ double pose_age_s(std::uint64_t exposure_ns, std::uint64_t published_ns, std::in
 // attitude law acts on an attitude that has already moved on, as if its sensors had
 // stopped. The velocities stay: their change is what the controller is working out.
 void carry_state(ControlState& state, double age_s, double max_age_s);
+
+// Wall clock: when a sample would have come had its delivery been as fast as the stream's
+// fastest lately. Each sample's (receipt - stamp) is the two computers' clock offset plus
+// that delivery's latency; its minimum over the window is the offset plus the fastest
+// latency, so a sample that took longer (a slow delivery, a receiving thread woken late) is
+// that much older than the time since it came. The agent carries its inputs to its onboard
+// state's settled receipt, an instant the same for every agent cycling on one estimate
+// (each agent's own wake-up falls 0.1-0.5 ms apart from the others': docs/results.md,
+// "Wall clock", finding 4). The stamp is the sender's clock and the receipt ours: only
+// their difference and its minimum are used, never one clock for the other.
+class ArrivalClock {
+ public:
+  // The receipt as of the fastest delivery: at most `heard_ns`. The window is two blocks of
+  // kBlock samples (the minimum over the last kBlock to 2 kBlock).
+  std::int64_t settle(std::uint64_t stamp_ns, std::int64_t heard_ns);
+
+  static constexpr int kBlock = 200;  // 1 s of a 200 Hz stream: a minimum every 1-2 s
+
+ private:
+  std::int64_t current_min_ns_{0}, previous_min_ns_{0};
+  int in_block_{0};
+  bool have_previous_{false};
+};
 
 // The interval each cycle steps the core by: how far the onboard estimator's clock (the
 // clock the vehicle moves on: the simulator's, or the flight controller's) moved since the

@@ -137,12 +137,14 @@ void AgentNode::take_peers(std::int64_t now_ns) {
     if (pid == static_cast<std::uint32_t>(id_)) continue;
     const PeerSample s{adapter::target_of(m), adapter::mode_of(m.health())};
     // An id outside the team never reaches the core.
-    if (pid < 1 || pid > static_cast<std::uint32_t>(kMaxAgents) ||
-        peers_.put(static_cast<int>(pid) - 1, m.step(), s,
-                   settle(peer_arrival_[pid - 1], m.sample_time_ns(), now_ns)) ==
-            runtime::PeerBuffer<PeerSample, kMaxAgents>::Put::kOutOfRange) {
+    if (pid < 1 || peers_.put(static_cast<int>(pid) - 1, m.step(), s, now_ns) ==
+                       runtime::PeerBuffer<PeerSample, kMaxAgents>::Put::kOutOfRange) {
       ++dropped_other_ids_;
+      continue;
     }
+    // Carried from when it would have come on the stream's fastest delivery; whether the
+    // peer is fresh stays its raw receipt's (the buffer's), whatever its stamps say.
+    peer_settled_ns_[pid - 1] = settle(peer_arrival_[pid - 1], m.sample_time_ns(), now_ns);
   }
 }
 
@@ -257,7 +259,7 @@ void AgentNode::read_peer_targets(const node::Tick& t,
     // it came (as of its stream's fastest delivery).
     const double age_s = policy_.exact_previous_step
                              ? t.dt_s
-                             : 1e-9 * static_cast<double>(at_ns_ - peers_.heard_ns(i));
+                             : 1e-9 * static_cast<double>(at_ns_ - peer_settled_ns_[idx]);
     in_.peer_target_m[idx] =
         carry_forward(s->target_m, centroid_velocity_mps, age_s, fp_.peer_timeout_s);
   }

@@ -96,13 +96,13 @@ class AgentNode final : public node::TickSteps {
       new_onboard_{false};
   EstimatorClock estimator_clock_;  // wall: the interval each cycle steps the core by
   // Wall: each stream's receipts as of its fastest delivery (ArrivalClock), from which
-  // inputs are carried. The leader's, the state's and the pose's raw receipts (above) say
-  // whether they are fresh; a peer's freshness is judged by its settled receipt, at most its
-  // delivery's jitter earlier.
+  // inputs are carried. Whether an input is fresh is always its raw receipt's (above, and
+  // the peer buffer's): a sender's stamps never decide a failsafe.
   std::int64_t settle(ArrivalClock& c, std::uint64_t stamp_ns, std::int64_t heard_ns);
   ArrivalClock onboard_arrival_, setpoint_arrival_, pose_arrival_;
   std::array<ArrivalClock, kMaxAgents> peer_arrival_{};
   std::int64_t onboard_settled_ns_{0}, setpoint_settled_ns_{0}, pose_settled_ns_{0};
+  std::array<std::int64_t, kMaxAgents> peer_settled_ns_{};
   std::int64_t at_ns_{0};  // the instant this cycle's inputs are carried to
   runtime::PeerBuffer<PeerSample, kMaxAgents> peers_;
   AgentInput in_;

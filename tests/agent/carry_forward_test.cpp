@@ -112,4 +112,22 @@ TEST(ArrivalClock, GivenDeliveriesOfVaryingLatencyThenEachReceiptIsSettledToTheF
   EXPECT_LE(c.settle(last + 5'000'000, 1), 1);
 }
 
+// A sender whose stamps stop moving (an estimator that froze) or that does not stamp: the
+// receipts are settled back by at most kMaxLate_ns, and an unstamped sample is as it came.
+TEST(ArrivalClock, GivenStampsThatStopMovingThenReceiptsAreSettledBackAtMostTheBound) {
+  coflow::agent::ArrivalClock c;
+  const std::uint64_t frozen_ns = 7'000'000'000ull;
+  EXPECT_EQ(c.settle(frozen_ns, 1'000'000), 1'000'000);
+  std::int64_t heard = 1'000'000;
+  for (int k = 0; k < 100; ++k) {
+    heard += 5'000'000;  // 0.5 s of samples, every one with the same stamp
+    const std::int64_t settled = c.settle(frozen_ns, heard);
+    EXPECT_LE(settled, heard);
+    EXPECT_GE(settled, heard - coflow::agent::ArrivalClock::kMaxLate_ns);
+  }
+  EXPECT_EQ(c.settle(frozen_ns, heard + 5'000'000),
+            heard + 5'000'000 - coflow::agent::ArrivalClock::kMaxLate_ns);
+  EXPECT_EQ(c.settle(0, 123'456'789), 123'456'789);
+}
+
 }  // namespace

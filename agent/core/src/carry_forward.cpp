@@ -35,6 +35,7 @@ double pose_age_s(std::uint64_t exposure_ns, std::uint64_t published_ns, std::in
 }
 
 std::int64_t ArrivalClock::settle(std::uint64_t stamp_ns, std::int64_t heard_ns) {
+  if (stamp_ns == 0) return heard_ns;
   const std::int64_t offset_ns = heard_ns - static_cast<std::int64_t>(stamp_ns);
   if (in_block_ == 0 || offset_ns < current_min_ns_) current_min_ns_ = offset_ns;
   if (++in_block_ == kBlock) {
@@ -42,11 +43,12 @@ std::int64_t ArrivalClock::settle(std::uint64_t stamp_ns, std::int64_t heard_ns)
     have_previous_ = true;
     in_block_ = 0;
   }
-  const std::int64_t min_ns = have_previous_ && in_block_ != 0
-                                  ? std::min(current_min_ns_, previous_min_ns_)
-                              : have_previous_ ? previous_min_ns_
-                                               : current_min_ns_;
-  return std::min(heard_ns, static_cast<std::int64_t>(stamp_ns) + min_ns);
+  // The current block is empty right after it rolled over: then the previous one alone.
+  std::int64_t min_ns = current_min_ns_;
+  if (have_previous_)
+    min_ns = in_block_ == 0 ? previous_min_ns_ : std::min(min_ns, previous_min_ns_);
+  const std::int64_t late_ns = std::clamp(offset_ns - min_ns, std::int64_t{0}, kMaxLate_ns);
+  return heard_ns - late_ns;
 }
 
 double EstimatorClock::step(std::uint64_t sample_ns, std::int64_t heard_ns, std::int64_t now_ns,

@@ -43,11 +43,17 @@ void carry_state(ControlState& state, double age_s, double max_age_s);
 // their difference and its minimum are used, never one clock for the other.
 class ArrivalClock {
  public:
-  // The receipt as of the fastest delivery: at most `heard_ns`. The window is two blocks of
-  // kBlock samples (the minimum over the last kBlock to 2 kBlock).
+  // The receipt as of the fastest delivery: at most `heard_ns`, and at most kMaxLate_ns
+  // before it. The window is two blocks of kBlock samples (the minimum over the last kBlock
+  // to 2 kBlock). A sample without a stamp (0) is as it came.
   std::int64_t settle(std::uint64_t stamp_ns, std::int64_t heard_ns);
 
   static constexpr int kBlock = 200;  // 1 s of a 200 Hz stream: a minimum every 1-2 s
+  // Delivery jitter and a receiving thread woken late are milliseconds. Stamps that fall
+  // further behind than this are not the sender's time any more (an estimator that froze,
+  // a simulated world catching up, a sender's clock stepped): settling back further would
+  // carry every input from an instant that is not this cycle's.
+  static constexpr std::int64_t kMaxLate_ns = 20'000'000;
 
  private:
   std::int64_t current_min_ns_{0}, previous_min_ns_{0};

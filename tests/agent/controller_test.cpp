@@ -118,6 +118,47 @@ ControlReference hover_ref(const Eigen::Vector3d& p, double yaw, const VectorJ& 
   return r;
 }
 
+// The position and velocity gains are taken in the reference heading's frame (x along the
+// heading, y across it): a plate's softer lateral gain (make_agent_config) must act across
+// the body's heading whatever the heading, not along world y.
+TEST(AgentController, PositionGainsActInTheReferenceHeadingsFrame) {
+  const auto desired = [](const ControlGains& gains, double yaw, const Eigen::Vector3d& error_m,
+                          const Eigen::Vector3d& velocity_error_mps) {
+    Rig rig(scenario::Airframe::kQuadX, 2, 3, gains);
+    ControlState s;
+    s.position_m = Eigen::Vector3d(1.0, 2.0, 1.0);
+    s.velocity_mps = -velocity_error_mps;
+    s.rotation = rotation_from_euler(0.0, 0.0, yaw);
+    s.joints_rad = VectorJ::Constant(2, -0.4);
+    s.joint_rates_rad_s = VectorJ::Zero(2);
+    const ControlReference ref = hover_ref(s.position_m + error_m, yaw, s.joints_rad);
+    ControlOutput out;
+    rig.controller.update(s, ref, out);
+    return Eigen::Vector3d(out.rotation_desired.col(2));
+  };
+  ControlGains soft_y;
+  soft_y.position_kp_per_s2 = Eigen::Vector3d(6.0, 3.0, 8.0);
+  soft_y.velocity_kd_per_s = Eigen::Vector3d(4.0, 2.0, 5.0);
+  ControlGains iso_6;  // the defaults: 6 and 4 in x and y
+  ControlGains iso_3;
+  iso_3.position_kp_per_s2 = Eigen::Vector3d(3.0, 3.0, 8.0);
+  iso_3.velocity_kd_per_s = Eigen::Vector3d(2.0, 2.0, 5.0);
+  const Eigen::Vector3d ex(0.1, 0.0, 0.0);
+  const Eigen::Vector3d vx(0.05, 0.0, 0.0);
+  // Heading along world x: a world-x error is along the heading (gain 6, 4).
+  EXPECT_LT((desired(soft_y, 0.0, ex, vx) - desired(iso_6, 0.0, ex, vx)).norm(), 1e-12);
+  // Heading along world y: the same error is across the heading (gain 3, 2).
+  EXPECT_LT((desired(soft_y, M_PI / 2, ex, vx) - desired(iso_3, M_PI / 2, ex, vx)).norm(), 1e-12);
+  EXPECT_GT((desired(soft_y, M_PI / 2, ex, vx) - desired(iso_6, M_PI / 2, ex, vx)).norm(), 1e-3);
+  // At 45 degrees both gains share it: the tilt lies off the error's direction, towards the
+  // heading (the stiffer axis).
+  const Eigen::Vector3d b3 = desired(soft_y, M_PI / 4, ex, Eigen::Vector3d::Zero());
+  EXPECT_GT(b3.x(), 0.0);
+  EXPECT_GT(b3.y(), 0.01 * b3.x());
+  // Equal x and y gains: every heading gives the world-axis result.
+  EXPECT_LT((desired(iso_6, 0.9, ex, vx) - desired(iso_6, 0.0, ex, vx)).norm(), 1e-12);
+}
+
 class AgentClosedLoopRecovery
     : public ::testing::TestWithParam<std::tuple<scenario::Airframe, int>> {};
 

@@ -11,6 +11,8 @@ namespace coflow::agent {
 namespace {
 // [s] below this a cycle's dt does not divide a change into a rate (lockstep's 5 ms is above).
 constexpr double kMinRateDt_s = 1e-3;
+// [-] a plate's lateral position gain over the forward one (make_agent_config).
+constexpr double kPlateLateralGainScale = 0.6;
 }  // namespace
 
 AgentConfig make_agent_config(const scenario::Scenario& s, int agent_index) {
@@ -29,6 +31,14 @@ AgentConfig make_agent_config(const scenario::Scenario& s, int agent_index) {
   // (with the joints' rate reference below), but it would change the paper's flights, which
   // are to be re-measured with it first: off for now.
   c.gains.jerk_feedforward = s.team.agents >= 3;
+  // A plate takes the position gain across the heading (y: the roll direction, which the
+  // arm's plane cannot take out) at 0.6 of the one along it. Every feedback roll twists the
+  // end-effectors against the plate (the internal force) and swings them and the plate
+  // sideways (the payload's speed over v_max); a softer lateral loop rolls less. Measured
+  // (docs/results.md, "Teams"): N = 3..8 internal force -18..-32 %, payload 0.819-0.829 ->
+  // 0.805-0.809 m/s (two agents 0.813), lateral tracking error up; softening x does nothing
+  // but lag.
+  if (s.team.agents >= 3) c.gains.position_kp_per_s2.y() *= kPlateLateralGainScale;
   // Default posture for a level grasp (used when adopt_initial_posture is off): arm
   // forward, elbow down, so the body rides a little above and behind the grasp point.
   const int n = c.manipulator.arm.dof;

@@ -41,9 +41,22 @@ void TrackingController::update(const ControlState& s, const ControlReference& r
   model_->compute(q, qd, terms_);
 
   // Reference accelerations of position and joints.
-  Eigen::Vector3d feedback =
-      gains_.position_kp_per_s2.cwiseProduct(ref.position_m - s.position_m) +
-      gains_.velocity_kd_per_s.cwiseProduct(ref.velocity_mps - s.velocity_mps);
+  // The PD gains act in the reference heading frame (x along the heading: the arm's plane;
+  // y the roll direction, which the arm cannot take out of the end-effector). Equal x and y
+  // gains are the same in every heading and are applied in world axes, to the bit.
+  const Eigen::Vector3d& kp = gains_.position_kp_per_s2;
+  const Eigen::Vector3d& kd = gains_.velocity_kd_per_s;
+  Eigen::Vector3d feedback;
+  if (kp.x() == kp.y() && kd.x() == kd.y()) {
+    feedback = kp.cwiseProduct(ref.position_m - s.position_m) +
+               kd.cwiseProduct(ref.velocity_mps - s.velocity_mps);
+  } else {
+    const Eigen::Matrix3d heading =
+        Eigen::AngleAxisd(ref.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    feedback =
+        heading * (kp.cwiseProduct(heading.transpose() * (ref.position_m - s.position_m)) +
+                   kd.cwiseProduct(heading.transpose() * (ref.velocity_mps - s.velocity_mps)));
+  }
   const double fb_norm = feedback.norm();
   if (fb_norm > gains_.max_feedback_accel_mps2)
     feedback *= gains_.max_feedback_accel_mps2 / fb_norm;

@@ -3,7 +3,8 @@
 // Computed torque in q = [p, eta, joints]:
 //   tau = D(q) q''_ref + C(q, q') q' + G(q)
 // with
-//   p''_ref     = a_d + Kp (p_d - p) + Kv (v_d - v)        (PD part capped)
+//   p''_ref     = a_d + Kp (p_d - p) + Kv (v_d - v)        (PD part capped; gains in the
+//                                                          reference heading's frame)
 //   joints''_ref = th''_d + Kpj (th_d - th) + Kdj (th'_d - th')
 //   eta''_ref   from the geometric SO(3) attitude law (Lee, Leok, McClamroch 2010):
 //     alpha_body = -K_R e_R - K_W e_W,  e_R = vee(R_d^T R - R^T R_d)/2,
@@ -20,8 +21,10 @@
 namespace coflow::agent {
 
 struct ControlGains {
-  Eigen::Vector3d position_kp_per_s2{6.0, 6.0, 8.0};  // [1/s^2; world]
-  Eigen::Vector3d velocity_kd_per_s{4.0, 4.0, 5.0};   // [1/s; world]
+  // [x along the reference heading (the arm's plane), y across it, z up]; equal x and y
+  // make them world axes. make_agent_config softens y for a plate (docs/agent.md).
+  Eigen::Vector3d position_kp_per_s2{6.0, 6.0, 8.0};  // [1/s^2; heading frame]
+  Eigen::Vector3d velocity_kd_per_s{4.0, 4.0, 5.0};   // [1/s; heading frame]
   double max_feedback_accel_mps2{6.0};                // [m/s^2] cap on the PD part of p''_ref
   double max_tilt_rad{0.6};  // [rad] cap on the angle of F from the vertical
   Eigen::Vector3d attitude_kr_per_s2{120.0, 120.0, 30.0};  // [1/s^2; body] K_R

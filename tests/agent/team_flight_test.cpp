@@ -134,6 +134,9 @@ struct Options {
   double explicit_share_inertia_scale{0.0};
   bool pole{false};  // the team course's second obstacle a pole of 0.05 m (team_test.cpp)
   int jerk_ff{-1};   // gains.jerk_feedforward: -1 as make_agent_config, 0 off, 1 on
+  // >= 0: the lateral position gain (across the heading) this times the forward one,
+  // whatever make_agent_config says (it gives a plate 0.6, a bar 1).
+  double lateral_gain_scale{-1.0};
   // Agent `stale_agent` (1-based; 0 none) gets no new state for `stale_s` from `stale_from_s`
   // (its onboard stream late, as a thread woken late on the wall clock): it goes on cycling
   // with the last one, carried to now (carry_state) if `carry_stale`, else as it was.
@@ -172,6 +175,8 @@ Flight fly(const Options& opt) {
     }
     if (opt.follow_roll >= 0) ac.grasp_follows_roll = opt.follow_roll == 1;
     if (opt.jerk_ff >= 0) ac.gains.jerk_feedforward = opt.jerk_ff == 1;
+    if (opt.lateral_gain_scale >= 0.0)
+      ac.gains.position_kp_per_s2.y() = opt.lateral_gain_scale * ac.gains.position_kp_per_s2.x();
     cores.push_back(std::make_unique<AgentCore>(ac));
   }
   const int dof = sc.manipulator.arm_dof;
@@ -362,7 +367,7 @@ Flight fly(const Options& opt) {
 void print(int n, const char* what, const Flight& f) {
   std::printf(
       "N = %d, %s: %s at %.2f s (planner %s); internal force max %.3f N (rms %.3f), tracking "
-      "%.3f m, speed %.3f m/s, rotor ratio %.3f\n"
+      "%.3f m, speed %.4f m/s, rotor ratio %.3f\n"
       "  at the peak (t = %.2f s): spring %.3f N + damping %.3f N; internal part of target - grasp "
       "point %.2e m, of target - end-effector %.2e m, of the stretch %.2e m\n"
       "  at the peak: grasp twist %.4f rad, body tilt %.4f rad, payload tilt %.4f rad, setpoint "
@@ -382,9 +387,10 @@ TEST_P(TeamFlight, InternalForceComesFromTheGraspTwistNotTheTargets) {
   Options o;
   o.agents = n;
   // The agents as they were when this was measured: level grasp targets, c_i J_o at the
-  // end-effector (the plate's fixes are TeamCourseFlight's).
+  // end-effector, the bar's lateral gain (the plate's fixes are TeamCourseFlight's).
   o.follow_roll = 0;
   if (n >= 3) o.explicit_share_inertia_scale = 1.0;
+  o.lateral_gain_scale = 1.0;
   const Flight f = fly(o);
   o.peers_as_published = true;
   const Flight lagged = fly(o);
@@ -471,13 +477,22 @@ TEST_P(TeamCourseFlight, PlateTeamsFlyAsWellAsTwo) {
   o.team_course = true;
   const Flight f = fly(o);
   print(n, "team course, every default", f);
+  Options bar_gain = o;
+  bar_gain.lateral_gain_scale = 1.0;
+  const Flight stiff = fly(bar_gain);
+  Options two = o;
+  two.agents = 2;
+  const Flight bar = fly(two);
   if (n >= 3) {
+    print(n, "team course, the bar's lateral gain", stiff);
     Options before = o;
     before.follow_roll = 0;
+    before.lateral_gain_scale = 1.0;
     before.explicit_share_inertia_scale = 1.0;
     print(n, "team course, before (level targets, c_i J_o)", fly(before));
     Options level = o;
     level.follow_roll = 0;
+    level.lateral_gain_scale = 1.0;
     print(n, "team course, level targets, no c_i J_o", fly(level));
   }
   const scenario::Scenario sc = team_course(n);
@@ -486,12 +501,43 @@ TEST_P(TeamCourseFlight, PlateTeamsFlyAsWellAsTwo) {
   RecordProperty("max_tracking_error_m", std::to_string(f.max_tracking_m));
   EXPECT_TRUE(f.arrived);
   // Issue 12: internal force at most 10 % of the payload's weight, tracking within twice
-  // two agents' (0.048 m here), the payload's speed within the two-agent allowance (5 %
-  // over v_max; 0.814 m/s with two), rotors within their limits.
+  // two agents' (0.048 m here), the payload within v_max as closely as with two (0.813 m/s),
+  // rotors within their limits.
   EXPECT_LE(f.max_internal_n, 0.1 * weight_n);
-  EXPECT_LE(f.max_tracking_m, 2.0 * 0.048);
-  EXPECT_LE(f.max_speed_mps, 1.05 * sc.constraints.v_max_mps);
+  EXPECT_LE(f.max_tracking_m, 2.0 * bar.max_tracking_m);
+  EXPECT_LE(f.max_speed_mps, bar.max_speed_mps);
   EXPECT_LT(f.max_rotor_ratio, 1.0);
+  if (n >= 3) {
+    // The softer lateral gain is what brings a plate there: with the bar's (kp_y = kp_x)
+    // the payload runs over two agents' speed (0.819-0.829 m/s) and the grasps squeeze more.
+    EXPECT_GT(stiff.max_speed_mps, bar.max_speed_mps);
+    EXPECT_GT(stiff.max_internal_n, 1.1 * f.max_internal_n);
+  } else {
+    EXPECT_EQ(stiff.max_speed_mps, f.max_speed_mps);  // a bar's gains are already equal
+  }
+}
+
+// multi_obstacle_k35 (kappa_max 3.5, grasp distance 1.2 m), the harder turns: a plate keeps
+// the payload within v_max as closely as two agents do on it (0.814 m/s) and squeezes it
+// by at most 10 % of its weight. With the bar's lateral gain N = 4 ran at 0.858 m/s and
+// 0.933 N (docs/results.md).
+TEST(TeamK35Flight, PlateTeamsKeepThePayloadAsCloseToVmaxAsTwo) {
+  Options o;
+  o.agents = 2;
+  const Flight bar = fly(o);
+  print(2, "multi_obstacle_k35, every default", bar);
+  EXPECT_TRUE(bar.arrived);
+  for (const int n : {3, 4}) {
+    o.agents = n;
+    const Flight f = fly(o);
+    print(n, "multi_obstacle_k35, every default", f);
+    const scenario::Scenario sc = k35(n);
+    EXPECT_TRUE(f.arrived);
+    EXPECT_LE(f.max_internal_n, 0.1 * sc.payload.mass_kg * 9.81);
+    EXPECT_LE(f.max_tracking_m, 2.0 * bar.max_tracking_m);
+    EXPECT_LE(f.max_speed_mps, bar.max_speed_mps);
+    EXPECT_LT(f.max_rotor_ratio, 1.0);
+  }
 }
 
 // The bar (N = 2) with the jerk fed forward, which make_agent_config leaves off for it:

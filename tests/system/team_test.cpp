@@ -82,12 +82,11 @@ TEST_P(TeamCourse, PlateTeamReachesTheGoalThroughObstaclesWithinTheLimits) {
   expect_arrived_within_limits(s, sc.constraints.v_max_mps, sc.constraints.kappa_max_per_m);
   // The plate's polygon too, the pole included.
   EXPECT_GT(s.value("min_payload_clearance_m", -1.0), 0.0);
-  // Issue 12 asks for at most 10 % of the payload's weight on the team course, which
-  // TeamCourseFlight (tests/agent) asserts for N = 3, 4, 6, 8 and docs/results.md measures in
-  // lockstep (6-8 %). With the pole for the second obstacle the path turns harder: N = 3
-  // peaks at 0.737 N, 10.02 % of 7.36 N (N = 4: 0.846 N, 8.6 %), so here the bound is
-  // 12 %, a margin that still catches the level-target agents (18-19 %).
-  EXPECT_LE(s.value("max_internal_force_n", 1e9), 0.12 * sc.payload.mass_kg * 9.81);
+  // Issue 12: at most 10 % of the payload's weight. With the pole for the second obstacle
+  // the path turns harder; measured in lockstep (docs/results.md, "Teams"): N = 3 0.419 N,
+  // 5.7 % of 7.36 N (N = 4: 0.451 N, 4.6 %); with the bar's lateral gain 0.599 / 0.701 N,
+  // and with the level-target agents before that 18-19 %.
+  EXPECT_LE(s.value("max_internal_force_n", 1e9), 0.10 * sc.payload.mass_kg * 9.81);
 
   // truth.csv: every agent's columns, and the pole never inside the plate. The grasp
   // points are the agents' centres moved by one common offset (every body holds its

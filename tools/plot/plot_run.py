@@ -78,7 +78,15 @@ def main():
     speed = [math.hypot(a, b) for a, b in zip(col("payload_vx"), col("payload_vy"))]
     ax.plot(t, speed, label="payload speed")
     ax.axhline(v_max, color="r", ls="--", label="$v_{max}$")
-    kap = [abs(r["setpoint_kappa"]) for r in rows]
+    # As the planner's max_kappa: not counted below kappa_min_speed (0.02 m/s), where a
+    # path's curvature from v x a / |v|^3 is the start's and stop's rounding.
+    sx, sy = col("setpoint_x"), col("setpoint_y")
+    kap = []
+    for i, r in enumerate(rows):
+        j, k = max(i - 1, 0), min(i + 1, len(rows) - 1)
+        dt = t[k] - t[j]
+        v = math.hypot(sx[k] - sx[j], sy[k] - sy[j]) / dt if dt > 0 else 0.0
+        kap.append(abs(r["setpoint_kappa"]) if v >= 0.02 else float("nan"))
     ax2 = ax.twinx()
     ax2.plot(t, kap, "m", lw=0.8, label="|kappa| setpoint")
     ax2.axhline(k_max, color="m", ls=":", label="$\\kappa_{max}$")

@@ -187,6 +187,40 @@ TEST(Isolation, APlotNeverRunsAShell) {
   fs::remove_all(work);
 }
 
+// GIVEN a run's folder (truth.csv, summary.json naming its scenario) whose first row has no
+// setpoint yet (nan) and which starts at rest, where the setpoint's published curvature is
+// large WHEN it is plotted THEN it plots (run.png; the curvature below 0.02 m/s is left
+// out, as the planner's max_kappa does).
+TEST(Isolation, ARunFolderPlots) {
+  const fs::path dir = out_dir("plot_run");
+  fs::create_directories(dir);
+  std::ofstream(dir / "summary.json")
+      << "{\"scenario_file\": \"" << scenario_file("single_obstacle")
+      << "\", \"reached\": true, \"arrival_time_s\": 0.3, \"min_clearance_m\": 0.5}\n";
+  std::ofstream truth(dir / "truth.csv");
+  truth << "t,payload_x,payload_y,payload_z,agent1_x,agent1_y,agent1_z,agent2_x,agent2_y,"
+           "agent2_z,internal_force_n,max_rotor_speed_ratio,payload_vx,payload_vy,setpoint_x,"
+           "setpoint_y,setpoint_kappa\n";
+  for (int i = 0; i < 40; ++i) {
+    const double t = 0.01 * i;
+    const double x = 0.5 * t * t;  // from rest: kappa of a path at rest is rounding
+    truth << t << "," << x << ",0,1.2," << x - 0.5 << ",0,1.6," << x + 0.5 << ",0,1.6,0.01,0.7,"
+          << t << ",0,";
+    if (i == 0) {
+      truth << "nan,nan,nan\n";  // no setpoint yet
+    } else {
+      truth << x << ",0," << (i < 4 ? 50.0 : 0.1) << "\n";
+    }
+  }
+  truth.close();
+  Child q(coflow::testing::binary("tools/coflow"), {"plot", dir.string()});
+  const auto qc = q.wait_exit(60s);
+  ASSERT_TRUE(qc);
+  EXPECT_EQ(*qc, 0) << (q.lines().empty() ? "" : q.lines().back());
+  EXPECT_TRUE(fs::exists(dir / "run.png"));
+  fs::remove_all(dir);
+}
+
 // GIVEN a recording whose last row was torn (its writer killed mid-write) WHEN it is
 // plotted THEN the rest is plotted, with one warning line.
 TEST(Isolation, ATornLastRowIsSkippedWithOneWarning) {

@@ -51,8 +51,7 @@ void TrackingController::update(const ControlState& s, const ControlReference& r
     feedback = kp.cwiseProduct(ref.position_m - s.position_m) +
                kd.cwiseProduct(ref.velocity_mps - s.velocity_mps);
   } else {
-    const Eigen::Matrix3d heading =
-        Eigen::AngleAxisd(ref.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Matrix3d heading = rotation_from_euler(0.0, 0.0, ref.yaw_rad);
     feedback =
         heading * (kp.cwiseProduct(heading.transpose() * (ref.position_m - s.position_m)) +
                    kd.cwiseProduct(heading.transpose() * (ref.velocity_mps - s.velocity_mps)));

@@ -257,9 +257,8 @@ void AgentNode::read_peer_targets(const node::Tick& t,
     // As of the cycle's instant (the formation compares targets of one instant): lockstep,
     // exactly k-1's, as every agent sees it, carried over the tick; wall, carried from when
     // it came (as of its stream's fastest delivery).
-    const double age_s = policy_.exact_previous_step
-                             ? t.dt_s
-                             : 1e-9 * static_cast<double>(at_ns_ - peer_settled_ns_[idx]);
+    const double age_s =
+        policy_.exact_previous_step ? t.dt_s : age_at_cycle_s(peer_settled_ns_[idx]);
     in_.peer_target_m[idx] =
         carry_forward(s->target_m, centroid_velocity_mps, age_s, fp_.peer_timeout_s);
   }
@@ -287,8 +286,7 @@ bool AgentNode::answer(const node::Tick& t) {
     // carries nothing; a timer cycle, whose state did not come (the stream, or our receiving
     // thread, late), carries it by the time since it came, up to the pose's time-out, after
     // which the failsafe acts on stale measurements anyway.
-    carry_state(in_.state, 1e-9 * static_cast<double>(at_ns_ - onboard_settled_ns_),
-                fp_.mocap_timeout_s);
+    carry_state(in_.state, age_at_cycle_s(onboard_settled_ns_), fp_.mocap_timeout_s);
   }
   const Eigen::Vector3d pose_m = adapter::position_of(own_pose_);
   const double pose_age = have_pose_
@@ -301,9 +299,9 @@ bool AgentNode::answer(const node::Tick& t) {
   in_.setpoint = fs.setpoint;
   if (!policy_.exact_previous_step && !fs.self_braking) {
     // Wall: the leader's setpoint as of the cycle's instant; lockstep flies exactly k's.
-    in_.setpoint.position_m = carry_forward(
-        fs.setpoint.position_m, fs.setpoint.velocity_mps,
-        1e-9 * static_cast<double>(at_ns_ - setpoint_settled_ns_), fp_.setpoint_timeout_s);
+    in_.setpoint.position_m =
+        carry_forward(fs.setpoint.position_m, fs.setpoint.velocity_mps,
+                      age_at_cycle_s(setpoint_settled_ns_), fp_.setpoint_timeout_s);
   }
   if (cycles_ == 0) core_.reset(in_.state);
   const ActuatorCommand c = core_.step(in_, core_dt_s(t));

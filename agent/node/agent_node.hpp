@@ -104,6 +104,10 @@ class AgentNode final : public node::TickSteps {
   std::int64_t onboard_settled_ns_{0}, setpoint_settled_ns_{0}, pose_settled_ns_{0};
   std::array<std::int64_t, kMaxAgents> peer_settled_ns_{};
   std::int64_t at_ns_{0};  // the instant this cycle's inputs are carried to
+  // [s] how old, at that instant, an input received (settled) at `since_ns` is.
+  double age_at_cycle_s(std::int64_t since_ns) const {
+    return 1e-9 * static_cast<double>(at_ns_ - since_ns);
+  }
   runtime::PeerBuffer<PeerSample, kMaxAgents> peers_;
   AgentInput in_;
   FailsafeInputs fin_;

@@ -571,7 +571,8 @@ INSTANTIATE_TEST_SUITE_P(Teams, TeamCourseFlight, ::testing::Values(2, 3, 4, 6, 
 // carried to now (carry_state) it stays within 2x of the flight without the delay.
 // Measured at 24 instants 0.5 s apart: held 0.256 N worst, carried 0.085 N, none 0.061 N
 // (at these 12, 1 s apart: 0.256 / 0.061 / 0.061). Plates (N = 4) barely feel it either way
-// (0.597 N on time, 0.599 held, 0.598 carried).
+// (0.418 N on time, 0.419 held, 0.418 carried; 0.597 / 0.599 / 0.598 before the plate's
+// softer lateral gain).
 TEST(TeamCourseFlight, ABarAgentWhoseStateComesLateCarriesItToNowAndSqueezesLittle) {
   Options base;
   base.agents = 2;

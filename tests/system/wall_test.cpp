@@ -430,8 +430,8 @@ double force_quantile(const fs::path& out, double q) {
 // Issue 16: on the wall clock the agents' loops are not synchronised, and the internal force
 // was 10-16x lockstep's at p99 (1.1-1.7 N against 0.105 N on this course) and 17x at p90
 // (0.46 N against 0.027 N). Each agent now cycles on its onboard state, carries its inputs
-// to that state's instant, integrates the estimator's clock, and the simulator's rotors take the answer to
-// the state just published, and the estimator's clock never counts an interval twice.
+// to that state's instant, integrates the estimator's clock, and the simulator's rotors take the
+// answer to the state just published, and the estimator's clock never counts an interval twice.
 // What that held, measured over 11 runs on 2026-12-23: p90 2.6-4.2x lockstep's, p99
 // 1.2-5.9x, its worst runs those where an agent was woken 15-50 ms late (this machine wakes
 // a sleeping thread up to 12-15 ms late a few times in 20 s with nothing else running:

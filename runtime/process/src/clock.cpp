@@ -1,5 +1,7 @@
 #include "coflow/runtime/clock.hpp"
 
+#include <cmath>
+#include <cstdlib>
 #include <ctime>
 #include <stdexcept>
 
@@ -13,10 +15,47 @@ ClockMode parse_clock_mode(const std::string& s) {
 
 const char* to_string(ClockMode m) { return m == ClockMode::kWall ? "wall" : "lockstep"; }
 
-std::int64_t WallClock::now_ns() const {
+namespace {
+
+std::int64_t monotonic_ns() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+// A test's offset and drift of this process's clock (clock.hpp), read once.
+struct Skew {
+  std::int64_t offset_ns{0};
+  double drift{0.0};         // fraction: 1e-6 per ppm
+  std::int64_t epoch_ns{0};  // the monotonic instant the drift counts from
+  Skew() {
+    if (const char* o = std::getenv("COFLOW_CLOCK_OFFSET_NS")) offset_ns = std::atoll(o);
+    if (const char* d = std::getenv("COFLOW_CLOCK_DRIFT_PPM")) drift = 1e-6 * std::atof(d);
+    epoch_ns = monotonic_ns();
+  }
+  std::int64_t apply(std::int64_t mono_ns) const {
+    if (drift == 0.0) return mono_ns + offset_ns;
+    return mono_ns + offset_ns + std::llround(drift * static_cast<double>(mono_ns - epoch_ns));
+  }
+  std::int64_t invert(std::int64_t wall_ns) const {
+    if (drift == 0.0) return wall_ns - offset_ns;
+    return epoch_ns +
+           std::llround(static_cast<double>(wall_ns - offset_ns - epoch_ns) / (1.0 + drift));
+  }
+};
+
+const Skew& skew() {
+  static const Skew s;
+  return s;
+}
+
+}  // namespace
+
+std::int64_t WallClock::now_ns() const { return skew().apply(monotonic_ns()); }
+
+std::chrono::steady_clock::time_point WallClock::to_steady(std::int64_t wall_ns) {
+  // CLOCK_MONOTONIC is steady_clock on Linux.
+  return std::chrono::steady_clock::time_point(std::chrono::nanoseconds(skew().invert(wall_ns)));
 }
 
 bool SimClock::set(std::int64_t t_ns) {

@@ -90,19 +90,13 @@ msg::ActuatorCommand to_msg(const ActuatorCommand& c, std::uint32_t id, std::uin
   return m;
 }
 
-msg::AgentState state_msg(const ActuatorCommand& c, const ControlState& s, std::uint32_t id,
-                          std::uint64_t step, std::uint64_t t_ns, std::uint8_t health) {
+msg::AgentState state_msg(const ActuatorCommand& c, std::uint32_t id, std::uint64_t step,
+                          std::uint64_t t_ns, std::uint8_t health) {
   msg::AgentState m;
   m.agent_id(id);
   m.step(step);
   m.sample_time_ns(t_ns);
   m.target_m(to_msg(c.formation_target_m));
-  m.position_m(to_msg(s.position_m));
-  m.orientation(to_msg(Eigen::Quaterniond(s.rotation)));
-  const int n = static_cast<int>(s.joints_rad.size());
-  m.joint_count(static_cast<std::uint8_t>(n));
-  for (int j = 0; j < n && j < msg::MAX_JOINTS; ++j)
-    m.joints_rad()[static_cast<std::size_t>(j)] = s.joints_rad[j];
   m.health(health);
   return m;
 }

@@ -20,7 +20,7 @@ std::uint8_t health_of(FlightMode m);
 void apply_mission(const msg::Mission& m, bool& operator_hold, bool& operator_land);
 msg::ActuatorCommand to_msg(const ActuatorCommand& c, std::uint32_t id, std::uint64_t step,
                             std::uint64_t t_ns, std::uint8_t health);
-msg::AgentState state_msg(const ActuatorCommand& c, const ControlState& s, std::uint32_t id,
-                          std::uint64_t step, std::uint64_t t_ns, std::uint8_t health);
+msg::AgentState state_msg(const ActuatorCommand& c, std::uint32_t id, std::uint64_t step,
+                          std::uint64_t t_ns, std::uint8_t health);
 
 }  // namespace coflow::agent::adapter

@@ -21,7 +21,7 @@ InputPolicy policy_for(const node::NodeContext& ctx) {
   const bool lockstep = ctx.lockstep();
   // Through PX4 (a `px4:` section) the onboard state is the bridge's, on its topic.
   const bool onboard_by_bridge = ctx.config_root().has("px4");
-  return InputPolicy{lockstep, !lockstep, !lockstep, lockstep, lockstep && !onboard_by_bridge};
+  return InputPolicy{lockstep, !lockstep, lockstep, lockstep && !onboard_by_bridge};
 }
 
 FailsafeParams failsafe_params(const node::NodeContext& ctx, const InputPolicy& policy) {
@@ -50,14 +50,14 @@ AgentNode::AgentNode(node::NodeContext& ctx)
       setpoint_r_(ctx.participant(), dds::kSetpointTopic, &ctx.waiter()),
       mission_r_(ctx.participant(), dds::kMissionTopic, &ctx.waiter()),
       state_w_(ctx.participant(), dds::kAgentStateTopic),
-      command_w_(ctx.participant(), dds::kCommandTopic),
+      command_w_(ctx.participant(), dds::kCommandTopic.of(ctx.options().id)),
       peers_(n_),
       faults_logged_ns_(-kFaultLogInterval_ns) {
   // No reader where the tick's sample carries it: no deliveries wake this process. (A
   // reader of the onboard or peer topic receives every agent's samples, N per tick.)
   if (!policy_.onboard_from_clock) {
     onboard_r_ = std::make_unique<dds::Reader<decltype(dds::kOnboardTopic)>>(
-        ctx.participant(), dds::kOnboardTopic, &ctx.waiter());
+        ctx.participant(), dds::kOnboardTopic.of(id_), &ctx.waiter());
   }
   if (!policy_.peers_from_clock) {
     // Depth 4 per peer: a fast peer's answer to tick k must not push out its k-1.
@@ -67,7 +67,7 @@ AgentNode::AgentNode(node::NodeContext& ctx)
   // No pose reader when there is no stream to watch: no deliveries wake this process.
   if (policy_.watch_mocap) {
     mocap_r_ = std::make_unique<dds::Reader<decltype(dds::kMocapPoseTopic)>>(
-        ctx.participant(), dds::kMocapPoseTopic, &ctx.waiter());
+        ctx.participant(), dds::kMocapPoseTopic.of(id_), &ctx.waiter());
   }
   pose_to_command_s_.reserve(1u << 16);
 }
@@ -83,12 +83,12 @@ int AgentNode::run() {
 void AgentNode::take_tick(const msg::Clock& tick) {
   const auto now_ns = static_cast<std::int64_t>(tick.sample_time_ns());
   const auto own = static_cast<std::size_t>(id_ - 1);
-  if (policy_.onboard_from_clock && tick.onboard_included() && own < tick.team_count()) {
+  if (policy_.onboard_from_clock && own < tick.onboard().size()) {
     onboard_msg_ = tick.onboard()[own];
     have_onboard_ = true;
     onboard_heard_ns_ = onboard_settled_ns_ = now_ns;
   }
-  for (std::size_t i = 0; policy_.peers_from_clock && i < tick.team_count(); ++i) {
+  for (std::size_t i = 0; policy_.peers_from_clock && i < tick.team().size(); ++i) {
     const msg::TeamAnswer& a = tick.team()[i];
     if (i == own || !a.answered()) continue;
     const PeerSample s{adapter::target_of(a), adapter::mode_of(a.health())};
@@ -112,16 +112,15 @@ void AgentNode::take_inputs(std::int64_t now_ns) {
                  static_cast<int>(mission.command()));
   }
   msg::OnboardState o;
-  while (onboard_r_ && onboard_r_->take(o)) {
-    if (o.agent_id() != static_cast<std::uint32_t>(id_)) continue;
+  while (onboard_r_ && onboard_r_->take(o)) {  // our own topic: of our id only
     onboard_msg_ = o;
     have_onboard_ = new_onboard_ = true;
     onboard_heard_ns_ = now_ns;
     onboard_settled_ns_ = settle(onboard_arrival_, o.sample_time_ns(), now_ns);
   }
   msg::MocapPose pose;
-  while (mocap_r_ && mocap_r_->take(pose)) {
-    if (pose.body_id() != static_cast<std::uint32_t>(id_) || !pose.valid()) continue;
+  while (mocap_r_ && mocap_r_->take(pose)) {  // our own body's topic
+    if (!pose.valid()) continue;
     own_pose_ = pose;
     have_pose_ = new_pose_ = true;
     fin_.mocap_heard_ns = now_ns;
@@ -188,17 +187,10 @@ void AgentNode::read_failsafe_inputs(const node::Tick& t) {
       t.now_ns - onboard_heard_ns_ > kOnboardTimeout_ns) {
     fin_.onboard_health = msg::HEALTH_FAULT;
   }
-  // Reader::alive_writers: liveliness, or samples since its last report of a loss; a
-  // writer gone is also caught by its samples' age.
-  const bool trust = policy_.trust_liveliness;
-  fin_.setpoint_alive = !trust || setpoint_r_.alive_writers() > 0;
-  const bool peers_alive =
-      !trust || (peers_r_ && peers_r_->alive_writers() >= n_);  // ours included
-  const bool overridden =
-      trust && (setpoint_r_.liveliness_outvoted() || (peers_r_ && peers_r_->liveliness_outvoted()));
+  // Whether an input is there is its age alone (lockstep: exactly the tick's; wall clock:
+  // the newest sample's receipt), never DDS liveliness, whose leases flap on a lossy link.
   for (int i = 0; i < n_; ++i) {
     const auto idx = static_cast<std::size_t>(i);
-    fin_.peer_alive[idx] = peers_alive;
     if (policy_.exact_previous_step) {
       // Tick k sees a peer exactly as its state of k-1 says (never a faster peer's k).
       if (const PeerSample* s = peers_.at_step(i, static_cast<std::int64_t>(t.step) - 1)) {
@@ -209,14 +201,6 @@ void AgentNode::read_failsafe_inputs(const node::Tick& t) {
       fin_.peer_heard_ns[idx] = peers_.heard_ns(i);
       if (const PeerSample* s = peers_.newest(i)) fin_.peer_mode[idx] = s->mode;
     }
-  }
-  // Ten cycles in a row is no callback still in flight: the count is stuck.
-  overridden_run_ = overridden ? overridden_run_ + 1 : 0;
-  if (overridden) ++liveliness_overrides_;
-  if (overridden_run_ == 10) {
-    spdlog::warn(
-        "a liveliness count says a writer is gone while its samples keep coming: trusting the "
-        "samples");
   }
 }
 
@@ -336,9 +320,17 @@ void AgentNode::publish(const ActuatorCommand& c, const FailsafeOutput& fs, cons
       have_onboard_ && (onboard_msg_.hardware_faults() & msg::HW_NOT_FLYING) != 0;
   const std::uint8_t state_health =
       not_flying && health == msg::HEALTH_OK ? msg::HEALTH_HOLD : health;
-  // The state's stamp is the instant its target is of, from which peers carry it.
-  state_w_.write(adapter::state_msg(c, in_.state, static_cast<std::uint32_t>(id_), t.step,
-                                    static_cast<std::uint64_t>(at_ns_), state_health));
+  // The state's stamp is the instant its target is of, from which peers carry it. Wall
+  // clock: at the topic's period (a cycle within a quarter period early counts), and at
+  // once when its health changes.
+  if (policy_.exact_previous_step || states_sent_ == 0 || state_health != last_state_health_ ||
+      t.now_ns - state_sent_ns_ >= state_period_ns_ - state_period_ns_ / 4) {
+    state_w_.write(adapter::state_msg(c, static_cast<std::uint32_t>(id_), t.step,
+                                      static_cast<std::uint64_t>(at_ns_), state_health));
+    state_sent_ns_ = t.now_ns;
+    last_state_health_ = state_health;
+    ++states_sent_;
+  }
   msg::ActuatorCommand cmd =
       adapter::to_msg(c, static_cast<std::uint32_t>(id_), t.step, t_ns, health);
   cmd.source_pose_time_ns(pose_used ? own_pose_.sample_time_ns() : 0);
@@ -361,7 +353,7 @@ nlohmann::json AgentNode::summary(const node::FollowStats& follow) const {
                          (peers_r_ ? peers_r_->stats().dropped_invalid.load() : 0) +
                          mission_r_.stats().dropped_invalid.load() +
                          (mocap_r_ ? mocap_r_->stats().dropped_invalid.load() : 0);
-  j["liveliness_overrides"] = liveliness_overrides_;
+  j["states_sent"] = states_sent_;
   j["final_mode"] = to_string(failsafe_.output().mode);
   char names[96];
   j["final_faults"] = fault_names(failsafe_.output().faults, names, sizeof names);

@@ -33,8 +33,6 @@ struct PeerSample {
 // so that the cycle itself never asks which clock it runs on).
 struct InputPolicy {
   bool exact_previous_step;  // peers: exactly their state of k-1 (lockstep) or the newest fresh one
-  bool trust_liveliness;     // DDS liveliness says whether a writer is alive (wall; a lockstep
-                          // process may wait longer than a lease, and waits for its inputs anyway)
   bool watch_mocap;  // a pose stream to read and watch (wall; lockstep flies the onboard state)
   // Lockstep: the peers' answers to k-1 and (when the simulator is the onboard source) the
   // own onboard state come in the tick's sample: one sample a tick, not one per agent.
@@ -112,8 +110,14 @@ class AgentNode final : public node::TickSteps {
   AgentInput in_;
   FailsafeInputs fin_;
 
-  std::uint64_t dropped_other_ids_{0}, saturated_ticks_{0}, cycles_{0}, liveliness_overrides_{0};
-  int overridden_run_{0};  // cycles in a row a fresh sample outvoted a liveliness count
+  std::uint64_t dropped_other_ids_{0}, saturated_ticks_{0}, cycles_{0};
+  // Wall clock: the agent state goes out at its topic's period (peers carry it by its age),
+  // not at every control cycle: it is most of what crosses the air for a team.
+  const std::int64_t state_period_ns_{
+      static_cast<std::int64_t>(dds::kAgentStateTopic.info.period_s * 1e9)};
+  std::int64_t state_sent_ns_{0};
+  std::uint64_t states_sent_{0};
+  std::uint8_t last_state_health_{0};
   std::uint32_t logged_faults_{0};
   std::int64_t faults_logged_ns_;
   std::vector<double> pose_to_command_s_;

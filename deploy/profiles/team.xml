@@ -2,7 +2,9 @@
 <!-- coflow across a team's onboard computers, as `coflow launch` sends it to each one:
      a template. Before copying it to a computer the launcher puts that computer's
      `address` (team file) where COFLOW_ADDRESS stands and one initial-peer locator per
-     computer of the team where COFLOW_PEERS stands, so that one file serves every computer.
+     computer of the team where COFLOW_PEERS stands, and where COFLOW_PEER_RANGE stands how
+     many participants an address may have (the busiest address's processes, plus one), so
+     that one file serves every computer.
      UDPv4 bound to that one address (never every interface), unicast discovery to the
      team's addresses (no multicast: no multicast route is needed on the onboard network),
      no shared memory (it would not cross computers, and processes on one computer talk
@@ -16,8 +18,10 @@
         <interfaceWhiteList>
           <address>COFLOW_ADDRESS</address>
         </interfaceWhiteList>
-        <!-- several processes per computer, plus tools: room for 32 participants each -->
-        <maxInitialPeersRange>32</maxInitialPeersRange>
+        <!-- discovery goes to participant ids 0..range-1 of each address: the busiest
+             computer's processes and one more (others announce themselves). 32 here made
+             discovery 40 kB/s from every participant to every computer. -->
+        <maxInitialPeersRange>COFLOW_PEER_RANGE</maxInitialPeersRange>
       </transport_descriptor>
     </transport_descriptors>
 
@@ -30,7 +34,10 @@
         </userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>2</sec></leaseDuration>
+            <!-- 10 announcements: a lossy link (20 % of packets) loses ten in a row once in
+                 10^7, so a participant is not dropped and rediscovered for a few lost
+                 packets; a dead process is told by the age of its samples long before. -->
+            <leaseDuration><sec>5</sec></leaseDuration>
             <leaseAnnouncement><nanosec>500000000</nanosec></leaseAnnouncement>
             <initialAnnouncements>
               <count>10</count>

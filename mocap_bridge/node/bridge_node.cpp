@@ -11,7 +11,8 @@ BridgeNode::BridgeNode(node::NodeContext& ctx)
     : ctx_(ctx),
       s_(load_bridge_settings(ctx.config_root(), ctx.scenario().team.agents)),
       pipeline_(s_.convention, s_.map),
-      pose_w_(ctx.participant(), dds::kMocapPoseTopic),
+      pose_w_(dds::instance_writers(ctx.participant(), dds::kMocapPoseTopic, 0,
+                                    ctx.scenario().team.agents)),
       last_connect_ns_(clock_.now_ns()),
       pacer_(s_.replay_rate) {
   if (s_.natnet == nullptr) {
@@ -101,7 +102,7 @@ bool BridgeNode::run_replay() {
       continue;
     }
     if (pending && !ctx_.lockstep()) {
-      w.wait_until(seen, std::chrono::steady_clock::time_point(std::chrono::nanoseconds(due_ns)));
+      w.wait_until(seen, runtime::WallClock::to_steady(due_ns));
     } else {
       w.wait_for(seen, std::chrono::milliseconds(100));  // lockstep: the next tick wakes us
     }
@@ -129,7 +130,9 @@ void BridgeNode::publish(const MocapFrame& frame) {
   const std::size_t n = pipeline_.process(frame, poses_);
   const std::int64_t now = s_.natnet != nullptr ? clock_.now_ns() : run_now_ns();
   for (std::size_t i = 0; i < n; ++i) {
-    pose_w_.write(adapter::to_msg(poses_[i], now));
+    const msg::MocapPose pose = adapter::to_msg(poses_[i], now);
+    if (pose.body_id() >= pose_w_.size()) continue;  // the body map allows 0..N only
+    pose_w_[pose.body_id()]->write(pose);
     ++published_;
   }
   if (pipeline_.stats().unknown_bodies > last_unknown_) {

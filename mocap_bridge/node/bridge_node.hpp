@@ -36,7 +36,8 @@ class BridgeNode {
   node::NodeContext& ctx_;
   BridgeSettings s_;
   PosePipeline pipeline_;
-  dds::Writer<decltype(dds::kMocapPoseTopic)> pose_w_;
+  // Per body (topics.hpp): element b is body b, 0 the payload .. N.
+  std::vector<std::unique_ptr<dds::Writer<decltype(dds::kMocapPoseTopic)>>> pose_w_;
   runtime::WallClock clock_;
   runtime::RateLimitedLog unknown_log_{std::chrono::milliseconds(2000)};
   MocapFrame frame_;

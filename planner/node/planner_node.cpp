@@ -10,6 +10,17 @@
 namespace coflow::planner {
 
 namespace {
+// Wall clock: an agent whose state has not come for this long is silent, and the team holds
+// for it (as its peers do: the agents' failsafe.peer_timeout_s, whose key and default this
+// shares; tests/nodes checks that they agree).
+std::int64_t agent_silence_ns(const node::NodeContext& ctx) {
+  if (ctx.lockstep()) return -1;
+  const double s = ctx.config_root()
+                       .optional_child("failsafe")
+                       .optional_double("peer_timeout_s", kDefaultAgentSilence_s, 0.005, 10.0);
+  return static_cast<std::int64_t>(std::llround(s * 1e9));
+}
+
 PlannerConfig planner_config(const node::NodeContext& ctx) {
   PlannerConfig cfg = planner_config_from(ctx.scenario(), load_planner_config(ctx.config_root()));
   // Online the planner steps once per control tick.
@@ -26,13 +37,14 @@ PlannerNode::PlannerNode(node::NodeContext& ctx)
       planner_owner_(make_planner(load_planner_method(ctx.config_root()), cfg_,
                                   load_baseline_config(ctx.config_root()))),
       planner_(*planner_owner_),
-      team_(ctx.scenario().team.agents, ctx.lockstep()),
-      trust_liveliness_(!ctx.lockstep()),
+      team_(ctx.scenario().team.agents, ctx.lockstep(), agent_silence_ns(ctx)),
+      setpoint_period_ns_(
+          ctx.lockstep() ? 0 : static_cast<std::int64_t>(dds::kSetpointTopic.info.period_s * 1e9)),
       obstacle_r_(ctx.participant(), dds::kObstacleTopic, &ctx.waiter()),
       agents_r_(ctx.lockstep() ? nullptr
                                : std::make_unique<dds::Reader<decltype(dds::kAgentStateTopic)>>(
                                      ctx.participant(), dds::kAgentStateTopic, &ctx.waiter())),
-      poses_r_(ctx.participant(), dds::kMocapPoseTopic, nullptr),
+      poses_r_(ctx.participant(), dds::kMocapPoseTopic.of(0), nullptr),
       mission_r_(ctx.participant(), dds::kMissionTopic, &ctx.waiter()),
       setpoint_w_(ctx.participant(), dds::kSetpointTopic),
       path_w_(ctx.participant(), dds::kPathTopic),
@@ -47,7 +59,7 @@ int PlannerNode::run() {
 }
 
 void PlannerNode::take_tick(const msg::Clock& tick) {
-  for (std::size_t i = 0; i < tick.team_count(); ++i) {
+  for (std::size_t i = 0; i < tick.team().size(); ++i) {
     const msg::TeamAnswer& a = tick.team()[i];
     if (!a.answered()) continue;
     if (!team_.report(static_cast<int>(i), static_cast<std::int64_t>(a.step()),
@@ -57,9 +69,9 @@ void PlannerNode::take_tick(const msg::Clock& tick) {
   }
 }
 
-void PlannerNode::take_inputs(std::int64_t) {
+void PlannerNode::take_inputs(std::int64_t now_ns) {
   take_obstacles();
-  take_agents();
+  take_agents(now_ns);
 }
 
 void PlannerNode::take_obstacles() {
@@ -82,12 +94,12 @@ void PlannerNode::take_obstacles() {
   }
 }
 
-void PlannerNode::take_agents() {
+void PlannerNode::take_agents(std::int64_t now_ns) {
   msg::AgentState a;
   while (agents_r_ && agents_r_->take(a)) {
     const auto id = a.agent_id();
     if (id < 1 || !team_.report(static_cast<int>(id) - 1, static_cast<std::int64_t>(a.step()),
-                                adapter::health_of(a.health()))) {
+                                adapter::health_of(a.health()), now_ns)) {
       ++unknown_agent_ids_;
     }
   }
@@ -126,9 +138,7 @@ std::string PlannerNode::missing_inputs(const node::Tick& t) const {
 // The hold decision (planner/core TeamWatch), logged when it changes.
 void PlannerNode::decide_hold(const node::Tick& t) {
   take_missions();
-  // Reader::alive_writers: liveliness, or samples since its last report of a loss.
-  const bool hold =
-      team_.must_hold(trust_liveliness_ && agents_r_ ? agents_r_->alive_writers() : -1);
+  const bool hold = team_.must_hold(t.now_ns);
   if (hold != planner_.hold_requested()) {
     if (hold && ticks_ > 0) ++holds_;
     spdlog::info("team {} at t_ns={} step={}", hold ? "not flying: holding" : "flying: released",
@@ -153,8 +163,16 @@ bool PlannerNode::answer(const node::Tick& t) {
     last_status_ = planner_.status();
   }
   take_payload_poses(sp);
-  setpoint_w_.write(adapter::to_msg(sp, planner_.desired_position_m(), ctx_.scenario().altitude_m,
-                                    t.step, static_cast<std::uint64_t>(t.now_ns)));
+  // Lockstep: every tick's (the agents answer tick k from exactly its setpoint). Wall clock:
+  // at the topic's period (a tick within a quarter period early counts), the agents carry
+  // it to their cycle by its age; it crosses the air to every agent.
+  if (t.now_ns - setpoint_sent_ns_ >= setpoint_period_ns_ - setpoint_period_ns_ / 4 ||
+      ticks_ == 0 || planner_.status() != sent_status_) {
+    setpoint_w_.write(adapter::to_msg(sp, planner_.desired_position_m(), ctx_.scenario().altitude_m,
+                                      t.step, static_cast<std::uint64_t>(t.now_ns)));
+    setpoint_sent_ns_ = t.now_ns;
+    sent_status_ = planner_.status();
+  }
   ++ticks_;
   return true;
 }

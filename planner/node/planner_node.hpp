@@ -29,7 +29,7 @@ class PlannerNode final : public node::TickSteps {
 
  private:
   void take_obstacles();
-  void take_agents();
+  void take_agents(std::int64_t now_ns);
   void take_missions();
   void take_payload_poses(const Setpoint& sp);
   void decide_hold(const node::Tick& t);
@@ -41,7 +41,10 @@ class PlannerNode final : public node::TickSteps {
   const std::unique_ptr<CentroidPlanner> planner_owner_;
   CentroidPlanner& planner_;
   TeamWatch team_;
-  const bool trust_liveliness_;  // wall: a silent agent is told by its writer's liveliness
+  // Wall clock: setpoints go out at the topic's period, not every control tick (0: every).
+  const std::int64_t setpoint_period_ns_;
+  std::int64_t setpoint_sent_ns_{0};
+  Status sent_status_{};
 
   dds::Reader<decltype(dds::kObstacleTopic)> obstacle_r_;
   // Wall clock only: in lockstep the tick's sample carries every agent's answer to k-1.

@@ -3,5 +3,5 @@
 #include "sim_node.hpp"
 
 int main(int argc, char** argv) {
-  return coflow::node::node_main<coflow::sim::SimNode>(argc, argv, {"coflow_sim", false});
+  return coflow::node::node_main<coflow::sim::SimNode>(argc, argv, {"coflow_sim", false, true});
 }

@@ -1,5 +1,6 @@
 #include "sim_node.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -45,8 +46,10 @@ SimNode::SimNode(node::NodeContext& ctx)
           std::max(1.0, std::round(ctx.run().control_rate_hz / ctx.run().record_rate_hz)))),
       source_(ctx, source_settings(ctx, px4_settings_.enabled ? 0.0 : settings_.answer_window,
                                    settings_.catch_up_s)),
-      mocap_w_(ctx.participant(), dds::kMocapPoseTopic),
-      onboard_w_(ctx.participant(), dds::kOnboardTopic),
+      mocap_w_(dds::instance_writers(ctx.participant(), dds::kMocapPoseTopic, 0, n_)),
+      // Each aircraft's onboard state is its flight controller's: that side's participant.
+      onboard_w_(
+          dds::instance_writers(ctx.flight_controller_participant(), dds::kOnboardTopic, 1, n_)),
       obstacle_w_(ctx.participant(), dds::kObstacleTopic),
       truth_w_(ctx.participant(), dds::kTruthTopic),
       setpoint_r_(ctx.participant(), dds::kSetpointTopic, &ctx.waiter()),
@@ -69,8 +72,8 @@ SimNode::SimNode(node::NodeContext& ctx)
   poses_by_bridge_ = ctx.config_root().optional_child("mocap").has("source");
   if (px4_settings_.enabled) {
     px4_ = make_px4_side(ctx, px4_settings_);
-    arm_state_w_ = std::make_unique<dds::Writer<decltype(dds::kArmStateTopic)>>(
-        ctx.participant(), dds::kArmStateTopic);
+    arm_state_w_ =
+        dds::instance_writers(ctx.flight_controller_participant(), dds::kArmStateTopic, 1, n_);
   }
   if (!ctx.out_path("truth.csv").empty()) {
     truth_csv_ =
@@ -91,9 +94,12 @@ int SimNode::run() {
       px4_ ? 2 * n_ + 1 : n_ + 1,
       [&] {
         if (px4_)
-          return px4_->matched() && arm_state_w_->matched() >= n_ && setpoint_r_.matched() >= 1;
+          return px4_->matched() &&
+                 std::all_of(arm_state_w_.begin(), arm_state_w_.end(),
+                             [](const auto& w) { return w->matched() >= 1; }) &&
+                 setpoint_r_.matched() >= 1;
         // Lockstep agents take their onboard state from the tick's sample, not the topic.
-        return (ctx_.lockstep() || onboard_w_.matched() >= n_) && setpoint_r_.matched() >= 1;
+        return (ctx_.lockstep() || onboard_matched() >= n_) && setpoint_r_.matched() >= 1;
       },
       [&] {
         return ", " + std::to_string(setpoint_r_.matched()) + " setpoint writers" +
@@ -175,9 +181,11 @@ int SimNode::run() {
 const msg::Clock& SimNode::publish_inputs(std::uint64_t k) {
   msg::Clock& tick = tick_msg_;
   const bool team = ctx_.lockstep();
-  tick.team_count(team ? static_cast<std::uint8_t>(n_) : 0);
+  const auto n = static_cast<std::size_t>(n_);
+  // The team's answers stay (apply() writes them as they come); its size is set once.
+  tick.team().resize(team ? n : 0);
   // Through PX4 the onboard state is the bridges' (from PX4's odometry), not ours.
-  tick.onboard_included(team && !px4_);
+  tick.onboard().resize(team && !px4_ ? n : 0);
   // The cameras' frame before the onboard estimate of the same instant: a wall-clock agent
   // cycles on the onboard state (agent_node.hpp) and finds the pose there already.
   while (sim_.poll_mocap(frame_)) {
@@ -187,13 +195,14 @@ const msg::Clock& SimNode::publish_inputs(std::uint64_t k) {
   if (px4_) {
     // PX4's odometry and status of tick k, and the arm's joints (the arm bridge's part).
     px4_->publish(run_ns(), sim_);
-    for (int i = 1; i <= n_; ++i) arm_state_w_->write(adapter::onboard(sim_, i, k));
+    for (int i = 1; i <= n_; ++i)
+      arm_state_w_[static_cast<std::size_t>(i - 1)]->write(adapter::onboard(sim_, i, k));
   } else {
     for (int i = 1; i <= n_; ++i) {
       // The topic too, so that the tools see it; in lockstep no agent reads it.
-      msg::OnboardState& o = tick.onboard()[static_cast<std::size_t>(i - 1)];
-      o = adapter::onboard(sim_, i, k);
-      onboard_w_.write(o);
+      const msg::OnboardState o = adapter::onboard(sim_, i, k);
+      if (!tick.onboard().empty()) tick.onboard()[static_cast<std::size_t>(i - 1)] = o;
+      onboard_w_[static_cast<std::size_t>(i - 1)]->write(o);
     }
   }
   if (natnet_tx_) natnet_tx_->service_commands();
@@ -212,7 +221,7 @@ const msg::Clock& SimNode::publish_inputs(std::uint64_t k) {
       pose.position_m(dds::to_msg(body.position_m));
       pose.orientation(dds::to_msg(body.orientation.normalized()));
       pose.valid(true);
-      mocap_w_.write(pose);
+      write_pose(pose);
     }
   }
   while (sensor_.poll(det_)) {
@@ -230,6 +239,16 @@ const msg::Clock& SimNode::publish_inputs(std::uint64_t k) {
   return tick;
 }
 
+void SimNode::write_pose(const msg::MocapPose& pose) {
+  if (pose.body_id() < mocap_w_.size()) mocap_w_[pose.body_id()]->write(pose);
+}
+
+// Agents whose onboard-state reader is matched (each its own topic).
+int SimNode::onboard_matched() const {
+  return static_cast<int>(std::count_if(onboard_w_.begin(), onboard_w_.end(),
+                                        [](const auto& w) { return w->matched() >= 1; }));
+}
+
 void SimNode::publish_frame(const MocapFrame& frame) {
   if (!natnet_tx_ && poses_by_bridge_) return;
   if (!natnet_tx_) {
@@ -244,7 +263,7 @@ void SimNode::publish_frame(const MocapFrame& frame) {
         pose.exposure_time_ns(
             static_cast<std::uint64_t>(now_ns - static_cast<std::int64_t>(frame.latency_s * 1e9)));
       }
-      mocap_w_.write(pose);
+      write_pose(pose);
     }
     return;
   }

@@ -52,8 +52,12 @@ class SimNode {
   const std::uint64_t ticks_per_record_;
   node::TickSource source_;
 
-  dds::Writer<decltype(dds::kMocapPoseTopic)> mocap_w_;
-  dds::Writer<decltype(dds::kOnboardTopic)> onboard_w_;
+  // Per instance (topics.hpp): the poses of bodies 0 (the payload) .. N, the onboard states
+  // of agents 1 .. N (element i - 1).
+  std::vector<std::unique_ptr<dds::Writer<decltype(dds::kMocapPoseTopic)>>> mocap_w_;
+  std::vector<std::unique_ptr<dds::Writer<decltype(dds::kOnboardTopic)>>> onboard_w_;
+  void write_pose(const msg::MocapPose& pose);
+  int onboard_matched() const;
   dds::Writer<decltype(dds::kObstacleTopic)> obstacle_w_;
   dds::Writer<decltype(dds::kTruthTopic)> truth_w_;
   dds::Reader<decltype(dds::kSetpointTopic)> setpoint_r_;
@@ -72,7 +76,7 @@ class SimNode {
   // (standing in for the arm bridge). Until every vehicle is armed in OFFBOARD the team
   // sits on its stand: the dynamics wait, the run's clock goes on.
   std::unique_ptr<Px4Side> px4_;
-  std::unique_ptr<dds::Writer<decltype(dds::kArmStateTopic)>> arm_state_w_;
+  std::vector<std::unique_ptr<dds::Writer<decltype(dds::kArmStateTopic)>>> arm_state_w_;
   std::array<ArmCommand, kMaxAgents> arm_cmd_{};
   std::int64_t preflight_ns_{0};
 

@@ -35,6 +35,11 @@ struct Bench {
   FailsafeInputs in;
 };
 
+// Cycles from an input's last sample to the first cycle past its time-out.
+int cycles_to_notice(double timeout_s) {
+  return static_cast<int>(std::lround(timeout_s / kDt)) + 1;
+}
+
 // Wall clock: GIVEN two agents cruising on the same setpoints WHEN the leader goes silent
 // and one agent notices 50 ms after the other (its process stalled) THEN both fly the same
 // braking setpoint at every instant after, and brake to rest v^2 / 2a beyond the last
@@ -50,11 +55,11 @@ std::pair<double, double> braking_disagreement_and_travel(bool from_receipt) {
     b.cycle();
   }
   const Eigen::Vector3d last = a.in.setpoint.position_m;
-  // a notices at the 11th cycle past the last setpoint; b stalls from the 5th to the 20th
-  // (no cycle: nothing noticed) and notices at the 21st, 50 ms later.
-  for (int i = 0; i < 20; ++i) a.cycle(false, true, true);
+  // a notices at the 21st cycle past the last setpoint (the 100 ms time-out); b stalls from
+  // the 5th to the 30th (no cycle: nothing noticed) and notices at the 31st, 50 ms later.
+  for (int i = 0; i < 30; ++i) a.cycle(false, true, true);
   for (int i = 0; i < 4; ++i) b.cycle(false, true, true);
-  b.in.now_ns += 16 * kDtNs;
+  b.in.now_ns += 26 * kDtNs;
   double worst_m = 0.0;
   for (int i = 0; i < 400; ++i) {
     const auto& oa = a.cycle(false, true, true);
@@ -71,8 +76,8 @@ TEST(Failsafe, GivenAgentsNoticingASilentLeaderAtDifferentCyclesThenTheyBrakeAsO
   EXPECT_LT(apart_m, 1e-12);
   EXPECT_NEAR(travel_m, 0.8 * 0.8 / (2.0 * FailsafeParams{}.brake_decel_mps2), 1e-9);
   // Lockstep's rule, where every agent notices in the same tick: from the cycle each last
-  // flew the setpoint in. a flew it 6 cycles (30 ms) longer than b, so their brakings run
-  // ~0.8 m/s x 30 ms = 24 mm apart at first, less what braking takes off that (22 mm here).
+  // flew the setpoint in. a flew it 16 cycles (80 ms) longer than b, so their brakings run
+  // up to ~0.8 m/s x 80 ms = 64 mm apart, less what braking takes off that.
   const auto [apart_per_cycle_m, travel_per_cycle_m] = braking_disagreement_and_travel(false);
   EXPECT_GT(apart_per_cycle_m, 0.015);
 }
@@ -130,8 +135,8 @@ TEST(Failsafe, GivenTheSetpointsStopThenItHoldsAfterTheTimeoutAndBrakesToRest) {
     prev_speed = speed;
   }
   ASSERT_GE(held_ns, 0);
-  // The first cycle at which the newest setpoint is older than 50 ms.
-  EXPECT_EQ(held_ns - stopped_ns, 11 * kDtNs);
+  // The first cycle at which the newest setpoint is older than its time-out (100 ms).
+  EXPECT_EQ(held_ns - stopped_ns, cycles_to_notice(b.fs.params().setpoint_timeout_s) * kDtNs);
   const auto& o = b.fs.output();
   EXPECT_EQ(o.setpoint.velocity_mps.norm(), 0.0);
   const double travel = (o.setpoint.position_m - last).norm();
@@ -140,6 +145,33 @@ TEST(Failsafe, GivenTheSetpointsStopThenItHoldsAfterTheTimeoutAndBrakesToRest) {
   const Eigen::Vector3d rest = o.setpoint.position_m;
   b.cycle(false, true, true);
   EXPECT_EQ(b.fs.output().setpoint.position_m, rest);
+}
+
+// A lossy link (Wi-Fi): GIVEN every input losing a fifth of its samples at random WHEN a
+// long flight goes on THEN no hold, since no input is ever silent past its time-out; and
+// GIVEN a gap just short of the time-out again and again THEN no hold either (a hold is an
+// input gone, not a few packets lost: no flip-flop).
+TEST(Failsafe, GivenALossyLinkThenNoInputSilentPastItsTimeOutMeansNoHold) {
+  Bench b;
+  for (int i = 0; i < 5; ++i) b.cycle();
+  std::uint64_t state = 12345;  // a seeded LCG: each input lost in one cycle of five
+  auto lost = [&] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (state >> 33) % 5 == 0;
+  };
+  for (int i = 0; i < 20'000; ++i) {
+    const auto& o = b.cycle(!lost(), !lost(), !lost());
+    ASSERT_EQ(o.mode, FlightMode::kNominal) << "cycle " << i;
+  }
+  const int gap = cycles_to_notice(b.fs.params().setpoint_timeout_s) - 2;  // 95 ms silent
+  for (int k = 0; k < 50; ++k) {
+    for (int i = 0; i < gap; ++i)
+      ASSERT_EQ(b.cycle(false, false, false).mode, FlightMode::kNominal);
+    ASSERT_EQ(b.cycle().mode, FlightMode::kNominal);
+  }
+  // Past the time-out: it holds.
+  for (int i = 0; i < gap + 2; ++i) b.cycle(false, true, true);
+  EXPECT_EQ(b.fs.output().mode, FlightMode::kHold);
 }
 
 TEST(Failsafe, GivenTheLeadersWriterIsGoneThenItHoldsWithoutWaitingForTheTimeout) {
@@ -154,7 +186,8 @@ TEST(Failsafe, GivenTheLeaderReturnsWhereWeHeldThenItResumesAfterTheResumeDelay)
   Bench b;
   for (int i = 0; i < 5; ++i) b.cycle();
   b.in.setpoint.velocity_mps.setZero();  // a leader that had stopped anyway
-  for (int i = 0; i < 20; ++i) b.cycle(false, true, true);
+  for (int i = 0; i < cycles_to_notice(b.fs.params().setpoint_timeout_s); ++i)
+    b.cycle(false, true, true);
   ASSERT_EQ(b.fs.output().mode, FlightMode::kHold);
   int cycles = 0;
   while (b.cycle().mode != FlightMode::kNominal && cycles < 1000) ++cycles;
@@ -182,7 +215,7 @@ TEST(Failsafe, GivenAPeerIsLostThenItHoldsFollowingTheLeaderAndResumesWhenItRetu
   for (int i = 0; i < 5; ++i) b.cycle();
   int to_hold = 0;
   while (b.cycle(true, true, false).mode != FlightMode::kHold) ++to_hold;
-  EXPECT_EQ(to_hold, 10);
+  EXPECT_EQ(to_hold, cycles_to_notice(b.fs.params().peer_timeout_s) - 1);
   EXPECT_EQ(b.fs.output().faults, kFaultPeer);
   EXPECT_FALSE(b.fs.output().self_braking);
   EXPECT_EQ(b.fs.output().setpoint.position_m, b.in.setpoint.position_m);
@@ -227,7 +260,7 @@ TEST(Failsafe, GivenThePoseStreamStaysStaleThenItHoldsThenLandsAndStaysLanded) {
     z_prev = o.setpoint.position_m.z();
   }
   ASSERT_TRUE(b.fs.output().landed);
-  EXPECT_EQ(hold_ns - lost_ns, 11 * kDtNs);
+  EXPECT_EQ(hold_ns - lost_ns, cycles_to_notice(p.mocap_timeout_s) * kDtNs);
   // Stale since the first stale cycle (hold), land 1 s after it.
   EXPECT_EQ(land_ns - hold_ns, 200 * kDtNs);
   EXPECT_EQ(b.fs.output().setpoint.position_m.z(), 0.2);

@@ -66,7 +66,7 @@ int bench_domain() { return static_cast<int>(getpid() % 230); }
 int run_peer(int domain) {
   cdds::Waiter waiter;
   cdds::Participant p(options(domain, "bench/remote/"));
-  cdds::Reader<PoseTopic> reader(p, cdds::kMocapPoseTopic, &waiter);
+  cdds::Reader<PoseTopic> reader(p, cdds::kMocapPoseTopic.of(1), &waiter);
   coflow::msg::MocapPose got;
   std::uint64_t taken = 0;
   for (;;) {
@@ -107,9 +107,9 @@ struct Dds {
       : p(options(bench_domain(), w == Where::kRemote  ? "bench/remote/"
                                   : w == Where::kLocal ? "bench/local/"
                                                        : "bench/none/")),
-        writer(p, cdds::kMocapPoseTopic) {
+        writer(p, cdds::kMocapPoseTopic.of(1)) {
     if (w == Where::kLocal)
-      reader = std::make_unique<cdds::Reader<PoseTopic>>(p, cdds::kMocapPoseTopic, &waiter);
+      reader = std::make_unique<cdds::Reader<PoseTopic>>(p, cdds::kMocapPoseTopic.of(1), &waiter);
     if (w == Where::kRemote) peer = std::make_unique<Peer>();
     if (w != Where::kNone && !writer.wait_matched(1, std::chrono::seconds(10), waiter)) {
       throw std::runtime_error("bench_bridge: the reader did not match");

@@ -132,8 +132,19 @@ void BM_WallPipelineLatency(benchmark::State& state) {
     }
     cdds::Participant p(o);
     cdds::Waiter w;
-    cdds::Reader<decltype(cdds::kMocapPoseTopic)> poses(p, cdds::kMocapPoseTopic, &w);
-    cdds::Reader<decltype(cdds::kCommandTopic)> commands(p, cdds::kCommandTopic, &w);
+    // Every body's poses and both agents' commands (one topic each).
+    auto poses = cdds::instance_readers(p, cdds::kMocapPoseTopic, 0, 2, &w);
+    auto commands = cdds::instance_readers(p, cdds::kCommandTopic, 1, 2, &w);
+    auto take_pose = [&](coflow::msg::MocapPose& out) {
+      for (auto& r : poses)
+        if (r->take(out)) return true;
+      return false;
+    };
+    auto take_command = [&](coflow::msg::ActuatorCommand& out) {
+      for (auto& r : commands)
+        if (r->take(out)) return true;
+      return false;
+    };
     coflow::runtime::WallClock wall;
     floor_us.reserve(4096);
     actuator_us.reserve(8192);
@@ -145,14 +156,14 @@ void BM_WallPipelineLatency(benchmark::State& state) {
       run.drain();  // never let a full pipe block the launcher
       const auto seen = w.generation();
       bool any = false;
-      while (poses.take(pose)) {
+      while (take_pose(pose)) {
         any = true;
         if (pose.body_id() >= 1)
           floor_us.push_back(1e-3 *
                              static_cast<double>(wall.now_ns() -
                                                  static_cast<std::int64_t>(pose.sample_time_ns())));
       }
-      while (commands.take(cmd)) {
+      while (take_command(cmd)) {
         any = true;
         // The first command from each pose (the agent's later cycles reuse it until the next).
         const auto id = std::min<std::size_t>(cmd.agent_id(), last_source.size() - 1);

@@ -63,7 +63,7 @@ cdds::ParticipantOptions options(int domain, bool secure, const char* identity) 
 struct Echo {
   Echo(int domain, bool secure, cdds::Waiter& w)
       : p(options(domain, secure, "planner")),
-        pose_r(p, cdds::kMocapPoseTopic, &w),
+        pose_r(p, cdds::kMocapPoseTopic.of(1), &w),
         setpoint_w(p, cdds::kSetpointTopic) {}
   void answer() {
     while (pose_r.take(pose)) {
@@ -97,7 +97,7 @@ int bench_domain() { return static_cast<int>(getpid() % 229); }
 struct Side {
   Side(int domain, bool secure)
       : p(options(domain, secure, "sim")),
-        pose_w(p, cdds::kMocapPoseTopic),
+        pose_w(p, cdds::kMocapPoseTopic.of(1)),
         setpoint_r(p, cdds::kSetpointTopic, &w) {}
   cdds::Waiter w;
   cdds::Participant p;

@@ -51,11 +51,12 @@ class ArmBridgeBench {
     coflow::dds::ParticipantOptions o;
     o.domain_id = coflow::testing::test_domain_id();
     o.topic_prefix = coflow::testing::unique_topic_prefix() + "arm/";
+    o.delivery = coflow::dds::Delivery::kLatestValue;  // as the wall-clock bridge's streams
     participant_ = std::make_unique<coflow::dds::Participant>(o);
     command_w_ = std::make_unique<coflow::dds::Writer<decltype(coflow::dds::kCommandTopic)>>(
-        *participant_, coflow::dds::kCommandTopic);
+        *participant_, coflow::dds::kCommandTopic.of(1));
     state_r_ = std::make_unique<coflow::dds::Reader<decltype(coflow::dds::kArmStateTopic)>>(
-        *participant_, coflow::dds::kArmStateTopic, &waiter_);
+        *participant_, coflow::dds::kArmStateTopic.of(1), &waiter_);
     bridge_ = std::make_unique<Child>(
         coflow::testing::binary("hardware_bridge/dynamixel/node/coflow_arm_bridge"),
         std::vector<std::string>{"--id", "1", "--scenario", scenario.string(), "--clock", "wall",

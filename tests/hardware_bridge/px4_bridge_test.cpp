@@ -73,10 +73,10 @@ class Px4Bench {
         mode_r_(participant_,
                 io::topic_name(io::Px4Topic::kOffboardControlMode, px4::Release::kV1_16, "uav_1"),
                 &waiter_, io::px4_side_reader_qos()),
-        agent_w_(participant_, coflow::dds::kCommandTopic),
-        arm_w_(participant_, coflow::dds::kArmStateTopic),
+        agent_w_(participant_, coflow::dds::kCommandTopic.of(1)),
+        arm_w_(participant_, coflow::dds::kArmStateTopic.of(1)),
         mission_w_(participant_, coflow::dds::kMissionTopic),
-        onboard_r_(participant_, coflow::dds::kOnboardTopic, &waiter_) {
+        onboard_r_(participant_, coflow::dds::kOnboardTopic.of(1), &waiter_) {
     fs::remove_all(out_);
     fs::create_directories(out_);
     bridge_ = std::make_unique<Child>(
@@ -176,6 +176,7 @@ class Px4Bench {
   coflow::dds::ParticipantOptions options() {
     o_.domain_id = coflow::testing::test_domain_id();
     o_.topic_prefix = coflow::testing::unique_topic_prefix() + "px4b/";
+    o_.delivery = coflow::dds::Delivery::kLatestValue;  // as the wall-clock bridge's streams
     return o_;
   }
   coflow::dds::ParticipantOptions o_;

@@ -18,7 +18,8 @@ TEST(Interop, CycloneSubscriberReceivesCoflowMocapPoses) {
   coflow::dds::ParticipantOptions o;
   o.domain_id = coflow::testing::test_domain_id();
   o.topic_prefix = coflow::testing::unique_topic_prefix();
-  const std::string topic = o.topic_prefix + std::string(coflow::dds::kMocapPoseTopic.info.name);
+  const std::string topic =
+      o.topic_prefix + std::string(coflow::dds::kMocapPoseTopic.info.name) + "/2";  // body 2's
   // Cyclone on loopback only, unicast discovery to 127.0.0.1 (as coflow's profile does).
   setenv("CYCLONEDDS_URI",
          "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface "
@@ -32,8 +33,8 @@ TEST(Interop, CycloneSubscriberReceivesCoflowMocapPoses) {
   ASSERT_TRUE(sub.wait_for_line("READY", 10s));
 
   coflow::dds::Participant p(o);
-  coflow::dds::Writer<decltype(coflow::dds::kMocapPoseTopic)> writer(p,
-                                                                     coflow::dds::kMocapPoseTopic);
+  coflow::dds::Writer<decltype(coflow::dds::kMocapPoseTopic)> writer(
+      p, coflow::dds::kMocapPoseTopic.of(2));
   coflow::msg::MocapPose m;
   m.body_id(2);
   m.valid(true);

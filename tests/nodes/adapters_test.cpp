@@ -10,6 +10,8 @@
 #include "../../mocap_bridge/node/adapter.hpp"
 #include "../../planner/node/adapter.hpp"
 #include "../../sim/node/adapter.hpp"
+#include "coflow/agent/failsafe.hpp"
+#include "coflow/planner/team_watch.hpp"
 #include "coflow/scenario/scenario.hpp"
 
 namespace {
@@ -112,13 +114,10 @@ TEST(AgentAdapter, CommandAndStateCarryTheCycleAndPassValidation) {
   msg::ActuatorCommand bad = m;
   bad.formation_target_m().y(std::nan(""));
   EXPECT_NE(invalid_reason(bad), nullptr);
-  coflow::agent::ControlState s;
-  s.joints_rad = coflow::agent::VectorJ::Constant(2, 0.25);
-  const msg::AgentState st =
-      coflow::agent::adapter::state_msg(c, s, 2, 17, 85000000, msg::HEALTH_OK);
+  const msg::AgentState st = coflow::agent::adapter::state_msg(c, 2, 17, 85000000, msg::HEALTH_OK);
   EXPECT_EQ(coflow::agent::adapter::target_of(st), c.formation_target_m);
-  EXPECT_EQ(st.joint_count(), 2);
-  EXPECT_EQ(st.joints_rad()[1], 0.25);
+  EXPECT_EQ(st.step(), 17u);
+  EXPECT_EQ(st.sample_time_ns(), 85000000u);
   EXPECT_EQ(invalid_reason(st), nullptr);
 }
 
@@ -127,8 +126,8 @@ TEST(AgentAdapter, CommandAndStateCarryTheCycleAndPassValidation) {
 TEST(ClockValidation, TheTeamAndOnboardPartsAreCheckedLikeTheirTopics) {
   msg::Clock c;
   c.dt_s(0.005);
-  c.team_count(3);
-  c.onboard_included(true);
+  c.team().resize(3);
+  c.onboard().resize(3);
   for (std::uint32_t i = 0; i < 3; ++i) {
     c.onboard()[i].agent_id(i + 1);
     c.onboard()[i].orientation().w(1.0);
@@ -136,8 +135,11 @@ TEST(ClockValidation, TheTeamAndOnboardPartsAreCheckedLikeTheirTopics) {
   }
   EXPECT_EQ(invalid_reason(c), nullptr);
   msg::Clock past = c;
-  past.team_count(17);
+  past.team().resize(17);
   EXPECT_NE(invalid_reason(past), nullptr);
+  msg::Clock other_size = c;
+  other_size.onboard().resize(2);
+  EXPECT_NE(invalid_reason(other_size), nullptr);
   msg::Clock nan_target = c;
   nan_target.team()[2].formation_target_m().x(std::nan(""));
   EXPECT_NE(invalid_reason(nan_target), nullptr);
@@ -150,11 +152,18 @@ TEST(ClockValidation, TheTeamAndOnboardPartsAreCheckedLikeTheirTopics) {
   msg::Clock bad_onboard = c;
   bad_onboard.onboard()[1].velocity_mps().z(std::nan(""));
   EXPECT_NE(invalid_reason(bad_onboard), nullptr);
-  // Not included: the onboard part is not looked at; unanswered entries are not either.
-  bad_onboard.onboard_included(false);
+  // Not included (PX4's path, the wall clock): nothing to look at; unanswered entries are
+  // not looked at either.
+  bad_onboard.onboard().clear();
   EXPECT_EQ(invalid_reason(bad_onboard), nullptr);
   nan_target.team()[2].answered(false);
   EXPECT_EQ(invalid_reason(nan_target), nullptr);
+}
+
+// The leader holds the team for an agent silent as long as its peers wait for it.
+TEST(PlannerAdapter, TheLeadersSilenceDefaultIsTheAgentsPeerTimeOut) {
+  EXPECT_EQ(coflow::planner::kDefaultAgentSilence_s,
+            coflow::agent::FailsafeParams{}.peer_timeout_s);
 }
 
 // --- planner ------------------------------------------------------------------------

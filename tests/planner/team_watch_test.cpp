@@ -12,22 +12,22 @@ using coflow::planner::TeamWatch;
 
 TEST(TeamWatch, GivenAnAgentNotYetHeardThenTheLeaderHolds) {
   TeamWatch t(2, true);
-  EXPECT_TRUE(t.must_hold(-1));
+  EXPECT_TRUE(t.must_hold(0));
   t.report(0, 0, AgentHealth::kNominal);
-  EXPECT_TRUE(t.must_hold(-1));
+  EXPECT_TRUE(t.must_hold(0));
   t.report(1, 0, AgentHealth::kNominal);
-  EXPECT_FALSE(t.must_hold(-1));
+  EXPECT_FALSE(t.must_hold(0));
 }
 
 TEST(TeamWatch, GivenAnAgentInAFailsafeThenTheLeaderHoldsUntilItIsNominal) {
   TeamWatch t(3, true);
   for (int i = 0; i < 3; ++i) t.report(i, 4, AgentHealth::kNominal);
   t.report(2, 5, AgentHealth::kHold);
-  EXPECT_TRUE(t.must_hold(-1));
+  EXPECT_TRUE(t.must_hold(0));
   t.report(2, 6, AgentHealth::kNominal);
-  EXPECT_FALSE(t.must_hold(-1));
+  EXPECT_FALSE(t.must_hold(0));
   t.report(1, 7, AgentHealth::kLanding);
-  EXPECT_TRUE(t.must_hold(-1));
+  EXPECT_TRUE(t.must_hold(0));
 }
 
 TEST(TeamWatch, GivenLockstepThenAnOlderStepNeverOverridesANewerOne) {
@@ -35,7 +35,7 @@ TEST(TeamWatch, GivenLockstepThenAnOlderStepNeverOverridesANewerOne) {
   t.report(0, 9, AgentHealth::kNominal);
   t.report(1, 9, AgentHealth::kNominal);
   t.report(0, 8, AgentHealth::kFault);  // delivered late
-  EXPECT_FALSE(t.must_hold(-1));
+  EXPECT_FALSE(t.must_hold(0));
   EXPECT_EQ(t.newest_step(0), 9);
 }
 
@@ -44,16 +44,28 @@ TEST(TeamWatch, GivenTheWallClockThenARestartedAgentIsHeardFromStepZeroAgain) {
   t.report(0, 900, AgentHealth::kNominal);
   t.report(1, 900, AgentHealth::kNominal);
   t.report(0, 0, AgentHealth::kHold);  // restarted: counts from 0
-  EXPECT_TRUE(t.must_hold(-1));
+  EXPECT_TRUE(t.must_hold(0));
 }
 
-TEST(TeamWatch, GivenAWriterWhoseLivelinessIsLostThenTheLeaderHolds) {
-  TeamWatch t(2, false);
-  t.report(0, 1, AgentHealth::kNominal);
-  t.report(1, 1, AgentHealth::kNominal);
-  EXPECT_FALSE(t.must_hold(2));
-  EXPECT_TRUE(t.must_hold(1));
-  EXPECT_FALSE(t.must_hold(-1));  // not judged
+TEST(TeamWatch, GivenTheWallClockThenAnAgentSilentPastItsTimeHoldsTheTeam) {
+  constexpr std::int64_t kSilent_ns = 100'000'000;
+  TeamWatch t(2, false, kSilent_ns);
+  t.report(0, 1, AgentHealth::kNominal, 1'000'000'000);
+  t.report(1, 1, AgentHealth::kNominal, 1'000'000'000);
+  EXPECT_FALSE(t.must_hold(1'000'000'000 + kSilent_ns));  // silent exactly that long: not yet
+  EXPECT_TRUE(t.must_hold(1'000'000'000 + kSilent_ns + 1));
+  EXPECT_TRUE(t.silent(1, 1'000'000'000 + kSilent_ns + 1));
+  t.report(1, 2, AgentHealth::kNominal, 1'000'000'000 + kSilent_ns + 1);
+  EXPECT_TRUE(t.must_hold(1'000'000'000 + kSilent_ns + 1));  // agent 1 is still silent
+  t.report(0, 2, AgentHealth::kNominal, 1'000'000'000 + kSilent_ns + 1);
+  EXPECT_FALSE(t.must_hold(1'000'000'000 + kSilent_ns + 1));
+}
+
+TEST(TeamWatch, GivenLockstepThenSilenceIsNotJudged) {
+  TeamWatch t(2, true);
+  t.report(0, 1, AgentHealth::kNominal, 0);
+  t.report(1, 1, AgentHealth::kNominal, 0);
+  EXPECT_FALSE(t.must_hold(1'000'000'000'000));
 }
 
 TEST(TeamWatch, GivenAnOperatorsHoldThenOnlyGoReleasesIt) {
@@ -63,9 +75,9 @@ TEST(TeamWatch, GivenAnOperatorsHoldThenOnlyGoReleasesIt) {
   for (OperatorCommand c :
        {OperatorCommand::kHold, OperatorCommand::kLand, OperatorCommand::kAbort}) {
     t.command(c);
-    EXPECT_TRUE(t.must_hold(-1));
+    EXPECT_TRUE(t.must_hold(0));
     t.command(OperatorCommand::kGo);
-    EXPECT_FALSE(t.must_hold(-1));
+    EXPECT_FALSE(t.must_hold(0));
   }
 }
 

@@ -48,8 +48,8 @@ class Dds : public ::testing::Test {
 TEST_F(Dds, DefaultProfileBindsUdpToLoopbackOnly) {
   Participant p(options());
   Waiter w;
-  Writer<decltype(coflow::dds::kMocapPoseTopic)> writer(p, coflow::dds::kMocapPoseTopic);
-  Reader<decltype(coflow::dds::kMocapPoseTopic)> reader(p, coflow::dds::kMocapPoseTopic, &w);
+  Writer<decltype(coflow::dds::kMocapPoseTopic)> writer(p, coflow::dds::kMocapPoseTopic.of(1));
+  Reader<decltype(coflow::dds::kMocapPoseTopic)> reader(p, coflow::dds::kMocapPoseTopic.of(1), &w);
   ASSERT_TRUE(wait_until(w, 5000ms, [&] { return reader.matched() >= 1; }));
   const auto sockets = coflow::testing::udp_sockets_of(getpid());
   ASSERT_FALSE(sockets.empty()) << "the loopback profile has a UDPv4 transport";
@@ -87,7 +87,7 @@ void round_trip(const TopicT& topic, Make make) {
 }
 
 TEST_F(Dds, SensorClassDelivers) {
-  round_trip(coflow::dds::kMocapPoseTopic, [] { return pose(42); });
+  round_trip(coflow::dds::kMocapPoseTopic.of(1), [] { return pose(42); });
 }
 
 TEST_F(Dds, ClockClassDelivers) {
@@ -102,7 +102,7 @@ TEST_F(Dds, ClockClassDelivers) {
 }
 
 TEST_F(Dds, CommandClassDelivers) {
-  round_trip(coflow::dds::kCommandTopic, [] {
+  round_trip(coflow::dds::kCommandTopic.of(2), [] {
     msg::ActuatorCommand c;
     c.agent_id(2);
     c.step(3);
@@ -110,6 +110,72 @@ TEST_F(Dds, CommandClassDelivers) {
     c.rotor_speed_rad_s({700, 710, 720, 730, 0, 0});
     return c;
   });
+}
+
+// GIVEN agent 2's onboard-state topic WHEN a sample of agent 3 comes on it THEN it is dropped
+// and counted, and agent 2's own samples pass; a per-instance topic without an id, or a
+// team topic with one, is refused when its endpoint is made.
+TEST_F(Dds, APerAgentTopicCarriesItsOwnAgentsSamplesOnly) {
+  Participant p(options());
+  Waiter w;
+  Writer<decltype(coflow::dds::kOnboardTopic)> writer(p, coflow::dds::kOnboardTopic.of(2));
+  Reader<decltype(coflow::dds::kOnboardTopic)> reader(p, coflow::dds::kOnboardTopic.of(2), &w);
+  EXPECT_EQ(reader.name(), p.full_name(coflow::dds::kOnboardTopic.info, 2));
+  const std::string tail = "coflow/agent/onboard/2";
+  ASSERT_GE(reader.name().size(), tail.size());
+  EXPECT_EQ(reader.name().substr(reader.name().size() - tail.size()), tail);
+  ASSERT_TRUE(wait_until(w, 5000ms, [&] { return reader.matched() >= 1; }));
+  msg::OnboardState other;
+  other.agent_id(3);
+  other.orientation().w(1.0);
+  msg::OnboardState own = other;
+  own.agent_id(2);
+  msg::OnboardState got;
+  // Agent 3's first (a new sample would replace it in the reader's history of one)...
+  for (int i = 0; i < 50 && reader.stats().dropped_invalid.load() == 0; ++i) {
+    writer.write(other);
+    wait_until(w, 100ms, [&] { return reader.take(got) || reader.stats().dropped_invalid > 0; });
+  }
+  EXPECT_GE(reader.stats().dropped_invalid.load(), 1u);
+  EXPECT_EQ(reader.stats().samples.load(), 0u) << "agent 3's sample reached agent 2's reader";
+  // ... then agent 2's own.
+  bool received = false;
+  for (int i = 0; i < 50 && !received; ++i) {
+    writer.write(own);
+    received = wait_until(w, 100ms, [&] { return reader.take(got); });
+  }
+  ASSERT_TRUE(received);
+  EXPECT_EQ(got.agent_id(), 2u);
+  EXPECT_THROW(Writer<decltype(coflow::dds::kOnboardTopic)>(p, coflow::dds::kOnboardTopic),
+               coflow::dds::DdsError);
+  EXPECT_THROW(Writer<decltype(coflow::dds::kSetpointTopic)>(p, coflow::dds::kSetpointTopic.of(1)),
+               coflow::dds::DdsError);
+}
+
+// Latest value (the wall clock, tools): every stream best effort, volatile and newest only,
+// with no manual liveliness; durable (lockstep): as the class says. Events are reliable
+// either way.
+TEST(Qos, LatestValueStreamsAreBestEffortAndDurableOnesReliable) {
+  namespace fdds = eprosima::fastdds::dds;
+  using coflow::dds::Delivery;
+  for (const auto& t : {coflow::dds::kOnboardTopic.info, coflow::dds::kCommandTopic.info,
+                        coflow::dds::kAgentStateTopic.info, coflow::dds::kSetpointTopic.info}) {
+    const auto w = coflow::dds::writer_qos(t, {}, Delivery::kLatestValue);
+    const auto r = coflow::dds::reader_qos(t, {}, Delivery::kLatestValue);
+    EXPECT_EQ(w.reliability().kind, fdds::BEST_EFFORT_RELIABILITY_QOS) << t.name;
+    EXPECT_EQ(r.durability().kind, fdds::VOLATILE_DURABILITY_QOS) << t.name;
+    EXPECT_EQ(r.history().depth, 1) << t.name;
+    EXPECT_EQ(w.liveliness().kind, fdds::AUTOMATIC_LIVELINESS_QOS) << t.name;
+    const auto d = coflow::dds::writer_qos(t, {}, Delivery::kDurable);
+    EXPECT_EQ(d.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS) << t.name;
+    EXPECT_EQ(d.durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS) << t.name;
+  }
+  for (const auto& t : {coflow::dds::kMissionTopic.info, coflow::dds::kClockTopic.info,
+                        coflow::dds::kObstacleTopic.info}) {
+    EXPECT_EQ(coflow::dds::writer_qos(t, {}, Delivery::kLatestValue).reliability().kind,
+              fdds::RELIABLE_RELIABILITY_QOS)
+        << t.name;
+  }
 }
 
 TEST_F(Dds, StateClassReachesALateJoiner) {
@@ -187,10 +253,9 @@ TEST_F(Dds, LockstepInputsReachAReaderThatMatchedAfterTheWrite) {
   a1.step(0);
   a2.agent_id(1);
   a2.step(1);
-  reaches_a_reader_that_matched_late(coflow::dds::kCommandTopic, a1, a2);
+  reaches_a_reader_that_matched_late(coflow::dds::kCommandTopic.of(1), a1, a2);
   msg::AgentState s1, s2;
   s1.agent_id(2);
-  s1.orientation().w(1.0);
   s2 = s1;
   s2.step(1);
   reaches_a_reader_that_matched_late(coflow::dds::kAgentStateTopic, s1, s2);
@@ -209,8 +274,8 @@ TEST_F(Dds, EventClassDelivers) {
 TEST_F(Dds, NonFiniteSampleIsDroppedAndCounted) {
   Participant p(options());
   Waiter w;
-  Writer<decltype(coflow::dds::kMocapPoseTopic)> writer(p, coflow::dds::kMocapPoseTopic);
-  Reader<decltype(coflow::dds::kMocapPoseTopic)> reader(p, coflow::dds::kMocapPoseTopic, &w);
+  Writer<decltype(coflow::dds::kMocapPoseTopic)> writer(p, coflow::dds::kMocapPoseTopic.of(1));
+  Reader<decltype(coflow::dds::kMocapPoseTopic)> reader(p, coflow::dds::kMocapPoseTopic.of(1), &w);
   ASSERT_TRUE(wait_until(w, 5000ms, [&] { return reader.matched() >= 1; }));
   msg::MocapPose bad = pose(1);
   bad.position_m().y(std::nan(""));
@@ -233,8 +298,8 @@ TEST_F(Dds, NonFiniteSampleIsDroppedAndCounted) {
 TEST_F(Dds, MissedDeadlineIsDetectedWithinItsBound) {
   Participant p(options());
   Waiter w;
-  Writer<decltype(coflow::dds::kMocapPoseTopic)> writer(p, coflow::dds::kMocapPoseTopic);
-  Reader<decltype(coflow::dds::kMocapPoseTopic)> reader(p, coflow::dds::kMocapPoseTopic, &w);
+  Writer<decltype(coflow::dds::kMocapPoseTopic)> writer(p, coflow::dds::kMocapPoseTopic.of(1));
+  Reader<decltype(coflow::dds::kMocapPoseTopic)> reader(p, coflow::dds::kMocapPoseTopic.of(1), &w);
   ASSERT_TRUE(wait_until(w, 5000ms, [&] { return reader.matched() >= 1; }));
   msg::MocapPose got;
   for (std::uint64_t k = 0; k < 20; ++k) {  // a few periods of a live stream
@@ -259,8 +324,8 @@ TEST_F(Dds, MissedDeadlineIsDetectedWithinItsBound) {
 TEST_F(Dds, LostLivelinessIsDetectedWithinItsBound) {
   Participant p(options());
   Waiter w;
-  Writer<decltype(coflow::dds::kCommandTopic)> writer(p, coflow::dds::kCommandTopic);
-  Reader<decltype(coflow::dds::kCommandTopic)> reader(p, coflow::dds::kCommandTopic, &w);
+  Writer<decltype(coflow::dds::kCommandTopic)> writer(p, coflow::dds::kCommandTopic.of(1));
+  Reader<decltype(coflow::dds::kCommandTopic)> reader(p, coflow::dds::kCommandTopic.of(1), &w);
   ASSERT_TRUE(wait_until(w, 5000ms, [&] { return reader.matched() >= 1; }));
   msg::ActuatorCommand c;
   c.agent_id(1);
@@ -292,8 +357,9 @@ TEST_F(Dds, AliveWritersCountsNoWriterHeardOnlyBeforeItsLoss) {
   QosTiming timing;
   timing.lease_periods = 200.0;
   auto writer = std::make_unique<Writer<decltype(coflow::dds::kCommandTopic)>>(
-      p, coflow::dds::kCommandTopic, timing);
-  Reader<decltype(coflow::dds::kCommandTopic)> reader(p, coflow::dds::kCommandTopic, &w, timing);
+      p, coflow::dds::kCommandTopic.of(1), timing);
+  Reader<decltype(coflow::dds::kCommandTopic)> reader(p, coflow::dds::kCommandTopic.of(1), &w,
+                                                      timing);
   ASSERT_TRUE(wait_until(w, 5000ms, [&] { return reader.matched() >= 1; }));
   msg::ActuatorCommand c;
   c.agent_id(1);

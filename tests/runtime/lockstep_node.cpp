@@ -66,7 +66,7 @@ int run_clock(node::NodeContext& ctx, const std::vector<std::uint32_t>& ids, std
 class EchoAgent final : public node::TickSteps {
  public:
   EchoAgent(node::NodeContext& ctx, std::uint32_t id)
-      : commands_(ctx.participant(), cdds::kCommandTopic) {
+      : commands_(ctx.participant(), cdds::kCommandTopic.of(static_cast<int>(id))) {
     cmd_.agent_id(id);
     cmd_.rotor_count(4);
   }

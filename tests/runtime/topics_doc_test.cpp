@@ -14,8 +14,9 @@ TEST(TopicsDoc, EveryTopicOfTheTableIsDocumentedWithItsTypeAndClass) {
   const std::string doc = text.str();
   for (const auto& t : coflow::dds::kAllTopics) {
     std::ostringstream row;
-    row << "| `" << t.name << "` | `" << t.type_name << "` | " << coflow::dds::to_string(t.qos)
-        << " | " << t.period_s << " | " << t.route << " |";
+    // A per-instance topic is one DDS topic per agent (or body): "<name>/<id>".
+    row << "| `" << t.name << (t.per_instance ? "/<id>" : "") << "` | `" << t.type_name << "` | "
+        << coflow::dds::to_string(t.qos) << " | " << t.period_s << " | " << t.route << " |";
     EXPECT_NE(doc.find(row.str()), std::string::npos) << "missing or different row: " << row.str();
   }
 }

@@ -193,14 +193,14 @@ bool can_read(Participant& p, const TopicT& t) {
 template <class F>
 void for_each_topic(F&& f) {
   f(cdds::kClockTopic);
-  f(cdds::kMocapPoseTopic);
-  f(cdds::kOnboardTopic);
+  f(cdds::kMocapPoseTopic.of(1));  // one per body or agent: any id is granted alike
+  f(cdds::kOnboardTopic.of(1));
   f(cdds::kObstacleTopic);
   f(cdds::kSetpointTopic);
   f(cdds::kPathTopic);
   f(cdds::kMissionTopic);
   f(cdds::kAgentStateTopic);
-  f(cdds::kCommandTopic);
+  f(cdds::kCommandTopic.of(1));
   f(cdds::kTruthTopic);
 }
 
@@ -251,7 +251,7 @@ TEST_F(SecureDds, AgentCannotPublishSetpointsOrMissions) {
   Participant agent(participant_options(dir_, "agent_1"));
   EXPECT_THROW(Writer<SetpointTopic>(agent, cdds::kSetpointTopic), DdsError);
   EXPECT_THROW(Writer<MissionTopic>(agent, cdds::kMissionTopic), DdsError);
-  EXPECT_NO_THROW(Writer<decltype(cdds::kCommandTopic)>(agent, cdds::kCommandTopic));
+  EXPECT_NO_THROW(Writer<decltype(cdds::kCommandTopic)>(agent, cdds::kCommandTopic.of(1)));
 }
 
 // The guard against running plain by accident: the participant's GUID prefix is the one

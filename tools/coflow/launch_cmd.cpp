@@ -750,6 +750,15 @@ int launch(const LaunchArgs& a) {
     std::cerr << why << "\n";
     return 2;
   }
+  for (const Computer& c : team.computers) {
+    if (!c.flight_controller_address.empty() && !a.security_dir.empty()) {
+      // Its second participant would need an identity of its own.
+      std::cerr << team.file << ": computers: " << c.name
+                << ": flight_controller_address: not with --security (a rehearsal's split of "
+                   "the simulator's traffic)\n";
+      return 2;
+    }
+  }
   const std::string name = a.name.empty() ? "launch-" + std::to_string(getpid()) : a.name;
   if (const std::string why = check_run_name(name); !why.empty()) {
     std::cerr << me << "--name: " << why << "\n";
@@ -769,6 +778,7 @@ int launch(const LaunchArgs& a) {
     p.scenario = ship(fs::absolute(a.scenario).string(), scenario_text, c, scenario_name);
     rendered[c.name] = render_profile(slurp(c.profile_file), team, c);
     p.profile = ship("", rendered[c.name], c, c.name + ".xml");
+
     p.run_dir = c.work + "/runs/" + id;
     for (const TeamProcess& tp : c.processes) {
       std::vector<std::string> cmd = {c.bin("coflow"),
@@ -785,6 +795,8 @@ int launch(const LaunchArgs& a) {
                   partition, "--profile-file", p.profile.remote, "--profile", c.profile_name});
       if (tp.kind == TeamProcess::Kind::kAgent)
         cmd.insert(cmd.end(), {"--id", std::to_string(tp.id)});
+      if (tp.kind == TeamProcess::Kind::kSim && !c.flight_controller_address.empty())
+        cmd.insert(cmd.end(), {"--flight-controller-address", c.flight_controller_address});
       // Each process finds its own identity in the folder by its name (agent_2, planner, ...).
       if (!a.security_dir.empty()) cmd.insert(cmd.end(), {"--security", a.security_dir});
       p.commands.emplace_back(tp, cmd);

@@ -39,6 +39,8 @@ void add_dds_options(CLI::App* app, coflow::dds::ParticipantOptions& o, Target& 
   app->add_option("--security", o.security_dir,
                   "DDS Security folder (coflow security init); default plain");
   o.security_identity = "operator";
+  // A tool only watches: best effort, newest only, whatever the run's clock (qos.hpp).
+  o.delivery = coflow::dds::Delivery::kLatestValue;
   app->add_option("--identity", o.security_identity, "identity in the --security folder")
       ->capture_default_str();
 }

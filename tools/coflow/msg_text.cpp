@@ -33,11 +33,10 @@ std::string to_text(const msg::Clock& m) {
   s << "{step: " << m.step() << ", t_ns: " << m.sample_time_ns() << ", dt_s: " << num(m.dt_s())
     << ", lockstep: " << m.lockstep() << ", finished: " << m.finished()
     << ", mocap_frame: " << m.mocap_frame() << ", obstacles_known: " << m.obstacles_known()
-    << ", team: " << static_cast<int>(m.team_count())
-    << ", onboard_included: " << m.onboard_included();
+    << ", team: " << m.team().size() << ", onboard: " << m.onboard().size();
   // Which answers to the previous tick it carries (their states are on coflow/agent/state).
   s << ", answered: [";
-  for (std::size_t i = 0; i < m.team_count() && i < m.team().size(); ++i) {
+  for (std::size_t i = 0; i < m.team().size(); ++i) {
     s << (i ? ", " : "")
       << (m.team()[i].answered() ? static_cast<long long>(m.team()[i].step()) : -1LL);
   }
@@ -92,8 +91,6 @@ std::string to_text(const msg::Mission& m) {
 std::string to_text(const msg::AgentState& m) {
   std::ostringstream s;
   s << "{agent_id: " << m.agent_id() << ", step: " << m.step() << ", target_m: " << v3(m.target_m())
-    << ", position_m: " << v3(m.position_m())
-    << ", joints_rad: " << arr(m.joints_rad(), m.joint_count())
     << ", health: " << static_cast<int>(m.health()) << "}";
   return s.str();
 }

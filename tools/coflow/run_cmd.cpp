@@ -173,6 +173,7 @@ int run(const RunArgs& args) {
     o.topic_prefix = args.topic_prefix;
     o.security_dir = args.security_dir;
     o.security_identity = "operator";  // the tools' identity: it may read the truth
+    o.delivery = dds::Delivery::kLatestValue;
     progress = std::make_unique<Progress>(o);
   }
   std::cerr << "coflow run: " << name << ": " << sc.name << " with " << sc.team.agents

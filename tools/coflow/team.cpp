@@ -1,8 +1,10 @@
 #include "team.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -102,7 +104,8 @@ TeamProcess parse_process(const config::Node& n, const std::string& key, const s
 }
 
 Computer load_computer(const config::Node& n, const fs::path& base) {
-  n.reject_unknown({"name", "ssh", "install", "work", "address", "profile", "processes"});
+  n.reject_unknown({"name", "ssh", "install", "work", "address", "flight_controller_address",
+                    "profile", "processes"});
   Computer c;
   c.name = plain_string(n, "name", "", "", true);
   const config::Node ssh = n.child("ssh");
@@ -131,6 +134,15 @@ Computer load_computer(const config::Node& n, const fs::path& base) {
   if (procs.empty()) n.fail("processes", "is required: what this computer runs");
   for (std::size_t i = 0; i < procs.size(); ++i)
     c.processes.push_back(parse_process(n, "processes[" + std::to_string(i) + "]", procs[i]));
+  c.flight_controller_address = plain_string(n, "flight_controller_address", ".:", "", false);
+  if (!c.flight_controller_address.empty()) {
+    const bool sim = std::any_of(c.processes.begin(), c.processes.end(), [](const TeamProcess& p) {
+      return p.kind == TeamProcess::Kind::kSim;
+    });
+    if (!sim) n.fail("flight_controller_address", "is the simulator's: this computer runs none");
+    if (c.flight_controller_address == c.address)
+      n.fail("flight_controller_address", "must differ from address");
+  }
   return c;
 }
 
@@ -217,7 +229,17 @@ std::string render_profile(const std::string& text, const Team& team, const Comp
       s.replace(pos, from.size(), to);
     return s;
   };
-  return replace_all(replace_all(text, "COFLOW_PEERS", peers), "COFLOW_ADDRESS", c.address);
+  // Discovery is sent to participant ids 0 .. range-1 at each address: as many as the
+  // busiest address runs, and one more (a tool, or a process restarted while its old
+  // participant is still there). The default of 32 made discovery most of what an agent's
+  // computer received (docs/deployment.md, "Wi-Fi").
+  std::map<std::string, int> per_address;
+  int range = 1;
+  for (const Computer& o : team.computers)
+    range = std::max(range, per_address[o.address] += static_cast<int>(o.processes.size()));
+  return replace_all(replace_all(replace_all(text, "COFLOW_PEER_RANGE", std::to_string(range + 1)),
+                                 "COFLOW_PEERS", peers),
+                     "COFLOW_ADDRESS", c.address);
 }
 
 }  // namespace coflow::tools

@@ -32,9 +32,13 @@ struct TeamProcess {
 struct Computer {
   std::string name;  // [A-Za-z0-9_-]
   SshTarget ssh;
-  std::string install;       // prefix: <install>/bin/coflow, <install>/bin/coflow_agent...
-  std::string work;          // its folder for copied files and runs
-  std::string address;       // its DDS address (COFLOW_ADDRESS in a profile template)
+  std::string install;  // prefix: <install>/bin/coflow, <install>/bin/coflow_agent...
+  std::string work;     // its folder for copied files and runs
+  std::string address;  // its DDS address (COFLOW_ADDRESS in a profile template)
+  // The simulator's flight-controller side (its onboard states, the agents' commands; local
+  // on a real aircraft) on an address of its own, so that a link emulator or a firewall can
+  // tell that traffic from what crosses the air; "" = on `address` like the rest.
+  std::string flight_controller_address;
   std::string profile_file;  // on the launching computer, resolved against the team file
   std::string profile_name;
   std::vector<TeamProcess> processes;
@@ -61,8 +65,9 @@ Team load_team(const std::string& path);
 std::string check_team_against(const Team& team, int agents, bool uses_bridge,
                                const std::string& clock);
 
-// A profile file as it goes to `c`: COFLOW_ADDRESS becomes the computer's address and
-// COFLOW_PEERS the initial-peer locators of every computer of the team.
+// A profile file as it goes to `c`: COFLOW_ADDRESS becomes the computer's address,
+// COFLOW_PEERS the initial-peer locators of every computer of the team and
+// COFLOW_PEER_RANGE how many participants an address may have.
 std::string render_profile(const std::string& text, const Team& team, const Computer& c);
 
 }  // namespace coflow::tools

@@ -3,6 +3,9 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <memory>
+#include <utility>
+#include <vector>
 
 #include "coflow/dds/endpoints.hpp"
 #include "coflow/runtime/clock.hpp"
@@ -19,27 +22,90 @@ using namespace std::chrono_literals;
 int topic_list_impl() {
   std::printf("%-26s %-32s %-10s %-9s %s\n", "topic", "type", "qos", "period_s", "from -> to");
   for (const auto& t : dds::kAllTopics) {
-    std::printf("%-26.*s %-32.*s %-10.*s %-9g %.*s\n", static_cast<int>(t.name.size()),
-                t.name.data(), static_cast<int>(t.type_name.size()), t.type_name.data(),
+    // A per-instance topic is one DDS topic per agent (or body): "<name>/<id>".
+    const std::string name = std::string(t.name) + (t.per_instance ? "/<id>" : "");
+    std::printf("%-26s %-32.*s %-10.*s %-9g %.*s\n", name.c_str(),
+                static_cast<int>(t.type_name.size()), t.type_name.data(),
                 static_cast<int>(dds::to_string(t.qos).size()), dds::to_string(t.qos).data(),
                 t.period_s, static_cast<int>(t.route.size()), t.route.data());
   }
   return 0;
 }
 
-// Runs `body(reader, waiter, stop)` for the topic named in args, whatever its type.
+// The readers of one table topic: itself, or for a per-instance one every instance (ids
+// 0..16: bodies 0..N, agents 1..N) or the one named "<name>/<id>".
+template <class TopicT>
+class TopicReaders {
+ public:
+  using T = typename TopicT::Type;
+  TopicReaders(dds::Participant& p, const TopicT& topic, int instance, dds::Waiter* w) {
+    if (!topic.info.per_instance) {
+      readers_.push_back(std::make_unique<dds::Reader<const TopicT>>(p, topic, w));
+    } else if (instance >= 0) {
+      readers_.push_back(std::make_unique<dds::Reader<const TopicT>>(p, topic.of(instance), w));
+    } else {
+      readers_ = dds::instance_readers(p, topic, 0, kMaxInstance, w);
+    }
+    name_ = instance >= 0 || !topic.info.per_instance ? readers_.front()->name()
+                                                      : p.full_name(topic.info, 0);
+    if (instance < 0 && topic.info.per_instance) name_.replace(name_.size() - 1, 1, "*");
+  }
+  bool take(T& out) {
+    for (std::size_t i = 0; i < readers_.size(); ++i) {
+      // Round robin: a busy instance does not starve the others.
+      auto& r = readers_[(next_ + i) % readers_.size()];
+      if (r->take(out)) {
+        next_ = (next_ + i + 1) % readers_.size();
+        return true;
+      }
+    }
+    return false;
+  }
+  int matched() const {
+    int n = 0;
+    for (const auto& r : readers_) n += r->matched();
+    return n;
+  }
+  std::uint64_t dropped_invalid() const {
+    std::uint64_t n = 0;
+    for (const auto& r : readers_) n += r->stats().dropped_invalid.load();
+    return n;
+  }
+  const std::string& name() const { return name_; }
+
+ private:
+  static constexpr int kMaxInstance = 16;  // scenario::kMaxTeamSize
+  std::vector<std::unique_ptr<dds::Reader<const TopicT>>> readers_;
+  std::size_t next_{0};
+  std::string name_;
+};
+
+// "coflow/agent/onboard/2" -> ("coflow/agent/onboard", 2); else (name, -1).
+std::pair<std::string, int> split_instance(const std::string& name) {
+  const auto slash = name.rfind('/');
+  if (slash == std::string::npos || slash + 1 >= name.size() || slash + 3 < name.size() ||
+      name.find_first_not_of("0123456789", slash + 1) != std::string::npos)
+    return {name, -1};
+  return {name.substr(0, slash), std::stoi(name.substr(slash + 1))};
+}
+
+// Runs `body(readers, waiter, stop)` for the topic named in args, whatever its type.
 template <class F>
 int with_topic(const TopicArgs& args, F&& body) {
   bool found = false;
   int rc = 0;
-  auto attempt = [&](const auto& topic) {
-    if (found || topic.info.name != args.topic) return;
+  const auto [base, instance] = split_instance(args.topic);
+  auto attempt = [&, base = base, instance = instance](const auto& topic) {
+    if (found) return;
+    const bool whole = topic.info.name == args.topic;
+    const bool one = topic.info.per_instance && instance >= 0 && topic.info.name == base;
+    if (!whole && !one) return;
     found = true;
     dds::Waiter waiter;
     runtime::SignalStop stop([&] { waiter.notify(); });
     dds::Participant p(args.participant);
-    dds::Reader<std::decay_t<decltype(topic)>> reader(p, topic, &waiter);
-    rc = body(reader, waiter, stop);
+    TopicReaders<std::decay_t<decltype(topic)>> readers(p, topic, whole ? -1 : instance, &waiter);
+    rc = body(readers, waiter, stop);
   };
   attempt(dds::kClockTopic);
   attempt(dds::kMocapPoseTopic);
@@ -154,7 +220,7 @@ int topic_hz(const TopicArgs& args) {
         std::printf("%s: %.2f Hz (%llu samples in %.2f s, %llu dropped invalid)\n",
                     reader.name().c_str(), static_cast<double>(in_window) / elapsed,
                     static_cast<unsigned long long>(in_window), elapsed,
-                    static_cast<unsigned long long>(reader.stats().dropped_invalid.load()));
+                    static_cast<unsigned long long>(reader.dropped_invalid()));
         std::fflush(stdout);
         in_window = 0;
         window_start = now;

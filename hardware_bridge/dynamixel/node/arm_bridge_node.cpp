@@ -19,8 +19,8 @@ ArmBridgeNode::ArmBridgeNode(coflow::node::NodeContext& ctx)
     : ctx_(ctx),
       id_(ctx.options().id),
       config_(config_of(ctx)),
-      command_r_(ctx.participant(), dds::kCommandTopic, &ctx.waiter()),
-      state_w_(ctx.participant(), dds::kArmStateTopic) {
+      command_r_(ctx.participant(), dds::kCommandTopic.of(ctx.options().id), &ctx.waiter()),
+      state_w_(ctx.participant(), dds::kArmStateTopic.of(ctx.options().id)) {
   try {
     arm_ = std::make_unique<io::ArmBus>(config_);
   } catch (const io::SerialError& e) {

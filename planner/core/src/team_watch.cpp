@@ -4,32 +4,39 @@
 
 namespace coflow::planner {
 
-TeamWatch::TeamWatch(int agents, bool by_step)
-    : agents_(std::clamp(agents, 0, kMaxTeam)), by_step_(by_step) {
+TeamWatch::TeamWatch(int agents, bool by_step, std::int64_t silent_after_ns)
+    : agents_(std::clamp(agents, 0, kMaxTeam)),
+      by_step_(by_step),
+      silent_after_ns_(silent_after_ns) {
   step_.fill(-1);
+  heard_ns_.fill(0);
   health_.fill(AgentHealth::kNominal);
 }
 
-bool TeamWatch::report(int index, std::int64_t step, AgentHealth health) {
+bool TeamWatch::report(int index, std::int64_t step, AgentHealth health, std::int64_t heard_ns) {
   if (index < 0 || index >= agents_) return false;
   const auto i = static_cast<std::size_t>(index);
   if (step >= step_[i] || !by_step_) {
     step_[i] = step;
     health_[i] = health;
+    heard_ns_[i] = heard_ns;
   }
   return true;
 }
 
+bool TeamWatch::silent(int index, std::int64_t now_ns) const {
+  if (index < 0 || index >= agents_ || silent_after_ns_ < 0) return false;
+  const auto i = static_cast<std::size_t>(index);
+  return step_[i] >= 0 && now_ns - heard_ns_[i] > silent_after_ns_;
+}
+
 void TeamWatch::command(OperatorCommand c) { operator_hold_ = c != OperatorCommand::kGo; }
 
-bool TeamWatch::must_hold(int alive_writers) const {
+bool TeamWatch::must_hold(std::int64_t now_ns) const {
   if (operator_hold_) return true;
-  // An agent gone silent is told by its state writer's liveliness, not by a time-out of
-  // our own; its peers report it too, and hold.
-  if (alive_writers >= 0 && alive_writers < agents_) return true;
   for (int i = 0; i < agents_; ++i) {
     const auto idx = static_cast<std::size_t>(i);
-    if (step_[idx] < 0 || health_[idx] != AgentHealth::kNominal) return true;
+    if (step_[idx] < 0 || health_[idx] != AgentHealth::kNominal || silent(i, now_ns)) return true;
   }
   return false;
 }

@@ -1,5 +1,8 @@
 #include "coflow/dds/participant.hpp"
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -44,6 +47,8 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
   }
   if (!options_.security_dir.empty()) {
     create_secure(file);
+  } else if (!options_.bind_address.empty()) {
+    create_bound(file);
   } else {
     // Created by profile name, never from get_default_participant_qos(): that call made
     // before the XML is parsed returns hard-coded defaults that bind 0.0.0.0.
@@ -110,6 +115,46 @@ void Participant::create_secure(const std::string& profile_file) {
   permissions_ = files.permissions;
 }
 
+// The profile's QoS with every UDPv4 transport and unicast locator moved to bind_address.
+void Participant::create_bound(const std::string& profile_file) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  factory->load_profiles();
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(options_.profile, qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    throw DdsError("coflow: no participant profile '" + options_.profile + "' in " + profile_file);
+  }
+  eprosima::fastrtps::rtps::Locator_t probe;
+  if (!eprosima::fastrtps::rtps::IPLocator::setIPv4(probe, options_.bind_address) ||
+      !eprosima::fastrtps::rtps::IPLocator::isIPv4(options_.bind_address)) {
+    throw DdsError("coflow: " + options_.bind_address + " is not an IPv4 address");
+  }
+  int moved = 0;
+  for (auto& t : qos.transport().user_transports) {
+    if (auto udp =
+            std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
+      auto copy = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
+      copy->interfaceWhiteList = {options_.bind_address};
+      t = copy;
+      ++moved;
+    }
+  }
+  if (moved == 0 || qos.transport().use_builtin_transports) {
+    throw DdsError("coflow: profile '" + options_.profile + "' of " + profile_file +
+                   " has no UDPv4 transport of its own to bind to " + options_.bind_address);
+  }
+  auto rebind = [&](eprosima::fastrtps::rtps::LocatorList_t& list) {
+    for (auto& l : list) {
+      if (l.kind == LOCATOR_KIND_UDPv4)
+        eprosima::fastrtps::rtps::IPLocator::setIPv4(l, options_.bind_address);
+    }
+  };
+  rebind(qos.wire_protocol().builtin.metatrafficUnicastLocatorList);
+  rebind(qos.wire_protocol().default_unicast_locator_list);
+  participant_ =
+      factory->create_participant(static_cast<fdds::DomainId_t>(options_.domain_id), qos);
+}
+
 std::string Participant::refusal_hint() const {
   if (identity_.empty()) return std::string();
   return " (refused by the permissions of identity '" + identity_ + "', " + permissions_ + ")";
@@ -120,13 +165,19 @@ Participant::~Participant() {
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
 
-std::string Participant::full_name(const TopicInfo& info) const {
-  return options_.topic_prefix + std::string(info.name);
+std::string Participant::full_name(const TopicInfo& info, int instance) const {
+  if (info.per_instance != (instance >= 0)) {
+    throw DdsError("coflow: topic " + std::string(info.name) +
+                   (info.per_instance ? " is one per agent: it needs an id"
+                                      : " is one for the team: it takes no id"));
+  }
+  std::string name = options_.topic_prefix + std::string(info.name);
+  if (info.per_instance) name += "/" + std::to_string(instance);
+  return name;
 }
 
-fdds::Topic& Participant::topic_impl(const TopicInfo& info, fdds::TopicDataType* (*make_type)()) {
+fdds::Topic& Participant::topic_impl(const std::string& name, fdds::TopicDataType* (*make_type)()) {
   std::lock_guard<std::mutex> lock(mutex_);
-  const std::string name = full_name(info);
   auto it = topics_.find(name);
   if (it != topics_.end()) return *it->second;
   fdds::TypeSupport type(make_type());

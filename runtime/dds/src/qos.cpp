@@ -24,6 +24,12 @@ std::string_view to_string(QosClass q) {
   return "?";
 }
 
+const char* to_string(Delivery d) { return d == Delivery::kDurable ? "durable" : "latest_value"; }
+
+bool is_stream(QosClass q) {
+  return q == QosClass::kSensor || q == QosClass::kCommand || q == QosClass::kPeerState;
+}
+
 namespace {
 
 // Keys per topic: agent ids 1..16 (scenario::kMaxTeamSize), the payload's body 0, and the
@@ -38,14 +44,20 @@ eprosima::fastrtps::Duration_t seconds(double s) {
 }
 
 template <class Qos>
-void common(Qos& q, const TopicInfo& t, double deadline_periods, const QosTiming& timing) {
+void common(Qos& q, const TopicInfo& t, double deadline_periods, const QosTiming& timing,
+            Delivery delivery) {
   // No data sharing. Fast DDS 2.9.1 would pick it (AUTO) only for the unkeyed bounded
   // types (clock, setpoint, mission, path); each such reader then gets a listener
   // thread of its own, woken per sample, while reliable heartbeats and acknowledgements
   // still go over UDP. Measured on this 2-core VM: more CPU per lockstep tick and a
   // slower clock round trip than plain UDP loopback (docs/benchmarks.md).
   q.data_sharing().off();
-  switch (t.qos) {
+  // Latest value: every stream as a sensor's (best effort, volatile, newest only), with no
+  // manual liveliness (whose assertions are traffic of their own and whose short leases
+  // would flap on a lossy link: the age of the newest sample says the same).
+  const QosClass cls =
+      delivery == Delivery::kLatestValue && is_stream(t.qos) ? QosClass::kSensor : t.qos;
+  switch (cls) {
     case QosClass::kClock:
       q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
       // Transient local: a tick written before a reader matched reaches it at the match
@@ -87,7 +99,7 @@ void common(Qos& q, const TopicInfo& t, double deadline_periods, const QosTiming
       q.history().depth = 8;
       break;
   }
-  if (timing.history_depth > 0) q.history().depth = timing.history_depth;
+  if (timing.history_depth > 0 && cls == t.qos) q.history().depth = timing.history_depth;
   // Room for every key a team can have: Fast DDS's default is 10 instances, so the 11th
   // agent's onboard state, command and state were refused by the writer and the reader
   // (a team of 11 stalled at tick 0), and an 11th obstacle would have been refused too.
@@ -102,9 +114,9 @@ void common(Qos& q, const TopicInfo& t, double deadline_periods, const QosTiming
 
 }  // namespace
 
-fdds::DataWriterQos writer_qos(const TopicInfo& topic, const QosTiming& timing) {
+fdds::DataWriterQos writer_qos(const TopicInfo& topic, const QosTiming& timing, Delivery delivery) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
-  common(q, topic, timing.writer_deadline_periods, timing);
+  common(q, topic, timing.writer_deadline_periods, timing, delivery);
   // Keyed state must reach a late joiner even before its first heartbeat: push mode.
   q.reliable_writer_qos().times.heartbeatPeriod = seconds(0.1);
   // Heartbeats only every heartbeatPeriod, not piggybacked on data. Fast DDS 2.9.1
@@ -117,9 +129,9 @@ fdds::DataWriterQos writer_qos(const TopicInfo& topic, const QosTiming& timing) 
   return q;
 }
 
-fdds::DataReaderQos reader_qos(const TopicInfo& topic, const QosTiming& timing) {
+fdds::DataReaderQos reader_qos(const TopicInfo& topic, const QosTiming& timing, Delivery delivery) {
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
-  common(q, topic, timing.reader_deadline_periods, timing);
+  common(q, topic, timing.reader_deadline_periods, timing, delivery);
   if (q.liveliness().kind == fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS) {
     // A reader asks for at least the writer's kind with a lease no shorter than offered.
     q.liveliness().lease_duration = seconds(timing.lease_periods * topic.period_s);

@@ -38,19 +38,20 @@ bool finite_prefix(const std::array<double, N>& a, unsigned count) {
 
 const char* invalid_reason(const msg::Clock& m) {
   if (!finite(m.dt_s()) || m.dt_s() < 0.0) return "non-finite or negative dt_s";
-  if (m.team_count() > m.team().size()) return "team count past the array";
-  for (std::size_t i = 0; i < m.team_count(); ++i) {
-    const msg::TeamAnswer& a = m.team()[i];
+  // Fast CDR bounds the sequences at 16 when it reads them; a sample can still be longer
+  // if it was made in this process.
+  if (m.team().size() > 16 || m.onboard().size() > 16) return "team past 16 agents";
+  if (!m.onboard().empty() && m.onboard().size() != m.team().size())
+    return "onboard states for another team size";
+  for (const msg::TeamAnswer& a : m.team()) {
     if (!a.answered()) continue;
     if (!finite(a.formation_target_m())) return "non-finite formation target in the team";
     if (a.health() > msg::HEALTH_FAULT) return "unknown health in the team";
   }
-  if (m.onboard_included()) {
-    for (std::size_t i = 0; i < m.team_count(); ++i) {
-      const msg::OnboardState& o = m.onboard()[i];
-      if (o.agent_id() != i + 1) return "onboard state under another agent's index";
-      if (const char* why = invalid_reason(o)) return why;
-    }
+  for (std::size_t i = 0; i < m.onboard().size(); ++i) {
+    const msg::OnboardState& o = m.onboard()[i];
+    if (o.agent_id() != i + 1) return "onboard state under another agent's index";
+    if (const char* why = invalid_reason(o)) return why;
   }
   return nullptr;
 }
@@ -108,9 +109,7 @@ const char* invalid_reason(const msg::Mission& m) {
 
 const char* invalid_reason(const msg::AgentState& m) {
   if (m.agent_id() == 0) return "agent id 0";
-  if (!finite(m.target_m()) || !finite(m.position_m())) return "non-finite target or position";
-  if (!unit(m.orientation())) return "orientation is not a unit quaternion";
-  if (!finite_prefix(m.joints_rad(), m.joint_count())) return "bad joint count or joint angle";
+  if (!finite(m.target_m())) return "non-finite target";
   if (m.health() > msg::HEALTH_FAULT) return "unknown health";
   return nullptr;
 }
@@ -136,6 +135,16 @@ const char* invalid_reason(const msg::Truth& m) {
     return "non-finite force or ratio";
   if (!finite(m.payload().position_m())) return "non-finite payload position";
   return nullptr;
+}
+
+bool of_instance(const msg::MocapPose& m, int id) {
+  return m.body_id() == static_cast<std::uint32_t>(id);
+}
+bool of_instance(const msg::OnboardState& m, int id) {
+  return m.agent_id() == static_cast<std::uint32_t>(id);
+}
+bool of_instance(const msg::ActuatorCommand& m, int id) {
+  return m.agent_id() == static_cast<std::uint32_t>(id);
 }
 
 }  // namespace coflow::dds

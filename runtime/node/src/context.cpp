@@ -12,7 +12,8 @@
 namespace coflow::node {
 
 std::unique_ptr<NodeContext> NodeContext::create(int argc, char** argv, const std::string& name,
-                                                 bool with_id, int& exit_code) {
+                                                 bool with_id, int& exit_code,
+                                                 bool with_flight_controller_side) {
   std::unique_ptr<NodeContext> ctx(new NodeContext());
   ctx->name_ = name;
   // First, before any other thread exists: signals are then taken by one thread only.
@@ -37,6 +38,11 @@ std::unique_ptr<NodeContext> NodeContext::create(int argc, char** argv, const st
                  "DDS Security folder (coflow security init); default plain");
   if (with_id)
     app.add_option("--id", o.id, "agent id, 1..N")->required()->check(CLI::PositiveNumber);
+  if (with_flight_controller_side) {
+    app.add_option("--flight-controller-address", o.flight_controller_address,
+                   "IPv4 address of a second participant for the flight-controller side (the "
+                   "profile's, bound there); default: one participant");
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForVersion&) {
@@ -48,6 +54,8 @@ std::unique_ptr<NodeContext> NodeContext::create(int argc, char** argv, const st
     return nullptr;
   }
   o.clock = runtime::parse_clock_mode(clock);
+  o.dds.delivery = o.clock == runtime::ClockMode::kLockstep ? dds::Delivery::kDurable
+                                                            : dds::Delivery::kLatestValue;
   if (with_id) ctx->name_ = name + "_" + std::to_string(o.id);
   o.dds.name = ctx->name_;
   runtime::init_logging({ctx->name_, "", o.log_level});
@@ -75,8 +83,19 @@ std::unique_ptr<NodeContext> NodeContext::create(int argc, char** argv, const st
     return nullptr;
   }
   dds::log_dropped_samples();
+  if (!o.flight_controller_address.empty() && !o.dds.security_dir.empty()) {
+    std::cerr << ctx->name_ << ": --flight-controller-address: not with --security\n";
+    exit_code = 2;
+    return nullptr;
+  }
   try {
     ctx->participant_ = std::make_unique<dds::Participant>(o.dds);
+    if (!o.flight_controller_address.empty()) {
+      dds::ParticipantOptions fc = o.dds;
+      fc.bind_address = o.flight_controller_address;
+      fc.name = ctx->name_ + "_flight_controller";
+      ctx->fc_participant_ = std::make_unique<dds::Participant>(fc);
+    }
   } catch (const dds::DdsError& e) {
     std::cerr << ctx->name_ << ": " << e.what() << '\n';
     exit_code = 2;
@@ -97,6 +116,9 @@ std::unique_ptr<NodeContext> NodeContext::make(const std::string& name,
   ctx->stop_ = std::make_unique<runtime::SignalStop>([c = ctx.get()] { c->waiter_.notify(); });
   ctx->options_ = options;
   ctx->options_.dds.name = name;
+  ctx->options_.dds.delivery = options.clock == runtime::ClockMode::kLockstep
+                                   ? dds::Delivery::kDurable
+                                   : dds::Delivery::kLatestValue;
   runtime::init_logging({name, "", options.log_level});
   ctx->root_ = config::Node::load_string("{}", name);
   ctx->scenario_ = scenario;

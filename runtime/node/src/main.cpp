@@ -9,7 +9,8 @@ namespace coflow::node {
 int run_main(int argc, char** argv, const NodeSpec& spec,
              const std::function<int(NodeContext&)>& body) {
   int rc = 0;
-  auto ctx = NodeContext::create(argc, argv, spec.name, spec.with_id, rc);
+  auto ctx = NodeContext::create(argc, argv, spec.name, spec.with_id, rc,
+                                 spec.with_flight_controller_side);
   if (!ctx) return rc;
   try {
     rc = body(*ctx);

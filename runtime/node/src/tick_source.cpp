@@ -1,12 +1,25 @@
 #include "coflow/node/tick_source.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace coflow::node {
 
 namespace {
 using namespace std::chrono_literals;
 using SteadyClock = std::chrono::steady_clock;
+
+std::vector<std::unique_ptr<dds::Reader<CommandTopic>>> command_readers(
+    NodeContext& ctx, const std::vector<std::uint32_t>& ids) {
+  std::vector<std::unique_ptr<dds::Reader<CommandTopic>>> v;
+  for (std::uint32_t id : ids) {
+    // The flight-controller side (NodeContext): the agents' commands to their aircraft.
+    v.push_back(std::make_unique<dds::Reader<CommandTopic>>(
+        ctx.flight_controller_participant(), dds::kCommandTopic.of(static_cast<int>(id)),
+        &ctx.waiter()));
+  }
+  return v;
+}
 
 SteadyClock::duration seconds(double s) {
   return std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(s));
@@ -17,11 +30,46 @@ TickSource::TickSource(NodeContext& ctx, SourceSettings settings)
     : ctx_(ctx),
       s_(std::move(settings)),
       clock_w_(ctx.participant(), dds::kClockTopic),
-      command_r_(ctx.participant(), dds::kCommandTopic, &ctx.waiter()),
+      command_r_(command_readers(ctx, s_.ids)),
       barrier_(s_.ids),
       wall_start_ns_(wall_.now_ns()),
       schedule_(make_schedule(wall_start_ns_)),
       answered_step_(s_.ids.size(), -1) {}
+
+bool TickSource::take_command(msg::ActuatorCommand& out) {
+  for (auto& r : command_r_) {
+    if (r->take(out)) return true;
+  }
+  return false;
+}
+
+int TickSource::commands_matched() const {
+  return static_cast<int>(std::count_if(command_r_.begin(), command_r_.end(),
+                                        [](const auto& r) { return r->matched() >= 1; }));
+}
+
+int TickSource::commands_alive() const {
+  return static_cast<int>(std::count_if(command_r_.begin(), command_r_.end(),
+                                        [](const auto& r) { return r->alive_writers() >= 1; }));
+}
+
+std::uint64_t TickSource::liveliness_lost() const {
+  std::uint64_t n = 0;
+  for (const auto& r : command_r_) n += r->stats().liveliness_lost.load();
+  return n;
+}
+
+std::uint64_t TickSource::deadline_misses() const {
+  std::uint64_t n = 0;
+  for (const auto& r : command_r_) n += r->stats().deadline_missed.load();
+  return n;
+}
+
+std::uint64_t TickSource::dropped_invalid() const {
+  std::uint64_t n = 0;
+  for (const auto& r : command_r_) n += r->stats().dropped_invalid.load();
+  return n;
+}
 
 runtime::LoopSchedule TickSource::make_schedule(std::int64_t start_ns) const {
   return runtime::LoopSchedule(start_ns, static_cast<std::int64_t>(s_.tick_s * 1e9),
@@ -33,12 +81,12 @@ bool TickSource::wait_discovery(int clock_readers, const std::function<bool()>& 
   dds::Waiter& w = ctx_.waiter();
   const int n = static_cast<int>(s_.ids.size());
   const auto until = SteadyClock::now() + seconds(s_.discovery_timeout_s);
-  while (command_r_.matched() < n || clock_w_.matched() < clock_readers || !ready()) {
+  while (commands_matched() < n || clock_w_.matched() < clock_readers || !ready()) {
     const auto seen = w.generation();
     if (ctx_.stop_requested()) return false;
     if (SteadyClock::now() > until) {
       spdlog::error("discovery: {} of {} answerers' commands, {} of {} clock readers{} after {} s",
-                    command_r_.matched(), n, clock_w_.matched(), clock_readers, describe(),
+                    commands_matched(), n, clock_w_.matched(), clock_readers, describe(),
                     s_.discovery_timeout_s);
       return false;
     }
@@ -51,10 +99,16 @@ bool TickSource::wait_discovery(int clock_readers, const std::function<bool()>& 
   return true;
 }
 
+void TickSource::publish(const msg::Clock& tick) {
+  const auto every = static_cast<std::uint64_t>(
+      std::max(1.0, std::round(s_.wall_clock_period_s / std::max(s_.tick_s, 1e-9))));
+  if (ctx_.lockstep() || tick.step() % every == 0) clock_w_.write(tick);
+}
+
 void TickSource::wait_for_tick() {
   if (ctx_.lockstep()) return;
   // CLOCK_MONOTONIC is steady_clock on Linux: the deadline is absolute.
-  const auto deadline = SteadyClock::time_point(std::chrono::nanoseconds(schedule_.deadline_ns()));
+  const auto deadline = runtime::WallClock::to_steady(schedule_.deadline_ns());
   dds::Waiter& w = ctx_.waiter();
   while (SteadyClock::now() < deadline && !ctx_.stop_requested())
     w.wait_until(w.generation(), deadline);
@@ -76,7 +130,7 @@ Collected TickSource::collect(std::uint64_t k,
   bool said_slow = false;
   for (;;) {
     const auto seen = w.generation();
-    while (command_r_.take(cmd_)) {
+    while (take_command(cmd_)) {
       if (barrier_.arrive(cmd_.agent_id(), cmd_.step()) == runtime::Arrival::kAccepted)
         on_command(cmd_);
     }
@@ -92,11 +146,10 @@ Collected TickSource::collect(std::uint64_t k,
     if (!said_slow && now >= slow_at) {
       said_slow = true;  // once a tick: a diagnosis, not a flood
       spdlog::info(
-          "tick {}: still waiting after 250 ms for agent(s) {} (alive writers {} of {}, by "
-          "liveliness {})",
-          k, missing(), command_r_.alive_writers(), n, command_r_.stats().alive_writers.load());
+          "tick {}: still waiting after 250 ms for agent(s) {} (command writers alive: {} of {})",
+          k, missing(), commands_alive(), n);
     }
-    if (command_r_.alive_writers() < n && command_r_.stats().liveliness_lost.load() > 0) {
+    if (commands_alive() < n && liveliness_lost() > 0) {
       if (lost_since == SteadyClock::time_point{}) lost_since = now;
       if (now - lost_since >= seconds(s_.peer_loss_s)) {
         ++peers_lost_;
@@ -127,7 +180,7 @@ Collected TickSource::collect_wall(
   dds::Waiter& w = ctx_.waiter();
   for (;;) {
     const auto seen = w.generation();
-    while (command_r_.take(cmd_)) {
+    while (take_command(cmd_)) {
       on_command(cmd_);
       // Which tick's state it answers (an agent cycling on a timer may answer an older one).
       const auto it = std::find(s_.ids.begin(), s_.ids.end(), cmd_.agent_id());

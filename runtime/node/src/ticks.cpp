@@ -156,7 +156,7 @@ class WallDriver {
       steps_.take_inputs(now_ns);
       const bool early = steps_.due_early();
       if (!early && now_ns < next_ns) {
-        w.wait_until(seen, SteadyClock::time_point(std::chrono::nanoseconds(next_ns)));
+        w.wait_until(seen, runtime::WallClock::to_steady(next_ns));
         continue;
       }
       if (!early && now_ns >= next_ns + period_ns_) ++stats_.overruns;

@@ -102,6 +102,12 @@ std::vector<std::string> team_identities(int agents) {
   return ids;
 }
 
-std::string topic_pattern(std::string_view topic_name) { return "*" + std::string(topic_name); }
+std::string topic_pattern(std::string_view topic_name) {
+  // A per-instance topic is one DDS topic per agent (or body), "<name>/<id>": all of them.
+  for (const auto& t : d::kAllTopics) {
+    if (t.name == topic_name && t.per_instance) return "*" + std::string(topic_name) + "/*";
+  }
+  return "*" + std::string(topic_name);
+}
 
 }  // namespace coflow::security

@@ -41,18 +41,23 @@ enum FaultBit : std::uint32_t {
 const char* fault_names(std::uint32_t faults, char* buf, std::size_t size);
 
 struct FailsafeParams {
-  double setpoint_timeout_s{0.05};  // [s] 5 periods of the 100 Hz setpoint
-  double mocap_timeout_s{0.05};     // [s] 5 frames at 100 Hz
-  double peer_timeout_s{0.05};      // [s] 10 periods of the 200 Hz agent state
-  double land_after_s{2.0};         // [s] pose stale this long -> land
-  double resume_after_s{0.2};       // [s] every input fresh this long -> nominal again
-  double resume_max_jump_m{0.05};   // [m] a returning setpoint farther than this from the
-                                    //     self-braked hold point is not followed
-  double brake_decel_mps2{1.0};     // [m/s^2] self-braking deceleration
-  double land_speed_mps{0.3};       // [m/s] descent speed
-  double land_accel_mps2{0.5};      // [m/s^2] of the descent's start and end
-  double land_altitude_m{0.0};      // [m] centroid altitude where the descent ends
-  bool monitor_mocap{true};         // false: no pose stream to watch (lockstep)
+  // Silence before a hold: 10 periods of each 100 Hz stream. On a lossy link (Wi-Fi: 1-5 %
+  // of packets lost, 5-50 ms of jitter) ten in a row go missing about once in 10^13 at 5 %
+  // loss and once in 10^7 at 20 %, so that a hold means an input has really gone
+  // (docs/failsafe.md, docs/deployment.md "Wi-Fi").
+  double setpoint_timeout_s{0.1};  // [s] the leader's setpoint
+  double mocap_timeout_s{0.1};     // [s] the own motion-capture pose
+  double peer_timeout_s{0.1};      // [s] each peer's agent state (the planner holds the team
+                                   //     for an agent silent as long: planner_node.cpp)
+  double land_after_s{2.0};        // [s] pose stale this long -> land
+  double resume_after_s{0.2};      // [s] every input fresh this long -> nominal again
+  double resume_max_jump_m{0.05};  // [m] a returning setpoint farther than this from the
+                                   //     self-braked hold point is not followed
+  double brake_decel_mps2{1.0};    // [m/s^2] self-braking deceleration
+  double land_speed_mps{0.3};      // [m/s] descent speed
+  double land_accel_mps2{0.5};     // [m/s^2] of the descent's start and end
+  double land_altitude_m{0.0};     // [m] centroid altitude where the descent ends
+  bool monitor_mocap{true};        // false: no pose stream to watch (lockstep)
   // Wall clock: the setpoint is flown carried to now, and the agents notice a silent leader
   // at different cycles. Each then brakes along one trajectory, from the last setpoint as
   // of its receipt, so that they agree whenever each noticed (a team whose agents braked

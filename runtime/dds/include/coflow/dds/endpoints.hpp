@@ -14,7 +14,9 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "coflow/dds/participant.hpp"
 #include "coflow/dds/qos.hpp"
@@ -45,8 +47,9 @@ class Writer {
   using T = typename TopicT::Type;
 
   Writer(Participant& p, const TopicT& topic, const QosTiming& timing = {})
-      : name_(p.full_name(topic.info)), listener_(stats_) {
-    writer_ = p.publisher().create_datawriter(&p.topic(topic), writer_qos(topic.info, timing),
+      : name_(p.full_name(topic.info, topic.instance)), listener_(stats_) {
+    writer_ = p.publisher().create_datawriter(&p.topic(topic),
+                                              writer_qos(topic.info, timing, p.options().delivery),
                                               &listener_, status_mask());
     if (writer_ == nullptr)
       throw DdsError("coflow: cannot create a writer for " + name_ + p.refusal_hint());
@@ -137,8 +140,11 @@ class Reader {
   // `waiter` (optional) is notified on data, matches, deadline and liveliness changes.
   Reader(Participant& p, const TopicT& topic, Waiter* waiter = nullptr,
          const QosTiming& timing = {})
-      : name_(p.full_name(topic.info)), listener_(stats_, waiter) {
-    reader_ = p.subscriber().create_datareader(&p.topic(topic), reader_qos(topic.info, timing),
+      : name_(p.full_name(topic.info, topic.instance)),
+        instance_(topic.instance),
+        listener_(stats_, waiter) {
+    reader_ = p.subscriber().create_datareader(&p.topic(topic),
+                                               reader_qos(topic.info, timing, p.options().delivery),
                                                &listener_, status_mask());
     if (reader_ == nullptr)
       throw DdsError("coflow: cannot create a reader for " + name_ + p.refusal_hint());
@@ -156,7 +162,11 @@ class Reader {
     const std::uint64_t epoch = stats_.liveliness_drops.load();
     while (reader_->take_next_sample(&scratch_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;  // disposal or unregistration notice
-      if (const char* why = invalid_reason(scratch_)) {
+      const char* why = invalid_reason(scratch_);
+      // A per-instance topic carries its own agent's (or body's) samples only.
+      if (why == nullptr && instance_ >= 0 && !of_instance(scratch_, instance_))
+        why = "sample of another id than its topic's";
+      if (why != nullptr) {
         stats_.dropped_invalid.fetch_add(1, std::memory_order_relaxed);
         report_drop(name_, why);
         continue;
@@ -257,10 +267,34 @@ class Reader {
 
   T scratch_;  // what take_next_sample fills; copied out only when valid
   std::string name_;
+  int instance_;
   EndpointStats stats_;
   Listener listener_;
   eprosima::fastdds::dds::Subscriber* subscriber_{nullptr};
   eprosima::fastdds::dds::DataReader* reader_{nullptr};
 };
+
+// The endpoints of a per-instance topic for ids first..last (a simulator's writers of every
+// agent's onboard state, say): element i is id first + i. Typed as the table's constants
+// are (`Writer<decltype(kOnboardTopic)>`).
+template <class TopicT>
+std::vector<std::unique_ptr<Writer<const TopicT>>> instance_writers(Participant& p,
+                                                                    const TopicT& topic, int first,
+                                                                    int last) {
+  std::vector<std::unique_ptr<Writer<const TopicT>>> v;
+  for (int id = first; id <= last; ++id)
+    v.push_back(std::make_unique<Writer<const TopicT>>(p, topic.of(id)));
+  return v;
+}
+template <class TopicT>
+std::vector<std::unique_ptr<Reader<const TopicT>>> instance_readers(Participant& p,
+                                                                    const TopicT& topic, int first,
+                                                                    int last, Waiter* waiter,
+                                                                    const QosTiming& timing = {}) {
+  std::vector<std::unique_ptr<Reader<const TopicT>>> v;
+  for (int id = first; id <= last; ++id)
+    v.push_back(std::make_unique<Reader<const TopicT>>(p, topic.of(id), waiter, timing));
+  return v;
+}
 
 }  // namespace coflow::dds

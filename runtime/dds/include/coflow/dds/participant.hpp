@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "coflow/dds/qos.hpp"
 #include "coflow/dds/topics.hpp"
 
 namespace coflow::dds {
@@ -39,6 +40,13 @@ struct ParticipantOptions {
   // participant is made with authentication, access control and encryption, or not at all.
   std::string security_dir;
   std::string security_identity;  // identity in security_dir; empty: name without "coflow_"
+  // How this participant's stream endpoints deliver (qos.hpp): lockstep processes durable,
+  // wall-clock processes and tools the latest value (NodeContext and the tools set it).
+  Delivery delivery{Delivery::kDurable};
+  // An IPv4 address the profile's UDPv4 transports are bound to instead of the profile's own
+  // (interface whitelist and unicast locators): a second participant of one process on a
+  // second address of its computer. "" = as the profile says. Not with security_dir.
+  std::string bind_address;
 };
 
 // The shipped loopback profile file: $COFLOW_DEPLOY_DIR/profiles, the source tree's
@@ -64,20 +72,25 @@ class Participant {
   // For errors of refused endpoints: "" when plain, else which permissions may refuse.
   std::string refusal_hint() const;
 
-  // The topic for `info`, created (and its type registered) on first use.
+  // The topic for `t` (of its instance), created (and its type registered) on first use.
   template <class TopicT>
   eprosima::fastdds::dds::Topic& topic(const TopicT& t) {
-    return topic_impl(t.info, []() -> eprosima::fastdds::dds::TopicDataType* {
-      return new typename TopicT::TypeSupport();
-    });
+    return topic_impl(full_name(t.info, t.instance),
+                      []() -> eprosima::fastdds::dds::TopicDataType* {
+                        return new typename TopicT::TypeSupport();
+                      });
   }
-  std::string full_name(const TopicInfo& info) const;
+  // The DDS name: the prefix, the table's name and, for a per-instance topic, "/<instance>".
+  // Throws DdsError for a per-instance topic without an instance, or an instance of one
+  // that has none.
+  std::string full_name(const TopicInfo& info, int instance = -1) const;
 
  private:
-  eprosima::fastdds::dds::Topic& topic_impl(const TopicInfo& info,
+  eprosima::fastdds::dds::Topic& topic_impl(const std::string& name,
                                             eprosima::fastdds::dds::TopicDataType* (*make_type)());
 
   void create_secure(const std::string& profile_file);
+  void create_bound(const std::string& profile_file);
 
   ParticipantOptions options_;
   std::string identity_;     // the security identity, "" when plain

@@ -9,6 +9,20 @@
 
 namespace coflow::dds {
 
+// How a run's periodic streams (the sensor, command and peer_state classes) are delivered:
+//   durable       reliable, transient local, manual liveliness: every sample of every tick
+//                 reaches its reader, even one that matched late (lockstep, where tick k
+//                 waits for exactly its inputs; runtime/node ticks.hpp);
+//   latest_value  best effort, volatile, keep last 1 per key: a lost sample is replaced by
+//                 the next one and never retransmitted late (the wall clock and hardware,
+//                 over links that lose and delay packets: a retransmission holds every newer
+//                 sample behind it). Consumers judge each input by its age, not by DDS
+//                 liveliness. Tools use it too: a best-effort volatile reader matches a
+//                 writer of either kind and never slows it down with acknowledgements.
+// Events, state and the clock are reliable either way.
+enum class Delivery { kLatestValue, kDurable };
+const char* to_string(Delivery d);
+
 // Deadline and liveliness are expressed in periods of the topic's nominal rate.
 struct QosTiming {
   double writer_deadline_periods{2.0};  // offered: the writer promises this
@@ -18,8 +32,12 @@ struct QosTiming {
 };
 
 eprosima::fastdds::dds::DataWriterQos writer_qos(const TopicInfo& topic,
-                                                 const QosTiming& timing = {});
+                                                 const QosTiming& timing = {},
+                                                 Delivery delivery = Delivery::kDurable);
 eprosima::fastdds::dds::DataReaderQos reader_qos(const TopicInfo& topic,
-                                                 const QosTiming& timing = {});
+                                                 const QosTiming& timing = {},
+                                                 Delivery delivery = Delivery::kDurable);
+// The class's streams are periodic samples whose delivery depends on the run (above).
+bool is_stream(QosClass q);
 
 }  // namespace coflow::dds

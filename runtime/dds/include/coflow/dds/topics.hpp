@@ -31,6 +31,10 @@ struct TopicInfo {
   QosClass qos;
   double period_s;         // nominal publication period; 0: event-driven (no deadline)
   std::string_view route;  // from -> to, for people
+  // One DDS topic per agent (or per body), "<name>/<id>": each reader then receives its own
+  // aircraft's samples only, not the team's (an agent's onboard state and command, a pose),
+  // and a permissions document can name one aircraft's topics.
+  bool per_instance{false};
 };
 
 // A topic bound to its IDL type T, whose fastddsgen type support is PubSub.
@@ -39,22 +43,30 @@ struct Topic {
   using Type = T;
   using TypeSupport = PubSub;
   TopicInfo info;
+  int instance{-1};  // per_instance topics: the agent (or body) id; -1 otherwise
+  // This topic of agent (or body) `id`.
+  constexpr Topic of(int id) const {
+    Topic t = *this;
+    t.instance = id;
+    return t;
+  }
 };
 
 inline constexpr Topic<msg::Clock, msg::ClockPubSubType> kClockTopic{
     {"coflow/clock", "coflow::msg::Clock", QosClass::kClock, 0.0, "sim -> all"}};
+// Per body: 0 the payload, i agent i.
 inline constexpr Topic<msg::MocapPose, msg::MocapPosePubSubType> kMocapPoseTopic{
     {"coflow/mocap/pose", "coflow::msg::MocapPose", QosClass::kSensor, 0.01,
-     "sim or mocap bridge -> agents, planner"}};
+     "sim or mocap bridge -> agents, planner", true}};
 inline constexpr Topic<msg::OnboardState, msg::OnboardStatePubSubType> kOnboardTopic{
     {"coflow/agent/onboard", "coflow::msg::OnboardState", QosClass::kCommand, 0.005,
-     "sim or flight-controller bridge -> agent"}};
+     "sim or flight-controller bridge -> agent", true}};
 // The arm's joints as its servos report them, with the servo bus's health: the arm bridge (or
 // the simulator speaking PX4) -> the flight-controller bridge, which folds it into the
 // agent's onboard state. Body fields unused.
 inline constexpr Topic<msg::OnboardState, msg::OnboardStatePubSubType> kArmStateTopic{
     {"coflow/agent/arm_state", "coflow::msg::OnboardState", QosClass::kCommand, 0.005,
-     "arm bridge or sim (PX4 path) -> flight-controller bridge"}};
+     "arm bridge or sim (PX4 path) -> flight-controller bridge", true}};
 inline constexpr Topic<msg::Obstacle, msg::ObstaclePubSubType> kObstacleTopic{
     {"coflow/obstacles", "coflow::msg::Obstacle", QosClass::kState, 0.0,
      "sim (leader's sensing) or perception -> planner"}};
@@ -68,11 +80,11 @@ inline constexpr Topic<msg::Mission, msg::MissionPubSubType> kMissionTopic{
     {"coflow/mission", "coflow::msg::Mission", QosClass::kEvent, 0.0,
      "person or tool -> planner, agents"}};
 inline constexpr Topic<msg::AgentState, msg::AgentStatePubSubType> kAgentStateTopic{
-    {"coflow/agent/state", "coflow::msg::AgentState", QosClass::kPeerState, 0.005,
+    {"coflow/agent/state", "coflow::msg::AgentState", QosClass::kPeerState, 0.01,
      "agent -> peers, planner, tools"}};
 inline constexpr Topic<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> kCommandTopic{
     {"coflow/agent/command", "coflow::msg::ActuatorCommand", QosClass::kCommand, 0.005,
-     "agent -> sim or flight-controller bridge"}};
+     "agent -> sim or flight-controller bridge", true}};
 inline constexpr Topic<msg::Truth, msg::TruthPubSubType> kTruthTopic{
     {"coflow/sim/truth", "coflow::msg::Truth", QosClass::kSensor, 0.01, "sim -> tools, tests"}};
 

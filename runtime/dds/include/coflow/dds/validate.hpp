@@ -22,4 +22,13 @@ const char* invalid_reason(const msg::AgentState& m);
 const char* invalid_reason(const msg::ActuatorCommand& m);
 const char* invalid_reason(const msg::Truth& m);
 
+// Per-instance topics (topics.hpp): whether a sample is of agent (or body) `id`.
+bool of_instance(const msg::MocapPose& m, int id);
+bool of_instance(const msg::OnboardState& m, int id);
+bool of_instance(const msg::ActuatorCommand& m, int id);
+template <class T>
+bool of_instance(const T&, int) {
+  return true;  // a type with no id of its own
+}
+
 }  // namespace coflow::dds

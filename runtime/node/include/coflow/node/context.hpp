@@ -28,6 +28,11 @@ struct CommonOptions {
   runtime::ClockMode clock{runtime::ClockMode::kLockstep};
   dds::ParticipantOptions dds;
   int id{0};  // agents: 1..N
+  // The simulator: a second participant, of the same profile but bound to this address, for
+  // its flight-controller side (what stands in for each aircraft's own flight controller,
+  // local on a real aircraft), so that a rehearsal's link emulator or firewall can tell that
+  // traffic from what crosses the air (team file: flight_controller_address). "" = one.
+  std::string flight_controller_address;
 };
 
 class NodeContext {
@@ -35,7 +40,8 @@ class NodeContext {
   // `with_id`: the process takes --id (agents). Returns nullopt with `exit_code` set when
   // the process must end now (help, bad options: 2, bad scenario: 2).
   static std::unique_ptr<NodeContext> create(int argc, char** argv, const std::string& name,
-                                             bool with_id, int& exit_code);
+                                             bool with_id, int& exit_code,
+                                             bool with_flight_controller_side = false);
   // A context from parts already checked (a test node with options of its own): logging,
   // signals and the participant as create() makes them. Throws dds::DdsError.
   static std::unique_ptr<NodeContext> make(const std::string& name, const CommonOptions& options,
@@ -47,6 +53,10 @@ class NodeContext {
   const config::Node& config_root() const { return *root_; }
   const RunSettings& run() const { return run_; }
   dds::Participant& participant() { return *participant_; }
+  // The flight-controller side's participant: its own when the process has one, else the one.
+  dds::Participant& flight_controller_participant() {
+    return fc_participant_ ? *fc_participant_ : *participant_;
+  }
   dds::Waiter& waiter() { return waiter_; }
   bool stop_requested() const { return stop_->stop_requested(); }
   void request_stop() { stop_->request_stop(); }
@@ -65,6 +75,7 @@ class NodeContext {
   dds::Waiter waiter_;
   std::unique_ptr<runtime::SignalStop> stop_;
   std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::Participant> fc_participant_;
 };
 
 // A process's own settings are unusable (a failsafe value out of range, say): exit 2 with

@@ -17,6 +17,8 @@ namespace coflow::node {
 struct NodeSpec {
   const char* name;  // process name (an agent's gets "_<id>")
   bool with_id;      // takes --id (agents)
+  // Takes --flight-controller-profile-file (the simulator: NodeContext).
+  bool with_flight_controller_side{false};
 };
 
 int run_main(int argc, char** argv, const NodeSpec& spec,

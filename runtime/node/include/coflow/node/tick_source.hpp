@@ -47,6 +47,9 @@ struct SourceSettings {
   // ticks may fall and all still run, back to back, so that the ticks' time keeps up with the
   // wall's; further behind they are dropped (runtime::LoopSchedule). 0: always drop.
   double catch_up_s{0.0};
+  // Wall clock: the clock sample goes out once in this long, not every tick (nobody waits
+  // for it there: it says the run goes on, and its last sample that the run is over).
+  double wall_clock_period_s{0.1};
 };
 
 class TickSource {
@@ -60,8 +63,9 @@ class TickSource {
   // Wall clock: sleeps until tick k's deadline (data arriving or a stop wakes it early, and
   // it waits again). Lockstep: returns at once.
   void wait_for_tick();
-  // Publishes tick `tick.step()` (lockstep flag, dt and time are the caller's).
-  void publish(const msg::Clock& tick) { clock_w_.write(tick); }
+  // Publishes tick `tick.step()` (lockstep flag, dt and time are the caller's); on the wall
+  // clock only every wall_clock_period_s.
+  void publish(const msg::Clock& tick);
   // Lockstep: every expected id's command of tick k; wall: the commands there now, or (with
   // an answer window) once every id answered tick k's state or the window ended. Each
   // accepted command goes to `on_command` (stale, duplicate and unknown ones do not).
@@ -82,8 +86,8 @@ class TickSource {
   const char* why(Collected c) const;
   std::uint64_t timeouts() const { return timeouts_; }
   std::uint64_t peers_lost() const { return peers_lost_; }
-  std::uint64_t deadline_misses() const { return command_r_.stats().deadline_missed.load(); }
-  std::uint64_t dropped_invalid() const { return command_r_.stats().dropped_invalid.load(); }
+  std::uint64_t deadline_misses() const;
+  std::uint64_t dropped_invalid() const;
   std::uint64_t unknown_ids() const { return barrier_.unknown(); }
   std::uint64_t stale_answers() const { return barrier_.stale(); }
   std::int64_t wall_start_ns() const { return wall_start_ns_; }
@@ -103,7 +107,13 @@ class TickSource {
   NodeContext& ctx_;
   SourceSettings s_;
   dds::Writer<ClockTopic> clock_w_;
-  dds::Reader<CommandTopic> command_r_;
+  // One per answerer (the command topic is per agent: topics.hpp), element i for ids[i].
+  std::vector<std::unique_ptr<dds::Reader<CommandTopic>>> command_r_;
+  // Takes the next command of any answerer; false when none is pending.
+  bool take_command(msg::ActuatorCommand& out);
+  int commands_matched() const;  // answerers whose command writer is matched
+  int commands_alive() const;    // answerers whose command writer is alive
+  std::uint64_t liveliness_lost() const;
   runtime::LockstepBarrier barrier_;
   runtime::WallClock wall_;
   std::int64_t wall_start_ns_;

@@ -36,7 +36,8 @@ Grants grants_for(Role r);
 std::vector<std::string> team_identities(int agents);
 
 // The permissions pattern of a topic name: any per-run prefix (`--topic-prefix`), then
-// the name (fnmatch, as Fast DDS 2.9 matches permissions topics).
+// the name, then for a per-instance topic "/" and any id (fnmatch, as Fast DDS 2.9 matches
+// permissions topics).
 std::string topic_pattern(std::string_view topic_name);
 
 }  // namespace coflow::security

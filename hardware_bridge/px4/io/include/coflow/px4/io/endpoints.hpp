@@ -31,6 +31,7 @@ struct Px4BoundTopic {
   using Type = T;
   using TypeSupport = TS;
   dds::TopicInfo info;
+  int instance{-1};  // PX4 topics are named per vehicle already
 };
 
 template <class T, class TS>

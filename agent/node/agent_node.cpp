@@ -52,7 +52,11 @@ AgentNode::AgentNode(node::NodeContext& ctx)
       state_w_(ctx.participant(), dds::kAgentStateTopic),
       command_w_(ctx.participant(), dds::kCommandTopic.of(ctx.options().id)),
       peers_(n_),
-      faults_logged_ns_(-kFaultLogInterval_ns) {
+      faults_logged_ns_(-kFaultLogInterval_ns),
+      setpoint_gaps_(static_cast<std::int64_t>(fp_.setpoint_timeout_s * 1e9)),
+      pose_gaps_(static_cast<std::int64_t>(fp_.mocap_timeout_s * 1e9)),
+      onboard_gaps_(kOnboardTimeout_ns) {
+  peer_gaps_.fill(runtime::GapStats(static_cast<std::int64_t>(fp_.peer_timeout_s * 1e9)));
   // No reader where the tick's sample carries it: no deliveries wake this process. (A
   // reader of the onboard or peer topic receives every agent's samples, N per tick.)
   if (!policy_.onboard_from_clock) {
@@ -103,6 +107,7 @@ void AgentNode::take_inputs(std::int64_t now_ns) {
   if (setpoint_r_.take_latest(sp_msg_)) {
     have_sp_ = true;
     fin_.setpoint_heard_ns = now_ns;
+    setpoint_gaps_.heard(now_ns);
     setpoint_settled_ns_ = settle(setpoint_arrival_, sp_msg_.sample_time_ns(), now_ns);
   }
   msg::Mission mission;
@@ -116,6 +121,7 @@ void AgentNode::take_inputs(std::int64_t now_ns) {
     onboard_msg_ = o;
     have_onboard_ = new_onboard_ = true;
     onboard_heard_ns_ = now_ns;
+    onboard_gaps_.heard(now_ns);
     onboard_settled_ns_ = settle(onboard_arrival_, o.sample_time_ns(), now_ns);
   }
   msg::MocapPose pose;
@@ -124,6 +130,7 @@ void AgentNode::take_inputs(std::int64_t now_ns) {
     own_pose_ = pose;
     have_pose_ = new_pose_ = true;
     fin_.mocap_heard_ns = now_ns;
+    pose_gaps_.heard(now_ns);
     pose_settled_ns_ = settle(pose_arrival_, pose.sample_time_ns(), now_ns);
   }
   take_peers(now_ns);
@@ -134,7 +141,8 @@ void AgentNode::take_peers(std::int64_t now_ns) {
   while (peers_r_ && peers_r_->take(m)) {
     const auto pid = m.agent_id();
     if (pid == static_cast<std::uint32_t>(id_)) continue;
-    const PeerSample s{adapter::target_of(m), adapter::mode_of(m.health())};
+    const PeerSample s{adapter::target_of(m), adapter::mode_of(m.health()),
+                       static_cast<std::int64_t>(m.setpoint_step())};
     // An id outside the team never reaches the core.
     if (pid < 1 || peers_.put(static_cast<int>(pid) - 1, m.step(), s, now_ns) ==
                        runtime::PeerBuffer<PeerSample, kMaxAgents>::Put::kOutOfRange) {
@@ -144,6 +152,7 @@ void AgentNode::take_peers(std::int64_t now_ns) {
     // Carried from when it would have come on the stream's fastest delivery; whether the
     // peer is fresh stays its raw receipt's (the buffer's), whatever its stamps say.
     peer_settled_ns_[pid - 1] = settle(peer_arrival_[pid - 1], m.sample_time_ns(), now_ns);
+    peer_gaps_[pid - 1].heard(now_ns);
   }
 }
 
@@ -179,6 +188,7 @@ void AgentNode::keep_alive() {
 void AgentNode::read_failsafe_inputs(const node::Tick& t) {
   fin_.now_ns = t.now_ns;
   fin_.setpoint = adapter::from_msg(sp_msg_);
+  fin_.setpoint_step = have_sp_ ? static_cast<std::int64_t>(sp_msg_.step()) : -1;
   // The onboard hardware's own verdict (a flight-controller bridge's; the simulator's is
   // always OK). On the wall clock a bridge that went silent is a fault too: nothing carries
   // this agent's commands to the motors any more.
@@ -199,7 +209,10 @@ void AgentNode::read_failsafe_inputs(const node::Tick& t) {
       }
     } else {
       fin_.peer_heard_ns[idx] = peers_.heard_ns(i);
-      if (const PeerSample* s = peers_.newest(i)) fin_.peer_mode[idx] = s->mode;
+      if (const PeerSample* s = peers_.newest(i)) {
+        fin_.peer_mode[idx] = s->mode;
+        fin_.peer_setpoint_step[idx] = s->setpoint_step;
+      }
     }
   }
 }
@@ -325,8 +338,10 @@ void AgentNode::publish(const ActuatorCommand& c, const FailsafeOutput& fs, cons
   // once when its health changes.
   if (policy_.exact_previous_step || states_sent_ == 0 || state_health != last_state_health_ ||
       t.now_ns - state_sent_ns_ >= state_period_ns_ - state_period_ns_ / 4) {
-    state_w_.write(adapter::state_msg(c, static_cast<std::uint32_t>(id_), t.step,
-                                      static_cast<std::uint64_t>(at_ns_), state_health));
+    msg::AgentState st = adapter::state_msg(c, static_cast<std::uint32_t>(id_), t.step,
+                                            static_cast<std::uint64_t>(at_ns_), state_health);
+    st.setpoint_step(static_cast<std::uint64_t>(std::max<std::int64_t>(0, fs.setpoint_step)));
+    state_w_.write(st);
     state_sent_ns_ = t.now_ns;
     last_state_health_ = state_health;
     ++states_sent_;
@@ -354,6 +369,22 @@ nlohmann::json AgentNode::summary(const node::FollowStats& follow) const {
                          mission_r_.stats().dropped_invalid.load() +
                          (mocap_r_ ? mocap_r_->stats().dropped_invalid.load() : 0);
   j["states_sent"] = states_sent_;
+  if (!policy_.exact_previous_step) {
+    // The longest silence of each input, and how many silences passed its time-out: a hold
+    // without one had no cause on the wire (docs/failsafe.md).
+    auto gaps = [](const runtime::GapStats& g) {
+      return nlohmann::json{{"max_s", g.max_gap_s()}, {"over_timeout", g.over_bound()}};
+    };
+    j["input_gaps"] = {{"setpoint", gaps(setpoint_gaps_)},
+                       {"pose", gaps(pose_gaps_)},
+                       {"onboard", gaps(onboard_gaps_)}};
+    nlohmann::json peers = nlohmann::json::object();
+    for (int i = 0; i < n_; ++i) {
+      if (i != id_ - 1)
+        peers[std::to_string(i + 1)] = gaps(peer_gaps_[static_cast<std::size_t>(i)]);
+    }
+    j["input_gaps"]["peers"] = peers;
+  }
   j["final_mode"] = to_string(failsafe_.output().mode);
   char names[96];
   j["final_faults"] = fault_names(failsafe_.output().faults, names, sizeof names);

@@ -20,6 +20,7 @@
 #include "coflow/node/context.hpp"
 #include "coflow/node/ticks.hpp"
 #include "coflow/runtime/peer_buffer.hpp"
+#include "coflow/runtime/stats.hpp"
 
 namespace coflow::agent {
 
@@ -27,6 +28,7 @@ namespace coflow::agent {
 struct PeerSample {
   Eigen::Vector3d target_m{Eigen::Vector3d::Zero()};  // [m; world] its formation target x_k^d
   FlightMode mode{FlightMode::kNominal};              // as it reported it
+  std::int64_t setpoint_step{-1};  // the leader's step it flies or brakes from (-1: lockstep)
 };
 
 // How the inputs of a cycle are read, fixed when the process starts (from the clock kind,
@@ -121,6 +123,9 @@ class AgentNode final : public node::TickSteps {
   std::uint32_t logged_faults_{0};
   std::int64_t faults_logged_ns_;
   std::vector<double> pose_to_command_s_;
+  // Wall clock: each input's longest silence and how often it passed its time-out.
+  runtime::GapStats setpoint_gaps_, pose_gaps_, onboard_gaps_;
+  std::array<runtime::GapStats, kMaxAgents> peer_gaps_{};
   nlohmann::json events_ = nlohmann::json::array();
 };
 

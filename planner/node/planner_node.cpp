@@ -34,9 +34,9 @@ PlannerConfig planner_config(const node::NodeContext& ctx) {
 PlannerNode::PlannerNode(node::NodeContext& ctx)
     : ctx_(ctx),
       cfg_(planner_config(ctx)),
-      planner_owner_(make_planner(load_planner_method(ctx.config_root()), cfg_,
-                                  load_baseline_config(ctx.config_root()))),
-      planner_(*planner_owner_),
+      method_(load_planner_method(ctx.config_root())),
+      baselines_(load_baseline_config(ctx.config_root())),
+      planner_owner_(make_planner(method_, cfg_, baselines_)),
       team_(ctx.scenario().team.agents, ctx.lockstep(), agent_silence_ns(ctx)),
       setpoint_period_ns_(
           ctx.lockstep() ? 0 : static_cast<std::int64_t>(dds::kSetpointTopic.info.period_s * 1e9)),
@@ -48,13 +48,13 @@ PlannerNode::PlannerNode(node::NodeContext& ctx)
       mission_r_(ctx.participant(), dds::kMissionTopic, &ctx.waiter()),
       setpoint_w_(ctx.participant(), dds::kSetpointTopic),
       path_w_(ctx.participant(), dds::kPathTopic),
-      last_status_(planner_.status()) {}
+      last_status_(planner_owner_->status()) {}
 
 int PlannerNode::run() {
   const node::FollowStats follow = node::follow_ticks(ctx_, *this);
   node::write_text_file(ctx_.out_path("planner_summary.json"), summary(follow).dump(2));
-  spdlog::info("planner done: {} after {} ticks, {} replans", to_string(planner_.status()), ticks_,
-               planner_.replans());
+  spdlog::info("planner done: {} after {} ticks, {} replans", to_string(planner().status()), ticks_,
+               planner().replans());
   return 0;
 }
 
@@ -63,7 +63,9 @@ void PlannerNode::take_tick(const msg::Clock& tick) {
     const msg::TeamAnswer& a = tick.team()[i];
     if (!a.answered()) continue;
     if (!team_.report(static_cast<int>(i), static_cast<std::int64_t>(a.step()),
-                      adapter::health_of(a.health()))) {
+                      adapter::health_of(a.health()),
+                      static_cast<std::int64_t>(tick.sample_time_ns()),
+                      Eigen::Vector2d(a.formation_target_m().x(), a.formation_target_m().y()))) {
       ++unknown_agent_ids_;
     }
   }
@@ -79,17 +81,18 @@ void PlannerNode::take_obstacles() {
   while (obstacle_r_.take(ob)) {
     ++obstacles_seen_;
     const scenario::Obstacle o = adapter::from_msg(ob);
-    if (!planner_.add_obstacle(static_cast<int>(ob.id()), o.center_m,
-                               scenario::inflated_radius_m(ctx_.scenario(), o)))
+    const double inflated_m = scenario::inflated_radius_m(ctx_.scenario(), o);
+    if (!planner().add_obstacle(static_cast<int>(ob.id()), o.center_m, inflated_m))
       continue;  // known already (a repeated report)
+    known_.push_back({static_cast<int>(ob.id()), o.center_m, inflated_m});
     ++obstacles_new_;
     spdlog::info("obstacle {} known at ({:.2f}, {:.2f}) r={:.2f} m; replans {}, status {}", ob.id(),
-                 o.center_m.x(), o.center_m.y(), o.radius_m, planner_.replans(),
-                 to_string(planner_.status()));
+                 o.center_m.x(), o.center_m.y(), o.radius_m, planner().replans(),
+                 to_string(planner().status()));
     msg::PlannedPath path;
     path.revision(++path_revision_);
     path.known_obstacles(obstacles_seen_);
-    path.status(adapter::to_msg(planner_.status()));
+    path.status(adapter::to_msg(planner().status()));
     path_w_.write(path);
   }
 }
@@ -99,7 +102,8 @@ void PlannerNode::take_agents(std::int64_t now_ns) {
   while (agents_r_ && agents_r_->take(a)) {
     const auto id = a.agent_id();
     if (id < 1 || !team_.report(static_cast<int>(id) - 1, static_cast<std::int64_t>(a.step()),
-                                adapter::health_of(a.health()), now_ns)) {
+                                adapter::health_of(a.health()), now_ns,
+                                Eigen::Vector2d(a.target_m().x(), a.target_m().y()))) {
       ++unknown_agent_ids_;
     }
   }
@@ -139,39 +143,67 @@ std::string PlannerNode::missing_inputs(const node::Tick& t) const {
 void PlannerNode::decide_hold(const node::Tick& t) {
   take_missions();
   const bool hold = team_.must_hold(t.now_ns);
-  if (hold != planner_.hold_requested()) {
+  if (hold != planner().hold_requested()) {
     if (hold && ticks_ > 0) ++holds_;
+    if (!hold) released_once_ = true;
     spdlog::info("team {} at t_ns={} step={}", hold ? "not flying: holding" : "flying: released",
                  t.now_ns, t.step);
     events_.push_back({{"t_ns", t.now_ns}, {"step", t.step}, {"hold", hold}});
   }
-  planner_.set_hold(hold);
+  planner().set_hold(hold);
+  if (hold) move_to_team(t);
+}
+
+void PlannerNode::move_to_team(const node::Tick& t) {
+  // Within a centimetre, or still braking, or some agent unheard (its place unknown): stay.
+  constexpr double kTolerance_m = 0.01, kRest_mps = 0.01;
+  if (!released_once_ || last_speed_mps_ > kRest_mps || !team_.all_heard(t.now_ns)) return;
+  const Eigen::Vector2d team_m = team_.centroid_m();
+  const double off_m = (team_m - last_position_m_).norm();
+  if (!(off_m > kTolerance_m) || !team_m.allFinite()) return;
+  PlannerConfig c = cfg_;
+  c.start_m = team_m;
+  replans_before_ += planner().replans();
+  changes_before_ += planner().streamline_changes();
+  planner_owner_ = make_planner(method_, c, baselines_);
+  for (const KnownObstacle& o : known_)
+    planner().add_obstacle(o.id, o.center_m, o.inflated_radius_m);
+  planner().set_hold(true);
+  ++restarts_;
+  spdlog::warn(
+      "planner: the team stopped {:.3f} m from the leader's hold ({:.3f}, {:.3f}); planning again "
+      "from ({:.3f}, {:.3f}) t_ns={} step={}",
+      off_m, last_position_m_.x(), last_position_m_.y(), team_m.x(), team_m.y(), t.now_ns, t.step);
+  events_.push_back({{"t_ns", t.now_ns}, {"step", t.step}, {"moved_to_team_m", off_m}});
 }
 
 bool PlannerNode::answer(const node::Tick& t) {
   decide_hold(t);
   const std::int64_t t0 = runtime::WallClock().now_ns();
-  const Setpoint sp = planner_.step(cfg_.dt_s);
+  const Setpoint sp = planner().step(cfg_.dt_s);
+  last_position_m_ = sp.position_m;
+  last_speed_mps_ = sp.velocity_mps.norm();
   busy_max_s_ =
       std::max(busy_max_s_, 1e-9 * static_cast<double>(runtime::WallClock().now_ns() - t0));
   if (sp.velocity_mps.norm() >= cfg_.kappa_min_speed_mps)
     max_kappa_ = std::max(max_kappa_, std::fabs(sp.kappa_per_m));
   max_speed_ = std::max(max_speed_, sp.velocity_mps.norm());
-  if (planner_.status() != last_status_) {
+  if (planner().status() != last_status_) {
     spdlog::info("planner {} -> {} at t_ns={}", to_string(last_status_),
-                 to_string(planner_.status()), t.now_ns);
-    last_status_ = planner_.status();
+                 to_string(planner().status()), t.now_ns);
+    last_status_ = planner().status();
   }
   take_payload_poses(sp);
   // Lockstep: every tick's (the agents answer tick k from exactly its setpoint). Wall clock:
   // at the topic's period (a tick within a quarter period early counts), the agents carry
   // it to their cycle by its age; it crosses the air to every agent.
   if (t.now_ns - setpoint_sent_ns_ >= setpoint_period_ns_ - setpoint_period_ns_ / 4 ||
-      ticks_ == 0 || planner_.status() != sent_status_) {
-    setpoint_w_.write(adapter::to_msg(sp, planner_.desired_position_m(), ctx_.scenario().altitude_m,
-                                      t.step, static_cast<std::uint64_t>(t.now_ns)));
+      ticks_ == 0 || planner().status() != sent_status_) {
+    setpoint_w_.write(adapter::to_msg(sp, planner().desired_position_m(),
+                                      ctx_.scenario().altitude_m, t.step,
+                                      static_cast<std::uint64_t>(t.now_ns)));
     setpoint_sent_ns_ = t.now_ns;
-    sent_status_ = planner_.status();
+    sent_status_ = planner().status();
   }
   ++ticks_;
   return true;
@@ -190,11 +222,12 @@ void PlannerNode::take_payload_poses(const Setpoint& sp) {
 nlohmann::json PlannerNode::summary(const node::FollowStats& follow) const {
   nlohmann::json j;
   follow.to_json(j);
-  j["method"] = planner_.name();
-  j["status"] = to_string(planner_.status());
-  j["failure"] = to_string(planner_.failure());
-  j["replans"] = planner_.replans();
-  j["streamline_changes"] = planner_.streamline_changes();
+  j["method"] = planner().name();
+  j["status"] = to_string(planner().status());
+  j["failure"] = to_string(planner().failure());
+  j["replans"] = replans_before_ + planner().replans();
+  j["streamline_changes"] = changes_before_ + planner().streamline_changes();
+  j["moved_to_team"] = restarts_;
   j["max_kappa"] = max_kappa_;
   j["max_setpoint_speed_mps"] = max_speed_;
   j["obstacles_received"] = obstacles_seen_;

@@ -6,11 +6,13 @@
 // simulator reported before it; the agents' answers to k-1 come in the tick's sample.
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "coflow/dds/endpoints.hpp"
 #include "coflow/node/context.hpp"
 #include "coflow/node/ticks.hpp"
 #include "coflow/planner/centroid_planner.hpp"
+#include "coflow/planner/factory.hpp"
 #include "coflow/planner/team_watch.hpp"
 
 namespace coflow::planner {
@@ -33,13 +35,32 @@ class PlannerNode final : public node::TickSteps {
   void take_missions();
   void take_payload_poses(const Setpoint& sp);
   void decide_hold(const node::Tick& t);
+  // While the team holds at rest, the leader's setpoint goes where the team stopped: each
+  // agent brakes to rest on its own in a hold (agent/core failsafe.hpp), along another
+  // profile than the leader's braking on its path, and resumes only from a setpoint where it
+  // stopped. A new plan from there (the known obstacles kept).
+  void move_to_team(const node::Tick& t);
+  CentroidPlanner& planner() { return *planner_owner_; }
+  const CentroidPlanner& planner() const { return *planner_owner_; }
   nlohmann::json summary(const node::FollowStats& follow) const;
 
   node::NodeContext& ctx_;
   const PlannerConfig cfg_;
-  // The paper's method or a baseline (`planner: {method: ...}`, planner/baselines).
-  const std::unique_ptr<CentroidPlanner> planner_owner_;
-  CentroidPlanner& planner_;
+  // The paper's method or a baseline (`planner: {method: ...}`, planner/baselines); a new
+  // one when the leader moves to where the team stopped.
+  const Method method_;
+  const BaselineConfig baselines_;
+  std::unique_ptr<CentroidPlanner> planner_owner_;
+  struct KnownObstacle {
+    int id;
+    Eigen::Vector2d center_m;
+    double inflated_radius_m;
+  };
+  std::vector<KnownObstacle> known_;
+  bool released_once_{false};  // the team has flown (before that, holding is waiting)
+  Eigen::Vector2d last_position_m_{Eigen::Vector2d::Zero()};  // the last setpoint's
+  double last_speed_mps_{0.0};
+  int restarts_{0}, replans_before_{0}, changes_before_{0};
   TeamWatch team_;
   // Wall clock: setpoints go out at the topic's period, not every control tick (0: every).
   const std::int64_t setpoint_period_ns_;

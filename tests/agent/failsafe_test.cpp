@@ -25,6 +25,7 @@ struct Bench {
     if (leader) {
       in.setpoint.position_m.x() += in.setpoint.velocity_mps.x() * kDt;
       in.setpoint_heard_ns = in.now_ns;
+      ++in.setpoint_step;
     }
     if (pose) in.mocap_heard_ns = in.now_ns;
     if (peer) in.peer_heard_ns[1] = in.now_ns;
@@ -42,7 +43,7 @@ int cycles_to_notice(double timeout_s) {
 
 // Wall clock: GIVEN two agents cruising on the same setpoints WHEN the leader goes silent
 // and one agent notices 50 ms after the other (its process stalled) THEN both fly the same
-// braking setpoint at every instant after, and brake to rest v^2 / 2a beyond the last
+// braking setpoint at every instant after, and brake to rest 3 v^2 / 4a beyond the last
 // setpoint. Braking from the cycle each last flew the setpoint in (lockstep's rule), they
 // stand apart by what a flew on after b stalled.
 std::pair<double, double> braking_disagreement_and_travel(bool from_receipt) {
@@ -71,10 +72,13 @@ std::pair<double, double> braking_disagreement_and_travel(bool from_receipt) {
   return {worst_m, (a.fs.output().setpoint.position_m - last).norm()};
 }
 
+// (Wall clock: carried on for the setpoint's time-out, when the silence is noticed, then
+// braked: v timeout + 3 v^2 / 4a beyond the last setpoint, the smoothstep ramp's distance.)
 TEST(Failsafe, GivenAgentsNoticingASilentLeaderAtDifferentCyclesThenTheyBrakeAsOne) {
   const auto [apart_m, travel_m] = braking_disagreement_and_travel(true);
   EXPECT_LT(apart_m, 1e-12);
-  EXPECT_NEAR(travel_m, 0.8 * 0.8 / (2.0 * FailsafeParams{}.brake_decel_mps2), 1e-9);
+  const FailsafeParams p;
+  EXPECT_NEAR(travel_m, 0.8 * p.setpoint_timeout_s + 0.75 * 0.8 * 0.8 / p.brake_decel_mps2, 1e-9);
   // Lockstep's rule, where every agent notices in the same tick: from the cycle each last
   // flew the setpoint in. a flew it 16 cycles (80 ms) longer than b, so their brakings run
   // up to ~0.8 m/s x 80 ms = 64 mm apart, less what braking takes off that.
@@ -140,7 +144,7 @@ TEST(Failsafe, GivenTheSetpointsStopThenItHoldsAfterTheTimeoutAndBrakesToRest) {
   const auto& o = b.fs.output();
   EXPECT_EQ(o.setpoint.velocity_mps.norm(), 0.0);
   const double travel = (o.setpoint.position_m - last).norm();
-  EXPECT_NEAR(travel, 0.8 * 0.8 / (2.0 * b.fs.params().brake_decel_mps2), 0.01);
+  EXPECT_NEAR(travel, 0.75 * 0.8 * 0.8 / b.fs.params().brake_decel_mps2, 0.01);
   EXPECT_EQ(o.setpoint.position_m.z(), last.z());
   const Eigen::Vector3d rest = o.setpoint.position_m;
   b.cycle(false, true, true);
@@ -209,19 +213,76 @@ TEST(Failsafe, GivenTheLeaderReturnsFarFromWhereWeHeldThenItKeepsHolding) {
 }
 
 // GIVEN a peer that goes silent WHEN it returns THEN the agent holds while it is gone,
-// follows the leader's (braking) setpoint meanwhile, and resumes 0.2 s after it is back.
-TEST(Failsafe, GivenAPeerIsLostThenItHoldsFollowingTheLeaderAndResumesWhenItReturns) {
+// braking on its own from the last setpoint the peer reported flying (as the peer, cut off,
+// does from the last one it had), and resumes 0.2 s after it is back once the leader's
+// setpoint is where it stopped (the leader moves there: planner_node.cpp); while the
+// leader's setpoint is elsewhere it keeps holding.
+TEST(Failsafe, GivenAPeerIsLostThenItBrakesFromTheSetpointItLastReportedAndResumesWhereItStopped) {
   Bench b;
   for (int i = 0; i < 5; ++i) b.cycle();
+  const std::int64_t peer_last_step = b.in.setpoint_step;
+  const Eigen::Vector3d peer_last_position = b.in.setpoint.position_m;
+  const std::int64_t peer_last_heard_ns = b.in.now_ns;
+  b.in.peer_setpoint_step[1] = peer_last_step;
   int to_hold = 0;
   while (b.cycle(true, true, false).mode != FlightMode::kHold) ++to_hold;
   EXPECT_EQ(to_hold, cycles_to_notice(b.fs.params().peer_timeout_s) - 1);
   EXPECT_EQ(b.fs.output().faults, kFaultPeer);
-  EXPECT_FALSE(b.fs.output().self_braking);
-  EXPECT_EQ(b.fs.output().setpoint.position_m, b.in.setpoint.position_m);
-  for (int i = 0; i < 50; ++i) EXPECT_EQ(b.cycle(true, true, false).mode, FlightMode::kHold);
+  EXPECT_TRUE(b.fs.output().self_braking);
+  EXPECT_EQ(b.fs.output().setpoint_step, peer_last_step);
+  // Braking from the peer's last setpoint as of its receipt: where that one would be after
+  // the smoothstep ramp (T = 1.5 v / a = 1.2 s) for the time since.
+  const double ramp_s = 1.5 * 0.8 / 1.0;
+  const double x = 1e-9 * static_cast<double>(b.in.now_ns - peer_last_heard_ns) / ramp_s;
+  EXPECT_NEAR(b.fs.output().setpoint.position_m.x(),
+              peer_last_position.x() + 0.8 * ramp_s * (x - x * x * x + 0.5 * x * x * x * x), 1e-9);
+  // 1.5 s silent (braking takes 0.8 s; past land_after_s, 2 s, it would land).
+  for (int i = 0; i < 300; ++i) EXPECT_EQ(b.cycle(true, true, false).mode, FlightMode::kHold);
+  const Eigen::Vector3d stopped = b.fs.output().setpoint.position_m;
+  EXPECT_EQ(b.fs.output().setpoint.velocity_mps.norm(), 0.0);
+  EXPECT_NEAR(stopped.x(), peer_last_position.x() + 0.75 * 0.8 * 0.8 / 1.0, 1e-9);
+  // The peer is back, the leader still elsewhere: holding (the jump), at rest.
+  for (int i = 0; i < 100; ++i) {
+    ASSERT_EQ(b.cycle().mode, FlightMode::kHold);
+    ASSERT_EQ(b.fs.output().setpoint.position_m, stopped);
+  }
+  // The leader moves to where the team stopped: 0.2 s later, nominal.
+  b.in.setpoint.position_m = stopped;
+  b.in.setpoint.velocity_mps.setZero();
   int to_resume = 0;
-  while (b.cycle().mode != FlightMode::kNominal) ++to_resume;
+  while (b.cycle().mode != FlightMode::kNominal && to_resume < 1000) ++to_resume;
+  EXPECT_EQ(to_resume, 40);
+  EXPECT_FALSE(b.fs.output().self_braking);
+}
+
+// GIVEN a peer cut off from the team (its link down: it loses its poses too, and lands on
+// its own failsafe after land_after_s) WHEN it stays silent that long THEN this agent lands
+// with it instead of holding above a payload it is being pulled down by; a peer back
+// within land_after_s is only a hold.
+TEST(Failsafe, GivenAPeerSilentForLandAfterThenItLandsWithIt) {
+  FailsafeParams p;
+  p.land_after_s = 1.0;
+  p.brake_decel_mps2 = 2.0;  // at rest 0.6 s into the hold, before its peer comes back
+  Bench b(p);
+  for (int i = 0; i < 5; ++i) b.cycle();
+  const std::int64_t last_heard_ns = b.in.now_ns;
+  std::int64_t land_ns = -1;
+  for (int i = 0; i < 400 && land_ns < 0; ++i) {
+    const auto& o = b.cycle(true, true, false);
+    if (o.mode == FlightMode::kLand) land_ns = b.in.now_ns;
+  }
+  ASSERT_GE(land_ns, 0);
+  EXPECT_EQ(land_ns - last_heard_ns, 200 * kDtNs);  // 1 s after its last state
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(b.cycle().mode, FlightMode::kLand);  // latched
+
+  Bench c(p);
+  for (int i = 0; i < 5; ++i) c.cycle();
+  for (int i = 0; i < 150; ++i) ASSERT_NE(c.cycle(true, true, false).mode, FlightMode::kLand);
+  int to_resume = 0;
+  // Its peer back within land_after_s: the leader (here at rest) is where it stopped.
+  c.in.setpoint.velocity_mps.setZero();
+  c.in.setpoint.position_m = c.fs.output().setpoint.position_m;
+  while (c.cycle().mode != FlightMode::kNominal && to_resume < 1000) ++to_resume;
   EXPECT_EQ(to_resume, 40);
 }
 
@@ -318,18 +379,20 @@ TEST(Failsafe, GivenBadParametersOrABadStepThenTheyAreRejected) {
   EXPECT_STREQ(fault_names(0, buf, sizeof buf), "none");
 }
 
-// GIVEN a cruising team WHEN a person sends HOLD, then GO, then LAND THEN it holds on the
-// leader's setpoint, resumes after the resume delay, and lands (latched, GO or not).
+// GIVEN a cruising team WHEN a person sends HOLD, then GO, then LAND THEN it holds, resumes
+// after the resume delay, and lands (latched, GO or not).
 TEST(Failsafe, GivenOperatorHoldGoAndLandThenItObeysEach) {
   Bench b;
   for (int i = 0; i < 5; ++i) b.cycle();
   b.in.operator_hold = true;
   EXPECT_EQ(b.cycle().mode, FlightMode::kHold);
   EXPECT_EQ(b.fs.output().faults, kFaultOperator);
-  EXPECT_FALSE(b.fs.output().self_braking);  // the leader brakes; everyone follows it
+  // Every agent brakes on its own from the team's last common setpoint (the leader moves to
+  // where the team stopped before GO takes it on).
+  EXPECT_TRUE(b.fs.output().self_braking);
   b.in.operator_hold = false;
   int to_resume = 0;
-  while (b.cycle().mode != FlightMode::kNominal) ++to_resume;
+  while (b.cycle().mode != FlightMode::kNominal && to_resume < 1000) ++to_resume;
   EXPECT_EQ(to_resume, 40);  // 0.2 s of fresh inputs at 5 ms
   b.in.operator_land = true;
   EXPECT_EQ(b.cycle().mode, FlightMode::kLand);
@@ -351,7 +414,7 @@ TEST(Failsafe, GivenTheOnboardHardwareIsNotOkThenItHoldsAndResumesWhenItIs) {
     EXPECT_STREQ(fault_names(b.fs.output().faults, names, sizeof names), "hardware");
     b.in.onboard_health = 0;
     int to_resume = 0;
-    while (b.cycle().mode != FlightMode::kNominal) ++to_resume;
+    while (b.cycle().mode != FlightMode::kNominal && to_resume < 1000) ++to_resume;
     EXPECT_EQ(to_resume, 40);  // 0.2 s of fresh inputs at 5 ms
   }
 }

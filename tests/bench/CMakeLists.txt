@@ -23,3 +23,11 @@ coflow_add_benchmark(NAME bench_dds_hop SOURCES bench_dds_hop.cpp LIBS coflow::d
 if(TARGET coflow_security_tool)
   coflow_add_benchmark(NAME bench_security SOURCES bench_security.cpp LIBS coflow::dds coflow::security_tool)
 endif()
+# Flights over emulated Wi-Fi (docs/deployment.md, "Wi-Fi"): `coflow launch` across network
+# namespaces with lossy, late and cut links, many flights per condition (root; minutes).
+if(COFLOW_BENCHMARKS AND TARGET coflow_net_team AND TARGET coflow_sim)
+  add_executable(coflow_wifi_trials wifi_trials.cpp)
+  target_link_libraries(coflow_wifi_trials PRIVATE coflow::net_team coflow::warnings)
+  target_compile_definitions(coflow_wifi_trials PRIVATE COFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(coflow_wifi_trials coflow coflow_sim coflow_agent coflow_planner coflow_netem)
+endif()

@@ -70,7 +70,9 @@ bool choose_position(const Eigen::Vector3d* pose_m, double pose_age_s,
 }
 
 Failsafe::Failsafe(const FailsafeParams& params, int agents, int self_index)
-    : p_(params), agents_(std::clamp(agents, 1, kMaxAgents)), self_(self_index) {}
+    : p_(params), agents_(std::clamp(agents, 1, kMaxAgents)), self_(self_index) {
+  peer_missed_since_ns_.fill(-1);
+}
 
 std::uint32_t Failsafe::detect(const FailsafeInputs& in) {
   auto stale = [&](std::int64_t heard_ns, double timeout_s) {
@@ -81,13 +83,21 @@ std::uint32_t Failsafe::detect(const FailsafeInputs& in) {
   if (p_.monitor_mocap && stale(in.mocap_heard_ns, p_.mocap_timeout_s)) f |= kFaultMocap;
   if (in.operator_hold) f |= kFaultOperator;
   if (in.onboard_health != 0) f |= kFaultHardware;
+  peer_gone_ = false;
   for (int i = 0; i < agents_; ++i) {
     if (i == self_) continue;
     const auto idx = static_cast<std::size_t>(i);
     if (stale(in.peer_heard_ns[idx], p_.peer_timeout_s) || !in.peer_alive[idx]) {
       f |= kFaultPeer;
-    } else if (in.peer_mode[idx] == FlightMode::kLand) {
-      f |= kFaultPeerLanding;
+      // Silent since its last sample (or, never heard, since we first missed it).
+      const std::int64_t since = in.peer_heard_ns[idx] >= 0        ? in.peer_heard_ns[idx]
+                                 : peer_missed_since_ns_[idx] >= 0 ? peer_missed_since_ns_[idx]
+                                                                   : in.now_ns;
+      if (peer_missed_since_ns_[idx] < 0) peer_missed_since_ns_[idx] = since;
+      if (in.now_ns - since >= to_ns(p_.land_after_s)) peer_gone_ = true;
+    } else {
+      peer_missed_since_ns_[idx] = -1;
+      if (in.peer_mode[idx] == FlightMode::kLand) f |= kFaultPeerLanding;
     }
   }
   // Only a leader that is back, and far from where we braked to, is a jump.
@@ -104,27 +114,78 @@ std::uint32_t Failsafe::detect(const FailsafeInputs& in) {
 }
 
 void Failsafe::brake(std::int64_t now_ns) {
-  // From brake_start_ at brake_start_ns_, at brake_decel_mps2 to rest, in closed form: the
-  // same at every cycle whenever it is evaluated. The acceleration steps: no jerk to feed.
+  // From brake_start_ at brake_start_ns_ to rest, in closed form: the same at every cycle
+  // whenever it is evaluated. The speed falls as 1 - s(tau / T), s the smoothstep 3x^2 - 2x^3
+  // (the leader's hold ramp too), over T = 1.5 v / brake_decel_mps2, so that the deceleration
+  // rises from 0 to brake_decel_mps2 and back: a deceleration that stepped to its full value
+  // at once threw the payload forward (2.5 N and 0.2 m/s over the team's speed, agent cut off
+  // for 1 s). Wall clock: carried on at its velocity for setpoint_timeout_s first, which is
+  // when an agent notices a silence of that setpoint (or of the peer that last reported it):
+  // braking from the instant it came, one that noticed 100 ms later jumped 5 mm and 0.1 m/s
+  // back onto the common trajectory; from there, a few tenths of a millimetre.
   Eigen::Vector3d v0 = brake_start_.velocity_mps;
   v0.z() = 0.0;
   const double speed = v0.norm();
-  const double tau_s =
+  const double elapsed_s =
       1e-9 * static_cast<double>(std::max<std::int64_t>(0, now_ns - brake_start_ns_));
-  const double a = p_.brake_decel_mps2;
+  const double coast_s = std::min(elapsed_s, p_.brake_from_receipt ? p_.setpoint_timeout_s : 0.0);
   hold_ = brake_start_;
   hold_.jerk_mps3.setZero();
   hold_.velocity_mps.setZero();
   hold_.acceleration_mps2.setZero();
   if (speed <= 0.0) return;
   const Eigen::Vector3d u = v0 / speed;
-  const double t_stop_s = speed / a;
-  const double t_s = std::min(tau_s, t_stop_s);
-  hold_.position_m += (speed * t_s - 0.5 * a * t_s * t_s) * u;
-  if (tau_s < t_stop_s) {
-    hold_.velocity_mps = (speed - a * tau_s) * u;
-    hold_.acceleration_mps2 = -a * u;
+  const double ramp_s = 1.5 * speed / p_.brake_decel_mps2;
+  const double x = std::min(1.0, (elapsed_s - coast_s) / ramp_s);
+  // Distance: v (coast + tau - T (x^3 - x^4 / 2)); speed v (1 - 3x^2 + 2x^3); deceleration
+  // v 6x (1 - x) / T.
+  const double tau_s = x * ramp_s;
+  const double travel_m = speed * (coast_s + tau_s - ramp_s * (x * x * x - 0.5 * x * x * x * x));
+  hold_.position_m += travel_m * u;
+  if (x < 1.0) {
+    hold_.velocity_mps = speed * (1.0 - x * x * (3.0 - 2.0 * x)) * u;
+    hold_.acceleration_mps2 = -speed * 6.0 * x * (1.0 - x) / ramp_s * u;
   }
+}
+
+void Failsafe::remember_flown(const FailsafeInputs& in) {
+  if (in.setpoint_step < 0) return;
+  Flown& newest = flown_[(flown_next_ + kFlownHistory - 1) % kFlownHistory];
+  if (in.setpoint_step == newest.step) {
+    newest.cycle_ns = in.now_ns;  // flown again: as of the last cycle it was flown in
+    return;
+  }
+  flown_[flown_next_] = {in.setpoint_step, in.setpoint, in.setpoint_heard_ns, in.now_ns};
+  flown_next_ = (flown_next_ + 1) % kFlownHistory;
+}
+
+// From the team's last common setpoint: the lowest step among the one we flew last and the
+// ones the peers last reported, as of its receipt (wall) or its cycle (lockstep). When it
+// is not in the history (the steps unknown, or older than the ring), from the setpoint flown
+// last, where it was flown.
+void Failsafe::start_braking(const FailsafeInputs& in) {
+  brake_start_ = out_.have_setpoint ? out_.setpoint : in.setpoint;
+  const std::int64_t flown_ns = p_.brake_from_receipt ? flown_heard_ns_ : flown_cycle_ns_;
+  brake_start_ns_ = out_.have_setpoint && flown_ns >= 0 ? flown_ns : in.now_ns;
+
+  std::int64_t common = out_.setpoint_step;
+  for (int i = 0; i < agents_ && common >= 0; ++i) {
+    const std::int64_t s = in.peer_setpoint_step[static_cast<std::size_t>(i)];
+    if (i != self_ && s >= 0) common = std::min(common, s);
+  }
+  if (common >= 0 && common < out_.setpoint_step) {
+    // The newest of the history at or before it.
+    const Flown* best = nullptr;
+    for (const Flown& f : flown_) {
+      if (f.step >= 0 && f.step <= common && (best == nullptr || f.step > best->step)) best = &f;
+    }
+    if (best != nullptr) {
+      brake_start_ = best->setpoint;
+      brake_start_ns_ = p_.brake_from_receipt ? best->heard_ns : best->cycle_ns;
+      out_.setpoint_step = best->step;
+    }
+  }
+  out_.self_braking = true;
 }
 
 void Failsafe::descend(double dt_s) {
@@ -167,7 +228,11 @@ const FailsafeOutput& Failsafe::step(const FailsafeInputs& in, double dt_s) {
         mocap_stale_since_ns_ >= 0 && in.now_ns - mocap_stale_since_ns_ >= to_ns(p_.land_after_s);
     // Before the team first flew, nothing lands: it waits (in hold) for its inputs.
     // A person's LAND is obeyed whenever it comes.
-    if (in.operator_land || (ever_nominal_ && ((faults & kFaultPeerLanding) != 0 || pose_gone))) {
+    // A peer silent for land_after_s lands: cut off from the team, it has lost its poses
+    // as long (they come over the same link) and its own failsafe is landing it; the
+    // payload is shared rigidly, so its peers land with it, not hold above it.
+    if (in.operator_land ||
+        (ever_nominal_ && ((faults & kFaultPeerLanding) != 0 || pose_gone || peer_gone_))) {
       mode = FlightMode::kLand;
     } else if (faults != 0) {
       mode = FlightMode::kHold;
@@ -190,20 +255,19 @@ const FailsafeOutput& Failsafe::step(const FailsafeInputs& in, double dt_s) {
   const bool heard = in.setpoint_heard_ns >= 0;
   if (!heard && !out_.have_setpoint) return out_;  // nothing yet: the process waits
   const bool leader_silent = (faults & kFaultSetpoint) != 0 || !heard;
-  if (leader_silent || (faults & kFaultSetpointJump) != 0) {
-    if (!out_.self_braking) {
-      // From the setpoint flown last, where it was flown: as of its receipt when it was
-      // carried to each cycle's instant (wall), else as of the cycle it was flown in.
-      brake_start_ = out_.have_setpoint ? out_.setpoint : in.setpoint;
-      const std::int64_t flown_ns = p_.brake_from_receipt ? flown_heard_ns_ : flown_cycle_ns_;
-      brake_start_ns_ = out_.have_setpoint && flown_ns >= 0 ? flown_ns : in.now_ns;
-      out_.self_braking = true;
-    }
+  // Every hold of a team that has flown brakes on its own (the header says why); a silent
+  // leader or a jump brakes even before the first flight.
+  const bool brake_now = leader_silent || (faults & kFaultSetpointJump) != 0 ||
+                         (ever_nominal_ && mode != FlightMode::kNominal);
+  if (brake_now) {
+    if (!out_.self_braking) start_braking(in);
     brake(in.now_ns);
   } else {
     out_.self_braking = false;
     flown_heard_ns_ = in.setpoint_heard_ns;
     flown_cycle_ns_ = in.now_ns;
+    remember_flown(in);
+    out_.setpoint_step = in.setpoint_step;
   }
   const CentroidSetpoint& fly = out_.self_braking ? hold_ : in.setpoint;
   if (mode == FlightMode::kLand && out_.changed) {

@@ -10,18 +10,34 @@ TeamWatch::TeamWatch(int agents, bool by_step, std::int64_t silent_after_ns)
       silent_after_ns_(silent_after_ns) {
   step_.fill(-1);
   heard_ns_.fill(0);
+  target_m_.fill(Eigen::Vector2d::Zero());
   health_.fill(AgentHealth::kNominal);
 }
 
-bool TeamWatch::report(int index, std::int64_t step, AgentHealth health, std::int64_t heard_ns) {
+bool TeamWatch::report(int index, std::int64_t step, AgentHealth health, std::int64_t heard_ns,
+                       const Eigen::Vector2d& target_m) {
   if (index < 0 || index >= agents_) return false;
   const auto i = static_cast<std::size_t>(index);
   if (step >= step_[i] || !by_step_) {
     step_[i] = step;
     health_[i] = health;
     heard_ns_[i] = heard_ns;
+    target_m_[i] = target_m;
   }
   return true;
+}
+
+bool TeamWatch::all_heard(std::int64_t now_ns) const {
+  for (int i = 0; i < agents_; ++i) {
+    if (step_[static_cast<std::size_t>(i)] < 0 || silent(i, now_ns)) return false;
+  }
+  return agents_ > 0;
+}
+
+Eigen::Vector2d TeamWatch::centroid_m() const {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  for (int i = 0; i < agents_; ++i) sum += target_m_[static_cast<std::size_t>(i)];
+  return agents_ > 0 ? Eigen::Vector2d(sum / agents_) : sum;
 }
 
 bool TeamWatch::silent(int index, std::int64_t now_ns) const {

@@ -16,11 +16,12 @@ coflow_add_test(NAME netem_tests SOURCES impairment_test.cpp LIBS coflow::netem_
 # The harness of the multi-computer tests: namespaces on a bridge, sshd per computer, the
 # links' emulators and counters (needs coflow::test_support, made with the DDS tests).
 if(COFLOW_WITH_DDS)
-  add_library(coflow_net_team src/net_team.cpp)
+  find_package(nlohmann_json REQUIRED)
+  add_library(coflow_net_team src/net_team.cpp src/team_flight.cpp)
   add_library(coflow::net_team ALIAS coflow_net_team)
   target_include_directories(coflow_net_team PUBLIC include)
   target_link_libraries(coflow_net_team PUBLIC coflow::netem_core coflow::test_support
-    PRIVATE coflow::warnings)
+    nlohmann_json::nlohmann_json PRIVATE coflow::warnings)
   target_compile_definitions(coflow_net_team PRIVATE COFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(coflow_net_team coflow_netem)
 endif()

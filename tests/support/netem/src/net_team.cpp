@@ -169,7 +169,7 @@ fs::path NetTeam::team_file(const std::string& tag, const std::vector<fs::path>&
 bool NetTeam::count_rules(int i) {
   const std::string ipt = std::string(kIp) + " netns exec " + ns(i) + " " + kIptables + " -w ";
   bool ok = sh(ipt + "-N COFLOW_IN") == 0 && sh(ipt + "-N COFLOW_OUT") == 0 &&
-            sh(ipt + "-N COFLOW_IMPAIR") == 0 &&
+            sh(ipt + "-N COFLOW_IMPAIR") == 0 && sh(ipt + "-N COFLOW_CUT") == 0 &&
             sh(ipt + "-A INPUT -i " + veth(i) + " -p udp -j COFLOW_IN") == 0 &&
             sh(ipt + "-A OUTPUT -o " + veth(i) + " -p udp -j COFLOW_OUT") == 0 &&
             sh(ipt + "-A OUTPUT -o " + veth(i) + " -p udp -j COFLOW_IMPAIR") == 0 &&
@@ -249,16 +249,25 @@ std::string NetTeam::clear_impairment(int i) {
   return last;
 }
 
-bool NetTeam::cut(int i) {
+bool NetTeam::cut(int i, bool flight_controller_too) {
   const std::string ipt = std::string(kIp) + " netns exec " + ns(i) + " " + kIptables + " -w ";
-  return sh(ipt + "-I INPUT 1 -i " + veth(i) + " -p udp -j DROP") == 0 &&
-         sh(ipt + "-I OUTPUT 1 -o " + veth(i) + " -p udp -j DROP") == 0;
+  bool ok = sh(ipt + "-F COFLOW_CUT") == 0;
+  for (int k = 1; ok && k <= size() && !flight_controller_too; ++k) {
+    const std::string fc = flight_controller_address(k);
+    if (fc.empty()) continue;
+    ok = sh(ipt + "-A COFLOW_CUT -s " + fc + " -j RETURN") == 0 &&
+         sh(ipt + "-A COFLOW_CUT -d " + fc + " -j RETURN") == 0;
+  }
+  return ok && sh(ipt + "-A COFLOW_CUT -j DROP") == 0 &&
+         sh(ipt + "-I INPUT 1 -i " + veth(i) + " -p udp -j COFLOW_CUT") == 0 &&
+         sh(ipt + "-I OUTPUT 1 -o " + veth(i) + " -p udp -j COFLOW_CUT") == 0;
 }
 
 bool NetTeam::restore(int i) {
   const std::string ipt = std::string(kIp) + " netns exec " + ns(i) + " " + kIptables + " -w ";
-  return sh(ipt + "-D INPUT -i " + veth(i) + " -p udp -j DROP") == 0 &&
-         sh(ipt + "-D OUTPUT -o " + veth(i) + " -p udp -j DROP") == 0;
+  return sh(ipt + "-D INPUT -i " + veth(i) + " -p udp -j COFLOW_CUT") == 0 &&
+         sh(ipt + "-D OUTPUT -o " + veth(i) + " -p udp -j COFLOW_CUT") == 0 &&
+         sh(ipt + "-F COFLOW_CUT") == 0;
 }
 
 bool NetTeam::limit_rate(int i, double kbit_s) {

@@ -6,13 +6,20 @@
 //
 // Modes, in order of severity (the values are the IDL's HEALTH_* codes):
 //   nominal  follow the leader's setpoint;
-//   hold     a fault: report it (the leader then brakes along its path, and every agent
-//            follows that), and if the leader itself is silent, brake to rest from its
-//            last setpoint. Back to nominal once every input has been fresh for
-//            resume_after_s;
+//   hold     a fault: report it, and brake to rest on our own from the last setpoint the
+//            whole team had (the lowest setpoint step among ours and the peers' last
+//            reports, as of its receipt), so that every agent brakes along one trajectory
+//            whoever noticed what first: a peer cut off from the team brakes from that same
+//            setpoint, since it heard no newer one than it reported. The leader, holding too,
+//            moves its setpoint to where the team stopped (planner_node.cpp). Back to
+//            nominal once every input has been fresh for resume_after_s and the leader's
+//            setpoint is within resume_max_jump_m of where we stopped. (Before the team
+//            first flew, a hold follows the leader's setpoint at the start.)
 //   land     the pose stream stayed stale for land_after_s, a peer is landing (the
-//            payload is shared rigidly, so one lands, all land), or a person asked for
-//            it (mission LAND or ABORT): descend to land_altitude_m. Latched.
+//            payload is shared rigidly, so one lands, all land) or has been silent for
+//            land_after_s (cut off, it is landing on its own failsafe: its poses come
+//            over the same link), or a person asked for it (mission LAND or ABORT):
+//            descend to land_altitude_m. Latched.
 // Peers' holds are not copied (the leader coordinates them; copying would make two
 // agents hold each other forever); peers' landings are.
 
@@ -49,7 +56,7 @@ struct FailsafeParams {
   double mocap_timeout_s{0.1};     // [s] the own motion-capture pose
   double peer_timeout_s{0.1};      // [s] each peer's agent state (the planner holds the team
                                    //     for an agent silent as long: planner_node.cpp)
-  double land_after_s{2.0};        // [s] pose stale this long -> land
+  double land_after_s{2.0};        // [s] pose stale, or a peer silent, this long -> land
   double resume_after_s{0.2};      // [s] every input fresh this long -> nominal again
   double resume_max_jump_m{0.05};  // [m] a returning setpoint farther than this from the
                                    //     self-braked hold point is not followed
@@ -74,6 +81,7 @@ struct FailsafeInputs {
     peer_heard_ns.fill(-1);
     peer_alive.fill(true);
     peer_mode.fill(FlightMode::kNominal);
+    peer_setpoint_step.fill(-1);
   }
   std::int64_t now_ns{0};
   std::int64_t setpoint_heard_ns{-1};  // receipt of the newest setpoint; -1: never
@@ -86,16 +94,21 @@ struct FailsafeInputs {
   bool operator_hold{false};                       // mission HOLD in force (until GO)
   bool operator_land{false};                       // mission LAND or ABORT received
   std::uint8_t onboard_health{0};                  // HEALTH_* of the onboard hardware (0: OK)
+  std::int64_t setpoint_step{-1};                  // the leader's step of `setpoint`
+  // By agent index: the setpoint step each peer last reported flying (or braking from); -1
+  // unknown (never heard, or lockstep, where every agent flies the same one).
+  std::array<std::int64_t, kMaxAgents> peer_setpoint_step{};
 };
 
 struct FailsafeOutput {
   FlightMode mode{FlightMode::kHold};
-  std::uint32_t faults{0};    // FaultBit, this cycle
-  bool changed{false};        // the mode changed this cycle
-  bool have_setpoint{false};  // false: nothing to fly yet (no setpoint ever)
-  bool self_braking{false};   // flying our own braking setpoint, not the leader's
-  bool landed{false};         // the descent reached land_altitude_m
-  CentroidSetpoint setpoint;  // what to fly
+  std::uint32_t faults{0};         // FaultBit, this cycle
+  bool changed{false};             // the mode changed this cycle
+  bool have_setpoint{false};       // false: nothing to fly yet (no setpoint ever)
+  bool self_braking{false};        // flying our own braking setpoint, not the leader's
+  bool landed{false};              // the descent reached land_altitude_m
+  CentroidSetpoint setpoint;       // what to fly
+  std::int64_t setpoint_step{-1};  // the leader's step flown, or braked from (AgentState's)
 };
 
 // The position the controller flies from: the motion-capture pose while it is fresh
@@ -120,6 +133,8 @@ class Failsafe {
  private:
   std::uint32_t detect(const FailsafeInputs& in);
   void brake(std::int64_t now_ns);
+  void start_braking(const FailsafeInputs& in);
+  void remember_flown(const FailsafeInputs& in);
   void descend(double dt_s);
 
   FailsafeParams p_;
@@ -129,11 +144,26 @@ class Failsafe {
   bool ever_nominal_{false};
   std::int64_t clear_since_ns_{-1};        // first fault-free cycle while holding
   std::int64_t mocap_stale_since_ns_{-1};  // first cycle of the current pose outage
-  CentroidSetpoint hold_;                  // self-braked setpoint
-  CentroidSetpoint brake_start_;           // the setpoint braked from
-  std::int64_t brake_start_ns_{-1};        // the instant it stands for
-  std::int64_t flown_heard_ns_{-1};        // receipt of the setpoint flown last
-  std::int64_t flown_cycle_ns_{-1};        // the cycle it was flown in
+  // Per peer: since when it has been silent (its last sample, or the first cycle it was
+  // missed if it never came); -1 while it is heard.
+  std::array<std::int64_t, kMaxAgents> peer_missed_since_ns_{};
+  bool peer_gone_{false};            // a peer silent for land_after_s this cycle
+  CentroidSetpoint hold_;            // self-braked setpoint
+  CentroidSetpoint brake_start_;     // the setpoint braked from
+  std::int64_t brake_start_ns_{-1};  // the instant it stands for
+  std::int64_t flown_heard_ns_{-1};  // receipt of the setpoint flown last
+  std::int64_t flown_cycle_ns_{-1};  // the cycle it was flown in
+  // The setpoints flown lately, one per step (a ring: 0.64 s at 100 Hz), from which a hold
+  // brakes from the team's last common one.
+  struct Flown {
+    std::int64_t step{-1};
+    CentroidSetpoint setpoint;
+    std::int64_t heard_ns{-1};
+    std::int64_t cycle_ns{-1};
+  };
+  static constexpr std::size_t kFlownHistory = 64;
+  std::array<Flown, kFlownHistory> flown_{};
+  std::size_t flown_next_{0};
   double land_z_m_{0.0};
   double land_vz_mps_{0.0};
 };

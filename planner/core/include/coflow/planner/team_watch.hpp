@@ -7,6 +7,7 @@
 // well). Pure: the process feeds it the agents' states with their receipt times, the
 // operator's commands as they arrive, and the time now.
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 
@@ -30,15 +31,22 @@ class TeamWatch {
   // inputs are waited for anyway).
   TeamWatch(int agents, bool by_step, std::int64_t silent_after_ns = -1);
 
-  // Agent `index`'s state of tick `step`, received at `heard_ns` (the process's clock).
-  // Returns false (ignored) for an index outside the team.
-  bool report(int index, std::int64_t step, AgentHealth health, std::int64_t heard_ns = 0);
+  // Agent `index`'s state of tick `step`, received at `heard_ns` (the process's clock), with
+  // its formation target's horizontal position. Returns false (ignored) for an index outside
+  // the team.
+  bool report(int index, std::int64_t step, AgentHealth health, std::int64_t heard_ns = 0,
+              const Eigen::Vector2d& target_m = Eigen::Vector2d::Zero());
   void command(OperatorCommand c);
 
   // Hold now?
   bool must_hold(std::int64_t now_ns) const;
   // Agent `index` has been silent for longer than silent_after_ns at `now_ns`.
   bool silent(int index, std::int64_t now_ns) const;
+  // Every agent has reported and none is silent.
+  bool all_heard(std::int64_t now_ns) const;
+  // [m; world xy] The mean of the agents' last formation targets: where the team's centroid
+  // is meant to be (the formation's offsets about it sum to zero).
+  Eigen::Vector2d centroid_m() const;
   bool operator_hold() const { return operator_hold_; }
   // Every agent's state of at least `step` is here (lockstep tick k waits for k-1).
   bool all_reported(std::int64_t step) const;
@@ -51,6 +59,7 @@ class TeamWatch {
   std::int64_t silent_after_ns_;
   std::array<std::int64_t, kMaxTeam> step_{};
   std::array<std::int64_t, kMaxTeam> heard_ns_{};
+  std::array<Eigen::Vector2d, kMaxTeam> target_m_{};
   std::array<AgentHealth, kMaxTeam> health_{};
   bool operator_hold_{false};
 };

@@ -79,8 +79,10 @@ class NetTeam {
   bool impair(int i, const LinkImpairment& p, bool flight_controller_too = false);
   // Stops computer i's emulator; its counters (one line of JSON), "" when none ran.
   std::string clear_impairment(int i);
-  // Every UDP packet to and from computer i is dropped until restore(i).
-  bool cut(int i);
+  // Every UDP packet to and from computer i is dropped until restore(i): what crosses the
+  // air (a Wi-Fi dropout; its flight-controller traffic, local on a real aircraft, goes on),
+  // or everything with `flight_controller_too`.
+  bool cut(int i, bool flight_controller_too = false);
   bool restore(int i);
   // Computer i's uplink sends at most `kbit_s` (tc tbf); 0 removes the limit.
   bool limit_rate(int i, double kbit_s);

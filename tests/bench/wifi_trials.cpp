@@ -1,0 +1,268 @@
+// coflow_wifi_trials: the team over an emulated Wi-Fi, many flights per condition, in one
+// run (docs/deployment.md, "Wi-Fi"). Four computers as network namespaces on one bridge
+// (the simulator with its flight-controller side on an address of its own, the planner,
+// agent 1, agent 2), `coflow launch` over ssh on the wall clock, the links impaired by
+// coflow_netem: "over the air" is every computer's traffic but the simulator's
+// flight-controller side (local on a real aircraft). Writes every flight's outcome to
+// OUT/trials.json and the table to OUT/table.md. Needs root (namespaces, iptables).
+//
+//   coflow_wifi_trials --out /tmp/wifi --flights 10 [--scenario FILE ...] [--only NAME ...]
+//                      [--team-size N] [--seed S]
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "coflow/netem/team_flight.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using coflow::netem::FlightOutcome;
+using coflow::netem::FlightPlan;
+using coflow::netem::LinkImpairment;
+using coflow::netem::LinkPlan;
+using nlohmann::json;
+
+// One condition of the campaign: its impairments, made for a team of n agents whose
+// computers are 1 (sim), 2 (planner), 3.. (agents).
+struct Condition {
+  std::string name;
+  std::string what;
+  // The impairment of every computer over the air (flight-controller side clean), or of
+  // every link (`every_link`).
+  std::optional<LinkImpairment> air;
+  bool every_link{false};
+  std::optional<coflow::netem::CutPlan> cut;
+  std::map<int, std::int64_t> clock_offset_ns;  // computer -> offset
+};
+
+LinkImpairment loss(double p, double delay_ms = 0, double jitter_ms = 0) {
+  LinkImpairment l;
+  l.loss = p;
+  l.delay_ms = delay_ms;
+  l.jitter_ms = jitter_ms;
+  return l;
+}
+
+std::vector<Condition> conditions(int agents) {
+  const int last_agent = 2 + agents;  // agent n's computer
+  std::vector<Condition> c;
+  c.push_back({"clean", "no impairment", std::nullopt, false, std::nullopt, {}});
+  c.push_back({"loss5", "5 % loss each way, over the air", loss(0.05), false, std::nullopt, {}});
+  c.push_back({"loss5_delay20",
+               "5 % loss + 20 +- 10 ms delay with reordering, over the air",
+               loss(0.05, 20, 10),
+               false,
+               std::nullopt,
+               {}});
+  c.push_back({"loss20", "20 % loss each way, over the air", loss(0.20), false, std::nullopt, {}});
+  c.push_back({"cut1",
+               "agent " + std::to_string(agents) + "'s computer cut off for 1 s",
+               std::nullopt,
+               false,
+               coflow::netem::CutPlan{last_agent, 2.0, 1.0},
+               {}});
+  c.push_back({"cut10",
+               "agent " + std::to_string(agents) + "'s computer cut off for 10 s",
+               std::nullopt,
+               false,
+               coflow::netem::CutPlan{last_agent, 2.0, 10.0},
+               {}});
+  c.push_back({"loss2_every_link",
+               "2 % loss on every link, the flight controller's included",
+               loss(0.02),
+               true,
+               std::nullopt,
+               {}});
+  c.push_back(
+      {"clock_offset50",
+       "the planner's clock 50 ms ahead, agent " + std::to_string(agents) + "'s 50 ms behind",
+       std::nullopt,
+       false,
+       std::nullopt,
+       {{2, 50'000'000}, {last_agent, -50'000'000}}});
+  return c;
+}
+
+std::vector<coflow::netem::ComputerSpec> computers(int agents,
+                                                   const std::map<int, std::int64_t>& offsets) {
+  std::vector<coflow::netem::ComputerSpec> v;
+  v.push_back({"sim", {"sim"}, true, "", {}});
+  v.push_back({"leader", {"planner"}, false, "", {}});
+  for (int i = 1; i <= agents; ++i)
+    v.push_back({"uav" + std::to_string(i), {"agent " + std::to_string(i)}, false, "", {}});
+  for (const auto& [i, ns] : offsets)
+    v[static_cast<std::size_t>(i - 1)].env["COFLOW_CLOCK_OFFSET_NS"] = std::to_string(ns);
+  return v;
+}
+
+// The scenario with `agents` agents (a copy of `file` with team.agents replaced).
+std::string with_team(const std::string& file, int agents, const fs::path& dir) {
+  std::ifstream in(file);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = text.find("agents:");
+  if (at == std::string::npos) return file;
+  const auto end = text.find('\n', at);
+  text.replace(at, end - at, "agents: " + std::to_string(agents));
+  const fs::path out =
+      dir / (fs::path(file).stem().string() + "_n" + std::to_string(agents) + ".yaml");
+  std::ofstream(out) << text;
+  return out.string();
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  fs::path out = "/tmp/coflow_wifi_trials";
+  int flights = 10, agents = 2;
+  std::uint64_t seed = 1;
+  std::vector<std::string> scenarios;
+  std::set<std::string> only;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "coflow_wifi_trials: " << a << " needs a value\n";
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--out") {
+      out = next();
+    } else if (a == "--flights") {
+      flights = std::stoi(next());
+    } else if (a == "--scenario") {
+      scenarios.push_back(next());
+    } else if (a == "--only") {
+      only.insert(next());
+    } else if (a == "--team-size") {
+      agents = std::stoi(next());
+    } else if (a == "--seed") {
+      seed = std::stoull(next());
+    } else {
+      std::cerr << "coflow_wifi_trials: unknown option " << a << "\n";
+      return 2;
+    }
+  }
+  if (geteuid() != 0) {
+    std::cerr << "coflow_wifi_trials: needs root (network namespaces, iptables)\n";
+    return 2;
+  }
+  if (scenarios.empty()) {
+    for (const char* s : {"single_obstacle", "multi_obstacle_k35"})
+      scenarios.push_back(std::string(COFLOW_SOURCE_DIR) + "/deploy/scenarios/" + s + ".yaml");
+  }
+  fs::create_directories(out);
+  json all = json::array();
+  std::ofstream table(out / "table.md");
+  table << "| scenario | condition | arrived | internal force p99 (median of flights) / clean | "
+           "max force (worst) | payload max speed (worst) | agent holds (total) | planner holds "
+           "| hold after cut (worst) | rx per agent computer, air / all | rx planner computer, "
+           "air / all |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& scenario_file : scenarios) {
+    const std::string scenario = with_team(scenario_file, agents, out);
+    double clean_p99 = 0.0;
+    for (const Condition& cond : conditions(agents)) {
+      if (!only.empty() && only.count(cond.name) == 0) continue;
+      const fs::path dir = out / (fs::path(scenario).stem().string() + "_" + cond.name);
+      fs::create_directories(dir);
+      coflow::netem::NetTeam team(dir, computers(agents, cond.clock_offset_ns));
+      if (!team.ok()) {
+        std::cerr << "coflow_wifi_trials: " << team.why() << "\n";
+        return 1;
+      }
+      std::vector<fs::path> installs;
+      for (int i = 1; i <= team.size(); ++i)
+        installs.push_back(team.install("c" + std::to_string(i)));
+      const fs::path team_file = team.team_file(cond.name, installs);
+      int arrived = 0, agent_holds = 0, planner_holds = 0;
+      std::vector<double> p99, speed, force_max, hold_ms;
+      double rx_agent_air = 0, rx_agent = 0, rx_planner_air = 0, rx_planner = 0;
+      int traffic_samples = 0;
+      for (int k = 0; k < flights; ++k) {
+        FlightPlan plan;
+        plan.scenario = scenario;
+        plan.timeout_s = 240.0;
+        plan.cut = cond.cut;
+        if (cond.air) {
+          for (int i = 1; i <= team.size(); ++i) {
+            LinkPlan lp{*cond.air, cond.every_link};
+            lp.impairment.seed = seed * 1000003ULL + static_cast<std::uint64_t>(k) * 101ULL +
+                                 static_cast<std::uint64_t>(i);
+            plan.links[i] = lp;
+          }
+        }
+        const FlightOutcome o =
+            coflow::netem::fly(team, team_file, plan, dir / ("flight_" + std::to_string(k)));
+        json j = coflow::netem::outcome_json(o);
+        j["scenario"] = fs::path(scenario).stem().string();
+        j["condition"] = cond.name;
+        j["flight"] = k;
+        all.push_back(j);
+        arrived += o.reached ? 1 : 0;
+        p99.push_back(o.internal_force_p99_n);
+        force_max.push_back(o.internal_force_max_n);
+        speed.push_back(o.max_speed_mps);
+        planner_holds += o.planner_holds;
+        int holds = 0;
+        for (const auto& a : o.agents) {
+          holds += a.holds;
+          if (a.hold_after_cut_ms >= 0) hold_ms.push_back(a.hold_after_cut_ms);
+        }
+        agent_holds += holds;
+        if (!o.rate.empty()) {
+          ++traffic_samples;
+          rx_planner_air += static_cast<double>(o.rate.at(2).rx_air());
+          rx_planner += static_cast<double>(o.rate.at(2).rx);
+          for (int i = 3; i <= team.size(); ++i) {
+            rx_agent_air = std::max(rx_agent_air, static_cast<double>(o.rate.at(i).rx_air()));
+            rx_agent = std::max(rx_agent, static_cast<double>(o.rate.at(i).rx));
+          }
+        }
+        std::printf(
+            "%s %s flight %d: reached %d, p99 %.3f N, max %.3f N, speed %.3f m/s, holds %d%s\n",
+            j["scenario"].get<std::string>().c_str(), cond.name.c_str(), k, o.reached ? 1 : 0,
+            o.internal_force_p99_n, o.internal_force_max_n, o.max_speed_mps, holds,
+            o.failure.empty() ? "" : (" (" + o.failure + ")").c_str());
+        std::fflush(stdout);
+        std::ofstream(out / "trials.json") << all.dump(1);
+      }
+      if (cond.name == "clean") clean_p99 = median(p99);
+      char row[512];
+      const double ratio = clean_p99 > 0 ? median(p99) / clean_p99 : 0.0;
+      std::snprintf(
+          row, sizeof row,
+          "| %s | %s | %d/%d | %.3f N (%.2fx) | %.3f N | %.3f m/s | %d | %d | %s | %.0f / "
+          "%.0f kB/s | %.0f / %.0f kB/s |\n",
+          fs::path(scenario).stem().c_str(), cond.name.c_str(), arrived, flights, median(p99),
+          ratio, force_max.empty() ? 0.0 : *std::max_element(force_max.begin(), force_max.end()),
+          speed.empty() ? 0.0 : *std::max_element(speed.begin(), speed.end()), agent_holds,
+          planner_holds,
+          hold_ms.empty() ? "-"
+                          : (std::to_string(static_cast<int>(
+                                 *std::max_element(hold_ms.begin(), hold_ms.end()))) +
+                             " ms")
+                                .c_str(),
+          traffic_samples ? 1e-3 * rx_agent_air : 0.0, traffic_samples ? 1e-3 * rx_agent : 0.0,
+          traffic_samples ? 1e-3 * rx_planner_air / traffic_samples : 0.0,
+          traffic_samples ? 1e-3 * rx_planner / traffic_samples : 0.0);
+      table << row << std::flush;
+      std::cout << row;
+    }
+  }
+  return 0;
+}

@@ -109,6 +109,7 @@ void AgentNode::take_inputs(std::int64_t now_ns) {
     fin_.setpoint_heard_ns = now_ns;
     setpoint_gaps_.heard(now_ns);
     setpoint_settled_ns_ = settle(setpoint_arrival_, sp_msg_.sample_time_ns(), now_ns);
+    fin_.setpoint_settled_ns = setpoint_settled_ns_;
   }
   msg::Mission mission;
   while (mission_r_.take(mission)) {
@@ -187,6 +188,7 @@ void AgentNode::keep_alive() {
 // The failsafe's view of its inputs this cycle.
 void AgentNode::read_failsafe_inputs(const node::Tick& t) {
   fin_.now_ns = t.now_ns;
+  fin_.at_ns = at_ns_;
   fin_.setpoint = adapter::from_msg(sp_msg_);
   fin_.setpoint_step = have_sp_ ? static_cast<std::int64_t>(sp_msg_.step()) : -1;
   // The onboard hardware's own verdict (a flight-controller bridge's; the simulator's is
@@ -221,10 +223,17 @@ void AgentNode::log_faults(const FailsafeOutput& fs, const node::Tick& t) {
   char names[96];
   if (fs.changed) {
     fault_names(fs.faults, names, sizeof names);
-    spdlog::warn("FAILSAFE agent={} mode={} faults={} t_ns={} step={}", id_, to_string(fs.mode),
-                 names, t.now_ns, t.step);
-    events_.push_back(
-        {{"t_ns", t.now_ns}, {"step", t.step}, {"mode", to_string(fs.mode)}, {"faults", names}});
+    // While braking on its own: the leader's setpoint step it brakes from (the team's last
+    // common one), so that a log says whether the agents chose the same.
+    spdlog::warn("FAILSAFE agent={} mode={} faults={} t_ns={} step={} setpoint_step={}{}", id_,
+                 to_string(fs.mode), names, t.now_ns, t.step, fs.setpoint_step,
+                 fs.self_braking ? " braking" : "");
+    events_.push_back({{"t_ns", t.now_ns},
+                       {"step", t.step},
+                       {"mode", to_string(fs.mode)},
+                       {"faults", names},
+                       {"setpoint_step", fs.setpoint_step},
+                       {"self_braking", fs.self_braking}});
   } else if (fs.faults != logged_faults_ && t.now_ns - faults_logged_ns_ >= kFaultLogInterval_ns) {
     // Same mode, other causes (holding at start-up for a peer, then for the leader): an
     // operator asking why the team will not go reads it here.
@@ -335,13 +344,16 @@ void AgentNode::publish(const ActuatorCommand& c, const FailsafeOutput& fs, cons
       not_flying && health == msg::HEALTH_OK ? msg::HEALTH_HOLD : health;
   // The state's stamp is the instant its target is of, from which peers carry it. Wall
   // clock: at the topic's period (a cycle within a quarter period early counts), and at
-  // once when its health changes.
+  // once when its health or the setpoint step it flies changes (what its peers brake from
+  // if it is cut off: failsafe.hpp).
   if (policy_.exact_previous_step || states_sent_ == 0 || state_health != last_state_health_ ||
+      fs.setpoint_step != fin_.own_reported_step ||
       t.now_ns - state_sent_ns_ >= state_period_ns_ - state_period_ns_ / 4) {
     msg::AgentState st = adapter::state_msg(c, static_cast<std::uint32_t>(id_), t.step,
                                             static_cast<std::uint64_t>(at_ns_), state_health);
     st.setpoint_step(static_cast<std::uint64_t>(std::max<std::int64_t>(0, fs.setpoint_step)));
     state_w_.write(st);
+    fin_.own_reported_step = fs.setpoint_step;
     state_sent_ns_ = t.now_ns;
     last_state_health_ = state_health;
     ++states_sent_;

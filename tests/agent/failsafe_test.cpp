@@ -255,6 +255,33 @@ TEST(Failsafe, GivenAPeerIsLostThenItBrakesFromTheSetpointItLastReportedAndResum
   EXPECT_FALSE(b.fs.output().self_braking);
 }
 
+// GIVEN a team that stopped a few centimetres from where the leader's setpoint comes back
+// WHEN it resumes THEN it takes the leader's setpoint up over resume_blend_s from where it
+// stopped, without a step, and flies exactly the leader's after.
+TEST(Failsafe, GivenAResumeThenTheLeadersSetpointIsTakenUpFromWhereItStopped) {
+  Bench b;
+  for (int i = 0; i < 5; ++i) b.cycle();
+  b.in.operator_hold = true;
+  for (int i = 0; i < 400; ++i) b.cycle(false, true, true);  // braked to rest
+  const Eigen::Vector3d stopped = b.fs.output().setpoint.position_m;
+  b.in.operator_hold = false;
+  b.in.setpoint.velocity_mps.setZero();
+  b.in.setpoint.position_m = stopped + Eigen::Vector3d(0.03, -0.01, 0.0);
+  int cycles = 0;
+  while (b.cycle().mode != FlightMode::kNominal && cycles < 1000) ++cycles;
+  ASSERT_EQ(b.fs.output().mode, FlightMode::kNominal);
+  EXPECT_NEAR((b.fs.output().setpoint.position_m - stopped).norm(), 0.0, 1e-12);
+  Eigen::Vector3d prev = stopped;
+  const int blend_cycles = static_cast<int>(std::lround(b.fs.params().resume_blend_s / kDt));
+  for (int i = 0; i < blend_cycles; ++i) {
+    const Eigen::Vector3d p = b.cycle().setpoint.position_m;
+    // A smoothstep over 0.5 s of a 3.2 cm offset moves at most 1.5 x 3.2 cm / 0.5 s per second.
+    EXPECT_LE((p - prev).norm(), 1.5 * 0.0317 / 0.5 * kDt + 1e-12) << i;
+    prev = p;
+  }
+  EXPECT_EQ(b.cycle().setpoint.position_m, b.in.setpoint.position_m);
+}
+
 // GIVEN a peer cut off from the team (its link down: it loses its poses too, and lands on
 // its own failsafe after land_after_s) WHEN it stays silent that long THEN this agent lands
 // with it instead of holding above a payload it is being pulled down by; a peer back

@@ -76,6 +76,13 @@ std::vector<Condition> conditions(int agents) {
                false,
                coflow::netem::CutPlan{last_agent, 2.0, 10.0},
                {}});
+  c.push_back({"loss5_delay20_cut1",
+               "5 % loss + 20 +- 10 ms over the air, and agent " + std::to_string(agents) +
+                   "'s computer cut off for 1 s",
+               loss(0.05, 20, 10),
+               false,
+               coflow::netem::CutPlan{last_agent, 1.0, 1.0},
+               {}});
   c.push_back({"loss2_every_link",
                "2 % loss on every link, the flight controller's included",
                loss(0.02),

@@ -44,3 +44,10 @@ endif()
 coflow_add_test(NAME launch_tests SOURCES launch_test.cpp
   LIBS coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 400 LABELS system SERIAL)
 add_dependencies(launch_tests coflow coflow_sim coflow_agent coflow_planner)
+# The team over a lossy Wi-Fi: four namespaces on a bridge, coflow_netem on every link, a cut
+# (needs root, iptables, openssh-server; skips otherwise). Alone: it makes interfaces.
+if(TARGET coflow_net_team)
+  coflow_add_test(NAME wifi_tests SOURCES wifi_test.cpp
+    LIBS coflow::net_team nlohmann_json::nlohmann_json TIMEOUT 300 LABELS system SERIAL)
+  add_dependencies(wifi_tests coflow coflow_sim coflow_agent coflow_planner coflow_netem)
+endif()

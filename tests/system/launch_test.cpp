@@ -356,7 +356,8 @@ TEST_F(Launch, WallClockFlightArrives) {
 }
 
 // GIVEN a team cruising WHEN agent 2's process is killed on its computer THEN the launcher
-// reports it at once, the others hold (the team's failsafes), and the launch fails naming it.
+// reports it at once, the others hold and then land (the team's failsafes), and the launch
+// fails naming it.
 TEST_F(Launch, KillingAnAgentMakesTheOthersHoldAndIsReported) {
   const fs::path out = dir_ / "out";
   Child c(kIp, team_->launcher({"--team", team_->team_file("kill", installs()).string(),
@@ -385,9 +386,14 @@ TEST_F(Launch, KillingAnAgentMakesTheOthersHoldAndIsReported) {
   EXPECT_EQ(*code, 1);
   const json s = json::parse(slurp(out / "summary.json"), nullptr, false);
   EXPECT_NE(s.value("failure", "").find("c3/agent 2"), std::string::npos) << s.dump();
-  EXPECT_EQ(json::parse(slurp(out / "coflow_agent_1_summary.json"), nullptr, false)
-                .value("final_mode", ""),
-            "hold");
+  // It held, and once its peer had been silent for land_after_s (2 s) it landed: its peer's
+  // aircraft, without its agent, is failing safe under the shared payload
+  // (docs/failsafe.md). The launcher stops the run later than that.
+  const json a1 = json::parse(slurp(out / "coflow_agent_1_summary.json"), nullptr, false);
+  const json events = a1.value("failsafe_events", json::array());
+  ASSERT_GE(events.size(), 2u) << a1.dump();
+  EXPECT_EQ(events[events.size() - 2].value("mode", ""), "hold") << a1.dump();
+  EXPECT_EQ(a1.value("final_mode", ""), "land") << a1.dump();
   EXPECT_GE(json::parse(slurp(out / "planner_summary.json"), nullptr, false).value("team_holds", 0),
             1);
 }

@@ -52,6 +52,7 @@ const char* validate(const FailsafeParams& p) {
   if (!positive(p.land_after_s)) return "land_after_s";
   if (!(std::isfinite(p.resume_after_s) && p.resume_after_s >= 0.0)) return "resume_after_s";
   if (!positive(p.resume_max_jump_m)) return "resume_max_jump_m";
+  if (!(std::isfinite(p.resume_blend_s) && p.resume_blend_s >= 0.0)) return "resume_blend_s";
   if (!positive(p.brake_decel_mps2)) return "brake_decel_mps2";
   if (!positive(p.land_speed_mps)) return "land_speed_mps";
   if (!positive(p.land_accel_mps2)) return "land_accel_mps2";
@@ -148,6 +149,24 @@ void Failsafe::brake(std::int64_t now_ns) {
   }
 }
 
+// The first resume_blend_s after a hold: the leader's setpoint plus what is left of the
+// offset from where we stopped, fading by a smoothstep (its rate goes into the velocity).
+void Failsafe::ease_resume(std::int64_t now_ns, CentroidSetpoint& sp) {
+  const double w_s = p_.resume_blend_s;
+  const double x = w_s > 0.0 ? 1e-9 * static_cast<double>(now_ns - resume_start_ns_) / w_s : 1.0;
+  if (!(x < 1.0)) {
+    resume_start_ns_ = -1;
+    return;
+  }
+  const double left = 1.0 - x * x * (3.0 - 2.0 * x);
+  sp.position_m += left * resume_offset_m_;
+  sp.velocity_mps -= (6.0 * x * (1.0 - x) / w_s) * resume_offset_m_;
+}
+
+std::int64_t Failsafe::origin_ns(const FailsafeInputs& in) {
+  return in.setpoint_settled_ns >= 0 ? in.setpoint_settled_ns : in.setpoint_heard_ns;
+}
+
 void Failsafe::remember_flown(const FailsafeInputs& in) {
   if (in.setpoint_step < 0) return;
   Flown& newest = flown_[(flown_next_ + kFlownHistory - 1) % kFlownHistory];
@@ -155,7 +174,7 @@ void Failsafe::remember_flown(const FailsafeInputs& in) {
     newest.cycle_ns = in.now_ns;  // flown again: as of the last cycle it was flown in
     return;
   }
-  flown_[flown_next_] = {in.setpoint_step, in.setpoint, in.setpoint_heard_ns, in.now_ns};
+  flown_[flown_next_] = {in.setpoint_step, in.setpoint, origin_ns(in), in.now_ns};
   flown_next_ = (flown_next_ + 1) % kFlownHistory;
 }
 
@@ -168,10 +187,34 @@ void Failsafe::start_braking(const FailsafeInputs& in) {
   const std::int64_t flown_ns = p_.brake_from_receipt ? flown_heard_ns_ : flown_cycle_ns_;
   brake_start_ns_ = out_.have_setpoint && flown_ns >= 0 ? flown_ns : in.now_ns;
 
-  std::int64_t common = out_.setpoint_step;
+  // What we last told the peers we flew (what a peer cut off from us knows of us), and
+  // what they last told us. A link cut silences every stream of the agent cut off at once:
+  // when it notices the first (100 ms on), the others have been quiet for over half that,
+  // while its peers hear everything but it. So: with the leader quiet to us, the reports of
+  // the peers still heard (the quiet ones are cut off with us, or gone); with the leader
+  // heard, the reports of the quiet peers (a peer cut off brakes from what it told us
+  // last), or of all when none is. Both sides of a cut then pick the step the cut one
+  // reported last. (The lowest of every report, quiet or not, gave the cut one its peer's
+  // report as delayed in flight: 2-8 steps, 8-30 mm apart, 3 of 4 cuts over 20 ms jitter.)
+  const auto quiet = [&](std::int64_t heard_ns, double timeout_s) {
+    return heard_ns < 0 || in.now_ns - heard_ns > std::llround(0.5 * timeout_s * 1e9);
+  };
+  const bool leader_quiet = quiet(in.setpoint_heard_ns, p_.setpoint_timeout_s);
+  bool any_quiet_peer = false;
+  for (int i = 0; i < agents_; ++i) {
+    if (i != self_ && quiet(in.peer_heard_ns[static_cast<std::size_t>(i)], p_.peer_timeout_s))
+      any_quiet_peer = true;
+  }
+  std::int64_t common = in.own_reported_step >= 0
+                            ? std::min(in.own_reported_step, out_.setpoint_step)
+                            : out_.setpoint_step;
   for (int i = 0; i < agents_ && common >= 0; ++i) {
-    const std::int64_t s = in.peer_setpoint_step[static_cast<std::size_t>(i)];
-    if (i != self_ && s >= 0) common = std::min(common, s);
+    const auto idx = static_cast<std::size_t>(i);
+    const std::int64_t s = in.peer_setpoint_step[idx];
+    if (i == self_ || s < 0) continue;
+    const bool peer_quiet = quiet(in.peer_heard_ns[idx], p_.peer_timeout_s);
+    const bool counts = leader_quiet ? !peer_quiet : (peer_quiet || !any_quiet_peer);
+    if (counts) common = std::min(common, s);
   }
   if (common >= 0 && common < out_.setpoint_step) {
     // The newest of the history at or before it.
@@ -261,15 +304,24 @@ const FailsafeOutput& Failsafe::step(const FailsafeInputs& in, double dt_s) {
                          (ever_nominal_ && mode != FlightMode::kNominal);
   if (brake_now) {
     if (!out_.self_braking) start_braking(in);
-    brake(in.now_ns);
+    brake(in.at_ns >= 0 ? in.at_ns : in.now_ns);
   } else {
+    if (out_.self_braking) {
+      // Back from where we stopped: the leader's setpoint is within resume_max_jump_m of it,
+      // and is taken up over resume_blend_s, not at once (agents that stopped a few
+      // millimetres apart each stepped that far onto the leader's setpoint, 2 N).
+      resume_offset_m_ = hold_.position_m - in.setpoint.position_m;
+      resume_offset_m_.z() = 0.0;
+      resume_start_ns_ = in.now_ns;
+    }
     out_.self_braking = false;
-    flown_heard_ns_ = in.setpoint_heard_ns;
+    flown_heard_ns_ = origin_ns(in);
     flown_cycle_ns_ = in.now_ns;
     remember_flown(in);
     out_.setpoint_step = in.setpoint_step;
   }
-  const CentroidSetpoint& fly = out_.self_braking ? hold_ : in.setpoint;
+  CentroidSetpoint fly = out_.self_braking ? hold_ : in.setpoint;
+  if (!out_.self_braking && resume_start_ns_ >= 0) ease_resume(in.now_ns, fly);
   if (mode == FlightMode::kLand && out_.changed) {
     land_z_m_ = out_.have_setpoint ? out_.setpoint.position_m.z() : fly.position_m.z();
     land_vz_mps_ = out_.have_setpoint ? out_.setpoint.velocity_mps.z() : 0.0;

@@ -20,6 +20,12 @@ json read_json(const fs::path& p) {
   return json::parse(in, nullptr, false);
 }
 
+// A number of `j` (missing, null or not a number: `fallback`).
+double num(const json& j, const char* key, double fallback) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return fallback;
+  return j[key].get<double>();
+}
+
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   const auto i = static_cast<std::size_t>(
@@ -168,10 +174,11 @@ FlightOutcome fly(NetTeam& team, const fs::path& team_file, const FlightPlan& pl
 
   o.summary = read_json(out / "summary.json");
   if (o.summary.is_object()) {
-    o.reached = o.summary.value("reached", false);
-    o.arrival_time_s = o.summary.value("arrival_time_s", -1.0);
-    o.max_speed_mps = o.summary.value("max_speed_mps", 0.0);
-    o.min_clearance_m = o.summary.value("min_clearance_m", 0.0);
+    o.reached = o.summary.contains("reached") && o.summary["reached"].is_boolean() &&
+                o.summary["reached"].get<bool>();
+    o.arrival_time_s = num(o.summary, "arrival_time_s", -1.0);
+    o.max_speed_mps = num(o.summary, "max_speed_mps", 0.0);
+    o.min_clearance_m = num(o.summary, "min_clearance_m", 0.0);
   } else if (o.failure.empty()) {
     o.failure = "no summary.json";
   }
@@ -182,12 +189,14 @@ FlightOutcome fly(NetTeam& team, const fs::path& team_file, const FlightPlan& pl
   o.internal_force_p99_n = quantile(force, 0.99);
   o.internal_force_max_n = force.empty() ? 0.0 : *std::max_element(force.begin(), force.end());
   o.final_altitude_m = z.empty() ? 0.0 : z.back();
-  o.planner_holds = read_json(out / "planner_summary.json").value("team_holds", 0);
+  o.planner_holds = static_cast<int>(num(read_json(out / "planner_summary.json"), "team_holds", 0));
   for (int i = 1;; ++i) {
     const json a = read_json(out / ("coflow_agent_" + std::to_string(i) + "_summary.json"));
     if (!a.is_object()) break;
     AgentOutcome ag;
-    ag.final_mode = a.value("final_mode", "");
+    ag.final_mode = a.contains("final_mode") && a["final_mode"].is_string()
+                        ? a["final_mode"].get<std::string>()
+                        : std::string();
     const json events = a.contains("failsafe_events") ? a["failsafe_events"] : json::array();
     for (const auto& e : events) {
       if (e.value("mode", "") == "hold") ++ag.holds;
@@ -196,11 +205,12 @@ FlightOutcome fly(NetTeam& team, const fs::path& team_file, const FlightPlan& pl
     ag.input_gaps = a.value("input_gaps", json::object());
     for (const char* k : {"setpoint", "pose"}) {
       if (ag.input_gaps.contains(k))
-        ag.silences_over_timeout += ag.input_gaps[k].value("over_timeout", 0u);
+        ag.silences_over_timeout +=
+            static_cast<std::uint64_t>(num(ag.input_gaps[k], "over_timeout", 0));
     }
     if (ag.input_gaps.contains("peers")) {
       for (const auto& [id, g] : ag.input_gaps["peers"].items())
-        ag.silences_over_timeout += g.value("over_timeout", 0u);
+        ag.silences_over_timeout += static_cast<std::uint64_t>(num(g, "over_timeout", 0));
     }
     o.agents.push_back(ag);
   }

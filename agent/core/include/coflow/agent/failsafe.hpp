@@ -58,6 +58,8 @@ struct FailsafeParams {
                                    //     for an agent silent as long: planner_node.cpp)
   double land_after_s{2.0};        // [s] pose stale, or a peer silent, this long -> land
   double resume_after_s{0.2};      // [s] every input fresh this long -> nominal again
+  double resume_blend_s{0.5};      // [s] after a hold, the leader's setpoint is taken up over
+                                   //     this long from where we stopped
   double resume_max_jump_m{0.05};  // [m] a returning setpoint farther than this from the
                                    //     self-braked hold point is not followed
   double brake_decel_mps2{1.0};    // [m/s^2] self-braking deceleration
@@ -84,10 +86,19 @@ struct FailsafeInputs {
     peer_setpoint_step.fill(-1);
   }
   std::int64_t now_ns{0};
+  // The instant the setpoint flown this cycle is of (-1: now_ns): the wall-clock agent
+  // carries the leader's setpoint to its onboard state's instant, a few ms before now, and
+  // a braking setpoint must be of that same instant, or it steps by its speed times the
+  // difference when the hold begins (up to 15 mm at 0.8 m/s).
+  std::int64_t at_ns{-1};
   std::int64_t setpoint_heard_ns{-1};  // receipt of the newest setpoint; -1: never
-  bool setpoint_alive{true};           // the leader's writer is alive (DDS liveliness)
-  CentroidSetpoint setpoint;           // the newest setpoint (used when heard)
-  std::int64_t mocap_heard_ns{-1};     // receipt of the newest valid own pose; -1: never
+  // The instant it stands for when braking from it: its receipt as of the stream's fastest
+  // delivery (wall: ArrivalClock), so that agents whose copies came with different delays
+  // brake from one instant (-1: the raw receipt). Freshness is the raw receipt's.
+  std::int64_t setpoint_settled_ns{-1};
+  bool setpoint_alive{true};        // the leader's writer is alive (DDS liveliness)
+  CentroidSetpoint setpoint;        // the newest setpoint (used when heard)
+  std::int64_t mocap_heard_ns{-1};  // receipt of the newest valid own pose; -1: never
   std::array<std::int64_t, kMaxAgents> peer_heard_ns{};  // by agent index; -1: never
   std::array<bool, kMaxAgents> peer_alive{};
   std::array<FlightMode, kMaxAgents> peer_mode{};  // as the peer last reported it
@@ -95,6 +106,7 @@ struct FailsafeInputs {
   bool operator_land{false};                       // mission LAND or ABORT received
   std::uint8_t onboard_health{0};                  // HEALTH_* of the onboard hardware (0: OK)
   std::int64_t setpoint_step{-1};                  // the leader's step of `setpoint`
+  std::int64_t own_reported_step{-1};  // the setpoint step of our last AgentState (-1: none)
   // By agent index: the setpoint step each peer last reported flying (or braking from); -1
   // unknown (never heard, or lockstep, where every agent flies the same one).
   std::array<std::int64_t, kMaxAgents> peer_setpoint_step{};
@@ -135,6 +147,8 @@ class Failsafe {
   void brake(std::int64_t now_ns);
   void start_braking(const FailsafeInputs& in);
   void remember_flown(const FailsafeInputs& in);
+  static std::int64_t origin_ns(const FailsafeInputs& in);
+  void ease_resume(std::int64_t now_ns, CentroidSetpoint& sp);
   void descend(double dt_s);
 
   FailsafeParams p_;
@@ -153,6 +167,8 @@ class Failsafe {
   std::int64_t brake_start_ns_{-1};  // the instant it stands for
   std::int64_t flown_heard_ns_{-1};  // receipt of the setpoint flown last
   std::int64_t flown_cycle_ns_{-1};  // the cycle it was flown in
+  Eigen::Vector3d resume_offset_m_{Eigen::Vector3d::Zero()};  // where we stopped - the leader
+  std::int64_t resume_start_ns_{-1};  // the first nominal cycle after a hold (-1: none)
   // The setpoints flown lately, one per step (a ring: 0.64 s at 100 Hz), from which a hold
   // brakes from the team's last common one.
   struct Flown {

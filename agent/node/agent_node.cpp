@@ -1,5 +1,6 @@
 #include "agent_node.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "adapter.hpp"
@@ -78,6 +79,13 @@ AgentNode::AgentNode(node::NodeContext& ctx)
 
 int AgentNode::run() {
   const node::FollowStats follow = node::follow_ticks(ctx_, *this);
+  if (!policy_.exact_previous_step) {
+    // Wall clock: each input's silence until the run ended counts too (a hold at the very
+    // end has its cause: the simulator's streams stop before its clock says finished).
+    const std::int64_t end_ns = runtime::WallClock().now_ns();
+    for (runtime::GapStats* g : {&setpoint_gaps_, &pose_gaps_, &onboard_gaps_}) g->close(end_ns);
+    for (auto& g : peer_gaps_) g.close(end_ns);
+  }
   node::write_text_file(ctx_.out_path(ctx_.name() + "_summary.json"), summary(follow).dump(2));
   spdlog::info("agent {} done after {} ticks ({})", id_, follow.answered,
                to_string(failsafe_.output().mode));
@@ -265,8 +273,11 @@ void AgentNode::read_peer_targets(const node::Tick& t,
     // it came (as of its stream's fastest delivery).
     const double age_s =
         policy_.exact_previous_step ? t.dt_s : age_at_cycle_s(peer_settled_ns_[idx]);
-    in_.peer_target_m[idx] =
-        carry_forward(s->target_m, centroid_velocity_mps, age_s, fp_.peer_timeout_s);
+    const double max_s =
+        policy_.exact_previous_step
+            ? fp_.peer_timeout_s
+            : fresh_carry_s(fp_.peer_timeout_s, fin_.peer_heard_ns[idx], peer_settled_ns_[idx]);
+    in_.peer_target_m[idx] = carry_forward(s->target_m, centroid_velocity_mps, age_s, max_s);
   }
 }
 
@@ -299,15 +310,22 @@ bool AgentNode::answer(const node::Tick& t) {
                               ? pose_age_s(own_pose_.exposure_time_ns(), own_pose_.sample_time_ns(),
                                            pose_settled_ns_, at_ns_)
                               : 0.0;
-  const bool pose_used =
-      choose_position(have_pose_ ? &pose_m : nullptr, pose_age, in_.state.velocity_mps,
-                      fin_.mocap_heard_ns, t.now_ns, fp_.mocap_timeout_s, in_.state.position_m);
+  // Carried while fresh: its latency plus fresh_carry_s (the lockstep pose is never old).
+  const double pose_carry_s =
+      have_pose_
+          ? std::clamp(pose_age_s(own_pose_.exposure_time_ns(), own_pose_.sample_time_ns(), 0, 0),
+                       0.0, fp_.mocap_timeout_s) +
+                fresh_carry_s(fp_.mocap_timeout_s, fin_.mocap_heard_ns, pose_settled_ns_)
+          : fp_.mocap_timeout_s;
+  const bool pose_used = choose_position(have_pose_ ? &pose_m : nullptr, pose_age,
+                                         in_.state.velocity_mps, fin_.mocap_heard_ns, t.now_ns,
+                                         fp_.mocap_timeout_s, in_.state.position_m, pose_carry_s);
   in_.setpoint = fs.setpoint;
   if (!policy_.exact_previous_step && !fs.self_braking) {
     // Wall: the leader's setpoint as of the cycle's instant; lockstep flies exactly k's.
-    in_.setpoint.position_m =
-        carry_forward(fs.setpoint.position_m, fs.setpoint.velocity_mps,
-                      age_at_cycle_s(setpoint_settled_ns_), fp_.setpoint_timeout_s);
+    in_.setpoint.position_m = carry_forward(
+        fs.setpoint.position_m, fs.setpoint.velocity_mps, age_at_cycle_s(setpoint_settled_ns_),
+        fresh_carry_s(fp_.setpoint_timeout_s, fin_.setpoint_heard_ns, setpoint_settled_ns_));
   }
   if (cycles_ == 0) core_.reset(in_.state);
   const ActuatorCommand c = core_.step(in_, core_dt_s(t));

@@ -24,6 +24,23 @@ TEST(CarryForward, GivenAnAgeThenThePositionMovesAlongItsVelocityForAtMostTheTim
 
 // A timer cycle's state, as of now: the attitude turned by the body rates (in the body
 // frame), the joints and the position moved at their rates, for at most the time-out.
+// An input settled 15 ms before its receipt is still fresh 100 ms after that receipt, that is
+// 115 ms after its settled receipt: carried so far, it never stands still while fresh.
+TEST(FreshCarry, GivenASettledReceiptThenTheBoundIsTheTimeoutPlusItsLeadOverTheReceipt) {
+  using coflow::agent::fresh_carry_s;
+  EXPECT_DOUBLE_EQ(fresh_carry_s(0.1, 1'000'000'000, 985'000'000), 0.115);
+  EXPECT_DOUBLE_EQ(fresh_carry_s(0.1, 1'000'000'000, 1'000'000'000), 0.1);
+  EXPECT_DOUBLE_EQ(fresh_carry_s(0.1, 1'000'000'000, 1'010'000'000), 0.1);  // never less
+  const Eigen::Vector3d p(0.0, 0.0, 1.0);
+  const Eigen::Vector3d v(0.8, 0.0, 0.0);
+  const double age_at_silence_s = 0.1 + 0.015;
+  EXPECT_NEAR(
+      (carry_forward(p, v, age_at_silence_s, fresh_carry_s(0.1, 1'000'000'000, 985'000'000)) -
+       (p + age_at_silence_s * v))
+          .norm(),
+      0.0, 1e-12);
+}
+
 TEST(CarryState, GivenAnAgeThenAttitudeJointsAndPositionMoveAtTheirRates) {
   coflow::agent::ControlState s;
   s.position_m = Eigen::Vector3d(1.0, 2.0, 1.0);

@@ -178,14 +178,6 @@ TEST(Failsafe, GivenALossyLinkThenNoInputSilentPastItsTimeOutMeansNoHold) {
   EXPECT_EQ(b.fs.output().mode, FlightMode::kHold);
 }
 
-TEST(Failsafe, GivenTheLeadersWriterIsGoneThenItHoldsWithoutWaitingForTheTimeout) {
-  Bench b;
-  for (int i = 0; i < 5; ++i) b.cycle();
-  b.in.setpoint_alive = false;
-  EXPECT_EQ(b.cycle().mode, FlightMode::kHold);
-  EXPECT_TRUE(b.fs.output().self_braking);
-}
-
 TEST(Failsafe, GivenTheLeaderReturnsWhereWeHeldThenItResumesAfterTheResumeDelay) {
   Bench b;
   for (int i = 0; i < 5; ++i) b.cycle();
@@ -311,14 +303,6 @@ TEST(Failsafe, GivenAPeerSilentForLandAfterThenItLandsWithIt) {
   c.in.setpoint.position_m = c.fs.output().setpoint.position_m;
   while (c.cycle().mode != FlightMode::kNominal && to_resume < 1000) ++to_resume;
   EXPECT_EQ(to_resume, 40);
-}
-
-TEST(Failsafe, GivenAPeersWriterIsGoneThenItHoldsAtOnce) {
-  Bench b;
-  for (int i = 0; i < 5; ++i) b.cycle();
-  b.in.peer_alive[1] = false;
-  EXPECT_EQ(b.cycle().mode, FlightMode::kHold);
-  EXPECT_EQ(b.fs.output().faults, kFaultPeer);
 }
 
 // GIVEN the pose stream going stale WHEN it stays stale THEN hold, then land after

@@ -101,3 +101,18 @@ TEST(TeamWatch, GivenAnIdOutsideTheTeamThenTheReportIsRefused) {
 }
 
 }  // namespace
+
+// Where the team stopped: the mean of the agents' formation targets, once every one of them
+// is heard (the leader moves its hold there: planner_node.cpp).
+TEST(TeamWatch, TheTeamsCentroidIsTheMeanOfTheTargetsOnceEveryAgentIsHeard) {
+  constexpr std::int64_t kSilent_ns = 100'000'000;
+  TeamWatch t(3, false, kSilent_ns);
+  t.report(0, 1, AgentHealth::kHold, 0, {1.6, 0.0});
+  t.report(1, 1, AgentHealth::kHold, 0, {0.7, 0.5});
+  EXPECT_FALSE(t.all_heard(0));  // agent 3 never reported
+  t.report(2, 1, AgentHealth::kHold, 0, {0.7, -0.5});
+  EXPECT_TRUE(t.all_heard(0));
+  EXPECT_NEAR(t.centroid_m().x(), 1.0, 1e-12);
+  EXPECT_NEAR(t.centroid_m().y(), 0.0, 1e-12);
+  EXPECT_FALSE(t.all_heard(kSilent_ns + 1));  // every one silent since
+}

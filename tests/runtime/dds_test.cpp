@@ -378,7 +378,6 @@ TEST_F(Dds, AliveWritersCountsNoWriterHeardOnlyBeforeItsLoss) {
   EXPECT_EQ(reader.alive_writers(), 0) << "a sample from before the loss kept its writer alive";
   ASSERT_TRUE(write_and_take());
   EXPECT_EQ(reader.alive_writers(), 1);
-  EXPECT_FALSE(reader.liveliness_outvoted());
   writer.reset();
   ASSERT_TRUE(wait_until(w, 3000ms, [&] { return reader.stats().alive_writers.load() == 0; }));
   EXPECT_EQ(reader.alive_writers(), 0) << "a deleted writer still counted";

@@ -12,6 +12,10 @@ Eigen::Vector3d carry_forward(const Eigen::Vector3d& position_m,
   return position_m + std::min(age_s, std::max(0.0, max_age_s)) * velocity_mps;
 }
 
+double fresh_carry_s(double timeout_s, std::int64_t heard_ns, std::int64_t settled_ns) {
+  return timeout_s + 1e-9 * static_cast<double>(std::max<std::int64_t>(0, heard_ns - settled_ns));
+}
+
 void carry_state(ControlState& state, double age_s, double max_age_s) {
   if (!std::isfinite(age_s) || !(age_s > 0.0)) return;
   const double t = std::min(age_s, std::max(0.0, max_age_s));

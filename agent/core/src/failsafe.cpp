@@ -62,11 +62,13 @@ const char* validate(const FailsafeParams& p) {
 
 bool choose_position(const Eigen::Vector3d* pose_m, double pose_age_s,
                      const Eigen::Vector3d& velocity_mps, std::int64_t pose_heard_ns,
-                     std::int64_t now_ns, double mocap_timeout_s, Eigen::Vector3d& position_m) {
+                     std::int64_t now_ns, double mocap_timeout_s, Eigen::Vector3d& position_m,
+                     double max_carry_s) {
   const bool fresh = pose_m != nullptr &&
                      now_ns - pose_heard_ns <= static_cast<std::int64_t>(mocap_timeout_s * 1e9);
   if (!fresh) return false;
-  position_m = carry_forward(*pose_m, velocity_mps, pose_age_s, mocap_timeout_s);
+  position_m = carry_forward(*pose_m, velocity_mps, pose_age_s,
+                             max_carry_s < 0.0 ? mocap_timeout_s : max_carry_s);
   return true;
 }
 
@@ -80,7 +82,7 @@ std::uint32_t Failsafe::detect(const FailsafeInputs& in) {
     return heard_ns < 0 || in.now_ns - heard_ns > to_ns(timeout_s);
   };
   std::uint32_t f = 0;
-  if (stale(in.setpoint_heard_ns, p_.setpoint_timeout_s) || !in.setpoint_alive) f |= kFaultSetpoint;
+  if (stale(in.setpoint_heard_ns, p_.setpoint_timeout_s)) f |= kFaultSetpoint;
   if (p_.monitor_mocap && stale(in.mocap_heard_ns, p_.mocap_timeout_s)) f |= kFaultMocap;
   if (in.operator_hold) f |= kFaultOperator;
   if (in.onboard_health != 0) f |= kFaultHardware;
@@ -88,7 +90,7 @@ std::uint32_t Failsafe::detect(const FailsafeInputs& in) {
   for (int i = 0; i < agents_; ++i) {
     if (i == self_) continue;
     const auto idx = static_cast<std::size_t>(i);
-    if (stale(in.peer_heard_ns[idx], p_.peer_timeout_s) || !in.peer_alive[idx]) {
+    if (stale(in.peer_heard_ns[idx], p_.peer_timeout_s)) {
       f |= kFaultPeer;
       // Silent since its last sample (or, never heard, since we first missed it).
       const std::int64_t since = in.peer_heard_ns[idx] >= 0        ? in.peer_heard_ns[idx]

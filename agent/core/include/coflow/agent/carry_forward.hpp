@@ -20,6 +20,14 @@ namespace coflow::agent {
 Eigen::Vector3d carry_forward(const Eigen::Vector3d& position_m,
                               const Eigen::Vector3d& velocity_mps, double age_s, double max_age_s);
 
+// How far an input is carried while it is still fresh [s]: its timeout counts from its
+// receipt (`heard_ns`), its age from its settled receipt (`settled_ns`, up to
+// ArrivalClock::kMaxLate_ns earlier), so the bound is the timeout plus that difference.
+// Bounded by the timeout alone, an input that fell silent stood still for up to 20 ms before
+// its failsafe took over, and then the setpoint jumped onto the braking curve: 1.7 N on the
+// payload, one agent cut off over a link with 20 ms of jitter.
+double fresh_carry_s(double timeout_s, std::int64_t heard_ns, std::int64_t settled_ns);
+
 // A pose's age now [s]: its latency as its bridge stamped it (exposure to publication, the
 // bridge's clock) plus the time since it came (`heard_ns` to `now_ns`, ours).
 double pose_age_s(std::uint64_t exposure_ns, std::uint64_t published_ns, std::int64_t heard_ns,

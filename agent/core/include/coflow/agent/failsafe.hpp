@@ -34,9 +34,9 @@ enum class FlightMode : std::uint8_t { kNominal = 0, kHold = 1, kLand = 2 };
 const char* to_string(FlightMode m);
 
 enum FaultBit : std::uint32_t {
-  kFaultSetpoint = 1u << 0,      // no fresh setpoint from the leader (or its writer is gone)
+  kFaultSetpoint = 1u << 0,      // no setpoint from the leader for setpoint_timeout_s
   kFaultMocap = 1u << 1,         // own pose stale or tracking lost
-  kFaultPeer = 1u << 2,          // a peer's state is stale (or its writer is gone)
+  kFaultPeer = 1u << 2,          // no state from a peer for peer_timeout_s
   kFaultPeerLanding = 1u << 3,   // a peer reports landing
   kFaultSetpointJump = 1u << 4,  // the returning setpoint is far from where we held
   kFaultOperator = 1u << 5,      // a person asked the team to hold (mission HOLD)
@@ -81,7 +81,6 @@ const char* validate(const FailsafeParams& p);
 struct FailsafeInputs {
   FailsafeInputs() {
     peer_heard_ns.fill(-1);
-    peer_alive.fill(true);
     peer_mode.fill(FlightMode::kNominal);
     peer_setpoint_step.fill(-1);
   }
@@ -96,16 +95,14 @@ struct FailsafeInputs {
   // delivery (wall: ArrivalClock), so that agents whose copies came with different delays
   // brake from one instant (-1: the raw receipt). Freshness is the raw receipt's.
   std::int64_t setpoint_settled_ns{-1};
-  bool setpoint_alive{true};        // the leader's writer is alive (DDS liveliness)
   CentroidSetpoint setpoint;        // the newest setpoint (used when heard)
   std::int64_t mocap_heard_ns{-1};  // receipt of the newest valid own pose; -1: never
   std::array<std::int64_t, kMaxAgents> peer_heard_ns{};  // by agent index; -1: never
-  std::array<bool, kMaxAgents> peer_alive{};
-  std::array<FlightMode, kMaxAgents> peer_mode{};  // as the peer last reported it
-  bool operator_hold{false};                       // mission HOLD in force (until GO)
-  bool operator_land{false};                       // mission LAND or ABORT received
-  std::uint8_t onboard_health{0};                  // HEALTH_* of the onboard hardware (0: OK)
-  std::int64_t setpoint_step{-1};                  // the leader's step of `setpoint`
+  std::array<FlightMode, kMaxAgents> peer_mode{};        // as the peer last reported it
+  bool operator_hold{false};                             // mission HOLD in force (until GO)
+  bool operator_land{false};                             // mission LAND or ABORT received
+  std::uint8_t onboard_health{0};                        // HEALTH_* of the onboard hardware (0: OK)
+  std::int64_t setpoint_step{-1};                        // the leader's step of `setpoint`
   std::int64_t own_reported_step{-1};  // the setpoint step of our last AgentState (-1: none)
   // By agent index: the setpoint step each peer last reported flying (or braking from); -1
   // unknown (never heard, or lockstep, where every agent flies the same one).
@@ -128,12 +125,14 @@ struct FailsafeOutput {
 // the onboard state of tick k is the position), else the onboard estimate, which stands
 // in only while the failsafe holds or lands. Returns whether the pose was used.
 // The pose says where the body was at its exposure, `pose_age_s` before now: it is carried
-// forward to now by the onboard velocity (at most mocap_timeout_s of it). Uncompensated, the
+// forward to now by the onboard velocity (at most `max_carry_s` of it: fresh_carry_s, plus
+// the pose's latency; negative: mocap_timeout_s). Uncompensated, the
 // 5-15 ms of a 100 Hz stream with 5 ms latency are 4-12 mm at 0.8 m/s, and the agents
 // holding one stiff grasp fight over the difference (docs/results.md, "Wall clock").
 bool choose_position(const Eigen::Vector3d* pose_m, double pose_age_s,
                      const Eigen::Vector3d& velocity_mps, std::int64_t pose_heard_ns,
-                     std::int64_t now_ns, double mocap_timeout_s, Eigen::Vector3d& position_m);
+                     std::int64_t now_ns, double mocap_timeout_s, Eigen::Vector3d& position_m,
+                     double max_carry_s = -1.0);
 
 class Failsafe {
  public:

@@ -201,8 +201,6 @@ class Reader {
     for (std::size_t i = 0; i < heard_n_; ++i) heard_since += heard_[i].epoch == now ? 1 : 0;
     return std::max(stats_.alive_writers.load(), heard_since);
   }
-  // The liveliness count is short of the writers heard since the last report.
-  bool liveliness_outvoted() const { return alive_writers() > stats_.alive_writers.load(); }
 
  private:
   static eprosima::fastdds::dds::StatusMask status_mask() {

@@ -33,6 +33,13 @@ class GapStats {
     }
     last_ns_ = now_ns;
   }
+  // The silence since the last receipt, up to `now_ns`, as one more gap (a stream that
+  // stopped at the end of a run, say).
+  void close(std::int64_t now_ns) {
+    if (last_ns_ < 0) return;
+    heard(now_ns);
+    last_ns_ = -1;
+  }
   double max_gap_s() const { return 1e-9 * static_cast<double>(max_gap_ns_); }
   std::uint64_t over_bound() const { return over_bound_; }
 

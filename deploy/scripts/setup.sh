@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # Installs the Debian packages coflow needs, when any is missing (idempotent).
-# Run as root, or as a user with sudo.
+# Run as root, or as a user with sudo. `setup.sh bench` also installs what the benchmarks
+# use beyond that (packages-bench.txt).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-mapfile -t wanted < <(grep -v '^\s*#' "$here/packages.txt" | sed '/^\s*$/d')
+lists=("$here/packages.txt")
+[ "${1:-}" = "bench" ] && lists+=("$here/packages-bench.txt")
+mapfile -t wanted < <(cat "${lists[@]}" | grep -v '^\s*#' | sed '/^\s*$/d')
 missing=()
 for p in "${wanted[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

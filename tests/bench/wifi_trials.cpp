@@ -8,6 +8,12 @@
 //
 //   coflow_wifi_trials --out /tmp/wifi --flights 10 [--scenario FILE ...] [--only NAME ...]
 //                      [--team-size N] [--seed S]
+//                      [--binaries BUILD_DIR --profile TEAM_XML --sim-link-clean]
+//
+// --binaries flies another build (an earlier commit's build tree, with its team.xml as
+// --profile); --sim-link-clean then spares the simulator's computer and everything to and
+// from it, as "over the air" was measured before the simulator's flight-controller side had
+// an address of its own (issue #24's own measurements of main).
 #include <unistd.h>
 
 #include <cmath>
@@ -100,9 +106,10 @@ std::vector<Condition> conditions(int agents) {
 }
 
 std::vector<coflow::netem::ComputerSpec> computers(int agents,
-                                                   const std::map<int, std::int64_t>& offsets) {
+                                                   const std::map<int, std::int64_t>& offsets,
+                                                   bool flight_controller_side) {
   std::vector<coflow::netem::ComputerSpec> v;
-  v.push_back({"sim", {"sim"}, true, "", {}});
+  v.push_back({"sim", {"sim"}, flight_controller_side, "", {}});
   v.push_back({"leader", {"planner"}, false, "", {}});
   for (int i = 1; i <= agents; ++i)
     v.push_back({"uav" + std::to_string(i), {"agent " + std::to_string(i)}, false, "", {}});
@@ -139,6 +146,8 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   std::vector<std::string> scenarios;
   std::set<std::string> only;
+  fs::path binaries, profile;
+  bool sim_link_clean = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -160,6 +169,12 @@ int main(int argc, char** argv) {
       agents = std::stoi(next());
     } else if (a == "--seed") {
       seed = std::stoull(next());
+    } else if (a == "--binaries") {
+      binaries = next();
+    } else if (a == "--profile") {
+      profile = next();
+    } else if (a == "--sim-link-clean") {
+      sim_link_clean = true;
     } else {
       std::cerr << "coflow_wifi_trials: unknown option " << a << "\n";
       return 2;
@@ -176,10 +191,11 @@ int main(int argc, char** argv) {
   fs::create_directories(out);
   json all = json::array();
   std::ofstream table(out / "table.md");
-  table << "| scenario | condition | arrived | internal force p99 (median of flights) / clean | "
-           "max force (worst) | payload max speed (worst) | agent holds (total) | planner holds "
-           "| hold after cut (worst) | rx per agent computer, air / all | rx planner computer, "
-           "air / all |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  table << "| scenario | condition | arrived | landed | internal force p99 (median of flights) / "
+           "clean | max force (worst) | payload max speed (worst) | agent holds (total) | of "
+           "them without a silence past its time-out | planner holds | hold after cut (worst) | rx "
+           "per agent computer, air / all | rx planner computer, air / all |\n"
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string& scenario_file : scenarios) {
     const std::string scenario = with_team(scenario_file, agents, out);
     double clean_p99 = 0.0;
@@ -187,7 +203,7 @@ int main(int argc, char** argv) {
       if (!only.empty() && only.count(cond.name) == 0) continue;
       const fs::path dir = out / (fs::path(scenario).stem().string() + "_" + cond.name);
       fs::create_directories(dir);
-      coflow::netem::NetTeam team(dir, computers(agents, cond.clock_offset_ns));
+      coflow::netem::NetTeam team(dir, computers(agents, cond.clock_offset_ns, !sim_link_clean));
       if (!team.ok()) {
         std::cerr << "coflow_wifi_trials: " << team.why() << "\n";
         return 1;
@@ -196,7 +212,7 @@ int main(int argc, char** argv) {
       for (int i = 1; i <= team.size(); ++i)
         installs.push_back(team.install("c" + std::to_string(i)));
       const fs::path team_file = team.team_file(cond.name, installs);
-      int arrived = 0, agent_holds = 0, planner_holds = 0;
+      int arrived = 0, landed = 0, agent_holds = 0, uncaused_holds = 0, planner_holds = 0;
       std::vector<double> p99, speed, force_max, hold_ms;
       double rx_agent_air = 0, rx_agent = 0, rx_planner_air = 0, rx_planner = 0;
       int traffic_samples = 0;
@@ -205,9 +221,14 @@ int main(int argc, char** argv) {
         plan.scenario = scenario;
         plan.timeout_s = 240.0;
         plan.cut = cond.cut;
+        // The first clean flight: its packets too, for the traffic by topic.
+        if (cond.name == "clean" && k == 0) plan.capture = dir / "flight_0.pcap";
         if (cond.air) {
           for (int i = 1; i <= team.size(); ++i) {
-            LinkPlan lp{*cond.air, cond.every_link};
+            // The simulator's link clean, and nothing to or from it impaired, when asked.
+            if (sim_link_clean && !cond.every_link && i == 1) continue;
+            LinkPlan lp{*cond.air, cond.every_link, {}};
+            if (sim_link_clean && !cond.every_link) lp.exempt.push_back(team.address(1));
             lp.impairment.seed = seed * 1000003ULL + static_cast<std::uint64_t>(k) * 101ULL +
                                  static_cast<std::uint64_t>(i);
             plan.links[i] = lp;
@@ -226,11 +247,15 @@ int main(int argc, char** argv) {
         speed.push_back(o.max_speed_mps);
         planner_holds += o.planner_holds;
         int holds = 0;
+        bool all_landed = !o.agents.empty();
         for (const auto& a : o.agents) {
           holds += a.holds;
+          if (a.holds > 0 && a.silences_over_timeout == 0 && !cond.cut) uncaused_holds += a.holds;
           if (a.hold_after_cut_ms >= 0) hold_ms.push_back(a.hold_after_cut_ms);
+          all_landed = all_landed && a.final_mode == "land";
         }
         agent_holds += holds;
+        landed += all_landed ? 1 : 0;
         if (!o.rate.empty()) {
           ++traffic_samples;
           rx_planner_air += static_cast<double>(o.rate.at(2).rx_air());
@@ -247,9 +272,23 @@ int main(int argc, char** argv) {
             o.failure.empty() ? "" : (" (" + o.failure + ")").c_str());
         std::fflush(stdout);
         std::ofstream(out / "trials.json") << all.dump(1);
+        if (!plan.capture.empty() && fs::exists(plan.capture)) {
+          std::string cmd = "python3 " + std::string(COFLOW_SOURCE_DIR) +
+                            "/tests/bench/traffic_by_topic.py " + plan.capture.string() +
+                            " --from " + std::to_string(o.window_from_epoch_s) + " --to " +
+                            std::to_string(o.window_to_epoch_s) + " --names";
+          for (int i = 1; i <= team.size(); ++i) {
+            cmd += " " + team.address(i) + "=" + team.spec(i).name;
+            if (!team.flight_controller_address(i).empty())
+              cmd += " " + team.flight_controller_address(i) + "=" + team.spec(i).name + "_fc";
+          }
+          cmd += " > " + (out / ("topics_" + fs::path(scenario).stem().string() + ".md")).string();
+          if (std::system(cmd.c_str()) != 0)
+            std::cerr << "coflow_wifi_trials: " << cmd << " failed\n";
+        }
       }
       if (cond.name == "clean") clean_p99 = median(p99);
-      char row[512];
+      char row[768];
       const double ratio = clean_p99 > 0 ? median(p99) / clean_p99 : 0.0;
       std::snprintf(
           row, sizeof row,

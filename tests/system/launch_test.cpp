@@ -1,7 +1,8 @@
 // `coflow launch` over real OpenSSH between real computers' stand-ins: three network
 // namespaces on one bridge (in a fourth, the operator's, which also runs the launcher),
 // each with its own sshd (openssh-server) bound to its address only, host and user keys
-// made by the test. Every DDS participant is bound to its namespace's address by the
+// made by the test (coflow::netem::NetTeam, the multi-computer harness the Wi-Fi test and
+// benchmark share). Every DDS participant is bound to its namespace's address by the
 // shipped team profile (deploy/profiles/team.xml, no shared memory), so the flight's
 // traffic crosses the bridge. Everything is made and removed by the test; nothing outside
 // the 10.77.x.0/24 of the namespaces is addressed. Needs root (skips otherwise).
@@ -13,7 +14,6 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
-#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "coflow/netem/net_team.hpp"
 #include "coflow/testing/support.hpp"
 #include "system_support.hpp"
 
@@ -33,9 +34,6 @@ using coflow::testing::Child;
 
 constexpr const char* kIp = "/usr/sbin/ip";
 constexpr const char* kSshd = "/usr/sbin/sshd";
-constexpr const char* kKeygen = "/usr/bin/ssh-keygen";
-
-int sh(const std::string& cmd) { return std::system((cmd + " >/dev/null 2>&1").c_str()); }
 
 std::string source(const std::string& rel) { return std::string(COFLOW_SOURCE_DIR) + "/" + rel; }
 
@@ -69,154 +67,16 @@ pid_t pid_of(const std::string& needle_a, const std::string& needle_b) {
   return -1;
 }
 
-// Three computers c1..c3 (10.77.N.1..3) and the operator (10.77.N.254) on one bridge.
-class Team3 {
- public:
-  explicit Team3(const fs::path& dir) : dir_(dir) {
-    const std::string p = std::to_string(getpid());
-    net_ = std::to_string(200 + getpid() % 50);
-    hub_ = "cflh" + p;
-    bool ok =
-        sh(std::string(kIp) + " netns add " + hub_) == 0 &&
-        sh(std::string(kIp) + " -n " + hub_ + " link add br0 type bridge") == 0 &&
-        sh(std::string(kIp) + " -n " + hub_ + " addr add " + address(254) + "/24 dev br0") == 0 &&
-        sh(std::string(kIp) + " -n " + hub_ + " link set br0 up") == 0 &&
-        sh(std::string(kIp) + " -n " + hub_ + " link set lo up") == 0;
-    for (int i = 1; ok && i <= 3; ++i) {
-      const std::string ns = "cfl" + std::to_string(i) + "_" + p,
-                        v = "v" + std::to_string(i) + "_" + p,
-                        h = "h" + std::to_string(i) + "_" + p;
-      names_.push_back(ns);
-      ok = sh(std::string(kIp) + " netns add " + ns) == 0 &&
-           sh(std::string(kIp) + " link add " + v + " netns " + ns + " type veth peer name " + h +
-              " netns " + hub_) == 0 &&
-           sh(std::string(kIp) + " -n " + hub_ + " link set " + h + " master br0") == 0 &&
-           sh(std::string(kIp) + " -n " + hub_ + " link set " + h + " up") == 0 &&
-           sh(std::string(kIp) + " -n " + ns + " addr add " + address(i) + "/24 dev " + v) == 0 &&
-           sh(std::string(kIp) + " -n " + ns + " link set " + v + " up") == 0 &&
-           sh(std::string(kIp) + " -n " + ns + " link set lo up") == 0;
-    }
-    ok_ = ok && make_keys() && start_sshds();
-  }
-  ~Team3() {
-    sshd_.clear();  // SIGKILL + reap
-    for (const std::string& ns : names_) sh(std::string(kIp) + " netns del " + ns);
-    sh(std::string(kIp) + " netns del " + hub_);
-  }
-  bool ok() const { return ok_; }
-  const std::string& why() const { return why_; }
-  std::string address(int i) const { return "10.77." + net_ + "." + std::to_string(i); }
-  const std::string& hub() const { return hub_; }
-  const fs::path& dir() const { return dir_; }
-  // Arguments of `ip` that run coflow in the operator's namespace.
-  std::vector<std::string> launcher(std::vector<std::string> args) const {
-    std::vector<std::string> v = {"netns", "exec", hub_, coflow::testing::binary("tools/coflow"),
-                                  "launch"};
-    v.insert(v.end(), args.begin(), args.end());
-    return v;
-  }
-  // An install folder: bin/ links to the built executables (what `cmake --install` puts there).
-  fs::path install(const std::string& tag, bool with_agent = true) const {
-    const fs::path bin = dir_ / ("install_" + tag) / "bin";
-    fs::create_directories(bin);
-    const std::vector<std::pair<std::string, std::string>> exes = {
-        {"coflow", "tools/coflow"},
-        {"coflow_sim", "sim/node/coflow_sim"},
-        {"coflow_planner", "planner/node/coflow_planner"},
-        {"coflow_agent", "agent/node/coflow_agent"}};
-    for (const auto& [name, rel] : exes) {
-      if (name == "coflow_agent" && !with_agent) continue;
-      fs::create_symlink(coflow::testing::binary(rel), bin / name);
-    }
-    return bin.parent_path();
-  }
-  // The team file: c1 runs the simulator, c2 the planner and agent 1, c3 (an ssh alias) agent 2.
-  fs::path team_file(const std::string& tag, const std::array<fs::path, 3>& installs,
-                     const std::string& c2_host = "",
-                     const std::string& scenario_agents_c3 = "agent 2") const {
-    const fs::path f = dir_ / ("team_" + tag + ".yaml");
-    std::ofstream o(f);
-    o << "name: test-" << tag << "\n"
-      << "domain: " << coflow::testing::test_domain_id() << "\n"
-      << "ssh_config: " << (dir_ / "ssh_config").string()
-      << "\n"
-      // Generous: on a loaded test machine sshd may take seconds to send its banner.
-      << "connect_timeout_s: 30\nprobe_timeout_s: 30\n"
-      << "computers:\n";
-    const std::array<std::string, 3> procs = {"[sim]", "[planner, agent 1]",
-                                              "[" + scenario_agents_c3 + "]"};
-    for (int i = 1; i <= 3; ++i) {
-      o << "  - name: c" << i << "\n";
-      if (i == 3) {
-        o << "    ssh: {alias: c3alias}\n";
-      } else {
-        o << "    ssh: {host: " << (i == 2 && !c2_host.empty() ? c2_host : address(i))
-          << ", user: root, port: 22, key: " << (dir_ / "user_key").string() << "}\n";
-      }
-      o << "    install: " << installs[static_cast<std::size_t>(i - 1)].string() << "\n"
-        << "    work: " << (dir_ / ("work_c" + std::to_string(i))).string() << "\n"
-        << "    address: " << address(i) << "\n"
-        << "    profile: {file: " << source("deploy/profiles/team.xml") << ", name: coflow_team}\n"
-        << "    processes: " << procs[static_cast<std::size_t>(i - 1)] << "\n";
-    }
-    return f;
-  }
-
- private:
-  bool make_keys() {
-    const fs::path d = dir_;
-    bool ok =
-        sh(std::string(kKeygen) + " -q -t ed25519 -N '' -f " + (d / "user_key").string()) == 0;
-    fs::copy_file(d / "user_key.pub", d / "authorized_keys");
-    std::ofstream known(d / "known_hosts");
-    for (int i = 1; ok && i <= 3; ++i) {
-      const fs::path key = d / ("host_key_" + std::to_string(i));
-      ok = sh(std::string(kKeygen) + " -q -t ed25519 -N '' -f " + key.string()) == 0;
-      std::string pub = slurp(key.string() + ".pub");
-      pub = pub.substr(0, pub.rfind(' '));  // drop the comment
-      known << address(i) << " " << pub << "\n";
-      std::ofstream cfg(d / ("sshd_config_" + std::to_string(i)));
-      cfg << "ListenAddress " << address(i) << "\nPort 22\nHostKey " << key.string() << "\nPidFile "
-          << (d / ("sshd_" + std::to_string(i) + ".pid")).string() << "\nAuthorizedKeysFile "
-          << (d / "authorized_keys").string()
-          << "\nPermitRootLogin prohibit-password\nPasswordAuthentication "
-             "no\nKbdInteractiveAuthentication no\n"
-          << "UsePAM no\nStrictModes no\nSubsystem sftp /usr/lib/openssh/sftp-server\n"
-          << "ClientAliveInterval 2\nClientAliveCountMax 3\nLogLevel INFO\n";
-    }
-    std::ofstream ssh(d / "ssh_config");
-    ssh << "Host c3alias\n  HostName " << address(3) << "\n  User root\n  IdentityFile "
-        << (d / "user_key").string() << "\n  IdentitiesOnly yes\n"
-        << "Host *\n  UserKnownHostsFile " << (d / "known_hosts").string()
-        << "\n  GlobalKnownHostsFile /dev/null\n  StrictHostKeyChecking yes\n  LogLevel ERROR\n";
-    if (!ok) why_ = "ssh-keygen failed";
-    return ok;
-  }
-  bool start_sshds() {
-    std::error_code ec;
-    fs::create_directories("/run/sshd", ec);  // sshd's privilege-separation folder
-    for (int i = 1; i <= 3; ++i) {
-      sshd_.push_back(std::make_unique<Child>(
-          kIp, std::vector<std::string>{"netns", "exec", names_[static_cast<std::size_t>(i - 1)],
-                                        kSshd, "-D", "-e", "-f",
-                                        (dir_ / ("sshd_config_" + std::to_string(i))).string()}));
-    }
-    for (auto& s : sshd_) {
-      if (!s->wait_for_line("Server listening on", 10s)) {
-        why_ = "sshd did not start: " +
-               (s->lines().empty() ? std::string("(no output)") : s->lines().back());
-        return false;
-      }
-    }
-    return true;
-  }
-
-  fs::path dir_;
-  std::string net_, hub_, why_;
-  std::vector<std::string> names_;
-  std::vector<std::unique_ptr<Child>> sshd_;
-  bool ok_{false};
-};
+// Three computers c1..c3 (10.77.N.1..3) and the operator (10.77.N.254) on one bridge
+// (coflow::netem::NetTeam): c1 runs the simulator, c2 the planner and agent 1, c3 (an ssh
+// alias) agent 2.
+std::unique_ptr<coflow::netem::NetTeam> team_of_three(const fs::path& dir) {
+  return std::make_unique<coflow::netem::NetTeam>(
+      dir, std::vector<coflow::netem::ComputerSpec>{{"c1", {"sim"}, false, "", {}},
+                                                    {"c2", {"planner", "agent 1"}, false, "", {}},
+                                                    {"c3", {"agent 2"}, false, "c3alias", {}}});
+}
+using Team3 = coflow::netem::NetTeam;
 
 class Launch : public ::testing::Test {
  protected:
@@ -228,7 +88,7 @@ class Launch : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     ::chmod(dir_.c_str(), 0700);
-    team_ = std::make_unique<Team3>(dir_);
+    team_ = team_of_three(dir_);
     if (!team_->ok()) GTEST_FAIL() << "cannot make the three computers: " << team_->why();
   }
   void TearDown() override {
@@ -240,7 +100,7 @@ class Launch : public ::testing::Test {
     std::error_code ec;
     fs::remove_all(dir_, ec);
   }
-  std::array<fs::path, 3> installs() const {
+  std::vector<fs::path> installs() const {
     return {team_->install("c1"), team_->install("c2"), team_->install("c3")};
   }
   std::unique_ptr<Team3> team_;
@@ -565,7 +425,8 @@ TEST_F(Launch, WrongVersionFailsPreflightNamingTheComputer) {
 
 TEST_F(Launch, UnreachableComputerFailsPreflightNamingTheComputer) {
   // c2's address moved to one that nobody on the bridge has.
-  const fs::path team = team_->team_file("unreachable", installs(), team_->address(99));
+  team_->set_ssh_host(2, team_->address(99));
+  const fs::path team = team_->team_file("unreachable", installs());
   expect_preflight_failure(*team_, team, "c2: unreachable", dir_ / "out");
 }
 

@@ -7,7 +7,10 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <iostream>
+#include <string>
 
 #include "coflow/netem/team_flight.hpp"
 #include "system_support.hpp"
@@ -59,6 +62,12 @@ TEST(Wifi, ALossyLateLinkAndAOneSecondCutStillReachTheGoal) {
   EXPECT_EQ(o.exit_code, 0) << said;
   EXPECT_TRUE(o.reached) << said;
   ASSERT_EQ(o.agents.size(), 2u) << said;
+  // The figures docs/deployment.md quotes, on every run (its XML too).
+  ::testing::Test::RecordProperty("internal_force_p99_n", std::to_string(o.internal_force_p99_n));
+  ::testing::Test::RecordProperty("internal_force_max_n", std::to_string(o.internal_force_max_n));
+  std::cout << "wifi: p99 " << o.internal_force_p99_n << " N, max " << o.internal_force_max_n
+            << " N, holds after the cut " << o.agents[0].hold_after_cut_ms << " / "
+            << o.agents[1].hold_after_cut_ms << " ms\n";
   for (std::size_t i = 0; i < o.agents.size(); ++i) {
     const auto& a = o.agents[i];
     EXPECT_GE(a.hold_after_cut_ms, 0.0) << "agent " << i + 1 << " never held\n" << said;
@@ -73,7 +82,8 @@ TEST(Wifi, ALossyLateLinkAndAOneSecondCutStillReachTheGoal) {
   EXPECT_LT(o.internal_force_p99_n, 0.15 * weight_n) << said;
   EXPECT_LT(o.internal_force_max_n, 0.25 * weight_n) << said;
   EXPECT_GT(o.internal_force_p99_n, 0.0) << said;
-  if (!::testing::Test::HasFailure()) fs::remove_all(dir);  // else kept, with its logs
+  if (!::testing::Test::HasFailure() && std::getenv("COFLOW_KEEP") == nullptr)
+    fs::remove_all(dir);  // else kept, with its logs
 }
 
 }  // namespace

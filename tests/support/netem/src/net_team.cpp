@@ -114,7 +114,8 @@ std::vector<std::string> NetTeam::in(int i, const std::string& binary,
   return v;
 }
 
-fs::path NetTeam::install(const std::string& tag, bool with_agent) const {
+fs::path NetTeam::install(const std::string& tag, bool with_agent,
+                          const fs::path& build_dir) const {
   const fs::path bin = dir_ / ("install_" + tag) / "bin";
   fs::create_directories(bin);
   const std::vector<std::pair<std::string, std::string>> exes = {
@@ -125,13 +126,15 @@ fs::path NetTeam::install(const std::string& tag, bool with_agent) const {
   for (const auto& [name, rel] : exes) {
     if (name == "coflow_agent" && !with_agent) continue;
     std::error_code ec;
-    fs::create_symlink(coflow::testing::binary(rel), bin / name, ec);
+    fs::create_symlink(build_dir.empty() ? fs::path(coflow::testing::binary(rel)) : build_dir / rel,
+                       bin / name, ec);
   }
   return bin.parent_path();
 }
 
 fs::path NetTeam::team_file(const std::string& tag, const std::vector<fs::path>& installs,
-                            const std::vector<std::string>& extra) const {
+                            const std::vector<std::string>& extra,
+                            const fs::path& profile_file) const {
   const fs::path f = dir_ / ("team_" + tag + ".yaml");
   std::ofstream o(f);
   o << "name: test-" << tag << "\n"
@@ -157,8 +160,11 @@ fs::path NetTeam::team_file(const std::string& tag, const std::vector<fs::path>&
       << "    address: " << address(i) << "\n";
     if (c.flight_controller_side)
       o << "    flight_controller_address: " << flight_controller_address(i) << "\n";
-    o << "    profile: {file: " << COFLOW_SOURCE_DIR
-      << "/deploy/profiles/team.xml, name: coflow_team}\n"
+    o << "    profile: {file: "
+      << (profile_file.empty() ? fs::path(COFLOW_SOURCE_DIR) / "deploy/profiles/team.xml"
+                               : profile_file)
+             .string()
+      << ", name: coflow_team}\n"
       << "    processes: [" << join(c.processes) << "]\n";
   }
   return f;
@@ -208,7 +214,8 @@ LinkBytes NetTeam::bytes(int i) const {
   return r;
 }
 
-bool NetTeam::impair(int i, const LinkImpairment& p, bool flight_controller_too) {
+bool NetTeam::impair(int i, const LinkImpairment& p, bool flight_controller_too,
+                     const std::vector<std::string>& exempt) {
   clear_impairment(i);
   const std::vector<std::string> args = {"--queue",      "0",
                                          "--loss",       std::to_string(p.loss),
@@ -228,11 +235,13 @@ bool NetTeam::impair(int i, const LinkImpairment& p, bool flight_controller_too)
   netem_[i] = std::move(child);
   const std::string ipt = std::string(kIp) + " netns exec " + ns(i) + " " + kIptables + " -w ";
   bool ok = true;
-  for (int k = 1; ok && k <= size() && !flight_controller_too; ++k) {
-    const std::string fc = flight_controller_address(k);
-    if (fc.empty()) continue;
-    ok = sh(ipt + "-A COFLOW_IMPAIR -s " + fc + " -j RETURN") == 0 &&
-         sh(ipt + "-A COFLOW_IMPAIR -d " + fc + " -j RETURN") == 0;
+  std::vector<std::string> spared = exempt;
+  for (int k = 1; k <= size() && !flight_controller_too; ++k) {
+    if (!flight_controller_address(k).empty()) spared.push_back(flight_controller_address(k));
+  }
+  for (const std::string& addr : spared) {
+    ok = ok && sh(ipt + "-A COFLOW_IMPAIR -s " + addr + " -j RETURN") == 0 &&
+         sh(ipt + "-A COFLOW_IMPAIR -d " + addr + " -j RETURN") == 0;
   }
   return ok && sh(ipt + "-A COFLOW_IMPAIR -j NFQUEUE --queue-num 0 --queue-bypass") == 0;
 }

@@ -1,8 +1,11 @@
 #include "coflow/netem/team_flight.hpp"
 
+#include <signal.h>
+
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <thread>
 
@@ -48,6 +51,10 @@ bool failsafe_line(const std::string& line, int& agent, std::string& mode, std::
   return !mode.empty();
 }
 
+double epoch_s() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
 // Drains the launcher's output until `until` (or its exit).
 void run_until(coflow::testing::Child& c, SteadyClock::time_point until) {
   while (SteadyClock::now() < until && c.running()) {
@@ -89,12 +96,22 @@ FlightOutcome fly(NetTeam& team, const fs::path& team_file, const FlightPlan& pl
   using namespace std::chrono_literals;
   FlightOutcome o;
   for (const auto& [i, link] : plan.links) {
-    if (!team.impair(i, link.impairment, link.flight_controller_too)) {
+    if (!team.impair(i, link.impairment, link.flight_controller_too, link.exempt)) {
       o.failure = "cannot impair computer " + std::to_string(i) + ": " + team.why();
       return o;
     }
   }
   fs::remove_all(out);
+  std::unique_ptr<coflow::testing::Child> capture;
+  if (!plan.capture.empty() && fs::exists("/usr/bin/tshark")) {
+    capture = std::make_unique<coflow::testing::Child>(
+        "/usr/sbin/ip", std::vector<std::string>{"netns", "exec", team.hub(), "/usr/bin/tshark",
+                                                 "-q", "-i", "br0", "-w", plan.capture.string()});
+    if (!capture->wait_for_line("Capturing on", std::chrono::seconds(10))) {
+      o.failure = "tshark did not start";
+      return o;
+    }
+  }
   coflow::testing::Child c(
       "/usr/sbin/ip", team.launcher({"--team", team_file.string(), "--scenario", plan.scenario,
                                      "--out", out.string(), "--clock", plan.clock, "--verbose"}));
@@ -132,10 +149,12 @@ FlightOutcome fly(NetTeam& team, const fs::path& team_file, const FlightPlan& pl
         case 0:
           for (int i = 1; i <= team.size(); ++i) first[i] = team.bytes(i);
           opened = SteadyClock::now();
+          o.window_from_epoch_s = epoch_s();
           break;
         case 1:
           if (opened == SteadyClock::time_point{}) break;
           o.window_s = std::chrono::duration<double>(SteadyClock::now() - opened).count();
+          o.window_to_epoch_s = epoch_s();
           for (int i = 1; i <= team.size(); ++i) {
             const LinkBytes b = team.bytes(i), a = first[i];
             LinkBytes r;
@@ -167,6 +186,10 @@ FlightOutcome fly(NetTeam& team, const fs::path& team_file, const FlightPlan& pl
   o.exit_code = code ? *code : -1;
   if (!code && o.failure.empty()) o.failure = "the launch did not end in time";
   for (const auto& [i, link] : plan.links) team.clear_impairment(i);
+  if (capture) {
+    capture->signal(SIGINT);
+    capture->wait_exit(10s);
+  }
   if (plan.cut && cut_ns >= 0 && restore_ns < 0) team.restore(plan.cut->computer);
   c.drain();
   for (std::size_t i = c.lines().size() > 30 ? c.lines().size() - 30 : 0; i < c.lines().size(); ++i)
@@ -262,6 +285,7 @@ json outcome_json(const FlightOutcome& o) {
   }
   j["traffic"] = rate;
   j["traffic_window_s"] = o.window_s;
+  j["traffic_window_epoch_s"] = {o.window_from_epoch_s, o.window_to_epoch_s};
   if (!o.failure.empty()) j["failure"] = o.failure;
   return j;
 }

@@ -64,19 +64,25 @@ class NetTeam {
   std::vector<std::string> in(int i, const std::string& binary,
                               std::vector<std::string> args) const;
   // An install folder: bin/ links to the built executables (what `cmake --install` puts
-  // there); without coflow_agent when `with_agent` is false.
-  std::filesystem::path install(const std::string& tag, bool with_agent = true) const;
+  // there) of this build, or of the build tree `build_dir`; without coflow_agent when
+  // `with_agent` is false.
+  std::filesystem::path install(const std::string& tag, bool with_agent = true,
+                                const std::filesystem::path& build_dir = {}) const;
   // The team file of these computers (ssh, install, work, address, the shipped team
-  // profile, processes; `extra` lines go to the top), at dir/team_<tag>.yaml.
+  // profile or `profile_file`, processes; `extra` lines go to the top), at
+  // dir/team_<tag>.yaml.
   std::filesystem::path team_file(const std::string& tag,
                                   const std::vector<std::filesystem::path>& installs,
-                                  const std::vector<std::string>& extra = {}) const;
+                                  const std::vector<std::string>& extra = {},
+                                  const std::filesystem::path& profile_file = {}) const;
   // The ssh host line of computer i in the team file ("" for its address) can be replaced.
   void set_ssh_host(int i, const std::string& host) { ssh_host_[i] = host; }
 
   // Computer i's outgoing UDP goes through a coflow_netem with `p` (its flight-controller
-  // traffic too when `flight_controller_too`). Replaces an earlier impairment of it.
-  bool impair(int i, const LinkImpairment& p, bool flight_controller_too = false);
+  // traffic too when `flight_controller_too`; never that to or from `exempt` addresses).
+  // Replaces an earlier impairment of it.
+  bool impair(int i, const LinkImpairment& p, bool flight_controller_too = false,
+              const std::vector<std::string>& exempt = {});
   // Stops computer i's emulator; its counters (one line of JSON), "" when none ran.
   std::string clear_impairment(int i);
   // Every UDP packet to and from computer i is dropped until restore(i): what crosses the

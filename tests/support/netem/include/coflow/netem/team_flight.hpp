@@ -18,6 +18,7 @@ namespace coflow::netem {
 struct LinkPlan {
   LinkImpairment impairment;
   bool flight_controller_too{false};  // its flight-controller side's traffic too
+  std::vector<std::string> exempt;    // never traffic to or from these addresses
 };
 
 struct CutPlan {
@@ -34,6 +35,9 @@ struct FlightPlan {
   double traffic_from_cruise_s{1.0};  // the traffic window opens this long after cruising
   double traffic_window_s{5.0};       // and lasts this long (shorter if the flight ends)
   double timeout_s{300.0};
+  // A packet capture of the onboard network (tshark on the bridge) into this file, for the
+  // traffic by topic (tests/bench/traffic_by_topic.py); "" = none.
+  std::filesystem::path capture;
 };
 
 struct AgentOutcome {
@@ -60,6 +64,7 @@ struct FlightOutcome {
   // Bytes per second over the traffic window, per computer (1-based), IP level.
   std::map<int, LinkBytes> rate;
   double window_s{0};
+  double window_from_epoch_s{0}, window_to_epoch_s{0};  // the window in CLOCK_REALTIME
   nlohmann::json summary;
   std::string failure;  // why the flight could not be flown or judged ("" when it was)
   std::string log_tail;

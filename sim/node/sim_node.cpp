@@ -292,6 +292,7 @@ void SimNode::apply(const msg::ActuatorCommand& c) {
     a.formation_target_m(c.formation_target_m());
     a.health(c.state_health());
   }
+  if (idx < static_cast<std::size_t>(n_)) command_health_[idx] = c.health();
   adapter::from_msg(c, rotors_, arm_);
   if (px4_) {
     // The rotor speeds go through the bridge and PX4; the arm is commanded directly.
@@ -370,6 +371,23 @@ bool SimNode::record(std::uint64_t k) {
   if (metrics_.summary().reached && arrived_at_s_ < 0.0) arrived_at_s_ = s.t_s;
   if (arrived_at_s_ >= 0.0 && s.t_s - arrived_at_s_ >= ctx_.run().settle_time_s) {
     end_ = "arrived";
+    return true;
+  }
+  // A team that has landed (every agent's command says LANDING, the payload at rest) ends
+  // the run after resting 1 s: nothing more happens, and a run that had lost an agent for
+  // good otherwise sat on the ground until max_sim_time_s (the 10 s cut of the Wi-Fi trials:
+  // 120 s a flight).
+  constexpr double kRestSpeed_mps = 0.02, kRest_s = 1.0;
+  const bool landing =
+      n_ > 0 && std::all_of(command_health_.begin(), command_health_.begin() + n_,
+                            [](std::uint8_t h) { return h == msg::HEALTH_LANDING; });
+  if (landing && s.payload_velocity_mps.norm() < kRestSpeed_mps) {
+    if (landed_at_s_ < 0.0) landed_at_s_ = s.t_s;
+  } else {
+    landed_at_s_ = -1.0;
+  }
+  if (landed_at_s_ >= 0.0 && s.t_s - landed_at_s_ >= std::max(kRest_s, ctx_.run().settle_time_s)) {
+    end_ = "landed";
     return true;
   }
   return s.t_s >= ctx_.run().max_sim_time_s;

@@ -34,7 +34,8 @@ class SimNode {
   void publish_frame(const MocapFrame& frame);
   void apply(const msg::ActuatorCommand& c);
   void take_setpoint(std::uint64_t k);
-  // Records tick k; true when the run is over (arrived and settled, or the time limit).
+  // Records tick k; true when the run is over (arrived and settled, landed and at rest, or the
+  // time limit).
   bool record(std::uint64_t k);
   void record_tick(std::uint64_t k);
   void sense();
@@ -101,6 +102,9 @@ class SimNode {
   std::uint32_t obstacles_known_{0};
   std::uint64_t command_faults_{0};
   double arrived_at_s_{-1.0};
+  // Each agent's last command's health, and since when a landed team has rested.
+  std::array<std::uint8_t, kMaxAgents> command_health_{};
+  double landed_at_s_{-1.0};
   std::string end_{"time limit"};
   bool failed_{false};
   // Wall clock: ticks.csv (the tick source says how each tick went).

@@ -7,7 +7,7 @@
 // OUT/trials.json and the table to OUT/table.md. Needs root (namespaces, iptables).
 //
 //   coflow_wifi_trials --out /tmp/wifi --flights 10 [--scenario FILE ...] [--only NAME ...]
-//                      [--team-size N] [--seed S]
+//                      [--team-size N] [--seed S] [--flights-of NAME=N ...]
 //                      [--binaries BUILD_DIR --profile TEAM_XML --sim-link-clean]
 //
 // --binaries flies another build (an earlier commit's build tree, with its team.xml as
@@ -146,6 +146,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   std::vector<std::string> scenarios;
   std::set<std::string> only;
+  std::map<std::string, int> flights_of;  // condition -> flights, where not --flights
   fs::path binaries, profile;
   bool sim_link_clean = false;
   for (int i = 1; i < argc; ++i) {
@@ -161,6 +162,14 @@ int main(int argc, char** argv) {
       out = next();
     } else if (a == "--flights") {
       flights = std::stoi(next());
+    } else if (a == "--flights-of") {
+      const std::string v = next();
+      const auto eq = v.find('=');
+      if (eq == std::string::npos) {
+        std::cerr << "coflow_wifi_trials: --flights-of needs NAME=N, not " << v << "\n";
+        return 2;
+      }
+      flights_of[v.substr(0, eq)] = std::stoi(v.substr(eq + 1));
     } else if (a == "--scenario") {
       scenarios.push_back(next());
     } else if (a == "--only") {
@@ -191,11 +200,13 @@ int main(int argc, char** argv) {
   fs::create_directories(out);
   json all = json::array();
   std::ofstream table(out / "table.md");
-  table << "| scenario | condition | arrived | landed | internal force p99 (median of flights) / "
-           "clean | max force (worst) | payload max speed (worst) | agent holds (total) | of "
-           "them without a silence past its time-out | planner holds | hold after cut (worst) | rx "
-           "per agent computer, air / all | rx planner computer, air / all |\n"
-           "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  // The quick table of the run; tests/bench/wifi_table.py writes docs' from trials.json.
+  table << "| scenario | condition | arrived | all landed | internal force p99 (median of flights) "
+           "/ clean | max force (worst) | payload max speed (worst) | agent holds (total, of them "
+           "with no input silent past its time-out) | planner holds "
+           "| hold after cut (worst) | rx per agent computer, air / all | rx planner computer, "
+           "air / all |\n"
+           "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string& scenario_file : scenarios) {
     const std::string scenario = with_team(scenario_file, agents, out);
     double clean_p99 = 0.0;
@@ -216,7 +227,8 @@ int main(int argc, char** argv) {
       std::vector<double> p99, speed, force_max, hold_ms;
       double rx_agent_air = 0, rx_agent = 0, rx_planner_air = 0, rx_planner = 0;
       int traffic_samples = 0;
-      for (int k = 0; k < flights; ++k) {
+      const int n_flights = flights_of.count(cond.name) ? flights_of[cond.name] : flights;
+      for (int k = 0; k < n_flights; ++k) {
         FlightPlan plan;
         plan.scenario = scenario;
         plan.timeout_s = 240.0;
@@ -290,22 +302,24 @@ int main(int argc, char** argv) {
       if (cond.name == "clean") clean_p99 = median(p99);
       char row[768];
       const double ratio = clean_p99 > 0 ? median(p99) / clean_p99 : 0.0;
-      std::snprintf(
-          row, sizeof row,
-          "| %s | %s | %d/%d | %.3f N (%.2fx) | %.3f N | %.3f m/s | %d | %d | %s | %.0f / "
-          "%.0f kB/s | %.0f / %.0f kB/s |\n",
-          fs::path(scenario).stem().c_str(), cond.name.c_str(), arrived, flights, median(p99),
-          ratio, force_max.empty() ? 0.0 : *std::max_element(force_max.begin(), force_max.end()),
-          speed.empty() ? 0.0 : *std::max_element(speed.begin(), speed.end()), agent_holds,
-          planner_holds,
-          hold_ms.empty() ? "-"
-                          : (std::to_string(static_cast<int>(
-                                 *std::max_element(hold_ms.begin(), hold_ms.end()))) +
-                             " ms")
-                                .c_str(),
-          traffic_samples ? 1e-3 * rx_agent_air : 0.0, traffic_samples ? 1e-3 * rx_agent : 0.0,
-          traffic_samples ? 1e-3 * rx_planner_air / traffic_samples : 0.0,
-          traffic_samples ? 1e-3 * rx_planner / traffic_samples : 0.0);
+      std::snprintf(row, sizeof row,
+                    "| %s | %s | %d/%d | %d/%d | %.3f N (%.2fx) | %.3f N | %.3f m/s | %d (%d) | %d "
+                    "| %s | %.0f / "
+                    "%.0f kB/s | %.0f / %.0f kB/s |\n",
+                    fs::path(scenario).stem().c_str(), cond.name.c_str(), arrived, n_flights,
+                    landed, n_flights, median(p99), ratio,
+                    force_max.empty() ? 0.0 : *std::max_element(force_max.begin(), force_max.end()),
+                    speed.empty() ? 0.0 : *std::max_element(speed.begin(), speed.end()),
+                    agent_holds, uncaused_holds, planner_holds,
+                    hold_ms.empty() ? "-"
+                                    : (std::to_string(static_cast<int>(
+                                           *std::max_element(hold_ms.begin(), hold_ms.end()))) +
+                                       " ms")
+                                          .c_str(),
+                    traffic_samples ? 1e-3 * rx_agent_air : 0.0,
+                    traffic_samples ? 1e-3 * rx_agent : 0.0,
+                    traffic_samples ? 1e-3 * rx_planner_air / traffic_samples : 0.0,
+                    traffic_samples ? 1e-3 * rx_planner / traffic_samples : 0.0);
       table << row << std::flush;
       std::cout << row;
     }

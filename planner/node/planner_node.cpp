@@ -79,7 +79,8 @@ void PlannerNode::take_inputs(std::int64_t now_ns) {
 void PlannerNode::take_obstacles() {
   msg::Obstacle ob;
   while (obstacle_r_.take(ob)) {
-    ++obstacles_seen_;
+    // Distinct obstacles: on the wall clock the simulator repeats what it has sensed.
+    if (ids_seen_.insert(ob.id()).second) ++obstacles_seen_;
     const scenario::Obstacle o = adapter::from_msg(ob);
     const double inflated_m = scenario::inflated_radius_m(ctx_.scenario(), o);
     if (!planner().add_obstacle(static_cast<int>(ob.id()), o.center_m, inflated_m))

@@ -6,6 +6,7 @@
 // simulator reported before it; the agents' answers to k-1 come in the tick's sample.
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <vector>
 
 #include "coflow/dds/endpoints.hpp"
@@ -77,6 +78,7 @@ class PlannerNode final : public node::TickSteps {
   dds::Writer<decltype(dds::kPathTopic)> path_w_;
 
   std::uint32_t obstacles_seen_{0}, obstacles_new_{0}, path_revision_{0};
+  std::set<std::uint32_t> ids_seen_;
   std::uint64_t ticks_{0}, holds_{0}, payload_poses_{0}, unknown_agent_ids_{0};
   double max_kappa_{0.0}, max_speed_{0.0}, busy_max_s_{0.0}, payload_lag_max_m_{0.0};
   Status last_status_;

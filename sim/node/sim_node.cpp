@@ -226,9 +226,19 @@ const msg::Clock& SimNode::publish_inputs(std::uint64_t k) {
   }
   while (sensor_.poll(det_)) {
     obstacle_w_.write(adapter::to_msg(det_));
+    if (!ctx_.lockstep()) sensed_.push_back(adapter::to_msg(det_));
     ++obstacles_known_;
     spdlog::info("obstacle {} sensed at t={:.2f} s ({:.2f} m from its surface)", det_.id,
                  1e-9 * static_cast<double>(det_.first_seen_ns), det_.surface_distance_m);
+  }
+  // Wall clock: the obstacles sensed so far again, every second. Reliable delivery repairs a
+  // lost sample, yet at 20 % loss over the air one planner never got the first obstacle in
+  // 120 s and the team flew into it (1 flight of 3, multi_obstacle_k35); the planner takes a
+  // repeat as known. Lockstep writes each once (its tick waits for every one).
+  constexpr double kObstacleRepeat_s = 1.0;
+  if (!sensed_.empty() && sim_.time_s() - obstacles_repeated_at_s_ >= kObstacleRepeat_s) {
+    obstacles_repeated_at_s_ = sim_.time_s();
+    for (const msg::Obstacle& o : sensed_) obstacle_w_.write(o);
   }
   tick.step(k);
   tick.sample_time_ns(static_cast<std::uint64_t>(run_ns()));

@@ -100,6 +100,9 @@ class SimNode {
   msg::Clock tick_msg_;
   std::uint64_t mocap_frame_{0};
   std::uint32_t obstacles_known_{0};
+  // Wall clock: every obstacle sensed so far, written again every kObstacleRepeat_s (below).
+  std::vector<msg::Obstacle> sensed_;
+  double obstacles_repeated_at_s_{0.0};
   std::uint64_t command_faults_{0};
   double arrived_at_s_{-1.0};
   // Each agent's last command's health, and since when a landed team has rested.

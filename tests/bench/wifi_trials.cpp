@@ -219,10 +219,11 @@ int main(int argc, char** argv) {
         std::cerr << "coflow_wifi_trials: " << team.why() << "\n";
         return 1;
       }
+      if (!binaries.empty()) team.set_launcher(binaries / "tools/coflow");
       std::vector<fs::path> installs;
       for (int i = 1; i <= team.size(); ++i)
-        installs.push_back(team.install("c" + std::to_string(i)));
-      const fs::path team_file = team.team_file(cond.name, installs);
+        installs.push_back(team.install("c" + std::to_string(i), true, binaries));
+      const fs::path team_file = team.team_file(cond.name, installs, {}, profile);
       int arrived = 0, landed = 0, agent_holds = 0, uncaused_holds = 0, planner_holds = 0;
       std::vector<double> p99, speed, force_max, hold_ms;
       double rx_agent_air = 0, rx_agent = 0, rx_planner_air = 0, rx_planner = 0;

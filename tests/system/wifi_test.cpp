@@ -32,8 +32,10 @@ std::vector<ComputerSpec> team_of_four() {
 // arrives; both agents hold within 180 ms of the cut (the 100 ms time-out, plus the age of
 // the last sample at the cut: up to the link's 30 ms of delay, plus a cycle) and only then,
 // and resume after it; the payload is squeezed by at most 15 % of its weight (p99) and never
-// by a quarter of it. Measured (docs/deployment.md, "Wi-Fi"): holds 75-135 ms after the cut,
-// p99 0.28-0.48 N, max 0.47-0.65 N over 6 flights; before, the team never arrived.
+// by a quarter of it. Measured (docs/deployment.md, "Wi-Fi"): holds 75-126 ms after the cut,
+// p99 0.32-0.51 N, max 0.50-0.80 N over 5 runs. Before (issue #24's main) no team file could
+// give the simulator a flight-controller address, and over loss and delay alone the team
+// never arrived.
 TEST(Wifi, ALossyLateLinkAndAOneSecondCutStillReachTheGoal) {
   if (geteuid() != 0) GTEST_SKIP() << "needs root to make network namespaces";
   const fs::path dir = coflow::testing::system::out_dir("wifi");

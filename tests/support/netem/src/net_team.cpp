@@ -101,8 +101,9 @@ std::string NetTeam::flight_controller_address(int i) const {
 }
 
 std::vector<std::string> NetTeam::launcher(std::vector<std::string> args) const {
-  std::vector<std::string> v = {"netns", "exec", hub_, coflow::testing::binary("tools/coflow"),
-                                "launch"};
+  const std::string coflow =
+      launcher_bin_.empty() ? coflow::testing::binary("tools/coflow") : launcher_bin_.string();
+  std::vector<std::string> v = {"netns", "exec", hub_, coflow, "launch"};
   v.insert(v.end(), args.begin(), args.end());
   return v;
 }

@@ -77,6 +77,8 @@ class NetTeam {
                                   const std::filesystem::path& profile_file = {}) const;
   // The ssh host line of computer i in the team file ("" for its address) can be replaced.
   void set_ssh_host(int i, const std::string& host) { ssh_host_[i] = host; }
+  // The `coflow` that launches (another build's, whose pre-flight checks its versions).
+  void set_launcher(const std::filesystem::path& coflow) { launcher_bin_ = coflow; }
 
   // Computer i's outgoing UDP goes through a coflow_netem with `p` (its flight-controller
   // traffic too when `flight_controller_too`; never that to or from `exempt` addresses).
@@ -105,6 +107,7 @@ class NetTeam {
   std::string net_, hub_, pid_, why_;
   std::vector<std::string> names_;
   std::map<int, std::string> ssh_host_;
+  std::filesystem::path launcher_bin_;
   std::vector<std::unique_ptr<coflow::testing::Child>> sshd_;
   std::map<int, std::unique_ptr<coflow::testing::Child>> netem_;
   bool ok_{false};

@@ -383,15 +383,22 @@ bool SimNode::record(std::uint64_t k) {
     end_ = "arrived";
     return true;
   }
-  // A team that has landed (every agent's command says LANDING, the payload at rest) ends
-  // the run after resting 1 s: nothing more happens, and a run that had lost an agent for
-  // good otherwise sat on the ground until max_sim_time_s (the 10 s cut of the Wi-Fi trials:
-  // 120 s a flight).
-  constexpr double kRestSpeed_mps = 0.02, kRest_s = 1.0;
-  const bool landing =
-      n_ > 0 && std::all_of(command_health_.begin(), command_health_.begin() + n_,
-                            [](std::uint8_t h) { return h == msg::HEALTH_LANDING; });
-  if (landing && s.payload_velocity_mps.norm() < kRestSpeed_mps) {
+  // A team that has landed (every agent's command says LANDING, the payload has come down
+  // and is at rest) ends the run after resting 1 s: nothing more happens, and a run that had
+  // lost an agent for good otherwise sat on the ground until max_sim_time_s (the 10 s cut of
+  // the Wi-Fi trials: 120 s a flight). Not with PX4, whose own failsafe may hold the team in
+  // the air while the agents ask to land (the flight controller decides there).
+  constexpr double kRestSpeed_mps = 0.02, kRest_s = 1.0, kDescended_m = 0.1;
+  const bool landing = !px4_ && n_ > 0 &&
+                       std::all_of(command_health_.begin(), command_health_.begin() + n_,
+                                   [](std::uint8_t h) { return h == msg::HEALTH_LANDING; });
+  if (!landing) {
+    landing_from_z_m_ = NAN;
+  } else if (std::isnan(landing_from_z_m_)) {
+    landing_from_z_m_ = s.payload_position_m.z();
+  }
+  if (landing && s.payload_position_m.z() < landing_from_z_m_ - kDescended_m &&
+      s.payload_velocity_mps.norm() < kRestSpeed_mps) {
     if (landed_at_s_ < 0.0) landed_at_s_ = s.t_s;
   } else {
     landed_at_s_ = -1.0;

@@ -3,6 +3,7 @@
 // motion-capture poses or NatNet frames, obstacle detections), then the tick itself, takes
 // the agents' commands of tick k (lockstep: waits for every one, node::TickSource), records
 // truth and advances the dynamics. Writes truth.csv and sim_summary.json.
+#include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -108,6 +109,7 @@ class SimNode {
   // Each agent's last command's health, and since when a landed team has rested.
   std::array<std::uint8_t, kMaxAgents> command_health_{};
   double landed_at_s_{-1.0};
+  double landing_from_z_m_{NAN};  // [m] the payload's altitude when the team began to land
   std::string end_{"time limit"};
   bool failed_{false};
   // Wall clock: ticks.csv (the tick source says how each tick went).

@@ -310,16 +310,14 @@ bool AgentNode::answer(const node::Tick& t) {
                               ? pose_age_s(own_pose_.exposure_time_ns(), own_pose_.sample_time_ns(),
                                            pose_settled_ns_, at_ns_)
                               : 0.0;
-  // Carried while fresh: its latency plus fresh_carry_s (the lockstep pose is never old).
-  const double pose_carry_s =
+  const double max_carry_s =
       have_pose_
-          ? std::clamp(pose_age_s(own_pose_.exposure_time_ns(), own_pose_.sample_time_ns(), 0, 0),
-                       0.0, fp_.mocap_timeout_s) +
-                fresh_carry_s(fp_.mocap_timeout_s, fin_.mocap_heard_ns, pose_settled_ns_)
+          ? pose_carry_s(pose_age_s(own_pose_.exposure_time_ns(), own_pose_.sample_time_ns(), 0, 0),
+                         fp_.mocap_timeout_s, fin_.mocap_heard_ns, pose_settled_ns_)
           : fp_.mocap_timeout_s;
   const bool pose_used = choose_position(have_pose_ ? &pose_m : nullptr, pose_age,
                                          in_.state.velocity_mps, fin_.mocap_heard_ns, t.now_ns,
-                                         fp_.mocap_timeout_s, in_.state.position_m, pose_carry_s);
+                                         fp_.mocap_timeout_s, max_carry_s, in_.state.position_m);
   in_.setpoint = fs.setpoint;
   if (!policy_.exact_previous_step && !fs.self_braking) {
     // Wall: the leader's setpoint as of the cycle's instant; lockstep flies exactly k's.

@@ -31,6 +31,12 @@ TEST(FreshCarry, GivenASettledReceiptThenTheBoundIsTheTimeoutPlusItsLeadOverTheR
   EXPECT_DOUBLE_EQ(fresh_carry_s(0.1, 1'000'000'000, 985'000'000), 0.115);
   EXPECT_DOUBLE_EQ(fresh_carry_s(0.1, 1'000'000'000, 1'000'000'000), 0.1);
   EXPECT_DOUBLE_EQ(fresh_carry_s(0.1, 1'000'000'000, 1'010'000'000), 0.1);  // never less
+  // A pose: plus its latency, which a bad bridge clock cannot make negative or unbounded.
+  using coflow::agent::pose_carry_s;
+  EXPECT_DOUBLE_EQ(pose_carry_s(0.005, 0.1, 1'000'000'000, 985'000'000), 0.12);
+  EXPECT_DOUBLE_EQ(pose_carry_s(-3.0, 0.1, 1'000'000'000, 1'000'000'000), 0.1);
+  EXPECT_DOUBLE_EQ(pose_carry_s(50.0, 0.1, 1'000'000'000, 1'000'000'000), 0.2);
+  EXPECT_DOUBLE_EQ(pose_carry_s(std::nan(""), 0.1, 1'000'000'000, 1'000'000'000), 0.1);
   const Eigen::Vector3d p(0.0, 0.0, 1.0);
   const Eigen::Vector3d v(0.8, 0.0, 0.0);
   const double age_at_silence_s = 0.1 + 0.015;

@@ -50,32 +50,33 @@ TEST(PositionChoice, GivenAFreshPoseThenItIsTheOneFlownElseTheOnboardEstimate) {
   const Eigen::Vector3d pose(1.0, 2.0, 3.0);
   const Eigen::Vector3d still = Eigen::Vector3d::Zero();
   Eigen::Vector3d p(9.0, 9.0, 9.0);
-  EXPECT_TRUE(coflow::agent::choose_position(&pose, 0.01, still, 1000, 1000 + 50000000, 0.05,
+  EXPECT_TRUE(coflow::agent::choose_position(&pose, 0.01, still, 1000, 1000 + 50000000, 0.05, 0.05,
                                              p));  // at the limit
   EXPECT_EQ(p, pose);
   p = Eigen::Vector3d(9.0, 9.0, 9.0);
-  EXPECT_FALSE(coflow::agent::choose_position(&pose, 0.01, still, 1000, 1000 + 50000001, 0.05, p));
+  EXPECT_FALSE(
+      coflow::agent::choose_position(&pose, 0.01, still, 1000, 1000 + 50000001, 0.05, 0.05, p));
   EXPECT_EQ(p, Eigen::Vector3d(9.0, 9.0, 9.0));  // the onboard estimate stays
   EXPECT_FALSE(
-      coflow::agent::choose_position(nullptr, 0.0, still, 0, 0, 0.05, p));  // no pose stream
+      coflow::agent::choose_position(nullptr, 0.0, still, 0, 0, 0.05, 0.05, p));  // no pose stream
 }
 
 TEST(PositionChoice, GivenAnAgedPoseThenItIsCarriedToNowByTheOnboardVelocityAndNoFurther) {
   const Eigen::Vector3d pose(1.0, 2.0, 3.0);
   const Eigen::Vector3d v(0.8, -0.4, 0.0);
   Eigen::Vector3d p;
-  ASSERT_TRUE(coflow::agent::choose_position(&pose, 0.012, v, 0, 0, 0.05, p));
+  ASSERT_TRUE(coflow::agent::choose_position(&pose, 0.012, v, 0, 0, 0.05, 0.05, p));
   EXPECT_NEAR((p - (pose + 0.012 * v)).norm(), 0.0, 1e-12);
   // An age past the timeout (a clock step) is carried no further than the timeout; a
   // negative or NaN age, or a NaN velocity, not at all.
-  ASSERT_TRUE(coflow::agent::choose_position(&pose, 5.0, v, 0, 0, 0.05, p));
+  ASSERT_TRUE(coflow::agent::choose_position(&pose, 5.0, v, 0, 0, 0.05, 0.05, p));
   EXPECT_NEAR((p - (pose + 0.05 * v)).norm(), 0.0, 1e-12);
-  ASSERT_TRUE(coflow::agent::choose_position(&pose, -1.0, v, 0, 0, 0.05, p));
+  ASSERT_TRUE(coflow::agent::choose_position(&pose, -1.0, v, 0, 0, 0.05, 0.05, p));
   EXPECT_EQ(p, pose);
-  ASSERT_TRUE(coflow::agent::choose_position(&pose, std::nan(""), v, 0, 0, 0.05, p));
+  ASSERT_TRUE(coflow::agent::choose_position(&pose, std::nan(""), v, 0, 0, 0.05, 0.05, p));
   EXPECT_EQ(p, pose);
   const Eigen::Vector3d bad(std::nan(""), 0.0, 0.0);
-  ASSERT_TRUE(coflow::agent::choose_position(&pose, 0.01, bad, 0, 0, 0.05, p));
+  ASSERT_TRUE(coflow::agent::choose_position(&pose, 0.01, bad, 0, 0, 0.05, 0.05, p));
   EXPECT_EQ(p, pose);
 }
 

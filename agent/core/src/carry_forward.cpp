@@ -16,6 +16,12 @@ double fresh_carry_s(double timeout_s, std::int64_t heard_ns, std::int64_t settl
   return timeout_s + 1e-9 * static_cast<double>(std::max<std::int64_t>(0, heard_ns - settled_ns));
 }
 
+double pose_carry_s(double latency_s, double timeout_s, std::int64_t heard_ns,
+                    std::int64_t settled_ns) {
+  const double latency = std::isfinite(latency_s) ? std::clamp(latency_s, 0.0, timeout_s) : 0.0;
+  return latency + fresh_carry_s(timeout_s, heard_ns, settled_ns);
+}
+
 void carry_state(ControlState& state, double age_s, double max_age_s) {
   if (!std::isfinite(age_s) || !(age_s > 0.0)) return;
   const double t = std::min(age_s, std::max(0.0, max_age_s));

@@ -62,13 +62,12 @@ const char* validate(const FailsafeParams& p) {
 
 bool choose_position(const Eigen::Vector3d* pose_m, double pose_age_s,
                      const Eigen::Vector3d& velocity_mps, std::int64_t pose_heard_ns,
-                     std::int64_t now_ns, double mocap_timeout_s, Eigen::Vector3d& position_m,
-                     double max_carry_s) {
+                     std::int64_t now_ns, double mocap_timeout_s, double max_carry_s,
+                     Eigen::Vector3d& position_m) {
   const bool fresh = pose_m != nullptr &&
                      now_ns - pose_heard_ns <= static_cast<std::int64_t>(mocap_timeout_s * 1e9);
   if (!fresh) return false;
-  position_m = carry_forward(*pose_m, velocity_mps, pose_age_s,
-                             max_carry_s < 0.0 ? mocap_timeout_s : max_carry_s);
+  position_m = carry_forward(*pose_m, velocity_mps, pose_age_s, max_carry_s);
   return true;
 }
 

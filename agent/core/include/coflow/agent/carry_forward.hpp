@@ -28,6 +28,11 @@ Eigen::Vector3d carry_forward(const Eigen::Vector3d& position_m,
 // payload, one agent cut off over a link with 20 ms of jitter.
 double fresh_carry_s(double timeout_s, std::int64_t heard_ns, std::int64_t settled_ns);
 
+// The same for a pose, whose age also counts its latency as its bridge stamped it
+// (exposure to publication, clamped to [0, timeout_s]: a bridge's clock cannot stretch it).
+double pose_carry_s(double latency_s, double timeout_s, std::int64_t heard_ns,
+                    std::int64_t settled_ns);
+
 // A pose's age now [s]: its latency as its bridge stamped it (exposure to publication, the
 // bridge's clock) plus the time since it came (`heard_ns` to `now_ns`, ours).
 double pose_age_s(std::uint64_t exposure_ns, std::uint64_t published_ns, std::int64_t heard_ns,

@@ -125,14 +125,14 @@ struct FailsafeOutput {
 // the onboard state of tick k is the position), else the onboard estimate, which stands
 // in only while the failsafe holds or lands. Returns whether the pose was used.
 // The pose says where the body was at its exposure, `pose_age_s` before now: it is carried
-// forward to now by the onboard velocity (at most `max_carry_s` of it: fresh_carry_s, plus
-// the pose's latency; negative: mocap_timeout_s). Uncompensated, the
+// forward to now by the onboard velocity (at most `max_carry_s` of it: pose_carry_s).
+// Uncompensated, the
 // 5-15 ms of a 100 Hz stream with 5 ms latency are 4-12 mm at 0.8 m/s, and the agents
 // holding one stiff grasp fight over the difference (docs/results.md, "Wall clock").
 bool choose_position(const Eigen::Vector3d* pose_m, double pose_age_s,
                      const Eigen::Vector3d& velocity_mps, std::int64_t pose_heard_ns,
-                     std::int64_t now_ns, double mocap_timeout_s, Eigen::Vector3d& position_m,
-                     double max_carry_s = -1.0);
+                     std::int64_t now_ns, double mocap_timeout_s, double max_carry_s,
+                     Eigen::Vector3d& position_m);
 
 class Failsafe {
  public:

@@ -329,7 +329,7 @@ TEST(WallFailsafe, GivenAnOperatorsHoldGoAndLandThenTheTeamObeys) {
 // the agents hold within the bound, land 0.5 s later (land_after_s) and come down to
 // land_altitude_m.
 TEST(WallFailsafe, GivenThePosesGoStaleThenTheAgentsHoldThenLand) {
-  const int base = 30000 + 2 * static_cast<int>(getpid() % 15000);
+  const int base = coflow::testing::free_udp_port_pair();
   const std::string ports =
       "command_port: " + std::to_string(base) + ", data_port: " + std::to_string(base + 1);
   const std::string natnet =
@@ -535,7 +535,7 @@ TEST(System, LatencyProbeReportsEachCpusWakeUps) {
 // -> the DDS pose topic -> a subscriber (`coflow topic echo`), all real processes.
 TEST(System, NatNetHardwarePathDeliversPosesInTheZUpWorld) {
   coflow::testing::ShmJanitor janitor;
-  const int base = 20000 + 2 * static_cast<int>(getpid() % 20000);  // a free pair, per test process
+  const int base = coflow::testing::free_udp_port_pair();
   std::string text = slurp(fs::path(COFLOW_SOURCE_DIR) / "tests/system/natnet_hop.yaml");
   for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
            {"41510", std::to_string(base)}, {"41511", std::to_string(base + 1)}}) {

@@ -20,15 +20,18 @@ NatNetUdpClient::NatNetUdpClient(NatNetClientConfig config, Clock now_ns)
   sockets_->server = {detail::parse_ipv4(config_.server_address), config_.command_port};
   sockets_->command.bind({local, 0});
   sockets_->command.set_receive_buffer(1 << 20);
-  sockets_->data.set_reuse_address();  // several clients on one host share 1511
   sockets_->data.set_receive_buffer(1 << 21);
   if (config_.multicast) {
+    // Several clients on one host share 1511 for the group's datagrams.
+    sockets_->data.set_reuse_address();
     // Bound to the group address itself (Linux delivers only that group's datagrams to
     // it, never unicast traffic of any interface); the membership picks the interface.
     const std::uint32_t group = detail::parse_ipv4(config_.multicast_group);
     sockets_->data.bind({group, config_.data_port});
     sockets_->data.join_multicast(group, local);
   } else {
+    // Unicast: no address sharing. A second socket on the port would silently take part of
+    // the stream (or feed us someone else's datagrams); a clash is a bind error instead.
     sockets_->data.bind({local, config_.data_port});
   }
   if (config_.version) decoder_.set_version(*config_.version);

@@ -1,10 +1,13 @@
 #include "coflow/testing/support.hpp"
 
+#include <arpa/inet.h>
 #include <dirent.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,6 +23,30 @@ namespace coflow::testing {
 namespace fs = std::filesystem;
 
 int test_domain_id() { return static_cast<int>(getpid() % 230); }
+
+namespace {
+bool udp_port_free(int port) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) return false;
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  const bool ok = ::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) == 0;
+  ::close(fd);
+  return ok;
+}
+}  // namespace
+
+int free_udp_port_pair() {
+  constexpr int kFirst = 2000, kPairs = 2700;  // 2000 .. 7399
+  const int start = static_cast<int>(getpid() % kPairs);
+  for (int i = 0; i < kPairs; ++i) {
+    const int port = kFirst + 2 * ((start + i) % kPairs);
+    if (udp_port_free(port) && udp_port_free(port + 1)) return port;
+  }
+  throw std::runtime_error("free_udp_port_pair: no free pair below 7400");
+}
 
 std::string unique_topic_prefix() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();

@@ -15,6 +15,11 @@ namespace coflow::testing {
 
 // A domain id unique to this test process (pid-based, within Fast DDS's 0..232).
 int test_domain_id();
+
+// A pair of adjacent UDP ports (p, p + 1) free on 127.0.0.1 now, for a test's NatNet hop. Drawn
+// below 7400 so that no DDS participant (ports 7400 + 250 * domain + ...) and no ephemeral
+// socket (32768 and up) can take them while the test runs; the draw starts per process.
+int free_udp_port_pair();
 // A topic prefix unique to the running gtest test ("t<pid>_<Suite>_<Test>/").
 std::string unique_topic_prefix();
 // Path of a built coflow executable (from COFLOW_BINARY_DIR).

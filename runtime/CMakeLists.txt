@@ -14,7 +14,8 @@ target_link_libraries(coflow_scenario PUBLIC Eigen3::Eigen PRIVATE coflow::warni
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/config/src/yaml_node.cpp")
   find_package(yaml-cpp REQUIRED)
   # coflow_config: YAML files -> validated structs, one-line errors (file I/O: not a core).
-  add_library(coflow_config config/src/yaml_node.cpp config/src/scenario_loader.cpp config/src/run_settings.cpp)
+  add_library(coflow_config config/src/yaml_node.cpp config/src/scenario_loader.cpp config/src/run_settings.cpp
+    config/src/run_layout.cpp)
   add_library(coflow::config ALIAS coflow_config)
   target_include_directories(coflow_config PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/config/include>)

@@ -1,5 +1,5 @@
 coflow_add_test(NAME runtime_tests SOURCES config_test.cpp loop_timing_test.cpp peer_buffer_test.cpp
-  child_process_test.cpp team_scenario_test.cpp
+  child_process_test.cpp team_scenario_test.cpp run_layout_test.cpp
   LIBS coflow::config coflow::runtime)
 
 if(COFLOW_WITH_DDS)

@@ -11,6 +11,12 @@
 
 namespace coflow::node {
 
+namespace {
+config::RunClock run_clock(runtime::ClockMode m) {
+  return m == runtime::ClockMode::kLockstep ? config::RunClock::kLockstep : config::RunClock::kWall;
+}
+}  // namespace
+
 std::unique_ptr<NodeContext> NodeContext::create(int argc, char** argv, const std::string& name,
                                                  bool with_id, int& exit_code,
                                                  bool with_flight_controller_side) {
@@ -63,6 +69,8 @@ std::unique_ptr<NodeContext> NodeContext::create(int argc, char** argv, const st
     ctx->root_ = config::Node::load_file(o.scenario_file);
     ctx->scenario_ = config::load_scenario(*ctx->root_);
     ctx->run_ = load_run_settings(*ctx->root_);
+    ctx->layout_ =
+        config::resolve_run_layout(*ctx->root_, ctx->scenario_.team.agents, run_clock(o.clock));
   } catch (const config::ConfigError& e) {
     exit_code = config::report_config_error(e);
     return nullptr;
@@ -123,6 +131,8 @@ std::unique_ptr<NodeContext> NodeContext::make(const std::string& name,
   ctx->root_ = config::Node::load_string("{}", name);
   ctx->scenario_ = scenario;
   ctx->run_ = run;
+  ctx->layout_ =
+      config::resolve_run_layout(*ctx->root_, scenario.team.agents, run_clock(options.clock));
   ctx->participant_ = std::make_unique<dds::Participant>(ctx->options_.dds);
   return ctx;
 }

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "coflow/config/run_layout.hpp"
 #include "coflow/config/run_settings.hpp"
 #include "coflow/config/yaml_node.hpp"
 #include "coflow/dds/participant.hpp"
@@ -52,6 +53,10 @@ class NodeContext {
   const scenario::Scenario& scenario() const { return scenario_; }
   const config::Node& config_root() const { return *root_; }
   const RunSettings& run() const { return run_; }
+  // The flight's layout, resolved once from the scenario and the clock (run_layout.hpp): a
+  // process picks its side objects from it in its constructor, never from another process's
+  // section of the scenario.
+  const config::RunLayout& layout() const { return layout_; }
   dds::Participant& participant() { return *participant_; }
   // The flight-controller side's participant: its own when the process has one, else the one.
   dds::Participant& flight_controller_participant() {
@@ -72,6 +77,7 @@ class NodeContext {
   scenario::Scenario scenario_;
   std::optional<config::Node> root_;
   RunSettings run_;
+  config::RunLayout layout_;
   dds::Waiter waiter_;
   std::unique_ptr<runtime::SignalStop> stop_;
   std::unique_ptr<dds::Participant> participant_;

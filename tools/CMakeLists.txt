@@ -43,12 +43,12 @@ install(FILES ${COFLOW_PLOT_SCRIPTS} DESTINATION ${CMAKE_INSTALL_DATADIR}/coflow
 
 # The one strict check of a scenario file (coflow plan, run and check).
 if(COFLOW_WITH_DDS AND TARGET coflow::agent_settings AND TARGET coflow::sim_settings AND TARGET coflow::mocap_settings
-   AND TARGET coflow_planner_offline AND TARGET coflow::px4_bridge_options)
+   AND TARGET coflow_planner_offline AND TARGET coflow::px4_settings)
   add_library(coflow_scenario_check check/scenario_check.cpp)
   add_library(coflow::scenario_check ALIAS coflow_scenario_check)
   target_include_directories(coflow_scenario_check PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/check)
   target_link_libraries(coflow_scenario_check PUBLIC coflow::config
-    PRIVATE coflow::agent_settings coflow::sim_settings coflow::mocap_settings coflow::px4_bridge_options
+    PRIVATE coflow::agent_settings coflow::sim_settings coflow::mocap_settings coflow::px4_settings
             coflow_planner_offline coflow::warnings)
   target_link_libraries(coflow PRIVATE coflow::scenario_check)
 endif()

@@ -18,13 +18,6 @@ constexpr std::int64_t kFaultLogInterval_ns = 100'000'000;
 // flight-controller bridge, both at the control rate) is gone.
 constexpr std::int64_t kOnboardTimeout_ns = 250'000'000;
 
-InputPolicy policy_for(const node::NodeContext& ctx) {
-  const bool lockstep = ctx.lockstep();
-  // Through PX4 (a `px4:` section) the onboard state is the bridge's, on its topic.
-  const bool onboard_by_bridge = ctx.config_root().has("px4");
-  return InputPolicy{lockstep, !lockstep, lockstep, lockstep && !onboard_by_bridge};
-}
-
 FailsafeParams failsafe_params(const node::NodeContext& ctx, const InputPolicy& policy) {
   FailsafeParams p = load_failsafe(ctx.config_root());
   p.monitor_mocap = policy.watch_mocap;
@@ -32,6 +25,15 @@ FailsafeParams failsafe_params(const node::NodeContext& ctx, const InputPolicy& 
   return p;
 }
 }  // namespace
+
+InputPolicy InputPolicy::of(const config::RunLayout& layout) {
+  InputPolicy p;
+  p.exact_previous_step = layout.lockstep();
+  p.watch_mocap = layout.agents_watch_poses();
+  p.peers_from_clock = layout.lockstep();
+  p.onboard_from_clock = layout.onboard_in_tick();
+  return p;
+}
 
 // Wall clock: the receipt as of the stream's fastest delivery (carry_forward.hpp,
 // ArrivalClock). Lockstep inputs are exact and carry nothing by time.
@@ -43,7 +45,7 @@ AgentNode::AgentNode(node::NodeContext& ctx)
     : ctx_(ctx),
       id_(ctx.options().id),
       n_(ctx.scenario().team.agents),
-      policy_(policy_for(ctx)),
+      policy_(InputPolicy::of(ctx.layout())),
       fp_(failsafe_params(ctx, policy_)),
       failsafe_(fp_, n_, id_ - 1),
       core_(load_agent_config(ctx.config_root(), ctx.scenario(), id_ - 1)),

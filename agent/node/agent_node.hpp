@@ -31,15 +31,17 @@ struct PeerSample {
   std::int64_t setpoint_step{-1};  // the leader's step it flies or brakes from (-1: lockstep)
 };
 
-// How the inputs of a cycle are read, fixed when the process starts (from the clock kind,
-// so that the cycle itself never asks which clock it runs on).
+// How the inputs of a cycle are read, fixed when the process starts from the run layout
+// (run_layout.hpp), so that the cycle itself never asks which clock or side it runs on.
 struct InputPolicy {
-  bool exact_previous_step;  // peers: exactly their state of k-1 (lockstep) or the newest fresh one
-  bool watch_mocap;  // a pose stream to read and watch (wall; lockstep flies the onboard state)
+  bool exact_previous_step{true};  // peers: exactly their state of k-1 (lockstep) or the newest
+  bool watch_mocap{false};  // a pose stream to read and watch (wall; lockstep flies the onboard)
   // Lockstep: the peers' answers to k-1 and (when the simulator is the onboard source) the
   // own onboard state come in the tick's sample: one sample a tick, not one per agent.
-  bool peers_from_clock;
-  bool onboard_from_clock;
+  bool peers_from_clock{true};
+  bool onboard_from_clock{true};
+
+  static InputPolicy of(const config::RunLayout& layout);
 };
 
 class AgentNode final : public node::TickSteps {

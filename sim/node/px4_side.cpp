@@ -22,13 +22,13 @@ namespace {
 using px4::Release;
 namespace io = px4::io;
 
-OffboardLossAction loss_action(px4::node::LossAction a) {
+OffboardLossAction loss_action(px4::LossAction a) {
   switch (a) {
-    case px4::node::LossAction::kLand:
+    case px4::LossAction::kLand:
       return OffboardLossAction::kLand;
-    case px4::node::LossAction::kHold:
+    case px4::LossAction::kHold:
       return OffboardLossAction::kHold;
-    case px4::node::LossAction::kPosition:
+    case px4::LossAction::kPosition:
       break;
   }
   return OffboardLossAction::kPosition;
@@ -109,7 +109,7 @@ class Px4SideImpl final : public Px4Side {
   };
 
  public:
-  Px4SideImpl(node::NodeContext& ctx, const px4::node::Px4Settings& s)
+  Px4SideImpl(node::NodeContext& ctx, const px4::Px4Settings& s)
       : ctx_(ctx),
         s_(s),
         rotors_(agent::rotor_params_from(ctx.scenario().manipulator)),
@@ -356,7 +356,7 @@ class Px4SideImpl final : public Px4Side {
   }
 
   node::NodeContext& ctx_;
-  const px4::node::Px4Settings s_;
+  const px4::Px4Settings s_;
   const agent::RotorParams rotors_;
   const px4::WrenchNormaliser normaliser_;
   px4::MotorMap map_{};
@@ -366,7 +366,7 @@ class Px4SideImpl final : public Px4Side {
 
 }  // namespace
 
-std::unique_ptr<Px4Side> make_px4_side(node::NodeContext& ctx, const px4::node::Px4Settings& s) {
+std::unique_ptr<Px4Side> make_px4_side(node::NodeContext& ctx, const px4::Px4Settings& s) {
   switch (s.release) {
     case Release::kV1_14:
       return std::make_unique<Px4SideImpl<Release::kV1_14>>(ctx, s);

@@ -17,8 +17,8 @@
 #include <nlohmann/json.hpp>
 
 #include "coflow/node/context.hpp"
+#include "coflow/px4/settings.hpp"
 #include "coflow/sim/simulator.hpp"
-#include "px4_settings.hpp"
 
 namespace coflow::sim {
 
@@ -40,6 +40,6 @@ class Px4Side {
   virtual nlohmann::json summary() const = 0;
 };
 
-std::unique_ptr<Px4Side> make_px4_side(node::NodeContext& ctx, const px4::node::Px4Settings& s);
+std::unique_ptr<Px4Side> make_px4_side(node::NodeContext& ctx, const px4::Px4Settings& s);
 
 }  // namespace coflow::sim

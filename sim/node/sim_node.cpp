@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include "adapter.hpp"
-#include "coflow/mocap/natnet_emitter.hpp"
 #include "coflow/sim/truth_table.hpp"
 
 namespace coflow::sim {
@@ -38,18 +37,15 @@ node::SourceSettings source_settings(const node::NodeContext& ctx, double answer
 SimNode::SimNode(node::NodeContext& ctx)
     : ctx_(ctx),
       settings_(load_sim_settings(ctx.config_root())),
-      px4_settings_(px4::node::load_px4_settings(ctx.config_root())),
       sim_(ctx.scenario(), settings_.sim),
       n_(sim_.agent_count()),
       tick_s_(1.0 / ctx.run().control_rate_hz),
       ticks_per_record_(static_cast<std::uint64_t>(
           std::max(1.0, std::round(ctx.run().control_rate_hz / ctx.run().record_rate_hz)))),
-      source_(ctx, source_settings(ctx, px4_settings_.enabled ? 0.0 : settings_.answer_window,
+      onboard_(make_onboard_output(ctx, sim_)),
+      source_(ctx, source_settings(ctx, onboard_->answer_window(settings_.answer_window),
                                    settings_.catch_up_s)),
-      mocap_w_(dds::instance_writers(ctx.participant(), dds::kMocapPoseTopic, 0, n_)),
-      // Each aircraft's onboard state is its flight controller's: that side's participant.
-      onboard_w_(
-          dds::instance_writers(ctx.flight_controller_participant(), dds::kOnboardTopic, 1, n_)),
+      poses_(make_pose_output(ctx, settings_, n_)),
       obstacle_w_(ctx.participant(), dds::kObstacleTopic),
       truth_w_(ctx.participant(), dds::kTruthTopic),
       setpoint_r_(ctx.participant(), dds::kSetpointTopic, &ctx.waiter()),
@@ -57,24 +53,6 @@ SimNode::SimNode(node::NodeContext& ctx)
       sensor_(ctx.scenario().obstacles, ctx.scenario().sensing_range_m),
       agent_pos_(static_cast<std::size_t>(n_)),
       grasp_pos_(static_cast<std::size_t>(n_)) {
-  if (settings_.natnet.enabled) {
-    mocap::NatNetSenderConfig nc;
-    nc.command_port = settings_.natnet.command_port;
-    nc.data_address = "127.0.0.1";
-    nc.data_port = settings_.natnet.data_port;
-    natnet_tx_ = std::make_unique<mocap::NatNetUdpSender>(nc);
-    mocap::FrameConvention fc;
-    fc.up_axis = settings_.natnet.up_axis_z ? mocap::UpAxis::kZ : mocap::UpAxis::kY;
-    natnet_convention_ = std::make_unique<mocap::FrameConverter>(fc);
-    spdlog::info("NatNet: streaming to 127.0.0.1:{}, commands on {}", nc.data_port,
-                 nc.command_port);
-  }
-  poses_by_bridge_ = ctx.config_root().optional_child("mocap").has("source");
-  if (px4_settings_.enabled) {
-    px4_ = make_px4_side(ctx, px4_settings_);
-    arm_state_w_ =
-        dds::instance_writers(ctx.flight_controller_participant(), dds::kArmStateTopic, 1, n_);
-  }
   if (!ctx.out_path("truth.csv").empty()) {
     truth_csv_ =
         std::make_unique<runtime::CsvRecorder>(ctx.out_path("truth.csv"), truth_header(n_));
@@ -91,23 +69,14 @@ int SimNode::run() {
   // must not depend on who matched first: the leader's setpoint too.
   // The PX4 path: the bridges read the clock too, and take the onboard state's place.
   const bool ready = source_.wait_discovery(
-      px4_ ? 2 * n_ + 1 : n_ + 1,
-      [&] {
-        if (px4_)
-          return px4_->matched() &&
-                 std::all_of(arm_state_w_.begin(), arm_state_w_.end(),
-                             [](const auto& w) { return w->matched() >= 1; }) &&
-                 setpoint_r_.matched() >= 1;
-        // Lockstep agents take their onboard state from the tick's sample, not the topic.
-        return (ctx_.lockstep() || onboard_matched() >= n_) && setpoint_r_.matched() >= 1;
-      },
+      onboard_->processes() + 1, [&] { return onboard_->matched() && setpoint_r_.matched() >= 1; },
       [&] {
         return ", " + std::to_string(setpoint_r_.matched()) + " setpoint writers" +
-               (px4_ ? px4_->describe_matching() : "");
+               onboard_->describe_matching();
       });
   if (!ready) return ctx_.stop_requested() ? 0 : 1;
   spdlog::info("discovery complete: {} agents and the planner{}", n_,
-               px4_ ? ", and a PX4 bridge each" : "");
+               onboard_->processes() > n_ ? ", and a PX4 bridge each" : "");
   const auto wall_start = std::chrono::steady_clock::now();
   std::uint64_t k = 0;
   for (;; ++k) {
@@ -117,22 +86,9 @@ int SimNode::run() {
       break;
     }
     source_.publish(publish_inputs(k));
-    // PX4 streams its topics (best effort): tick k's again while the tick waits, for a
-    // bridge whose reader matched after the first.
     const node::Collected c = source_.collect(
-        k, [&](const msg::ActuatorCommand& cmd) { apply(cmd); },
-        px4_ ? std::function<void()>([&] { px4_->publish(run_ns(), sim_); })
-             : std::function<void()>());
-    if (px4_ && c == node::Collected::kComplete) {
-      // The rotors follow PX4's setpoints (from the bridges), the arms the agents' commands.
-      px4_->take(run_ns(), sim_);
-      for (int i = 1; i <= n_; ++i) {
-        if (sim_.apply_command(i, px4_->rotors(i), arm_cmd_[static_cast<std::size_t>(i - 1)]) !=
-            CommandResult::kOk) {
-          ++command_faults_;
-        }
-      }
-    }
+        k, [&](const msg::ActuatorCommand& cmd) { apply(cmd); }, onboard_->while_waiting(run_ns()));
+    if (c == node::Collected::kComplete) command_faults_ += onboard_->answered(run_ns());
     if (c != node::Collected::kComplete) {
       end_ = c == node::Collected::kStopped ? "stopped by a signal"
                                             : std::string("lockstep ") + source_.why(c) +
@@ -143,11 +99,13 @@ int SimNode::run() {
     }
     if (ticks_csv_) record_tick(k);
     take_setpoint(k);
-    if (px4_ && !px4_->all_flying()) {
+    if (onboard_->on_stand()) {
       // On the stand: the dynamics wait for PX4 to be armed in OFFBOARD everywhere.
       preflight_ns_ += static_cast<std::int64_t>(std::llround(tick_s_ * 1e9));
-      if (1e-9 * static_cast<double>(preflight_ns_) > px4_settings_.arm_within_s) {
-        end_ = "PX4 not armed in offboard within px4.arm_within_s";
+      if (const std::string why =
+              onboard_->stand_expired(1e-9 * static_cast<double>(preflight_ns_));
+          !why.empty()) {
+        end_ = why;
         failed_ = true;
         spdlog::error("{}", end_);
         break;
@@ -184,46 +142,15 @@ const msg::Clock& SimNode::publish_inputs(std::uint64_t k) {
   const auto n = static_cast<std::size_t>(n_);
   // The team's answers stay (apply() writes them as they come); its size is set once.
   tick.team().resize(team ? n : 0);
-  // Through PX4 the onboard state is the bridges' (from PX4's odometry), not ours.
-  tick.onboard().resize(team && !px4_ ? n : 0);
   // The cameras' frame before the onboard estimate of the same instant: a wall-clock agent
   // cycles on the onboard state (agent_node.hpp) and finds the pose there already.
   while (sim_.poll_mocap(frame_)) {
-    publish_frame(frame_);
+    poses_->frame(frame_);
     mocap_frame_ = frame_.frame_number;
   }
-  if (px4_) {
-    // PX4's odometry and status of tick k, and the arm's joints (the arm bridge's part).
-    px4_->publish(run_ns(), sim_);
-    for (int i = 1; i <= n_; ++i)
-      arm_state_w_[static_cast<std::size_t>(i - 1)]->write(adapter::onboard(sim_, i, k));
-  } else {
-    for (int i = 1; i <= n_; ++i) {
-      // The topic too, so that the tools see it; in lockstep no agent reads it.
-      const msg::OnboardState o = adapter::onboard(sim_, i, k);
-      if (!tick.onboard().empty()) tick.onboard()[static_cast<std::size_t>(i - 1)] = o;
-      onboard_w_[static_cast<std::size_t>(i - 1)]->write(o);
-    }
-  }
-  if (natnet_tx_) natnet_tx_->service_commands();
-  if (px4_ && !px4_->all_flying() && !ctx_.lockstep() && !natnet_tx_ && !poses_by_bridge_) {
-    // On the stand the emulated cameras still see the team (the dynamics, and with them the
-    // emulator's clock, wait): its poses each tick, stamped now, so that the agents are
-    // healthy enough for the bridges to arm.
-    const std::int64_t now_ns = runtime::WallClock().now_ns();
-    for (int b = 0; b <= n_; ++b) {
-      const RigidBodyState& body = b == 0 ? sim_.payload() : sim_.agent(b).body;
-      msg::MocapPose pose;
-      pose.body_id(static_cast<std::uint32_t>(b));
-      pose.frame_number(k);
-      pose.exposure_time_ns(static_cast<std::uint64_t>(now_ns));
-      pose.sample_time_ns(static_cast<std::uint64_t>(now_ns));
-      pose.position_m(dds::to_msg(body.position_m));
-      pose.orientation(dds::to_msg(body.orientation.normalized()));
-      pose.valid(true);
-      write_pose(pose);
-    }
-  }
+  onboard_->publish(k, run_ns(), tick);
+  poses_->service();
+  if (onboard_->on_stand()) poses_->standing(sim_, k);
   while (sensor_.poll(det_)) {
     obstacle_w_.write(adapter::to_msg(det_));
     if (!ctx_.lockstep()) sensed_.push_back(adapter::to_msg(det_));
@@ -249,49 +176,6 @@ const msg::Clock& SimNode::publish_inputs(std::uint64_t k) {
   return tick;
 }
 
-void SimNode::write_pose(const msg::MocapPose& pose) {
-  if (pose.body_id() < mocap_w_.size()) mocap_w_[pose.body_id()]->write(pose);
-}
-
-// Agents whose onboard-state reader is matched (each its own topic).
-int SimNode::onboard_matched() const {
-  return static_cast<int>(std::count_if(onboard_w_.begin(), onboard_w_.end(),
-                                        [](const auto& w) { return w->matched() >= 1; }));
-}
-
-void SimNode::publish_frame(const MocapFrame& frame) {
-  if (!natnet_tx_ && poses_by_bridge_) return;
-  if (!natnet_tx_) {
-    const runtime::WallClock wall;
-    for (int b = 0; b < frame.body_count; ++b) {
-      msg::MocapPose pose = adapter::to_msg(frame, frame.samples[static_cast<std::size_t>(b)]);
-      if (!ctx_.lockstep()) {
-        // Wall clock: stamped on CLOCK_MONOTONIC like the bridge's, so that every process
-        // can measure the pipeline from this publication.
-        const std::int64_t now_ns = wall.now_ns();
-        pose.sample_time_ns(static_cast<std::uint64_t>(now_ns));
-        pose.exposure_time_ns(
-            static_cast<std::uint64_t>(now_ns - static_cast<std::int64_t>(frame.latency_s * 1e9)));
-      }
-      write_pose(pose);
-    }
-    return;
-  }
-  // Bodies 1..N (the payload, body 0, is not a rigid body of Motive's here).
-  std::size_t m = 0;
-  for (int b = 1; b < frame.body_count && m < natnet_poses_.size(); ++b, ++m) {
-    const MocapSample& smp = frame.samples[static_cast<std::size_t>(b)];
-    natnet_poses_[m] = {static_cast<std::int32_t>(smp.body_id), smp.position_m, smp.orientation,
-                        smp.valid};
-  }
-  const mocap::EmitterTiming timing =
-      mocap::emitter_timing(natnet_tx_->ticks_now(), natnet_tx_->clock_hz(), frame.latency_s,
-                            1e-9 * static_cast<double>(frame.exposure_time_ns));
-  mocap::fill_natnet_frame(natnet_poses_.data(), m, *natnet_convention_,
-                           static_cast<std::int32_t>(frame.frame_number), timing, natnet_frame_);
-  natnet_tx_->send_frame(natnet_frame_);
-}
-
 void SimNode::apply(const msg::ActuatorCommand& c) {
   // The answer goes into the next tick's sample (the barrier accepts ids 1..N only).
   const auto idx = static_cast<std::size_t>(c.agent_id() - 1);
@@ -304,13 +188,7 @@ void SimNode::apply(const msg::ActuatorCommand& c) {
   }
   if (idx < static_cast<std::size_t>(n_)) command_health_[idx] = c.health();
   adapter::from_msg(c, rotors_, arm_);
-  if (px4_) {
-    // The rotor speeds go through the bridge and PX4; the arm is commanded directly.
-    if (idx < arm_cmd_.size()) arm_cmd_[idx] = arm_;
-    return;
-  }
-  if (sim_.apply_command(static_cast<int>(c.agent_id()), rotors_, arm_) != CommandResult::kOk)
-    ++command_faults_;
+  command_faults_ += onboard_->command(static_cast<int>(c.agent_id()), rotors_, arm_);
 }
 
 // Wall clock: how the tick went (docs/sim.md, "ticks.csv"): how late it started, how long
@@ -389,7 +267,7 @@ bool SimNode::record(std::uint64_t k) {
   // the Wi-Fi trials: 120 s a flight). Not with PX4, whose own failsafe may hold the team in
   // the air while the agents ask to land (the flight controller decides there).
   constexpr double kRestSpeed_mps = 0.02, kRest_s = 1.0, kDescended_m = 0.1;
-  const bool landing = !px4_ && n_ > 0 &&
+  const bool landing = onboard_->landing_ends_run() && n_ > 0 &&
                        std::all_of(command_health_.begin(), command_health_.begin() + n_,
                                    [](std::uint8_t h) { return h == msg::HEALTH_LANDING; });
   if (!landing) {
@@ -448,10 +326,7 @@ nlohmann::json SimNode::summary(double wall_s, std::uint64_t ticks) const {
   j["deadline_misses"] = source_.deadline_misses();
   j["dropped_invalid_commands"] = source_.dropped_invalid();
   j["dropped_invalid_setpoints"] = setpoint_r_.stats().dropped_invalid.load();
-  if (px4_) {
-    j["px4"] = px4_->summary();
-    j["preflight_s"] = 1e-9 * static_cast<double>(preflight_ns_);
-  }
+  onboard_->summary(j, 1e-9 * static_cast<double>(preflight_ns_));
   if (!ctx_.lockstep()) {
     j["answer_window"] = {{"answered", source_.answered_in_window()},
                           {"expired", source_.window_expired()}};

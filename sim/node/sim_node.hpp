@@ -2,7 +2,9 @@
 // coflow_sim: owns time. Each tick k it publishes the inputs of tick k (onboard states,
 // motion-capture poses or NatNet frames, obstacle detections), then the tick itself, takes
 // the agents' commands of tick k (lockstep: waits for every one, node::TickSource), records
-// truth and advances the dynamics. Writes truth.csv and sim_summary.json.
+// truth and advances the dynamics. Writes truth.csv and sim_summary.json. Which flight
+// controller it stands in for and where its cameras' frames go are two side objects, picked
+// once from the run layout (onboard_output.hpp, pose_output.hpp): the loop has no modes.
 #include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -10,17 +12,13 @@
 #include <vector>
 
 #include "coflow/dds/endpoints.hpp"
-#include "coflow/mocap/frame_convention.hpp"
-#include "coflow/mocap/natnet_emitter.hpp"
-#include "coflow/mocap/natnet_types.hpp"
-#include "coflow/mocap/natnet_udp_sender.hpp"
 #include "coflow/node/context.hpp"
 #include "coflow/node/tick_source.hpp"
 #include "coflow/runtime/csv_recorder.hpp"
 #include "coflow/sim/run_metrics.hpp"
 #include "coflow/sim/simulator.hpp"
-#include "px4_settings.hpp"
-#include "px4_side.hpp"
+#include "onboard_output.hpp"
+#include "pose_output.hpp"
 #include "sim_settings.hpp"
 
 namespace coflow::sim {
@@ -32,7 +30,6 @@ class SimNode {
 
  private:
   const msg::Clock& publish_inputs(std::uint64_t k);
-  void publish_frame(const MocapFrame& frame);
   void apply(const msg::ActuatorCommand& c);
   void take_setpoint(std::uint64_t k);
   // Records tick k; true when the run is over (arrived and settled, landed and at rest, or the
@@ -47,39 +44,18 @@ class SimNode {
 
   node::NodeContext& ctx_;
   const SimSettings settings_;
-  const px4::node::Px4Settings px4_settings_;
   Simulator sim_;
   const int n_;
   const double tick_s_;
   const std::uint64_t ticks_per_record_;
+  std::unique_ptr<OnboardOutput> onboard_;  // before source_: it sets the answer window
   node::TickSource source_;
-
-  // Per instance (topics.hpp): the poses of bodies 0 (the payload) .. N, the onboard states
-  // of agents 1 .. N (element i - 1).
-  std::vector<std::unique_ptr<dds::Writer<decltype(dds::kMocapPoseTopic)>>> mocap_w_;
-  std::vector<std::unique_ptr<dds::Writer<decltype(dds::kOnboardTopic)>>> onboard_w_;
-  void write_pose(const msg::MocapPose& pose);
-  int onboard_matched() const;
+  std::unique_ptr<PoseOutput> poses_;
   dds::Writer<decltype(dds::kObstacleTopic)> obstacle_w_;
   dds::Writer<decltype(dds::kTruthTopic)> truth_w_;
   dds::Reader<decltype(dds::kSetpointTopic)> setpoint_r_;
 
-  // The hardware path: poses leave as NatNet over UDP (like Motive) for the bridge, and
-  // not on the pose topic, which the bridge then publishes.
-  std::unique_ptr<mocap::NatNetUdpSender> natnet_tx_;
-  // A scenario with a `mocap: {source: ...}` has the bridge publish the poses (from the
-  // NatNet we emit, or from a recording): one source of poses, never two.
-  bool poses_by_bridge_{false};
-  std::unique_ptr<mocap::FrameConverter> natnet_convention_;
-  mocap::NatNetFrame natnet_frame_;
-  std::array<mocap::EmitterPose, kMaxAgents> natnet_poses_{};
-
-  // The PX4 path (`px4:`): PX4's side per vehicle, and the arm's joints for the bridges
-  // (standing in for the arm bridge). Until every vehicle is armed in OFFBOARD the team
-  // sits on its stand: the dynamics wait, the run's clock goes on.
-  std::unique_ptr<Px4Side> px4_;
-  std::vector<std::unique_ptr<dds::Writer<decltype(dds::kArmStateTopic)>>> arm_state_w_;
-  std::array<ArmCommand, kMaxAgents> arm_cmd_{};
+  // The run's clock goes on while the team waits on its stand for PX4 to arm.
   std::int64_t preflight_ns_{0};
 
   std::unique_ptr<runtime::CsvRecorder> truth_csv_;

@@ -10,8 +10,8 @@
 #include "coflow/config/scenario_loader.hpp"
 #include "coflow/planner/offline.hpp"
 #include "coflow/planner/plan_command.hpp"
+#include "coflow/px4/settings.hpp"
 #include "coflow/sim/simulator.hpp"
-#include "px4_settings.hpp"
 #include "sim_settings.hpp"
 
 namespace coflow::check {
@@ -112,7 +112,7 @@ CheckedScenario check_scenario_file(const std::string& path) {
     if (!out.uses_bridge) root.child("mocap").fail("source", "is required (natnet, pcap or csv)");
     mocap::parse_bridge_config(root, s.team.agents);
   }
-  const px4::node::Px4Settings px4s = px4::node::load_px4_settings(root);
+  const px4::Px4Settings px4s = px4::load_px4_settings(root);
   out.uses_px4 = px4s.enabled;
   out.px4_release = px4s.release_text;
   out.px4_mode = px4s.mode_text;

@@ -17,3 +17,9 @@ target_include_directories(coflow_px4_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(coflow_px4_core PUBLIC Eigen3::Eigen coflow::scenario coflow::agent_core
                                       PRIVATE coflow::warnings)
+
+# coflow_px4_settings: the scenario's `px4:` section (a YAML node in, one-line errors out), read
+# by the bridge, the simulator's PX4 side and the tools' check alike.
+add_library(coflow_px4_settings src/settings.cpp)
+add_library(coflow::px4_settings ALIAS coflow_px4_settings)
+target_link_libraries(coflow_px4_settings PUBLIC coflow::px4_core coflow::config PRIVATE coflow::warnings)

@@ -26,7 +26,7 @@ const std::vector<std::string> kTopKeys = {
     "run",
     "failsafe",
     "arm_servos",  // arm_servos: hardware_bridge/dynamixel/io (arm_servos_loader.hpp)
-    "px4"};        // px4: hardware_bridge/px4/node (px4_settings.hpp)
+    "px4"};        // px4: hardware_bridge/px4/core (coflow/px4/settings.hpp)
 
 scenario::Manipulator load_manipulator(const Node& n, scenario::Manipulator m) {
   n.reject_unknown({"airframe", "body_mass", "body_inertia", "rotor_arm", "k_f", "k_m", "omega_min",

@@ -1,8 +1,9 @@
 #pragma once
 // The scenario's `px4:` section: fly the team through PX4 (issue #13). `coflow run` then starts
 // one coflow_px4_bridge per agent, and the simulator speaks PX4's side with the stand-in
-// (sim/px4_standin) instead of taking the agents' rotor commands. No DDS: the tools check a
-// scenario with it too. docs/scenarios.md lists the keys.
+// (sim/px4_standin) instead of taking the agents' rotor commands. Pure (a YAML node in, no
+// DDS, no files): the bridge, the simulator and the tools' check all read it here.
+// docs/scenarios.md lists the keys.
 //
 //   px4:
 //     release: "1.16"          # 1.14, 1.15, 1.16: the firmware's (the bridges' --px4-release)
@@ -17,7 +18,7 @@
 #include "coflow/px4/release.hpp"
 #include "coflow/px4/setpoints.hpp"
 
-namespace coflow::px4::node {
+namespace coflow::px4 {
 
 enum class LossAction : std::uint8_t { kPosition, kLand, kHold };
 
@@ -40,4 +41,4 @@ struct Px4Settings {
 // Throws config::ConfigError naming the key.
 Px4Settings load_px4_settings(const config::Node& root);
 
-}  // namespace coflow::px4::node
+}  // namespace coflow::px4

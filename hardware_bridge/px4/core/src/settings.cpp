@@ -1,6 +1,6 @@
-#include "px4_settings.hpp"
+#include "coflow/px4/settings.hpp"
 
-namespace coflow::px4::node {
+namespace coflow::px4 {
 
 Px4Settings load_px4_settings(const config::Node& root) {
   Px4Settings s;
@@ -40,4 +40,4 @@ Px4Settings load_px4_settings(const config::Node& root) {
   return s;
 }
 
-}  // namespace coflow::px4::node
+}  // namespace coflow::px4

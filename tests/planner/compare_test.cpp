@@ -1,5 +1,6 @@
-// `coflow compare`: a tiny set writes every file; the random set is seeded, feasible and
-// reads back as written; bad options exit 2.
+// The comparison behind `coflow compare` (the command's folders and files:
+// tests/system/compare_cli_test.cpp): a tiny set gives every result and table; the random
+// set is seeded, feasible and reads back as written; a bad file is one line.
 
 #include "coflow/planner/compare.hpp"
 
@@ -29,58 +30,76 @@ class CompareTest : public ::testing::Test {
   fs::path dir_;
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+// GIVEN two random scenarios read back from their files and the paper's single obstacle
+// WHEN every planner flies them THEN each scenario has one result per planner, each planner
+// an aggregate over all three, and every table its rows; only the asked-for paths are kept.
+TEST_F(CompareTest, GivenThreeScenariosThenEveryPlannerHasResultsAndEveryTableItsRows) {
+  fs::create_directories(dir_);
+  std::vector<CompareCase> cases;
+  std::mt19937_64 rng(1);
+  for (int i = 0; i < 2; ++i) {
+    const fs::path f = dir_ / random_scenario_file_name(i);
+    std::ofstream(f) << scenario_to_yaml(random_compare_scenario(rng, i), "test");
+    CompareCase c;
+    ASSERT_EQ(load_compare_case(f.string(), 0.005, c), "");
+    cases.push_back(c);
+  }
+  CompareCase single;
+  ASSERT_FALSE(paper_scenario_files().front().empty());
+  ASSERT_EQ(load_compare_case(paper_scenario_files().front(), 0.005, single), "");
+  single.record_paths = true;
+  cases.push_back(single);
 
-TEST_F(CompareTest, GivenThreeScenariosThenEveryTableFigureAndScenarioFileIsWritten) {
-  CompareOptions o;
-  o.scenarios_dir = (dir_ / "scenarios").string();
-  o.out_dir = (dir_ / "out").string();
-  o.count = 2;
-  o.extra_scenarios = {paper_scenario_files().front()};  // single_obstacle.yaml
-  ASSERT_FALSE(o.extra_scenarios.front().empty());
-  o.max_time_s = 60.0;
-  o.plot = ::access("/usr/bin/python3", X_OK) == 0;
-  // A stale file of an earlier, larger set is removed.
-  fs::create_directories(o.scenarios_dir);
-  std::ofstream(dir_ / "scenarios" / "random_007.yaml") << "stale\n";
-  ASSERT_EQ(run_compare_command(o), 0);
+  std::vector<ScenarioResult> flown;
+  for (const CompareCase& c : cases) flown.push_back(fly_scenario(c, 60.0));
+  const CompareResult r = summarize(flown, {2, 1, 60.0, 0.005});
+  const std::size_t planners = std::size(kAllMethods);
+  ASSERT_EQ(r.scenarios.size(), 3u);
+  EXPECT_EQ(r.scenarios[0].scenario.name, "random-000");
+  EXPECT_EQ(r.scenarios[2].scenario.name, "single-obstacle");
+  for (const ScenarioResult& s : r.scenarios) {
+    ASSERT_EQ(s.flights.size(), planners);
+    for (std::size_t k = 0; k < planners; ++k) {
+      EXPECT_EQ(s.flights[k].method, to_string(kAllMethods[k]));
+      EXPECT_EQ(s.flights[k].scenario, s.scenario.name);
+    }
+    EXPECT_EQ(s.paths.size(), s.scenario.name == "single-obstacle" ? planners : 0u);
+  }
+  ASSERT_EQ(r.planners.size(), planners);
+  for (const PlannerAggregate& a : r.planners) EXPECT_EQ(a.runs, 3) << a.method;
+  // The paper's method succeeds on the paper's scenario, as `coflow plan` shows.
+  EXPECT_TRUE(r.scenarios[2].flights[0].success);
 
-  EXPECT_FALSE(fs::exists(dir_ / "scenarios" / "random_007.yaml"));
-  for (const char* f : {"random_000.yaml", "random_001.yaml"})
-    EXPECT_TRUE(fs::exists(dir_ / "scenarios" / f)) << f;
-  const fs::path out = dir_ / "out";
-  for (const char* f : {"runs.csv", "summary.csv", "summary.md", "summary.json",
-                        "paths_single-obstacle.csv", "paths_random-000.csv"})
-    EXPECT_TRUE(fs::exists(out / f)) << f;
   // One row per scenario and planner, plus the header.
-  std::ifstream runs(out / "runs.csv");
+  std::istringstream runs(runs_csv(r));
   int lines = 0;
   for (std::string line; std::getline(runs, line);) ++lines;
-  EXPECT_EQ(lines, 1 + 3 * 5);
-  const nlohmann::json j = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(lines, 1 + 3 * static_cast<int>(planners));
+  const nlohmann::json j = nlohmann::json::parse(summary_json(r));
   EXPECT_EQ(j["scenarios"].get<int>(), 3);
-  ASSERT_EQ(j["planners"].size(), 5u);
-  const std::string md = slurp(out / "summary.md");
+  EXPECT_EQ(j["random"].get<int>(), 2);
+  ASSERT_EQ(j["planners"].size(), planners);
+  EXPECT_EQ(j["runs"].size(), 3 * planners);
+  EXPECT_EQ(j["scenario_list"][2]["paths_file"], "paths_single-obstacle.csv");
+  const std::string md = summary_md(r);
+  EXPECT_NE(md.find("3 scenarios (2 random, seed 1, plus 1 given)"), std::string::npos);
   for (Method m : kAllMethods)
     EXPECT_NE(md.find(std::string("| ") + to_string(m) + " |"), std::string::npos);
-  // The paper's method succeeds on the paper's scenario, as `coflow plan` shows.
-  bool hpf_single = false;
-  for (const auto& r : j["runs"])
-    if (r["scenario"] == "single-obstacle" && r["method"] == "hpf")
-      hpf_single = r["success"].get<bool>();
-  EXPECT_TRUE(hpf_single);
-  if (o.plot) {
-    // Figures need matplotlib; without it the tool warns and still writes the tables.
-    if (fs::exists(out / "distributions.png")) {
-      EXPECT_GT(fs::file_size(out / "distributions.png"), 1000u);
-      EXPECT_TRUE(fs::exists(out / "paths_single-obstacle.png"));
-    }
-  }
+  const std::string paths = paths_csv(r.scenarios[2]);
+  EXPECT_EQ(paths.rfind("method,t,x,y,vx,vy,kappa\n", 0), 0u);
+  for (Method m : kAllMethods)
+    EXPECT_NE(paths.find(std::string("\n") + to_string(m) + ","), std::string::npos);
+  EXPECT_EQ(paths_csv(r.scenarios[0]), "");
+}
+
+// GIVEN scenario names that are free text THEN their file names stay in one folder.
+TEST(CompareFiles, AScenarioNameBecomesAFileNameInsideTheFolder) {
+  EXPECT_EQ(scenario_file_stem("multi-obstacle-k25"), "multi-obstacle-k25");
+  EXPECT_EQ(scenario_file_stem("../up/and away"), ".._up_and_away");
+  scenario::Scenario s;
+  s.name = "/etc/passwd";
+  EXPECT_EQ(paths_file_name(s), "paths__etc_passwd.csv");
+  EXPECT_EQ(random_scenario_file_name(7), "random_007.yaml");
 }
 
 TEST(CompareScenarios, GivenTheSeedThenTheSetIsRepeatableFeasibleAndReadsBackAsWritten) {
@@ -121,16 +140,23 @@ TEST(CompareScenarios, GivenTheSeedThenTheSetIsRepeatableFeasibleAndReadsBackAsW
   EXPECT_GT(obstacles, 150);  // 1-4 each: the set is not mostly empty
 }
 
-TEST_F(CompareTest, GivenBadOptionsThenExitTwo) {
-  CompareOptions o;
-  o.out_dir = (dir_ / "out").string();
-  EXPECT_EQ(run_compare_command(o), 2);  // no --scenarios
-  o.scenarios_dir = (dir_ / "s").string();
-  o.count = -1;
-  EXPECT_EQ(run_compare_command(o), 2);
-  o.count = 0;
-  o.extra_scenarios = {(dir_ / "missing.yaml").string()};
-  EXPECT_EQ(run_compare_command(o), 2);
+// GIVEN a missing file or a planner value out of range THEN one line names the file (and
+// the key), and the case is not filled.
+TEST_F(CompareTest, GivenABadFileThenOneLineNamesIt) {
+  CompareCase c;
+  const std::string missing = (dir_ / "missing.yaml").string();
+  const std::string why = load_compare_case(missing, 0.005, c);
+  EXPECT_NE(why.find(missing), std::string::npos) << why;
+  EXPECT_EQ(why.find('\n'), std::string::npos);
+  fs::create_directories(dir_);
+  std::mt19937_64 rng(1);
+  const fs::path bad = dir_ / "bad.yaml";
+  std::ofstream(bad) << scenario_to_yaml(random_compare_scenario(rng, 0), "test")
+                     << "planner:\n  filter_window: -1.0\n";
+  const std::string bad_why = load_compare_case(bad.string(), 0.005, c);
+  EXPECT_NE(bad_why.find(bad.string()), std::string::npos) << bad_why;
+  EXPECT_NE(bad_why.find("filter_window"), std::string::npos) << bad_why;
+  EXPECT_TRUE(c.file.empty());
 }
 
 }  // namespace

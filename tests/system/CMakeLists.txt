@@ -10,6 +10,13 @@ add_dependencies(system_tests coflow coflow_sim coflow_agent coflow_planner)
 coflow_add_test(NAME isolation_tests SOURCES isolation_test.cpp
   LIBS coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 300 LABELS system)
 add_dependencies(isolation_tests coflow coflow_sim coflow_agent coflow_planner)
+# coflow compare as a user runs it: folders it owns, the user's files flown and left alone,
+# the --count cap (offline: no DDS, no other process).
+if(TARGET coflow_planner_compare)
+  coflow_add_test(NAME compare_cli_tests SOURCES compare_cli_test.cpp
+    LIBS coflow::planner_compare coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 300 LABELS system)
+  add_dependencies(compare_cli_tests coflow)
+endif()
 # Mutated scenario files through coflow plan (hundreds) and coflow run (a sample).
 coflow_add_test(NAME scenario_fuzz_tests SOURCES scenario_fuzz_test.cpp
   LIBS coflow::runtime coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 600 LABELS system)

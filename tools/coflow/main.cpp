@@ -9,7 +9,7 @@
 #include "remote.hpp"
 #include "topic_cmd.hpp"
 #if COFLOW_HAVE_PLANNER
-#include "coflow/planner/compare.hpp"
+#include "compare_cmd.hpp"
 #endif
 
 namespace {
@@ -80,23 +80,8 @@ int main(int argc, char** argv) {
       app.add_subcommand("check", "check a scenario file as plan and run do, without flying it");
   check->add_option("--scenario", scenario, "scenario YAML file")->required();
 #if COFLOW_HAVE_PLANNER
-  coflow::planner::CompareOptions compare_args;
-  auto* compare = app.add_subcommand(
-      "compare", "fly the paper's planner and the baselines offline on a seeded scenario set");
-  compare
-      ->add_option("--scenarios", compare_args.scenarios_dir,
-                   "folder for the random scenarios (random_NNN.yaml, replaced)")
-      ->required();
-  compare->add_option("--out", compare_args.out_dir, "output folder: tables and figures")
-      ->required();
-  compare
-      ->add_option("--count", compare_args.count, "random scenarios (the paper's three are added)")
-      ->check(CLI::Range(0, 100000));
-  compare->add_option("--seed", compare_args.seed, "seed of the random scenarios");
-  compare->add_option("--max-time", compare_args.max_time_s, "simulated seconds per flight")
-      ->check(CLI::Range(0.1, 3600.0));
-  compare->add_flag(
-      "--no-plot", [&compare_args](std::int64_t) { compare_args.plot = false; }, "tables only");
+  coflow::tools::CompareArgs compare_args;
+  auto* compare = coflow::tools::add_compare_command(app, compare_args);
 #endif
 
   coflow::tools::RunArgs run_args;
@@ -264,7 +249,7 @@ int main(int argc, char** argv) {
     if (*plan) return coflow::tools::plan(scenario, out, !no_plot);
     if (*check) return coflow::tools::check(scenario);
 #if COFLOW_HAVE_PLANNER
-    if (*compare) return coflow::planner::run_compare_command(compare_args);
+    if (*compare) return coflow::tools::compare(compare_args);
 #endif
     if (*run) return coflow::tools::run(run_args);
     if (*demo) return coflow::tools::demo(run_args);

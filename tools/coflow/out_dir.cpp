@@ -16,7 +16,16 @@ bool our_file(const std::string& name) {
   static const std::regex kFiles(
       R"((truth\.csv|summary\.json|sim_summary\.json|planner_summary\.json|mocap_bridge_summary\.json|)"
       R"(coflow_agent_[0-9]+_summary\.json|coflow_(px4|arm)_bridge_[0-9]+_summary\.json|run\.png|)"
-      R"(centroid\.csv|plan\.png|[A-Za-z0-9_.]+\.json\.tmp|\.coflow))");
+      R"(centroid\.csv|plan\.png|[A-Za-z0-9_.]+\.json\.tmp|\.coflow|)"
+      // coflow compare: its tables and figures, and its random scenarios (--scenarios DIR).
+      R"(runs\.csv|summary\.csv|summary\.md|distributions\.png|paths_[A-Za-z0-9_.-]*\.(csv|png)|)"
+      R"(random_[0-9]+\.yaml))");
+  return std::regex_match(name, kFiles);
+}
+
+// coflow compare's OUT/scenarios: its random scenarios and their marker, nothing else.
+bool random_scenario_name(const std::string& name) {
+  static const std::regex kFiles(R"(random_[0-9]+\.yaml|\.coflow)");
   return std::regex_match(name, kFiles);
 }
 
@@ -65,6 +74,7 @@ bool ours(const fs::directory_entry& e) {
       return folder_of(e.path(), log_name, false);  // the processes' logs, nothing else
     if (name == "profiles") return folder_of(e.path(), profile_name, false);
     if (name == "computers") return computers_folder(e.path());
+    if (name == "scenarios") return folder_of(e.path(), random_scenario_name, false);
     return false;
   }
   return e.is_regular_file(ec) && our_file(name);
@@ -72,35 +82,60 @@ bool ours(const fs::directory_entry& e) {
 
 }  // namespace
 
-std::string prepare_out_dir(const fs::path& dir, OutKind kind) {
+// Why `dir` may not be used (one line), or "" when it is missing, empty or coflow's.
+std::string out_dir_refusal(const fs::path& dir) {
   std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) return dir.string() + ": is not a folder";
+  if (!fs::exists(dir, ec)) return {};
+  if (!fs::is_directory(dir, ec)) return dir.string() + ": is not a folder";
+  bool empty = true;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    empty = false;
+    if (!ours(e)) {
+      return dir.string() + ": holds " + e.path().filename().string() +
+             ", which coflow did not write; choose an empty or new folder (nothing was touched)";
+    }
+  }
+  if (ec) return dir.string() + ": cannot be read (" + ec.message() + ")";
+  if (!empty && !fs::exists(dir / kMarker, ec)) {
+    return dir.string() + ": is not a coflow output folder (no " + kMarker +
+           " marker); choose an empty or new folder (nothing was touched)";
+  }
+  return {};
+}
+
+const char* marker_text(OutKind kind) {
+  switch (kind) {
+    case OutKind::kRun:
+      return "coflow run\n";
+    case OutKind::kLaunch:
+      return "coflow launch\n";
+    case OutKind::kCompare:
+      return "coflow compare\n";
+    case OutKind::kCompareScenarios:
+      return "coflow compare: random scenarios\n";
+    case OutKind::kPlan:
+      break;
+  }
+  return "coflow plan\n";
+}
+
+std::string prepare_out_dir(const fs::path& dir, OutKind kind) {
+  if (std::string why = out_dir_refusal(dir); !why.empty()) return why;
+  std::error_code ec;
   if (!fs::exists(dir, ec)) {
     fs::create_directories(dir, ec);
     if (ec) return dir.string() + ": cannot be made (" + ec.message() + ")";
   } else {
     std::vector<fs::path> earlier;
-    bool empty = true;
     for (const auto& e : fs::directory_iterator(dir, ec)) {
-      empty = false;
-      if (!ours(e)) {
-        return dir.string() + ": holds " + e.path().filename().string() +
-               ", which coflow did not write; choose an empty or new folder (nothing was touched)";
-      }
+      if (!ours(e)) return dir.string() + ": changed while it was checked (nothing was touched)";
       earlier.push_back(e.path());
-    }
-    if (ec) return dir.string() + ": cannot be read (" + ec.message() + ")";
-    if (!empty && !fs::exists(dir / kMarker, ec)) {
-      return dir.string() + ": is not a coflow output folder (no " + kMarker +
-             " marker); choose an empty or new folder (nothing was touched)";
     }
     for (const fs::path& p : earlier) fs::remove_all(p, ec);
     if (ec) return dir.string() + ": cannot replace its earlier files (" + ec.message() + ")";
   }
   std::ofstream marker(dir / kMarker);
-  marker << (kind == OutKind::kRun      ? "coflow run\n"
-             : kind == OutKind::kLaunch ? "coflow launch\n"
-                                        : "coflow plan\n");
+  marker << marker_text(kind);
   if (!marker) return dir.string() + ": cannot be written";
   return {};
 }

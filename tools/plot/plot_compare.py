@@ -31,7 +31,8 @@ def read_paths(path):
 
 def plot_paths(out_dir, scenario, runs):
     name = scenario["name"]
-    src = os.path.join(out_dir, "paths_%s.csv" % name)
+    # paths_file: the name made safe for a file name (older summaries have none)
+    src = os.path.join(out_dir, scenario.get("paths_file", "paths_%s.csv" % name))
     if not os.path.exists(src):
         return
     paths = read_paths(src)
@@ -63,7 +64,7 @@ def plot_paths(out_dir, scenario, runs):
                                                    if s == name), default=40.0) * 1.1)))
     axv.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "paths_%s.png" % name), dpi=110)
+    fig.savefig(src[:-len(".csv")] + ".png", dpi=110)
     plt.close(fig)
 
 

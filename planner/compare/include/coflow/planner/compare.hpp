@@ -1,12 +1,14 @@
 #pragma once
-// `coflow compare --scenarios DIR --out DIR [--count N] [--seed S]` (docs/comparison.md):
-// every planner of make_planner() flown offline, obstacles revealed by sensing range as
-// the planner process sees them, over a seeded set of random scenarios (written into
-// DIR as scenario YAML, then read back) plus the paper's three. Writes OUT/runs.csv,
-// OUT/summary.{md,csv,json}, OUT/paths_<scenario>.csv and the figures (matplotlib).
-// A tool, not a core: it reads and writes files and times each replan with a clock.
+// The comparison behind `coflow compare` (docs/comparison.md): every planner of
+// make_planner() flown offline, obstacles revealed by sensing range as the planner process
+// sees them, on a set of scenarios (seeded random ones and given files). This library
+// returns results (per scenario, per planner, aggregates) and the text of each table; it
+// reads scenario files but never parses a command line and never writes a file: the
+// `coflow compare` command (tools/coflow/compare_cmd.cpp) does. Not a core: it times each
+// replan with a clock.
 
 #include <cstdint>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -18,17 +20,9 @@
 
 namespace coflow::planner {
 
-struct CompareOptions {
-  std::string scenarios_dir;  // random scenarios are written here (random_NNN.yaml)
-  std::string out_dir;        // results (created)
-  int count{100};             // random scenarios
-  std::uint64_t seed{1};      // of the random set
-  // Scenario files flown besides the random ones; empty: the paper's three shipped ones.
-  std::vector<std::string> extra_scenarios;
-  double max_time_s{120.0};  // [s] simulated time per flight
-  double dt_s{0.005};        // [s] planner tick (1 / control_rate_hz online)
-  bool plot{true};           // figures by tools/plot/plot_compare.py
-};
+// The most random scenarios one comparison generates: at about a second per scenario (five
+// planners) that is a quarter of an hour and 0.5 MB of YAML; a larger study runs seeds.
+inline constexpr int kMaxRandomScenarios = 1000;
 
 // deploy/scenarios/{single_obstacle,multi_obstacle_k35,multi_obstacle_k25}.yaml from the
 // source tree or the install prefix ("" where missing).
@@ -44,6 +38,25 @@ std::vector<std::string> paper_scenario_files();
 scenario::Scenario random_compare_scenario(std::mt19937_64& rng, int index);
 // The scenario as a file `coflow run` and `coflow plan` read (contract keys only).
 std::string scenario_to_yaml(const scenario::Scenario& s, const std::string& comment);
+// random_NNN.yaml: the file name of random scenario `index`.
+std::string random_scenario_file_name(int index);
+
+// One scenario as flown: its file, its contents and tuning.
+struct CompareCase {
+  std::string file;
+  scenario::Scenario scenario;
+  PlannerConfig base;  // tuning from the file's planner: section, dt_s of the comparison
+  BaselineConfig baselines;
+  bool record_paths{false};  // keep the flown paths (paths_<name>.csv and its figure)
+};
+
+// Reads a scenario file with the loader `coflow plan` and `coflow run` use, at planner tick
+// dt_s. "" when `out` is filled; else one line naming the file, the key and the problem.
+std::string load_compare_case(const std::string& file, double dt_s, CompareCase& out);
+
+// The scenario's name as a file name: letters, digits, '-', '_' and '.' kept, anything
+// else '_' (a name is free text; paths_<stem>.csv must stay inside the output folder).
+std::string scenario_file_stem(const std::string& name);
 
 struct FlightMetrics {
   std::string scenario;  // name
@@ -76,7 +89,58 @@ FlightMetrics fly(const scenario::Scenario& s, const PlannerConfig& base,
                   const BaselineConfig& baselines, Method method, double max_time_s,
                   std::vector<PlanRow>* rows = nullptr);
 
-// Returns 0 when every file was written, 2 on bad input or unwritable output.
-int run_compare_command(const CompareOptions& options);
+// One planner's flown path on one scenario, every 4th tick (50 Hz is plenty for a figure).
+struct MethodPath {
+  std::string method;
+  std::vector<PlanRow> rows;
+};
+
+// Every planner on one scenario.
+struct ScenarioResult {
+  std::string file;
+  scenario::Scenario scenario;
+  std::vector<FlightMetrics> flights;  // one per kAllMethods, in that order
+  std::vector<MethodPath> paths;       // when the case asked for them
+};
+
+// Flies every planner of kAllMethods on `c`, at most max_time_s simulated seconds each.
+ScenarioResult fly_scenario(const CompareCase& c, double max_time_s);
+
+// One planner over the whole set. Times and lengths are medians over the flights that
+// reached the goal; ratios are to each scenario's own limits; NaN where nothing counted.
+struct PlannerAggregate {
+  std::string method;
+  int runs{0}, success{0}, reached{0}, contact{0}, speed_violations{0}, kappa_violations{0};
+  double time_med{0}, length_med{0}, length_ratio_med{0}, speed_ratio_med{0}, speed_ratio_max{0};
+  double kappa_ratio_med{0}, kappa_ratio_max{0}, clearance_med{0}, clearance_min{0};
+  double accel_med{0}, replan_ms_med{0}, replan_ms_max{0}, step_us_mean{0};
+  int replans{0};
+  std::map<std::string, int> failures;  // why a flight did not succeed -> how many
+};
+
+// What the set was, for the tables' header.
+struct CompareSettings {
+  int random_count{0};     // of the scenarios, how many were generated (the first ones)
+  std::uint64_t seed{1};   // of the random ones
+  double max_time_s{0.0};  // [s] simulated time per flight
+  double dt_s{0.0};        // [s] planner tick
+};
+
+struct CompareResult {
+  CompareSettings settings;
+  std::vector<ScenarioResult> scenarios;   // paths may have been dropped (written already)
+  std::vector<PlannerAggregate> planners;  // one per kAllMethods, in that order
+};
+
+// The aggregates over `scenarios` (their paths are not needed).
+CompareResult summarize(std::vector<ScenarioResult> scenarios, const CompareSettings& settings);
+
+// The text of each file `coflow compare` writes (formats: docs/comparison.md).
+std::string runs_csv(const CompareResult& r);      // runs.csv: one row per scenario and planner
+std::string summary_csv(const CompareResult& r);   // summary.csv: one row per planner
+std::string summary_md(const CompareResult& r);    // summary.md: the table and why not
+std::string summary_json(const CompareResult& r);  // summary.json: aggregates, runs, scenarios
+std::string paths_csv(const ScenarioResult& s);    // paths_<stem>.csv ("" without paths)
+std::string paths_file_name(const scenario::Scenario& s);  // paths_<stem>.csv
 
 }  // namespace coflow::planner

@@ -1,0 +1,138 @@
+// The scenarios of a comparison: the paper's files, the seeded random set and its YAML,
+// and any file read back as `coflow plan` reads it.
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+#include <system_error>
+
+#include "coflow/config/scenario_loader.hpp"
+#include "coflow/planner/compare.hpp"
+#include "coflow/planner/plan_command.hpp"
+
+namespace coflow::planner {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+double round3(double v) { return std::round(v * 1000.0) / 1000.0; }
+
+std::string num(double v) {
+  std::ostringstream o;
+  o << std::setprecision(10) << v;
+  return o.str();
+}
+
+std::string padded3(int index) {
+  std::ostringstream o;
+  o << std::setw(3) << std::setfill('0') << index;
+  return o.str();
+}
+
+// Obstacles along the straight line from start to goal, kept apart from start, goal and
+// each other (random_compare_scenario's rules).
+void add_random_obstacles(std::mt19937_64& rng, int want, scenario::Scenario& s) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Eigen::Vector2d dir = s.goal_m.normalized();
+  const Eigen::Vector2d normal(-dir.y(), dir.x());
+  const double len = s.goal_m.norm();
+  for (int tries = 0; tries < 500 && static_cast<int>(s.obstacles.size()) < want; ++tries) {
+    scenario::Obstacle o;
+    o.radius_m = round3(0.1 + 0.3 * u(rng));
+    const Eigen::Vector2d c =
+        dir * (len * (0.15 + 0.7 * u(rng))) + normal * ((2.0 * u(rng) - 1.0) * 1.5);
+    o.center_m = {round3(c.x()), round3(c.y())};
+    const double r = scenario::inflated_radius_m(s, o);
+    bool ok =
+        (o.center_m - s.start_m).norm() - r >= 1.0 && (o.center_m - s.goal_m).norm() - r >= 1.0;
+    for (const scenario::Obstacle& other : s.obstacles)
+      ok = ok &&
+           (o.center_m - other.center_m).norm() - r - scenario::inflated_radius_m(s, other) >= 0.5;
+    if (ok) s.obstacles.push_back(o);
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> paper_scenario_files() {
+  std::vector<std::string> out;
+  for (const char* name : {"single_obstacle", "multi_obstacle_k35", "multi_obstacle_k25"}) {
+    std::error_code ec;
+    const fs::path src = fs::path(COFLOW_SCENARIOS_SOURCE) / (std::string(name) + ".yaml");
+    const fs::path inst = fs::path(COFLOW_SCENARIOS_INSTALLED) / (std::string(name) + ".yaml");
+    out.push_back(fs::exists(src, ec) ? src.string() : fs::exists(inst, ec) ? inst.string() : "");
+  }
+  return out;
+}
+
+scenario::Scenario random_compare_scenario(std::mt19937_64& rng, int index) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  scenario::Scenario s;
+  s.name = "random-" + padded3(index);
+  s.start_m = {0.0, 0.0};
+  const double heading = (2.0 * u(rng) - 1.0) * M_PI / 6.0;
+  const double length = 6.0 + 4.0 * u(rng);
+  s.goal_m = {round3(length * std::cos(heading)), round3(length * std::sin(heading))};
+  s.constraints.v_max_mps = round3(1.0 / 3.0 + (0.8 - 1.0 / 3.0) * u(rng));
+  s.constraints.kappa_max_per_m = round3(2.5 + u(rng));
+  s.altitude_m = 1.0;
+  s.sensing_range_m = 2.0;
+  const int want = 1 + std::min(3, static_cast<int>(4.0 * u(rng)));
+  add_random_obstacles(rng, want, s);
+  return s;
+}
+
+std::string scenario_to_yaml(const scenario::Scenario& s, const std::string& comment) {
+  std::ostringstream y;
+  if (!comment.empty()) y << "# " << comment << '\n';
+  y << "name: " << s.name << '\n';
+  y << "start: [" << num(s.start_m.x()) << ", " << num(s.start_m.y()) << "]\n";
+  y << "goal: [" << num(s.goal_m.x()) << ", " << num(s.goal_m.y()) << "]\n";
+  y << "altitude: " << num(s.altitude_m) << '\n';
+  y << "constraints:\n  v_max: " << num(s.constraints.v_max_mps)
+    << "\n  kappa_max: " << num(s.constraints.kappa_max_per_m) << '\n';
+  y << "obstacles:\n";
+  for (const scenario::Obstacle& o : s.obstacles)
+    y << "  - {center: [" << num(o.center_m.x()) << ", " << num(o.center_m.y())
+      << "], radius: " << num(o.radius_m) << "}\n";
+  y << "sensing_range: " << num(s.sensing_range_m) << '\n';
+  y << "team:\n  agents: " << s.team.agents
+    << "\n  grasp_distance: " << num(s.team.grasp_distance_m)
+    << "\n  robot_radius: " << num(s.team.robot_radius_m) << '\n';
+  return y.str();
+}
+
+std::string random_scenario_file_name(int index) { return "random_" + padded3(index) + ".yaml"; }
+
+std::string load_compare_case(const std::string& file, double dt_s, CompareCase& out) {
+  CompareCase c;
+  c.file = file;
+  try {
+    const config::Node root = config::Node::load_file(file);
+    c.scenario = config::load_scenario(root);
+    c.base = load_planner_config(root);
+    c.baselines = load_baseline_config(root);
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  c.base.dt_s = dt_s;
+  const char* bad = validate_config(planner_config_from(c.scenario, c.base));
+  if (bad == nullptr) bad = validate_baseline_config(c.baselines);
+  if (bad != nullptr) return file + ": planner." + bad + ": out of range";
+  out = std::move(c);
+  return {};
+}
+
+std::string scenario_file_stem(const std::string& name) {
+  std::string stem = name;
+  for (char& ch : stem) {
+    const bool keep =
+        std::isalnum(static_cast<unsigned char>(ch)) != 0 || ch == '-' || ch == '_' || ch == '.';
+    if (!keep) ch = '_';
+  }
+  return stem;
+}
+
+}  // namespace coflow::planner

@@ -1,12 +1,18 @@
 # The `coflow` command for people.
 if(COFLOW_WITH_DDS)
+  # The team inventory reader (deploy/teams/*.yaml): `coflow launch` and `coflow security
+  # init --team` read a team file the same way.
+  add_library(coflow_team coflow/team.cpp)
+  add_library(coflow::team ALIAS coflow_team)
+  target_include_directories(coflow_team PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/coflow>)
+  target_link_libraries(coflow_team PUBLIC coflow::config PRIVATE coflow::warnings)
   add_subdirectory(security)
   find_package(CLI11 REQUIRED)
   add_executable(coflow coflow/main.cpp coflow/commands.cpp coflow/run_cmd.cpp coflow/topic_cmd.cpp
                         coflow/msg_text.cpp coflow/launcher.cpp coflow/out_dir.cpp coflow/run_registry.cpp
-                        coflow/summaries.cpp coflow/team.cpp coflow/launch_cmd.cpp coflow/remote_cmd.cpp
+                        coflow/summaries.cpp coflow/launch_cmd.cpp coflow/remote_cmd.cpp
                         coflow/latency_cmd.cpp)
-  target_link_libraries(coflow PRIVATE coflow::dds coflow::runtime coflow::config coflow::node CLI11::CLI11
+  target_link_libraries(coflow PRIVATE coflow::dds coflow::runtime coflow::config coflow::node coflow::team CLI11::CLI11
                                        coflow::security_tool coflow::version coflow::warnings)
   find_package(OpenSSL REQUIRED)
   target_link_libraries(coflow PRIVATE OpenSSL::Crypto)  # sha256 of the files coflow launch copies

@@ -3,8 +3,8 @@
 // hop. It arrives, and its truth is byte-identical to the same hop flown plain, so the
 // permissions table lets every real process create what it needs and security changes
 // nothing but the wire. The processes are started here with the options `coflow run`
-// gives them plus --security; once `coflow run --security` exists (issue #10), this test
-// can use it instead.
+// gives them plus --security (what `coflow run --security` does), so that each one's exit
+// status is seen.
 #include <filesystem>
 #include <iostream>
 #include <memory>

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <regex>
 #include <set>
+#include <sstream>
 
 #include "coflow/dds/security.hpp"
 #include "coflow/security/policy.hpp"
@@ -155,41 +156,101 @@ TEST(SecurityInit, ValidityFollowsDays) {
   EXPECT_NE(gone.exit_code, 0) << "but not 31";
 }
 
-TEST(SecurityInit, TeamFileGivesTheNumberOfAgents) {
+// The identities a team file's own text asks for: every `processes: [...]` entry ("agent 2"
+// -> agent_2), and the operator. Read here with a regex, not with the reader under test.
+std::set<std::string> processes_listed_in(const std::string& path) {
+  std::set<std::string> ids{"operator"};
+  const std::string text = read_all(path);
+  const std::regex list(R"(processes:\s*\[([^\]]*)\])");
+  for (auto m = std::sregex_iterator(text.begin(), text.end(), list); m != std::sregex_iterator();
+       ++m) {
+    std::stringstream items((*m)[1].str());
+    std::string item;
+    while (std::getline(items, item, ',')) {
+      item = std::regex_replace(item, std::regex(R"(^\s+|\s+$)"), "");
+      ids.insert(std::regex_replace(item, std::regex(" "), "_"));
+    }
+  }
+  return ids;
+}
+
+std::set<std::string> identities_on_disk(const std::string& dir) {
+  std::set<std::string> on_disk;
+  for (const auto& e : fs::directory_iterator(dir + "/identities"))
+    on_disk.insert(e.path().filename().string());
+  return on_disk;
+}
+
+// GIVEN every team file shipped in deploy/teams (the files `coflow launch --team` takes)
+// WHEN coflow security init --team reads it THEN it makes one identity per process the
+// team's computers run, and the operator's, and nothing else.
+TEST(SecurityInit, EveryShippedTeamFileGivesTheIdentitiesOfItsProcesses) {
   TempDir t;
-  // A team inventory's top-level agents: (issue #14 owns the rest of that format).
-  write_all(t / "lab.yaml", "name: lab\nagents: 3\n");
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(std::string(COFLOW_SOURCE_DIR) + "/deploy/teams")) {
+    if (e.path().extension() != ".yaml") continue;
+    ++files;
+    const std::string dir = t / e.path().stem().string();
+    const CommandResult r =
+        run_command(coflow_binary(), {"security", "init", dir, "--team", e.path().string()});
+    ASSERT_EQ(r.exit_code, 0) << e.path() << ": " << joined(r.lines);
+    const std::set<std::string> expected = processes_listed_in(e.path().string());
+    EXPECT_GE(expected.size(), 4u) << e.path() << ": planner, two agents, operator at least";
+    EXPECT_EQ(identities_on_disk(dir), expected) << e.path();
+    for (const auto& id : expected) {
+      EXPECT_TRUE(fs::exists(identity_file(dir, id, "permissions.p7s"))) << e.path() << " " << id;
+    }
+  }
+  EXPECT_GE(files, 2) << "deploy/teams/demo.yaml and rehearsal_localhost.yaml at least";
+}
+
+// GIVEN a team file that coflow launch accepts (three agents, a motion-capture bridge, no
+// simulator) WHEN security init reads it THEN those processes' identities; a file launch
+// refuses is refused too: exit 2, one line naming the file and the key, no folder made.
+TEST(SecurityInit, TeamFileIsReadAsCoflowLaunchReadsIt) {
+  TempDir t;
+  const std::string profile = std::string(COFLOW_SOURCE_DIR) + "/deploy/profiles/team.xml";
+  const std::string computer =
+      "    ssh: {alias: uav}\n    profile: {file: " + profile + ", name: coflow_team}\n";
+  write_all(t / "lab.yaml", "name: lab\ncomputers:\n  - name: ground\n" + computer +
+                                "    processes: [mocap_bridge, planner]\n"
+                                "  - name: uav1\n" +
+                                computer + "    processes: [agent 1, agent 2]\n  - name: uav3\n" +
+                                computer + "    processes: [agent 3]\n");
   const CommandResult a =
       run_command(coflow_binary(), {"security", "init", t / "a", "--team", t / "lab.yaml"});
   ASSERT_EQ(a.exit_code, 0) << joined(a.lines);
-  EXPECT_TRUE(fs::exists(t / "a/identities/agent_3"));
-  EXPECT_FALSE(fs::exists(t / "a/identities/agent_4"));
+  EXPECT_EQ(identities_on_disk(t / "a"),
+            (std::set<std::string>{"planner", "agent_1", "agent_2", "agent_3", "mocap_bridge",
+                                   "operator"}));
   EXPECT_NE(run_command(openssl(), {"x509", "-in", t / "a/identities/agent_3/cert.pem", "-noout",
                                     "-subject", "-nameopt", "RFC2253"})
                 .lines.at(0)
                 .find("OU=lab"),
             std::string::npos);
-  // A scenario's team.agents.
+  // A scenario's team.agents: the whole team, bridges included.
   const CommandResult s = run_command(
       coflow_binary(), {"security", "init", t / "s", "--team",
                         std::string(COFLOW_SOURCE_DIR) + "/deploy/scenarios/single_obstacle.yaml"});
   ASSERT_EQ(s.exit_code, 0) << joined(s.lines);
-  EXPECT_TRUE(fs::exists(t / "s/identities/agent_2"));
-  EXPECT_FALSE(fs::exists(t / "s/identities/agent_3"));
-  // No agents at all, or a bad value: exit 2, one line naming the file and the key.
-  write_all(t / "bad.yaml", "agents: lots\n");
-  const CommandResult bad =
-      run_command(coflow_binary(), {"security", "init", t / "b", "--team", t / "bad.yaml"});
-  EXPECT_EQ(bad.exit_code, 2);
-  ASSERT_EQ(bad.lines.size(), 1u) << joined(bad.lines);
-  EXPECT_NE(bad.lines[0].find(t / "bad.yaml"), std::string::npos);
-  EXPECT_NE(bad.lines[0].find("agents"), std::string::npos);
+  const auto whole = coflow::security::team_identities(2);
+  EXPECT_EQ(identities_on_disk(t / "s"), std::set<std::string>(whole.begin(), whole.end()));
+  // Files launch refuses: a bad process, an unknown key, no computers.
+  write_all(t / "bad.yaml",
+            "name: lab\ncomputers:\n  - name: uav1\n" + computer + "    processes: [agent lots]\n");
+  write_all(t / "old.yaml", "name: lab\nagents: 3\n");
   write_all(t / "none.yaml", "name: x\n");
-  const CommandResult none =
-      run_command(coflow_binary(), {"security", "init", t / "n", "--team", t / "none.yaml"});
-  EXPECT_EQ(none.exit_code, 2);
-  EXPECT_EQ(none.lines.size(), 1u) << joined(none.lines);
-  EXPECT_FALSE(fs::exists(t / "n"));
+  for (const auto& [file, key] : std::vector<std::pair<std::string, std::string>>{
+           {"bad.yaml", "processes[0]"}, {"old.yaml", "agents"}, {"none.yaml", "computers"}}) {
+    const std::string dir = t / ("out_" + file);
+    const CommandResult bad =
+        run_command(coflow_binary(), {"security", "init", dir, "--team", t / file});
+    EXPECT_EQ(bad.exit_code, 2) << file;
+    ASSERT_EQ(bad.lines.size(), 1u) << file << ": " << joined(bad.lines);
+    EXPECT_NE(bad.lines[0].find(t / file), std::string::npos) << bad.lines[0];
+    EXPECT_NE(bad.lines[0].find(key), std::string::npos) << bad.lines[0];
+    EXPECT_FALSE(fs::exists(dir)) << file;
+  }
 }
 
 TEST(SecurityInit, IssueReplacesOneIdentityAndRevokeListsIt) {

@@ -93,10 +93,8 @@ TeamProcess parse_process(const config::Node& n, const std::string& key, const s
     p.kind = TeamProcess::Kind::kAgent;
     p.id = std::stoi(id);
   } else if (s == "px4_bridge" || s == "arm_bridge") {
-    n.fail(
-        key,
-        "'" + s +
-            "' is not a process yet (docs/hardware.md: the libraries exist, the process does not)");
+    n.fail(key, "'" + s + "': coflow launch does not start the bridges; run coflow_" + s +
+                    " on its aircraft (docs/hardware.md)");
   } else {
     n.fail(key, "'" + s + "' is not sim, planner, mocap_bridge or 'agent <id>'");
   }

@@ -7,4 +7,4 @@ add_library(coflow_security_tool src/pki.cpp src/policy.cpp src/documents.cpp sr
 add_library(coflow::security_tool ALIAS coflow_security_tool)
 target_include_directories(coflow_security_tool PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(coflow_security_tool PUBLIC OpenSSL::Crypto CLI11::CLI11
-                                           PRIVATE coflow::dds coflow::config coflow::warnings)
+                                           PRIVATE coflow::dds coflow::config coflow::team coflow::warnings)

@@ -17,8 +17,9 @@ CLI::App* add_security_command(CLI::App& app, SecurityArgs& a) {
       ->required();
   auto* agents = a.init_cmd->add_option("--agents", a.init.agents, "number of agents in the team")
                      ->check(CLI::Range(1, 64));
-  auto* team = a.init_cmd->add_option("--team", a.init.team_file,
-                                      "team file: its agents: N, or a scenario's team.agents");
+  auto* team = a.init_cmd->add_option(
+      "--team", a.init.team_file,
+      "a team file (coflow launch's): its processes; or a scenario: its team.agents");
   agents->excludes(team);
   a.init_cmd->add_flag("--force", a.init.force, "replace an existing coflow security folder");
   a.init_cmd->add_option("--days", a.init.days, "validity of the CA and every certificate, days")

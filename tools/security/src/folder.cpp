@@ -19,6 +19,7 @@
 #include "coflow/security/documents.hpp"
 #include "coflow/security/pki.hpp"
 #include "coflow/security/policy.hpp"
+#include "team.hpp"
 
 namespace coflow::security {
 
@@ -280,21 +281,37 @@ void install(const fs::path& staging, const fs::path& target, const std::vector<
 
 }  // namespace
 
-int agents_from_team_file(const std::string& path) {
+std::vector<std::string> identities_from_team_file(const std::string& path) {
   try {
+    // A scenario: the whole team of its team.agents (every process `coflow run` may start).
     const config::Node root = config::Node::load_file(path);
-    if (root.has("agents")) return root.required_int("agents", 1, 64);
-    if (root.has("team")) return root.child("team").required_int("agents", 1, 64);
-    root.fail("agents", "missing: a team file says agents: N (a scenario, team.agents: N)");
+    if (root.has("team")) return team_identities(root.child("team").required_int("agents", 1, 64));
+    // A team inventory, read by `coflow launch`'s own reader: its processes, and the operator.
+    const tools::Team team = tools::load_team(path);
+    std::set<std::string> runs;
+    int last_agent = 0;
+    for (const tools::Computer& c : team.computers) {
+      for (const tools::TeamProcess& p : c.processes) {
+        runs.insert(p.name());
+        if (p.kind == tools::TeamProcess::Kind::kAgent) last_agent = std::max(last_agent, p.id);
+      }
+    }
+    runs.insert("operator");
+    std::vector<std::string> ids;
+    for (const std::string& id : team_identities(last_agent)) {
+      if (runs.count(id) != 0) ids.push_back(id);
+    }
+    return ids;
   } catch (const config::ConfigError& e) {
     throw UsageError(e.what());
   }
 }
 
 InitResult init(const InitOptions& o) {
-  const int agents = o.team_file.empty() ? o.agents : agents_from_team_file(o.team_file);
-  if (agents < 1 || agents > 64)
-    throw UsageError("--agents must be in 1..64, not " + std::to_string(agents));
+  if (o.team_file.empty() && (o.agents < 1 || o.agents > 64))
+    throw UsageError("--agents must be in 1..64, not " + std::to_string(o.agents));
+  const std::vector<std::string> identities =
+      o.team_file.empty() ? team_identities(o.agents) : identities_from_team_file(o.team_file);
   if (o.days < 1 || o.days > 36500)
     throw UsageError("--days must be in 1..36500, not " + std::to_string(o.days));
   if (o.dir.empty()) throw UsageError("no folder given");
@@ -335,7 +352,7 @@ InitResult init(const InitOptions& o) {
                                   {"ca-key", "-", dds::kCaKeyFile},
                                   {"governance", "-", dds::kGovernanceFile}};
     InitResult result;
-    result.identities = team_identities(agents);
+    result.identities = identities;
     for (const std::string& id : result.identities) {
       const IdentityFiles f = make_identity(ca, id, -kBackdate_s, valid_s);
       write_identity(staging, id, f, false);

@@ -57,6 +57,7 @@ Grants grants_for(Role r) {
   const auto clock = d::kClockTopic.info.name;
   const auto pose = d::kMocapPoseTopic.info.name;
   const auto onboard = d::kOnboardTopic.info.name;
+  const auto arm_state = d::kArmStateTopic.info.name;
   const auto obstacles = d::kObstacleTopic.info.name;
   const auto setpoint = d::kSetpointTopic.info.name;
   const auto path = d::kPathTopic.info.name;
@@ -69,17 +70,17 @@ Grants grants_for(Role r) {
       return {{setpoint, path}, {clock, obstacles, state, pose, mission}};
     case Role::kAgent:  // agent/node/agent_node.cpp
       return {{state, command}, {clock, setpoint, onboard, pose, state, mission}};
-    case Role::kSim:  // sim/node/sim_node.cpp
-      return {{clock, pose, onboard, obstacles, truth}, {command, setpoint}};
+    case Role::kSim:  // sim/node/sim_node.cpp (arm states: its PX4 side, a scenario's px4:)
+      return {{clock, pose, onboard, arm_state, obstacles, truth}, {command, setpoint}};
     case Role::kMocapBridge:  // mocap_bridge/node/bridge_node.cpp
       return {{pose}, {}};
     case Role::kPx4Bridge:
-      // Issue #13: the agent's command in, the flight controller's state out; arming only
-      // on an operator's mission; the clock for a lockstep rehearsal. Its PX4 side
-      // (rt/fmu/...) is a second, plain participant on the onboard computer's loopback.
-      return {{onboard}, {command, mission, clock}};
-    case Role::kArmBridge:  // issue #13: joint commands in, joint positions out
-      return {{onboard}, {command, clock}};
+      // hardware_bridge/px4/node/px4_bridge_node.cpp: the agent's command and its arm's
+      // state in, the onboard state out; arming only on an operator's mission; the clock
+      // of the run. Its PX4 topics (rt/<ns>/fmu/...) are outside this table (docs/security.md).
+      return {{onboard}, {command, mission, arm_state, clock}};
+    case Role::kArmBridge:  // hardware_bridge/dynamixel/node/arm_bridge_node.cpp
+      return {{arm_state}, {command, clock}};
     case Role::kOperator: {
       // People watch everything (coflow topic echo/hz, coflow run's progress) and command
       // the mission, nothing else.

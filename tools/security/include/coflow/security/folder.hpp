@@ -25,7 +25,7 @@ class UsageError : public std::runtime_error {
 struct InitOptions {
   std::string dir;        // the security folder to make
   int agents{0};          // team size (--agents N), 1..64
-  std::string team_file;  // or read from here (--team FILE)
+  std::string team_file;  // or the identities of this file (--team FILE)
   bool force{false};      // replace an existing coflow security folder
   int days{365};          // validity of the CA and every certificate, 1..36500
 };
@@ -35,9 +35,12 @@ struct InitResult {
   std::string not_after;                // certificates valid until (UTC)
 };
 
-// The number of agents in a team file: its top-level `agents:` (a team inventory, the
-// format issue #14 owns) or a scenario's `team.agents`. Throws UsageError naming the file.
-int agents_from_team_file(const std::string& path);
+// The identities of a team file, in team_identities() order: for a team inventory
+// (deploy/teams/*.yaml, read by the reader `coflow launch` uses) the processes its computers
+// run and the operator; for a scenario every identity of its team.agents. A bridge that a
+// team inventory does not list gets its identity later with issue(). Throws UsageError
+// with the reader's one line ("<file>: <key>: <problem>").
+std::vector<std::string> identities_from_team_file(const std::string& path);
 
 // Makes the folder. An existing folder is refused (UsageError) unless it is empty, or
 // `force` is set and it is a coflow security folder (has a manifest); then only the files

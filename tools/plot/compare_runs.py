@@ -21,6 +21,7 @@ import os
 import sys
 
 from coflow_csv import read_rows
+from coflow_legend import place_legend
 
 
 def load(d):
@@ -121,21 +122,18 @@ def main():
     ax.set_xlabel("t [s]")
     ax.set_ylabel("payload speed [m/s]")
     ax.set_title("(a) velocity constraint (dotted: arrival)")
-    ax.legend()
     ax = axes[0][1]
     for r, lab, (c, ls) in zip(runs, a.labels, styles):
         ax.plot(r["t"], r["rotor"], color=c, ls=ls, label=lab)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("max rotor speed / $\\omega_{max}$")
     ax.set_title("(b) control input")
-    ax.legend()
     ax = axes[1][0]
     for r, lab, (c, ls) in zip(runs, a.labels, styles):
         ax.plot(r["t"], r["force"], color=c, ls=ls, label=lab)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("internal force [N]")
     ax.set_title("(c) internal force")
-    ax.legend()
     ax = axes[1][1]
     for r, lab, (c, ls) in zip(runs, a.labels, styles):
         ax.plot(r["dist"], r["force"], color=c, ls=ls, lw=0.8, label=lab)
@@ -145,10 +143,11 @@ def main():
     ax.set_xlabel("payload to nearest inflated obstacle surface [m]")
     ax.set_ylabel("internal force [N]")
     ax.set_title("(d) internal force against distance to the obstacle")
-    ax.legend()
     fig.suptitle("%s: %s vs %s" % (runs[0]["scenario"].get("name", ""), a.labels[0], a.labels[1]))
     fig.tight_layout()
-    fig.savefig(a.out, dpi=110)
+    for ax in axes.flat:  # last: where each covers no curve of the final layout
+        place_legend(ax)
+    fig.savefig(a.out, dpi=110, bbox_inches="tight")
 
     h, d = m
     claims = [

@@ -11,6 +11,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from coflow_legend import place_legend  # noqa: E402
 
 COLORS = {"hpf": "tab:blue", "dmp": "tab:red", "apf": "tab:green", "rrtstar": "tab:purple",
           "hpf_printed": "tab:gray"}
@@ -54,16 +55,16 @@ def plot_paths(out_dir, scenario, runs):
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_title("%s: flown centroid paths (dashed: inflated obstacles)" % name)
-    ax.legend(fontsize=8, loc="best")
     axv.axhline(scenario["v_max_mps"], color="k", ls=":", lw=1, label="v_max")
     axv.set_xlabel("t [s]")
     axv.set_ylabel("speed [m/s]")
     axv.set_title("speed of the flown setpoint")
     axv.set_xlim(0, max(40.0, min(120.0, max((r.get("flight_time_s", 0) for (s, _), r in runs.items()
                                                    if s == name), default=40.0) * 1.1)))
-    axv.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "paths_%s.png" % name), dpi=110)
+    place_legend(ax, fontsize=8)  # last: where it covers no path of the final layout
+    place_legend(axv, fontsize=8)
+    fig.savefig(os.path.join(out_dir, "paths_%s.png" % name), dpi=110, bbox_inches="tight")
     plt.close(fig)
 
 

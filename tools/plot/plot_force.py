@@ -11,6 +11,7 @@ import os
 import sys
 
 from coflow_csv import CsvError, read_rows
+from coflow_legend import place_legend
 
 
 def quantile(sorted_values, p):
@@ -48,16 +49,16 @@ def main():
     over_time.set_xlabel("t [s]")
     over_time.set_ylabel("internal force [N]")
     over_time.set_title(a.title)
-    over_time.legend(fontsize=8)
     over_time.grid(alpha=0.3)
     dist.set_xscale("log")
     dist.set_xlabel("internal force [N]")
     dist.set_ylabel("fraction of rows")
     dist.axhline(0.99, ls="--", color="gray", lw=0.8)
-    dist.legend(fontsize=8)
     dist.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(a.out, dpi=90)
+    place_legend(over_time, fontsize=8)
+    place_legend(dist, fontsize=8)
+    fig.savefig(a.out, dpi=90, bbox_inches="tight")
     return 0
 
 

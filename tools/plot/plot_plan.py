@@ -12,6 +12,7 @@ import math
 import sys
 
 from coflow_csv import CsvError, read_rows
+from coflow_legend import place_legend
 
 
 def main():
@@ -87,13 +88,11 @@ def main():
     top.set_ylim(min(ys) - pad, max(ys) + pad)
     top.set_xlabel("x [m]")
     top.set_ylabel("y [m]")
-    top.legend(loc="best", fontsize=8)
     top.grid(True, alpha=0.3)
 
     ax_v.plot(t, speed, color="tab:blue", lw=1.2)
     if v_max:
         ax_v.axhline(v_max, color="tab:red", ls="--", lw=1.0, label="v_max")
-        ax_v.legend(loc="lower center", fontsize=8)
     ax_v.set_ylabel("speed [m/s]")
     ax_v.grid(True, alpha=0.3)
 
@@ -101,7 +100,6 @@ def main():
     ax_k.plot(t, k_shown, color="tab:purple", lw=1.2)
     if k_max:
         ax_k.axhline(k_max, color="tab:red", ls="--", lw=1.0, label="kappa_max")
-        ax_k.legend(loc="upper right", fontsize=8)
         ax_k.set_ylim(0.0, 1.2 * max(k_max, max((k for k in k_shown if k == k), default=0.0)))
     ax_k.set_ylabel("|curvature| [1/m]")
     ax_k.set_xlabel("t [s]")
@@ -117,7 +115,9 @@ def main():
         title += f"\nfailed: {summary['failure']}"
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    fig.savefig(args.out, dpi=110)
+    for ax in (top, ax_v, ax_k):  # last: where each covers no curve of the final layout
+        place_legend(ax, fontsize=8)
+    fig.savefig(args.out, dpi=110, bbox_inches="tight")
     return 0
 
 

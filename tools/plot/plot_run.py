@@ -14,6 +14,7 @@ import os
 import sys
 
 from coflow_csv import CsvError, read_rows
+from coflow_legend import place_legend
 
 
 def main():
@@ -53,6 +54,7 @@ def main():
 
     fig = plt.figure(figsize=(14, 8))
     ax = fig.add_subplot(2, 3, (1, 3))
+    top = ax
     for o in sc.get("obstacles", []) or []:
         c, r = o["center"], o["radius"]
         ax.add_patch(Circle(c, r, color="0.3"))
@@ -69,12 +71,12 @@ def main():
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.legend(loc="best", fontsize=8)
     ax.set_title(f"{sc.get('name', '')}: reached={summary.get('reached')} "
                  f"arrival {summary.get('arrival_time_s', 0):.1f} s, "
                  f"min clearance {float('nan') if summary.get('min_clearance_m') is None else summary['min_clearance_m']:.2f} m")
 
     ax = fig.add_subplot(2, 3, 4)
+    speed_ax = ax
     speed = [math.hypot(a, b) for a, b in zip(col("payload_vx"), col("payload_vy"))]
     ax.plot(t, speed, label="payload speed")
     ax.axhline(v_max, color="r", ls="--", label="$v_{max}$")
@@ -88,6 +90,7 @@ def main():
         v = math.hypot(sx[k] - sx[j], sy[k] - sy[j]) / dt if dt > 0 else 0.0
         kap.append(abs(r["setpoint_kappa"]) if v >= 0.02 else float("nan"))
     ax2 = ax.twinx()
+    kappa_ax = ax2
     ax2.plot(t, kap, "m", lw=0.8, label="|kappa| setpoint")
     ax2.axhline(k_max, color="m", ls=":", label="$\\kappa_{max}$")
     # Failsafe mode changes: t_ns is sim time in lockstep, CLOCK_MONOTONIC on the wall clock
@@ -107,8 +110,6 @@ def main():
     ax.set_xlabel("t [s]")
     ax.set_ylabel("speed [m/s]")
     ax2.set_ylabel("curvature [1/m]")
-    ax.legend(loc="upper left", fontsize=7)
-    ax2.legend(loc="upper right", fontsize=7)
 
     ax = fig.add_subplot(2, 3, 5)
     ax.plot(t, col("internal_force_n"), label="internal force")
@@ -117,8 +118,7 @@ def main():
     ax2 = ax.twinx()
     ax2.plot(t, col("payload_z"), "k", lw=0.8, label="payload altitude")
     ax2.set_ylabel("payload altitude [m]")
-    ax.legend(loc="upper left", fontsize=7)
-    ax2.legend(loc="upper right", fontsize=7)
+    force_ax, altitude_ax = ax, ax2
 
     ax = fig.add_subplot(2, 3, 6)
     ax.plot(t, col("max_rotor_speed_ratio"), label="max $\\omega / \\omega_{max}$")
@@ -127,8 +127,12 @@ def main():
     ax.set_xlabel("t [s]")
     ax.set_ylabel("rotor speed ratio")
     fig.subplots_adjust(wspace=0.55, hspace=0.3, left=0.06, right=0.97)
+    # Last, once the layout and every limit are set: each legend where it covers no curve.
+    place_legend(top, fontsize=8)
+    place_legend(speed_ax, kappa_ax, fontsize=7)
+    place_legend(force_ax, altitude_ax, fontsize=7)
     out = os.path.join(d, "run.png")
-    fig.savefig(out, dpi=110)
+    fig.savefig(out, dpi=110, bbox_inches="tight")
     print(out)
     return 0
 

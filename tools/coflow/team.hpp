@@ -2,7 +2,8 @@
 // A team inventory (deploy/teams/*.yaml): the onboard computers of one team, how to reach
 // each over OpenSSH, where coflow is installed there, its DDS profile and which coflow
 // processes it runs. Read with the scenario's strict reader: every problem is one line
-// "<file>: <key>: <problem>" (config::ConfigError, exit 2). `coflow launch` reads it.
+// "<file>: <key>: <problem>" (config::ConfigError, exit 2). `coflow launch` reads it,
+// and `coflow security init --team` (its identities: one per process; library coflow::team).
 #include <string>
 #include <vector>
 

@@ -77,7 +77,8 @@ std::set<pid_t> children_of(pid_t pid) {
 }
 
 // GIVEN a wall-clock run (minutes of flight left) WHEN `coflow run` is killed with SIGKILL,
-// or gets SIGHUP (a closed terminal) or SIGTERM THEN none of its processes is left flying.
+// or gets SIGHUP (a closed terminal), SIGTERM or SIGINT (Ctrl-C) THEN none of its processes
+// is left flying.
 class NoOrphans : public ::testing::TestWithParam<int> {};
 
 TEST_P(NoOrphans, GivenTheLauncherKilledThenEveryChildEnds) {
@@ -117,11 +118,12 @@ TEST_P(NoOrphans, GivenTheLauncherKilledThenEveryChildEnds) {
   fs::remove_all(out);
 }
 
-INSTANTIATE_TEST_SUITE_P(Signals, NoOrphans, ::testing::Values(SIGKILL, SIGHUP, SIGTERM),
+INSTANTIATE_TEST_SUITE_P(Signals, NoOrphans, ::testing::Values(SIGKILL, SIGHUP, SIGTERM, SIGINT),
                          [](const ::testing::TestParamInfo<int>& i) {
-                           return std::string(i.param == SIGKILL  ? "SIGKILL"
-                                              : i.param == SIGHUP ? "SIGHUP"
-                                                                  : "SIGTERM");
+                           return std::string(i.param == SIGKILL   ? "SIGKILL"
+                                              : i.param == SIGHUP  ? "SIGHUP"
+                                              : i.param == SIGTERM ? "SIGTERM"
+                                                                   : "SIGINT");
                          });
 
 // GIVEN a folder holding files coflow did not write WHEN a run or a plan is asked to write

@@ -115,8 +115,9 @@ TEST(System, BadProfileOrOutFolderIsAClearExit2) {
   }
 }
 
-// GIVEN a running flight WHEN the launcher gets SIGINT THEN every process stops and the
-// launcher exits with the reason, within a few seconds.
+// GIVEN a running flight WHEN the launcher gets SIGINT THEN it exits with the reason, within
+// a few seconds. That each of its processes has ended too is NoOrphans/SIGINT's
+// (isolation_test.cpp: every child's pidfd).
 TEST(System, SigintStopsTheWholeRun) {
   coflow::testing::ShmJanitor janitor;
   const fs::path out = out_dir("sigint");

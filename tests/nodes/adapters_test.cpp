@@ -5,6 +5,8 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <initializer_list>
+#include <utility>
 
 #include "../../agent/node/adapter.hpp"
 #include "../../mocap_bridge/node/adapter.hpp"
@@ -68,20 +70,29 @@ TEST(AgentAdapter, HealthAndModeRoundTripAndAFaultIsNotFlyingItsFormation) {
   EXPECT_EQ(a::mode_of(msg::HEALTH_FAULT), FlightMode::kHold);
 }
 
+// GIVEN an agent's operator flags WHEN missions arrive THEN hold is set by HOLD and lifted by
+// GO; LAND and ABORT each set the landing, which GO does not lift (landing is latched until
+// the processes restart: docs/failsafe.md); ARM and DISARM (the PX4 bridges') touch neither.
 TEST(AgentAdapter, MissionsSetAndLiftTheOperatorsHoldAndLand) {
   namespace a = coflow::agent::adapter;
-  bool hold = false, land = false;
-  msg::Mission m;
-  m.command(msg::MISSION_HOLD);
-  a::apply_mission(m, hold, land);
-  EXPECT_TRUE(hold);
-  m.command(msg::MISSION_GO);
-  a::apply_mission(m, hold, land);
-  EXPECT_FALSE(hold);
-  EXPECT_FALSE(land);
-  m.command(msg::MISSION_ABORT);
-  a::apply_mission(m, hold, land);
-  EXPECT_TRUE(land);
+  auto after = [](std::initializer_list<std::uint8_t> commands) {
+    std::pair<bool, bool> hold_land{false, false};
+    msg::Mission m;
+    for (std::uint8_t c : commands) {
+      m.command(c);
+      a::apply_mission(m, hold_land.first, hold_land.second);
+    }
+    return hold_land;
+  };
+  using HoldLand = std::pair<bool, bool>;
+  EXPECT_EQ(after({msg::MISSION_HOLD}), HoldLand(true, false));
+  EXPECT_EQ(after({msg::MISSION_HOLD, msg::MISSION_GO}), HoldLand(false, false));
+  EXPECT_EQ(after({msg::MISSION_LAND}), HoldLand(false, true));
+  EXPECT_EQ(after({msg::MISSION_HOLD, msg::MISSION_LAND}), HoldLand(true, true));
+  EXPECT_EQ(after({msg::MISSION_LAND, msg::MISSION_GO}), HoldLand(false, true));
+  EXPECT_EQ(after({msg::MISSION_ABORT}), HoldLand(false, true));
+  EXPECT_EQ(after({msg::MISSION_ARM, msg::MISSION_DISARM}), HoldLand(false, false));
+  EXPECT_EQ(after({msg::MISSION_HOLD, msg::MISSION_ARM}), HoldLand(true, false));
 }
 
 TEST(AgentAdapter, CommandAndStateCarryTheCycleAndPassValidation) {
@@ -214,6 +225,10 @@ TEST(PlannerAdapter, EveryStatusHasItsCodeAndHealthAndMissionsMapToTheTeamWatch)
   msg::Mission m;
   m.command(msg::MISSION_GO);
   EXPECT_EQ(a::command_of(m), OperatorCommand::kGo);
+  m.command(msg::MISSION_HOLD);
+  EXPECT_EQ(a::command_of(m), OperatorCommand::kHold);
+  m.command(msg::MISSION_LAND);
+  EXPECT_EQ(a::command_of(m), OperatorCommand::kLand);
   m.command(msg::MISSION_ABORT);
   EXPECT_EQ(a::command_of(m), OperatorCommand::kAbort);
   msg::Obstacle o;

@@ -267,8 +267,17 @@ TEST(Px4BridgeProcess, BadSamplesNeverReachTheAgentAndStaleOdometryNeverArms) {
       b.bridge().wait_for_line("REFUSED px4_bridge=1 odometry stale", 10s, lines).has_value());
   b.run(1s, false, good, [] { return false; });
   EXPECT_TRUE(b.commands_.empty()) << "a vehicle command with stale odometry";
-  // Fresh odometry again: the same kind of request now switches PX4 to offboard.
-  b.run(500ms, true, good, [] { return false; });
+  // Fresh odometry again: once the bridge says so (an onboard state without the stale flag,
+  // healthy), the same kind of request switches PX4 to offboard.
+  const std::size_t fresh_from = b.onboard_.size();
+  ASSERT_TRUE(b.run(10s, true, good, [&] {
+    for (std::size_t i = fresh_from; i < b.onboard_.size(); ++i) {
+      if ((b.onboard_[i].hardware_faults() & coflow::msg::HW_FAULT_ODOMETRY_STALE) == 0 &&
+          b.onboard_[i].health() == coflow::msg::HEALTH_OK)
+        return true;
+    }
+    return false;
+  })) << "the bridge never took the odometry as fresh again";
   b.mission(coflow::msg::MISSION_ARM);
   ASSERT_TRUE(b.run(10s, true, good, [&] { return !b.commands_.empty(); }));
   EXPECT_EQ(b.commands_.front(), px4::cmd::kDoSetMode);

@@ -3,8 +3,8 @@
 // and the planner run on one, the two agents on the other; the shipped LAN profile
 // (multicast discovery on the whitelisted interface) and the shipped discovery-server
 // profiles (`fastdds discovery -x discovery_server.xml`, no multicast) carry a lockstep
-// flight between them. The
-// veth's byte counters show that the traffic crossed the link.
+// flight between them. The veth's byte counters show that the traffic crossed the link, and
+// an iptables counter in each namespace how many multicast datagrams were sent.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -27,6 +27,7 @@ using namespace coflow::testing::system;
 using coflow::testing::Child;
 
 constexpr const char* kIp = "/usr/sbin/ip";
+constexpr const char* kIptables = "/usr/sbin/iptables";
 
 int sh(const std::string& cmd) { return std::system((cmd + " >/dev/null 2>&1").c_str()); }
 
@@ -84,6 +85,38 @@ class Lan {
     if (std::fscanf(f, "%lld", &v) != 1) v = -1;
     pclose(f);
     return v;
+  }
+  // A counting rule (no target) in each computer's OUTPUT chain: every UDP datagram it
+  // sends to a multicast group (224.0.0.0/4), on any interface. The kernel's own IGMP
+  // reports are not UDP and are not counted.
+  bool count_multicast() const {
+    for (const std::string& ns : {a_, b_}) {
+      if (sh(std::string(kIp) + " netns exec " + ns + " " + kIptables +
+             " -w -A OUTPUT -p udp -d 224.0.0.0/4") != 0)
+        return false;
+    }
+    return true;
+  }
+  // The datagrams those rules counted, both computers together (-1: unreadable).
+  long long multicast_datagrams() const {
+    long long sum = 0;
+    for (const std::string& ns : {a_, b_}) {
+      const std::string cmd = std::string(kIp) + " netns exec " + ns + " " + kIptables +
+                              " -w -L OUTPUT -v -x -n 2>/dev/null";
+      FILE* f = popen(cmd.c_str(), "r");
+      if (f == nullptr) return -1;
+      char line[512];
+      int n = 0;
+      long long pkts = -1;
+      while (std::fgets(line, sizeof line, f) != nullptr) {
+        // Chain name, column names, then the one rule: its packet count first.
+        if (++n == 3 && std::sscanf(line, "%lld", &pkts) != 1) pkts = -1;
+      }
+      pclose(f);
+      if (pkts < 0) return -1;
+      sum += pkts;
+    }
+    return sum;
   }
   const std::string& a() const { return a_; }
   const std::string& b() const { return b_; }
@@ -174,20 +207,27 @@ class TwoComputers : public ::testing::Test {
 };
 
 // GIVEN two onboard computers on a LAN WHEN they fly with the shipped LAN profile THEN
-// the flight arrives and its traffic crossed the link.
+// the flight arrives and its traffic crossed the link, and the computers sent multicast
+// (its discovery: what shows that the counter of the discovery-server test counts).
 TEST_F(TwoComputers, LanProfileFliesAcrossTheLink) {
+  ASSERT_TRUE(lan_->count_multicast()) << "iptables failed (deploy/scripts/packages.txt)";
   long long rx = 0;
   const json s = fly_across(*lan_, lan_profiles(*lan_, dir_), dir_ / "lan", &rx);
   ASSERT_TRUE(s.is_object());
   EXPECT_TRUE(s.value("reached", false)) << s.dump();
   EXPECT_GT(rx, 100000) << "the agents' computer received almost nothing over the link";
   RecordProperty("link_rx_bytes", static_cast<int>(rx));
+  const long long multicast = lan_->multicast_datagrams();
+  EXPECT_GT(multicast, 0) << "multicast discovery was not counted";
+  RecordProperty("multicast_datagrams", static_cast<int>(multicast));
 }
 
 // GIVEN a discovery server on one computer WHEN both fly with the shipped client profile
-// THEN the flight arrives with no multicast at all.
+// THEN the flight arrives with no multicast at all: neither computer (the server, the
+// simulator, the planner, the agents) sent one multicast datagram.
 TEST_F(TwoComputers, DiscoveryServerProfileFliesAcrossTheLink) {
   if (!fs::exists("/usr/bin/fastdds")) GTEST_SKIP() << "fastdds (fastdds-tools) is not installed";
+  ASSERT_TRUE(lan_->count_multicast()) << "iptables failed (deploy/scripts/packages.txt)";
   // The shipped server profile, bound to computer a's LAN address.
   const fs::path server_xml = dir_ / "ds_server.xml";
   std::ofstream(server_xml) << replace_all(
@@ -205,6 +245,7 @@ TEST_F(TwoComputers, DiscoveryServerProfileFliesAcrossTheLink) {
   RecordProperty("link_rx_bytes", static_cast<int>(rx));
   server.signal(SIGINT);
   server.wait_exit(5s);
+  EXPECT_EQ(lan_->multicast_datagrams(), 0);
 }
 
 }  // namespace

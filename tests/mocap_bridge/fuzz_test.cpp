@@ -31,6 +31,9 @@ std::vector<std::vector<std::uint8_t>> seeds() {
           "serverinfo_packet_v3.bin", "echoresponse_packet_v3.bin", "connect_packet_v3.bin"}) {
       out.push_back(test::natnet_file(f));
     }
+  } else if (test::natnet_data_required()) {
+    ADD_FAILURE() << "recorded NatNet data not found in " << test::natnet_dir()
+                  << " and CI is set: the fuzzer lacks its recorded seeds";
   }
   // Encoded frames in every layout, so the 4.1 section sizes get mutated too.
   std::vector<std::uint8_t> buf(kMaxNatNetPacketBytes);

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <memory>
 #include <sstream>
 
 #include "coflow/mocap/csv_replay_source.hpp"
@@ -163,9 +162,12 @@ TEST(NatNetLoopback, SenderToClientOnLocalhost) {
   EXPECT_EQ(client.next_frame(std::chrono::milliseconds(20), mf), SourceStatus::kTimeout);
 }
 
-// The same over multicast on the loopback interface. Containers often have no multicast
-// route on lo; the test then skips (it never leaves the host: TTL 1, 127.0.0.1).
-TEST(NatNetLoopback, MulticastOnLoopbackWhenAvailable) {
+// The same over multicast on the loopback interface (it never leaves the host: TTL 1,
+// 127.0.0.1). The sender picks lo by IP_MULTICAST_IF and the client joins on 127.0.0.1, so
+// no multicast route is needed: this works in a network namespace with only lo up (where
+// the tests run, deploy/test.sh) as on a host. Every step is a failure, never a skip; each
+// wait returns as soon as the frame is there.
+TEST(NatNetLoopback, MulticastOnLoopback) {
   NatNetSenderConfig scfg;
   scfg.command_port = 0;
   scfg.multicast = true;
@@ -175,30 +177,25 @@ TEST(NatNetLoopback, MulticastOnLoopbackWhenAvailable) {
   ccfg.multicast = true;
   ccfg.data_port = 0;
   ccfg.echo_period = std::chrono::milliseconds(0);
-  std::unique_ptr<NatNetUdpSender> sender;
-  std::unique_ptr<NatNetUdpClient> client;
-  try {
-    sender = std::make_unique<NatNetUdpSender>(scfg);
-    ccfg.command_port = sender->command_port();
-    client = std::make_unique<NatNetUdpClient>(ccfg);
-  } catch (const std::exception& e) {
-    GTEST_SKIP() << "no multicast on loopback here: " << e.what();
+  NatNetUdpSender sender(scfg);
+  ccfg.command_port = sender.command_port();
+  NatNetUdpClient client(ccfg);
+  sender.set_data_destination("239.255.42.99", client.bound_data_port());
+  for (int k = 0; k < 3; ++k) {
+    NatNetFrame f;
+    f.frame_number = 5 + k;
+    f.rigid_body_count = 1;
+    f.rigid_bodies[0].id = 3;
+    f.rigid_bodies[0].qw = 1.0f;
+    f.rigid_bodies[0].params = 1;
+    ASSERT_TRUE(sender.send_frame(f)) << "multicast send refused on loopback, frame " << k;
+    MocapFrame mf;
+    ASSERT_EQ(client.next_frame(std::chrono::milliseconds(5000), mf), SourceStatus::kFrame)
+        << "multicast frame " << k << " not delivered on loopback within 5 s";
+    EXPECT_EQ(mf.frame_number, 5 + k);
+    ASSERT_EQ(mf.body_count, 1u);
+    EXPECT_EQ(mf.bodies[0].body_id, 3);
   }
-  sender->set_data_destination("239.255.42.99", client->bound_data_port());
-  NatNetFrame f;
-  f.frame_number = 5;
-  f.rigid_body_count = 1;
-  f.rigid_bodies[0].id = 3;
-  f.rigid_bodies[0].qw = 1.0f;
-  f.rigid_bodies[0].params = 1;
-  if (!sender->send_frame(f)) GTEST_SKIP() << "multicast send refused on loopback";
-  MocapFrame mf;
-  const SourceStatus st = client->next_frame(std::chrono::milliseconds(500), mf);
-  if (st == SourceStatus::kTimeout) GTEST_SKIP() << "multicast not delivered on loopback";
-  ASSERT_EQ(st, SourceStatus::kFrame);
-  EXPECT_EQ(mf.frame_number, 5);
-  ASSERT_EQ(mf.body_count, 1u);
-  EXPECT_EQ(mf.bodies[0].body_id, 3);
 }
 
 std::vector<std::string> lines_of(const std::string& s) {
@@ -298,6 +295,9 @@ TEST(MocapDecode, BadInputExitsTwoWithOneLine) {
     std::ostringstream err4;
     EXPECT_EQ(run_mocap_decode(bad, 'y', out, err4), 2);
     EXPECT_EQ(lines_of(err4.str()).size(), 1u);
+  } else if (test::natnet_data_required()) {
+    ADD_FAILURE() << "recorded NatNet data not found in " << test::natnet_dir()
+                  << " and CI is set: the inflated frame was not tried";
   }
 }
 
@@ -305,7 +305,7 @@ TEST(MocapDecode, BadInputExitsTwoWithOneLine) {
 // frame is printed, one line at the end says how many packets were dropped, and the exit
 // status is 2 (the file was not whole).
 TEST(MocapDecode, ACorruptedFrameInACaptureIsCountedAndExitsTwo) {
-  if (!test::have_natnet_data()) GTEST_SKIP() << "no recorded NatNet data";
+  COFLOW_REQUIRE_NATNET_DATA();
   std::ostringstream whole_out, whole_err;
   ASSERT_EQ(run_mocap_decode(test::natnet_dir() + "/traffic.pcapng", 'y', whole_out, whole_err), 0);
   const std::size_t whole_rows = lines_of(whole_out.str()).size();

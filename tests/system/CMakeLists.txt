@@ -51,3 +51,8 @@ if(TARGET coflow_net_team)
     LIBS coflow::net_team nlohmann_json::nlohmann_json TIMEOUT 300 LABELS system SERIAL)
   add_dependencies(wifi_tests coflow coflow_sim coflow_agent coflow_planner coflow_netem)
 endif()
+# The inspection commands against real files and a live wall-clock run: coflow check,
+# coflow topic list / echo / hz (hz measures a rate: alone).
+coflow_add_test(NAME inspect_tests SOURCES inspect_test.cpp
+  LIBS coflow::dds coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 180 LABELS system SERIAL)
+add_dependencies(inspect_tests coflow coflow_sim coflow_agent coflow_planner)

@@ -433,13 +433,16 @@ double force_quantile(const fs::path& out, double q) {
 // to that state's instant, integrates the estimator's clock, and the simulator's rotors take the
 // answer to the state just published, and the estimator's clock never counts an interval twice.
 // What that held, measured over 11 runs on 2026-12-23: p90 2.6-4.2x lockstep's, p99
-// 1.2-5.9x, its worst runs those where an agent was woken 15-50 ms late (this machine wakes
-// a sleeping thread up to 12-15 ms late a few times in 20 s with nothing else running:
-// `coflow latency`). Since the formation target rides on the centroid setpoint, so that a
-// late cycle no longer leaves one agent's target off its peers' (docs/results.md, "Wall
-// clock", finding 3), 24 runs: p90 2.0-3.2x, p99 1.1-3.3x, 23 of 24 within 2x. The late
-// wake-ups are the machine's, so this asserts the p90 (8x: fails the old 17x) and prints
-// the p99; `LateCycle.*` (team_flight_test.cpp) holds the late cycle exactly.
+// 1.2-5.9x; since the formation target rides on the centroid setpoint (docs/results.md,
+// "Wall clock", finding 3), 24 runs: p90 2.0-3.2x, p99 1.1-3.3x. Re-measured for this
+// bound on 2026-12-25 with this test, 17 runs with the flight under SCHED_RR (`chrt -r 5`,
+// ahead of the ten compilers that shared the two cores: as on a quiet machine): p90
+// 1.33-2.56x, p99 1.00-5.38x (median 1.74x; 3 of 17 over 4x, each with 10-19 ticks whose
+// rotors flew a command 2+ ticks old: a stall). So 4x at p90 (1.6x the worst) and 8x at
+// p99 (1.5x the worst), both failing the old behaviour (17x, 10-16x). At normal priority
+// beside those compilers, 7 runs gave p90 9-12x and p99 5.0-7.5x: a machine that busy fails
+// this test (SERIAL keeps other tests away, not other users). The late wake-ups are the
+// machine's; `LateCycle.*` (team_flight_test.cpp) holds the late cycle exactly.
 TEST(System, WallClockTeamSqueezesItsPayloadAboutAsLittleAsInLockstep) {
   const std::string scenario = scenario_file("single_obstacle");
   const FlightResult lock = fly(scenario, "force_lockstep");
@@ -473,7 +476,8 @@ TEST(System, WallClockTeamSqueezesItsPayloadAboutAsLittleAsInLockstep) {
       "worst\n",
       p90_lock, p90_wall, p99_lock, p99_wall, window.c_str(), old_commands, worst_late_ms);
   RecordProperty("p99_wall_over_lockstep", std::to_string(p99_wall / p99_lock));
-  EXPECT_LT(p90_wall, 8.0 * p90_lock) << "answer window " << window;
+  EXPECT_LT(p90_wall, 4.0 * p90_lock) << "answer window " << window;
+  EXPECT_LT(p99_wall, 8.0 * p99_lock) << "answer window " << window;
   fs::remove_all(lock.out);
   fs::remove_all(wall.out);
 }

@@ -43,7 +43,15 @@ endif()
 # without any environment variable (build tree first, then the install prefix).
 set(COFLOW_SOURCE_DEPLOY_DIR "${CMAKE_CURRENT_SOURCE_DIR}/deploy")
 set(COFLOW_INSTALL_DEPLOY_DIR "${CMAKE_INSTALL_FULL_DATADIR}/coflow")
-set(COFLOW_TESTDATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/testdata" CACHE PATH
+# The shared data sits beside the checkout (../shared/testdata); a worktree one folder deeper
+# finds it one level up. Under CI (.ci/run) a test that needs it fails when it is absent.
+set(_testdata "${CMAKE_CURRENT_SOURCE_DIR}/../shared/testdata")
+foreach(_up "../.." "../../..")
+  if(NOT EXISTS "${_testdata}" AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${_up}/shared/testdata")
+    get_filename_component(_testdata "${CMAKE_CURRENT_SOURCE_DIR}/${_up}/shared/testdata" ABSOLUTE)
+  endif()
+endforeach()
+set(COFLOW_TESTDATA_DIR "${_testdata}" CACHE PATH
     "Recorded data shared between projects (read in place, never copied)")
 
 # Components: cores are pure libraries; node/ folders hold the processes.

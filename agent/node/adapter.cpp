@@ -1,4 +1,4 @@
-#include "adapter.hpp"
+#include "coflow/agent/node/adapter.hpp"
 
 #include <Eigen/Geometry>
 

@@ -1,11 +1,11 @@
-#include "agent_node.hpp"
+#include "coflow/agent/node/agent_node.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "adapter.hpp"
-#include "agent_settings.hpp"
 #include "coflow/agent/carry_forward.hpp"
+#include "coflow/agent/node/adapter.hpp"
+#include "coflow/agent/node/agent_settings.hpp"
 #include "coflow/runtime/stats.hpp"
 
 namespace coflow::agent {

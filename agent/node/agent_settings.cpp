@@ -1,4 +1,4 @@
-#include "agent_settings.hpp"
+#include "coflow/agent/node/agent_settings.hpp"
 
 #include <cmath>
 #include <string>

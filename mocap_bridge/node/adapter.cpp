@@ -1,4 +1,4 @@
-#include "adapter.hpp"
+#include "coflow/mocap/node/adapter.hpp"
 
 #include <algorithm>
 

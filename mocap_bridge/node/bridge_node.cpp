@@ -1,9 +1,9 @@
-#include "bridge_node.hpp"
+#include "coflow/mocap/node/bridge_node.hpp"
 
 #include <cmath>
 
-#include "adapter.hpp"
 #include "coflow/mocap/natnet_udp_client.hpp"
+#include "coflow/mocap/node/adapter.hpp"
 
 namespace coflow::mocap {
 

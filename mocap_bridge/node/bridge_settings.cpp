@@ -1,4 +1,4 @@
-#include "bridge_settings.hpp"
+#include "coflow/mocap/node/bridge_settings.hpp"
 
 #include <fstream>
 

@@ -1,6 +1,6 @@
 #include "coflow/node/main.hpp"
 
-#include "bridge_node.hpp"
+#include "coflow/mocap/node/bridge_node.hpp"
 
 int main(int argc, char** argv) {
   return coflow::node::node_main<coflow::mocap::BridgeNode>(argc, argv,

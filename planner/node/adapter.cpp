@@ -1,4 +1,4 @@
-#include "adapter.hpp"
+#include "coflow/planner/node/adapter.hpp"
 
 #include <cmath>
 

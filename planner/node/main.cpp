@@ -1,6 +1,6 @@
 #include "coflow/node/main.hpp"
 
-#include "planner_node.hpp"
+#include "coflow/planner/node/planner_node.hpp"
 
 int main(int argc, char** argv) {
   return coflow::node::node_main<coflow::planner::PlannerNode>(argc, argv,

@@ -1,9 +1,9 @@
-#include "planner_node.hpp"
+#include "coflow/planner/node/planner_node.hpp"
 
 #include <cmath>
 
-#include "adapter.hpp"
 #include "coflow/planner/factory.hpp"
+#include "coflow/planner/node/adapter.hpp"
 #include "coflow/planner/offline.hpp"
 #include "coflow/planner/plan_command.hpp"
 

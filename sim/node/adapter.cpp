@@ -1,4 +1,4 @@
-#include "adapter.hpp"
+#include "coflow/sim/node/adapter.hpp"
 
 namespace coflow::sim::adapter {
 

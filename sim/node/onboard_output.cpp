@@ -1,13 +1,13 @@
-#include "onboard_output.hpp"
+#include "coflow/sim/node/onboard_output.hpp"
 
 #include <algorithm>
 #include <array>
 #include <vector>
 
-#include "adapter.hpp"
 #include "coflow/dds/endpoints.hpp"
 #include "coflow/px4/settings.hpp"
-#include "px4_side.hpp"
+#include "coflow/sim/node/adapter.hpp"
+#include "coflow/sim/node/px4_side.hpp"
 
 namespace coflow::sim {
 

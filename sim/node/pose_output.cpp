@@ -1,15 +1,15 @@
-#include "pose_output.hpp"
+#include "coflow/sim/node/pose_output.hpp"
 
 #include <array>
 #include <vector>
 
-#include "adapter.hpp"
 #include "coflow/dds/eigen.hpp"
 #include "coflow/dds/endpoints.hpp"
 #include "coflow/mocap/frame_convention.hpp"
 #include "coflow/mocap/natnet_emitter.hpp"
 #include "coflow/mocap/natnet_types.hpp"
 #include "coflow/mocap/natnet_udp_sender.hpp"
+#include "coflow/sim/node/adapter.hpp"
 
 namespace coflow::sim {
 

@@ -1,4 +1,4 @@
-#include "px4_side.hpp"
+#include "coflow/sim/node/px4_side.hpp"
 
 #include <algorithm>
 #include <chrono>

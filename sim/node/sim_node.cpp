@@ -1,10 +1,10 @@
-#include "sim_node.hpp"
+#include "coflow/sim/node/sim_node.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 
-#include "adapter.hpp"
+#include "coflow/sim/node/adapter.hpp"
 #include "coflow/sim/truth_table.hpp"
 
 namespace coflow::sim {

@@ -1,4 +1,4 @@
-#include "sim_settings.hpp"
+#include "coflow/sim/node/sim_settings.hpp"
 
 namespace coflow::sim {
 

@@ -29,11 +29,11 @@
 #include <thread>
 #include <vector>
 
-#include "adapter.hpp"
 #include "coflow/dds/endpoints.hpp"
 #include "coflow/mocap/mocap_frame.hpp"
 #include "coflow/mocap/natnet_decoder.hpp"
 #include "coflow/mocap/natnet_encoder.hpp"
+#include "coflow/mocap/node/adapter.hpp"
 #include "coflow/runtime/clock.hpp"
 #include "peer_process.hpp"
 #include "ten_bodies.hpp"

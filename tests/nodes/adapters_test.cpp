@@ -8,13 +8,13 @@
 #include <initializer_list>
 #include <utility>
 
-#include "../../agent/node/adapter.hpp"
-#include "../../mocap_bridge/node/adapter.hpp"
-#include "../../planner/node/adapter.hpp"
-#include "../../sim/node/adapter.hpp"
 #include "coflow/agent/failsafe.hpp"
+#include "coflow/agent/node/adapter.hpp"
+#include "coflow/mocap/node/adapter.hpp"
+#include "coflow/planner/node/adapter.hpp"
 #include "coflow/planner/team_watch.hpp"
 #include "coflow/scenario/scenario.hpp"
+#include "coflow/sim/node/adapter.hpp"
 
 namespace {
 

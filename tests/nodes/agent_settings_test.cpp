@@ -1,6 +1,6 @@
 // The `agent:` section reaches the agent core's settings (it was once ignored wholesale: the
 // truth of a run with other gains was byte-identical).
-#include "agent_settings.hpp"
+#include "coflow/agent/node/agent_settings.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,15 +4,15 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "agent_settings.hpp"
-#include "bridge_settings.hpp"
 #include "coflow/agent/agent_core.hpp"
+#include "coflow/agent/node/agent_settings.hpp"
 #include "coflow/config/scenario_loader.hpp"
+#include "coflow/mocap/node/bridge_settings.hpp"
 #include "coflow/planner/offline.hpp"
 #include "coflow/planner/plan_command.hpp"
 #include "coflow/px4/settings.hpp"
+#include "coflow/sim/node/sim_settings.hpp"
 #include "coflow/sim/simulator.hpp"
-#include "sim_settings.hpp"
 
 namespace coflow::check {
 

@@ -15,11 +15,11 @@
 #include "coflow/node/context.hpp"
 #include "coflow/node/tick_source.hpp"
 #include "coflow/runtime/csv_recorder.hpp"
+#include "coflow/sim/node/onboard_output.hpp"
+#include "coflow/sim/node/pose_output.hpp"
+#include "coflow/sim/node/sim_settings.hpp"
 #include "coflow/sim/run_metrics.hpp"
 #include "coflow/sim/simulator.hpp"
-#include "onboard_output.hpp"
-#include "pose_output.hpp"
-#include "sim_settings.hpp"
 
 namespace coflow::sim {
 

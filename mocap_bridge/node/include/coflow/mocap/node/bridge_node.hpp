@@ -8,8 +8,8 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "bridge_settings.hpp"
 #include "coflow/dds/endpoints.hpp"
+#include "coflow/mocap/node/bridge_settings.hpp"
 #include "coflow/mocap/pose_pipeline.hpp"
 #include "coflow/mocap/replay_pacer.hpp"
 #include "coflow/node/context.hpp"

@@ -6,8 +6,8 @@
 #include <memory>
 
 #include "coflow/node/context.hpp"
+#include "coflow/sim/node/sim_settings.hpp"
 #include "coflow/sim/simulator.hpp"
-#include "sim_settings.hpp"
 
 namespace coflow::sim {
 

@@ -64,7 +64,7 @@ SimNode::SimNode(node::NodeContext& ctx)
   }
 }
 
-int SimNode::run() {
+bool SimNode::discover() {
   // Every agent answers ticks, the planner and the agents read them, and tick 0's record
   // must not depend on who matched first: the leader's setpoint too.
   // The PX4 path: the bridges read the clock too, and take the onboard state's place.
@@ -74,9 +74,15 @@ int SimNode::run() {
         return ", " + std::to_string(setpoint_r_.matched()) + " setpoint writers" +
                onboard_->describe_matching();
       });
-  if (!ready) return ctx_.stop_requested() ? 0 : 1;
-  spdlog::info("discovery complete: {} agents and the planner{}", n_,
-               onboard_->processes() > n_ ? ", and a PX4 bridge each" : "");
+  if (ready) {
+    spdlog::info("discovery complete: {} agents and the planner{}", n_,
+                 onboard_->processes() > n_ ? ", and a PX4 bridge each" : "");
+  }
+  return ready;
+}
+
+int SimNode::run() {
+  if (!discover()) return ctx_.stop_requested() ? 0 : 1;
   const auto wall_start = std::chrono::steady_clock::now();
   std::uint64_t k = 0;
   for (;; ++k) {
@@ -85,42 +91,7 @@ int SimNode::run() {
       end_ = "stopped by a signal";
       break;
     }
-    source_.publish(publish_inputs(k));
-    const node::Collected c = source_.collect(
-        k, [&](const msg::ActuatorCommand& cmd) { apply(cmd); }, onboard_->while_waiting(run_ns()));
-    if (c == node::Collected::kComplete) command_faults_ += onboard_->answered(run_ns());
-    if (c != node::Collected::kComplete) {
-      end_ = c == node::Collected::kStopped ? "stopped by a signal"
-                                            : std::string("lockstep ") + source_.why(c) +
-                                                  " (agents " + source_.missing() + ")";
-      failed_ = c != node::Collected::kStopped;
-      if (failed_) spdlog::error("lockstep fault at step {}: {}", k, end_);
-      break;
-    }
-    if (ticks_csv_) record_tick(k);
-    take_setpoint(k);
-    if (onboard_->on_stand()) {
-      // On the stand: the dynamics wait for PX4 to be armed in OFFBOARD everywhere.
-      preflight_ns_ += static_cast<std::int64_t>(std::llround(tick_s_ * 1e9));
-      if (const std::string why =
-              onboard_->stand_expired(1e-9 * static_cast<double>(preflight_ns_));
-          !why.empty()) {
-        end_ = why;
-        failed_ = true;
-        spdlog::error("{}", end_);
-        break;
-      }
-      source_.tick_done();
-      continue;
-    }
-    if (record(k)) break;
-    sense();
-    if (sim_.advance(tick_s_) != AdvanceResult::kOk) {
-      spdlog::error("the simulation diverged at t={:.3f} s", sim_.time_s());
-      end_ = "diverged";
-      failed_ = true;
-      break;
-    }
+    if (step(k) == Step::kEnd) break;
     source_.tick_done();
   }
   source_.finish(k, static_cast<std::uint64_t>(run_ns()));
@@ -133,6 +104,44 @@ int SimNode::run() {
                metrics_.summary().reached, sim_.time_s(), wall_s);
   // A fault ends the run with a failure; the time limit or arrival is a clean end.
   return failed_ ? 1 : 0;
+}
+
+SimNode::Step SimNode::end_with(const std::string& why, bool failed) {
+  end_ = why;
+  failed_ = failed;
+  return Step::kEnd;
+}
+
+// Tick k: its inputs out, the answers in, then the world's step (or, on the stand, none).
+SimNode::Step SimNode::step(std::uint64_t k) {
+  source_.publish(publish_inputs(k));
+  const node::Collected c = source_.collect(
+      k, [&](const msg::ActuatorCommand& cmd) { apply(cmd); }, onboard_->while_waiting(run_ns()));
+  if (c == node::Collected::kStopped) return end_with("stopped by a signal", false);
+  if (c != node::Collected::kComplete) {
+    end_with(std::string("lockstep ") + source_.why(c) + " (agents " + source_.missing() + ")",
+             true);
+    spdlog::error("lockstep fault at step {}: {}", k, end_);
+    return Step::kEnd;
+  }
+  command_faults_ += onboard_->answered(run_ns());
+  if (ticks_csv_) record_tick(k);
+  take_setpoint(k);
+  if (onboard_->on_stand()) {
+    // On the stand: the dynamics wait for PX4 to be armed in OFFBOARD everywhere.
+    preflight_ns_ += static_cast<std::int64_t>(std::llround(tick_s_ * 1e9));
+    const std::string why = onboard_->stand_expired(1e-9 * static_cast<double>(preflight_ns_));
+    if (why.empty()) return Step::kNext;
+    spdlog::error("{}", why);
+    return end_with(why, true);
+  }
+  if (record(k)) return Step::kEnd;
+  sense();
+  if (sim_.advance(tick_s_) != AdvanceResult::kOk) {
+    spdlog::error("the simulation diverged at t={:.3f} s", sim_.time_s());
+    return end_with("diverged", true);
+  }
+  return Step::kNext;
 }
 
 // The inputs of tick k, then the tick itself (whose counters say what came before it).

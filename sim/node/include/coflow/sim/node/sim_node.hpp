@@ -29,6 +29,11 @@ class SimNode {
   int run();
 
  private:
+  enum class Step : std::uint8_t { kNext, kEnd };
+  bool discover();
+  Step step(std::uint64_t k);
+  // Ends the run: `why` is sim_summary.json's `end`.
+  Step end_with(const std::string& why, bool failed);
   const msg::Clock& publish_inputs(std::uint64_t k);
   void apply(const msg::ActuatorCommand& c);
   void take_setpoint(std::uint64_t k);

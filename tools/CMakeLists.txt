@@ -2,12 +2,21 @@
 if(COFLOW_WITH_DDS)
   add_subdirectory(security)
   find_package(CLI11 REQUIRED)
+  # The one supervisor of a flight's processes and the team inventory (pure: no DDS, no
+  # clock of its own), with unit tests of their rules (tests/tools).
+  add_library(coflow_flight STATIC coflow/flight/supervisor.cpp coflow/team.cpp)
+  add_library(coflow::flight ALIAS coflow_flight)
+  target_include_directories(coflow_flight PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/coflow)
+  target_link_libraries(coflow_flight PUBLIC coflow::config PRIVATE coflow::warnings)
   add_executable(coflow coflow/main.cpp coflow/commands.cpp coflow/run_cmd.cpp coflow/topic_cmd.cpp
                         coflow/msg_text.cpp coflow/launcher.cpp coflow/out_dir.cpp coflow/run_registry.cpp
-                        coflow/summaries.cpp coflow/team.cpp coflow/launch_cmd.cpp coflow/remote_cmd.cpp
-                        coflow/latency_cmd.cpp)
-  target_link_libraries(coflow PRIVATE coflow::dds coflow::runtime coflow::config coflow::node CLI11::CLI11
-                                       coflow::security_tool coflow::version coflow::warnings)
+                        coflow/summaries.cpp coflow/launch_cmd.cpp coflow/remote_cmd.cpp
+                        coflow/latency_cmd.cpp coflow/sha256.cpp coflow/flight/processes.cpp
+                        coflow/launch/ssh.cpp coflow/launch/session.cpp coflow/launch/plan.cpp
+                        coflow/launch/preflight.cpp coflow/launch/ssh_backend.cpp coflow/launch/units.cpp)
+  target_include_directories(coflow PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/coflow)
+  target_link_libraries(coflow PRIVATE coflow::flight coflow::dds coflow::runtime coflow::config coflow::node
+                                       CLI11::CLI11 coflow::security_tool coflow::version coflow::warnings)
   find_package(OpenSSL REQUIRED)
   target_link_libraries(coflow PRIVATE OpenSSL::Crypto)  # sha256 of the files coflow launch copies
   find_package(nlohmann_json REQUIRED)

@@ -519,6 +519,80 @@ TEST(LaunchInventory, AProcessTheScenarioNeedsOnNoComputerIsRefused) {
   fs::remove_all(f.parent_path());
 }
 
+// A scenario of the shipped single-obstacle flight with a `px4:` section (one PX4 bridge
+// per agent in its run layout).
+fs::path px4_scenario(const std::string& tag) {
+  const fs::path f = out_dir("px4_" + tag) / "px4.yaml";
+  fs::create_directories(f.parent_path());
+  std::ofstream(f) << slurp(source("deploy/scenarios/single_obstacle.yaml"))
+                   << "\npx4:\n  release: \"1.16\"\n  mode: actuator_motors\n  namespace: uav\n";
+  return f;
+}
+
+// GIVEN a PX4 scenario and a team with no computer for its PX4 bridges WHEN launched THEN
+// exit 2 with one line naming the team file and the first bridge, nobody contacted.
+TEST(LaunchInventory, APx4ScenarioWhoseBridgesAreOnNoComputerIsRefused) {
+  const fs::path f = write_team("nopx4", good_team());
+  const fs::path sc = px4_scenario("nobridges");
+  Child c(coflow::testing::binary("tools/coflow"),
+          {"launch", "--team", f.string(), "--scenario", sc.string(), "--dry-run"});
+  const auto code = c.wait_exit(20s);
+  ASSERT_TRUE(code);
+  EXPECT_EQ(*code, 2);
+  ASSERT_EQ(c.lines().size(), 1u) << all(c);
+  EXPECT_EQ(c.lines()[0], f.string() + ": computers: no computer runs 'px4_bridge 1'")
+      << c.lines()[0];
+  // And the other way round: a bridge in the team file that the scenario does not have.
+  std::string text = good_team();
+  text.replace(text.find("[agent 1, agent 2]"), 18, "[agent 1, agent 2, px4_bridge 2]");
+  const fs::path g = write_team("extrapx4", text);
+  Child d(coflow::testing::binary("tools/coflow"),
+          {"launch", "--team", g.string(), "--scenario", source("tests/system/short_hop.yaml"),
+           "--dry-run"});
+  const auto dcode = d.wait_exit(20s);
+  ASSERT_TRUE(dcode);
+  EXPECT_EQ(*dcode, 2);
+  ASSERT_EQ(d.lines().size(), 1u) << all(d);
+  EXPECT_EQ(d.lines()[0],
+            g.string() + ": computers: b: 'px4_bridge 2' but the scenario has no px4 section");
+  fs::remove_all(f.parent_path());
+  fs::remove_all(g.parent_path());
+  fs::remove_all(sc.parent_path());
+}
+
+// GIVEN a PX4 scenario and a team with a PX4 bridge beside each agent WHEN dry-run THEN
+// each bridge is started on its computer with coflow run's arguments (--id, --px4-release,
+// --mode, --namespace <prefix>_<id>).
+TEST(LaunchInventory, APx4ScenariosDryRunListsEveryBridgeWithItsArguments) {
+  std::string text = good_team();
+  text.replace(text.find("[agent 1, agent 2]"), 18,
+               "[agent 1, agent 2, px4_bridge 1, px4_bridge 2]");
+  const fs::path f = write_team("px4", text);
+  const fs::path sc = px4_scenario("dryrun");
+  Child c(coflow::testing::binary("tools/coflow"),
+          {"launch", "--team", f.string(), "--scenario", sc.string(), "--dry-run"});
+  const auto code = c.wait_exit(20s);
+  ASSERT_TRUE(code);
+  EXPECT_EQ(*code, 0) << all(c);
+  int bridges = 0;
+  for (const std::string& line : c.lines()) {
+    for (int i = 1; i <= 2; ++i) {
+      const std::string id = std::to_string(i);
+      if (line.rfind("  px4_bridge " + id + ": ", 0) != 0) continue;
+      ++bridges;
+      EXPECT_NE(line.find("/bin/coflow_px4_bridge --scenario "), std::string::npos) << line;
+      EXPECT_NE(line.find(" --id " + id +
+                          " --px4-release 1.16 --mode actuator_motors --namespace uav_" + id),
+                std::string::npos)
+          << line;
+      EXPECT_NE(line.find("/logs/px4_bridge_" + id + ".log"), std::string::npos) << line;
+    }
+  }
+  EXPECT_EQ(bridges, 2) << all(c);
+  fs::remove_all(f.parent_path());
+  fs::remove_all(sc.parent_path());
+}
+
 // GIVEN the shipped teams WHEN dry-run THEN each process is shown on its computer with
 // the content-addressed copies, and nobody is contacted (no network here at all).
 TEST(LaunchInventory, ShippedTeamsDryRun) {

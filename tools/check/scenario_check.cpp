@@ -68,7 +68,7 @@ void check_step(const config::Node& root, const config::RunSettings& run, const 
 
 }  // namespace
 
-CheckedScenario check_scenario_file(const std::string& path) {
+CheckedScenario check_scenario_file(const std::string& path, config::RunClock clock) {
   const config::Node root = config::Node::load_file(path);
   CheckedScenario out;
   out.scenario = config::load_scenario(root);
@@ -105,15 +105,15 @@ CheckedScenario check_scenario_file(const std::string& path) {
   } catch (const std::invalid_argument& e) {
     throw config::ConfigError(root.file(), "sim", e.what());
   }
-  out.uses_bridge = mocap::scenario_uses_bridge(root);
   if (root.has("mocap")) {
     // A section without a source would be read by nobody (a misspelt `sourc:` flew without
     // the bridge, silently).
-    if (!out.uses_bridge) root.child("mocap").fail("source", "is required (natnet, pcap or csv)");
+    if (!mocap::scenario_uses_bridge(root))
+      root.child("mocap").fail("source", "is required (natnet, pcap or csv)");
     mocap::parse_bridge_config(root, s.team.agents);
   }
   const px4::node::Px4Settings px4s = px4::node::load_px4_settings(root);
-  out.uses_px4 = px4s.enabled;
+  out.layout = config::resolve_run_layout(root, s.team.agents, clock);
   out.px4_release = px4s.release_text;
   out.px4_mode = px4s.mode_text;
   out.px4_namespace = px4s.namespace_prefix;

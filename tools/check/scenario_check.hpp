@@ -8,6 +8,7 @@
 // Throws config::ConfigError: "<file>: <key>: <problem>", one line, exit 2.
 #include <string>
 
+#include "coflow/config/run_layout.hpp"
 #include "coflow/config/run_settings.hpp"
 #include "coflow/scenario/scenario.hpp"
 
@@ -16,14 +17,17 @@ namespace coflow::check {
 struct CheckedScenario {
   scenario::Scenario scenario;
   config::RunSettings run;
-  bool uses_bridge{false};  // a `mocap: {source: ...}` section: coflow run starts the bridge
-  // A `px4:` section: coflow run starts one coflow_px4_bridge per agent with these options
-  // (vehicle i's namespace is "<px4_namespace>_<i>").
-  bool uses_px4{false};
+  // Every process of the flight (the simulator, the planner, the agents, the bridges the
+  // sections ask for), resolved once: coflow run and coflow launch start exactly these.
+  config::RunLayout layout;
+  // The PX4 bridges' options when the layout has them (vehicle i's namespace is
+  // "<px4_namespace>_<i>").
   std::string px4_release, px4_mode, px4_namespace;
 };
 
-CheckedScenario check_scenario_file(const std::string& path);
+// `clock`: the run's (it decides nothing in the check, only the layout's clock).
+CheckedScenario check_scenario_file(const std::string& path,
+                                    config::RunClock clock = config::RunClock::kLockstep);
 
 // The largest rotor speed at hover as a fraction of omega_max that a team may need: above
 // it there is too little thrust left to climb, turn and reject disturbances.

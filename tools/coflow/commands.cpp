@@ -49,7 +49,7 @@ int check(const std::string& scenario) {
     const check::CheckedScenario c = check::check_scenario_file(scenario);
     std::cout << scenario << ": ok (" << c.scenario.name << ", " << c.scenario.team.agents
               << " agents, " << c.scenario.obstacles.size() << " obstacles"
-              << (c.uses_bridge ? ", motion-capture bridge" : "") << ")\n";
+              << (c.layout.uses_mocap_bridge() ? ", motion-capture bridge" : "") << ")\n";
     return 0;
   } catch (const config::ConfigError& e) {
     return config::report_config_error(e);

@@ -13,8 +13,6 @@
 
 namespace coflow::tools {
 
-class StopSignals;
-
 struct LaunchArgs {
   std::string team;
   std::string scenario;
@@ -31,7 +29,6 @@ struct LaunchArgs {
   // (docs/security.md says which files go where); every process gets --security with it and
   // refuses to start without its own valid files. Empty: plain DDS.
   std::string security_dir;
-  const StopSignals* stop{nullptr};  // set by launch() itself
 };
 
 int launch(const LaunchArgs& args);

@@ -1,60 +1,66 @@
 #pragma once
-// Starts every process of a scenario as its own OS process, supervises them (one fails
-// -> all stop, the run fails with the reason), and collects their logs. Children are
-// runtime::ChildProcess: no shell, they die with the launcher, and they are waited for
-// through pidfds; SIGINT, SIGTERM and SIGHUP (a closed terminal or SSH session) to the
-// launcher stop them all.
+// The local side of a flight (`coflow run`): every process as its own OS process on this
+// computer, behind the supervisor's backend (flight/supervisor.hpp). Children are
+// runtime::ChildProcess: no shell, they die with the launcher, their output goes to
+// logs/<name>.log, and they are waited for through pidfds; SIGINT, SIGTERM and SIGHUP
+// (a closed terminal or SSH session) to the launcher stop them all.
 
 #include <signal.h>
 
-#include <functional>
 #include <string>
 #include <vector>
 
+#include "coflow/runtime/child_process.hpp"
+#include "flight/supervisor.hpp"
+
 namespace coflow::tools {
-
-struct ProcessSpec {
-  std::string name;  // e.g. "coflow_agent_2": its log is logs/<name>.log
-  std::string path;  // executable
-  std::vector<std::string> args;
-  bool is_master{false};  // its clean exit ends the run (the simulator)
-};
-
-struct LaunchResult {
-  bool ok{false};
-  std::string failure;  // why not, for people
-  double wall_time_s{0.0};
-};
 
 // The launcher's stop signals (SIGINT, SIGTERM, SIGHUP), read from a file descriptor that
 // poll() watches beside the children's pidfds, instead of a handler with globals. Make it
 // first, before any thread (DDS's included) exists: every thread must block them, or the
 // kernel hands a signal to one that does not and the default action kills the launcher.
-class StopSignals {
+class StopSignals : public StopSource {
  public:
   StopSignals();
-  ~StopSignals();  // restores the signal mask
+  ~StopSignals() override;  // restores the signal mask
   StopSignals(const StopSignals&) = delete;
   StopSignals& operator=(const StopSignals&) = delete;
-  int fd() const { return fd_; }
-  int take() const;  // the signal that arrived, or 0
+  int fd() const override { return fd_; }
+  int take() const override;  // the signal that arrived, or 0
 
  private:
   sigset_t set_{}, old_{};
   int fd_{-1};
 };
 
-struct LaunchOptions {
-  std::string log_dir;
-  double timeout_s{1800.0};                        // [s] the whole run
-  double grace_s{3.0};                             // [s] to stop after the master, or after SIGTERM
-  std::function<void(double elapsed_s)> progress;  // about once a second, if set
+// One local process: its place in the layout, its executable and arguments.
+struct LocalProcess {
+  config::RunProcess process;
+  std::string path;  // executable
+  std::vector<std::string> args;
+  std::string log_name() const { return "coflow_" + process.name(); }  // logs/<it>.log
 };
 
-// Blocks until the master exits (then gives the others grace_s to stop) or any process
-// fails, or a stop signal arrives.
-LaunchResult launch_and_supervise(const std::vector<ProcessSpec>& specs,
-                                  const LaunchOptions& options, const StopSignals& stop);
+class LocalBackend : public ProcessBackend {
+ public:
+  LocalBackend(std::vector<LocalProcess> processes, std::string log_dir);
+  ~LocalBackend() override;  // whatever still runs is killed (the supervisor stops them first)
+  std::size_t size() const override { return p_.size(); }
+  const config::RunProcess& process(std::size_t i) const override { return p_[i].process; }
+  std::string label(std::size_t i) const override { return p_[i].process.label(); }
+  std::string start() override;
+  double now_s() const override;
+  void wait(double timeout_s, int stop_fd) override;
+  std::optional<ProcessEnd> ended(std::size_t i) override;
+  std::string last_line(std::size_t i) override;
+  void tell_stop(std::size_t i) override;
+  void force_stop(std::size_t i) override;
+
+ private:
+  std::vector<LocalProcess> p_;
+  std::string log_dir_;
+  std::vector<runtime::ChildProcess> children_;  // the first children_.size() of p_
+};
 
 // Where a coflow executable lives: beside this program when installed, else the build tree.
 std::string find_executable(const std::string& name);

@@ -1,6 +1,10 @@
 // `coflow`: the one command for people. Each subcommand is a thin call into a library.
 #include <CLI/CLI.hpp>
+#include <functional>
 #include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "coflow/security/command.hpp"
 #include "coflow/version.hpp"
@@ -60,189 +64,280 @@ int usage_error(const CLI::ParseError& e) {
   return 2;
 }
 
-}  // namespace
+// One subcommand (or one of a group's): when it was given, what it does.
+struct Command {
+  CLI::App* app;
+  std::function<int()> run;
+};
+using Commands = std::vector<Command>;
+using coflow::tools::RunArgs;
 
-int main(int argc, char** argv) {
-  CLI::App app{"coflow: cooperative aerial manipulators carrying one payload through obstacles"};
-  app.require_subcommand(1);
-  app.set_help_all_flag("--help-all", "help for every subcommand");
-  app.set_version_flag("--version",
-                       COFLOW_VERSION_LINE);  // coflow launch compares it across computers
-
-  std::string scenario, out;
+void add_plan(CLI::App& app, Commands& out) {
+  struct Args {
+    std::string scenario, out;
+    bool no_plot{false};
+  };
+  auto a = std::make_shared<Args>();
   auto* plan = app.add_subcommand("plan", "plan offline (planner core alone, no DDS)");
-  plan->add_option("--scenario", scenario, "scenario YAML file")->required();
-  plan->add_option("--out", out, "output folder (created; earlier files replaced)")->required();
-  bool no_plot = false;
-  plan->add_flag("--no-plot", no_plot, "no plan.png (centroid.csv and summary.json only)");
+  plan->add_option("--scenario", a->scenario, "scenario YAML file")->required();
+  plan->add_option("--out", a->out, "output folder (created; earlier files replaced)")->required();
+  plan->add_flag("--no-plot", a->no_plot, "no plan.png (centroid.csv and summary.json only)");
+  out.push_back({plan, [a] { return coflow::tools::plan(a->scenario, a->out, !a->no_plot); }});
+}
 
+void add_check(CLI::App& app, Commands& out) {
+  auto scenario = std::make_shared<std::string>();
   auto* check =
       app.add_subcommand("check", "check a scenario file as plan and run do, without flying it");
-  check->add_option("--scenario", scenario, "scenario YAML file")->required();
+  check->add_option("--scenario", *scenario, "scenario YAML file")->required();
+  out.push_back({check, [scenario] { return coflow::tools::check(*scenario); }});
+}
+
 #if COFLOW_HAVE_PLANNER
-  coflow::planner::CompareOptions compare_args;
+void add_compare(CLI::App& app, Commands& out) {
+  auto a = std::make_shared<coflow::planner::CompareOptions>();
   auto* compare = app.add_subcommand(
       "compare", "fly the paper's planner and the baselines offline on a seeded scenario set");
   compare
-      ->add_option("--scenarios", compare_args.scenarios_dir,
+      ->add_option("--scenarios", a->scenarios_dir,
                    "folder for the random scenarios (random_NNN.yaml, replaced)")
       ->required();
-  compare->add_option("--out", compare_args.out_dir, "output folder: tables and figures")
-      ->required();
-  compare
-      ->add_option("--count", compare_args.count, "random scenarios (the paper's three are added)")
+  compare->add_option("--out", a->out_dir, "output folder: tables and figures")->required();
+  compare->add_option("--count", a->count, "random scenarios (the paper's three are added)")
       ->check(CLI::Range(0, 100000));
-  compare->add_option("--seed", compare_args.seed, "seed of the random scenarios");
-  compare->add_option("--max-time", compare_args.max_time_s, "simulated seconds per flight")
+  compare->add_option("--seed", a->seed, "seed of the random scenarios");
+  compare->add_option("--max-time", a->max_time_s, "simulated seconds per flight")
       ->check(CLI::Range(0.1, 3600.0));
   compare->add_flag(
-      "--no-plot", [&compare_args](std::int64_t) { compare_args.plot = false; }, "tables only");
+      "--no-plot", [a](std::int64_t) { a->plot = false; }, "tables only");
+  out.push_back({compare, [a] { return coflow::planner::run_compare_command(*a); }});
+}
 #endif
 
-  coflow::tools::RunArgs run_args;
+void add_run(CLI::App& app, Commands& out) {
+  auto a = std::make_shared<RunArgs>();
   auto* run = app.add_subcommand("run", "fly a scenario: every process on loopback DDS");
-  run->add_option("--scenario", run_args.scenario, "scenario YAML file")->required();
-  run->add_option("--out", run_args.out, "output folder")->required();
-  run->add_option("--clock", run_args.clock, "lockstep (deterministic) or wall")
+  run->add_option("--scenario", a->scenario, "scenario YAML file")->required();
+  run->add_option("--out", a->out, "output folder")->required();
+  run->add_option("--clock", a->clock, "lockstep (deterministic) or wall")
       ->check(CLI::IsMember({"lockstep", "wall"}));
-  run->add_option("--name", run_args.name,
-                  "the run's name, for the tools' --run (default: run-<pid>)");
-  run->add_option("--domain", run_args.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
-  run->add_option("--topic-prefix", run_args.topic_prefix, "prefix of every topic name");
-  run->add_option("--security", run_args.security_dir,
+  run->add_option("--name", a->name, "the run's name, for the tools' --run (default: run-<pid>)");
+  run->add_option("--domain", a->domain_id, "DDS domain id")->check(CLI::Range(0, 232));
+  run->add_option("--topic-prefix", a->topic_prefix, "prefix of every topic name");
+  run->add_option("--security", a->security_dir,
                   "DDS Security folder (coflow security init); default plain");
-  run->add_flag("--quiet", run_args.quiet, "no progress line");
+  run->add_flag("--quiet", a->quiet, "no progress line");
+  out.push_back({run, [a] { return coflow::tools::run(*a); }});
+}
 
-  coflow::tools::LaunchArgs launch_args;
+void add_launch(CLI::App& app, Commands& out) {
+  auto a = std::make_shared<coflow::tools::LaunchArgs>();
   auto* launch = app.add_subcommand(
       "launch", "fly a team across its onboard computers over ssh (docs/deployment.md)");
-  launch->add_option("--team", launch_args.team, "team inventory YAML (deploy/teams/)")->required();
-  launch->add_option("--scenario", launch_args.scenario, "scenario YAML file")->required();
-  launch->add_option("--out", launch_args.out,
+  launch->add_option("--team", a->team, "team inventory YAML (deploy/teams/)")->required();
+  launch->add_option("--scenario", a->scenario, "scenario YAML file")->required();
+  launch->add_option("--out", a->out,
                      "output folder on this computer (logs, summaries, recordings)");
-  launch->add_option("--clock", launch_args.clock, "lockstep (with the simulator) or wall")
+  launch->add_option("--clock", a->clock, "lockstep (with the simulator) or wall")
       ->check(CLI::IsMember({"lockstep", "wall"}));
-  launch->add_option("--name", launch_args.name, "the run's name (default: launch-<pid>)");
-  launch->add_flag("--dry-run", launch_args.dry_run,
+  launch->add_option("--name", a->name, "the run's name (default: launch-<pid>)");
+  launch->add_flag("--dry-run", a->dry_run,
                    "print what would be copied and run where, contact nobody");
-  launch->add_flag("--detach", launch_args.detach,
-                   "leave the processes running when the launcher exits");
-  launch->add_flag("--verbose", launch_args.verbose,
-                   "every process's log lines on the terminal too");
-  launch->add_option("--grace", launch_args.grace_s, "seconds a process has to stop when told")
+  launch->add_flag("--detach", a->detach, "leave the processes running when the launcher exits");
+  launch->add_flag("--verbose", a->verbose, "every process's log lines on the terminal too");
+  launch->add_option("--grace", a->grace_s, "seconds a process has to stop when told")
       ->check(CLI::Range(0.1, 60.0));
-  launch->add_option("--timeout", launch_args.timeout_s, "seconds the whole flight may take")
+  launch->add_option("--timeout", a->timeout_s, "seconds the whole flight may take")
       ->check(CLI::Range(1.0, 1e6));
-  launch->add_option("--install-units", launch_args.install_units,
+  launch->add_option("--install-units", a->install_units,
                      "write systemd units per computer into this folder instead of flying");
   launch->add_option(
-      "--security", launch_args.security_dir,
+      "--security", a->security_dir,
       "DDS Security: the team's security folder, same absolute path on every computer");
+  out.push_back({launch, [a] {
+                   if (a->out.empty() && !a->dry_run && a->install_units.empty()) {
+                     std::cerr << "coflow: launch: --out is required (unless --dry-run or "
+                                  "--install-units)\n";
+                     return 2;
+                   }
+                   return coflow::tools::launch(*a);
+                 }});
+}
 
-  // The onboard computer's side of coflow launch (remote.hpp); not for people.
-  coflow::tools::RemoteArgs remote_args;
+// The onboard computer's side of coflow launch (remote.hpp); not for people.
+void add_remote(CLI::App& app, Commands& out) {
+  auto a = std::make_shared<coflow::tools::RemoteArgs>();
   auto* remote =
       app.add_subcommand("remote", "what coflow launch runs on each computer")->group("");
   remote->require_subcommand(1);
-  auto* r_exec = remote->add_subcommand("exec", "run a process until stdin closes");
-  r_exec->add_option("--log", remote_args.log, "copy of its output");
-  r_exec->add_option("--grace", remote_args.grace_s, "seconds to stop before SIGKILL")
+  auto* exec = remote->add_subcommand("exec", "run a process until stdin closes");
+  exec->add_option("--log", a->log, "copy of its output");
+  exec->add_option("--grace", a->grace_s, "seconds to stop before SIGKILL")
       ->check(CLI::Range(0.1, 60.0));
-  r_exec->add_flag("--detach", remote_args.detach, "outlive the session");
-  r_exec->add_option("command", remote_args.command, "-- program args...")->required();
-  auto* r_versions = remote->add_subcommand("versions", "--version of coflow and of each binary");
-  r_versions->add_option("binaries", remote_args.binaries, "full paths");
-  auto* r_probe = remote->add_subcommand("probe", "DDS discovery probe");
-  r_probe->add_option("--profile-file", remote_args.profile_file)->required();
-  r_probe->add_option("--profile", remote_args.profile)->required();
-  r_probe->add_option("--domain", remote_args.domain_id)->check(CLI::Range(0, 232));
-  r_probe->add_option("--partition", remote_args.partition)->required();
-  r_probe->add_option("--expect", remote_args.expect)->check(CLI::Range(0, 1000));
-  r_probe->add_option("--timeout", remote_args.timeout_s)->check(CLI::Range(0.1, 600.0));
-  auto* r_clock = remote->add_subcommand("clock", "answer each line on stdin with CLOCK_REALTIME");
+  exec->add_flag("--detach", a->detach, "outlive the session");
+  exec->add_option("command", a->command, "-- program args...")->required();
+  auto* versions = remote->add_subcommand("versions", "--version of coflow and of each binary");
+  versions->add_option("binaries", a->binaries, "full paths");
+  auto* probe = remote->add_subcommand("probe", "DDS discovery probe");
+  probe->add_option("--profile-file", a->profile_file)->required();
+  probe->add_option("--profile", a->profile)->required();
+  probe->add_option("--domain", a->domain_id)->check(CLI::Range(0, 232));
+  probe->add_option("--partition", a->partition)->required();
+  probe->add_option("--expect", a->expect)->check(CLI::Range(0, 1000));
+  probe->add_option("--timeout", a->timeout_s)->check(CLI::Range(0.1, 600.0));
+  auto* clock = remote->add_subcommand("clock", "answer each line on stdin with CLOCK_REALTIME");
+  out.push_back({exec, [a] { return coflow::tools::remote_exec(*a); }});
+  out.push_back({versions, [a] { return coflow::tools::remote_versions(*a); }});
+  out.push_back({probe, [a] { return coflow::tools::remote_probe(*a); }});
+  out.push_back({clock, [] { return coflow::tools::remote_clock(); }});
+}
 
+void add_demo(CLI::App& app, Commands& out) {
+  auto a = std::make_shared<RunArgs>();
   auto* demo = app.add_subcommand(
       "demo", "the main job: fly the default scenario, print the summary, plot it");
-  demo->add_option("--out", run_args.out, "output folder")->required();
-  demo->add_option("--scenario", run_args.scenario, "scenario (default: single_obstacle.yaml)");
-  demo->add_option("--clock", run_args.clock, "lockstep or wall")
+  demo->add_option("--out", a->out, "output folder")->required();
+  demo->add_option("--scenario", a->scenario, "scenario (default: single_obstacle.yaml)");
+  demo->add_option("--clock", a->clock, "lockstep or wall")
       ->check(CLI::IsMember({"lockstep", "wall"}));
-  demo->add_option("--name", run_args.name, "the run's name, for the tools' --run");
-  demo->add_option("--security", run_args.security_dir,
-                   "DDS Security folder (coflow security init)");
+  demo->add_option("--name", a->name, "the run's name, for the tools' --run");
+  demo->add_option("--security", a->security_dir, "DDS Security folder (coflow security init)");
+  out.push_back({demo, [a] { return coflow::tools::demo(*a); }});
+}
 
-  coflow::tools::TopicArgs topic_args;
-  Target topic_target;
+// The tool's system, resolved from --run or the explicit options; false (said) when not.
+bool resolve(Target& t, coflow::dds::ParticipantOptions& o, std::string& described) {
+  const std::string why = coflow::tools::resolve_target(t.run, t.explicit_dds(), o, described);
+  if (!why.empty()) std::cerr << "coflow: " << why << "\n";
+  return why.empty();
+}
+
+// The options of `topic echo` and `topic hz` that say when to stop looking.
+void add_watch_options(CLI::App* sub, coflow::tools::TopicArgs& a) {
+  sub->add_option("--duration", a.duration_s, "stop after this many seconds")
+      ->check(CLI::Range(0.0, 1e6));
+  sub->add_option("--wait", a.wait_s, "seconds to look for a publisher")
+      ->check(CLI::Range(0.0, 3600.0));
+}
+
+void add_topic(CLI::App& app, Commands& out) {
+  struct Args {
+    coflow::tools::TopicArgs topic;
+    Target target;
+  };
+  auto a = std::make_shared<Args>();
   auto* topic = app.add_subcommand("topic", "inspect live topics");
   topic->require_subcommand(1);
   auto* list = topic->add_subcommand("list", "the topic table: name, type, QoS class");
   auto* echo = topic->add_subcommand("echo", "print samples of a topic");
-  echo->add_option("topic", topic_args.topic, "topic name, e.g. coflow/mocap/pose")->required();
-  echo->add_option("-n,--count", topic_args.count, "stop after N samples")
+  echo->add_option("topic", a->topic.topic, "topic name, e.g. coflow/mocap/pose")->required();
+  echo->add_option("-n,--count", a->topic.count, "stop after N samples")
       ->check(CLI::Range(0, 1 << 30));
-  echo->add_option("--duration", topic_args.duration_s, "stop after this many seconds")
-      ->check(CLI::Range(0.0, 1e6));
-  echo->add_option("--wait", topic_args.wait_s, "seconds to look for a publisher")
-      ->check(CLI::Range(0.0, 3600.0));
-  add_dds_options(echo, topic_args.participant, topic_target);
+  add_watch_options(echo, a->topic);
+  add_dds_options(echo, a->topic.participant, a->target);
   auto* hz = topic->add_subcommand("hz", "measure the rate of a topic");
-  hz->add_option("topic", topic_args.topic, "topic name")->required();
-  hz->add_option("--window", topic_args.window_s, "averaging window, s")
+  hz->add_option("topic", a->topic.topic, "topic name")->required();
+  hz->add_option("--window", a->topic.window_s, "averaging window, s")
       ->check(CLI::Range(0.01, 3600.0));
-  hz->add_option("--duration", topic_args.duration_s, "stop after this many seconds")
-      ->check(CLI::Range(0.0, 1e6));
-  hz->add_option("--wait", topic_args.wait_s, "seconds to look for a publisher")
-      ->check(CLI::Range(0.0, 3600.0));
-  add_dds_options(hz, topic_args.participant, topic_target);
+  add_watch_options(hz, a->topic);
+  add_dds_options(hz, a->topic.participant, a->target);
+  out.push_back({list, [a] { return coflow::tools::topic_list(a->topic); }});
+  out.push_back({echo, [a] {
+                   if (!resolve(a->target, a->topic.participant, a->topic.described)) return 2;
+                   return coflow::tools::topic_echo(a->topic);
+                 }});
+  out.push_back({hz, [a] {
+                   if (!resolve(a->target, a->topic.participant, a->topic.described)) return 2;
+                   return coflow::tools::topic_hz(a->topic);
+                 }});
+}
 
-  std::string mocap_file, up_axis = "y";
-  coflow::tools::MissionArgs mission_args;
-  Target mission_target;
+void add_mission(CLI::App& app, Commands& out) {
+  struct Args {
+    coflow::tools::MissionArgs mission;
+    Target target;
+  };
+  auto a = std::make_shared<Args>();
   auto* mission = app.add_subcommand(
       "mission",
       "tell a flying team to hold, go on, land or abort (land now); arm or disarm its PX4s");
   mission
-      ->add_option("command", mission_args.command,
+      ->add_option("command", a->mission.command,
                    "go, hold, land, abort, arm (PX4 bridges) or disarm (landed)")
       ->required()
       ->check(CLI::IsMember({"go", "hold", "land", "abort", "arm", "disarm"}));
   mission
-      ->add_option("--expect", mission_args.expect,
+      ->add_option("--expect", a->mission.expect,
                    "readers to reach first: the planner plus every agent")
       ->check(CLI::Range(1, 100));
   mission
-      ->add_option("--timeout", mission_args.timeout_s, "seconds for discovery and acknowledgement")
+      ->add_option("--timeout", a->mission.timeout_s, "seconds for discovery and acknowledgement")
       ->check(CLI::Range(0.001, 3600.0));
-  add_dds_options(mission, mission_args.participant, mission_target);
+  add_dds_options(mission, a->mission.participant, a->target);
+  out.push_back({mission, [a] {
+                   if (!resolve(a->target, a->mission.participant, a->mission.described)) return 2;
+                   return coflow::tools::mission_send(a->mission);
+                 }});
+}
 
+void add_mocap(CLI::App& app, Commands& out) {
+  struct Args {
+    std::string file, up_axis{"y"};
+  };
+  auto a = std::make_shared<Args>();
   auto* mocap = app.add_subcommand("mocap", "motion-capture tools");
   mocap->require_subcommand(1);
   auto* decode =
       mocap->add_subcommand("decode", "decode a NatNet packet or pcap/pcapng capture to CSV");
-  decode->add_option("file", mocap_file, "raw NatNet packet or capture")->required();
-  decode->add_option("--up-axis", up_axis, "the stream's up axis")
+  decode->add_option("file", a->file, "raw NatNet packet or capture")->required();
+  decode->add_option("--up-axis", a->up_axis, "the stream's up axis")
       ->check(CLI::IsMember({"y", "z"}));
+  out.push_back({decode, [a] { return coflow::tools::mocap_decode(a->file, a->up_axis); }});
+}
 
-  coflow::security::SecurityArgs security_args;
-  auto* security = coflow::security::add_security_command(app, security_args);
+void add_security(CLI::App& app, Commands& out) {
+  auto a = std::make_shared<coflow::security::SecurityArgs>();
+  auto* security = coflow::security::add_security_command(app, *a);
+  out.push_back({security, [a] { return coflow::security::run_security_command(*a); }});
+}
 
-  std::string plot_dir;
+void add_plot(CLI::App& app, Commands& out) {
+  auto dir = std::make_shared<std::string>();
   auto* plot = app.add_subcommand("plot", "draw a run or a plan folder as PNG figures");
-  plot->add_option("dir", plot_dir, "output folder of coflow run or coflow plan")->required();
+  plot->add_option("dir", *dir, "output folder of coflow run or coflow plan")->required();
+  out.push_back({plot, [dir] { return coflow::tools::plot(*dir); }});
+}
 
-  coflow::tools::LatencyArgs latency_args;
+void add_latency(CLI::App& app, Commands& out) {
+  auto a = std::make_shared<coflow::tools::LatencyArgs>();
   auto* latency = app.add_subcommand(
       "latency",
       "how late this computer wakes a sleeping loop, per CPU (before a wall-clock flight)");
-  latency->add_option("--duration", latency_args.duration_s, "seconds to measure")
+  latency->add_option("--duration", a->duration_s, "seconds to measure")
       ->check(CLI::Range(0.01, 3600.0));
-  latency->add_option("--period-ms", latency_args.period_ms, "each sleep, ms")
+  latency->add_option("--period-ms", a->period_ms, "each sleep, ms")
       ->check(CLI::Range(0.05, 1000.0));
   latency
-      ->add_option("--threshold-ms", latency_args.threshold_ms,
+      ->add_option("--threshold-ms", a->threshold_ms,
                    "count the wake-ups later than this, ms (default half a 200 Hz tick)")
       ->check(CLI::Range(0.0, 1000.0));
+  out.push_back({latency, [a] { return coflow::tools::latency(*a); }});
+}
 
+// Every subcommand, in the order of `coflow --help`.
+using Registration = void (*)(CLI::App&, Commands&);
+const Registration kSubcommands[] = {
+    add_plan,    add_check,
+#if COFLOW_HAVE_PLANNER
+    add_compare,
+#endif
+    add_run,     add_launch, add_remote,   add_demo, add_topic,
+    add_mission, add_mocap,  add_security, add_plot, add_latency,
+};
+
+// Parses; a usage error, --help and --version are answered here: their exit status, or -1
+// to go on.
+int parse(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -255,43 +350,24 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return usage_error(e);  // bad input: exit 2 as the contract says
   }
-  auto resolve = [](Target& t, coflow::dds::ParticipantOptions& o, std::string& described) {
-    const std::string why = coflow::tools::resolve_target(t.run, t.explicit_dds(), o, described);
-    if (!why.empty()) std::cerr << "coflow: " << why << "\n";
-    return why.empty();
-  };
+  return -1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"coflow: cooperative aerial manipulators carrying one payload through obstacles"};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "help for every subcommand");
+  app.set_version_flag("--version",
+                       COFLOW_VERSION_LINE);  // coflow launch compares it across computers
+  Commands commands;
+  for (const Registration add : kSubcommands) add(app, commands);
+  if (const int code = parse(app, argc, argv); code >= 0) return code;
   try {
-    if (*plan) return coflow::tools::plan(scenario, out, !no_plot);
-    if (*check) return coflow::tools::check(scenario);
-#if COFLOW_HAVE_PLANNER
-    if (*compare) return coflow::planner::run_compare_command(compare_args);
-#endif
-    if (*run) return coflow::tools::run(run_args);
-    if (*demo) return coflow::tools::demo(run_args);
-    if (*launch) {
-      if (launch_args.out.empty() && !launch_args.dry_run && launch_args.install_units.empty()) {
-        std::cerr << "coflow: launch: --out is required (unless --dry-run or --install-units)\n";
-        return 2;
-      }
-      return coflow::tools::launch(launch_args);
+    for (const Command& c : commands) {
+      if (*c.app) return c.run();
     }
-    if (*r_exec) return coflow::tools::remote_exec(remote_args);
-    if (*r_versions) return coflow::tools::remote_versions(remote_args);
-    if (*r_probe) return coflow::tools::remote_probe(remote_args);
-    if (*r_clock) return coflow::tools::remote_clock();
-    if (*latency) return coflow::tools::latency(latency_args);
-    if (*list) return coflow::tools::topic_list(topic_args);
-    if (*echo || *hz) {
-      if (!resolve(topic_target, topic_args.participant, topic_args.described)) return 2;
-      return *echo ? coflow::tools::topic_echo(topic_args) : coflow::tools::topic_hz(topic_args);
-    }
-    if (*decode) return coflow::tools::mocap_decode(mocap_file, up_axis);
-    if (*mission) {
-      if (!resolve(mission_target, mission_args.participant, mission_args.described)) return 2;
-      return coflow::tools::mission_send(mission_args);
-    }
-    if (*plot) return coflow::tools::plot(plot_dir);
-    if (*security) return coflow::security::run_security_command(security_args);
   } catch (const coflow::dds::DdsError& e) {
     // A DDS set-up the user gave (security folder, profile, domain) is bad input.
     std::cerr << e.what() << '\n';

@@ -14,6 +14,7 @@
 #include "coflow/dds/security.hpp"
 #include "coflow/node/context.hpp"
 #include "commands.hpp"
+#include "flight/processes.hpp"
 #include "launcher.hpp"
 #include "out_dir.hpp"
 #include "run_registry.hpp"
@@ -64,97 +65,102 @@ std::string run_partition(const std::string& name) {
          std::to_string(static_cast<long long>(ts.tv_sec) * 1000000000LL + ts.tv_nsec);
 }
 
-std::vector<ProcessSpec> process_specs(const RunArgs& args, const check::CheckedScenario& c,
-                                       const RunRecord& rec) {
-  const std::vector<std::string> common = {"--scenario",     fs::absolute(args.scenario).string(),
-                                           "--domain",       std::to_string(rec.domain_id),
-                                           "--partition",    rec.partition,
-                                           "--clock",        args.clock,
-                                           "--out",          fs::absolute(args.out).string(),
-                                           "--topic-prefix", args.topic_prefix};
-  std::vector<std::string> with_security = common;
+// Every process of the layout, with every process's arguments and then its own.
+std::vector<LocalProcess> local_processes(const RunArgs& args, const check::CheckedScenario& c,
+                                          const RunRecord& rec) {
+  std::vector<std::string> common = {"--scenario",     fs::absolute(args.scenario).string(),
+                                     "--domain",       std::to_string(rec.domain_id),
+                                     "--partition",    rec.partition,
+                                     "--clock",        args.clock,
+                                     "--out",          fs::absolute(args.out).string(),
+                                     "--topic-prefix", args.topic_prefix};
   if (!args.security_dir.empty()) {
     // Every process finds its identity in the folder by its own name (coflow_agent_2 -> agent_2).
-    with_security.push_back("--security");
-    with_security.push_back(fs::absolute(args.security_dir).string());
+    common.push_back("--security");
+    common.push_back(fs::absolute(args.security_dir).string());
   }
-  std::vector<ProcessSpec> specs;
-  specs.push_back({"coflow_sim", find_executable("coflow_sim"), with_security, true});
-  specs.push_back({"coflow_planner", find_executable("coflow_planner"), with_security, false});
-  for (int i = 1; i <= c.scenario.team.agents; ++i) {
-    auto a = with_security;
-    a.push_back("--id");
-    a.push_back(std::to_string(i));
-    specs.push_back(
-        {"coflow_agent_" + std::to_string(i), find_executable("coflow_agent"), a, false});
+  std::vector<LocalProcess> out;
+  for (const config::RunProcess& p : c.layout.processes) {
+    LocalProcess lp{p, find_executable(p.binary()), common};
+    const std::vector<std::string> own = own_arguments(p, c);
+    lp.args.insert(lp.args.end(), own.begin(), own.end());
+    out.push_back(std::move(lp));
   }
-  // The hardware path: the scenario's `mocap: {source: ...}` asks for the bridge.
-  if (c.uses_bridge) {
-    specs.push_back(
-        {"coflow_mocap_bridge", find_executable("coflow_mocap_bridge"), with_security, false});
+  return out;
+}
+
+// Every identity's files, before anything starts: a bad one is one line naming it.
+bool security_files_ok(const RunArgs& args, const config::RunLayout& layout, int domain_id) {
+  try {
+    for (const std::string& id : layout.identities())
+      dds::check_security_files(dds::security_files(args.security_dir, id), domain_id);
+  } catch (const dds::DdsError& e) {
+    std::cerr << e.what() << "\n";  // "coflow: security: <file>: <problem>"
+    return false;
   }
-  // The PX4 path: the scenario's `px4:` section asks for one flight-controller bridge per agent.
-  for (int i = 1; c.uses_px4 && i <= c.scenario.team.agents; ++i) {
-    auto a = with_security;
-    for (const std::string& s :
-         {std::string("--id"), std::to_string(i), std::string("--px4-release"), c.px4_release,
-          std::string("--mode"), c.px4_mode, std::string("--namespace"),
-          c.px4_namespace + "_" + std::to_string(i)}) {
-      a.push_back(s);
-    }
-    specs.push_back(
-        {"coflow_px4_bridge_" + std::to_string(i), find_executable("coflow_px4_bridge"), a, false});
+  return true;
+}
+
+std::unique_ptr<Progress> progress_line(const RunArgs& args, const RunRecord& rec) {
+  if (args.quiet) return nullptr;
+  dds::ParticipantOptions o;
+  o.domain_id = rec.domain_id;
+  o.partition = rec.partition;
+  o.name = "coflow_run";
+  o.topic_prefix = args.topic_prefix;
+  o.security_dir = args.security_dir;
+  o.security_identity = "operator";  // the tools' identity: it may read the truth
+  o.delivery = dds::Delivery::kLatestValue;
+  return std::make_unique<Progress>(o);
+}
+
+// The record of a live run (run_registry.hpp), by which the tools find it.
+RunRecord run_record(const RunArgs& args, const std::string& name, int domain_id) {
+  RunRecord rec;
+  rec.name = name;
+  rec.domain_id = domain_id;
+  rec.partition = run_partition(name);
+  rec.topic_prefix = args.topic_prefix;
+  rec.out_dir = fs::absolute(args.out).string();
+  rec.scenario = fs::absolute(args.scenario).string();
+  rec.clock = args.clock;
+  rec.pid = getpid();
+  return rec;
+}
+
+// One strict check of the whole file, then the identities, the name and the folder: all
+// before anything starts. 0 when the run may start, else its exit status.
+int check_inputs(const RunArgs& args, check::CheckedScenario& checked, int domain_id,
+                 const std::string& name) {
+  try {
+    checked = check::check_scenario_file(
+        args.scenario, config::parse_run_clock(args.clock).value_or(config::RunClock::kLockstep));
+  } catch (const config::ConfigError& e) {
+    return config::report_config_error(e);
   }
-  return specs;
+  if (!args.security_dir.empty() && !security_files_ok(args, checked.layout, domain_id)) return 2;
+  if (const std::string why = check_run_name(name); !why.empty()) {
+    std::cerr << "coflow run: --name: " << why << "\n";
+    return 2;
+  }
+  if (const std::string why = prepare_out_dir(args.out, OutKind::kRun); !why.empty()) {
+    std::cerr << "coflow run: --out " << why << "\n";
+    return 2;
+  }
+  return 0;
 }
 
 }  // namespace
 
 int run(const RunArgs& args) {
   const StopSignals stop;  // first: before any thread exists
-  // One strict check of the whole file, then the folder, then the name: all before anything starts.
-  check::CheckedScenario checked;
-  try {
-    checked = check::check_scenario_file(args.scenario);
-  } catch (const config::ConfigError& e) {
-    return config::report_config_error(e);
-  }
-  const scenario::Scenario& sc = checked.scenario;
   const int domain_id = args.domain_id >= 0 ? args.domain_id : static_cast<int>(getpid() % 230);
-  if (!args.security_dir.empty()) {
-    // Every identity's files, before anything starts: a bad one is one line naming it.
-    std::vector<std::string> ids = {"sim", "planner", "operator"};
-    for (int i = 1; i <= sc.team.agents; ++i) ids.push_back("agent_" + std::to_string(i));
-    if (checked.uses_bridge) ids.push_back("mocap_bridge");
-    for (int i = 1; checked.uses_px4 && i <= sc.team.agents; ++i)
-      ids.push_back("px4_bridge_" + std::to_string(i));
-    try {
-      for (const std::string& id : ids)
-        dds::check_security_files(dds::security_files(args.security_dir, id), domain_id);
-    } catch (const dds::DdsError& e) {
-      std::cerr << e.what() << "\n";  // "coflow: security: <file>: <problem>"
-      return 2;
-    }
-  }
   const std::string name = args.name.empty() ? "run-" + std::to_string(getpid()) : args.name;
-  if (const std::string why = check_run_name(name); !why.empty()) {
-    std::cerr << "coflow run: --name: " << why << "\n";
-    return 2;
-  }
+  check::CheckedScenario checked;
+  if (const int code = check_inputs(args, checked, domain_id, name); code != 0) return code;
+  const scenario::Scenario& sc = checked.scenario;
   const fs::path out = args.out;
-  if (const std::string why = prepare_out_dir(out, OutKind::kRun); !why.empty()) {
-    std::cerr << "coflow run: --out " << why << "\n";
-    return 2;
-  }
-  RunRecord rec;
-  rec.name = name;
-  rec.domain_id = domain_id;
-  rec.partition = run_partition(name);
-  rec.topic_prefix = args.topic_prefix;
-  rec.out_dir = fs::absolute(out).string();
-  rec.scenario = fs::absolute(args.scenario).string();
-  rec.clock = args.clock;
-  rec.pid = getpid();
+  const RunRecord rec = run_record(args, name, domain_id);
   std::unique_ptr<RunRegistration> registration;
   try {
     registration = std::make_unique<RunRegistration>(rec);
@@ -162,27 +168,15 @@ int run(const RunArgs& args) {
     std::cerr << "coflow run: " << e.what() << "\n";
     return 2;
   }
-  const std::vector<ProcessSpec> specs = process_specs(args, checked, rec);
   const fs::path logs = out / "logs";
-  std::unique_ptr<Progress> progress;
-  if (!args.quiet) {
-    dds::ParticipantOptions o;
-    o.domain_id = rec.domain_id;
-    o.partition = rec.partition;
-    o.name = "coflow_run";
-    o.topic_prefix = args.topic_prefix;
-    o.security_dir = args.security_dir;
-    o.security_identity = "operator";  // the tools' identity: it may read the truth
-    o.delivery = dds::Delivery::kLatestValue;
-    progress = std::make_unique<Progress>(o);
-  }
+  std::unique_ptr<Progress> progress = progress_line(args, rec);
   std::cerr << "coflow run: " << name << ": " << sc.name << " with " << sc.team.agents
             << " agents, clock " << args.clock << ", domain " << rec.domain_id << ", logs in "
             << logs.string() << "\n";
-  LaunchOptions lo;
-  lo.log_dir = logs.string();
-  if (progress) lo.progress = [&](double elapsed_s) { progress->print(elapsed_s); };
-  const LaunchResult r = launch_and_supervise(specs, lo, stop);
+  LocalBackend backend(local_processes(args, checked, rec), logs.string());
+  SupervisorOptions so;
+  if (progress) so.progress = [&](double elapsed_s) { progress->print(elapsed_s); };
+  const FlightResult r = Supervisor(backend, so).run(stop);
   progress.reset();
   if (!args.quiet) std::cerr << "\n";
 
@@ -192,24 +186,10 @@ int run(const RunArgs& args) {
   summary["wall_time_s"] = r.wall_time_s;
   summary["scenario"] = sc.name;
   summary["scenario_file"] = rec.scenario;
-  const bool reached = summary.value("reached", false);
-  summary["reached"] = reached && r.ok;
-  if (!r.ok) summary["failure"] = r.failure;
   if (summary.contains("arrival_time_s") && r.wall_time_s > 0.0 &&
       summary["arrival_time_s"].is_number())
     summary["realtime_factor"] = summary.value("sim_time_s", 0.0) / r.wall_time_s;
-  node::write_text_file((out / "summary.json").string(),
-                        summary.dump(2) + "\n");  // atomic, like every summary
-  std::cout << summary.dump(2) << "\n";
-  if (!r.ok) {
-    std::cerr << "coflow run: failed: " << r.failure << "\n";
-    return 1;
-  }
-  if (!reached) {
-    std::cerr << "coflow run: the payload did not reach the goal\n";
-    return 3;
-  }
-  return 0;
+  return conclude_flight("coflow run: ", out, summary, r.failure);
 }
 
 }  // namespace coflow::tools

@@ -2,6 +2,9 @@
 #include "summaries.hpp"
 
 #include <fstream>
+#include <iostream>
+
+#include "coflow/node/context.hpp"
 
 namespace coflow::tools {
 
@@ -44,10 +47,34 @@ nlohmann::json merge_summaries(const fs::path& out, int agents) {
     if (b.is_object()) px4.push_back(b);
   }
   if (!px4.empty()) summary["px4_bridges"] = px4;
+  json arms = json::array();
+  for (int i = 1; i <= agents; ++i) {
+    const json b = read_json(out / ("coflow_arm_bridge_" + std::to_string(i) + "_summary.json"));
+    if (b.is_object()) arms.push_back(b);
+  }
+  if (!arms.empty()) summary["arm_bridges"] = arms;
   summary["agents"] = team;
   summary["deadline_misses"] = deadline_misses;
   summary["input_timeouts"] = input_timeouts;
   return summary;
+}
+
+int conclude_flight(const std::string& me, const fs::path& out, json summary,
+                    const std::string& failure) {
+  const bool reached = summary.value("reached", false);
+  summary["reached"] = reached && failure.empty();
+  if (!failure.empty()) summary["failure"] = failure;
+  node::write_text_file((out / "summary.json").string(), summary.dump(2) + "\n");
+  std::cout << summary.dump(2) << "\n";
+  if (!failure.empty()) {
+    std::cerr << me << "failed: " << failure << "\n";
+    return 1;
+  }
+  if (!reached) {
+    std::cerr << me << "the payload did not reach the goal\n";
+    return 3;
+  }
+  return 0;
 }
 
 }  // namespace coflow::tools

@@ -12,38 +12,6 @@ namespace coflow::tools {
 
 namespace fs = std::filesystem;
 
-std::string TeamProcess::label() const {
-  switch (kind) {
-    case Kind::kSim:
-      return "sim";
-    case Kind::kPlanner:
-      return "planner";
-    case Kind::kMocapBridge:
-      return "mocap_bridge";
-    case Kind::kAgent:
-      break;
-  }
-  return "agent " + std::to_string(id);
-}
-
-std::string TeamProcess::name() const {
-  return kind == Kind::kAgent ? "agent_" + std::to_string(id) : label();
-}
-
-std::string TeamProcess::binary() const {
-  switch (kind) {
-    case Kind::kSim:
-      return "coflow_sim";
-    case Kind::kPlanner:
-      return "coflow_planner";
-    case Kind::kMocapBridge:
-      return "coflow_mocap_bridge";
-    case Kind::kAgent:
-      break;
-  }
-  return "coflow_agent";
-}
-
 namespace {
 
 // Paths and names travel through the remote user's shell and through SFTP: only
@@ -77,30 +45,33 @@ std::string resolve_path(const std::string& p, const fs::path& base) {
   return fs::path(p).is_relative() ? (base / p).lexically_normal().string() : p;
 }
 
-TeamProcess parse_process(const config::Node& n, const std::string& key, const std::string& s) {
-  TeamProcess p;
-  if (s == "sim") {
-    p.kind = TeamProcess::Kind::kSim;
-  } else if (s == "planner") {
-    p.kind = TeamProcess::Kind::kPlanner;
-  } else if (s == "mocap_bridge") {
-    p.kind = TeamProcess::Kind::kMocapBridge;
-  } else if (s.rfind("agent ", 0) == 0) {
-    const std::string id = s.substr(6);
-    if (id.empty() || id.size() > 3 || id.find_first_not_of("0123456789") != std::string::npos ||
-        id == "0")
-      n.fail(key, "'" + s + "': an agent is 'agent <id>' with id 1..999");
-    p.kind = TeamProcess::Kind::kAgent;
-    p.id = std::stoi(id);
-  } else if (s == "px4_bridge" || s == "arm_bridge") {
-    n.fail(
-        key,
-        "'" + s +
-            "' is not a process yet (docs/hardware.md: the libraries exist, the process does not)");
-  } else {
-    n.fail(key, "'" + s + "' is not sim, planner, mocap_bridge or 'agent <id>'");
-  }
-  return p;
+// "agent 2" and the like: a per-aircraft process and its id 1..999.
+bool parse_numbered(const config::Node& n, const std::string& key, const std::string& s,
+                    const std::string& word, int& id) {
+  if (s.rfind(word + " ", 0) != 0) return false;
+  const std::string digits = s.substr(word.size() + 1);
+  if (digits.empty() || digits.size() > 3 ||
+      digits.find_first_not_of("0123456789") != std::string::npos || digits == "0")
+    n.fail(key, "'" + s + "': " + (word == "agent" ? "an " : "a ") + word + " is '" + word +
+                    " <id>' with id 1..999");
+  id = std::stoi(digits);
+  return true;
+}
+
+config::RunProcess parse_process(const config::Node& n, const std::string& key,
+                                 const std::string& s) {
+  using Role = config::RunProcess::Role;
+  if (s == "sim") return {Role::kSim, 0};
+  if (s == "planner") return {Role::kPlanner, 0};
+  if (s == "mocap_bridge") return {Role::kMocapBridge, 0};
+  int id = 0;
+  if (parse_numbered(n, key, s, "agent", id)) return {Role::kAgent, id};
+  if (parse_numbered(n, key, s, "px4_bridge", id)) return {Role::kPx4Bridge, id};
+  if (parse_numbered(n, key, s, "arm_bridge", id)) return {Role::kArmBridge, id};
+  n.fail(key, "'" + s +
+                  "' is not sim, planner, mocap_bridge, 'agent <id>', 'px4_bridge <id>' or "
+                  "'arm_bridge <id>'");
+  return {};
 }
 
 Computer load_computer(const config::Node& n, const fs::path& base) {
@@ -136,9 +107,9 @@ Computer load_computer(const config::Node& n, const fs::path& base) {
     c.processes.push_back(parse_process(n, "processes[" + std::to_string(i) + "]", procs[i]));
   c.flight_controller_address = plain_string(n, "flight_controller_address", ".:", "", false);
   if (!c.flight_controller_address.empty()) {
-    const bool sim = std::any_of(c.processes.begin(), c.processes.end(), [](const TeamProcess& p) {
-      return p.kind == TeamProcess::Kind::kSim;
-    });
+    const bool sim = std::any_of(
+        c.processes.begin(), c.processes.end(),
+        [](const config::RunProcess& p) { return p.role == config::RunProcess::Role::kSim; });
     if (!sim) n.fail("flight_controller_address", "is the simulator's: this computer runs none");
     if (c.flight_controller_address == c.address)
       n.fail("flight_controller_address", "must differ from address");
@@ -190,29 +161,46 @@ Team load_team(const std::string& path) {
   return t;
 }
 
-std::string check_team_against(const Team& team, int agents, bool uses_bridge,
-                               const std::string& clock) {
-  std::set<std::string> have;
+namespace {
+
+// Why the scenario has no such process, for people.
+std::string not_in_layout(const config::RunProcess& p, const config::RunLayout& layout) {
+  using Role = config::RunProcess::Role;
+  switch (p.role) {
+    case Role::kMocapBridge:
+      return "the scenario has no mocap source";
+    case Role::kPx4Bridge:
+      return layout.through_px4() ? "the scenario has " + std::to_string(layout.agents) + " agents"
+                                  : "the scenario has no px4 section";
+    case Role::kArmBridge:
+      return layout.arm_bridges ? "the scenario has " + std::to_string(layout.agents) + " agents"
+                                : "the scenario has no arm_servos section";
+    default:
+      return "the scenario has " + std::to_string(layout.agents) + " agents";
+  }
+}
+
+}  // namespace
+
+std::string check_team_against(const Team& team, const config::RunLayout& layout) {
+  const auto& need = layout.processes;
   for (const Computer& c : team.computers) {
-    for (const TeamProcess& p : c.processes) {
-      if (p.kind == TeamProcess::Kind::kAgent && p.id > agents)
-        return team.file + ": computers: " + c.name + ": 'agent " + std::to_string(p.id) +
-               "' but the scenario has " + std::to_string(agents) + " agents";
-      if (p.kind == TeamProcess::Kind::kMocapBridge && !uses_bridge)
-        return team.file + ": computers: " + c.name +
-               ": mocap_bridge but the scenario has no mocap source";
-      have.insert(p.label());
+    for (const config::RunProcess& p : c.processes) {
+      if (std::find(need.begin(), need.end(), p) == need.end())
+        return team.file + ": computers: " + c.name + ": '" + p.label() + "' but " +
+               not_in_layout(p, layout);
     }
   }
-  std::vector<std::string> need = {"planner"};
-  for (int i = 1; i <= agents; ++i) need.push_back("agent " + std::to_string(i));
-  if (uses_bridge) need.push_back("mocap_bridge");
-  // Lockstep: the simulator owns time. On the wall clock without it, hardware stands in.
-  if (clock == "lockstep") need.push_back("sim");
-  for (const std::string& n : need) {
-    if (have.count(n) == 0)
-      return team.file + ": computers: no computer runs '" + n + "'" +
-             (n == "sim" ? " (lockstep needs the simulator)" : "");
+  for (const config::RunProcess& p : need) {
+    // Lockstep: the simulator owns time. On the wall clock without it, hardware stands in.
+    if (p.role == config::RunProcess::Role::kSim && !layout.lockstep()) continue;
+    const bool somewhere =
+        std::any_of(team.computers.begin(), team.computers.end(), [&p](const Computer& c) {
+          return std::find(c.processes.begin(), c.processes.end(), p) != c.processes.end();
+        });
+    if (!somewhere)
+      return team.file + ": computers: no computer runs '" + p.label() + "'" +
+             (p.ends_run() ? " (lockstep needs the simulator)" : "");
   }
   return {};
 }

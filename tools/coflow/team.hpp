@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "coflow/config/run_layout.hpp"
 #include "coflow/config/yaml_node.hpp"
 
 namespace coflow::tools {
@@ -17,16 +18,6 @@ struct SshTarget {
   std::string user;
   int port{0};      // 0: ssh's own default (22, or the config's)
   std::string key;  // identity file on the launching computer; "" = ssh's default
-};
-
-// One coflow process on a computer.
-struct TeamProcess {
-  enum class Kind { kSim, kPlanner, kAgent, kMocapBridge };
-  Kind kind{Kind::kAgent};
-  int id{0};                   // agents: 1..N
-  std::string label() const;   // "sim", "planner", "agent 2", "mocap_bridge"
-  std::string name() const;    // file-safe: "sim", "planner", "agent_2", "mocap_bridge"
-  std::string binary() const;  // "coflow_sim", "coflow_agent", ...
 };
 
 struct Computer {
@@ -41,7 +32,9 @@ struct Computer {
   std::string flight_controller_address;
   std::string profile_file;  // on the launching computer, resolved against the team file
   std::string profile_name;
-  std::vector<TeamProcess> processes;
+  // What it runs, in the team file's words: sim, planner, mocap_bridge, "agent <i>",
+  // "px4_bridge <i>", "arm_bridge <i>" (config::RunProcess::label()).
+  std::vector<config::RunProcess> processes;
   std::string bin(const std::string& binary) const { return install + "/bin/" + binary; }
 };
 
@@ -60,10 +53,11 @@ struct Team {
 // Reads and validates the file on its own (the scenario is checked against it later).
 Team load_team(const std::string& path);
 
-// "" when every process the scenario needs is on exactly one computer, else one line
-// naming the team file's key and the problem.
-std::string check_team_against(const Team& team, int agents, bool uses_bridge,
-                               const std::string& clock);
+// "" when every process of the flight's layout is on a computer and every computer's
+// processes are the layout's, else one line naming the team file and the process. (A process
+// on two computers is refused by load_team.) On the wall clock the simulator may be on
+// none: the hardware stands in for it.
+std::string check_team_against(const Team& team, const config::RunLayout& layout);
 
 // A profile file as it goes to `c`: COFLOW_ADDRESS becomes the computer's address,
 // COFLOW_PEERS the initial-peer locators of every computer of the team and

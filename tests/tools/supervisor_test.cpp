@@ -1,0 +1,276 @@
+// GIVEN a flight's processes behind a fake backend (scripted ends on a clock of its own, no
+// sleeping) WHEN the supervisor runs them THEN it judges them by its rules: the master's clean
+// end ends the run, grace for the others, a clean exit just before the master's, a failure
+// named with its last line, stop signals, the timeout, and how the processes are stopped.
+#include "flight/supervisor.hpp"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace {
+
+using coflow::config::RunProcess;
+using coflow::tools::FlightResult;
+using coflow::tools::ProcessBackend;
+using coflow::tools::ProcessEnd;
+using coflow::tools::StopSource;
+using coflow::tools::Supervisor;
+using coflow::tools::SupervisorOptions;
+using Role = RunProcess::Role;
+
+constexpr double kNever = std::numeric_limits<double>::infinity();
+constexpr double kT0 = 100.0;  // [s] the fake clock at the start (not zero: offsets must count)
+
+struct Script {
+  RunProcess process;
+  double ends_at_s{kNever};  // [s] after the start, on its own
+  ProcessEnd end{true, "exited with status 0", false};
+  double stops_after_s{0.5};  // [s] after being told to stop; kNever: ignores it
+};
+
+class FakeBackend : public ProcessBackend {
+ public:
+  explicit FakeBackend(std::vector<Script> s) : s_(std::move(s)), told_(s_.size(), kNever) {
+    forced_.assign(s_.size(), 0);
+    done_.assign(s_.size(), false);
+  }
+  std::size_t size() const override { return s_.size(); }
+  const RunProcess& process(std::size_t i) const override { return s_[i].process; }
+  std::string label(std::size_t i) const override { return s_[i].process.label(); }
+  std::string start() override { return start_error; }
+  double now_s() const override { return now_; }
+  void wait(double timeout_s, int) override {
+    double next = now_ + timeout_s;
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+      if (!done_[i]) next = std::min(next, end_time(i));
+    }
+    if (stop_at_s > now_) next = std::min(next, stop_at_s);
+    ++waits;
+    now_ = std::max(now_, next);
+  }
+  std::optional<ProcessEnd> ended(std::size_t i) override {
+    if (done_[i]) return end_[i];
+    if (forced_[i] > 0) return finish(i, {false, "killed by SIGKILL", false});
+    if (now_ < end_time(i)) return std::nullopt;
+    if (kT0 + s_[i].ends_at_s <= now_) return finish(i, s_[i].end);
+    return finish(i, {true, "exited with status 0", false});  // it was told, and stopped
+  }
+  std::string last_line(std::size_t i) override { return s_[i].process.name() + " said bye"; }
+  void tell_stop(std::size_t i) override {
+    if (told_[i] == kNever) told_[i] = now_;
+  }
+  void force_stop(std::size_t i) override { ++forced_[i]; }
+  double stop_margin_s() const override { return margin_s; }
+
+  double told_at(std::size_t i) const { return told_[i] - kT0; }  // kNever - kT0 if never
+  int forced(std::size_t i) const { return forced_[i]; }
+
+  std::string start_error;
+  double stop_at_s{kNever};  // absolute, for FakeStop
+  double margin_s{0.0};
+  int waits{0};
+
+ private:
+  double end_time(std::size_t i) const {
+    if (forced_[i] > 0) return -kNever;  // at once
+    return std::min(kT0 + s_[i].ends_at_s, told_[i] + s_[i].stops_after_s);
+  }
+  ProcessEnd finish(std::size_t i, ProcessEnd e) {
+    done_[i] = true;
+    end_.resize(s_.size());
+    end_[i] = std::move(e);
+    return end_[i];
+  }
+  std::vector<Script> s_;
+  std::vector<double> told_;
+  std::vector<int> forced_;
+  std::vector<bool> done_;
+  std::vector<ProcessEnd> end_;
+  double now_{kT0};
+};
+
+// A stop signal that arrives at a time of the fake clock.
+class FakeStop : public StopSource {
+ public:
+  FakeStop(FakeBackend& b, double at_s, int sig) : b_(b), sig_(sig) { b.stop_at_s = kT0 + at_s; }
+  FakeStop(FakeBackend& b) : b_(b), sig_(0) {}
+  int fd() const override { return -1; }
+  int take() const override {
+    if (sig_ == 0 || taken_ || b_.now_s() < b_.stop_at_s) return 0;
+    taken_ = true;
+    return sig_;
+  }
+
+ private:
+  FakeBackend& b_;
+  int sig_;
+  mutable bool taken_{false};
+};
+
+Script sim(double ends_at_s) { return {{Role::kSim, 0}, ends_at_s}; }
+Script planner(double ends_at_s) { return {{Role::kPlanner, 0}, ends_at_s}; }
+Script agent(int id, double ends_at_s, ProcessEnd end = {true, "exited with status 0", false}) {
+  return {{Role::kAgent, id}, ends_at_s, std::move(end)};
+}
+
+FlightResult fly(FakeBackend& b, const SupervisorOptions& o, const StopSource& stop) {
+  return Supervisor(b, o).run(stop);
+}
+
+FlightResult fly(FakeBackend& b, const SupervisorOptions& o = {}) {
+  const FakeStop none(b);
+  return fly(b, o, none);
+}
+
+TEST(Supervisor, GivenTheMastersCleanEndThenTheOthersEndingWithinTheGraceAreFine) {
+  FakeBackend b({sim(10.0), planner(10.2), agent(1, 10.5)});
+  const FlightResult r = fly(b);
+  EXPECT_TRUE(r.ok()) << r.failure;
+  EXPECT_DOUBLE_EQ(r.wall_time_s, 10.5);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(b.told_at(i), kNever - kT0) << i;
+}
+
+TEST(Supervisor, GivenAProcessLingeringAfterTheMasterThenItIsToldToStopAfterTheGraceNotFailed) {
+  FakeBackend b({sim(10.0), planner(10.2), agent(1, kNever)});
+  SupervisorOptions o;
+  o.grace_s = 3.0;
+  const FlightResult r = fly(b, o);
+  EXPECT_TRUE(r.ok()) << r.failure;
+  EXPECT_DOUBLE_EQ(b.told_at(2), 13.0);
+  EXPECT_DOUBLE_EQ(r.wall_time_s, 13.5);  // it stops 0.5 s after being told
+}
+
+TEST(Supervisor, GivenACleanExitJustBeforeTheMastersThenItIsTheEndOfTheRunSeenFirst) {
+  FakeBackend b({sim(10.0), planner(9.0), agent(1, 9.5)});
+  const FlightResult r = fly(b);
+  EXPECT_TRUE(r.ok()) << r.failure;
+}
+
+TEST(Supervisor, GivenACleanExitLongBeforeTheMastersThenItStoppedBeforeTheRunEnded) {
+  FakeBackend b({sim(20.0), planner(kNever), agent(1, 5.0)});
+  SupervisorOptions o;
+  o.grace_s = 3.0;
+  const FlightResult r = fly(b, o);
+  EXPECT_EQ(r.failure, "lost agent 1: stopped before the run ended (last line: agent_1 said bye)");
+  EXPECT_DOUBLE_EQ(b.told_at(0), 8.0);  // judged when the master had its grace to confirm it
+  EXPECT_DOUBLE_EQ(b.told_at(1), 8.0);
+}
+
+TEST(Supervisor, GivenACrashThenTheRunFailsNamingItAndItsLastLineAndStopsEveryoneAtOnce) {
+  FakeBackend b({sim(kNever), planner(kNever), agent(1, 5.0, {false, "killed by SIGKILL", false}),
+                 agent(2, kNever)});
+  std::vector<std::string> reported;
+  SupervisorOptions o;
+  o.report = [&](const std::string& line) { reported.push_back(line); };
+  const FlightResult r = fly(b, o);
+  EXPECT_EQ(r.failure, "lost agent 1: killed by SIGKILL (last line: agent_1 said bye)");
+  EXPECT_EQ(reported, std::vector<std::string>{r.failure});
+  for (std::size_t i : {0u, 1u, 3u}) EXPECT_DOUBLE_EQ(b.told_at(i), 5.0) << i;
+}
+
+TEST(Supervisor, GivenALossAcrossComputersThenTheOthersFlyOnAndTheRunFailsNamingIt) {
+  FakeBackend b({sim(20.0), planner(20.1), agent(1, 5.0, {false, "killed by SIGKILL", false}),
+                 agent(2, 20.2)});
+  SupervisorOptions o;
+  o.stop_on_loss = false;
+  Supervisor s(b, o);
+  const FakeStop none(b);
+  const FlightResult r = s.run(none);
+  EXPECT_EQ(r.failure, "lost agent 1: killed by SIGKILL (last line: agent_1 said bye)");
+  EXPECT_EQ(s.lost_count(), 1);
+  for (std::size_t i : {0u, 1u, 3u}) EXPECT_EQ(b.told_at(i), kNever - kT0) << i;
+  EXPECT_DOUBLE_EQ(r.wall_time_s, 20.2);
+}
+
+TEST(Supervisor, GivenALostLinkOrALostMasterAcrossComputersThenEveryoneStops) {
+  for (const bool link : {true, false}) {
+    std::vector<Script> s = {sim(kNever), planner(kNever), agent(1, kNever)};
+    if (link) {
+      s[2] = agent(1, 4.0, {false, "lost the ssh session to c3", true});
+    } else {
+      s[0] = {{Role::kSim, 0}, 4.0, {false, "exited with status 1", false}};
+    }
+    FakeBackend b(s);
+    SupervisorOptions o;
+    o.stop_on_loss = false;
+    const FlightResult r = fly(b, o);
+    EXPECT_FALSE(r.ok());
+    EXPECT_DOUBLE_EQ(b.told_at(1), 4.0) << link;
+    if (link)
+      EXPECT_EQ(r.failure.rfind("lost agent 1: lost the ssh session to c3", 0), 0u) << r.failure;
+    else
+      EXPECT_EQ(r.failure.rfind("lost sim: exited with status 1", 0), 0u) << r.failure;
+  }
+}
+
+TEST(Supervisor, GivenAStopSignalThenEveryoneIsToldToStopAndItIsTheFailure) {
+  FakeBackend b({sim(kNever), planner(kNever), agent(1, kNever)});
+  const FakeStop sigint(b, 4.0, SIGINT);
+  const FlightResult r = fly(b, {}, sigint);
+  EXPECT_EQ(r.failure, "stopped by SIGINT");
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(b.told_at(i), 4.0) << i;
+}
+
+TEST(Supervisor, GivenARunLongerThanTheTimeoutThenItIsStoppedAndFailsSayingSo) {
+  FakeBackend b({sim(kNever), planner(kNever), agent(1, kNever)});
+  SupervisorOptions o;
+  o.timeout_s = 30.0;
+  const FlightResult r = fly(b, o);
+  EXPECT_EQ(r.failure, "the run took longer than 30 s");
+  EXPECT_DOUBLE_EQ(b.told_at(0), 30.0);
+}
+
+TEST(Supervisor, GivenAProcessThatIgnoresBeingToldThenItIsForcedAfterTheGraceAndTheMargin) {
+  std::vector<Script> s = {sim(10.0), planner(kNever)};
+  s[1].stops_after_s = kNever;
+  FakeBackend b(s);
+  b.margin_s = 3.0;
+  SupervisorOptions o;
+  o.grace_s = 2.0;
+  const FlightResult r = fly(b, o);
+  EXPECT_TRUE(r.ok()) << r.failure;  // stopped, not failed: the master had ended the run
+  EXPECT_DOUBLE_EQ(b.told_at(1), 12.0);
+  EXPECT_EQ(b.forced(1), 1);
+  EXPECT_DOUBLE_EQ(r.wall_time_s, 12.0 + 2.0 + 3.0);
+}
+
+TEST(Supervisor, GivenProcessesToldToStopThenHowTheyEndIsNotJudged) {
+  // Agent 2 ends badly after everyone was told to stop (agent 1's crash): the run's failure
+  // stays the first.
+  std::vector<Script> s = {sim(kNever), agent(1, 5.0, {false, "killed by SIGSEGV", false}),
+                           agent(2, 5.2, {false, "exited with status 1", false})};
+  FakeBackend b(s);
+  const FlightResult r = fly(b);
+  EXPECT_EQ(r.failure.rfind("lost agent 1: killed by SIGSEGV", 0), 0u) << r.failure;
+}
+
+TEST(Supervisor, GivenAProcessThatCannotStartThenTheRunFailsWithWhyAndStopsTheOthers) {
+  FakeBackend b({sim(kNever), planner(kNever)});
+  b.start_error = "cannot start coflow_planner: no such file";
+  const FlightResult r = fly(b);
+  EXPECT_EQ(r.failure, "cannot start coflow_planner: no such file");
+  EXPECT_DOUBLE_EQ(b.told_at(0), 0.0);
+}
+
+TEST(Supervisor, GivenAProgressCallbackThenItIsCalledAboutOnceASecond) {
+  FakeBackend b({sim(10.0), planner(10.0)});
+  std::vector<double> at;
+  SupervisorOptions o;
+  o.progress = [&](double elapsed_s) { at.push_back(elapsed_s); };
+  fly(b, o);
+  ASSERT_EQ(at.size(), 10u);
+  for (std::size_t k = 0; k < at.size(); ++k) EXPECT_DOUBLE_EQ(at[k], 1.0 + k) << k;
+}
+
+TEST(Supervisor, GivenATeamWithoutASimulatorThenThePlannerIsTheMaster) {
+  FakeBackend b({planner(10.0), agent(1, kNever)});
+  const FlightResult r = fly(b);
+  EXPECT_TRUE(r.ok()) << r.failure;
+  EXPECT_DOUBLE_EQ(b.told_at(1), 13.0);
+}
+
+}  // namespace

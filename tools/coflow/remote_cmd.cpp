@@ -40,6 +40,76 @@ void say(int log_fd, const std::string& line) {
   if (log_fd >= 0) write_all(log_fd, s.data(), s.size());
 }
 
+// The process's output, as it comes, to the session and to the log. False at its end.
+bool relay_output(int from, int log_fd) {
+  char buf[8192];
+  const ssize_t n = ::read(from, buf, sizeof buf);
+  if (n > 0) {
+    write_all(STDOUT_FILENO, buf, static_cast<std::size_t>(n));
+    if (log_fd >= 0) write_all(log_fd, buf, static_cast<std::size_t>(n));
+    return true;
+  }
+  return n < 0 && errno == EINTR;
+}
+
+// The log file opened (or none asked for): false, said, when it cannot be.
+bool open_log(const RemoteArgs& a, int& log_fd) {
+  if (a.log.empty()) return true;
+  log_fd = ::open(a.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (log_fd >= 0) return true;
+  std::cerr << "coflow remote exec: " << a.log << ": " << std::strerror(errno) << "\n";
+  return false;
+}
+
+// Runs `child` until it exits: its output relayed, stopped (SIGTERM, then SIGKILL after the
+// grace) when the session's stdin ends or a stop signal comes.
+void supervise_child(const RemoteArgs& a, runtime::ChildProcess& child, int out_r, int log_fd,
+                     const StopSignals& stop) {
+  bool stopping = false, out_open = true;
+  std::chrono::steady_clock::time_point stop_at{};
+  for (;;) {
+    pollfd fds[4] = {{child.pidfd(), POLLIN, 0},
+                     {out_open ? out_r : -1, POLLIN, 0},
+                     {stopping || a.detach ? -1 : STDIN_FILENO, POLLIN, 0},
+                     {stop.fd(), POLLIN, 0}};
+    int timeout_ms = -1;
+    if (stopping) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+          stop_at + std::chrono::milliseconds(static_cast<int>(1000 * a.grace_s)) -
+          std::chrono::steady_clock::now());
+      timeout_ms = static_cast<int>(std::max<long long>(0, left.count()));
+    }
+    const int r = ::poll(fds, 4, timeout_ms);
+    if (r < 0 && errno != EINTR) return;
+    if (r == 0 && stopping) {
+      child.signal(SIGKILL);  // the grace is over
+      say(log_fd, "did not stop within " + std::to_string(a.grace_s) + " s: killed");
+      stop_at = std::chrono::steady_clock::now() + std::chrono::hours(1);
+    }
+    if (fds[1].revents != 0) out_open = relay_output(out_r, log_fd);
+    bool stop_now = false;
+    if (fds[2].revents != 0) {
+      // The lifeline: data is ignored, its end (or an error) is the stop.
+      char buf[512];
+      if (::read(STDIN_FILENO, buf, sizeof buf) <= 0) {
+        stop_now = true;
+        say(log_fd, "session closed: stopping");
+      }
+    }
+    if (fds[3].revents != 0 && stop.take() != 0) stop_now = true;
+    if (stop_now && !stopping) {
+      stopping = true;
+      stop_at = std::chrono::steady_clock::now();
+      child.signal(SIGTERM);
+    }
+    if (fds[0].revents != 0 && child.reap()) {
+      while (out_open && relay_output(out_r, log_fd)) {
+      }  // whatever it still wrote, then its end
+      return;
+    }
+  }
+}
+
 }  // namespace
 
 int remote_exec(const RemoteArgs& a) {
@@ -51,13 +121,7 @@ int remote_exec(const RemoteArgs& a) {
     return 2;
   }
   int log_fd = -1;
-  if (!a.log.empty()) {
-    log_fd = ::open(a.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (log_fd < 0) {
-      std::cerr << "coflow remote exec: " << a.log << ": " << std::strerror(errno) << "\n";
-      return 2;
-    }
-  }
+  if (!open_log(a, log_fd)) return 2;
   if (a.detach) {
     // A session of its own, output only to the log: the process outlives the ssh session.
     const pid_t pid = ::fork();
@@ -74,7 +138,6 @@ int remote_exec(const RemoteArgs& a) {
   if (::pipe2(out, O_CLOEXEC) != 0) return 1;
   runtime::SpawnOptions so;
   so.stdout_fd = out[1];
-  // Detached: the child must not die with this (long-lived) wrapper's thread either way.
   std::vector<std::string> args(a.command.begin() + 1, a.command.end());
   std::vector<runtime::ChildProcess> child;
   try {
@@ -85,63 +148,7 @@ int remote_exec(const RemoteArgs& a) {
   }
   ::close(out[1]);
   say(log_fd, "pid " + std::to_string(child[0].pid()));
-  bool stopping = false, out_open = true;
-  std::chrono::steady_clock::time_point stop_at{};
-  char buf[8192];
-  for (;;) {
-    pollfd fds[4] = {{child[0].pidfd(), POLLIN, 0},
-                     {out_open ? out[0] : -1, POLLIN, 0},
-                     {stopping || a.detach ? -1 : STDIN_FILENO, POLLIN, 0},
-                     {stop.fd(), POLLIN, 0}};
-    int timeout_ms = -1;
-    if (stopping) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-          stop_at + std::chrono::milliseconds(static_cast<int>(1000 * a.grace_s)) -
-          std::chrono::steady_clock::now());
-      timeout_ms = static_cast<int>(std::max<long long>(0, left.count()));
-    }
-    const int r = ::poll(fds, 4, timeout_ms);
-    if (r < 0 && errno != EINTR) break;
-    if (r == 0 && stopping) {
-      child[0].signal(SIGKILL);  // the grace is over
-      say(log_fd, "did not stop within " + std::to_string(a.grace_s) + " s: killed");
-      stop_at = std::chrono::steady_clock::now() + std::chrono::hours(1);
-    }
-    if (fds[1].revents != 0) {
-      const ssize_t n = ::read(out[0], buf, sizeof buf);
-      if (n > 0) {
-        write_all(STDOUT_FILENO, buf, static_cast<std::size_t>(n));
-        if (log_fd >= 0) write_all(log_fd, buf, static_cast<std::size_t>(n));
-      } else if (n == 0 || errno != EINTR) {
-        out_open = false;
-      }
-    }
-    bool stop_now = false;
-    if (fds[2].revents != 0) {
-      // The lifeline: data is ignored, its end (or an error) is the stop.
-      const ssize_t n = ::read(STDIN_FILENO, buf, sizeof buf);
-      if (n <= 0) {
-        stop_now = true;
-        say(log_fd, "session closed: stopping");
-      }
-    }
-    if (fds[3].revents != 0 && stop.take() != 0) stop_now = true;
-    if (stop_now && !stopping) {
-      stopping = true;
-      stop_at = std::chrono::steady_clock::now();
-      child[0].signal(SIGTERM);
-    }
-    if (fds[0].revents != 0 && child[0].reap()) {
-      // Whatever it still wrote, then its end.
-      while (out_open) {
-        const ssize_t n = ::read(out[0], buf, sizeof buf);
-        if (n <= 0) break;
-        write_all(STDOUT_FILENO, buf, static_cast<std::size_t>(n));
-        if (log_fd >= 0) write_all(log_fd, buf, static_cast<std::size_t>(n));
-      }
-      break;
-    }
-  }
+  supervise_child(a, child[0], out[0], log_fd, stop);
   child[0].wait();
   const int st = child[0].status();
   say(log_fd, runtime::describe_wait_status(st));

@@ -291,9 +291,9 @@ std::vector<std::string> identities_from_team_file(const std::string& path) {
     std::set<std::string> runs;
     int last_agent = 0;
     for (const tools::Computer& c : team.computers) {
-      for (const tools::TeamProcess& p : c.processes) {
+      for (const config::RunProcess& p : c.processes) {
         runs.insert(p.name());
-        if (p.kind == tools::TeamProcess::Kind::kAgent) last_agent = std::max(last_agent, p.id);
+        if (p.role == config::RunProcess::Role::kAgent) last_agent = std::max(last_agent, p.id);
       }
     }
     runs.insert("operator");

@@ -63,3 +63,13 @@ endforeach()
 if(BUILD_TESTING OR COFLOW_BENCHMARKS)
   add_subdirectory(tests)
 endif()
+
+# coflow_demo: what `coflow run` and `coflow demo` start (tools/coflow/run_cmd.cpp) and the
+# plot scripts, nothing else: deploy/demo.sh builds this, deploy/test.sh everything.
+add_custom_target(coflow_demo)
+foreach(t coflow coflow_planner coflow_agent coflow_sim coflow_mocap_bridge coflow_px4_bridge
+          coflow_tool_files)
+  if(TARGET ${t})
+    add_dependencies(coflow_demo ${t})
+  endif()
+endforeach()

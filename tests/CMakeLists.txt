@@ -2,7 +2,7 @@
 add_subdirectory(alloc)
 # The link emulator of the multi-computer tests (needs libnetfilter-queue; Linux only).
 add_subdirectory(support/netem)
-foreach(dir runtime planner agent hardware_bridge sim mocap_bridge nodes system interop security bench)
+foreach(dir runtime planner agent hardware_bridge sim mocap_bridge tools nodes system interop security bench)
   if(NOT dir IN_LIST COFLOW_COMPONENTS AND NOT dir MATCHES "^(runtime|nodes|system|interop|security|bench)$")
     continue()
   endif()

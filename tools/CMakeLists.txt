@@ -2,12 +2,19 @@
 if(COFLOW_WITH_DDS)
   add_subdirectory(security)
   find_package(CLI11 REQUIRED)
+  find_package(nlohmann_json REQUIRED)
+  # The lines `coflow demo` ends with (pure formatting, unit-tested in tests/tools).
+  add_library(coflow_demo_summary coflow/demo_summary.cpp)
+  add_library(coflow::demo_summary ALIAS coflow_demo_summary)
+  target_include_directories(coflow_demo_summary PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/coflow)
+  target_link_libraries(coflow_demo_summary PUBLIC nlohmann_json::nlohmann_json PRIVATE coflow::warnings)
   add_executable(coflow coflow/main.cpp coflow/commands.cpp coflow/run_cmd.cpp coflow/topic_cmd.cpp
                         coflow/msg_text.cpp coflow/launcher.cpp coflow/out_dir.cpp coflow/run_registry.cpp
                         coflow/summaries.cpp coflow/team.cpp coflow/launch_cmd.cpp coflow/remote_cmd.cpp
                         coflow/latency_cmd.cpp)
   target_link_libraries(coflow PRIVATE coflow::dds coflow::runtime coflow::config coflow::node CLI11::CLI11
-                                       coflow::security_tool coflow::version coflow::warnings)
+                                       coflow::security_tool coflow::version coflow::demo_summary
+                                       coflow::warnings)
   find_package(OpenSSL REQUIRED)
   target_link_libraries(coflow PRIVATE OpenSSL::Crypto)  # sha256 of the files coflow launch copies
   find_package(nlohmann_json REQUIRED)

@@ -6,8 +6,10 @@
 #include "coflow/config/scenario_loader.hpp"
 #include "coflow/dds/participant.hpp"
 #include "coflow/runtime/child_process.hpp"
+#include "demo_summary.hpp"
 #include "out_dir.hpp"
 #include "scenario_check.hpp"
+#include "summaries.hpp"
 
 #if COFLOW_HAVE_PLANNER
 #include "coflow/planner/plan_command.hpp"
@@ -106,11 +108,16 @@ int run(const RunArgs& args);
 int demo(const RunArgs& in) {
   RunArgs args = in;
   if (args.scenario.empty()) args.scenario = dds::deploy_dir() + "/scenarios/single_obstacle.yaml";
+  args.print_json = false;  // a person reads the lines below; summary.json keeps every number
   const int rc = run(args);
+  if (rc == 2) return rc;  // bad input: nothing flew (an earlier run's summary is not this one)
+  const nlohmann::json summary = read_json(fs::path(args.out) / "summary.json");
+  if (!summary.is_object()) return rc;
+  DemoSummaryContext ctx;
+  ctx.out_dir = args.out;
   // The figures of the flight (best effort: a missing matplotlib does not fail the demo).
-  if ((rc == 0 || rc == 3) && plot(args.out) == 0) {
-    std::cerr << "coflow demo: figures in " << args.out << "/run.png\n";
-  }
+  ctx.has_figure = (rc == 0 || rc == 3) && plot(args.out) == 0;
+  std::cout << demo_summary_text(summary, ctx);
   return rc;
 }
 

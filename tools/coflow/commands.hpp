@@ -12,6 +12,7 @@ struct RunArgs {
   std::string name;          // the run's name for the tools' --run; "" = run-<pid>
   std::string security_dir;  // DDS Security folder (coflow security init); "" = plain DDS
   bool quiet{false};
+  bool print_json{true};  // the merged summary on stdout (coflow demo prints its lines instead)
 };
 
 // `coflow latency`: each CPU's wake-up lateness (latency_cmd.cpp).

@@ -200,7 +200,7 @@ int run(const RunArgs& args) {
     summary["realtime_factor"] = summary.value("sim_time_s", 0.0) / r.wall_time_s;
   node::write_text_file((out / "summary.json").string(),
                         summary.dump(2) + "\n");  // atomic, like every summary
-  std::cout << summary.dump(2) << "\n";
+  if (args.print_json) std::cout << summary.dump(2) << "\n";
   if (!r.ok) {
     std::cerr << "coflow run: failed: " << r.failure << "\n";
     return 1;

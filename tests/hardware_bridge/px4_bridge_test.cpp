@@ -56,6 +56,15 @@ TEST(Px4BridgeProcess, UnknownReleaseNamespaceOrModeIsExitTwo) {
   EXPECT_EQ(exit_code_of({"--namespace", "uav_1"}), 2);  // no release
 }
 
+// GIVEN no release WHEN asked for --version (as coflow launch's pre-flight asks every binary)
+// THEN it answers like every coflow process, not with "--px4-release: required".
+TEST(Px4BridgeProcess, VersionNeedsNoRelease) {
+  Child c(coflow::testing::binary("hardware_bridge/px4/node/coflow_px4_bridge"), {"--version"});
+  const auto code = c.wait_exit(20s);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0);
+}
+
 class Px4Bench {
  public:
   Px4Bench()

@@ -56,8 +56,9 @@ bool take_bridge_options(int argc, char** argv, BridgeOptions& out, std::vector<
     }
   }
   for (const char* a : rest) {
-    if (std::strcmp(a, "--help") == 0 || std::strcmp(a, "-h") == 0)
-      return true;  // the parser prints it
+    if (std::strcmp(a, "--help") == 0 || std::strcmp(a, "-h") == 0 ||
+        std::strcmp(a, "--version") == 0)
+      return true;  // the parser prints it (coflow launch asks every binary for --version)
   }
   if (!release_given) {
     error = "--px4-release: required (1.14, 1.15 or 1.16: the firmware's release)";

@@ -73,3 +73,5 @@ foreach(t coflow coflow_planner coflow_agent coflow_sim coflow_mocap_bridge cofl
     add_dependencies(coflow_demo ${t})
   endif()
 endforeach()
+
+include(CoflowInstall)

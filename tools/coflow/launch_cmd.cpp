@@ -418,6 +418,9 @@ void check_versions(const ComputerPlan& p, const std::string& ssh_path, double t
   if (!saw_self || r.code != 0)
     throw PreflightError(c.name + ": " + c.bin("coflow") +
                          " remote versions failed: " + last_nonempty_line(r.out));
+  // Each computer's installed version by name (its .deb or install prefix), as it answered.
+  std::cerr << "coflow launch: pre-flight: " << c.name << ": " << COFLOW_VERSION_LINE << " in "
+            << c.install << " (coflow and " << bins.size() << " binaries)\n";
 }
 
 // Copies what the computer does not have yet; returns how many files went.

@@ -18,6 +18,11 @@ namespace fs = std::filesystem;
 std::string deploy_dir() {
   std::vector<fs::path> candidates;
   if (const char* env = std::getenv("COFLOW_DEPLOY_DIR")) candidates.emplace_back(env);
+  // Installed: <prefix>/bin/<exe> -> <prefix>/share/coflow, wherever the prefix is (a .deb
+  // in /usr, an install in /usr/local, a package unpacked in a folder).
+  std::error_code self_ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", self_ec);
+  if (!self_ec) candidates.push_back(self.parent_path().parent_path() / "share" / "coflow");
   candidates.emplace_back(COFLOW_SOURCE_DEPLOY_DIR);
   candidates.emplace_back(COFLOW_INSTALL_DEPLOY_DIR);
   for (const fs::path& p : candidates) {

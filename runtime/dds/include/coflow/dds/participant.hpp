@@ -49,8 +49,9 @@ struct ParticipantOptions {
   std::string bind_address;
 };
 
-// The shipped loopback profile file: $COFLOW_DEPLOY_DIR/profiles, the source tree's
-// deploy/ (build-tree runs), then the install prefix. Throws DdsError when none exists.
+// The shipped loopback profile file: $COFLOW_DEPLOY_DIR/profiles, share/coflow beside the
+// executable's bin/ (an installed or unpacked package), the source tree's deploy/ (build-tree
+// runs), then the configured install prefix. Throws DdsError when none exists.
 std::string default_profile_file();
 // Where deploy/ was found (scenarios, profiles).
 std::string deploy_dir();

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # GIVEN a built tree WHEN `cpack -G DEB` packages it and the .deb is unpacked into a temporary
 # folder (dpkg-deb -x, no dpkg database touched) THEN the unpacked executables answer
-# --version with the build's own line, and the plot scripts, shared files and docs are in it,
-# and Depends names Debian's Fast DDS.
+# --version with the build's own line, the plot scripts, shared files and docs are in it, the
+# processes read their shared files from it, and Depends names Debian's Fast DDS.
 set -euo pipefail
 build="$1"
 tmp="$(mktemp -d)"
@@ -43,4 +43,15 @@ done
 # The unpacked coflow finds its own share/coflow (the default scenario comes from there).
 out="$("$usr/bin/coflow" check --scenario "$usr/share/coflow/scenarios/single_obstacle.yaml")" ||
   fail "the unpacked coflow check failed: $out"
+# The unpacked processes read the DDS profile beside their bin/, not the source tree's: a
+# spoilt copy there is refused by name (exit 2) before any participant exists.
+echo "not xml <" >"$usr/share/coflow/profiles/loopback.xml"
+set +e
+err="$(timeout 30 "$usr/bin/coflow_planner" --scenario "$usr/share/coflow/scenarios/single_obstacle.yaml" \
+                    --clock wall --domain 7 2>&1 >/dev/null)"
+rc=$?
+set -e
+[ "$rc" -eq 2 ] || fail "coflow_planner with a spoilt profile exited $rc, not 2"
+grep -q "cannot load DDS profiles from $usr/share/coflow/profiles/loopback.xml" <<<"$err" ||
+  fail "the unpacked coflow_planner did not read its own share/coflow: $err"
 echo "$want: $(basename "$deb"), $(dpkg-deb -c "$deb" | wc -l) entries"

@@ -152,6 +152,9 @@ TEST_F(Launch, LockstepFlightAcrossThreeComputersIsByteIdenticalToCoflowRun) {
   EXPECT_NE(team_log.find("c3/agent 2: "), std::string::npos);
   EXPECT_NE(all(c).find("pre-flight: DDS discovery between every pair"), std::string::npos)
       << all(c);
+  for (const char* computer : {"c1", "c2", "c3"})  // each one's installed version, by name
+    EXPECT_NE(all(c).find(std::string("pre-flight: ") + computer + ": coflow "), std::string::npos)
+        << all(c);
   // Again: nothing to copy (content-addressed), and the same truth.
   const fs::path out2 = dir_ / "out2";
   Child again(kIp, team_->launcher(

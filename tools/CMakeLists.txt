@@ -8,6 +8,12 @@ if(COFLOW_WITH_DDS)
   target_link_libraries(coflow_team PUBLIC coflow::config PRIVATE coflow::warnings)
   add_subdirectory(security)
   find_package(CLI11 REQUIRED)
+  find_package(nlohmann_json REQUIRED)
+  # The lines `coflow demo` ends with (pure formatting, unit-tested in tests/tools).
+  add_library(coflow_demo_summary coflow/demo_summary.cpp)
+  add_library(coflow::demo_summary ALIAS coflow_demo_summary)
+  target_include_directories(coflow_demo_summary PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/coflow)
+  target_link_libraries(coflow_demo_summary PUBLIC nlohmann_json::nlohmann_json PRIVATE coflow::warnings)
   # The one supervisor of a flight's processes and the team inventory (pure: no DDS, no
   # clock of its own), with unit tests of their rules (tests/tools).
   add_library(coflow_flight STATIC coflow/flight/supervisor.cpp)
@@ -22,7 +28,8 @@ if(COFLOW_WITH_DDS)
                         coflow/launch/preflight.cpp coflow/launch/ssh_backend.cpp coflow/launch/units.cpp)
   target_include_directories(coflow PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/coflow)
   target_link_libraries(coflow PRIVATE coflow::flight coflow::dds coflow::runtime coflow::config coflow::node
-                                       CLI11::CLI11 coflow::security_tool coflow::version coflow::warnings)
+                                       CLI11::CLI11 coflow::security_tool coflow::version coflow::demo_summary
+                                       coflow::warnings)
   find_package(OpenSSL REQUIRED)
   target_link_libraries(coflow PRIVATE OpenSSL::Crypto)  # sha256 of the files coflow launch copies
   find_package(nlohmann_json REQUIRED)

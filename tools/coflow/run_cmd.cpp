@@ -189,7 +189,7 @@ int run(const RunArgs& args) {
   if (summary.contains("arrival_time_s") && r.wall_time_s > 0.0 &&
       summary["arrival_time_s"].is_number())
     summary["realtime_factor"] = summary.value("sim_time_s", 0.0) / r.wall_time_s;
-  return conclude_flight("coflow run: ", out, summary, r.failure);
+  return conclude_flight("coflow run: ", out, summary, r.failure, args.print_json);
 }
 
 }  // namespace coflow::tools

@@ -60,12 +60,12 @@ nlohmann::json merge_summaries(const fs::path& out, int agents) {
 }
 
 int conclude_flight(const std::string& me, const fs::path& out, json summary,
-                    const std::string& failure) {
+                    const std::string& failure, bool print_json) {
   const bool reached = summary.value("reached", false);
   summary["reached"] = reached && failure.empty();
   if (!failure.empty()) summary["failure"] = failure;
   node::write_text_file((out / "summary.json").string(), summary.dump(2) + "\n");
-  std::cout << summary.dump(2) << "\n";
+  if (print_json) std::cout << summary.dump(2) << "\n";
   if (!failure.empty()) {
     std::cerr << me << "failed: " << failure << "\n";
     return 1;

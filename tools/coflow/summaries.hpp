@@ -15,9 +15,10 @@ nlohmann::json read_json(const std::filesystem::path& p);
 nlohmann::json merge_summaries(const std::filesystem::path& out, int agents);
 
 // The end of a flight: `reached` only when nothing failed, `failure` when something did;
-// written to out/summary.json (atomically, like every summary) and printed; the reason on
-// stderr after `me` ("coflow run: "). The exit status: 0 reached, 1 failed, 3 not reached.
+// written to out/summary.json (atomically, like every summary) and printed unless
+// `print_json` is off (the demo prints its own lines); the reason on stderr after `me`
+// ("coflow run: "). The exit status: 0 reached, 1 failed, 3 not reached.
 int conclude_flight(const std::string& me, const std::filesystem::path& out, nlohmann::json summary,
-                    const std::string& failure);
+                    const std::string& failure, bool print_json = true);
 
 }  // namespace coflow::tools

@@ -11,6 +11,14 @@ target_include_directories(coflow_scenario PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/scenario/include>)
 target_link_libraries(coflow_scenario PUBLIC Eigen3::Eigen PRIVATE coflow::warnings)
 
+# coflow_vehicle_model: coflow's rotor model, the rotors and the mixer (allocation, limits,
+# saturation priority), below the agent core and the PX4 core that both use it (pure).
+add_library(coflow_vehicle_model vehicle/src/rotors.cpp vehicle/src/mixer.cpp)
+add_library(coflow::vehicle_model ALIAS coflow_vehicle_model)
+target_include_directories(coflow_vehicle_model PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/vehicle/include>)
+target_link_libraries(coflow_vehicle_model PUBLIC Eigen3::Eigen coflow::scenario PRIVATE coflow::warnings)
+
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/config/src/yaml_node.cpp")
   find_package(yaml-cpp REQUIRED)
   # coflow_config: YAML files -> validated structs, one-line errors (file I/O: not a core).

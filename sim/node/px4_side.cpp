@@ -5,7 +5,6 @@
 #include <cmath>
 #include <vector>
 
-#include "coflow/agent/params.hpp"
 #include "coflow/px4/io/convert.hpp"
 #include "coflow/px4/io/endpoints.hpp"
 #include "coflow/px4/io/topics.hpp"
@@ -14,6 +13,7 @@
 #include "coflow/px4/rotor_normalisation.hpp"
 #include "coflow/px4/wrench_normalisation.hpp"
 #include "coflow/px4_standin/px4_standin.hpp"
+#include "coflow/vehicle/rotors.hpp"
 
 namespace coflow::sim {
 
@@ -112,7 +112,7 @@ class Px4SideImpl final : public Px4Side {
   Px4SideImpl(node::NodeContext& ctx, const px4::node::Px4Settings& s)
       : ctx_(ctx),
         s_(s),
-        rotors_(agent::rotor_params_from(ctx.scenario().manipulator)),
+        rotors_(vehicle::rotor_params_from(ctx.scenario().manipulator)),
         normaliser_(rotors_) {
     const bool motors = s.mode == px4::ControlMode::kDirectActuator;
     if (motors) {
@@ -348,7 +348,7 @@ class Px4SideImpl final : public Px4Side {
                                 : 0.0;  // NaN: PX4 stops the motor
       }
     } else {
-      const agent::VectorR u = normaliser_.relative_thrusts(v.tt);
+      const vehicle::VectorR u = normaliser_.relative_thrusts(v.tt);
       for (int k = 0; k < rotors_.count && k < u.size(); ++k)
         w[k] = px4::omega_from_relative_thrust(u[k], rotors_);
     }
@@ -357,7 +357,7 @@ class Px4SideImpl final : public Px4Side {
 
   node::NodeContext& ctx_;
   const px4::node::Px4Settings s_;
-  const agent::RotorParams rotors_;
+  const vehicle::RotorParams rotors_;
   const px4::WrenchNormaliser normaliser_;
   px4::MotorMap map_{};
   std::vector<std::unique_ptr<Vehicle>> vehicles_;

@@ -1,7 +1,7 @@
 # Hardware bridges: PX4 core and wire types, the PX4 stand-in model, Dynamixel codec and bus.
 set(px4_core_sources px4_frames_test.cpp px4_actuation_test.cpp px4_arming_test.cpp
                       px4_odometry_test.cpp)
-set(px4_core_libs coflow::px4_core)
+set(px4_core_libs coflow::px4_core coflow::geometry)
 if(TARGET coflow::sim_core)  # the rotor-order cross-check needs the simulator's model
   list(APPEND px4_core_sources px4_rotor_order_test.cpp)
   list(APPEND px4_core_libs coflow::sim_core)

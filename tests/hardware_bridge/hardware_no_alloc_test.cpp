@@ -19,7 +19,7 @@ using namespace coflow;
 
 TEST(HardwareNoAllocation, PerCycleWorkAllocatesNothing) {
   scenario::Manipulator m;
-  const agent::RotorParams rotors = agent::rotor_params_from(m);
+  const vehicle::RotorParams rotors = vehicle::rotor_params_from(m);
   const px4::MotorMapResult map =
       px4::make_motor_map(rotors, px4::with_reversed_spins(px4::px4_default_geometry(m.airframe)));
   ASSERT_EQ(map.error, px4::MotorMapError::kNone);

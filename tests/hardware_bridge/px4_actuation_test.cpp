@@ -6,18 +6,18 @@
 #include <cmath>
 #include <random>
 
-#include "coflow/agent/mixer.hpp"
 #include "coflow/px4/motor_map.hpp"
 #include "coflow/px4/rotor_normalisation.hpp"
 #include "coflow/px4/setpoints.hpp"
 #include "coflow/px4/wrench_normalisation.hpp"
+#include "coflow/vehicle/mixer.hpp"
 
 namespace {
 
 using namespace coflow::px4;
-using coflow::agent::RotorParams;
 using coflow::scenario::Airframe;
 using coflow::scenario::Manipulator;
+using coflow::vehicle::RotorParams;
 
 Manipulator manipulator(Airframe a) {
   Manipulator m;
@@ -25,7 +25,7 @@ Manipulator manipulator(Airframe a) {
   return m;
 }
 
-RotorParams rotors(Airframe a) { return coflow::agent::rotor_params_from(manipulator(a)); }
+RotorParams rotors(Airframe a) { return coflow::vehicle::rotor_params_from(manipulator(a)); }
 
 // --- rotor speed <-> ActuatorMotors.control
 
@@ -244,14 +244,14 @@ TEST(Px4WrenchNormalisation, EqualRotorsAreZeroTorqueAndMinusTheirRelativeThrust
 TEST(Px4WrenchNormalisation, InverseAndRelativeThrustsMatchCoflowsMixer) {
   const RotorParams r = rotors(Airframe::kQuadX);
   const WrenchNormaliser norm(r);
-  const coflow::agent::Mixer mixer(r);
-  coflow::agent::VectorR omega(4);
+  const coflow::vehicle::Mixer mixer(r);
+  coflow::vehicle::VectorR omega(4);
   omega << 650.0, 700.0, 720.0, 680.0;
   const Eigen::Vector4d w = mixer.wrench_from_speeds(omega);
   const ThrustTorqueSetpoint sp = norm.normalise(w[0], w.tail<3>());
   EXPECT_TRUE(norm.physical_wrench(sp).isApprox(w, 1e-5));
   // PX4 (on a vehicle with coflow's spins) gives back each rotor's relative thrust.
-  const coflow::agent::VectorR u = norm.relative_thrusts(sp);
+  const coflow::vehicle::VectorR u = norm.relative_thrusts(sp);
   for (int k = 0; k < 4; ++k) EXPECT_NEAR(u[k], relative_thrust(omega[k], r), 1e-5);
 }
 

@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <random>
 
-#include "coflow/agent/rotation.hpp"
+#include "coflow/geometry/rotation.hpp"
 #include "coflow/px4/frames.hpp"
 
 namespace {
@@ -28,7 +28,7 @@ Quaterniond random_attitude(std::mt19937& rng) {
 }
 
 Quaterniond from_euler(double roll, double pitch, double yaw) {
-  return Quaterniond(coflow::agent::rotation_from_euler(roll, pitch, yaw));
+  return Quaterniond(coflow::geometry::rotation_from_euler(roll, pitch, yaw));
 }
 
 TEST(Px4Frames, BothFrameChangesAreProperRotations) {
@@ -75,7 +75,7 @@ TEST(Px4Frames, AttitudeAgreesWithMappingEveryBodyVector) {
 
 // Yaw, pitch and roll of a body FRD -> NED rotation (aerospace Z-Y-X).
 Vector3d ned_euler(const Quaterniond& q_ned_frd) {
-  return coflow::agent::euler_from_rotation(q_ned_frd.toRotationMatrix());
+  return coflow::geometry::euler_from_rotation(q_ned_frd.toRotationMatrix());
 }
 
 TEST(Px4Frames, HeadingNorthInEnuIsYawZeroInNed) {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "coflow/agent/rotation.hpp"
+#include "coflow/geometry/rotation.hpp"
 #include "coflow/px4/odometry.hpp"
 #include "coflow/px4/status.hpp"
 
@@ -18,7 +18,7 @@ Px4Odometry good() {
   OnboardEstimate e;
   e.position_m = {1.0, 2.0, 1.5};
   e.velocity_mps = {0.5, -0.25, 0.1};
-  e.orientation = Quaterniond(coflow::agent::rotation_from_euler(0.1, -0.2, 0.7));
+  e.orientation = Quaterniond(coflow::geometry::rotation_from_euler(0.1, -0.2, 0.7));
   e.angular_velocity_rad_s = {0.01, 0.02, 0.3};
   return from_onboard(e, 5000);
 }
@@ -33,14 +33,14 @@ TEST(Px4Odometry, AGoodSampleRoundTripsThroughPx4Frames) {
   EXPECT_TRUE(e.position_m.isApprox(Vector3d(1.0, 2.0, 1.5), 1e-6));
   EXPECT_TRUE(e.velocity_mps.isApprox(Vector3d(0.5, -0.25, 0.1), 1e-6));
   EXPECT_TRUE(e.angular_velocity_rad_s.isApprox(Vector3d(0.01, 0.02, 0.3), 1e-6));
-  const Quaterniond q(coflow::agent::rotation_from_euler(0.1, -0.2, 0.7));
+  const Quaterniond q(coflow::geometry::rotation_from_euler(0.1, -0.2, 0.7));
   EXPECT_LT(e.orientation.angularDistance(q), 1e-6);
 }
 
 TEST(Px4Odometry, BodyFrameVelocityIsTurnedIntoTheWorld) {
   // Heading north (ENU yaw 90 deg = NED yaw 0), flying forward at 2 m/s in body FRD.
   OnboardEstimate e;
-  e.orientation = Quaterniond(coflow::agent::rotation_from_euler(0.0, 0.0, M_PI / 2.0));
+  e.orientation = Quaterniond(coflow::geometry::rotation_from_euler(0.0, 0.0, M_PI / 2.0));
   Px4Odometry o = from_onboard(e, 1);
   o.velocity_frame = frame::kVelocityBodyFrd;
   o.velocity = {2.0F, 0.0F, 0.0F};

@@ -4,14 +4,14 @@
 
 #include <cmath>
 
-#include "coflow/agent/params.hpp"
 #include "coflow/sim/agent_model.hpp"
+#include "coflow/vehicle/rotors.hpp"
 
 namespace {
 
-using coflow::agent::RotorParams;
 using coflow::scenario::Airframe;
 using coflow::scenario::Manipulator;
+using coflow::vehicle::RotorParams;
 
 Manipulator manipulator(Airframe a) {
   Manipulator m;
@@ -21,7 +21,7 @@ Manipulator manipulator(Airframe a) {
 
 TEST(Px4MotorMap, AgentAndSimulatorAgreeOnCoflowsRotorOrder) {
   for (Airframe a : {Airframe::kQuadX, Airframe::kHex}) {
-    const RotorParams r = coflow::agent::rotor_params_from(manipulator(a));
+    const RotorParams r = coflow::vehicle::rotor_params_from(manipulator(a));
     const auto sim = coflow::sim::make_agent_params(manipulator(a), coflow::sim::SimConfig{});
     ASSERT_EQ(sim.rotor_count, r.count);
     for (int k = 0; k < r.count; ++k) {

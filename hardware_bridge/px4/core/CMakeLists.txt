@@ -1,6 +1,6 @@
 # coflow_px4_core: what the PX4 bridge computes, with no DDS and no clock: frames (ENU/FLU <->
 # NED/FRD), rotor and wrench normalisation, motor order, sample checks, the offboard and arming
-# state machine, the land detector. Links the agent core for coflow's rotor model.
+# state machine, the land detector. Links coflow::vehicle_model for coflow's rotor model.
 add_library(coflow_px4_core
   src/release.cpp
   src/frames.cpp
@@ -15,5 +15,5 @@ add_library(coflow_px4_core
 add_library(coflow::px4_core ALIAS coflow_px4_core)
 target_include_directories(coflow_px4_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(coflow_px4_core PUBLIC Eigen3::Eigen coflow::scenario coflow::agent_core
+target_link_libraries(coflow_px4_core PUBLIC Eigen3::Eigen coflow::scenario coflow::vehicle_model
                                       PRIVATE coflow::warnings)

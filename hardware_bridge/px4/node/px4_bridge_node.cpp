@@ -38,7 +38,7 @@ OperatorCommand operator_command(std::uint8_t mission) {
 
 std::uint8_t worse(std::uint8_t a, std::uint8_t b) { return a > b ? a : b; }
 
-MotorMap motor_map_for(const agent::RotorParams& rotors, scenario::Airframe airframe,
+MotorMap motor_map_for(const vehicle::RotorParams& rotors, scenario::Airframe airframe,
                        ControlMode mode) {
   if (mode != ControlMode::kDirectActuator) return {};
   // Direct actuator control flies a vehicle built with coflow's spins (docs/hardware.md).
@@ -59,7 +59,7 @@ Px4BridgeNode<R>::Px4BridgeNode(coflow::node::NodeContext& ctx, const BridgeOpti
       opt_(options),
       id_(ctx.options().id),
       arm_dof_(ctx.scenario().manipulator.arm_dof),
-      rotors_(agent::rotor_params_from(ctx.scenario().manipulator)),
+      rotors_(vehicle::rotor_params_from(ctx.scenario().manipulator)),
       map_(motor_map_for(rotors_, ctx.scenario().manipulator.airframe, options.mode)),
       builder_(std::make_unique<SetpointBuilder>(rotors_, map_)),
       command_r_(ctx.participant(), dds::kCommandTopic.of(ctx.options().id), &ctx.waiter()),
@@ -163,7 +163,7 @@ void Px4BridgeNode<R>::take_inputs(std::int64_t now_ns) {
       ++n_.other_ids;
       continue;
     }
-    for (int k = 0; k < agent::kMaxRotors; ++k)
+    for (int k = 0; k < vehicle::kMaxRotors; ++k)
       omega_[static_cast<std::size_t>(k)] = c.rotor_speed_rad_s()[static_cast<std::size_t>(k)];
     if (const char* why = builder_->invalid_reason(omega_.data(), c.rotor_count())) {
       if (n_.commands_dropped++ % 100 == 0)
@@ -231,7 +231,7 @@ void Px4BridgeNode<R>::send_vehicle_command(Px4Request r, std::uint64_t us) {
 
 template <Release R>
 void Px4BridgeNode<R>::send_setpoints(std::uint64_t us) {
-  for (int k = 0; k < agent::kMaxRotors; ++k)
+  for (int k = 0; k < vehicle::kMaxRotors; ++k)
     omega_[static_cast<std::size_t>(k)] = cmd_.rotor_speed_rad_s()[static_cast<std::size_t>(k)];
   if (motors_w_) {
     typename W::ActuatorMotors m;

@@ -72,7 +72,7 @@ class Px4BridgeNode final : public coflow::node::TickSteps {
   const BridgeOptions opt_;
   const int id_;
   const int arm_dof_;
-  const agent::RotorParams rotors_;
+  const vehicle::RotorParams rotors_;
   MotorMap map_;
   std::unique_ptr<SetpointBuilder> builder_;
   OffboardArming arming_;
@@ -104,7 +104,7 @@ class Px4BridgeNode final : public coflow::node::TickSteps {
   bool have_arm_{false};
   std::int64_t arm_rx_ns_{0};
   bool dropped_since_state_{false};  // a PX4 sample dropped since the last onboard state
-  std::array<double, agent::kMaxRotors> omega_{};
+  std::array<double, vehicle::kMaxRotors> omega_{};
 
   BridgeCounters n_;
   ArmingPhase logged_phase_{ArmingPhase::kNoPx4};

@@ -57,10 +57,10 @@ const char* to_string(MotorMapError e) {
   return "?";
 }
 
-MotorMapResult make_motor_map(const agent::RotorParams& coflow, const Px4Geometry& px4,
+MotorMapResult make_motor_map(const vehicle::RotorParams& coflow, const Px4Geometry& px4,
                               double angle_tolerance_rad) {
   MotorMapResult out;
-  if (coflow.count != px4.count || coflow.count > agent::kMaxRotors) {
+  if (coflow.count != px4.count || coflow.count > vehicle::kMaxRotors) {
     out.error = MotorMapError::kCountMismatch;
     return out;
   }

@@ -30,7 +30,7 @@ const char* control_mode_problem(Release r, ControlMode m) {
   return nullptr;
 }
 
-SetpointBuilder::SetpointBuilder(const agent::RotorParams& rotors, const MotorMap& map)
+SetpointBuilder::SetpointBuilder(const vehicle::RotorParams& rotors, const MotorMap& map)
     : rotors_(rotors), map_(map), mixer_(rotors), normaliser_(rotors) {}
 
 const char* SetpointBuilder::invalid_reason(const double* omega, int count) const {
@@ -54,7 +54,7 @@ MotorSetpoint SetpointBuilder::motors(const double* omega) const {
 }
 
 ThrustTorqueSetpoint SetpointBuilder::thrust_torque(const double* omega, bool* saturated) const {
-  agent::VectorR w(rotors_.count);
+  vehicle::VectorR w(rotors_.count);
   for (int k = 0; k < rotors_.count; ++k) w[k] = omega[k];
   const Eigen::Vector4d wrench = mixer_.wrench_from_speeds(w);  // [T N, Mx, My, Mz N m; FLU]
   return normaliser_.normalise(wrench[0], wrench.tail<3>(), saturated);

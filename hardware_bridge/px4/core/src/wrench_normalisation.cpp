@@ -22,12 +22,12 @@ int non_zero(const Eigen::VectorXd& col) {
 
 }  // namespace
 
-WrenchNormaliser::WrenchNormaliser(const agent::RotorParams& rotors) : rotors_(rotors) {
+WrenchNormaliser::WrenchNormaliser(const vehicle::RotorParams& rotors) : rotors_(rotors) {
   const int n = rotors_.count;
   const double dthrust_n = rotors_.thrust_max_n() - rotors_.thrust_min_n();  // per unit u
   const double drag_per_thrust_m = rotors_.k_m / rotors_.k_f;
   b_frd_.resize(4, n);
-  agent::AllocationMatrix b_newton(4, n);  // the same per newton of rotor thrust
+  vehicle::AllocationMatrix b_newton(4, n);  // the same per newton of rotor thrust
   for (int i = 0; i < n; ++i) {
     const auto s = static_cast<std::size_t>(i);
     // Position in FRD: FLU (L cos a, L sin a) -> (L cos a, -L sin a).
@@ -62,7 +62,7 @@ WrenchNormaliser::WrenchNormaliser(const agent::RotorParams& rotors) : rotors_(r
   }
   scales_ = Eigen::Vector4d(s_rp, s_rp, yaw.maxCoeff(), thrust_sum / thrust_n);
 
-  const agent::VectorR idle = agent::VectorR::Constant(n, rotors_.thrust_min_n());
+  const vehicle::VectorR idle = vehicle::VectorR::Constant(n, rotors_.thrust_min_n());
   idle_frd_ = b_newton * idle;
   idle_thrust_n_ = -idle_frd_[3];
 }
@@ -86,9 +86,9 @@ ThrustTorqueSetpoint WrenchNormaliser::normalise(double thrust_n,
   return sp;
 }
 
-agent::VectorR WrenchNormaliser::relative_thrusts(const ThrustTorqueSetpoint& sp) const {
+vehicle::VectorR WrenchNormaliser::relative_thrusts(const ThrustTorqueSetpoint& sp) const {
   const Eigen::Vector4d c(sp.torque_frd[0], sp.torque_frd[1], sp.torque_frd[2], sp.thrust_frd[2]);
-  agent::VectorR u = pinv_ * c.cwiseQuotient(scales_);
+  vehicle::VectorR u = pinv_ * c.cwiseQuotient(scales_);
   for (Eigen::Index i = 0; i < u.size(); ++i) u[i] = std::clamp(u[i], 0.0, 1.0);
   return u;
 }

@@ -11,15 +11,14 @@
 //  - link j is a point mass at its midpoint; the end effector is the tip of the last link,
 //    its frame is the body frame turned by phi_n about y, its approach axis is -z of
 //    that frame (the link direction);
-//  - rotor k sits at angle a_k in the body xy plane (quad X: 45, 135, 225, 315 deg;
-//    hex: 30, 90, ..., 330 deg), counted counter-clockwise from body x; its spin
-//    direction alternates: spin_k = +1 (counter-clockwise seen from above, reaction
-//    torque -k_m w^2 about body z) for even k, -1 for odd k.
+//  - the rotors are coflow's rotor model (coflow/vehicle/rotors.hpp: positions, spins,
+//    constants), shared with the PX4 core.
 
 #include <array>
 
 #include "coflow/agent/types.hpp"
 #include "coflow/scenario/scenario.hpp"
+#include "coflow/vehicle/rotors.hpp"
 
 namespace coflow::agent {
 
@@ -35,18 +34,8 @@ struct ArmParams {
   double mass_kg() const;
 };
 
-struct RotorParams {
-  int count{4};
-  std::array<double, kMaxRotors> angle_rad{};  // [rad; body] azimuth of rotor k from body x
-  std::array<double, kMaxRotors> spin{};       // +1 CCW from above, -1 CW
-  double arm_m{0.25};                          // [m] distance from the body centre
-  double k_f{8.5e-6};                          // [N/(rad/s)^2]
-  double k_m{1.4e-7};                          // [N m/(rad/s)^2]
-  double omega_min_rad_s{100.0};               // [rad/s]
-  double omega_max_rad_s{1100.0};              // [rad/s]
-  double thrust_min_n() const { return k_f * omega_min_rad_s * omega_min_rad_s; }
-  double thrust_max_n() const { return k_f * omega_max_rad_s * omega_max_rad_s; }
-};
+using vehicle::rotor_params_from;
+using vehicle::RotorParams;
 
 struct ManipulatorParams {
   double body_mass_kg{1.5};                             // [kg]
@@ -71,7 +60,6 @@ struct PayloadShare {
   Eigen::Vector3d com_in_ee_m{Eigen::Vector3d::Zero()};   // [m; end-effector frame] share's centre
 };
 
-RotorParams rotor_params_from(const scenario::Manipulator& m);
 ManipulatorParams manipulator_params_from(const scenario::Manipulator& m,
                                           double gravity_mps2 = kDefaultGravityMps2);
 

@@ -1,14 +1,16 @@
 #pragma once
 // Fixed capacities and Eigen types of the agent core. Every container used in a control
-// cycle has a compile-time maximum size, so a cycle never touches the heap.
+// cycle has a compile-time maximum size, so a cycle never touches the heap. The rotors' are
+// coflow's rotor model's (coflow/vehicle/rotors.hpp), shared with the PX4 core.
 
 #include <Eigen/Core>
 
 #include "coflow/scenario/scenario.hpp"
+#include "coflow/vehicle/rotors.hpp"
 
 namespace coflow::agent {
 
-constexpr int kMaxRotors = 6;                       // hexacopter
+using vehicle::kMaxRotors;
 constexpr int kMaxArmDof = 6;                       // scenario validation allows 1..6 joints
 constexpr int kMaxDof = 6 + kMaxArmDof;             // q = [position(3), Euler ZYX(3), joints(n)]
 constexpr int kMaxAgents = scenario::kMaxTeamSize;  // team size the formation can hold
@@ -21,8 +23,8 @@ using VectorQ = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDof, 1>;
 using MatrixQ = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxDof>;
 using Jacobian3 = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxDof>;
 using VectorJ = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxArmDof, 1>;
-using VectorR = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRotors, 1>;
-using AllocationMatrix = Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, kMaxRotors>;
-using AllocationPinv = Eigen::Matrix<double, Eigen::Dynamic, 4, 0, kMaxRotors, 4>;
+using vehicle::AllocationMatrix;
+using vehicle::AllocationPinv;
+using vehicle::VectorR;
 
 }  // namespace coflow::agent

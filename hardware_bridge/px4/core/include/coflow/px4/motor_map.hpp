@@ -1,7 +1,7 @@
 #pragma once
 // coflow's rotor order -> PX4's motor order (ActuatorMotors.control[i] drives PX4's "Motor i+1").
 //
-// coflow (agent/core params.hpp, sim/core agent_model.cpp): rotor k at azimuth a_k counted
+// coflow (runtime/vehicle rotors.hpp, sim/core agent_model.cpp): rotor k at azimuth a_k counted
 // counter-clockwise from body x in FLU (quad X: 45, 135, 225, 315 deg; hex: 30, 90, ..., 330),
 // spin +1 (counter-clockwise seen from above) for even k, -1 for odd k.
 // PX4 (airframe reference; CA_ROTORn_PX/PY in body FRD, CA_ROTORn_KM > 0 counter-clockwise):
@@ -17,8 +17,8 @@
 #include <array>
 #include <cstdint>
 
-#include "coflow/agent/params.hpp"
 #include "coflow/scenario/scenario.hpp"
+#include "coflow/vehicle/rotors.hpp"
 
 namespace coflow::px4 {
 
@@ -51,7 +51,7 @@ const char* to_string(MotorMapError e);
 
 struct MotorMap {
   int count{0};
-  std::array<int, agent::kMaxRotors> px4_of_coflow{};  // coflow rotor k -> control[] index
+  std::array<int, vehicle::kMaxRotors> px4_of_coflow{};  // coflow rotor k -> control[] index
 };
 
 struct MotorMapResult {
@@ -61,7 +61,7 @@ struct MotorMapResult {
 };
 
 // angle_tolerance_rad: how far apart (in azimuth) two rotors may be and still be one.
-MotorMapResult make_motor_map(const agent::RotorParams& coflow, const Px4Geometry& px4,
+MotorMapResult make_motor_map(const vehicle::RotorParams& coflow, const Px4Geometry& px4,
                               double angle_tolerance_rad = 0.09);
 
 }  // namespace coflow::px4

@@ -14,15 +14,15 @@
 // THR_MDL_FAC to thrust_model_factor() (docs/hardware.md). Linear-in-omega commands would be
 // right only for THR_MDL_FAC = 0 and omega_min = 0, which no real motor has.
 
-#include "coflow/agent/params.hpp"
+#include "coflow/vehicle/rotors.hpp"
 
 namespace coflow::px4 {
 
 // omega [rad/s] -> relative thrust, clamped to [0, 1]; NaN for a non-finite omega.
-double relative_thrust(double omega_rad_s, const agent::RotorParams& rotors);
+double relative_thrust(double omega_rad_s, const vehicle::RotorParams& rotors);
 // Relative thrust in [0, 1] (clamped) -> omega [rad/s]; NaN for a non-finite u.
-double omega_from_relative_thrust(double u, const agent::RotorParams& rotors);
+double omega_from_relative_thrust(double u, const vehicle::RotorParams& rotors);
 // The THR_MDL_FAC that makes PX4's thrust curve match an ESC linear in speed.
-double thrust_model_factor(const agent::RotorParams& rotors);
+double thrust_model_factor(const vehicle::RotorParams& rotors);
 
 }  // namespace coflow::px4

@@ -5,17 +5,17 @@
 //    at PX4's motor index (motor_map.hpp); PX4 1.15+ only, and only on a vehicle whose spins
 //    are coflow's; unused motor slots are NaN (stopped);
 //  - thrust and torque: the wrench the rotor speeds make in steady state (coflow's allocation,
-//    agent::Mixer::wrench_from_speeds), normalised for PX4's allocator
+//    vehicle::Mixer::wrench_from_speeds), normalised for PX4's allocator
 //    (wrench_normalisation.hpp); PX4 allocates it to its motors, whatever their spins.
 
 #include <optional>
 #include <string_view>
 
-#include "coflow/agent/mixer.hpp"
 #include "coflow/px4/motor_map.hpp"
 #include "coflow/px4/px4_types.hpp"
 #include "coflow/px4/release.hpp"
 #include "coflow/px4/wrench_normalisation.hpp"
+#include "coflow/vehicle/mixer.hpp"
 
 namespace coflow::px4 {
 
@@ -36,7 +36,7 @@ const char* control_mode_problem(Release r, ControlMode m);
 class SetpointBuilder {
  public:
   // For kDirectActuator `map` must be the result of a successful make_motor_map().
-  SetpointBuilder(const agent::RotorParams& rotors, const MotorMap& map);
+  SetpointBuilder(const vehicle::RotorParams& rotors, const MotorMap& map);
 
   // Why `omega_rad_s` (count values) cannot be sent, or nullptr: wrong count, non-finite,
   // negative or far above omega_max (1.5x: a command, not noise).
@@ -48,9 +48,9 @@ class SetpointBuilder {
   const WrenchNormaliser& normaliser() const { return normaliser_; }
 
  private:
-  agent::RotorParams rotors_;
+  vehicle::RotorParams rotors_;
   MotorMap map_;
-  agent::Mixer mixer_;
+  vehicle::Mixer mixer_;
   WrenchNormaliser normaliser_;
 };
 

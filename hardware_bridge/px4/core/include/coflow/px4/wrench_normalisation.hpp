@@ -15,15 +15,14 @@
 
 #include <Eigen/Core>
 
-#include "coflow/agent/params.hpp"
-#include "coflow/agent/types.hpp"
 #include "coflow/px4/px4_types.hpp"
+#include "coflow/vehicle/rotors.hpp"
 
 namespace coflow::px4 {
 
 class WrenchNormaliser {
  public:
-  explicit WrenchNormaliser(const agent::RotorParams& rotors);
+  explicit WrenchNormaliser(const vehicle::RotorParams& rotors);
 
   // thrust_n along body +z (FLU), moment in body FLU -> PX4's setpoint; `saturated` (optional)
   // is set when a component had to be clamped to [-1, 1]. Non-finite input gives NaN output.
@@ -31,7 +30,7 @@ class WrenchNormaliser {
                                  bool* saturated = nullptr) const;
   // PX4's setpoint -> the relative thrust of each coflow rotor that PX4's pseudo-inverse
   // allocation gives (before its desaturation), clamped to [0, 1]. The stand-in uses this.
-  agent::VectorR relative_thrusts(const ThrustTorqueSetpoint& sp) const;
+  vehicle::VectorR relative_thrusts(const ThrustTorqueSetpoint& sp) const;
   // The physical wrench [thrust N along +z FLU, moment N m FLU] of a setpoint (inverse of
   // normalise() within [-1, 1]).
   Eigen::Vector4d physical_wrench(const ThrustTorqueSetpoint& sp) const;
@@ -41,9 +40,9 @@ class WrenchNormaliser {
   double idle_thrust_n() const { return idle_thrust_n_; }
 
  private:
-  agent::RotorParams rotors_;
-  agent::AllocationMatrix b_frd_;  // rows: tau_x, tau_y, tau_z [N m], F_z [N], FRD; per unit u
-  agent::AllocationPinv pinv_;
+  vehicle::RotorParams rotors_;
+  vehicle::AllocationMatrix b_frd_;  // rows: tau_x, tau_y, tau_z [N m], F_z [N], FRD; per unit u
+  vehicle::AllocationPinv pinv_;
   Eigen::Vector4d scales_{Eigen::Vector4d::Ones()};
   Eigen::Vector4d idle_frd_{Eigen::Vector4d::Zero()};  // wrench at u = 0 (all rotors idle)
   double idle_thrust_n_{0.0};

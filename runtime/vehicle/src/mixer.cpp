@@ -1,4 +1,4 @@
-#include "coflow/agent/mixer.hpp"
+#include "coflow/vehicle/mixer.hpp"
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-namespace coflow::agent {
+namespace coflow::vehicle {
 
 Mixer::Mixer(const RotorParams& rotors) : rotors_(rotors) {
   const int k = rotors_.count;
@@ -93,4 +93,4 @@ Eigen::Vector4d Mixer::wrench_from_speeds(const VectorR& omega_rad_s) const {
   return a_ * h;
 }
 
-}  // namespace coflow::agent
+}  // namespace coflow::vehicle

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <vector>
 
+#include "coflow/dds/endpoints.hpp"
 #include "coflow/px4/io/convert.hpp"
-#include "coflow/px4/io/endpoints.hpp"
 #include "coflow/px4/io/topics.hpp"
 #include "coflow/px4/motor_map.hpp"
 #include "coflow/px4/odometry.hpp"
@@ -53,44 +53,34 @@ const char* to_string(StandInControl c) {
 template <Release R>
 class Px4SideImpl final : public Px4Side {
   using W = io::Wire<R>;
+  using P = io::Px4Topics<R>;
 
   struct Vehicle {
     Vehicle(dds::Participant& p, const std::string& ns, const Px4StandInParams& sp, dds::Waiter* w,
             bool direct_actuator)
         : standin(sp),
-          odometry_w(p, io::topic_name(io::Px4Topic::kVehicleOdometry, R, ns),
-                     io::px4_side_writer_qos()),
-          status_w(p, io::topic_name(io::Px4Topic::kVehicleStatus, R, ns),
-                   io::px4_side_writer_qos()),
-          mode_r(p, io::topic_name(io::Px4Topic::kOffboardControlMode, R, ns), w,
-                 io::px4_side_reader_qos()),
-          command_r(p, io::topic_name(io::Px4Topic::kVehicleCommand, R, ns), w,
-                    io::px4_side_reader_qos()) {
+          odometry_w(p, P::VehicleOdometry::in(ns)),
+          status_w(p, P::VehicleStatus::in(ns)),
+          mode_r(p, P::OffboardControlMode::in(ns), w),
+          command_r(p, P::VehicleCommand::in(ns), w) {
       if (direct_actuator) {
-        motors_r = std::make_unique<std::remove_reference_t<decltype(*motors_r)>>(
-            p, io::topic_name(io::Px4Topic::kActuatorMotors, R, ns), w, io::px4_side_reader_qos());
+        motors_r = std::make_unique<dds::Reader<typename P::ActuatorMotors>>(
+            p, P::ActuatorMotors::in(ns), w);
       } else {
-        thrust_r = std::make_unique<std::remove_reference_t<decltype(*thrust_r)>>(
-            p, io::topic_name(io::Px4Topic::kVehicleThrustSetpoint, R, ns), w,
-            io::px4_side_reader_qos());
-        torque_r = std::make_unique<std::remove_reference_t<decltype(*torque_r)>>(
-            p, io::topic_name(io::Px4Topic::kVehicleTorqueSetpoint, R, ns), w,
-            io::px4_side_reader_qos());
+        thrust_r = std::make_unique<dds::Reader<typename P::VehicleThrustSetpoint>>(
+            p, P::VehicleThrustSetpoint::in(ns), w);
+        torque_r = std::make_unique<dds::Reader<typename P::VehicleTorqueSetpoint>>(
+            p, P::VehicleTorqueSetpoint::in(ns), w);
       }
     }
     Px4StandIn standin;
-    io::Px4Writer<typename W::VehicleOdometry, typename W::VehicleOdometryType> odometry_w;
-    io::Px4Writer<typename W::VehicleStatus, typename W::VehicleStatusType> status_w;
-    io::Px4Reader<typename W::OffboardControlMode, typename W::OffboardControlModeType> mode_r;
-    io::Px4Reader<typename W::VehicleCommand, typename W::VehicleCommandType> command_r;
-    std::unique_ptr<io::Px4Reader<typename W::ActuatorMotors, typename W::ActuatorMotorsType>>
-        motors_r;
-    std::unique_ptr<
-        io::Px4Reader<typename W::VehicleThrustSetpoint, typename W::VehicleThrustSetpointType>>
-        thrust_r;
-    std::unique_ptr<
-        io::Px4Reader<typename W::VehicleTorqueSetpoint, typename W::VehicleTorqueSetpointType>>
-        torque_r;
+    dds::Writer<typename P::VehicleOdometry> odometry_w;
+    dds::Writer<typename P::VehicleStatus> status_w;
+    dds::Reader<typename P::OffboardControlMode> mode_r;
+    dds::Reader<typename P::VehicleCommand> command_r;
+    std::unique_ptr<dds::Reader<typename P::ActuatorMotors>> motors_r;
+    std::unique_ptr<dds::Reader<typename P::VehicleThrustSetpoint>> thrust_r;
+    std::unique_ptr<dds::Reader<typename P::VehicleTorqueSetpoint>> torque_r;
 
     std::uint64_t mode_us{0};      // stamp of the newest OffboardControlMode
     std::uint64_t setpoint_us{0};  // stamp of the newest setpoint (thrust and torque: both)

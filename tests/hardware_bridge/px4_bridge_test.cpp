@@ -18,7 +18,6 @@
 #include "coflow/dds/topics.hpp"
 #include "coflow/px4/constants.hpp"
 #include "coflow/px4/io/convert.hpp"
-#include "coflow/px4/io/endpoints.hpp"
 #include "coflow/px4/io/topics.hpp"
 #include "coflow/px4/odometry.hpp"
 #include "coflow/runtime/clock.hpp"
@@ -32,6 +31,7 @@ using coflow::testing::Child;
 namespace px4 = coflow::px4;
 namespace io = coflow::px4::io;
 using W = io::Wire<px4::Release::kV1_16>;
+using P = io::Px4Topics<px4::Release::kV1_16>;
 
 std::string short_hop() {
   return (fs::path(COFLOW_SOURCE_DIR) / "tests/system/short_hop.yaml").string();
@@ -61,18 +61,10 @@ class Px4Bench {
   Px4Bench()
       : out_(fs::temp_directory_path() / ("coflow_px4_bridge_" + std::to_string(getpid()))),
         participant_(options()),
-        odometry_w_(participant_,
-                    io::topic_name(io::Px4Topic::kVehicleOdometry, px4::Release::kV1_16, "uav_1"),
-                    io::px4_side_writer_qos()),
-        status_w_(participant_,
-                  io::topic_name(io::Px4Topic::kVehicleStatus, px4::Release::kV1_16, "uav_1"),
-                  io::px4_side_writer_qos()),
-        command_r_(participant_,
-                   io::topic_name(io::Px4Topic::kVehicleCommand, px4::Release::kV1_16, "uav_1"),
-                   &waiter_, io::px4_side_reader_qos()),
-        mode_r_(participant_,
-                io::topic_name(io::Px4Topic::kOffboardControlMode, px4::Release::kV1_16, "uav_1"),
-                &waiter_, io::px4_side_reader_qos()),
+        odometry_w_(participant_, P::VehicleOdometry::in("uav_1")),
+        status_w_(participant_, P::VehicleStatus::in("uav_1")),
+        command_r_(participant_, P::VehicleCommand::in("uav_1"), &waiter_),
+        mode_r_(participant_, P::OffboardControlMode::in("uav_1"), &waiter_),
         agent_w_(participant_, coflow::dds::kCommandTopic.of(1)),
         arm_w_(participant_, coflow::dds::kArmStateTopic.of(1)),
         mission_w_(participant_, coflow::dds::kMissionTopic),
@@ -183,10 +175,10 @@ class Px4Bench {
   fs::path out_;
   coflow::dds::Waiter waiter_;
   coflow::dds::Participant participant_;
-  io::Px4Writer<W::VehicleOdometry, W::VehicleOdometryType> odometry_w_;
-  io::Px4Writer<W::VehicleStatus, W::VehicleStatusType> status_w_;
-  io::Px4Reader<W::VehicleCommand, W::VehicleCommandType> command_r_;
-  io::Px4Reader<W::OffboardControlMode, W::OffboardControlModeType> mode_r_;
+  coflow::dds::Writer<P::VehicleOdometry> odometry_w_;
+  coflow::dds::Writer<P::VehicleStatus> status_w_;
+  coflow::dds::Reader<P::VehicleCommand> command_r_;
+  coflow::dds::Reader<P::OffboardControlMode> mode_r_;
   coflow::dds::Writer<decltype(coflow::dds::kCommandTopic)> agent_w_;
   coflow::dds::Writer<decltype(coflow::dds::kArmStateTopic)> arm_w_;
   coflow::dds::Writer<decltype(coflow::dds::kMissionTopic)> mission_w_;

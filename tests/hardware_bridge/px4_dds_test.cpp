@@ -7,8 +7,8 @@
 
 #include <chrono>
 
+#include "coflow/dds/endpoints.hpp"
 #include "coflow/px4/io/convert.hpp"
-#include "coflow/px4/io/endpoints.hpp"
 #include "coflow/px4/io/topics.hpp"
 #include "coflow/testing/support.hpp"
 
@@ -19,7 +19,9 @@ using namespace coflow::px4;
 using namespace coflow::px4::io;
 using coflow::dds::Participant;
 using coflow::dds::ParticipantOptions;
+using coflow::dds::Reader;
 using coflow::dds::Waiter;
+using coflow::dds::Writer;
 
 ParticipantOptions options() {
   ParticipantOptions o;
@@ -56,15 +58,22 @@ class Px4Dds : public ::testing::Test {
 };
 
 using W116 = Wire<Release::kV1_16>;
+using P116 = Px4Topics<Release::kV1_16>;
+
+// PX4's reader of an fmu/in topic keeping `depth` samples (twice its uORB queue).
+coflow::dds::QosTiming px4_queue(int depth) {
+  coflow::dds::QosTiming t;
+  t.history_depth = depth;
+  return t;
+}
 
 TEST_F(Px4Dds, BridgeReaderGetsPx4sTransientLocalBestEffortStatus) {
   Participant px4_side(options());
   Participant bridge(options());
-  const std::string name = topic_name(Px4Topic::kVehicleStatus, Release::kV1_16, "px4_1");
   Waiter w;
-  Px4Writer<W116::VehicleStatus, W116::VehicleStatusType> writer(px4_side, name,
-                                                                 px4_side_writer_qos(), &w);
-  Px4Reader<W116::VehicleStatus, W116::VehicleStatusType> reader(bridge, name, &w);
+  Writer<P116::VehicleStatus> writer(px4_side, P116::VehicleStatus::in("px4_1"), &w);
+  Reader<P116::VehicleStatus> reader(bridge, P116::VehicleStatus::in("px4_1"), &w);
+  EXPECT_EQ(reader.name(), "rt/px4_1/fmu/out/vehicle_status_v1");
   ASSERT_TRUE(
       wait_until(w, 5000ms, [&] { return reader.matched() >= 1 && writer.matched() >= 1; }));
   EXPECT_EQ(reader.stats().incompatible_qos.load(), 0U);
@@ -90,17 +99,12 @@ TEST_F(Px4Dds, BridgeWritersReachAReaderWithPx4sQos) {
   Participant px4_side(options());
   Participant bridge(options());
   using W = Wire<Release::kV1_15>;
-  const std::string cmd_name = topic_name(Px4Topic::kVehicleCommand, Release::kV1_15, "");
-  const std::string motors_name = topic_name(Px4Topic::kActuatorMotors, Release::kV1_15, "");
+  using P = Px4Topics<Release::kV1_15>;
   Waiter w;
-  Px4Writer<W::VehicleCommand, W::VehicleCommandType> cmd_writer(bridge, cmd_name,
-                                                                 bridge_writer_qos(), &w);
-  Px4Writer<W::ActuatorMotors, W::ActuatorMotorsType> motors_writer(bridge, motors_name,
-                                                                    bridge_writer_qos(), &w);
-  Px4Reader<W::VehicleCommand, W::VehicleCommandType> cmd_reader(px4_side, cmd_name, &w,
-                                                                 px4_side_reader_qos(16));
-  Px4Reader<W::ActuatorMotors, W::ActuatorMotorsType> motors_reader(px4_side, motors_name, &w,
-                                                                    px4_side_reader_qos(4));
+  Writer<P::VehicleCommand> cmd_writer(bridge, P::VehicleCommand::in(""), &w);
+  Writer<P::ActuatorMotors> motors_writer(bridge, P::ActuatorMotors::in(""), &w);
+  Reader<P::VehicleCommand> cmd_reader(px4_side, P::VehicleCommand::in(""), &w, px4_queue(16));
+  Reader<P::ActuatorMotors> motors_reader(px4_side, P::ActuatorMotors::in(""), &w, px4_queue(4));
   ASSERT_TRUE(wait_until(w, 5000ms, [&] {
     return cmd_reader.matched() >= 1 && motors_reader.matched() >= 1 && cmd_writer.matched() >= 1 &&
            motors_writer.matched() >= 1;
@@ -127,14 +131,12 @@ TEST_F(Px4Dds, BridgeWritersReachAReaderWithPx4sQos) {
 TEST_F(Px4Dds, AReliableReaderOfAPx4TopicIsReportedIncompatible) {
   Participant px4_side(options());
   Participant bridge(options());
-  using W = Wire<Release::kV1_14>;
-  const std::string name = topic_name(Px4Topic::kVehicleOdometry, Release::kV1_14, "");
+  using P = Px4Topics<Release::kV1_14>;
   Waiter w;
-  Px4Writer<W::VehicleOdometry, W::VehicleOdometryType> writer(px4_side, name,
-                                                               px4_side_writer_qos(), &w);
-  eprosima::fastdds::dds::DataReaderQos reliable = bridge_reader_qos();
-  reliable.reliability().kind = eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
-  Px4Reader<W::VehicleOdometry, W::VehicleOdometryType> reader(bridge, name, &w, reliable);
+  Writer<P::VehicleOdometry> writer(px4_side, P::VehicleOdometry::in(""), &w);
+  P::VehicleOdometry reliable = P::VehicleOdometry::in("");
+  reliable.reader_qos.reliability().kind = eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
+  Reader<P::VehicleOdometry> reader(bridge, reliable, &w);
   ASSERT_TRUE(wait_until(w, 5000ms, [&] { return reader.stats().incompatible_qos.load() > 0; }));
   EXPECT_EQ(reader.matched(), 0);
 }
@@ -146,11 +148,10 @@ TEST_F(Px4Dds, TheAgentsShippedProfileTalksToCoflowOnLoopbackOnly) {
   Participant agent(agent_options);  // stands for MicroXRCEAgent's participant
   Participant bridge(options());
   using W = Wire<Release::kV1_15>;
-  const std::string name = topic_name(Px4Topic::kVehicleOdometry, Release::kV1_15, "");
+  using P = Px4Topics<Release::kV1_15>;
   Waiter w;
-  Px4Writer<W::VehicleOdometry, W::VehicleOdometryType> writer(agent, name, px4_side_writer_qos(),
-                                                               &w);
-  Px4Reader<W::VehicleOdometry, W::VehicleOdometryType> reader(bridge, name, &w);
+  Writer<P::VehicleOdometry> writer(agent, P::VehicleOdometry::in(""), &w);
+  Reader<P::VehicleOdometry> reader(bridge, P::VehicleOdometry::in(""), &w);
   ASSERT_TRUE(
       wait_until(w, 5000ms, [&] { return reader.matched() >= 1 && writer.matched() >= 1; }));
   W::VehicleOdometry m;

@@ -51,6 +51,51 @@ TEST(Px4Topics, DirectActuatorNeeds115) {
   EXPECT_FALSE(row(Px4Topic::kActuatorMotors).in_stock_firmware[release_index(Release::kV1_14)]);
 }
 
+// One topic of Px4Topics<R>: named as PX4 names it, its type support registering the row's type
+// name, and the QoS of each side by the direction: PX4 writes fmu/out best effort, transient
+// local, keep last 1, and the bridge reads it best effort, volatile, keep last 1 (a reliable
+// reader would never match); the bridge writes fmu/in best effort, volatile, keep last 1 (a
+// late PX4 never gets an old "arm") and PX4 reads it best effort, volatile, keep last 8.
+template <class Topic>
+void expect_wire(Release r) {
+  namespace fdds = eprosima::fastdds::dds;
+  const Px4TopicRow& info = row(Topic::kTopic);
+  const Topic t = Topic::in("uav_1");
+  EXPECT_EQ(t.name, topic_name(Topic::kTopic, r, "uav_1"));
+  typename Topic::TypeSupport type;
+  EXPECT_EQ(std::string(type.getName()), info.type_name);
+  EXPECT_EQ(t.invalid_reason, nullptr) << "PX4's samples are checked after conversion";
+  const bool to_px4 = info.direction == Direction::kToPx4;
+  EXPECT_EQ(t.writer_qos.reliability().kind, fdds::BEST_EFFORT_RELIABILITY_QOS) << t.name;
+  EXPECT_EQ(t.writer_qos.durability().kind,
+            to_px4 ? fdds::VOLATILE_DURABILITY_QOS : fdds::TRANSIENT_LOCAL_DURABILITY_QOS)
+      << t.name;
+  EXPECT_EQ(t.writer_qos.history().kind, fdds::KEEP_LAST_HISTORY_QOS) << t.name;
+  EXPECT_EQ(t.writer_qos.history().depth, 1) << t.name;
+  EXPECT_EQ(t.reader_qos.reliability().kind, fdds::BEST_EFFORT_RELIABILITY_QOS) << t.name;
+  EXPECT_EQ(t.reader_qos.durability().kind, fdds::VOLATILE_DURABILITY_QOS) << t.name;
+  EXPECT_EQ(t.reader_qos.history().kind, fdds::KEEP_LAST_HISTORY_QOS) << t.name;
+  EXPECT_EQ(t.reader_qos.history().depth, to_px4 ? 8 : 1) << t.name;
+}
+
+template <Release R>
+void expect_release() {
+  using P = Px4Topics<R>;
+  expect_wire<typename P::OffboardControlMode>(R);
+  expect_wire<typename P::VehicleCommand>(R);
+  expect_wire<typename P::ActuatorMotors>(R);
+  expect_wire<typename P::VehicleThrustSetpoint>(R);
+  expect_wire<typename P::VehicleTorqueSetpoint>(R);
+  expect_wire<typename P::VehicleOdometry>(R);
+  expect_wire<typename P::VehicleStatus>(R);
+}
+
+TEST(Px4Topics, EachTopicIsBoundToItsRowsNameTypeAndEachSidesQos) {
+  expect_release<Release::kV1_14>();
+  expect_release<Release::kV1_15>();
+  expect_release<Release::kV1_16>();
+}
+
 // The row docs/hardware.md must carry for a topic: uORB name, direction, type, the topic name
 // per release (marked "(not stock)" where the release's default dds_topics.yaml lacks it) and
 // the IDL folder of each release's layout.

@@ -292,6 +292,46 @@ TEST_F(Dds, NonFiniteSampleIsDroppedAndCounted) {
       << "the rejected sample was left in the caller's variable";
 }
 
+// GIVEN another system's topic (foreign_topic.hpp: its own name, its QoS, its own check; PX4's
+// are in hardware_bridge/px4/io) WHEN written and read THEN the DDS name is the prefix and that
+// name only, delivery follows the given QoS (reliable, transient local: a sample written before
+// the match arrives), and the topic's check, not coflow's invalid_reason(), drops samples.
+TEST_F(Dds, AForeignTopicKeepsItsNameQosAndCheck) {
+  namespace fdds = eprosima::fastdds::dds;
+  using Foreign = coflow::dds::ForeignTopic<msg::Clock, msg::ClockPubSubType>;
+  Foreign topic;
+  topic.name = "vendor/clock";
+  topic.writer_qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  topic.writer_qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  topic.writer_qos.history().depth = 8;
+  topic.reader_qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  topic.reader_qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  topic.reader_qos.history().depth = 8;
+  topic.invalid_reason = [](const msg::Clock& c) -> const char* {
+    return c.step() % 2 == 1 ? "odd step" : nullptr;
+  };
+  const ParticipantOptions o = options();
+  Participant p(o);
+  Waiter w;
+  Writer<Foreign> writer(p, topic, &w);
+  msg::Clock c;
+  c.dt_s(-1.0);  // coflow's check would drop this; the foreign topic's does not
+  c.step(1);
+  ASSERT_TRUE(writer.write(c));
+  c.step(2);
+  ASSERT_TRUE(writer.write(c));
+  Reader<Foreign> reader(p, topic, &w);
+  EXPECT_EQ(reader.name(), o.topic_prefix + "vendor/clock");
+  msg::Clock got;
+  ASSERT_TRUE(wait_until(w, 5000ms, [&] { return reader.take(got); }));
+  EXPECT_EQ(got.step(), 2u);
+  EXPECT_EQ(got.dt_s(), -1.0);
+  EXPECT_EQ(reader.stats().dropped_invalid.load(), 1u);
+  EXPECT_EQ(reader.stats().incompatible_qos.load(), 0u);
+  // The writer's waiter hears its match.
+  EXPECT_TRUE(wait_until(w, 5000ms, [&] { return writer.matched() >= 1; }));
+}
+
 // GIVEN a 100 Hz sensor stream WHEN the writer stops THEN the reader's requested
 // deadline (3 periods = 30 ms) is reported missed, within a bound far below the
 // participant lease.

@@ -1,6 +1,6 @@
 # coflow_px4_io: PX4's side of the wire: the per-release wire types under PX4's type names, the
-# PX4 topic table, QoS, conversions to and from the core's structs, and RAII endpoints on a
-# coflow participant. Not a core (DDS).
+# PX4 topic table with each topic's type and QoS per side (the descriptors coflow::dds's
+# endpoints take), conversions to and from the core's structs. Not a core (DDS).
 add_library(coflow_px4_io src/topics.cpp src/qos.cpp src/convert.cpp)
 add_library(coflow::px4_io ALIAS coflow_px4_io)
 target_include_directories(coflow_px4_io PUBLIC

@@ -66,20 +66,18 @@ Px4BridgeNode<R>::Px4BridgeNode(coflow::node::NodeContext& ctx, const BridgeOpti
       mission_r_(ctx.participant(), dds::kMissionTopic, &ctx.waiter()),
       arm_r_(ctx.participant(), dds::kArmStateTopic.of(ctx.options().id), &ctx.waiter()),
       onboard_w_(ctx.participant(), dds::kOnboardTopic.of(ctx.options().id)),
-      odometry_r_(ctx.participant(), io::topic_name(io::Px4Topic::kVehicleOdometry, R, options.ns),
-                  &ctx.waiter()),
-      status_r_(ctx.participant(), io::topic_name(io::Px4Topic::kVehicleStatus, R, options.ns),
-                &ctx.waiter()),
-      mode_w_(ctx.participant(), io::topic_name(io::Px4Topic::kOffboardControlMode, R, options.ns)),
-      vcmd_w_(ctx.participant(), io::topic_name(io::Px4Topic::kVehicleCommand, R, options.ns)) {
+      odometry_r_(ctx.participant(), P::VehicleOdometry::in(options.ns), &ctx.waiter()),
+      status_r_(ctx.participant(), P::VehicleStatus::in(options.ns), &ctx.waiter()),
+      mode_w_(ctx.participant(), P::OffboardControlMode::in(options.ns)),
+      vcmd_w_(ctx.participant(), P::VehicleCommand::in(options.ns)) {
   if (opt_.mode == ControlMode::kDirectActuator) {
-    motors_w_ = std::make_unique<std::remove_reference_t<decltype(*motors_w_)>>(
-        ctx.participant(), io::topic_name(io::Px4Topic::kActuatorMotors, R, opt_.ns));
+    motors_w_ = std::make_unique<dds::Writer<typename P::ActuatorMotors>>(
+        ctx.participant(), P::ActuatorMotors::in(opt_.ns));
   } else {
-    thrust_w_ = std::make_unique<std::remove_reference_t<decltype(*thrust_w_)>>(
-        ctx.participant(), io::topic_name(io::Px4Topic::kVehicleThrustSetpoint, R, opt_.ns));
-    torque_w_ = std::make_unique<std::remove_reference_t<decltype(*torque_w_)>>(
-        ctx.participant(), io::topic_name(io::Px4Topic::kVehicleTorqueSetpoint, R, opt_.ns));
+    thrust_w_ = std::make_unique<dds::Writer<typename P::VehicleThrustSetpoint>>(
+        ctx.participant(), P::VehicleThrustSetpoint::in(opt_.ns));
+    torque_w_ = std::make_unique<dds::Writer<typename P::VehicleTorqueSetpoint>>(
+        ctx.participant(), P::VehicleTorqueSetpoint::in(opt_.ns));
   }
   spdlog::info("PX4 {} vehicle '{}', mode {}: reading {} and {}", to_string(R), opt_.ns,
                to_string(opt_.mode), odometry_r_.name(), status_r_.name());

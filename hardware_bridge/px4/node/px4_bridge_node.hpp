@@ -22,7 +22,6 @@
 #include "coflow/node/context.hpp"
 #include "coflow/node/ticks.hpp"
 #include "coflow/px4/io/convert.hpp"
-#include "coflow/px4/io/endpoints.hpp"
 #include "coflow/px4/io/topics.hpp"
 #include "coflow/px4/land_detector.hpp"
 #include "coflow/px4/motor_map.hpp"
@@ -59,6 +58,7 @@ class Px4BridgeNode final : public coflow::node::TickSteps {
 
  private:
   using W = io::Wire<R>;
+  using P = io::Px4Topics<R>;
   void take_px4(std::int64_t now_ns);
   void take_mission(std::int64_t now_ns);
   void send_vehicle_command(Px4Request r, std::uint64_t stamp_us);
@@ -83,18 +83,13 @@ class Px4BridgeNode final : public coflow::node::TickSteps {
   dds::Reader<decltype(dds::kArmStateTopic)> arm_r_;
   dds::Writer<decltype(dds::kOnboardTopic)> onboard_w_;
 
-  io::Px4Reader<typename W::VehicleOdometry, typename W::VehicleOdometryType> odometry_r_;
-  io::Px4Reader<typename W::VehicleStatus, typename W::VehicleStatusType> status_r_;
-  io::Px4Writer<typename W::OffboardControlMode, typename W::OffboardControlModeType> mode_w_;
-  io::Px4Writer<typename W::VehicleCommand, typename W::VehicleCommandType> vcmd_w_;
-  std::unique_ptr<io::Px4Writer<typename W::ActuatorMotors, typename W::ActuatorMotorsType>>
-      motors_w_;
-  std::unique_ptr<
-      io::Px4Writer<typename W::VehicleThrustSetpoint, typename W::VehicleThrustSetpointType>>
-      thrust_w_;
-  std::unique_ptr<
-      io::Px4Writer<typename W::VehicleTorqueSetpoint, typename W::VehicleTorqueSetpointType>>
-      torque_w_;
+  dds::Reader<typename P::VehicleOdometry> odometry_r_;
+  dds::Reader<typename P::VehicleStatus> status_r_;
+  dds::Writer<typename P::OffboardControlMode> mode_w_;
+  dds::Writer<typename P::VehicleCommand> vcmd_w_;
+  std::unique_ptr<dds::Writer<typename P::ActuatorMotors>> motors_w_;
+  std::unique_ptr<dds::Writer<typename P::VehicleThrustSetpoint>> thrust_w_;
+  std::unique_ptr<dds::Writer<typename P::VehicleTorqueSetpoint>> torque_w_;
 
   ArmingInputs in_;
   Px4Odometry odom_;

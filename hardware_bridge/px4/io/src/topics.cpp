@@ -1,5 +1,7 @@
 #include "coflow/px4/io/topics.hpp"
 
+#include "coflow/px4/io/qos.hpp"
+
 namespace coflow::px4::io {
 
 const Px4TopicRow& row(Px4Topic t) {
@@ -20,6 +22,14 @@ std::string topic_name(Px4Topic t, Release r, std::string_view ns) {
   const std::uint32_t version = info.message_version[release_index(r)];
   if (version > 0) name += "_v" + std::to_string(version);
   return name;
+}
+
+eprosima::fastdds::dds::DataWriterQos writer_qos_of(Direction d) {
+  return d == Direction::kToPx4 ? bridge_writer_qos() : px4_side_writer_qos();
+}
+
+eprosima::fastdds::dds::DataReaderQos reader_qos_of(Direction d) {
+  return d == Direction::kToPx4 ? px4_side_reader_qos() : bridge_reader_qos();
 }
 
 }  // namespace coflow::px4::io

@@ -1,7 +1,8 @@
 #pragma once
-// Typed RAII writer and reader for a coflow topic. QoS comes from qos.cpp by the
-// topic's class; samples that fail invalid_reason() (validate.hpp) are dropped and counted, never
-// handed on.
+// Typed RAII writer and reader, the one endpoint family of every process, for either kind of
+// topic: coflow's (topics.hpp: QoS from qos.cpp by the topic's class, samples that fail
+// invalid_reason() of validate.hpp dropped and counted, never handed on) and another system's
+// (foreign_topic.hpp: PX4's, with the name, type name and QoS that system fixes).
 
 #include <algorithm>
 #include <array>
@@ -18,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "coflow/dds/foreign_topic.hpp"
 #include "coflow/dds/participant.hpp"
 #include "coflow/dds/qos.hpp"
 #include "coflow/dds/validate.hpp"
@@ -32,8 +34,11 @@ struct EndpointStats {
   std::atomic<std::uint64_t> deadline_missed{0};   // requested/offered deadline misses
   std::atomic<std::uint64_t> liveliness_lost{0};   // alive -> not alive transitions seen
   std::atomic<std::uint64_t> liveliness_drops{0};  // reports of fewer alive writers (lost or gone)
-  std::atomic<int> alive_writers{0};               // readers: writers currently alive
-  std::atomic<int> matched{0};                     // current matches
+  // Offered or requested QoS that a remote endpoint's could not match: silence, nothing else,
+  // shows such a mismatch (a reliable reader of a best-effort PX4 writer, say).
+  std::atomic<std::uint64_t> incompatible_qos{0};
+  std::atomic<int> alive_writers{0};  // readers: writers currently alive
+  std::atomic<int> matched{0};        // current matches
 };
 
 // Called on a dropped sample; rate limiting is the caller's (log_drops.hpp).
@@ -41,20 +46,82 @@ using DropHook = void (*)(const std::string& topic, const char* why);
 void set_drop_hook(DropHook hook);
 void report_drop(const std::string& topic, const char* why);
 
+// Why a sample is dropped, nullptr when it is not.
+template <class T>
+using SampleCheck = const char* (*)(const T&);
+
+// What an endpoint takes from its topic, of either kind. coflow's: the name of its row and
+// instance, QoS by class and the participant's delivery, invalid_reason() and, per instance,
+// the id. A foreign topic's: its name and QoS as given, its own check if any. A QosTiming's
+// history depth applies to both; its periods to coflow's only (a foreign topic has none).
+namespace endpoint {
+template <class T, class PS>
+std::string name(const Participant& p, const Topic<T, PS>& t) {
+  return p.full_name(t.info, t.instance);
+}
+template <class T, class TS>
+std::string name(const Participant& p, const ForeignTopic<T, TS>& t) {
+  return p.full_name(t.name);
+}
+template <class T, class PS>
+eprosima::fastdds::dds::DataWriterQos writer_qos(const Participant& p, const Topic<T, PS>& t,
+                                                 const QosTiming& timing) {
+  return dds::writer_qos(t.info, timing, p.options().delivery);
+}
+template <class T, class TS>
+eprosima::fastdds::dds::DataWriterQos writer_qos(const Participant&, const ForeignTopic<T, TS>& t,
+                                                 const QosTiming& timing) {
+  eprosima::fastdds::dds::DataWriterQos q = t.writer_qos;
+  if (timing.history_depth > 0) q.history().depth = timing.history_depth;
+  return q;
+}
+template <class T, class PS>
+eprosima::fastdds::dds::DataReaderQos reader_qos(const Participant& p, const Topic<T, PS>& t,
+                                                 const QosTiming& timing) {
+  return dds::reader_qos(t.info, timing, p.options().delivery);
+}
+template <class T, class TS>
+eprosima::fastdds::dds::DataReaderQos reader_qos(const Participant&, const ForeignTopic<T, TS>& t,
+                                                 const QosTiming& timing) {
+  eprosima::fastdds::dds::DataReaderQos q = t.reader_qos;
+  if (timing.history_depth > 0) q.history().depth = timing.history_depth;
+  return q;
+}
+template <class T, class PS>
+SampleCheck<T> check(const Topic<T, PS>&) {
+  return &invalid_reason;
+}
+template <class T, class TS>
+SampleCheck<T> check(const ForeignTopic<T, TS>& t) {
+  return t.invalid_reason;
+}
+template <class T, class PS>
+int instance(const Topic<T, PS>& t) {
+  return t.instance;
+}
+template <class T, class TS>
+int instance(const ForeignTopic<T, TS>&) {
+  return -1;  // a foreign topic's name says whose samples it carries
+}
+}  // namespace endpoint
+
 template <class TopicT>
 class Writer {
  public:
   using T = typename TopicT::Type;
 
-  Writer(Participant& p, const TopicT& topic, const QosTiming& timing = {})
-      : name_(p.full_name(topic.info, topic.instance)), listener_(stats_) {
-    writer_ = p.publisher().create_datawriter(&p.topic(topic),
-                                              writer_qos(topic.info, timing, p.options().delivery),
-                                              &listener_, status_mask());
+  // `waiter` (optional) is notified on matches and on QoS a reader could not accept.
+  Writer(Participant& p, const TopicT& topic, Waiter* waiter, const QosTiming& timing = {})
+      : name_(endpoint::name(p, topic)), listener_(stats_, waiter) {
+    writer_ = p.publisher().create_datawriter(&p.topic_named<typename TopicT::TypeSupport>(name_),
+                                              endpoint::writer_qos(p, topic, timing), &listener_,
+                                              status_mask());
     if (writer_ == nullptr)
       throw DdsError("coflow: cannot create a writer for " + name_ + p.refusal_hint());
     publisher_ = &p.publisher();
   }
+  Writer(Participant& p, const TopicT& topic, const QosTiming& timing = {})
+      : Writer(p, topic, nullptr, timing) {}
   ~Writer() { publisher_->delete_datawriter(writer_); }
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
@@ -82,8 +149,9 @@ class Writer {
   bool wait_matched(int n, std::chrono::milliseconds timeout, Waiter& waiter) {
     const auto until = std::chrono::steady_clock::now() + timeout;
     // Installed before the first look, so that a match landing in between still wakes
-    // us; removed after, so that the listener never holds a waiter that has gone.
-    listener_.waiter = &waiter;
+    // us; the constructor's back after, so that the listener never holds a waiter that has
+    // gone.
+    Waiter* const before = listener_.waiter.exchange(&waiter);
     bool ok = false;
     for (;;) {
       const auto seen = waiter.generation();
@@ -93,7 +161,7 @@ class Writer {
       }
       if (!waiter.wait_until(seen, until) && matched() < n) break;
     }
-    listener_.waiter = nullptr;
+    listener_.waiter = before;
     return ok;
   }
   const std::string& name() const { return name_; }
@@ -102,15 +170,25 @@ class Writer {
   static eprosima::fastdds::dds::StatusMask status_mask() {
     using eprosima::fastdds::dds::StatusMask;
     return StatusMask::publication_matched()
-           << StatusMask::offered_deadline_missed() << StatusMask::liveliness_lost();
+           << StatusMask::offered_deadline_missed() << StatusMask::liveliness_lost()
+           << StatusMask::offered_incompatible_qos();
   }
   struct Listener : eprosima::fastdds::dds::DataWriterListener {
-    explicit Listener(EndpointStats& s) : stats(s) {}
+    Listener(EndpointStats& s, Waiter* w) : stats(s), waiter(w) {}
+    void wake() {
+      if (Waiter* w = waiter.load()) w->notify();
+    }
     void on_publication_matched(
         eprosima::fastdds::dds::DataWriter*,
         const eprosima::fastdds::dds::PublicationMatchedStatus& st) override {
       stats.matched.store(st.current_count);
-      if (Waiter* w = waiter.load()) w->notify();
+      wake();
+    }
+    void on_offered_incompatible_qos(
+        eprosima::fastdds::dds::DataWriter*,
+        const eprosima::fastdds::dds::OfferedIncompatibleQosStatus&) override {
+      stats.incompatible_qos.fetch_add(1);
+      wake();
     }
     void on_offered_deadline_missed(
         eprosima::fastdds::dds::DataWriter*,
@@ -122,7 +200,7 @@ class Writer {
       stats.liveliness_lost.fetch_add(1);
     }
     EndpointStats& stats;
-    std::atomic<Waiter*> waiter{nullptr};
+    std::atomic<Waiter*> waiter;
   };
 
   std::string name_;
@@ -140,12 +218,13 @@ class Reader {
   // `waiter` (optional) is notified on data, matches, deadline and liveliness changes.
   Reader(Participant& p, const TopicT& topic, Waiter* waiter = nullptr,
          const QosTiming& timing = {})
-      : name_(p.full_name(topic.info, topic.instance)),
-        instance_(topic.instance),
+      : name_(endpoint::name(p, topic)),
+        check_(endpoint::check(topic)),
+        instance_(endpoint::instance(topic)),
         listener_(stats_, waiter) {
-    reader_ = p.subscriber().create_datareader(&p.topic(topic),
-                                               reader_qos(topic.info, timing, p.options().delivery),
-                                               &listener_, status_mask());
+    reader_ = p.subscriber().create_datareader(&p.topic_named<typename TopicT::TypeSupport>(name_),
+                                               endpoint::reader_qos(p, topic, timing), &listener_,
+                                               status_mask());
     if (reader_ == nullptr)
       throw DdsError("coflow: cannot create a reader for " + name_ + p.refusal_hint());
     subscriber_ = &p.subscriber();
@@ -162,7 +241,7 @@ class Reader {
     const std::uint64_t epoch = stats_.liveliness_drops.load();
     while (reader_->take_next_sample(&scratch_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;  // disposal or unregistration notice
-      const char* why = invalid_reason(scratch_);
+      const char* why = check_ != nullptr ? check_(scratch_) : nullptr;
       // A per-instance topic carries its own agent's (or body's) samples only.
       if (why == nullptr && instance_ >= 0 && !of_instance(scratch_, instance_))
         why = "sample of another id than its topic's";
@@ -207,7 +286,7 @@ class Reader {
     using eprosima::fastdds::dds::StatusMask;
     return StatusMask::data_available()
            << StatusMask::subscription_matched() << StatusMask::requested_deadline_missed()
-           << StatusMask::liveliness_changed();
+           << StatusMask::liveliness_changed() << StatusMask::requested_incompatible_qos();
   }
   struct Listener : eprosima::fastdds::dds::DataReaderListener {
     Listener(EndpointStats& s, Waiter* w) : stats(s), waiter(w) {}
@@ -233,6 +312,12 @@ class Reader {
       if (st.not_alive_count_change > 0 || st.alive_count_change < 0)
         stats.liveliness_drops.fetch_add(1);
       stats.alive_writers.store(st.alive_count);
+      wake();
+    }
+    void on_requested_incompatible_qos(
+        eprosima::fastdds::dds::DataReader*,
+        const eprosima::fastdds::dds::RequestedIncompatibleQosStatus&) override {
+      stats.incompatible_qos.fetch_add(1);
       wake();
     }
     EndpointStats& stats;
@@ -265,6 +350,7 @@ class Reader {
 
   T scratch_;  // what take_next_sample fills; copied out only when valid
   std::string name_;
+  SampleCheck<T> check_;  // nullptr: every sample is valid (a foreign topic without a check)
   int instance_;
   EndpointStats stats_;
   Listener listener_;

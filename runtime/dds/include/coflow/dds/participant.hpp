@@ -12,6 +12,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "coflow/dds/qos.hpp"
 #include "coflow/dds/topics.hpp"
@@ -75,15 +76,21 @@ class Participant {
   // The topic for `t` (of its instance), created (and its type registered) on first use.
   template <class TopicT>
   eprosima::fastdds::dds::Topic& topic(const TopicT& t) {
-    return topic_impl(full_name(t.info, t.instance),
-                      []() -> eprosima::fastdds::dds::TopicDataType* {
-                        return new typename TopicT::TypeSupport();
-                      });
+    return topic_named<typename TopicT::TypeSupport>(full_name(t.info, t.instance));
+  }
+  // The topic of DDS name `name` (a full_name()) and type support TS, made on first use.
+  template <class TS>
+  eprosima::fastdds::dds::Topic& topic_named(const std::string& name) {
+    return topic_impl(name, []() -> eprosima::fastdds::dds::TopicDataType* { return new TS(); });
   }
   // The DDS name: the prefix, the table's name and, for a per-instance topic, "/<instance>".
   // Throws DdsError for a per-instance topic without an instance, or an instance of one
   // that has none.
   std::string full_name(const TopicInfo& info, int instance = -1) const;
+  // A foreign topic's DDS name (foreign_topic.hpp): the prefix and its own name.
+  std::string full_name(std::string_view foreign_name) const {
+    return options_.topic_prefix + std::string(foreign_name);
+  }
 
  private:
   eprosima::fastdds::dds::Topic& topic_impl(const std::string& name,

@@ -10,12 +10,17 @@
 // QoS (same file, create_data_writer / create_data_reader): PX4's writers (fmu/out) are
 // BEST_EFFORT, TRANSIENT_LOCAL, KEEP_LAST; its readers (fmu/in) BEST_EFFORT, VOLATILE,
 // KEEP_LAST (depth twice the uORB queue). See qos.hpp for the bridge's side.
+//
+// Px4Topics<R> binds each row to its C++ type on release R once: the descriptor that
+// coflow::dds's Writer and Reader take, on the bridge's side and on PX4's (the simulator's
+// stand-in, tests), each with the QoS of its side.
 
 #include <array>
 #include <cstdint>
 #include <string>
 #include <string_view>
 
+#include "coflow/dds/foreign_topic.hpp"
 #include "coflow/px4/io/wire.hpp"
 #include "coflow/px4/release.hpp"
 
@@ -107,5 +112,48 @@ constexpr std::size_t release_index(Release r) { return static_cast<std::size_t>
 // The DDS topic name PX4 uses on release `r` for vehicle namespace `ns` ("" for none):
 // "rt/[<ns>/]fmu/<in|out>/<uorb_name>[_v<N>]". Precondition: valid_namespace(ns).
 std::string topic_name(Px4Topic t, Release r, std::string_view ns);
+
+// The QoS of the writers and of the readers of a topic in direction `d` (qos.hpp): from PX4,
+// PX4's writer and the bridge's reader; to PX4, the bridge's writer and PX4's reader.
+eprosima::fastdds::dds::DataWriterQos writer_qos_of(Direction d);
+eprosima::fastdds::dds::DataReaderQos reader_qos_of(Direction d);
+
+// PX4 topic `Id` on release R as C++ type T with type support TS (wire.hpp).
+template <Px4Topic Id, Release R, class T, class TS>
+struct Px4WireTopic : dds::ForeignTopic<T, TS> {
+  static constexpr Px4Topic kTopic = Id;
+  // This topic of vehicle namespace `ns` ("" for none). Precondition: valid_namespace(ns).
+  static Px4WireTopic in(std::string_view ns) {
+    Px4WireTopic t;
+    t.name = topic_name(Id, R, ns);
+    t.writer_qos = writer_qos_of(row(Id).direction);
+    t.reader_qos = reader_qos_of(row(Id).direction);
+    return t;  // no check: the bridge checks after conversion, in the core's units
+  }
+};
+
+// Every PX4 wire topic of release R, declared once for both sides of the wire:
+//   dds::Reader<Px4Topics<R>::VehicleOdometry> r(p, Px4Topics<R>::VehicleOdometry::in(ns), &w);
+template <Release R>
+struct Px4Topics {
+  using W = Wire<R>;
+  using OffboardControlMode =
+      Px4WireTopic<Px4Topic::kOffboardControlMode, R, typename W::OffboardControlMode,
+                   typename W::OffboardControlModeType>;
+  using VehicleCommand = Px4WireTopic<Px4Topic::kVehicleCommand, R, typename W::VehicleCommand,
+                                      typename W::VehicleCommandType>;
+  using ActuatorMotors = Px4WireTopic<Px4Topic::kActuatorMotors, R, typename W::ActuatorMotors,
+                                      typename W::ActuatorMotorsType>;
+  using VehicleThrustSetpoint =
+      Px4WireTopic<Px4Topic::kVehicleThrustSetpoint, R, typename W::VehicleThrustSetpoint,
+                   typename W::VehicleThrustSetpointType>;
+  using VehicleTorqueSetpoint =
+      Px4WireTopic<Px4Topic::kVehicleTorqueSetpoint, R, typename W::VehicleTorqueSetpoint,
+                   typename W::VehicleTorqueSetpointType>;
+  using VehicleOdometry = Px4WireTopic<Px4Topic::kVehicleOdometry, R, typename W::VehicleOdometry,
+                                       typename W::VehicleOdometryType>;
+  using VehicleStatus = Px4WireTopic<Px4Topic::kVehicleStatus, R, typename W::VehicleStatus,
+                                     typename W::VehicleStatusType>;
+};
 
 }  // namespace coflow::px4::io

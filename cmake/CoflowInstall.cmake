@@ -5,7 +5,7 @@
 #   share/doc/coflow;
 # - the pure cores as a CMake package: find_package(coflow CONFIG) gives coflow::planner_core,
 #   coflow::agent_core, coflow::sim_core, coflow::mocap_core and what they link
-#   (coflow::scenario, coflow::geometry), headers under include/coflow/.
+#   (coflow::scenario, coflow::geometry, coflow::vehicle_model), headers under include/coflow/.
 include(CMakePackageConfigHelpers)
 
 set(COFLOW_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/coflow")
@@ -20,7 +20,7 @@ install(DIRECTORY "${PROJECT_SOURCE_DIR}/docs/" DESTINATION "${CMAKE_INSTALL_DOC
 # The library package. The cores are static, so a consumer links their objects; their
 # private links (the warnings flags, the header-only geometry) appear as link-only
 # entries, hence coflow_warnings in the set (its flags never reach a consumer).
-set(_coflow_exported coflow_scenario coflow_geometry coflow_planner_core coflow_agent_core
+set(_coflow_exported coflow_scenario coflow_geometry coflow_vehicle_model coflow_planner_core coflow_agent_core
                      coflow_sim_core coflow_mocap_core coflow_warnings)
 set(_coflow_export_ok TRUE)
 foreach(_t ${_coflow_exported})
@@ -36,7 +36,7 @@ if(_coflow_export_ok)
   install(TARGETS ${_coflow_exported} EXPORT coflowTargets
           ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}"
           INCLUDES DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
-  foreach(_dir runtime/scenario runtime/geometry planner/core agent/core sim/core mocap_bridge/core)
+  foreach(_dir runtime/scenario runtime/geometry runtime/vehicle planner/core agent/core sim/core mocap_bridge/core)
     install(DIRECTORY "${PROJECT_SOURCE_DIR}/${_dir}/include/" DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
   endforeach()
   install(EXPORT coflowTargets NAMESPACE coflow:: DESTINATION "${COFLOW_CMAKE_DIR}")

@@ -7,6 +7,9 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # The code as .clang-format says (clang-format 14), before anything is built.
 "$root/deploy/scripts/check_format.sh"
 "$root/deploy/scripts/build.sh" "$root/build"
+# clang-tidy with .clang-tidy over coflow's own sources: zero findings (after the build,
+# which generates the IDL headers that the sources include).
+"$root/deploy/scripts/tidy.sh" "$root/build"
 jobs="$(nproc)"
 run_isolated() {
   if [ "$(id -u)" -eq 0 ]; then

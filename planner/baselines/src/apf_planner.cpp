@@ -110,7 +110,7 @@ Setpoint ApfPlanner::step(double dt_s) {
     status_ = detail::classify(false, arrived, hold_.active(), to_goal, profile_.arrival_m,
                                t_s_ < profile_.ramp_s);
   }
-  const Setpoint sp = track_.advance(x_next, dt_s, status_);
+  Setpoint sp = track_.advance(x_next, dt_s, status_);
   x_ = x_next;
   return sp;
 }

@@ -135,7 +135,7 @@ Setpoint DmpPlanner::step(double dt_s) {
     status_ = detail::classify(false, arrived, hold_.active(), to_goal, arrival_zone_m_,
                                (x_ - config_.start_m).norm() < config_.start_activation_radius_m);
   }
-  const Setpoint sp = track_.advance(x_next, dt_s, status_);
+  Setpoint sp = track_.advance(x_next, dt_s, status_);
   x_ = x_next;
   return sp;
 }

@@ -429,7 +429,7 @@ Setpoint RrtStarPlanner::step(double dt_s) {
     status_ = detail::classify(false, arrived, hold_.active(), path_length_m() - s_m_,
                                profile_.arrival_m, t_s_ < profile_.ramp_s);
   }
-  const Setpoint sp = track_.advance(x_next, dt_s, status_);
+  Setpoint sp = track_.advance(x_next, dt_s, status_);
   x_ = x_next;
   return sp;
 }

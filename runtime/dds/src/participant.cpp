@@ -181,7 +181,7 @@ fdds::Topic& Participant::topic_impl(const std::string& name, fdds::TopicDataTyp
   auto it = topics_.find(name);
   if (it != topics_.end()) return *it->second;
   fdds::TypeSupport type(make_type());
-  const std::string type_name = type.get_type_name();
+  const std::string& type_name = type.get_type_name();
   if (participant_->find_type(type_name).empty() &&
       type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
     throw DdsError("coflow: cannot register type " + type_name);

@@ -101,8 +101,6 @@ int plot(const std::string& dir) {
   return rc == 0 ? 0 : 1;
 }
 
-int run(const RunArgs& args);
-
 int demo(const RunArgs& in) {
   RunArgs args = in;
   if (args.scenario.empty()) args.scenario = dds::deploy_dir() + "/scenarios/single_obstacle.yaml";

@@ -52,6 +52,7 @@ int latency(const LatencyArgs& args) {
   const auto duration_ns = static_cast<std::int64_t>(args.duration_s * 1e9);
   std::vector<std::vector<double>> late(static_cast<std::size_t>(std::max(cpus, 1)));
   std::vector<std::thread> threads;
+  threads.reserve(late.size());
   for (int c = 0; c < static_cast<int>(late.size()); ++c) {
     threads.emplace_back(
         [&, c] { late[static_cast<std::size_t>(c)] = measure(c, period_ns, duration_ns); });

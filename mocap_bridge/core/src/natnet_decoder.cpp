@@ -399,8 +399,8 @@ bool read_model_definitions(Ctx& c, NatNetVersion v, NatNetModelDefinitions& m) 
         std::int32_t plate_type = 0;
         std::int32_t data_type = 0;
         // width, length, origin(3), calibration 12x12, corners 4x3
-        if (!c.i32(id) || !c.skip_cstr() || !c.skip(4 * (2 + 3 + 144 + 12)) || !c.i32(plate_type) ||
-            !c.i32(data_type) || !c.count(channels, 1)) {
+        if (!c.i32(id) || !c.skip_cstr() || !c.skip(std::size_t{4} * (2 + 3 + 144 + 12)) ||
+            !c.i32(plate_type) || !c.i32(data_type) || !c.count(channels, 1)) {
           return false;
         }
         for (std::int32_t k = 0; k < channels; ++k) {

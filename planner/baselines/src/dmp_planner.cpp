@@ -25,8 +25,8 @@ DmpPlanner::DmpPlanner(const PlannerConfig& config, const DmpConfig& dmp)
   const double dt = config_.dt_s;
   const std::size_t n = demo.size();
   tau_s_ = std::max(dt, static_cast<double>(n - 1) * dt);
-  const double K = dmp_.stiffness;
-  const double D = dmp_.damping;
+  const double K = dmp_.stiffness;  // NOLINT(readability-identifier-naming): the paper's K
+  const double D = dmp_.damping;    // NOLINT(readability-identifier-naming): the paper's D
   const double alpha = dmp_.alpha_phase;
   const Eigen::Vector2d g = config_.goal_m;
   const Eigen::Vector2d x0 = config_.start_m;
@@ -118,7 +118,7 @@ Setpoint DmpPlanner::step(double dt_s) {
   if (status_ != Status::kFailed) {
     // Hold: the DMP's own time runs at `factor` (tau' = tau / factor), so the path is kept.
     const double h = dt_s * factor;
-    const double K = dmp_.stiffness;
+    const double K = dmp_.stiffness;  // NOLINT(readability-identifier-naming): the paper's K
     const Eigen::Vector2d& g = config_.goal_m;
     const Eigen::Vector2d acc = (K * (g - x_) - dmp_.damping * v_ - K * (g - config_.start_m) * s_ +
                                  K * forcing(s_) + coupling(x_, v_)) /

@@ -22,7 +22,7 @@ std::string printable(const std::string& s, std::size_t max = 160) {
     } else if (c == '\t') {
       out += "\\t";
     } else if (c < 0x20 || c == 0x7f) {
-      static const char* kHex = "0123456789abcdef";
+      static constexpr char kHex[] = "0123456789abcdef";
       out += "\\x";
       out += kHex[c >> 4];
       out += kHex[c & 15];

@@ -6,7 +6,7 @@ namespace coflow::security {
 
 namespace {
 
-const char* kHeader = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+constexpr char kHeader[] = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
 
 std::string domains() {
   return "<domains><id_range><min>0</min><max>" + std::to_string(kMaxDomainId) +

@@ -42,13 +42,14 @@ Eigen::Vector2d PrintedHpfPlanner::command(const Eigen::Vector2d& x_m) const {
   const double c = activated_c_s(x_m);
   const double d3 = d2 * std::sqrt(d2);
   Eigen::Vector2d v(-c * xcf / d3, -c * ycf / d3);  // (18)
-  const double U = c / d2;                          // |(U_x, U_y)|
+  const double U = c / d2;  // NOLINT(readability-identifier-naming): (18)'s |(U_x, U_y)|
   for (std::size_t i = 0; i < obstacles_.size(); ++i) {
     const detail::Circle& o = obstacles_[i];
     const double xck = x_m.x() - o.center_m.x();
     const double yck = x_m.y() - o.center_m.y();
     const double r2 = xck * xck + yck * yck;
     if (!(r2 > 0.0)) return Eigen::Vector2d::Zero();
+    // NOLINTNEXTLINE(readability-identifier-naming): (19)'s A
     const double A = U * o.radius_m * o.radius_m;
     v.x() -= 2.0 * A * (xck * xck - yck * yck) / (r2 * r2);  // (19), 2A as printed
     v.y() -= 2.0 * A * xck * yck / (r2 * r2);
@@ -74,7 +75,7 @@ Eigen::Matrix2d PrintedHpfPlanner::printed_jacobian(const Eigen::Vector2d& x_m) 
   j(0, 1) = 2.0 * c * xcf * ycf / d5;
   j(1, 0) = 2.0 * c * xcf * ycf / d5;
   j(1, 1) = -c * (xcf * xcf - ycf * ycf) / d5;
-  const double U = c / d2;
+  const double U = c / d2;  // NOLINT(readability-identifier-naming): (18)'s U
   for (std::size_t i = 0; i < obstacles_.size(); ++i) {
     const detail::Circle& o = obstacles_[i];
     const double x = x_m.x() - o.center_m.x();
@@ -82,6 +83,7 @@ Eigen::Matrix2d PrintedHpfPlanner::printed_jacobian(const Eigen::Vector2d& x_m) 
     const double r2 = x * x + y * y;
     if (!(r2 > 0.0)) return j;
     const double r6 = r2 * r2 * r2;
+    // NOLINTNEXTLINE(readability-identifier-naming): (19)'s A
     const double A = U * o.radius_m * o.radius_m;
     j(0, 0) += 4.0 * A * x * (x * x - 3.0 * y * y) / r6;
     j(0, 1) -= 4.0 * A * y * (x * x - 3.0 * y * y) / r6;
@@ -108,6 +110,7 @@ PrintedHpfPlanner::Rollout PrintedHpfPlanner::rollout(const Eigen::Vector2d& x_i
   const double ds = config_.vcc_rollout_ds_m;
   const double max_len = 3.0 * ((x_in_m - ob.center_m).norm() + 2.0 * ob.radius_m) + 1.0;
   Eigen::Vector2d x = x_in_m;
+  // NOLINTNEXTLINE(clang-analyzer-security.FloatLoopCounter): max_len bounds it, loosely
   for (double len = 0.0; len <= max_len; len += ds) {
     r.max_kappa_per_m = std::max(r.max_kappa_per_m, std::fabs(curvature(x)));
     r.min_clearance_m = std::min(r.min_clearance_m, obstacles_.clearance_m(x));

@@ -43,21 +43,21 @@ double arrival_profile(double x) {
 double arrival_accel_factor() {
   // Peak of phi phi' on [0, 1], found once on a fine grid (the function is smooth and
   // unimodal there; 1e-4 spacing gives the peak to ~1e-8).
-  static const double peak = [] {
+  static const double kPeak = [] {
     double m = 0.0;
     for (int i = 0; i <= 10000; ++i) m = std::max(m, std::fabs(phi_dphi(i * 1e-4)));
     return m;
   }();
-  return peak;
+  return kPeak;
 }
 
 double arrival_jerk_factor() {
-  static const double peak = [] {
+  static const double kPeak = [] {
     double m = 0.0;
     for (int i = 0; i <= 10000; ++i) m = std::max(m, std::fabs(jerk_term(i * 1e-4)));
     return m;
   }();
-  return peak;
+  return kPeak;
 }
 
 double arrival_distance_m(double speed_mps, double max_accel_mps2, double max_jerk_mps3,

@@ -12,6 +12,7 @@ using SteadyClock = std::chrono::steady_clock;
 std::vector<std::unique_ptr<dds::Reader<CommandTopic>>> command_readers(
     NodeContext& ctx, const std::vector<std::uint32_t>& ids) {
   std::vector<std::unique_ptr<dds::Reader<CommandTopic>>> v;
+  v.reserve(ids.size());
   for (std::uint32_t id : ids) {
     // The flight-controller side (NodeContext): the agents' commands to their aircraft.
     v.push_back(std::make_unique<dds::Reader<CommandTopic>>(

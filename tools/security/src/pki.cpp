@@ -14,15 +14,15 @@ namespace coflow::security {
 namespace {
 
 template <class T, void (*Free)(T*)>
-struct Free_ {
+struct FreeWith {
   void operator()(T* p) const { Free(p); }
 };
-using Bio = std::unique_ptr<BIO, Free_<BIO, BIO_free_all>>;
-using Pkcs7 = std::unique_ptr<PKCS7, Free_<PKCS7, PKCS7_free>>;
-using Crl = std::unique_ptr<X509_CRL, Free_<X509_CRL, X509_CRL_free>>;
-using Bn = std::unique_ptr<BIGNUM, Free_<BIGNUM, BN_free>>;
-using Asn1Int = std::unique_ptr<ASN1_INTEGER, Free_<ASN1_INTEGER, ASN1_INTEGER_free>>;
-using Asn1Time = std::unique_ptr<ASN1_TIME, Free_<ASN1_TIME, ASN1_TIME_free>>;
+using Bio = std::unique_ptr<BIO, FreeWith<BIO, BIO_free_all>>;
+using Pkcs7 = std::unique_ptr<PKCS7, FreeWith<PKCS7, PKCS7_free>>;
+using Crl = std::unique_ptr<X509_CRL, FreeWith<X509_CRL, X509_CRL_free>>;
+using Bn = std::unique_ptr<BIGNUM, FreeWith<BIGNUM, BN_free>>;
+using Asn1Int = std::unique_ptr<ASN1_INTEGER, FreeWith<ASN1_INTEGER, ASN1_INTEGER_free>>;
+using Asn1Time = std::unique_ptr<ASN1_TIME, FreeWith<ASN1_TIME, ASN1_TIME_free>>;
 
 [[noreturn]] void fail(const std::string& what) {
   const unsigned long e = ERR_peek_last_error();

@@ -15,24 +15,24 @@ Eigen::Quaterniond canonical(Eigen::Quaterniond q) {
 }  // namespace
 
 const Eigen::Matrix3d& r_ned_enu() {
-  static const Eigen::Matrix3d r = (Eigen::Matrix3d() << 0, 1, 0, 1, 0, 0, 0, 0, -1).finished();
-  return r;
+  static const Eigen::Matrix3d kR = (Eigen::Matrix3d() << 0, 1, 0, 1, 0, 0, 0, 0, -1).finished();
+  return kR;
 }
 
 const Eigen::Matrix3d& r_frd_flu() {
-  static const Eigen::Matrix3d r = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
-  return r;
+  static const Eigen::Matrix3d kR = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
+  return kR;
 }
 
 const Eigen::Quaterniond& q_ned_enu() {
   // 180 deg about (1, 1, 0)/sqrt(2): w = cos(90 deg) = 0, vector = sin(90 deg) * axis.
-  static const Eigen::Quaterniond q(0.0, M_SQRT1_2, M_SQRT1_2, 0.0);
-  return q;
+  static const Eigen::Quaterniond kQ(0.0, M_SQRT1_2, M_SQRT1_2, 0.0);
+  return kQ;
 }
 
 const Eigen::Quaterniond& q_frd_flu() {
-  static const Eigen::Quaterniond q(0.0, 1.0, 0.0, 0.0);  // 180 deg about x
-  return q;
+  static const Eigen::Quaterniond kQ(0.0, 1.0, 0.0, 0.0);  // 180 deg about x
+  return kQ;
 }
 
 Eigen::Quaterniond q_ned_frd_from_enu_flu(const Eigen::Quaterniond& q_enu_flu) {

@@ -50,7 +50,8 @@ const char* invalid_reason(const Px4Odometry& o, const OdometryLimits& lim) {
 
 OnboardEstimate to_onboard(const Px4Odometry& o) {
   OnboardEstimate e;
-  const Eigen::Quaterniond q_ned_frd(o.q[0], o.q[1], o.q[2], o.q[3]);
+  const Eigen::Quaterniond q_ned_frd(static_cast<double>(o.q[0]), static_cast<double>(o.q[1]),
+                                     static_cast<double>(o.q[2]), static_cast<double>(o.q[3]));
   e.orientation = q_enu_flu_from_ned_frd(q_ned_frd);
   e.position_m = enu_from_ned(vec(o.position));
   const Eigen::Vector3d v = vec(o.velocity);

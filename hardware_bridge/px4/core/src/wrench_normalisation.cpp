@@ -87,14 +87,18 @@ ThrustTorqueSetpoint WrenchNormaliser::normalise(double thrust_n,
 }
 
 agent::VectorR WrenchNormaliser::relative_thrusts(const ThrustTorqueSetpoint& sp) const {
-  const Eigen::Vector4d c(sp.torque_frd[0], sp.torque_frd[1], sp.torque_frd[2], sp.thrust_frd[2]);
+  const Eigen::Vector4d c =
+      Eigen::Vector4f(sp.torque_frd[0], sp.torque_frd[1], sp.torque_frd[2], sp.thrust_frd[2])
+          .cast<double>();
   agent::VectorR u = pinv_ * c.cwiseQuotient(scales_);
   for (Eigen::Index i = 0; i < u.size(); ++i) u[i] = std::clamp(u[i], 0.0, 1.0);
   return u;
 }
 
 Eigen::Vector4d WrenchNormaliser::physical_wrench(const ThrustTorqueSetpoint& sp) const {
-  const Eigen::Vector4d c(sp.torque_frd[0], sp.torque_frd[1], sp.torque_frd[2], sp.thrust_frd[2]);
+  const Eigen::Vector4d c =
+      Eigen::Vector4f(sp.torque_frd[0], sp.torque_frd[1], sp.torque_frd[2], sp.thrust_frd[2])
+          .cast<double>();
   const Eigen::Vector4d w_frd = c.cwiseQuotient(scales_) + idle_frd_;
   return {-w_frd[3], w_frd[0], -w_frd[1], -w_frd[2]};
 }

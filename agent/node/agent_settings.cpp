@@ -32,7 +32,7 @@ namespace {
 
 Eigen::Vector3d positive_vec3(const config::Node& n, const std::string& key,
                               const Eigen::Vector3d& fallback, double max) {
-  const Eigen::Vector3d v = n.optional_vec3(key, fallback);
+  Eigen::Vector3d v = n.optional_vec3(key, fallback);
   for (int i = 0; i < 3; ++i) {
     if (!(v[i] > 0.0 && v[i] <= max))
       n.fail(key, "every entry must be in (0, " + std::to_string(static_cast<int>(max)) + "]");

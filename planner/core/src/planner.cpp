@@ -265,6 +265,7 @@ VccDecision Planner::search_side(std::size_t index, const Eigen::Vector2d& shift
   double b = 0.0;
   while (b <= max_b && !geometric_ok(b)) b += coarse;
   if (b > max_b) return d;
+  // NOLINTNEXTLINE(clang-analyzer-security.FloatLoopCounter): a search grid, bound checked
   for (double fine = std::max(0.0, b - coarse + step); fine < b - 1e-12; fine += step) {
     if (geometric_ok(fine)) {
       b = fine;
@@ -278,6 +279,7 @@ VccDecision Planner::search_side(std::size_t index, const Eigen::Vector2d& shift
   // come from the blend: try the other blend lengths first.
   double grow = step;
   bool first = true;
+  // NOLINTNEXTLINE(clang-analyzer-security.FloatLoopCounter): a search grid, bound checked
   for (; b <= max_b; b += grow) {
     if (!first && !geometric_ok(b)) continue;
     first = false;

@@ -29,7 +29,9 @@ struct Skew {
   double drift{0.0};         // fraction: 1e-6 per ppm
   std::int64_t epoch_ns{0};  // the monotonic instant the drift counts from
   Skew() {
+    // NOLINTNEXTLINE(cert-err34-c): a test's skew hook; what does not parse reads as 0
     if (const char* o = std::getenv("COFLOW_CLOCK_OFFSET_NS")) offset_ns = std::atoll(o);
+    // NOLINTNEXTLINE(cert-err34-c): as above
     if (const char* d = std::getenv("COFLOW_CLOCK_DRIFT_PPM")) drift = 1e-6 * std::atof(d);
     epoch_ns = monotonic_ns();
   }
@@ -45,8 +47,8 @@ struct Skew {
 };
 
 const Skew& skew() {
-  static const Skew s;
-  return s;
+  static const Skew kSkew;
+  return kSkew;
 }
 
 }  // namespace

@@ -111,12 +111,12 @@ void Px4StandIn::step(std::int64_t now_ns, bool landed) {
     enter(to, true, now_ns);
   }
   if (landed) {
-    if (taken_off_ && p_.com_disarm_land_s > 0.0 &&
-        now_ns - landed_since_ns_ >= ns(p_.com_disarm_land_s))
-      disarm();
-    else if (!taken_off_ && p_.com_disarm_prflt_s > 0.0 &&
-             now_ns - armed_ns_ >= ns(p_.com_disarm_prflt_s))
-      disarm();
+    // PX4's two auto-disarm timers (COM_DISARM_LAND, COM_DISARM_PRFLT) end the same way.
+    const bool land_timeout = taken_off_ && p_.com_disarm_land_s > 0.0 &&
+                              now_ns - landed_since_ns_ >= ns(p_.com_disarm_land_s);
+    const bool preflight_timeout = !taken_off_ && p_.com_disarm_prflt_s > 0.0 &&
+                                   now_ns - armed_ns_ >= ns(p_.com_disarm_prflt_s);
+    if (land_timeout || preflight_timeout) disarm();
   }
 }
 

@@ -405,7 +405,7 @@ std::string revoke(const std::string& dir, const std::string& identity) {
   if (!fs::exists(cert_file)) throw UsageError(cert_file.string() + ": missing: nothing to revoke");
   const Ca ca = load_ca(d);
   const Certificate cert = certificate_from_pem(read_text(cert_file), cert_file.string());
-  const std::string serial = serial_hex(cert.get());
+  std::string serial = serial_hex(cert.get());
   const fs::path crl_file = d / dds::kCrlFile;
   std::vector<std::string> serials;
   if (fs::exists(crl_file)) serials = crl_serials(read_text(crl_file), crl_file.string());

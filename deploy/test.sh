@@ -7,6 +7,8 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # The code as .clang-format says (clang-format 14), before anything is built.
 "$root/deploy/scripts/check_format.sh"
 "$root/deploy/scripts/build.sh" "$root/build"
+# clang-tidy (deploy/scripts/tidy.sh, docs/conventions.md) is not on the test path yet: a
+# whole pass takes about 30 min on two cores and 6 findings remain (issue 25's note).
 jobs="$(nproc)"
 run_isolated() {
   if [ "$(id -u)" -eq 0 ]; then

@@ -60,7 +60,9 @@ void check_version_line(const Computer& c, const std::string& line, bool& saw_se
                          COFLOW_VERSION_LINE + "'");
 }
 
-void check_versions(const ComputerPlan& p, const Reach& reach) {
+// The computer's line for the pre-flight, said once every computer has passed (a failure
+// stays the one line that names its computer).
+std::string check_versions(const ComputerPlan& p, const Reach& reach) {
   const Computer& c = *p.c;
   std::vector<std::string> argv = {c.bin("coflow"), "remote", "versions"};
   std::set<std::string> bins;
@@ -76,8 +78,8 @@ void check_versions(const ComputerPlan& p, const Reach& reach) {
     throw PreflightError(c.name + ": " + c.bin("coflow") +
                          " remote versions failed: " + last_nonempty_line(r.out));
   // Each computer's installed version by name (its .deb or install prefix), as it answered.
-  std::cerr << "coflow launch: pre-flight: " << c.name << ": " << COFLOW_VERSION_LINE << " in "
-            << c.install << " (coflow and " << bins.size() << " binaries)\n";
+  return c.name + ": " + COFLOW_VERSION_LINE + " in " + c.install + " (coflow and " +
+         std::to_string(bins.size()) + " binaries)";
 }
 
 // The content keys (<sha256>/<name>) already on the computer; makes its folders too.
@@ -234,7 +236,7 @@ nlohmann::json clock_offsets(const std::vector<ComputerPlan>& plans, const Team&
 }  // namespace
 
 int check_and_copy(const std::vector<ComputerPlan>& plans, const Reach& r) {
-  for (const ComputerPlan& p : plans) check_versions(p, r);
+  for (const ComputerPlan& p : plans) (void)check_versions(p, r);
   int copied = 0;
   for (const ComputerPlan& p : plans) copied += copy_files(p, r);
   for (const ComputerPlan& p : plans) check_scenario_there(p, r);
@@ -243,7 +245,9 @@ int check_and_copy(const std::vector<ComputerPlan>& plans, const Reach& r) {
 
 nlohmann::json preflight(std::vector<ComputerPlan>& plans, const Team& team, const Reach& r,
                          const std::string& partition, const std::string& me) {
-  for (const ComputerPlan& p : plans) check_versions(p, r);
+  std::vector<std::string> versions;
+  for (const ComputerPlan& p : plans) versions.push_back(check_versions(p, r));
+  for (const std::string& v : versions) std::cerr << me << "pre-flight: " << v << "\n";
   std::cerr << me << "pre-flight: " << plans.size() << " computers reachable, all "
             << COFLOW_VERSION_LINE << "\n";
   int copied = 0;

@@ -51,6 +51,18 @@ foreach(_up "../.." "../../..")
     get_filename_component(_testdata "${CMAKE_CURRENT_SOURCE_DIR}/${_up}/shared/testdata" ABSOLUTE)
   endif()
 endforeach()
+# A clone elsewhere (CI's fresh checkout in a temporary folder) finds it beside the
+# repository it was cloned from.
+if(NOT EXISTS "${_testdata}")
+  find_package(Git QUIET)
+  if(GIT_FOUND)
+    execute_process(COMMAND "${GIT_EXECUTABLE}" -C "${CMAKE_CURRENT_SOURCE_DIR}" config --get remote.origin.url
+                    OUTPUT_VARIABLE _origin OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    if(_origin AND IS_DIRECTORY "${_origin}" AND EXISTS "${_origin}/../shared/testdata")
+      get_filename_component(_testdata "${_origin}/../shared/testdata" ABSOLUTE)
+    endif()
+  endif()
+endif()
 set(COFLOW_TESTDATA_DIR "${_testdata}" CACHE PATH
     "Recorded data shared between projects (read in place, never copied)")
 

@@ -132,7 +132,7 @@ FlightResult fly(SshBackend& b, const LaunchArgs& a, const StopSource& stop) {
       std::fflush(stderr);
     };
   }
-  const FlightResult r = sup.run(stop);
+  FlightResult r = sup.run(stop);
   std::fprintf(stderr, "\n");
   return r;
 }

@@ -1,5 +1,6 @@
 // `coflow`: the one command for people. Each subcommand is a thin call into a library.
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -340,9 +341,7 @@ int parse(CLI::App& app, int argc, char** argv) {
   return -1;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run_coflow(int argc, char** argv) {
   CLI::App app{"coflow: cooperative aerial manipulators carrying one payload through obstacles"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "help for every subcommand");
@@ -364,4 +363,18 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Whatever escapes (the command table's set-up, an allocation) is one line, never an abort.
+  try {
+    return run_coflow(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "coflow: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "coflow: unexpected error\n");
+  }
+  return 1;
 }

@@ -176,7 +176,7 @@ int remote_versions(const RemoteArgs& a) {
       runtime::ChildProcess c(b, {"--version"}, so);
       ::close(out[1]);
       char buf[512];
-      ssize_t n;
+      ssize_t n = 0;
       while ((n = ::read(out[0], buf, sizeof buf)) > 0 && text.size() < 4096)
         text.append(buf, static_cast<std::size_t>(n));
       c.wait();

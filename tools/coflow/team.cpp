@@ -29,7 +29,7 @@ bool plain(const std::string& s, const std::string& extra) {
 
 std::string plain_string(const config::Node& n, const std::string& key, const std::string& extra,
                          const std::string& fallback, bool required) {
-  const std::string v = required ? n.required_string(key) : n.optional_string(key, fallback);
+  std::string v = required ? n.required_string(key) : n.optional_string(key, fallback);
   if ((required || n.has(key)) && !plain(v, extra))
     n.fail(key, "'" + v + "' may hold only letters, digits and " +
                     (extra.empty() ? "_-" : "_-" + extra));

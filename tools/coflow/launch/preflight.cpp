@@ -246,6 +246,7 @@ int check_and_copy(const std::vector<ComputerPlan>& plans, const Reach& r) {
 nlohmann::json preflight(std::vector<ComputerPlan>& plans, const Team& team, const Reach& r,
                          const std::string& partition, const std::string& me) {
   std::vector<std::string> versions;
+  versions.reserve(plans.size());
   for (const ComputerPlan& p : plans) versions.push_back(check_versions(p, r));
   for (const std::string& v : versions) std::cerr << me << "pre-flight: " << v << "\n";
   std::cerr << me << "pre-flight: " << plans.size() << " computers reachable, all "

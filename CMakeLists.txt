@@ -10,6 +10,18 @@ option(COFLOW_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
 endif()
+# Debug information of a RelWithDebInfo build: "lines" (-g1: file, line and function in
+# every backtrace and core) halves the compile time of the Eigen-heavy cores against "full"
+# (-g: variables and types for a debugger too). Measured in docs/conventions.md.
+set(COFLOW_DEBUG_INFO "lines" CACHE STRING "RelWithDebInfo debug information: lines or full")
+set_property(CACHE COFLOW_DEBUG_INFO PROPERTY STRINGS lines full)
+if(NOT COFLOW_DEBUG_INFO MATCHES "^(lines|full)$")
+  message(FATAL_ERROR "COFLOW_DEBUG_INFO must be lines or full, not '${COFLOW_DEBUG_INFO}'")
+endif()
+if(COFLOW_DEBUG_INFO STREQUAL "lines")
+  # After CMake's own -g in the flags: GCC takes the last level given.
+  add_compile_options("$<$<CONFIG:RelWithDebInfo>:-g1>")
+endif()
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -84,11 +96,12 @@ if(BUILD_TESTING OR COFLOW_BENCHMARKS)
   add_subdirectory(tests)
 endif()
 
-# coflow_demo: what `coflow run` and `coflow demo` may start (the run layout's processes) and the
-# plot scripts, nothing else: deploy/demo.sh builds this, deploy/test.sh everything.
+# coflow_demo: what the demo flight starts (`coflow demo`: the planner, the agents and the
+# simulator on the lockstep clock) and the plot scripts, nothing else: deploy/demo.sh builds
+# this, deploy/test.sh everything. The bridges (mocap, PX4, arm) are built by the full build;
+# a run that needs one that is not built says which (tools/coflow/launcher.cpp).
 add_custom_target(coflow_demo)
-foreach(t coflow coflow_planner coflow_agent coflow_sim coflow_mocap_bridge coflow_px4_bridge coflow_arm_bridge
-          coflow_tool_files)
+foreach(t coflow coflow_planner coflow_agent coflow_sim coflow_tool_files)
   if(TARGET ${t})
     add_dependencies(coflow_demo ${t})
   endif()

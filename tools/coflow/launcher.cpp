@@ -4,7 +4,9 @@
 #include <sys/signalfd.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -20,12 +22,12 @@ std::string find_executable(const std::string& name) {
     if (fs::exists(beside)) return beside.string();
   }
   // Build tree: <build>/tools/coflow -> <build>/<component>/node/<name>
-  static const char* kDirs[] = {"planner/node",
-                                "agent/node",
-                                "sim/node",
-                                "mocap_bridge/node",  // NOLINT
-                                "hardware_bridge/px4/node",
-                                "hardware_bridge/dynamixel/node"};
+  static constexpr const char* kDirs[] = {"planner/node",
+                                          "agent/node",
+                                          "sim/node",
+                                          "mocap_bridge/node",  // NOLINT
+                                          "hardware_bridge/px4/node",
+                                          "hardware_bridge/dynamixel/node"};
   for (const char* d : kDirs) {
     const fs::path p = fs::path(COFLOW_BINARY_DIR) / d / name;
     if (fs::exists(p)) return p.string();
@@ -61,9 +63,32 @@ LocalBackend::~LocalBackend() {
   }
 }
 
+namespace {
+// Whether `name` (no folder: found beside coflow or in the build tree, else on PATH) exists.
+bool on_path(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::string dirs = path != nullptr ? path : "";
+  for (std::size_t at = 0; at <= dirs.size();) {
+    const std::size_t end = std::min(dirs.find(':', at), dirs.size());
+    const std::string dir = dirs.substr(at, end - at);
+    if (!dir.empty() && ::access((dir + "/" + name).c_str(), X_OK) == 0) return true;
+    at = end + 1;
+  }
+  return false;
+}
+}  // namespace
+
 std::string LocalBackend::start() {
   fs::create_directories(log_dir_);
   children_.reserve(p_.size());
+  // Every process's executable before any starts: deploy/demo.sh builds only the demo
+  // flight's processes, and a run that needs another says which, not a failed exec.
+  for (const LocalProcess& p : p_) {
+    if (p.path.find('/') == std::string::npos && !on_path(p.path)) {
+      return p.path + " is not built (cmake --build " COFLOW_BINARY_DIR " --target " + p.path +
+             ", or deploy/scripts/build.sh for everything)";
+    }
+  }
   for (const LocalProcess& p : p_) {
     runtime::SpawnOptions so;
     so.output_path = log_dir_ + "/" + p.log_name() + ".log";

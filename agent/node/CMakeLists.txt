@@ -8,7 +8,7 @@ add_library(coflow::agent_settings ALIAS coflow_agent_settings)
 target_include_directories(coflow_agent_settings PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(coflow_agent_settings PUBLIC coflow::agent_core coflow::config PRIVATE coflow::warnings)
 # The node as a library, so that tests reach its adapter.
-add_library(coflow_agent_node agent_node.cpp adapter.cpp)
+add_library(coflow_agent_node agent_node.cpp adapter.cpp input_timing.cpp)
 add_library(coflow::agent_node ALIAS coflow_agent_node)
 target_include_directories(coflow_agent_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(coflow_agent_node PUBLIC coflow::agent_core coflow::agent_settings coflow::node

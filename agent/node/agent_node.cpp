@@ -6,6 +6,7 @@
 #include "coflow/agent/carry_forward.hpp"
 #include "coflow/agent/node/adapter.hpp"
 #include "coflow/agent/node/agent_settings.hpp"
+#include "coflow/runtime/clock.hpp"
 #include "coflow/runtime/stats.hpp"
 
 namespace coflow::agent {
@@ -14,31 +15,23 @@ namespace {
 // Fault-set changes within a mode are logged at most this often (run clock), so that a
 // flickering input cannot flood the log.
 constexpr std::int64_t kFaultLogInterval_ns = 100'000'000;
-// Wall clock: an onboard state older than this means its publisher (the simulator or the
-// flight-controller bridge, both at the control rate) is gone.
-constexpr std::int64_t kOnboardTimeout_ns = 250'000'000;
 
 FailsafeParams failsafe_params(const node::NodeContext& ctx, const InputPolicy& policy) {
   FailsafeParams p = load_failsafe(ctx.config_root());
   p.monitor_mocap = policy.watch_mocap;
-  p.brake_from_receipt = !policy.exact_previous_step;
+  // Wall clock: brake from the last setpoint as of its receipt (failsafe.hpp); lockstep flies
+  // setpoints as they came.
+  p.brake_from_receipt = !ctx.layout().lockstep();
   return p;
 }
 }  // namespace
 
 InputPolicy InputPolicy::of(const config::RunLayout& layout) {
   InputPolicy p;
-  p.exact_previous_step = layout.lockstep();
   p.watch_mocap = layout.agents_watch_poses();
   p.peers_from_clock = layout.lockstep();
   p.onboard_from_clock = layout.onboard_in_tick();
   return p;
-}
-
-// Wall clock: the receipt as of the stream's fastest delivery (carry_forward.hpp,
-// ArrivalClock). Lockstep inputs are exact and carry nothing by time.
-std::int64_t AgentNode::settle(ArrivalClock& c, std::uint64_t stamp_ns, std::int64_t heard_ns) {
-  return policy_.exact_previous_step ? heard_ns : c.settle(stamp_ns, heard_ns);
 }
 
 AgentNode::AgentNode(node::NodeContext& ctx)
@@ -47,6 +40,7 @@ AgentNode::AgentNode(node::NodeContext& ctx)
       n_(ctx.scenario().team.agents),
       policy_(InputPolicy::of(ctx.layout())),
       fp_(failsafe_params(ctx, policy_)),
+      timing_(make_input_timing(ctx.layout(), fp_, n_, id_ - 1, ctx.run().control_rate_hz)),
       failsafe_(fp_, n_, id_ - 1),
       core_(load_agent_config(ctx.config_root(), ctx.scenario(), id_ - 1)),
       arm_dof_(ctx.scenario().manipulator.arm_dof),
@@ -55,11 +49,7 @@ AgentNode::AgentNode(node::NodeContext& ctx)
       state_w_(ctx.participant(), dds::kAgentStateTopic),
       command_w_(ctx.participant(), dds::kCommandTopic.of(ctx.options().id)),
       peers_(n_),
-      faults_logged_ns_(-kFaultLogInterval_ns),
-      setpoint_gaps_(static_cast<std::int64_t>(fp_.setpoint_timeout_s * 1e9)),
-      pose_gaps_(static_cast<std::int64_t>(fp_.mocap_timeout_s * 1e9)),
-      onboard_gaps_(kOnboardTimeout_ns) {
-  peer_gaps_.fill(runtime::GapStats(static_cast<std::int64_t>(fp_.peer_timeout_s * 1e9)));
+      faults_logged_ns_(-kFaultLogInterval_ns) {
   // No reader where the tick's sample carries it: no deliveries wake this process. (A
   // reader of the onboard or peer topic receives every agent's samples, N per tick.)
   if (!policy_.onboard_from_clock) {
@@ -81,13 +71,7 @@ AgentNode::AgentNode(node::NodeContext& ctx)
 
 int AgentNode::run() {
   const node::FollowStats follow = node::follow_ticks(ctx_, *this);
-  if (!policy_.exact_previous_step) {
-    // Wall clock: each input's silence until the run ended counts too (a hold at the very
-    // end has its cause: the simulator's streams stop before its clock says finished).
-    const std::int64_t end_ns = runtime::WallClock().now_ns();
-    for (runtime::GapStats* g : {&setpoint_gaps_, &pose_gaps_, &onboard_gaps_}) g->close(end_ns);
-    for (auto& g : peer_gaps_) g.close(end_ns);
-  }
+  timing_->close_gaps();  // each input's silence until the run ended counts too
   node::write_text_file(ctx_.out_path(ctx_.name() + "_summary.json"), summary(follow).dump(2));
   spdlog::info("agent {} done after {} ticks ({})", id_, follow.answered,
                to_string(failsafe_.output().mode));
@@ -100,14 +84,14 @@ void AgentNode::take_tick(const msg::Clock& tick) {
   if (policy_.onboard_from_clock && own < tick.onboard().size()) {
     onboard_msg_ = tick.onboard()[own];
     have_onboard_ = true;
-    onboard_heard_ns_ = onboard_settled_ns_ = now_ns;
+    // Lockstep's alone (onboard_in_tick): exact, carried from nothing, so not settled.
+    onboard_heard_ns_ = now_ns;
   }
   for (std::size_t i = 0; policy_.peers_from_clock && i < tick.team().size(); ++i) {
     const msg::TeamAnswer& a = tick.team()[i];
     if (i == own || !a.answered()) continue;
     const PeerSample s{adapter::target_of(a), adapter::mode_of(a.health())};
-    if (peers_.put(static_cast<int>(i), a.step(), s, now_ns) ==
-        runtime::PeerBuffer<PeerSample, kMaxAgents>::Put::kOutOfRange) {
+    if (peers_.put(static_cast<int>(i), a.step(), s, now_ns) == PeerSamples::Put::kOutOfRange) {
       ++dropped_other_ids_;
     }
   }
@@ -117,9 +101,8 @@ void AgentNode::take_inputs(std::int64_t now_ns) {
   if (setpoint_r_.take_latest(sp_msg_)) {
     have_sp_ = true;
     fin_.setpoint_heard_ns = now_ns;
-    setpoint_gaps_.heard(now_ns);
-    setpoint_settled_ns_ = settle(setpoint_arrival_, sp_msg_.sample_time_ns(), now_ns);
-    fin_.setpoint_settled_ns = setpoint_settled_ns_;
+    fin_.setpoint_settled_ns =
+        timing_->settle(InputStream::kSetpoint, sp_msg_.sample_time_ns(), now_ns);
   }
   msg::Mission mission;
   while (mission_r_.take(mission)) {
@@ -132,8 +115,7 @@ void AgentNode::take_inputs(std::int64_t now_ns) {
     onboard_msg_ = o;
     have_onboard_ = new_onboard_ = true;
     onboard_heard_ns_ = now_ns;
-    onboard_gaps_.heard(now_ns);
-    onboard_settled_ns_ = settle(onboard_arrival_, o.sample_time_ns(), now_ns);
+    timing_->settle(InputStream::kOnboard, o.sample_time_ns(), now_ns);
   }
   msg::MocapPose pose;
   while (mocap_r_ && mocap_r_->take(pose)) {  // our own body's topic
@@ -141,8 +123,7 @@ void AgentNode::take_inputs(std::int64_t now_ns) {
     own_pose_ = pose;
     have_pose_ = new_pose_ = true;
     fin_.mocap_heard_ns = now_ns;
-    pose_gaps_.heard(now_ns);
-    pose_settled_ns_ = settle(pose_arrival_, pose.sample_time_ns(), now_ns);
+    timing_->settle(InputStream::kPose, pose.sample_time_ns(), now_ns);
   }
   take_peers(now_ns);
 }
@@ -156,14 +137,13 @@ void AgentNode::take_peers(std::int64_t now_ns) {
                        static_cast<std::int64_t>(m.setpoint_step())};
     // An id outside the team never reaches the core.
     if (pid < 1 || peers_.put(static_cast<int>(pid) - 1, m.step(), s, now_ns) ==
-                       runtime::PeerBuffer<PeerSample, kMaxAgents>::Put::kOutOfRange) {
+                       PeerSamples::Put::kOutOfRange) {
       ++dropped_other_ids_;
       continue;
     }
     // Carried from when it would have come on the stream's fastest delivery; whether the
     // peer is fresh stays its raw receipt's (the buffer's), whatever its stamps say.
-    peer_settled_ns_[pid - 1] = settle(peer_arrival_[pid - 1], m.sample_time_ns(), now_ns);
-    peer_gaps_[pid - 1].heard(now_ns);
+    timing_->settle_peer(static_cast<int>(pid) - 1, m.sample_time_ns(), now_ns);
   }
 }
 
@@ -198,35 +178,19 @@ void AgentNode::keep_alive() {
 // The failsafe's view of its inputs this cycle.
 void AgentNode::read_failsafe_inputs(const node::Tick& t) {
   fin_.now_ns = t.now_ns;
-  fin_.at_ns = at_ns_;
+  fin_.at_ns = timing_->at_ns();
   fin_.setpoint = adapter::from_msg(sp_msg_);
   fin_.setpoint_step = have_sp_ ? static_cast<std::int64_t>(sp_msg_.step()) : -1;
   // The onboard hardware's own verdict (a flight-controller bridge's; the simulator's is
   // always OK). On the wall clock a bridge that went silent is a fault too: nothing carries
   // this agent's commands to the motors any more.
   fin_.onboard_health = have_onboard_ ? onboard_msg_.health() : msg::HEALTH_OK;
-  if (!policy_.exact_previous_step && have_onboard_ &&
-      t.now_ns - onboard_heard_ns_ > kOnboardTimeout_ns) {
+  if (have_onboard_ && timing_->onboard_silent(onboard_heard_ns_, t.now_ns)) {
     fin_.onboard_health = msg::HEALTH_FAULT;
   }
   // Whether an input is there is its age alone (lockstep: exactly the tick's; wall clock:
   // the newest sample's receipt), never DDS liveliness, whose leases flap on a lossy link.
-  for (int i = 0; i < n_; ++i) {
-    const auto idx = static_cast<std::size_t>(i);
-    if (policy_.exact_previous_step) {
-      // Tick k sees a peer exactly as its state of k-1 says (never a faster peer's k).
-      if (const PeerSample* s = peers_.at_step(i, static_cast<std::int64_t>(t.step) - 1)) {
-        fin_.peer_heard_ns[idx] = t.now_ns;
-        fin_.peer_mode[idx] = s->mode;
-      }
-    } else {
-      fin_.peer_heard_ns[idx] = peers_.heard_ns(i);
-      if (const PeerSample* s = peers_.newest(i)) {
-        fin_.peer_mode[idx] = s->mode;
-        fin_.peer_setpoint_step[idx] = s->setpoint_step;
-      }
-    }
-  }
+  timing_->failsafe_peers(peers_, t, fin_);
 }
 
 void AgentNode::log_faults(const FailsafeOutput& fs, const node::Tick& t) {
@@ -260,26 +224,11 @@ void AgentNode::log_faults(const FailsafeOutput& fs, const node::Tick& t) {
 // The peers' formation targets the core uses this cycle.
 void AgentNode::read_peer_targets(const node::Tick& t,
                                   const Eigen::Vector3d& centroid_velocity_mps) {
-  const auto timeout_ns = static_cast<std::int64_t>(fp_.peer_timeout_s * 1e9);
   for (int i = 0; i < n_; ++i) {
     const auto idx = static_cast<std::size_t>(i);
-    const PeerSample* s = nullptr;
-    if (i != id_ - 1) {
-      s = policy_.exact_previous_step ? peers_.at_step(i, static_cast<std::int64_t>(t.step) - 1)
-                                      : peers_.newest_fresh(i, t.now_ns, timeout_ns);
-    }
-    in_.peer_valid[idx] = s != nullptr;
-    if (s == nullptr) continue;
-    // As of the cycle's instant (the formation compares targets of one instant): lockstep,
-    // exactly k-1's, as every agent sees it, carried over the tick; wall, carried from when
-    // it came (as of its stream's fastest delivery).
-    const double age_s =
-        policy_.exact_previous_step ? t.dt_s : age_at_cycle_s(peer_settled_ns_[idx]);
-    const double max_s =
-        policy_.exact_previous_step
-            ? fp_.peer_timeout_s
-            : fresh_carry_s(fp_.peer_timeout_s, fin_.peer_heard_ns[idx], peer_settled_ns_[idx]);
-    in_.peer_target_m[idx] = carry_forward(s->target_m, centroid_velocity_mps, age_s, max_s);
+    // As of the cycle's instant (the formation compares targets of one instant).
+    in_.peer_valid[idx] =
+        timing_->peer_target(peers_, i, t, fin_, centroid_velocity_mps, in_.peer_target_m[idx]);
   }
 }
 
@@ -288,45 +237,33 @@ bool AgentNode::answer(const node::Tick& t) {
   const bool state_cycle = new_onboard_;
   new_pose_ = false;
   new_onboard_ = false;
-  // The instant every input is carried to. Wall: a cycle on a new onboard state answers
-  // that state, so its instant (the state's receipt as of the fastest delivery, the same
-  // instant for every agent cycling on one simulator tick or estimate); a timer cycle, now.
-  // (Carried to each agent's own wake-up instead, two agents 0.1-0.5 ms apart disagreed
-  // by as much at every tick: docs/results.md, "Wall clock", finding 4.)
-  at_ns_ = !policy_.exact_previous_step && state_cycle ? onboard_settled_ns_ : t.now_ns;
+  // The instant every input is carried to (wall: a cycle on a new onboard state, that
+  // state's; input_timing.hpp).
+  const std::int64_t at_ns = timing_->begin_cycle(t, state_cycle);
   read_failsafe_inputs(t);
   const FailsafeOutput& fs = failsafe_.step(fin_, t.dt_s);
   log_faults(fs, t);
   if (!have_onboard_ || !fs.have_setpoint) return false;  // nothing to control from yet
   read_peer_targets(t, fs.setpoint.velocity_mps);
   in_.state = adapter::from_msg(onboard_msg_, arm_dof_);
-  if (!policy_.exact_previous_step) {
-    // Wall: the state as of the cycle's instant (carry_forward.hpp). A cycle on a new state
-    // carries nothing; a timer cycle, whose state did not come (the stream, or our receiving
-    // thread, late), carries it by the time since it came, up to the pose's time-out, after
-    // which the failsafe acts on stale measurements anyway.
-    carry_state(in_.state, age_at_cycle_s(onboard_settled_ns_), fp_.mocap_timeout_s);
-  }
+  timing_->carry_state(in_.state);  // as of the cycle's instant (wall: from when it came)
   const Eigen::Vector3d pose_m = adapter::position_of(own_pose_);
+  const std::int64_t pose_settled_ns = timing_->pose_settled_ns();
   const double pose_age = have_pose_
                               ? pose_age_s(own_pose_.exposure_time_ns(), own_pose_.sample_time_ns(),
-                                           pose_settled_ns_, at_ns_)
+                                           pose_settled_ns, at_ns)
                               : 0.0;
   const double max_carry_s =
       have_pose_
           ? pose_carry_s(pose_age_s(own_pose_.exposure_time_ns(), own_pose_.sample_time_ns(), 0, 0),
-                         fp_.mocap_timeout_s, fin_.mocap_heard_ns, pose_settled_ns_)
+                         fp_.mocap_timeout_s, fin_.mocap_heard_ns, pose_settled_ns)
           : fp_.mocap_timeout_s;
   const bool pose_used = choose_position(have_pose_ ? &pose_m : nullptr, pose_age,
                                          in_.state.velocity_mps, fin_.mocap_heard_ns, t.now_ns,
                                          fp_.mocap_timeout_s, max_carry_s, in_.state.position_m);
   in_.setpoint = fs.setpoint;
-  if (!policy_.exact_previous_step && !fs.self_braking) {
-    // Wall: the leader's setpoint as of the cycle's instant; lockstep flies exactly k's.
-    in_.setpoint.position_m = carry_forward(
-        fs.setpoint.position_m, fs.setpoint.velocity_mps, age_at_cycle_s(setpoint_settled_ns_),
-        fresh_carry_s(fp_.setpoint_timeout_s, fin_.setpoint_heard_ns, setpoint_settled_ns_));
-  }
+  // The leader's setpoint as of the cycle's instant; a braking one is of it already.
+  if (!fs.self_braking) timing_->carry_setpoint(in_.setpoint, fin_.setpoint_heard_ns);
   if (cycles_ == 0) core_.reset(in_.state);
   const ActuatorCommand c = core_.step(in_, core_dt_s(t));
   if (c.saturation_flags != 0) ++saturated_ticks_;
@@ -343,10 +280,8 @@ bool AgentNode::answer(const node::Tick& t) {
 // Lockstep: the tick's dt. Wall: the interval the onboard estimator's clock moved
 // (carry_forward.hpp, EstimatorClock).
 double AgentNode::core_dt_s(const node::Tick& t) {
-  if (policy_.exact_previous_step || !have_onboard_) return t.dt_s;
-  const double nominal_s = 1.0 / ctx_.run().control_rate_hz;
-  return estimator_clock_.step(onboard_msg_.sample_time_ns(), onboard_heard_ns_, t.now_ns, t.dt_s,
-                               4.0 * nominal_s);
+  if (!have_onboard_) return t.dt_s;
+  return timing_->core_dt_s(onboard_msg_.sample_time_ns(), onboard_heard_ns_, t);
 }
 
 void AgentNode::publish(const ActuatorCommand& c, const FailsafeOutput& fs, const node::Tick& t,
@@ -361,18 +296,18 @@ void AgentNode::publish(const ActuatorCommand& c, const FailsafeOutput& fs, cons
   const std::uint8_t state_health =
       not_flying && health == msg::HEALTH_OK ? msg::HEALTH_HOLD : health;
   // The state's stamp is the instant its target is of, from which peers carry it. Wall
-  // clock: at the topic's period (a cycle within a quarter period early counts), and at
-  // once when its health or the setpoint step it flies changes (what its peers brake from
-  // if it is cut off: failsafe.hpp).
-  if (policy_.exact_previous_step || states_sent_ == 0 || state_health != last_state_health_ ||
-      fs.setpoint_step != fin_.own_reported_step ||
-      t.now_ns - state_sent_ns_ >= state_period_ns_ - state_period_ns_ / 4) {
-    msg::AgentState st = adapter::state_msg(c, static_cast<std::uint32_t>(id_), t.step,
-                                            static_cast<std::uint64_t>(at_ns_), state_health);
+  // clock: at the topic's period, and at once when its health or the setpoint step it flies
+  // changes (what its peers brake from if it is cut off: failsafe.hpp).
+  const bool changed = states_sent_ == 0 || state_health != last_state_health_ ||
+                       fs.setpoint_step != fin_.own_reported_step;
+  if (timing_->state_due(t.now_ns, changed)) {
+    msg::AgentState st =
+        adapter::state_msg(c, static_cast<std::uint32_t>(id_), t.step,
+                           static_cast<std::uint64_t>(timing_->at_ns()), state_health);
     st.setpoint_step(static_cast<std::uint64_t>(std::max<std::int64_t>(0, fs.setpoint_step)));
     state_w_.write(st);
     fin_.own_reported_step = fs.setpoint_step;
-    state_sent_ns_ = t.now_ns;
+    timing_->state_sent(t.now_ns);
     last_state_health_ = state_health;
     ++states_sent_;
   }
@@ -399,22 +334,7 @@ nlohmann::json AgentNode::summary(const node::FollowStats& follow) const {
                          mission_r_.stats().dropped_invalid.load() +
                          (mocap_r_ ? mocap_r_->stats().dropped_invalid.load() : 0);
   j["states_sent"] = states_sent_;
-  if (!policy_.exact_previous_step) {
-    // The longest silence of each input, and how many silences passed its time-out: a hold
-    // without one had no cause on the wire (docs/failsafe.md).
-    auto gaps = [](const runtime::GapStats& g) {
-      return nlohmann::json{{"max_s", g.max_gap_s()}, {"over_timeout", g.over_bound()}};
-    };
-    j["input_gaps"] = {{"setpoint", gaps(setpoint_gaps_)},
-                       {"pose", gaps(pose_gaps_)},
-                       {"onboard", gaps(onboard_gaps_)}};
-    nlohmann::json peers = nlohmann::json::object();
-    for (int i = 0; i < n_; ++i) {
-      if (i != id_ - 1)
-        peers[std::to_string(i + 1)] = gaps(peer_gaps_[static_cast<std::size_t>(i)]);
-    }
-    j["input_gaps"]["peers"] = peers;
-  }
+  timing_->gaps_json(j);  // wall: each input's longest silence ("input_gaps")
   j["final_mode"] = to_string(failsafe_.output().mode);
   char names[96];
   j["final_faults"] = fault_names(failsafe_.output().faults, names, sizeof names);

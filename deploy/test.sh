@@ -7,8 +7,10 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # The code as .clang-format says (clang-format 14), before anything is built.
 "$root/deploy/scripts/check_format.sh"
 "$root/deploy/scripts/build.sh" "$root/build"
-# clang-tidy (deploy/scripts/tidy.sh, docs/conventions.md) is not on the test path yet: a
-# whole pass takes about 30 min on two cores and 6 findings remain (issue 25's note).
+# clang-tidy with the repository's .clang-tidy: one finding fails the run. Each file's
+# findings are cached by what decides them (docs/conventions.md): a first pass on a machine
+# takes about 30 min on two cores, later ones check only what changed.
+"$root/deploy/scripts/tidy.sh" "$root/build"
 jobs="$(nproc)"
 run_isolated() {
   if [ "$(id -u)" -eq 0 ]; then

@@ -16,12 +16,15 @@ if(COFLOW_WITH_DDS)
   target_link_libraries(coflow_demo_summary PUBLIC nlohmann_json::nlohmann_json PRIVATE coflow::warnings)
   # The one supervisor of a flight's processes and the team inventory (pure: no DDS, no
   # clock of its own), with unit tests of their rules (tests/tools).
-  add_library(coflow_flight STATIC coflow/flight/supervisor.cpp)
+  # The flight pipeline's supervisor and its local backend (the ssh one is launch's).
+  add_library(coflow_flight STATIC coflow/flight/supervisor.cpp coflow/launcher.cpp)
   add_library(coflow::flight ALIAS coflow_flight)
   target_include_directories(coflow_flight PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/coflow)
-  target_link_libraries(coflow_flight PUBLIC coflow::team coflow::config PRIVATE coflow::warnings)
+  target_link_libraries(coflow_flight PUBLIC coflow::team coflow::config coflow::runtime
+                        PRIVATE coflow::warnings)
+  target_compile_definitions(coflow_flight PRIVATE COFLOW_BINARY_DIR="${PROJECT_BINARY_DIR}")
   add_executable(coflow coflow/main.cpp coflow/commands.cpp coflow/run_cmd.cpp coflow/topic_cmd.cpp
-                        coflow/msg_text.cpp coflow/launcher.cpp coflow/out_dir.cpp coflow/run_registry.cpp
+                        coflow/msg_text.cpp coflow/out_dir.cpp coflow/run_registry.cpp
                         coflow/summaries.cpp coflow/launch_cmd.cpp coflow/remote_cmd.cpp
                         coflow/latency_cmd.cpp coflow/sha256.cpp coflow/flight/processes.cpp
                         coflow/launch/ssh.cpp coflow/launch/session.cpp coflow/launch/plan.cpp

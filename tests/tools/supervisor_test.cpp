@@ -6,10 +6,14 @@
 
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <unistd.h>
 
+#include <filesystem>
 #include <limits>
 #include <string>
 #include <vector>
+
+#include "launcher.hpp"
 
 namespace {
 
@@ -271,6 +275,25 @@ TEST(Supervisor, GivenATeamWithoutASimulatorThenThePlannerIsTheMaster) {
   const FlightResult r = fly(b);
   EXPECT_TRUE(r.ok()) << r.failure;
   EXPECT_DOUBLE_EQ(b.told_at(1), 13.0);
+}
+
+// GIVEN a run whose second process was never built (deploy/demo.sh builds only the demo's)
+// WHEN the local backend starts it THEN one line names the executable and how to build it,
+// and no process was started (the first one neither: no half-started run).
+TEST(LocalBackend, GivenAnExecutableThatIsNotBuiltThenOneLineNamesItAndNothingStarts) {
+  const std::string log_dir =
+      (std::filesystem::temp_directory_path() / ("coflow_backend_" + std::to_string(getpid())))
+          .string();
+  coflow::tools::LocalProcess sim{RunProcess{Role::kSim, 0}, "/bin/true", {}};
+  coflow::tools::LocalProcess missing{
+      RunProcess{Role::kPx4Bridge, 1}, "coflow_px4_bridge_not_built_here", {}};
+  coflow::tools::LocalBackend b({sim, missing}, log_dir);
+  const std::string error = b.start();
+  EXPECT_NE(error.find("coflow_px4_bridge_not_built_here is not built"), std::string::npos)
+      << error;
+  EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+  EXPECT_FALSE(std::filesystem::exists(log_dir + "/coflow_sim.log"));
+  std::filesystem::remove_all(log_dir);
 }
 
 }  // namespace

@@ -7,7 +7,8 @@ target_include_directories(coflow_sim_settings PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(coflow_sim_settings PUBLIC coflow::sim_core coflow::config PRIVATE coflow::warnings)
 
 # The node as a library, so that tests reach its adapter.
-add_library(coflow_sim_node sim_node.cpp adapter.cpp px4_side.cpp onboard_output.cpp pose_output.cpp)
+add_library(coflow_sim_node sim_node.cpp adapter.cpp px4_side.cpp onboard_output.cpp pose_output.cpp
+                            setpoint_input.cpp obstacle_repeater.cpp tick_report.cpp)
 add_library(coflow::sim_node ALIAS coflow_sim_node)
 target_include_directories(coflow_sim_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(coflow_sim_node PUBLIC coflow::sim_core coflow::sim_settings coflow::run_metrics coflow::node

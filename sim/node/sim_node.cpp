@@ -49,6 +49,8 @@ SimNode::SimNode(node::NodeContext& ctx)
       obstacle_w_(ctx.participant(), dds::kObstacleTopic),
       truth_w_(ctx.participant(), dds::kTruthTopic),
       setpoint_r_(ctx.participant(), dds::kSetpointTopic, &ctx.waiter()),
+      setpoint_(make_setpoint_input(ctx, setpoint_r_)),
+      obstacles_(make_obstacle_repeater(ctx)),
       metrics_(ctx.scenario()),
       sensor_(ctx.scenario().obstacles, ctx.scenario().sensing_range_m),
       agent_pos_(static_cast<std::size_t>(n_)),
@@ -56,12 +58,13 @@ SimNode::SimNode(node::NodeContext& ctx)
   if (!ctx.out_path("truth.csv").empty()) {
     truth_csv_ =
         std::make_unique<runtime::CsvRecorder>(ctx.out_path("truth.csv"), truth_header(n_));
-    if (!ctx.lockstep()) {
-      std::vector<std::string> h{"t", "late_ms", "answer_wait_ms"};
-      for (int i = 1; i <= n_; ++i) h.push_back("age_" + std::to_string(i));
-      ticks_csv_ = std::make_unique<runtime::CsvRecorder>(ctx.out_path("ticks.csv"), h);
-    }
   }
+  ticks_ = make_tick_report(ctx, source_, n_);
+  // Lockstep: the tick carries the team's answers to the tick before (apply() writes them as
+  // they come; idl/clock.idl); the wall clock's carries none.
+  const bool lockstep = ctx.layout().lockstep();
+  tick_msg_.team().resize(lockstep ? static_cast<std::size_t>(n_) : 0);
+  tick_msg_.lockstep(lockstep);
 }
 
 bool SimNode::discover() {
@@ -96,7 +99,7 @@ int SimNode::run() {
   }
   source_.finish(k, static_cast<std::uint64_t>(run_ns()));
   if (truth_csv_) truth_csv_->flush();
-  if (ticks_csv_) ticks_csv_->flush();
+  ticks_->flush();
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   node::write_text_file(ctx_.out_path("sim_summary.json"), summary(wall_s, k).dump(2));
@@ -125,8 +128,8 @@ SimNode::Step SimNode::step(std::uint64_t k) {
     return Step::kEnd;
   }
   command_faults_ += onboard_->answered(run_ns());
-  if (ticks_csv_) record_tick(k);
-  take_setpoint(k);
+  ticks_->row(k, sim_.time_s());
+  setpoint_->take(k);
   if (onboard_->on_stand()) {
     // On the stand: the dynamics wait for PX4 to be armed in OFFBOARD everywhere.
     preflight_ns_ += static_cast<std::int64_t>(std::llround(tick_s_ * 1e9));
@@ -147,10 +150,6 @@ SimNode::Step SimNode::step(std::uint64_t k) {
 // The inputs of tick k, then the tick itself (whose counters say what came before it).
 const msg::Clock& SimNode::publish_inputs(std::uint64_t k) {
   msg::Clock& tick = tick_msg_;
-  const bool team = ctx_.lockstep();
-  const auto n = static_cast<std::size_t>(n_);
-  // The team's answers stay (apply() writes them as they come); its size is set once.
-  tick.team().resize(team ? n : 0);
   // The cameras' frame before the onboard estimate of the same instant: a wall-clock agent
   // cycles on the onboard state (agent_node.hpp) and finds the pose there already.
   while (sim_.poll_mocap(frame_)) {
@@ -161,25 +160,18 @@ const msg::Clock& SimNode::publish_inputs(std::uint64_t k) {
   poses_->service();
   if (onboard_->on_stand()) poses_->standing(sim_, k);
   while (sensor_.poll(det_)) {
-    obstacle_w_.write(adapter::to_msg(det_));
-    if (!ctx_.lockstep()) sensed_.push_back(adapter::to_msg(det_));
+    const msg::Obstacle o = adapter::to_msg(det_);
+    obstacle_w_.write(o);
+    obstacles_->sensed(o);
     ++obstacles_known_;
     spdlog::info("obstacle {} sensed at t={:.2f} s ({:.2f} m from its surface)", det_.id,
                  1e-9 * static_cast<double>(det_.first_seen_ns), det_.surface_distance_m);
   }
-  // Wall clock: the obstacles sensed so far again, every second. Reliable delivery repairs a
-  // lost sample, yet at 20 % loss over the air one planner never got the first obstacle in
-  // 120 s and the team flew into it (1 flight of 3, multi_obstacle_k35); the planner takes a
-  // repeat as known. Lockstep writes each once (its tick waits for every one).
-  constexpr double kObstacleRepeat_s = 1.0;
-  if (!sensed_.empty() && sim_.time_s() - obstacles_repeated_at_s_ >= kObstacleRepeat_s) {
-    obstacles_repeated_at_s_ = sim_.time_s();
-    for (const msg::Obstacle& o : sensed_) obstacle_w_.write(o);
-  }
+  // Wall clock: those sensed so far again, every second (obstacle_repeater.hpp).
+  obstacles_->repeat(sim_.time_s(), obstacle_w_);
   tick.step(k);
   tick.sample_time_ns(static_cast<std::uint64_t>(run_ns()));
   tick.dt_s(tick_s_);
-  tick.lockstep(ctx_.lockstep());
   tick.mocap_frame(mocap_frame_);
   tick.obstacles_known(obstacles_known_);
   return tick;
@@ -200,45 +192,6 @@ void SimNode::apply(const msg::ActuatorCommand& c) {
   command_faults_ += onboard_->command(static_cast<int>(c.agent_id()), rotors_, arm_);
 }
 
-// Wall clock: how the tick went (docs/sim.md, "ticks.csv"): how late it started, how long
-// it waited for the answers, and for each agent how many ticks old the state was that its
-// command in force answers (0: this tick's; more: a stalled agent's rotors fly an old one;
-// -1: none yet).
-void SimNode::record_tick(std::uint64_t k) {
-  tick_row_.assign(3, 0.0);
-  tick_row_[0] = sim_.time_s();
-  tick_row_[1] = 1e-6 * static_cast<double>(source_.tick_lateness_ns());
-  tick_row_[2] =
-      1e-6 * static_cast<double>(runtime::WallClock().now_ns() - source_.tick_started_ns());
-  for (int i = 0; i < n_; ++i)
-    tick_row_.push_back(static_cast<double>(source_.answer_age(static_cast<std::size_t>(i), k)));
-  ticks_csv_->row(tick_row_);
-}
-
-// The setpoint of tick k (lockstep: exactly that one, which the agents have used).
-void SimNode::take_setpoint(std::uint64_t k) {
-  msg::CentroidSetpoint got;
-  auto take = [&] {
-    while (setpoint_r_.take(got)) {
-      if (!ctx_.lockstep() || got.step() <= k) {
-        sp_ = got;
-        have_sp_ = true;
-      }
-    }
-  };
-  take();
-  if (!ctx_.lockstep() || setpoint_r_.matched() == 0) return;
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(1);
-  dds::Waiter& w = ctx_.waiter();
-  while ((!have_sp_ || sp_.step() < k) && std::chrono::steady_clock::now() < until &&
-         !ctx_.stop_requested()) {
-    const auto seen = w.generation();
-    take();
-    if (have_sp_ && sp_.step() >= k) break;
-    w.wait_until(seen, until);
-  }
-}
-
 bool SimNode::record(std::uint64_t k) {
   for (int i = 1; i <= n_; ++i) {
     agent_pos_[static_cast<std::size_t>(i - 1)] = sim_.agent(i).body.position_m;
@@ -253,10 +206,11 @@ bool SimNode::record(std::uint64_t k) {
   s.agents = n_;
   s.internal_force_n = sim_.internal_force_norm_n();
   s.max_rotor_speed_ratio = sim_.max_rotor_speed_ratio();
-  s.have_setpoint = have_sp_;
-  s.setpoint_m = adapter::position_xy(sp_);
-  s.setpoint_kappa_per_m = sp_.kappa_per_m();
-  s.planner_arrived = have_sp_ && sp_.status() == msg::PLAN_ARRIVED;
+  const msg::CentroidSetpoint& sp = setpoint_->setpoint();
+  s.have_setpoint = setpoint_->have();
+  s.setpoint_m = adapter::position_xy(sp);
+  s.setpoint_kappa_per_m = sp.kappa_per_m();
+  s.planner_arrived = setpoint_->have() && sp.status() == msg::PLAN_ARRIVED;
   metrics_.update(s);
   if (k % ticks_per_record_ == 0) {
     truth_w_.write(adapter::truth(sim_, k));
@@ -299,11 +253,11 @@ bool SimNode::record(std::uint64_t k) {
 
 // The leader's obstacle sensing, from where it is (before the step).
 void SimNode::sense() {
-  if (!have_sp_) return;
+  if (!setpoint_->have()) return;
   const Eigen::Vector3d from =
       settings_.sense_from_payload
           ? sim_.payload().position_m
-          : (Eigen::Vector3d() << adapter::desired_xy(sp_), 0.0).finished();
+          : (Eigen::Vector3d() << adapter::desired_xy(setpoint_->setpoint()), 0.0).finished();
   sensor_.update(sim_.time_ns(), from);
 }
 
@@ -325,7 +279,6 @@ nlohmann::json SimNode::summary(double wall_s, std::uint64_t ticks) const {
   j["ticks"] = ticks;
   j["sim_wall_time_s"] = wall_s;
   j["realtime_factor"] = wall_s > 0 ? sim_.time_s() / wall_s : 0.0;
-  if (!ctx_.lockstep()) j["wall_start_ns"] = source_.wall_start_ns();
   j["end"] = end_;
   j["lockstep_timeouts"] = source_.timeouts();
   j["lockstep_peers_lost"] = source_.peers_lost();
@@ -336,10 +289,7 @@ nlohmann::json SimNode::summary(double wall_s, std::uint64_t ticks) const {
   j["dropped_invalid_commands"] = source_.dropped_invalid();
   j["dropped_invalid_setpoints"] = setpoint_r_.stats().dropped_invalid.load();
   onboard_->summary(j, 1e-9 * static_cast<double>(preflight_ns_));
-  if (!ctx_.lockstep()) {
-    j["answer_window"] = {{"answered", source_.answered_in_window()},
-                          {"expired", source_.window_expired()}};
-  }
+  ticks_->summary(j);  // wall clock: when time started, the answer windows
   j["loop"] = {{"overruns", source_.loop_stats().overruns},
                {"caught_up", source_.loop_stats().caught_up},
                {"skipped", source_.loop_stats().skipped},

@@ -4,7 +4,9 @@
 // the agents' commands of tick k (lockstep: waits for every one, node::TickSource), records
 // truth and advances the dynamics. Writes truth.csv and sim_summary.json. Which flight
 // controller it stands in for and where its cameras' frames go are two side objects, picked
-// once from the run layout (onboard_output.hpp, pose_output.hpp): the loop has no modes.
+// once from the run layout (onboard_output.hpp, pose_output.hpp), and so is how it takes the
+// leader's setpoint (setpoint_input.hpp), repeats the obstacles (obstacle_repeater.hpp) and
+// reports its ticks (tick_report.hpp): the loop has no modes and asks no clock.
 #include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -15,9 +17,12 @@
 #include "coflow/node/context.hpp"
 #include "coflow/node/tick_source.hpp"
 #include "coflow/runtime/csv_recorder.hpp"
+#include "coflow/sim/node/obstacle_repeater.hpp"
 #include "coflow/sim/node/onboard_output.hpp"
 #include "coflow/sim/node/pose_output.hpp"
+#include "coflow/sim/node/setpoint_input.hpp"
 #include "coflow/sim/node/sim_settings.hpp"
+#include "coflow/sim/node/tick_report.hpp"
 #include "coflow/sim/run_metrics.hpp"
 #include "coflow/sim/simulator.hpp"
 
@@ -36,11 +41,9 @@ class SimNode {
   Step end_with(const std::string& why, bool failed);
   const msg::Clock& publish_inputs(std::uint64_t k);
   void apply(const msg::ActuatorCommand& c);
-  void take_setpoint(std::uint64_t k);
   // Records tick k; true when the run is over (arrived and settled, landed and at rest, or the
   // time limit).
   bool record(std::uint64_t k);
-  void record_tick(std::uint64_t k);
   void sense();
   nlohmann::json summary(double wall_s, std::uint64_t ticks) const;
 
@@ -59,6 +62,8 @@ class SimNode {
   dds::Writer<decltype(dds::kObstacleTopic)> obstacle_w_;
   dds::Writer<decltype(dds::kTruthTopic)> truth_w_;
   dds::Reader<decltype(dds::kSetpointTopic)> setpoint_r_;
+  std::unique_ptr<SetpointInput> setpoint_;  // reads setpoint_r_
+  std::unique_ptr<ObstacleRepeater> obstacles_;
 
   // The run's clock goes on while the team waits on its stand for PX4 to arm.
   std::int64_t preflight_ns_{0};
@@ -73,8 +78,6 @@ class SimNode {
 
   MocapFrame frame_;  // reused: a frame is large
   ObstacleDetection det_;
-  msg::CentroidSetpoint sp_;
-  bool have_sp_{false};
   RotorVector rotors_;
   ArmCommand arm_;
   // The tick's sample, reused (it is large): in lockstep it carries each agent's answer to
@@ -82,9 +85,6 @@ class SimNode {
   msg::Clock tick_msg_;
   std::uint64_t mocap_frame_{0};
   std::uint32_t obstacles_known_{0};
-  // Wall clock: every obstacle sensed so far, written again every kObstacleRepeat_s (below).
-  std::vector<msg::Obstacle> sensed_;
-  double obstacles_repeated_at_s_{0.0};
   std::uint64_t command_faults_{0};
   double arrived_at_s_{-1.0};
   // Each agent's last command's health, and since when a landed team has rested.
@@ -93,9 +93,7 @@ class SimNode {
   double landing_from_z_m_{NAN};  // [m] the payload's altitude when the team began to land
   std::string end_{"time limit"};
   bool failed_{false};
-  // Wall clock: ticks.csv (the tick source says how each tick went).
-  std::unique_ptr<runtime::CsvRecorder> ticks_csv_;
-  std::vector<double> tick_row_;
+  std::unique_ptr<TickReport> ticks_;  // after source_, which it reports on
 };
 
 }  // namespace coflow::sim

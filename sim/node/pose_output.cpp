@@ -16,29 +16,38 @@ namespace coflow::sim {
 namespace {
 
 // The simulator is the motion capture: bodies 0 (the payload) .. N, each on its own topic.
-class TopicPoses final : public PoseOutput {
+// Lockstep: each pose stamped on the run's clock, as the cameras took it; on the stand none
+// (lockstep agents fly the onboard state: no poses to keep fresh).
+class TopicPoses : public PoseOutput {
  public:
   TopicPoses(node::NodeContext& ctx, int agents)
-      : writers_(dds::instance_writers(ctx.participant(), dds::kMocapPoseTopic, 0, agents)),
-        wall_(!ctx.lockstep()) {}
+      : writers_(dds::instance_writers(ctx.participant(), dds::kMocapPoseTopic, 0, agents)) {}
 
   void frame(const MocapFrame& frame) override {
     for (int b = 0; b < frame.body_count; ++b) {
       msg::MocapPose pose = adapter::to_msg(frame, frame.samples[static_cast<std::size_t>(b)]);
-      if (wall_) {
-        // Wall clock: stamped on CLOCK_MONOTONIC like the bridge's, so that every process
-        // can measure the pipeline from this publication.
-        const std::int64_t now_ns = runtime::WallClock().now_ns();
-        pose.sample_time_ns(static_cast<std::uint64_t>(now_ns));
-        pose.exposure_time_ns(
-            static_cast<std::uint64_t>(now_ns - static_cast<std::int64_t>(frame.latency_s * 1e9)));
-      }
+      stamp(frame, pose);
       write(pose);
     }
   }
 
+ protected:
+  virtual void stamp(const MocapFrame& /*frame*/, msg::MocapPose& /*pose*/) const {}
+  void write(const msg::MocapPose& pose) {
+    if (pose.body_id() < writers_.size()) writers_[pose.body_id()]->write(pose);
+  }
+
+ private:
+  std::vector<std::unique_ptr<dds::Writer<decltype(dds::kMocapPoseTopic)>>> writers_;
+};
+
+// Wall clock: each pose stamped on CLOCK_MONOTONIC like the bridge's, so that every process can
+// measure the pipeline from this publication; on the stand the resting team's, kept fresh.
+class WallTopicPoses final : public TopicPoses {
+ public:
+  using TopicPoses::TopicPoses;
+
   void standing(const Simulator& sim, std::uint64_t k) override {
-    if (!wall_) return;  // lockstep agents fly the onboard state: no poses to keep fresh
     const std::int64_t now_ns = runtime::WallClock().now_ns();
     for (int b = 0; b <= sim.agent_count(); ++b) {
       const RigidBodyState& body = b == 0 ? sim.payload() : sim.agent(b).body;
@@ -55,11 +64,12 @@ class TopicPoses final : public PoseOutput {
   }
 
  private:
-  void write(const msg::MocapPose& pose) {
-    if (pose.body_id() < writers_.size()) writers_[pose.body_id()]->write(pose);
+  void stamp(const MocapFrame& frame, msg::MocapPose& pose) const override {
+    const std::int64_t now_ns = runtime::WallClock().now_ns();
+    pose.sample_time_ns(static_cast<std::uint64_t>(now_ns));
+    pose.exposure_time_ns(
+        static_cast<std::uint64_t>(now_ns - static_cast<std::int64_t>(frame.latency_s * 1e9)));
   }
-  std::vector<std::unique_ptr<dds::Writer<decltype(dds::kMocapPoseTopic)>>> writers_;
-  const bool wall_;
 };
 
 // The hardware path in rehearsal: NatNet on loopback, like Motive, for coflow_mocap_bridge.
@@ -114,7 +124,10 @@ class NoPoses final : public PoseOutput {
 std::unique_ptr<PoseOutput> make_pose_output(node::NodeContext& ctx, const SimSettings& settings,
                                              int agents) {
   const config::RunLayout& l = ctx.layout();
-  if (!l.uses_mocap_bridge()) return std::make_unique<TopicPoses>(ctx, agents);
+  if (!l.uses_mocap_bridge()) {
+    if (l.lockstep()) return std::make_unique<TopicPoses>(ctx, agents);
+    return std::make_unique<WallTopicPoses>(ctx, agents);
+  }
   if (l.simulator_emits_natnet) return std::make_unique<NatNetPoses>(settings.natnet);
   return std::make_unique<NoPoses>();
 }

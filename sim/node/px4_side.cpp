@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <vector>
 
 #include "coflow/dds/endpoints.hpp"
@@ -48,6 +49,53 @@ const char* to_string(StandInControl c) {
       return "land";
   }
   return "?";
+}
+
+// How a tick waits for the bridges' answers to it, picked once from the run layout:
+//   BoundedAnswerWait (lockstep): until every vehicle's answer of the tick is here, draining as
+//     it comes, at most run.lockstep_timeout_s;
+//   NoAnswerWait (wall clock): not at all: the stand-ins take what has come, as PX4 would.
+class AnswerWait {
+ public:
+  virtual ~AnswerWait() = default;
+  // Waits until `answered()`, calling `drain()` on every wake-up; true when it waited (so
+  // that whoever has not answered counts a timed-out wait).
+  virtual bool wait(const std::function<bool()>& answered, const std::function<void()>& drain) = 0;
+};
+
+class BoundedAnswerWait final : public AnswerWait {
+ public:
+  explicit BoundedAnswerWait(node::NodeContext& ctx)
+      : ctx_(ctx), timeout_(static_cast<int>(ctx.run().lockstep_timeout_s * 1000)) {}
+
+  bool wait(const std::function<bool()>& answered, const std::function<void()>& drain) override {
+    const auto until = std::chrono::steady_clock::now() + timeout_;
+    dds::Waiter& w = ctx_.waiter();
+    while (!answered() && std::chrono::steady_clock::now() < until && !ctx_.stop_requested()) {
+      const auto seen = w.generation();
+      drain();
+      if (answered()) break;
+      w.wait_until(seen, until);
+    }
+    return true;
+  }
+
+ private:
+  node::NodeContext& ctx_;
+  const std::chrono::milliseconds timeout_;
+};
+
+class NoAnswerWait final : public AnswerWait {
+ public:
+  bool wait(const std::function<bool()>& /*answered*/,
+            const std::function<void()>& /*drain*/) override {
+    return false;
+  }
+};
+
+std::unique_ptr<AnswerWait> make_answer_wait(node::NodeContext& ctx) {
+  if (ctx.layout().lockstep()) return std::make_unique<BoundedAnswerWait>(ctx);
+  return std::make_unique<NoAnswerWait>();
 }
 
 template <Release R>
@@ -100,10 +148,10 @@ class Px4SideImpl final : public Px4Side {
 
  public:
   Px4SideImpl(node::NodeContext& ctx, const px4::Px4Settings& s)
-      : ctx_(ctx),
-        s_(s),
+      : s_(s),
         rotors_(vehicle::rotor_params_from(ctx.scenario().manipulator)),
-        normaliser_(rotors_) {
+        normaliser_(rotors_),
+        answers_(make_answer_wait(ctx)) {
     const bool motors = s.mode == px4::ControlMode::kDirectActuator;
     if (motors) {
       const px4::MotorMapResult m = px4::make_motor_map(
@@ -155,17 +203,7 @@ class Px4SideImpl final : public Px4Side {
     // the tick before.
     const bool first = first_take_;
     first_take_ = false;
-    if (ctx_.lockstep() && !first) {
-      const auto until =
-          std::chrono::steady_clock::now() +
-          std::chrono::milliseconds(static_cast<int>(ctx_.run().lockstep_timeout_s * 1000));
-      dds::Waiter& w = ctx_.waiter();
-      while (!answered(us) && std::chrono::steady_clock::now() < until && !ctx_.stop_requested()) {
-        const auto seen = w.generation();
-        drain(now_ns);
-        if (answered(us)) break;
-        w.wait_until(seen, until);
-      }
+    if (!first && answers_->wait([&] { return answered(us); }, [&] { drain(now_ns); })) {
       for (auto& vp : vehicles_) {
         if (!answered_one(*vp, us)) ++vp->lockstep_waits_timed_out;
       }
@@ -345,10 +383,10 @@ class Px4SideImpl final : public Px4Side {
     return w;
   }
 
-  node::NodeContext& ctx_;
   const px4::Px4Settings s_;
   const vehicle::RotorParams rotors_;
   const px4::WrenchNormaliser normaliser_;
+  std::unique_ptr<AnswerWait> answers_;
   px4::MotorMap map_{};
   std::vector<std::unique_ptr<Vehicle>> vehicles_;
   bool first_take_{true};

@@ -6,7 +6,7 @@ add_library(coflow::mocap_settings ALIAS coflow_mocap_settings)
 target_include_directories(coflow_mocap_settings PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(coflow_mocap_settings PUBLIC coflow::mocap_io coflow::config PRIVATE coflow::warnings)
 # The node as a library, so that tests reach its adapter.
-add_library(coflow_mocap_node bridge_node.cpp adapter.cpp)
+add_library(coflow_mocap_node bridge_node.cpp adapter.cpp replay_clock.cpp)
 add_library(coflow::mocap_node ALIAS coflow_mocap_node)
 target_include_directories(coflow_mocap_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(coflow_mocap_node PUBLIC coflow::mocap_core coflow::mocap_settings coflow::node

@@ -14,6 +14,7 @@ BridgeNode::BridgeNode(node::NodeContext& ctx)
       pose_w_(dds::instance_writers(ctx.participant(), dds::kMocapPoseTopic, 0,
                                     ctx.scenario().team.agents)),
       last_connect_ns_(clock_.now_ns()),
+      replay_clock_(make_replay_clock(ctx)),
       pacer_(s_.replay_rate) {
   if (s_.natnet == nullptr) {
     clock_r_ = std::make_unique<dds::Reader<decltype(dds::kClockTopic)>>(
@@ -60,20 +61,13 @@ bool BridgeNode::take_clock() {
   return finished;
 }
 
-std::int64_t BridgeNode::run_now_ns() {
-  if (ctx_.lockstep()) return have_tick_ ? static_cast<std::int64_t>(tick_.sample_time_ns()) : 0;
-  return clock_.now_ns();
-}
+std::int64_t BridgeNode::run_now_ns() const { return replay_clock_->now_ns(have_tick_, tick_); }
 
 // A recording: each frame when the run's clock reaches its time.
 bool BridgeNode::run_replay() {
   dds::Waiter& w = ctx_.waiter();
   // On the wall clock with no simulator (a rehearsal on hardware), the replay starts at once.
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
-  while (!ctx_.lockstep() && clock_r_->matched() == 0 && !ctx_.stop_requested()) {
-    const auto seen = w.generation();
-    if (!w.wait_until(seen, until) && std::chrono::steady_clock::now() >= until) break;
-  }
+  replay_clock_->await_simulator(ctx_, *clock_r_);
   const bool have_sim = clock_r_->matched() > 0;
   bool pending = false;
   std::int64_t due_ns = 0;
@@ -81,7 +75,7 @@ bool BridgeNode::run_replay() {
     const auto seen = w.generation();
     if (take_clock()) return true;  // the run is over
     if (!pacer_.started() && (have_tick_ || !have_sim)) {
-      pacer_.start(ctx_.lockstep() ? 0 : (have_tick_ ? first_tick_wall_ns_ : clock_.now_ns()));
+      pacer_.start(replay_clock_->start_ns(have_tick_, first_tick_wall_ns_));
     }
     if (pacer_.started() && !pending && !replay_ended_) {
       const SourceStatus st = s_.make_source->next_frame(std::chrono::milliseconds(0), frame_);
@@ -101,11 +95,7 @@ bool BridgeNode::run_replay() {
       pending = false;
       continue;
     }
-    if (pending && !ctx_.lockstep()) {
-      w.wait_until(seen, runtime::WallClock::to_steady(due_ns));
-    } else {
-      w.wait_for(seen, std::chrono::milliseconds(100));  // lockstep: the next tick wakes us
-    }
+    replay_clock_->wait(w, seen, pending, due_ns);
   }
   return false;
 }

@@ -10,6 +10,7 @@
 
 #include "coflow/dds/endpoints.hpp"
 #include "coflow/mocap/node/bridge_settings.hpp"
+#include "coflow/mocap/node/replay_clock.hpp"
 #include "coflow/mocap/pose_pipeline.hpp"
 #include "coflow/mocap/replay_pacer.hpp"
 #include "coflow/node/context.hpp"
@@ -26,8 +27,8 @@ class BridgeNode {
  private:
   bool run_live();
   bool run_replay();
-  // The run's time now, and whether the replay may start (ticks seen, or no simulator).
-  std::int64_t run_now_ns();
+  // The run's time now (replay_clock.hpp).
+  std::int64_t run_now_ns() const;
   bool take_clock();  // true when the run is over
   void reconnect_if_unanswered();
   void publish(const MocapFrame& frame);
@@ -44,11 +45,12 @@ class BridgeNode {
   PoseArray poses_;
   std::uint64_t published_{0}, unstamped_{0}, last_unknown_{0};
   std::int64_t last_connect_ns_;
-  // Replays: the run's clock (ticks) and the pace.
+  // Replays: the run's clock (ticks, and how the replay keeps pace with them) and the pace.
   std::unique_ptr<dds::Reader<decltype(dds::kClockTopic)>> clock_r_;
   msg::Clock tick_;
   bool have_tick_{false};
   std::int64_t first_tick_wall_ns_{0};
+  std::unique_ptr<ReplayClock> replay_clock_;
   ReplayPacer pacer_;
   bool replay_ended_{false};
 };

@@ -1,6 +1,5 @@
 #include "px4_bridge_node.hpp"
 
-#include <chrono>
 #include <cmath>
 
 #include "coflow/dds/eigen.hpp"
@@ -11,16 +10,8 @@ namespace coflow::px4::node {
 
 namespace {
 
-// A wall-clock arm state older than this: the arm bridge is gone.
-constexpr std::int64_t kArmStateTimeout_ns = 250'000'000;
 // A mission older than this on the host's monotonic clock is a replay, not an operator now.
 constexpr double kMissionMaxAge_s = 2.0;
-
-std::uint64_t system_clock_us() {
-  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
-                                        std::chrono::system_clock::now().time_since_epoch())
-                                        .count());
-}
 
 OperatorCommand operator_command(std::uint8_t mission) {
   switch (mission) {
@@ -62,6 +53,7 @@ Px4BridgeNode<R>::Px4BridgeNode(coflow::node::NodeContext& ctx, const BridgeOpti
       rotors_(vehicle::rotor_params_from(ctx.scenario().manipulator)),
       map_(motor_map_for(rotors_, ctx.scenario().manipulator.airframe, options.mode)),
       builder_(std::make_unique<SetpointBuilder>(rotors_, map_)),
+      clock_(make_bridge_clock(ctx)),
       command_r_(ctx.participant(), dds::kCommandTopic.of(ctx.options().id), &ctx.waiter()),
       mission_r_(ctx.participant(), dds::kMissionTopic, &ctx.waiter()),
       arm_r_(ctx.participant(), dds::kArmStateTopic.of(ctx.options().id), &ctx.waiter()),
@@ -136,7 +128,7 @@ void Px4BridgeNode<R>::take_mission(std::int64_t now_ns) {
     if (c == OperatorCommand::kNone) continue;
     // coflow mission stamps with the host's monotonic clock; its age on that clock says
     // whether this is the operator now or a replay. On the run clock the request is then
-    // as old as that (lockstep: issued when it arrived).
+    // as old as that (lockstep: issued when it arrived; bridge_clock.hpp).
     const double age_s =
         1e-9 * static_cast<double>(wall_now_ns - static_cast<std::int64_t>(m.sample_time_ns()));
     in_.request.valid = true;
@@ -144,8 +136,7 @@ void Px4BridgeNode<R>::take_mission(std::int64_t now_ns) {
     in_.request.command = c;
     in_.request.issued_ns = age_s > kMissionMaxAge_s || age_s < -1.0
                                 ? now_ns - static_cast<std::int64_t>(1e10)
-                            : ctx_.lockstep() ? now_ns
-                                              : now_ns - static_cast<std::int64_t>(age_s * 1e9);
+                                : clock_->issued_ns(now_ns, age_s);
     spdlog::warn("MISSION px4_bridge={} seq={} command={} age_s={:.3f}", id_, m.sequence_number(),
                  static_cast<int>(m.command()), age_s);
   }
@@ -207,13 +198,6 @@ std::string Px4BridgeNode<R>::missing_inputs(const coflow::node::Tick& t) const 
 }
 
 template <Release R>
-std::uint64_t Px4BridgeNode<R>::stamp_us(const coflow::node::Tick& t) const {
-  // Lockstep: the tick's time, so that the stand-in knows which tick a sample answers;
-  // wall clock: the host's system clock in microseconds, as ROS 2 nodes stamp for PX4.
-  return ctx_.lockstep() ? static_cast<std::uint64_t>(t.now_ns / 1000) : system_clock_us();
-}
-
-template <Release R>
 void Px4BridgeNode<R>::send_vehicle_command(Px4Request r, std::uint64_t us) {
   if (r == Px4Request::kNone) return;
   const Px4Command c = r == Px4Request::kSetOffboard
@@ -269,8 +253,7 @@ void Px4BridgeNode<R>::publish_onboard(const coflow::node::Tick& t, const Arming
   }
   dropped_since_state_ = false;
   if (arm_dof_ > 0) {
-    const bool stale =
-        !have_arm_ || (!ctx_.lockstep() && t.now_ns - arm_rx_ns_ > kArmStateTimeout_ns);
+    const bool stale = !have_arm_ || clock_->arm_state_stale(t.now_ns, arm_rx_ns_);
     if (stale) {
       ++n_.arm_states_stale;
       faults |= msg::HW_FAULT_ARM_STATE_STALE;
@@ -317,7 +300,7 @@ bool Px4BridgeNode<R>::answer(const coflow::node::Tick& t) {
   const ArmingOutput out = arming_.step(in_);
   if (out.armed_event) land_.set_ground(estimate_.position_m.z());
   log_transitions(out, t);
-  const std::uint64_t us = stamp_us(t);
+  const std::uint64_t us = clock_->stamp_us(t);
   // The setpoints and the command first, the proof of life last: a stand-in that has the
   // OffboardControlMode of a tick has (nearly always) the rest of it too.
   send_vehicle_command(out.send, us);
@@ -337,7 +320,7 @@ template <Release R>
 nlohmann::json Px4BridgeNode<R>::summary(const coflow::node::FollowStats& follow) const {
   nlohmann::json j;
   j["id"] = id_;
-  j["clock"] = ctx_.lockstep() ? "lockstep" : "wall";
+  j["clock"] = coflow::config::to_string(ctx_.layout().clock);
   j["px4_release"] = std::string(to_string(R));
   j["namespace"] = opt_.ns;
   j["mode"] = std::string(to_string(opt_.mode));

@@ -13,10 +13,12 @@
 // Tick-driven like the agent (coflow/node/ticks.hpp). Lockstep: tick k is answered from
 // PX4's odometry and status of tick k (the simulator's stand-in stamps them with the tick's
 // time) and the agent's command of tick k-1: the bridge's own latency on hardware is one
-// cycle too, and it keeps every tick's inputs exact. Wall clock: the newest of each.
+// cycle too, and it keeps every tick's inputs exact. Wall clock: the newest of each. How it
+// stamps and ages on either clock is picked once from the run layout (bridge_clock.hpp).
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "bridge_clock.hpp"
 #include "bridge_options.hpp"
 #include "coflow/dds/endpoints.hpp"
 #include "coflow/node/context.hpp"
@@ -65,7 +67,6 @@ class Px4BridgeNode final : public coflow::node::TickSteps {
   void send_setpoints(std::uint64_t stamp_us);
   void publish_onboard(const coflow::node::Tick& t, const ArmingOutput& out);
   void log_transitions(const ArmingOutput& out, const coflow::node::Tick& t);
-  std::uint64_t stamp_us(const coflow::node::Tick& t) const;
   nlohmann::json summary(const coflow::node::FollowStats& follow) const;
 
   coflow::node::NodeContext& ctx_;
@@ -75,6 +76,7 @@ class Px4BridgeNode final : public coflow::node::TickSteps {
   const vehicle::RotorParams rotors_;
   MotorMap map_;
   std::unique_ptr<SetpointBuilder> builder_;
+  std::unique_ptr<BridgeClock> clock_;
   OffboardArming arming_;
   LandDetector land_;
 

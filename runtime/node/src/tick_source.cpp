@@ -27,6 +27,68 @@ SteadyClock::duration seconds(double s) {
 }
 }  // namespace
 
+// How the ticks are timed, picked once in the constructor from the run layout.
+class TickSource::Timing {
+ public:
+  virtual ~Timing() = default;
+  // The samples' lockstep flag (idl/clock.idl).
+  virtual bool lockstep() const = 0;
+  virtual void wait_for_tick() = 0;
+  // Whether the sample of tick `step` goes out.
+  virtual bool publishes(std::uint64_t step) const = 0;
+  virtual Collected collect(std::uint64_t k,
+                            const std::function<void(const msg::ActuatorCommand&)>& on_command,
+                            const std::function<void()>& stream) = 0;
+  virtual void tick_done() = 0;
+};
+
+// Lockstep: a tick at once, every sample out, and every expected id's command of tick k (the
+// barrier) before the next.
+class TickSource::LockstepTiming final : public TickSource::Timing {
+ public:
+  explicit LockstepTiming(TickSource& src) : src_(src) {}
+  bool lockstep() const override { return true; }
+  void wait_for_tick() override {}
+  bool publishes(std::uint64_t /*step*/) const override { return true; }
+  Collected collect(std::uint64_t k,
+                    const std::function<void(const msg::ActuatorCommand&)>& on_command,
+                    const std::function<void()>& stream) override {
+    return src_.collect_lockstep(k, on_command, stream);
+  }
+  void tick_done() override {}
+
+ private:
+  TickSource& src_;
+};
+
+// Wall clock: a tick at its deadline, a sample once in wall_clock_period_s, the commands there
+// (or within the answer window), and the loop's timing kept.
+class TickSource::WallTiming final : public TickSource::Timing {
+ public:
+  explicit WallTiming(TickSource& src) : src_(src) {}
+  bool lockstep() const override { return false; }
+  void wait_for_tick() override { src_.wait_for_deadline(); }
+  bool publishes(std::uint64_t step) const override {
+    const auto every = static_cast<std::uint64_t>(
+        std::max(1.0, std::round(src_.s_.wall_clock_period_s / std::max(src_.s_.tick_s, 1e-9))));
+    return step % every == 0;
+  }
+  Collected collect(std::uint64_t k,
+                    const std::function<void(const msg::ActuatorCommand&)>& on_command,
+                    const std::function<void()>& /*stream*/) override {
+    return src_.collect_wall(k, on_command);
+  }
+  void tick_done() override { src_.schedule_.cycle_finished(src_.wall_.now_ns()); }
+
+ private:
+  TickSource& src_;
+};
+
+std::unique_ptr<TickSource::Timing> TickSource::make_timing(const NodeContext& ctx) {
+  if (ctx.layout().lockstep()) return std::make_unique<LockstepTiming>(*this);
+  return std::make_unique<WallTiming>(*this);
+}
+
 TickSource::TickSource(NodeContext& ctx, SourceSettings settings)
     : ctx_(ctx),
       s_(std::move(settings)),
@@ -35,7 +97,10 @@ TickSource::TickSource(NodeContext& ctx, SourceSettings settings)
       barrier_(s_.ids),
       wall_start_ns_(wall_.now_ns()),
       schedule_(make_schedule(wall_start_ns_)),
-      answered_step_(s_.ids.size(), -1) {}
+      answered_step_(s_.ids.size(), -1),
+      timing_(make_timing(ctx)) {}
+
+TickSource::~TickSource() = default;
 
 bool TickSource::take_command(msg::ActuatorCommand& out) {
   for (auto& r : command_r_) {
@@ -101,13 +166,12 @@ bool TickSource::wait_discovery(int clock_readers, const std::function<bool()>& 
 }
 
 void TickSource::publish(const msg::Clock& tick) {
-  const auto every = static_cast<std::uint64_t>(
-      std::max(1.0, std::round(s_.wall_clock_period_s / std::max(s_.tick_s, 1e-9))));
-  if (ctx_.lockstep() || tick.step() % every == 0) clock_w_.write(tick);
+  if (timing_->publishes(tick.step())) clock_w_.write(tick);
 }
 
-void TickSource::wait_for_tick() {
-  if (ctx_.lockstep()) return;
+void TickSource::wait_for_tick() { timing_->wait_for_tick(); }
+
+void TickSource::wait_for_deadline() {
   // CLOCK_MONOTONIC is steady_clock on Linux: the deadline is absolute.
   const auto deadline = runtime::WallClock::to_steady(schedule_.deadline_ns());
   dds::Waiter& w = ctx_.waiter();
@@ -119,7 +183,12 @@ void TickSource::wait_for_tick() {
 Collected TickSource::collect(std::uint64_t k,
                               const std::function<void(const msg::ActuatorCommand&)>& on_command,
                               const std::function<void()>& stream) {
-  if (!ctx_.lockstep()) return collect_wall(k, on_command);
+  return timing_->collect(k, on_command, stream);
+}
+
+Collected TickSource::collect_lockstep(
+    std::uint64_t k, const std::function<void(const msg::ActuatorCommand&)>& on_command,
+    const std::function<void()>& stream) {
   barrier_.begin(k);
   dds::Waiter& w = ctx_.waiter();
   const int n = static_cast<int>(s_.ids.size());
@@ -212,15 +281,13 @@ std::int64_t TickSource::answer_age(std::size_t i, std::uint64_t k) const {
   return std::max<std::int64_t>(0, static_cast<std::int64_t>(k) - answered_step_[i]);
 }
 
-void TickSource::tick_done() {
-  if (!ctx_.lockstep()) schedule_.cycle_finished(wall_.now_ns());
-}
+void TickSource::tick_done() { timing_->tick_done(); }
 
 void TickSource::finish(std::uint64_t k, std::uint64_t t_ns) {
   msg::Clock done;
   done.step(k);
   done.sample_time_ns(t_ns);
-  done.lockstep(ctx_.lockstep());
+  done.lockstep(timing_->lockstep());
   done.finished(true);
   clock_w_.write(done);
   clock_w_.wait_acked(2s);  // the others stop on it: make sure they have it

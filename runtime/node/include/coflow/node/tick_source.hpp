@@ -9,6 +9,9 @@
 //                       handed to the process; wall: whatever commands are there;
 //   finish              a last tick marked finished, acknowledged by every reader.
 //
+// Which of those a tick does is picked once, in the constructor, from the run layout (a
+// lockstep or a wall-clock timing object, tick_source.cpp): no tick asks.
+//
 // One timeout policy and one peer-loss detector: a lockstep tick ends the run when an
 // expected writer's liveliness has been lost for run.peer_loss_s (a killed process; a
 // live one waiting for a tick keeps asserting it) or when its answer has not come within
@@ -17,6 +20,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -55,6 +59,10 @@ struct SourceSettings {
 class TickSource {
  public:
   TickSource(NodeContext& ctx, SourceSettings settings);
+  ~TickSource();
+  // Not copied: its timing object refers to it.
+  TickSource(const TickSource&) = delete;
+  TickSource& operator=(const TickSource&) = delete;
 
   // Waits until every answerer's command writer and clock reader is matched and `ready()`
   // (the process's own conditions) holds. False on time-out (logged) or stop.
@@ -126,8 +134,18 @@ class TickSource {
   std::uint64_t answered_in_window_{0};
   std::uint64_t window_expired_{0};
   runtime::LoopSchedule make_schedule(std::int64_t start_ns) const;
+  void wait_for_deadline();
+  Collected collect_lockstep(std::uint64_t k,
+                             const std::function<void(const msg::ActuatorCommand&)>& on_command,
+                             const std::function<void()>& stream);
   Collected collect_wall(std::uint64_t k,
                          const std::function<void(const msg::ActuatorCommand&)>& on_command);
+  // The clock's part (tick_source.cpp): LockstepTiming or WallTiming, from ctx.layout().
+  class Timing;
+  class LockstepTiming;
+  class WallTiming;
+  std::unique_ptr<Timing> timing_;  // last: it refers to the members above
+  std::unique_ptr<Timing> make_timing(const NodeContext& ctx);
 };
 
 }  // namespace coflow::node

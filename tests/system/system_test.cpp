@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -110,8 +111,19 @@ TEST(System, BadProfileOrOutFolderIsAClearExit2) {
     const auto code = planner.wait_exit(10s);
     ASSERT_TRUE(code);
     EXPECT_EQ(*code, 2) << extra[0];
-    ASSERT_FALSE(planner.lines().empty());
-    EXPECT_NE(planner.lines().back().find(extra[1]), std::string::npos) << planner.lines().back();
+    // Its own line, wherever it falls: Fast DDS's logger writes from a thread of its own to
+    // stdout, and the tail of its line (a colour reset) came after ours once in CI.
+    const std::vector<std::string>& lines = planner.lines();
+    std::string all;
+    for (const std::string& l : lines) all += l + "\n";
+    EXPECT_EQ(std::count_if(lines.begin(), lines.end(),
+                            [&](const std::string& l) {
+                              return l.rfind("coflow_planner: ", 0) == 0 &&
+                                     l.find(extra[1]) != std::string::npos;
+                            }),
+              1)
+        << extra[0] << ":\n"
+        << all;
   }
 }
 

@@ -117,7 +117,9 @@ scenario::Scenario load_scenario_file(const std::string& path) {
 }
 
 int report_config_error(const ConfigError& e) {
-  std::cerr << "coflow: " << e.what() << '\n';
+  // One write, so that no other thread's output (Fast DDS's logger) splits the line.
+  const std::string line = std::string("coflow: ") + e.what() + "\n";
+  std::cerr.write(line.data(), static_cast<std::streamsize>(line.size()));
   return 2;
 }
 

@@ -1,6 +1,7 @@
 #include "coflow/node/context.hpp"
 
 #include <CLI/CLI.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -105,7 +106,11 @@ std::unique_ptr<NodeContext> NodeContext::create(int argc, char** argv, const st
       ctx->fc_participant_ = std::make_unique<dds::Participant>(fc);
     }
   } catch (const dds::DdsError& e) {
-    std::cerr << ctx->name_ << ": " << e.what() << '\n';
+    // Fast DDS's own log of the failure first (its thread writes it in pieces to stdout),
+    // then ours in one write, so that ours is a whole line of its own (seen split in CI).
+    eprosima::fastdds::dds::Log::Flush();
+    const std::string line = ctx->name_ + ": " + e.what() + "\n";
+    std::cerr.write(line.data(), static_cast<std::streamsize>(line.size()));
     exit_code = 2;
     return nullptr;
   }

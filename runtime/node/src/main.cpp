@@ -17,7 +17,9 @@ int run_main(int argc, char** argv, const NodeSpec& spec,
   } catch (const config::ConfigError& e) {
     rc = config::report_config_error(e);
   } catch (const BadInput& e) {
-    std::cerr << ctx->name() << ": " << e.what() << '\n';
+    // One write, so that no other thread's output (Fast DDS's logger) splits the line.
+    const std::string line = ctx->name() + ": " + e.what() + "\n";
+    std::cerr.write(line.data(), static_cast<std::streamsize>(line.size()));
     rc = 2;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

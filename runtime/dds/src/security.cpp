@@ -18,6 +18,7 @@
 #include <memory>
 #include <sstream>
 
+#include "coflow/dds/openssl_ptr.hpp"
 #include "coflow/dds/participant.hpp"
 
 namespace coflow::dds {
@@ -26,17 +27,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-template <class T, void (*Free)(T*)>
-struct FreeWith {
-  void operator()(T* p) const { Free(p); }
-};
-using X509Ptr = std::unique_ptr<X509, FreeWith<X509, X509_free>>;
-using CrlPtr = std::unique_ptr<X509_CRL, FreeWith<X509_CRL, X509_CRL_free>>;
-using KeyPtr = std::unique_ptr<EVP_PKEY, FreeWith<EVP_PKEY, EVP_PKEY_free>>;
-using StorePtr = std::unique_ptr<X509_STORE, FreeWith<X509_STORE, X509_STORE_free>>;
-using StoreCtxPtr = std::unique_ptr<X509_STORE_CTX, FreeWith<X509_STORE_CTX, X509_STORE_CTX_free>>;
-using BioPtr = std::unique_ptr<BIO, FreeWith<BIO, BIO_free_all>>;
-using Pkcs7Ptr = std::unique_ptr<PKCS7, FreeWith<PKCS7, PKCS7_free>>;
+using X509Ptr = OpenSslPtr<X509, X509_free>;
+using CrlPtr = OpenSslPtr<X509_CRL, X509_CRL_free>;
+using KeyPtr = OpenSslPtr<EVP_PKEY, EVP_PKEY_free>;
+using StorePtr = OpenSslPtr<X509_STORE, X509_STORE_free>;
+using StoreCtxPtr = OpenSslPtr<X509_STORE_CTX, X509_STORE_CTX_free>;
+using BioPtr = OpenSslPtr<BIO, BIO_free_all>;
+using Pkcs7Ptr = OpenSslPtr<PKCS7, PKCS7_free>;
 
 [[noreturn]] void fail(const std::string& file, const std::string& problem) {
   throw DdsError("coflow: security: " + file + ": " + problem);

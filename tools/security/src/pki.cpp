@@ -9,20 +9,20 @@
 
 #include <ctime>
 
+#include "coflow/dds/openssl_ptr.hpp"
+
 namespace coflow::security {
 
 namespace {
 
-template <class T, void (*Free)(T*)>
-struct FreeWith {
-  void operator()(T* p) const { Free(p); }
-};
-using Bio = std::unique_ptr<BIO, FreeWith<BIO, BIO_free_all>>;
-using Pkcs7 = std::unique_ptr<PKCS7, FreeWith<PKCS7, PKCS7_free>>;
-using Crl = std::unique_ptr<X509_CRL, FreeWith<X509_CRL, X509_CRL_free>>;
-using Bn = std::unique_ptr<BIGNUM, FreeWith<BIGNUM, BN_free>>;
-using Asn1Int = std::unique_ptr<ASN1_INTEGER, FreeWith<ASN1_INTEGER, ASN1_INTEGER_free>>;
-using Asn1Time = std::unique_ptr<ASN1_TIME, FreeWith<ASN1_TIME, ASN1_TIME_free>>;
+using dds::OpenSslPtr;
+
+using Bio = OpenSslPtr<BIO, BIO_free_all>;
+using Pkcs7 = OpenSslPtr<PKCS7, PKCS7_free>;
+using Crl = OpenSslPtr<X509_CRL, X509_CRL_free>;
+using Bn = OpenSslPtr<BIGNUM, BN_free>;
+using Asn1Int = OpenSslPtr<ASN1_INTEGER, ASN1_INTEGER_free>;
+using Asn1Time = OpenSslPtr<ASN1_TIME, ASN1_TIME_free>;
 
 [[noreturn]] void fail(const std::string& what) {
   const unsigned long e = ERR_peek_last_error();

@@ -81,13 +81,16 @@ int AgentNode::run() {
 void AgentNode::take_tick(const msg::Clock& tick) {
   const auto now_ns = static_cast<std::int64_t>(tick.sample_time_ns());
   const auto own = static_cast<std::size_t>(id_ - 1);
-  if (policy_.onboard_from_clock && own < tick.onboard().size()) {
+  // The tick carries what the run layout puts in it, and nothing else: the onboard states
+  // when the simulator is the lockstep onboard source (onboard_in_tick), the peers' answers
+  // in lockstep (InputPolicy says the same, for which readers exist).
+  if (own < tick.onboard().size()) {
     onboard_msg_ = tick.onboard()[own];
     have_onboard_ = true;
-    // Lockstep's alone (onboard_in_tick): exact, carried from nothing, so not settled.
+    // Exact, carried from nothing, so not settled.
     onboard_heard_ns_ = now_ns;
   }
-  for (std::size_t i = 0; policy_.peers_from_clock && i < tick.team().size(); ++i) {
+  for (std::size_t i = 0; i < tick.team().size(); ++i) {
     const msg::TeamAnswer& a = tick.team()[i];
     if (i == own || !a.answered()) continue;
     const PeerSample s{adapter::target_of(a), adapter::mode_of(a.health())};

@@ -13,43 +13,65 @@ namespace coflow::sim {
 
 namespace {
 
-// The simulator is each aircraft's flight controller.
-class SimulatedOnboard final : public OnboardOutput {
+// The simulator is each aircraft's flight controller: it publishes each onboard state on the
+// aircraft's topic and takes the agents' rotor commands. Where the agents read the onboard
+// state is the clock's, picked once: TickOnboard or TopicOnboard below.
+class SimulatedOnboard : public OnboardOutput {
  public:
   SimulatedOnboard(node::NodeContext& ctx, Simulator& sim)
       : sim_(sim),
         n_(sim.agent_count()),
         // Each aircraft's onboard state is its flight controller's: that side's participant.
-        writers_(
-            dds::instance_writers(ctx.flight_controller_participant(), dds::kOnboardTopic, 1, n_)),
-        in_tick_(ctx.layout().onboard_in_tick()) {}
+        writers_(dds::instance_writers(ctx.flight_controller_participant(), dds::kOnboardTopic, 1,
+                                       n_)) {}
 
   int processes() const override { return n_; }
-  // Lockstep agents take their onboard state from the tick's sample, not the topic.
-  bool matched() const override {
-    return in_tick_ || std::count_if(writers_.begin(), writers_.end(),
-                                     [](const auto& w) { return w->matched() >= 1; }) >= n_;
-  }
-
-  void publish(std::uint64_t k, std::int64_t /*run_ns*/, msg::Clock& tick) override {
-    tick.onboard().resize(in_tick_ ? static_cast<std::size_t>(n_) : 0);
-    for (int i = 1; i <= n_; ++i) {
-      // The topic too, so that the tools see it; in lockstep no agent reads it.
-      const msg::OnboardState o = adapter::onboard(sim_, i, k);
-      if (in_tick_) tick.onboard()[static_cast<std::size_t>(i - 1)] = o;
-      writers_[static_cast<std::size_t>(i - 1)]->write(o);
-    }
-  }
 
   std::uint64_t command(int agent_id, const RotorVector& rotors, const ArmCommand& arm) override {
     return sim_.apply_command(agent_id, rotors, arm) != CommandResult::kOk ? 1 : 0;
   }
 
+ protected:
+  // Agent i's onboard state of tick k, written on its topic.
+  msg::OnboardState write(int i, std::uint64_t k) {
+    const msg::OnboardState o = adapter::onboard(sim_, i, k);
+    writers_[static_cast<std::size_t>(i - 1)]->write(o);
+    return o;
+  }
+  bool writers_matched() const {
+    return std::all_of(writers_.begin(), writers_.end(),
+                       [](const auto& w) { return w->matched() >= 1; });
+  }
+  int agents() const { return n_; }
+
  private:
   Simulator& sim_;
   const int n_;
   std::vector<std::unique_ptr<dds::Writer<decltype(dds::kOnboardTopic)>>> writers_;
-  const bool in_tick_;
+};
+
+// Lockstep: the agents take their onboard state from the tick's sample (one sample a tick,
+// not one per agent), so no agent's reader has to match; the topic too, for the tools.
+class TickOnboard final : public SimulatedOnboard {
+ public:
+  using SimulatedOnboard::SimulatedOnboard;
+  bool matched() const override { return true; }
+  void publish(std::uint64_t k, std::int64_t /*run_ns*/, msg::Clock& tick) override {
+    tick.onboard().resize(static_cast<std::size_t>(agents()));
+    for (int i = 1; i <= agents(); ++i)
+      tick.onboard()[static_cast<std::size_t>(i - 1)] = write(i, k);
+  }
+};
+
+// Wall clock: each agent reads its aircraft's topic, as from a flight controller.
+class TopicOnboard final : public SimulatedOnboard {
+ public:
+  using SimulatedOnboard::SimulatedOnboard;
+  bool matched() const override { return writers_matched(); }
+  void publish(std::uint64_t k, std::int64_t /*run_ns*/, msg::Clock& tick) override {
+    tick.onboard().resize(0);
+    for (int i = 1; i <= agents(); ++i) write(i, k);
+  }
 };
 
 // PX4 is each aircraft's flight controller, behind its bridge.
@@ -133,7 +155,8 @@ class Px4Onboard final : public OnboardOutput {
 
 std::unique_ptr<OnboardOutput> make_onboard_output(node::NodeContext& ctx, Simulator& sim) {
   if (ctx.layout().through_px4()) return std::make_unique<Px4Onboard>(ctx, sim);
-  return std::make_unique<SimulatedOnboard>(ctx, sim);
+  if (ctx.layout().onboard_in_tick()) return std::make_unique<TickOnboard>(ctx, sim);
+  return std::make_unique<TopicOnboard>(ctx, sim);
 }
 
 }  // namespace coflow::sim

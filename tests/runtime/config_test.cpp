@@ -4,7 +4,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
 
+#include "coflow/config/run_settings.hpp"
 #include "coflow/config/scenario_loader.hpp"
 
 namespace {
@@ -176,6 +180,48 @@ TEST(ScenarioConfig, AHostileKeyGivesOneShortLine) {
   EXPECT_NE(msg.find("bad\\nkey\\x01"), std::string::npos) << msg.substr(0, 200);
   EXPECT_NE(msg.find("not a known key"), std::string::npos) << msg.substr(0, 400);
   EXPECT_LT(msg.size(), 600u);
+}
+
+}  // namespace
+
+namespace {
+
+using coflow::config::load_run_settings;
+
+coflow::config::RunSettings run_settings(const std::string& run_section) {
+  return load_run_settings(Node::load_string(std::string(kGood) + run_section, "test.yaml"));
+}
+
+// GIVEN a `run.realtime` section WHEN it is read THEN each process kind gets its own priority
+// by its process name (an agent's and a bridge's with their id), and the rest none.
+TEST(RunSettings, RealtimePrioritiesGoToTheirProcessKind) {
+  const auto s = run_settings("run:\n  realtime: {sim: 40, agent: 35, px4_bridge: 38}\n");
+  EXPECT_EQ(s.realtime.of_process("coflow_sim"), 40);
+  EXPECT_EQ(s.realtime.of_process("coflow_agent_2"), 35);
+  EXPECT_EQ(s.realtime.of_process("coflow_agent_16"), 35);
+  EXPECT_EQ(s.realtime.of_process("coflow_px4_bridge_1"), 38);
+  EXPECT_EQ(s.realtime.of_process("coflow_planner"), 0);
+  EXPECT_EQ(s.realtime.of_process("coflow_mocap_bridge"), 0);
+  EXPECT_EQ(s.realtime.of_process("coflow_agentx_1"), 0);
+  EXPECT_EQ(s.realtime.of_process("agent_1"), 0);
+  EXPECT_EQ(run_settings("").realtime.of_process("coflow_sim"), 0);
+}
+
+// GIVEN a priority out of SCHED_FIFO's range for a process, or an unknown process kind WHEN
+// read THEN one error naming the key.
+TEST(RunSettings, ABadRealtimePriorityOrKindNamesTheKey) {
+  for (const auto& [section, key] : std::vector<std::pair<std::string, std::string>>{
+           {"run:\n  realtime: {agent: 99}\n", "agent"},
+           {"run:\n  realtime: {agent: -1}\n", "agent"},
+           {"run:\n  realtime: {agent: 2.5}\n", "agent"},
+           {"run:\n  realtime: {tools: 10}\n", "tools"}}) {
+    try {
+      run_settings(section);
+      ADD_FAILURE() << section << " was accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // agent per manipulator as separate processes on loopback DDS; the summary they write
 // is checked against the limits of the scenario.
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <signal.h>
 
 #include <algorithm>
@@ -10,6 +11,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "coflow/config/scenario_loader.hpp"
 #include "coflow/testing/support.hpp"
@@ -125,6 +129,71 @@ TEST(System, BadProfileOrOutFolderIsAClearExit2) {
         << extra[0] << ":\n"
         << all;
   }
+}
+
+// Every thread of `pid`: its scheduling policy and priority.
+std::vector<std::pair<int, int>> thread_scheduling(pid_t pid) {
+  std::vector<std::pair<int, int>> v;
+  for (const auto& task : fs::directory_iterator("/proc/" + std::to_string(pid) + "/task")) {
+    const auto tid = static_cast<pid_t>(std::stol(task.path().filename().string()));
+    sched_param p{};
+    const int policy = sched_getscheduler(tid);
+    if (policy < 0 || sched_getparam(tid, &p) != 0) continue;  // ended meanwhile
+    v.emplace_back(policy, p.sched_priority);
+  }
+  return v;
+}
+
+// GIVEN run.realtime gives the planner a priority WHEN it runs on the wall clock THEN every
+// one of its threads (Fast DDS's too) is SCHED_FIFO at it; in lockstep none is; and where the
+// system refuses it (no CAP_SYS_NICE) the process ends at once, exit 2, with one line.
+TEST(System, RealtimePriorityAppliesOnTheWallClockAndARefusalIsExit2) {
+  const fs::path dir = out_dir("realtime");
+  fs::create_directories(dir);
+  const fs::path scenario = dir / "short_hop_rt.yaml";
+  {
+    std::ifstream in(std::string(COFLOW_SOURCE_DIR) + "/tests/system/short_hop.yaml");
+    std::ofstream o(scenario);
+    o << in.rdbuf() << "  realtime:\n    planner: 20\n";
+  }
+  const std::string planner = coflow::testing::binary("planner/node/coflow_planner");
+  const std::vector<std::string> args = {"--scenario", scenario.string(), "--domain",
+                                         std::to_string(coflow::testing::test_domain_id())};
+  for (const std::string clock : {"wall", "lockstep"}) {
+    std::vector<std::string> a = args;
+    a.insert(a.end(), {"--clock", clock});
+    coflow::testing::Child c(planner, a);
+    ASSERT_TRUE(c.wait_for_line("coflow_planner up:", 20s)) << clock;
+    const auto threads = thread_scheduling(c.pid());
+    ASSERT_GE(threads.size(), 3u) << clock;  // main, signals, log, Fast DDS's
+    for (const auto& [policy, priority] : threads) {
+      if (clock == "wall") {
+        EXPECT_EQ(policy, SCHED_FIFO);
+        EXPECT_EQ(priority, 20);
+      } else {
+        EXPECT_EQ(policy, SCHED_OTHER);
+      }
+    }
+    c.signal(SIGTERM);
+    ASSERT_TRUE(c.wait_exit(10s)) << clock;
+  }
+  std::vector<std::string> a = {"--bounding-set", "-sys_nice", planner};
+  a.insert(a.end(), args.begin(), args.end());
+  a.insert(a.end(), {"--clock", "wall"});
+  coflow::testing::Child refused("/usr/bin/setpriv", a);
+  const auto code = refused.wait_exit(10s);
+  ASSERT_TRUE(code);
+  EXPECT_EQ(*code, 2);
+  const std::vector<std::string>& lines = refused.lines();
+  EXPECT_EQ(std::count_if(lines.begin(), lines.end(),
+                          [](const std::string& l) {
+                            return l.rfind(
+                                       "coflow_planner: run.realtime: SCHED_FIFO priority 20 "
+                                       "refused: ",
+                                       0) == 0;
+                          }),
+            1);
+  fs::remove_all(dir);
 }
 
 // GIVEN a running flight WHEN the launcher gets SIGINT THEN it exits with the reason, within

@@ -97,6 +97,19 @@ std::unique_ptr<NodeContext> NodeContext::create(int argc, char** argv, const st
     exit_code = 2;
     return nullptr;
   }
+  // Wall clock: the process's real-time priority before DDS starts its threads, which
+  // inherit it. Asked for and refused is a flight that would run starved: exit 2.
+  if (const int priority = ctx->run_.realtime.of_process(ctx->name_);
+      priority > 0 && o.clock == runtime::ClockMode::kWall) {
+    const std::string why = runtime::use_fifo_scheduling(priority);
+    if (!why.empty()) {
+      std::cerr << ctx->name_ << ": run.realtime: SCHED_FIFO priority " << priority
+                << " refused: " << why << " (needs root, CAP_SYS_NICE or an rtprio limit)\n";
+      exit_code = 2;
+      return nullptr;
+    }
+    spdlog::info("SCHED_FIFO priority {}", priority);
+  }
   try {
     ctx->participant_ = std::make_unique<dds::Participant>(o.dds);
     if (!o.flight_controller_address.empty()) {

@@ -1,14 +1,33 @@
 #include "coflow/runtime/process.hpp"
 
 #include <pthread.h>
+#include <sched.h>
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
+#include <cerrno>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <vector>
 
 namespace coflow::runtime {
+
+std::string use_fifo_scheduling(int priority) {
+  sched_param p{};
+  p.sched_priority = priority;
+  // The calling thread first (threads it starts from now on inherit the policy; not with
+  // SCHED_RESET_ON_FORK, which resets threads too), then every thread already running (the
+  // log's flusher, the signal thread): a thread left to the normal scheduler while holding
+  // the log's lock would stall a control cycle behind any busy neighbour.
+  if (sched_setscheduler(0, SCHED_FIFO, &p) != 0) return std::strerror(errno);
+  std::error_code ec;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+    const pid_t tid = static_cast<pid_t>(std::stol(task.path().filename().string()));
+    if (sched_setscheduler(tid, SCHED_FIFO, &p) != 0 && errno != ESRCH) return std::strerror(errno);
+  }
+  return {};
+}
 
 void init_logging(const LogOptions& options) {
   std::vector<spdlog::sink_ptr> sinks;

@@ -45,6 +45,12 @@ class SignalStop {
   std::thread thread_;
 };
 
+// Puts the whole process under SCHED_FIFO at `priority` (1..98): its threads now and every
+// thread started afterwards (Fast DDS's included, which inherit it), so that a busy
+// neighbour cannot preempt a control cycle. Returns "" or why not (the system's words, e.g.
+// "Operation not permitted").
+std::string use_fifo_scheduling(int priority);
+
 // At most one warning per `interval` per key; counts what it suppressed.
 class RateLimitedLog {
  public:

@@ -34,7 +34,7 @@ class SimulatedOnboard : public OnboardOutput {
  protected:
   // Agent i's onboard state of tick k, written on its topic.
   msg::OnboardState write(int i, std::uint64_t k) {
-    const msg::OnboardState o = adapter::onboard(sim_, i, k);
+    msg::OnboardState o = adapter::onboard(sim_, i, k);
     writers_[static_cast<std::size_t>(i - 1)]->write(o);
     return o;
   }

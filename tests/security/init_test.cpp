@@ -304,3 +304,31 @@ TEST(SecurityInit, IssueReplacesOneIdentityAndRevokeListsIt) {
 }
 
 }  // namespace
+
+namespace {
+
+// GIVEN the largest team coflow flies (scenario::kMaxTeamSize, 16) WHEN a folder is made or an
+// identity issued for more THEN exit 2 with one line: no key exists for an aircraft that no
+// team can have.
+TEST(SecurityInit, TeamSizeLimitsMatchTheLargestTeam) {
+  TempDir t;
+  const std::string dir = t / "keys";
+  const CommandResult big =
+      run_command(coflow_binary(), {"security", "init", dir, "--agents", "17"});
+  EXPECT_EQ(big.exit_code, 2) << joined(big.lines);
+  EXPECT_FALSE(std::filesystem::exists(dir));
+  security_init(dir, 2);
+  for (const char* id : {"agent_17", "px4_bridge_17", "arm_bridge_100", "agent_0"}) {
+    const CommandResult r =
+        run_command(coflow_binary(), {"security", "issue", dir, "--identity", id});
+    EXPECT_EQ(r.exit_code, 2) << id << ": " << joined(r.lines);
+    EXPECT_EQ(r.lines.size(), 1u) << joined(r.lines);
+  }
+  for (const char* id : {"agent_16", "px4_bridge_16"}) {
+    EXPECT_EQ(run_command(coflow_binary(), {"security", "issue", dir, "--identity", id}).exit_code,
+              0)
+        << id;
+  }
+}
+
+}  // namespace

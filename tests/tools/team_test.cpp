@@ -5,7 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "coflow/config/run_layout.hpp"
 
@@ -81,6 +85,38 @@ TEST(TeamAgainstLayout, GivenNoSimulatorThenOnlyTheWallClockFlies) {
 TEST(TeamAgainstLayout, GivenAMocapSourceThenTheBridgeMustBeOnAComputer) {
   EXPECT_EQ(check_team_against(team(), layout("mocap: {source: natnet}\n")),
             "team.yaml: computers: no computer runs 'mocap_bridge'");
+}
+
+}  // namespace
+
+namespace {
+
+// GIVEN a team file whose ssh host, user or alias starts with '-' WHEN it is loaded THEN it is
+// refused with one line naming the key: ssh would take the value for an option
+// ("-oProxyCommand=..." runs a command on the operator's computer).
+TEST(TeamFile, GivenAnSshValueThatStartsWithADashThenOneLineNamesTheKey) {
+  const std::string dir = ::testing::TempDir() + "coflow_team_dash";
+  std::filesystem::create_directories(dir);
+  for (const auto& [ssh, key] :
+       std::vector<std::pair<std::string, std::string>>{{"{host: -oProxyCommand=touch}", "host"},
+                                                        {"{host: 127.0.0.1, user: -x}", "user"},
+                                                        {"{alias: -F}", "alias"}}) {
+    const std::string file = dir + "/team.yaml";
+    std::ofstream(file)
+        << "name: dash\ndomain: 0\ncomputers:\n  - name: leader\n    ssh: " << ssh
+        << "\n    install: /usr/local\n    work: /tmp/coflow-dash\n"
+           "    address: 127.0.0.1\n    processes: [sim, planner, agent 1, agent 2]\n";
+    try {
+      coflow::tools::load_team(file);
+      ADD_FAILURE() << ssh << " was accepted";
+    } catch (const coflow::config::ConfigError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(key), std::string::npos) << what;
+      EXPECT_NE(what.find("must not start with '-'"), std::string::npos) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -30,6 +30,8 @@ bool plain(const std::string& s, const std::string& extra) {
 std::string plain_string(const config::Node& n, const std::string& key, const std::string& extra,
                          const std::string& fallback, bool required) {
   std::string v = required ? n.required_string(key) : n.optional_string(key, fallback);
+  // ssh, scp and mkdir would take it for an option ("-oProxyCommand=...").
+  if (!v.empty() && v.front() == '-') n.fail(key, "'" + v + "' must not start with '-'");
   if ((required || n.has(key)) && !plain(v, extra))
     n.fail(key, "'" + v + "' may hold only letters, digits and " +
                     (extra.empty() ? "_-" : "_-" + extra));

@@ -2,6 +2,7 @@
 
 #include <iostream>
 
+#include "coflow/scenario/scenario.hpp"
 #include "coflow/security/pki.hpp"
 
 namespace coflow::security {
@@ -16,7 +17,7 @@ CLI::App* add_security_command(CLI::App& app, SecurityArgs& a) {
   a.init_cmd->add_option("dir", a.init.dir, "folder to make (refused if it exists, unless --force)")
       ->required();
   auto* agents = a.init_cmd->add_option("--agents", a.init.agents, "number of agents in the team")
-                     ->check(CLI::Range(1, 64));
+                     ->check(CLI::Range(1, scenario::kMaxTeamSize));
   auto* team = a.init_cmd->add_option(
       "--team", a.init.team_file,
       "a team file (coflow launch's): its processes; or a scenario: its team.agents");

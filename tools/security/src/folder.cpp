@@ -16,6 +16,7 @@
 
 #include "coflow/config/yaml_node.hpp"
 #include "coflow/dds/security.hpp"
+#include "coflow/scenario/scenario.hpp"
 #include "coflow/security/documents.hpp"
 #include "coflow/security/pki.hpp"
 #include "coflow/security/policy.hpp"
@@ -180,9 +181,10 @@ IdentityFiles make_identity(const Ca& ca, const std::string& identity, std::int6
                             std::int64_t not_after_s) {
   const auto role = role_of(identity);
   if (!role) {
-    throw UsageError(
-        "unknown identity '" + identity +
-        "' (planner, agent_<i>, sim, mocap_bridge, px4_bridge_<i>, arm_bridge_<i>, operator)");
+    throw UsageError("unknown identity '" + identity +
+                     "' (planner, agent_<i>, sim, mocap_bridge, px4_bridge_<i>, arm_bridge_<i>, "
+                     "operator; i in 1.." +
+                     std::to_string(scenario::kMaxTeamSize) + ")");
   }
   Key key = generate_key();
   CertificateSpec spec;
@@ -285,7 +287,8 @@ std::vector<std::string> identities_from_team_file(const std::string& path) {
   try {
     // A scenario: the whole team of its team.agents (every process `coflow run` may start).
     const config::Node root = config::Node::load_file(path);
-    if (root.has("team")) return team_identities(root.child("team").required_int("agents", 1, 64));
+    if (root.has("team"))
+      return team_identities(root.child("team").required_int("agents", 1, scenario::kMaxTeamSize));
     // A team inventory, read by `coflow launch`'s own reader: its processes, and the operator.
     const tools::Team team = tools::load_team(path);
     std::set<std::string> runs;
@@ -308,8 +311,9 @@ std::vector<std::string> identities_from_team_file(const std::string& path) {
 }
 
 InitResult init(const InitOptions& o) {
-  if (o.team_file.empty() && (o.agents < 1 || o.agents > 64))
-    throw UsageError("--agents must be in 1..64, not " + std::to_string(o.agents));
+  if (o.team_file.empty() && (o.agents < 1 || o.agents > scenario::kMaxTeamSize))
+    throw UsageError("--agents must be in 1.." + std::to_string(scenario::kMaxTeamSize) +
+                     " (the largest team), not " + std::to_string(o.agents));
   const std::vector<std::string> identities =
       o.team_file.empty() ? team_identities(o.agents) : identities_from_team_file(o.team_file);
   if (o.days < 1 || o.days > 36500)

@@ -3,6 +3,7 @@
 #include <cctype>
 
 #include "coflow/dds/topics.hpp"
+#include "coflow/scenario/scenario.hpp"
 
 namespace coflow::security {
 
@@ -10,14 +11,17 @@ namespace {
 
 namespace d = coflow::dds;
 
-// "agent_12" with prefix "agent_" -> true (a positive number follows, no leading zero).
+// "agent_12" with prefix "agent_" -> true: a number of the team's ids follows (1..the largest
+// team, no leading zero), so that no identity is issued for an aircraft no team can have.
 bool numbered(const std::string& name, const std::string& prefix) {
   if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) return false;
-  if (name[prefix.size()] == '0') return false;
+  if (name[prefix.size()] == '0' || name.size() - prefix.size() > 2) return false;
+  int id = 0;
   for (std::size_t i = prefix.size(); i < name.size(); ++i) {
     if (std::isdigit(static_cast<unsigned char>(name[i])) == 0) return false;
+    id = 10 * id + (name[i] - '0');
   }
-  return name.size() - prefix.size() <= 3;
+  return id >= 1 && id <= scenario::kMaxTeamSize;
 }
 
 }  // namespace

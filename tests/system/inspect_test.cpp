@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -220,6 +221,40 @@ TEST(TopicTools, ListAndHzSeeALiveRun) {
 
   run.signal(SIGINT);
   EXPECT_TRUE(run.wait_exit(15s));
+  fs::remove_all(out);
+}
+
+// GIVEN a wall-clock run found by its name WHEN `coflow mission hold` is sent without --expect
+// THEN it waits for every process of the run that reads missions (the planner and both
+// agents: 3), says "3 of 3", and every one of them logs the command.
+TEST(MissionTool, WithoutExpectItWaitsForEveryProcessOfTheRun) {
+  coflow::testing::ShmJanitor janitor;
+  const fs::path out = out_dir("mission_tool");
+  const std::string name = "mission_" + std::to_string(getpid());
+  Child run =
+      coflow({"run", "--scenario", scenario_file("single_obstacle"), "--out", out.string(),
+              "--clock", "wall", "--domain", std::to_string(coflow::testing::test_domain_id()),
+              "--topic-prefix", coflow::testing::unique_topic_prefix(), "--name", name, "--quiet"});
+  ASSERT_TRUE(run.wait_for_line("coflow run: " + name + ":", 30s))
+      << (run.lines().empty() ? "" : run.lines().back());
+  Child m = coflow({"mission", "hold", "--run", name, "--timeout", "20"});
+  const auto code = m.wait_exit(45s);
+  ASSERT_TRUE(code);
+  EXPECT_EQ(*code, 0) << lines_of(m);
+  EXPECT_NE(lines_of(m).find("to 3 of 3 readers, all acknowledged"), std::string::npos)
+      << lines_of(m);
+  run.signal(SIGINT);
+  EXPECT_TRUE(run.wait_exit(15s));
+  // Each reader's log has the command: the planner's "mission seq=..." and each agent's
+  // "MISSION agent=i".
+  const auto log_has = [&](const std::string& file, const std::string& needle) {
+    std::ifstream in(out / "logs" / file);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return text.find(needle) != std::string::npos;
+  };
+  EXPECT_TRUE(log_has("coflow_planner.log", "mission seq="));
+  EXPECT_TRUE(log_has("coflow_agent_1.log", "MISSION agent=1"));
+  EXPECT_TRUE(log_has("coflow_agent_2.log", "MISSION agent=2"));
   fs::remove_all(out);
 }
 

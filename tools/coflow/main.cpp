@@ -4,9 +4,11 @@
 #include <functional>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "coflow/config/yaml_node.hpp"
 #include "coflow/security/command.hpp"
 #include "coflow/version.hpp"
 #include "commands.hpp"
@@ -194,8 +196,9 @@ void add_demo(CLI::App& app, Commands& out) {
 }
 
 // The tool's system, resolved from --run or the explicit options; false (said) when not.
-bool resolve(Target& t, coflow::dds::ParticipantOptions& o, std::string& described) {
-  const std::string why = coflow::tools::resolve_target(t.run, t.explicit_dds(), o, described);
+bool resolve(Target& t, coflow::dds::ParticipantOptions& o, std::string& described,
+             std::optional<coflow::tools::RunRecord>* run = nullptr) {
+  const std::string why = coflow::tools::resolve_target(t.run, t.explicit_dds(), o, described, run);
   if (!why.empty()) std::cerr << "coflow: " << why << "\n";
   return why.empty();
 }
@@ -254,16 +257,29 @@ void add_mission(CLI::App& app, Commands& out) {
                    "go, hold, land, abort, arm (PX4 bridges) or disarm (landed)")
       ->required()
       ->check(CLI::IsMember({"go", "hold", "land", "abort", "arm", "disarm"}));
-  mission
-      ->add_option("--expect", a->mission.expect,
-                   "readers to reach first: the planner plus every agent")
-      ->check(CLI::Range(1, 100));
+  auto* expect = mission
+                     ->add_option("--expect", a->mission.expect,
+                                  "readers to reach first (default: every process of the run that "
+                                  "reads missions; 1 without a run)")
+                     ->check(CLI::Range(1, 100));
   mission
       ->add_option("--timeout", a->mission.timeout_s, "seconds for discovery and acknowledgement")
       ->check(CLI::Range(0.001, 3600.0));
   add_dds_options(mission, a->mission.participant, a->target);
-  out.push_back({mission, [a] {
-                   if (!resolve(a->target, a->mission.participant, a->mission.described)) return 2;
+  out.push_back({mission, [a, expect] {
+                   std::optional<coflow::tools::RunRecord> run;
+                   if (!resolve(a->target, a->mission.participant, a->mission.described, &run))
+                     return 2;
+                   // Every process of the run, unless told: one reader is not the team.
+                   if (run && expect->count() == 0) {
+                     try {
+                       a->mission.expect = coflow::tools::mission_readers(*run);
+                     } catch (const coflow::config::ConfigError& e) {
+                       std::cerr << "coflow mission: run " << run->name << ": " << e.what()
+                                 << "; give --expect N\n";
+                       return 2;
+                     }
+                   }
                    return coflow::tools::mission_send(a->mission);
                  }});
 }

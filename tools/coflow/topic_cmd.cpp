@@ -1,5 +1,6 @@
 #include "topic_cmd.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -7,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "coflow/config/run_layout.hpp"
+#include "coflow/config/scenario_loader.hpp"
 #include "coflow/dds/endpoints.hpp"
 #include "coflow/runtime/clock.hpp"
 #include "coflow/runtime/process.hpp"
@@ -152,8 +155,9 @@ bool time_up(const TopicArgs& args, std::chrono::steady_clock::time_point start)
 int topic_list(const TopicArgs&) { return topic_list_impl(); }
 
 std::string resolve_target(const std::string& run, bool explicit_dds, dds::ParticipantOptions& o,
-                           std::string& described) {
+                           std::string& described, std::optional<RunRecord>* record) {
   auto use = [&](const RunRecord& r) {
+    if (record) *record = r;
     o.domain_id = r.domain_id;
     o.partition = r.partition;
     o.topic_prefix = r.topic_prefix;
@@ -277,10 +281,22 @@ int mission_send(const MissionArgs& args) {
   // Transient local: a reader still matching gets it from the history while we wait.
   const bool acked =
       writer.wait_acked(std::chrono::milliseconds(static_cast<int>(args.timeout_s * 1000)));
-  std::printf("mission %s sent t_ns=%lld to %d readers%s\n", args.command.c_str(),
-              static_cast<long long>(sent_ns), writer.matched(),
+  std::printf("mission %s sent t_ns=%lld to %d of %d readers%s\n", args.command.c_str(),
+              static_cast<long long>(sent_ns), writer.matched(), args.expect,
               acked ? ", all acknowledged" : ", NOT all acknowledged");
   return acked ? 0 : 1;
+}
+
+int mission_readers(const RunRecord& r) {
+  const config::Node root = config::Node::load_file(r.scenario);
+  const int agents = config::load_scenario(root).team.agents;
+  const config::RunLayout layout = config::resolve_run_layout(
+      root, agents, config::parse_run_clock(r.clock).value_or(config::RunClock::kLockstep));
+  using Role = config::RunProcess::Role;
+  return static_cast<int>(
+      std::count_if(layout.processes.begin(), layout.processes.end(), [](const auto& p) {
+        return p.role == Role::kPlanner || p.role == Role::kAgent || p.role == Role::kPx4Bridge;
+      }));
 }
 
 }  // namespace coflow::tools

@@ -1,9 +1,11 @@
 #pragma once
 // `coflow topic list | echo TOPIC | hz TOPIC`: live inspection of a running system;
 // `coflow mission ...`: a person's command to it.
+#include <optional>
 #include <string>
 
 #include "coflow/dds/participant.hpp"
+#include "run_registry.hpp"
 
 namespace coflow::tools {
 
@@ -22,17 +24,25 @@ struct MissionArgs {
   dds::ParticipantOptions participant;
   std::string described;
   std::string command;
-  int expect{1};          // readers (planner + agents) to wait for before sending
+  // Readers to wait for before sending: by default every process of the run that reads
+  // missions (mission_readers), or 1 for a system started by hand.
+  int expect{1};
   double timeout_s{5.0};  // for discovery, then for the acknowledgements
 };
 int mission_send(const MissionArgs& args);
+// The processes of run `r` that read missions: the planner, every agent and, through PX4,
+// every PX4 bridge (they arm and disarm), from the run's scenario and clock as its layout
+// resolves them. Throws config::ConfigError when the scenario no longer loads.
+int mission_readers(const RunRecord& r);
 
 // Which system a tool talks to: the run named `run` (coflow run --name), or exactly the
 // DDS options given (`explicit_dds`: --domain, --partition or --topic-prefix), or else the
 // one run flying on this host, or else a system started by hand (domain 0, no partition).
-// "" when resolved (options and `described` filled), else the one-line reason (exit 2).
+// "" when resolved (options and `described` filled, and `record` with the run when it is
+// one), else the one-line reason (exit 2).
 std::string resolve_target(const std::string& run, bool explicit_dds,
-                           dds::ParticipantOptions& options, std::string& described);
+                           dds::ParticipantOptions& options, std::string& described,
+                           std::optional<RunRecord>* record = nullptr);
 
 int topic_list(const TopicArgs& args);
 int topic_echo(const TopicArgs& args);

@@ -341,6 +341,13 @@ nlohmann::json AgentNode::summary(const node::FollowStats& follow) const {
   j["final_mode"] = to_string(failsafe_.output().mode);
   char names[96];
   j["final_faults"] = fault_names(failsafe_.output().faults, names, sizeof names);
+  if (failsafe_.output().mode == FlightMode::kLand) {
+    // Why it landed, as of the cycle it began to (the final faults are its peers' landing).
+    j["land_cause"] =
+        failsafe_.output().land_by_operator
+            ? std::string("operator")
+            : std::string(fault_names(failsafe_.output().land_faults, names, sizeof names));
+  }
   j["failsafe_events"] = events_;
   if (!pose_to_command_s_.empty()) {
     j["pose_to_command_s"] = {{"count", pose_to_command_s_.size()},

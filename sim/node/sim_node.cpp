@@ -280,6 +280,7 @@ nlohmann::json SimNode::summary(double wall_s, std::uint64_t ticks) const {
   j["sim_wall_time_s"] = wall_s;
   j["realtime_factor"] = wall_s > 0 ? sim_.time_s() / wall_s : 0.0;
   j["end"] = end_;
+  if (end_ == "landed") j["landed_at_s"] = landed_at_s_;  // at rest on the ground from here
   j["lockstep_timeouts"] = source_.timeouts();
   j["lockstep_peers_lost"] = source_.peers_lost();
   j["stale_commands"] = source_.stale_answers();

@@ -348,6 +348,22 @@ TEST(Failsafe, GivenAPeerLandsThenItLandsToo) {
   b.in.peer_mode[1] = FlightMode::kLand;
   EXPECT_EQ(b.cycle().mode, FlightMode::kLand);
   EXPECT_EQ(b.fs.output().faults, kFaultPeerLanding);
+  EXPECT_FALSE(b.fs.output().land_by_operator);
+  EXPECT_EQ(b.fs.output().land_faults, kFaultPeerLanding);
+}
+
+// GIVEN a cruising team WHEN a person sends LAND THEN the cause kept is the operator's, though
+// the faults of later cycles are the peers' landing (each agent sees the others land).
+TEST(Failsafe, GivenOperatorLandThenTheLandingsCauseStaysTheOperators) {
+  Bench b;
+  for (int i = 0; i < 5; ++i) b.cycle();
+  b.in.operator_land = true;
+  EXPECT_EQ(b.cycle().mode, FlightMode::kLand);
+  b.in.peer_mode[1] = FlightMode::kLand;
+  for (int i = 0; i < 5; ++i) b.cycle();
+  EXPECT_EQ(b.fs.output().faults, kFaultPeerLanding);
+  EXPECT_TRUE(b.fs.output().land_by_operator);
+  EXPECT_EQ(b.fs.output().land_faults, 0u);
 }
 
 // Two agents that each see the other hold must not hold each other forever.

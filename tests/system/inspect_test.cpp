@@ -13,6 +13,7 @@
 #include <iterator>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -224,10 +225,12 @@ TEST(TopicTools, ListAndHzSeeALiveRun) {
   fs::remove_all(out);
 }
 
-// GIVEN a wall-clock run found by its name WHEN `coflow mission hold` is sent without --expect
-// THEN it waits for every process of the run that reads missions (the planner and both
-// agents: 3), says "3 of 3", and every one of them logs the command.
-TEST(MissionTool, WithoutExpectItWaitsForEveryProcessOfTheRun) {
+// GIVEN a wall-clock run found by its name WHEN `coflow mission land` is sent without
+// --expect THEN it waits for every process of the run that reads missions (the planner and
+// both agents: 3) and says "3 of 3"; the team lands and the run ends once it rests, exit 4,
+// with one line saying that the team landed, why (each agent's cause: the operator) and
+// where, instead of hovering until max_sim_time_s and "did not reach the goal", exit 3.
+TEST(MissionTool, WithoutExpectItWaitsForEveryProcessAndALandingEndsTheRunSayingSo) {
   coflow::testing::ShmJanitor janitor;
   const fs::path out = out_dir("mission_tool");
   const std::string name = "mission_" + std::to_string(getpid());
@@ -237,24 +240,26 @@ TEST(MissionTool, WithoutExpectItWaitsForEveryProcessOfTheRun) {
               "--topic-prefix", coflow::testing::unique_topic_prefix(), "--name", name, "--quiet"});
   ASSERT_TRUE(run.wait_for_line("coflow run: " + name + ":", 30s))
       << (run.lines().empty() ? "" : run.lines().back());
-  Child m = coflow({"mission", "hold", "--run", name, "--timeout", "20"});
+  Child m = coflow({"mission", "land", "--run", name, "--timeout", "20"});
   const auto code = m.wait_exit(45s);
   ASSERT_TRUE(code);
   EXPECT_EQ(*code, 0) << lines_of(m);
   EXPECT_NE(lines_of(m).find("to 3 of 3 readers, all acknowledged"), std::string::npos)
       << lines_of(m);
-  run.signal(SIGINT);
-  EXPECT_TRUE(run.wait_exit(15s));
-  // Each reader's log has the command: the planner's "mission seq=..." and each agent's
-  // "MISSION agent=i".
-  const auto log_has = [&](const std::string& file, const std::string& needle) {
-    std::ifstream in(out / "logs" / file);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    return text.find(needle) != std::string::npos;
-  };
-  EXPECT_TRUE(log_has("coflow_planner.log", "mission seq="));
-  EXPECT_TRUE(log_has("coflow_agent_1.log", "MISSION agent=1"));
-  EXPECT_TRUE(log_has("coflow_agent_2.log", "MISSION agent=2"));
+  const auto run_code = run.wait_exit(60s);
+  ASSERT_TRUE(run_code) << "the landed run did not end";
+  EXPECT_EQ(*run_code, 4) << lines_of(run);
+  EXPECT_NE(lines_of(run).find("coflow run: the team landed before the goal (agent 1 operator, "
+                               "agent 2 operator), "),
+            std::string::npos)
+      << lines_of(run);
+  std::ifstream in(out / "summary.json");
+  const auto s = nlohmann::json::parse(in, nullptr, false);
+  ASSERT_TRUE(s.is_object());
+  EXPECT_EQ(s.value("end", ""), "landed");
+  EXPECT_FALSE(s.value("reached", true));
+  EXPECT_GT(s.value("landed_at_s", -1.0), 0.0);
+  EXPECT_LT(s.value("sim_time_s", 1e9), 60.0);  // not max_sim_time_s (120 s)
   fs::remove_all(out);
 }
 

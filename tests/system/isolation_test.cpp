@@ -162,6 +162,28 @@ TEST(Isolation, AnEarlierPlanIsReplaced) {
   fs::remove_all(dir);
 }
 
+// GIVEN the folder of an earlier wall-clock run (the simulator's ticks.csv beside the truth)
+// WHEN it is used again THEN it is coflow's and its files are replaced: a second wall run
+// into the same --out was refused, "holds ticks.csv, which coflow did not write".
+TEST(Isolation, AnEarlierWallClockRunsFolderIsReplaced) {
+  const fs::path dir = out_dir("wall_again");
+  fs::create_directories(dir / "logs");
+  std::ofstream(dir / ".coflow") << "coflow run\n";
+  for (const char* f : {"truth.csv", "ticks.csv", "summary.json", "sim_summary.json",
+                        "planner_summary.json", "coflow_agent_1_summary.json"}) {
+    std::ofstream(dir / f) << "x\n";
+  }
+  std::ofstream(dir / "logs" / "coflow_sim.log") << "x\n";
+  Child c(coflow::testing::binary("tools/coflow"),
+          {"plan", "--scenario", scenario_file("single_obstacle"), "--out", dir.string()});
+  const auto code = c.wait_exit(60s);
+  ASSERT_TRUE(code);
+  EXPECT_EQ(*code, 0) << (c.lines().empty() ? "" : c.lines().back());
+  EXPECT_FALSE(fs::exists(dir / "ticks.csv"));
+  EXPECT_TRUE(fs::exists(dir / "centroid.csv"));
+  fs::remove_all(dir);
+}
+
 // GIVEN a folder name that is shell syntax WHEN it is plotted THEN no shell runs it: it is
 // just a name (here: no such folder, exit 2, and the command inside never ran); and a
 // real folder whose name has an apostrophe plots.

@@ -61,6 +61,18 @@ TEST(DemoSummary, ReachedRunReadsAsLines) {
   EXPECT_LE(lines.size(), 12u);
 }
 
+// GIVEN a run whose team landed before the goal (a person's LAND, a failsafe) WHEN formatted
+// THEN the "reached" line says so and when.
+TEST(DemoSummary, LandedRunSaysWhen) {
+  json s = fixture();
+  s["reached"] = false;
+  s["end"] = "landed";
+  s["landed_at_s"] = 9.94;
+  const auto lines = lines_of(demo_summary_text(s, DemoSummaryContext{}));
+  EXPECT_EQ(line_with(lines, "reached the goal"),
+            "  reached the goal     no: the team landed at 9.9 s");
+}
+
 // GIVEN a run that failed WHEN formatted THEN the reason is on the "reached" line, and no
 // figure is claimed.
 TEST(DemoSummary, FailedRunSaysWhy) {

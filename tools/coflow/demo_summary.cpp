@@ -48,7 +48,10 @@ std::string demo_summary_text(const json& s, const DemoSummaryContext& ctx) {
              " s of wall time)");
   } else {
     const std::string why = text(s, "failure", "");
-    line(o, "reached the goal", why.empty() ? "no" : "no: " + why);
+    const bool landed = why.empty() && text(s, "end", "") == "landed";
+    line(o, "reached the goal",
+         landed ? "no: the team landed at " + num(s, "landed_at_s", 1) + " s"
+                : (why.empty() ? "no" : "no: " + why));
   }
   line(o, "min clearance", num(s, "min_clearance_m", 3) + " m (aircraft or payload to obstacle)");
   line(o, "peak internal force", num(s, "max_internal_force_n", 2) + " N");

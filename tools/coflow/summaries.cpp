@@ -1,6 +1,7 @@
 // Every process's summary into one (coflow run and coflow launch).
 #include "summaries.hpp"
 
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 
@@ -69,6 +70,24 @@ int conclude_flight(const std::string& me, const fs::path& out, json summary,
   if (!failure.empty()) {
     std::cerr << me << "failed: " << failure << "\n";
     return 1;
+  }
+  if (!reached && summary.value("end", "") == "landed") {
+    // The team came down before the goal and the run ended at rest: say why each agent
+    // landed (a person's LAND or ABORT: "operator"), and where.
+    std::string causes;
+    if (summary.contains("agents") && summary["agents"].is_array()) {
+      for (const json& a : summary["agents"]) {
+        if (!a.is_object() || !a.contains("land_cause")) continue;
+        causes += (causes.empty() ? "" : ", ") + std::string("agent ") +
+                  std::to_string(a.value("id", 0)) + " " + a.value("land_cause", "");
+      }
+    }
+    char where[96];
+    std::snprintf(where, sizeof where, "%.2f m from the goal, at t = %.1f s",
+                  summary.value("final_distance_m", -1.0), summary.value("landed_at_s", -1.0));
+    std::cerr << me << "the team landed before the goal (" << (causes.empty() ? "?" : causes)
+              << "), " << where << "\n";
+    return 4;
   }
   if (!reached) {
     std::cerr << me << "the payload did not reach the goal\n";

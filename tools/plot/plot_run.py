@@ -71,8 +71,13 @@ def main():
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.set_title(f"{sc.get('name', '')}: reached={summary.get('reached')} "
-                 f"arrival {summary.get('arrival_time_s', 0):.1f} s, "
+    if summary.get("reached"):
+        outcome = f"arrival {summary.get('arrival_time_s', 0):.1f} s"
+    elif summary.get("end") == "landed":
+        outcome = f"landed at {summary.get('landed_at_s', 0):.1f} s"
+    else:
+        outcome = "not reached"
+    ax.set_title(f"{sc.get('name', '')}: reached={summary.get('reached')} {outcome}, "
                  f"min clearance {float('nan') if summary.get('min_clearance_m') is None else summary['min_clearance_m']:.2f} m")
 
     ax = fig.add_subplot(2, 3, 4)

@@ -291,6 +291,10 @@ const FailsafeOutput& Failsafe::step(const FailsafeInputs& in, double dt_s) {
     ever_nominal_ = true;
     clear_since_ns_ = -1;
   }
+  if (mode == FlightMode::kLand && before != FlightMode::kLand) {
+    out_.land_by_operator = in.operator_land;
+    out_.land_faults = faults;
+  }
   out_.mode = mode;
   out_.changed = mode != before;
   out_.faults = faults;

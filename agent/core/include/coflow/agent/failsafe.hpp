@@ -111,11 +111,15 @@ struct FailsafeInputs {
 
 struct FailsafeOutput {
   FlightMode mode{FlightMode::kHold};
-  std::uint32_t faults{0};         // FaultBit, this cycle
-  bool changed{false};             // the mode changed this cycle
-  bool have_setpoint{false};       // false: nothing to fly yet (no setpoint ever)
-  bool self_braking{false};        // flying our own braking setpoint, not the leader's
-  bool landed{false};              // the descent reached land_altitude_m
+  std::uint32_t faults{0};    // FaultBit, this cycle
+  bool changed{false};        // the mode changed this cycle
+  bool have_setpoint{false};  // false: nothing to fly yet (no setpoint ever)
+  bool self_braking{false};   // flying our own braking setpoint, not the leader's
+  bool landed{false};         // the descent reached land_altitude_m
+  // Why it lands, kept from the cycle it began (the faults go on changing: once one agent
+  // lands, every peer sees kFaultPeerLanding): a person's LAND or ABORT, or the faults then.
+  bool land_by_operator{false};
+  std::uint32_t land_faults{0};
   CentroidSetpoint setpoint;       // what to fly
   std::int64_t setpoint_step{-1};  // the leader's step flown, or braked from (AgentState's)
 };

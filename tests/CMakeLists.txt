@@ -10,3 +10,5 @@ foreach(dir runtime planner agent hardware_bridge sim mocap_bridge tools nodes s
     add_subdirectory(${dir})
   endif()
 endforeach()
+# coflow view's core and its page in a browser (tools/view).
+add_subdirectory(view)

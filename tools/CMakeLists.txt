@@ -78,3 +78,9 @@ if(COFLOW_WITH_DDS AND TARGET coflow::agent_settings AND TARGET coflow::sim_sett
             coflow_planner_offline coflow::warnings)
   target_link_libraries(coflow PRIVATE coflow::scenario_check)
 endif()
+
+# `coflow view`: the web page of a flying team (tools/view, docs/view.md).
+if(COFLOW_WITH_DDS)
+  add_subdirectory(view)
+  target_link_libraries(coflow PRIVATE coflow::view)
+endif()

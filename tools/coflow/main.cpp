@@ -1,14 +1,17 @@
 // `coflow`: the one command for people. Each subcommand is a thin call into a library.
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cstdio>
 #include <functional>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "coflow/security/command.hpp"
 #include "coflow/version.hpp"
+#include "coflow/view/server.hpp"
 #include "commands.hpp"
 #include "launch.hpp"
 #include "remote.hpp"
@@ -312,6 +315,49 @@ void add_latency(CLI::App& app, Commands& out) {
   out.push_back({latency, [a] { return coflow::tools::latency(*a); }});
 }
 
+// `coflow view`: the team's web page (docs/view.md). --wait: a run started after the view
+// (`--run NAME`) is looked for that long.
+void add_view(CLI::App& app, Commands& out) {
+  struct Args {
+    coflow::view::ViewArgs view;
+    Target target;
+    double wait_s{0.0};
+  };
+  auto a = std::make_shared<Args>();
+  auto* view = app.add_subcommand("view", "a web page of the flying team, with hold/go/land");
+  view->add_option("--port", a->view.port, "TCP port (0: any free one, printed)")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  view->add_option("--bind", a->view.bind, "address to listen on (numeric)")->capture_default_str();
+  view->add_option("--scenario", a->view.scenario, "scenario file: start, goal, rotor limit");
+  view->add_option("--rate", a->view.rate_hz, "frames a second to each page")
+      ->check(CLI::Range(1.0, 100.0))
+      ->capture_default_str();
+  view->add_option("--allow-host", a->view.allow_hosts,
+                   "a Host name the page may be reached by (besides localhost and addresses)");
+  view->add_option("--duration", a->view.duration_s, "stop after this many seconds (0: never)")
+      ->check(CLI::Range(0.0, 1e6));
+  view->add_option("--wait", a->wait_s, "seconds to wait for the --run to start")
+      ->check(CLI::Range(0.0, 3600.0));
+  add_dds_options(view, a->view.participant, a->target);
+  a->view.participant.name = "coflow_view";
+  out.push_back({view, [a] {
+                   const auto until =
+                       std::chrono::steady_clock::now() + std::chrono::duration<double>(a->wait_s);
+                   while (!a->target.run.empty() && std::chrono::steady_clock::now() < until) {
+                     std::string described;
+                     coflow::dds::ParticipantOptions probe = a->view.participant;
+                     if (coflow::tools::resolve_target(a->target.run, a->target.explicit_dds(),
+                                                       probe, described)
+                             .empty())
+                       break;
+                     std::this_thread::sleep_for(std::chrono::milliseconds(100));
+                   }
+                   if (!resolve(a->target, a->view.participant, a->view.described)) return 2;
+                   return coflow::view::run_view(a->view);
+                 }});
+}
+
 // Every subcommand, in the order of `coflow --help`.
 using Registration = void (*)(CLI::App&, Commands&);
 const Registration kSubcommands[] = {
@@ -319,8 +365,8 @@ const Registration kSubcommands[] = {
 #if COFLOW_HAVE_PLANNER
     add_compare,
 #endif
-    add_run,     add_launch, add_remote,   add_demo, add_topic,
-    add_mission, add_mocap,  add_security, add_plot, add_latency,
+    add_run,     add_launch,   add_remote, add_demo,    add_topic, add_mission,
+    add_mocap,   add_security, add_plot,   add_latency, add_view,
 };
 
 // Parses; a usage error, --help and --version are answered here: their exit status, or -1

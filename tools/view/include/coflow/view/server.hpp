@@ -1,0 +1,27 @@
+#pragma once
+// `coflow view`: a web page of the flying team, served by coflow itself (docs/view.md).
+#include <string>
+#include <vector>
+
+#include "coflow/dds/participant.hpp"
+
+namespace coflow::view {
+
+struct ViewArgs {
+  dds::ParticipantOptions participant;   // as the other tools: latest value, identity operator
+  std::string described;                 // "run demo, domain 3": for messages
+  std::string bind{"127.0.0.1"};         // loopback unless asked
+  int port{8765};                        // 0: any free port (the line printed says which)
+  std::string scenario;                  // optional: start, goal, omega_max for the page
+  double rate_hz{25.0};                  // frames a second to each page
+  std::vector<std::string> allow_hosts;  // Host names accepted besides localhost and literals
+  double duration_s{0.0};                // stop after this long; 0: until SIGINT or SIGTERM
+};
+
+// Serves until stopped: 0, or 2 with one line for bad input (address in use, bad scenario).
+int run_view(const ViewArgs& args);
+
+// The page, embedded at build time from tools/view/page/index.html.
+extern const char* const kPageHtml;
+
+}  // namespace coflow::view

@@ -1,0 +1,386 @@
+// `coflow view`'s process side: one thread, poll() over the listening socket, the pages'
+// connections and a stop event; the DDS samples taken just before each frame is built.
+#include "coflow/view/server.hpp"
+
+#include <arpa/inet.h>
+#include <netdb.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/eventfd.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "coflow/config/scenario_loader.hpp"
+#include "coflow/runtime/process.hpp"
+#include "coflow/view/http.hpp"
+#include "coflow/view/websocket.hpp"
+#include "feed.hpp"
+
+namespace coflow::view {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr std::size_t kMaxClients = 32;
+constexpr std::size_t kMaxFrameFromPage = 4096;             // a command is ~20 bytes
+constexpr std::size_t kMaxPendingOut = 4U << 20U;           // a page that reads nothing is dropped
+constexpr auto kRequestTimeout = std::chrono::seconds(10);  // a request that never ends
+
+struct Counters {
+  std::uint64_t connections{0}, refused{0}, bad_requests{0}, bad_frames{0}, bad_commands{0};
+  std::uint64_t frames_sent{0}, frames_skipped{0}, missions_sent{0};
+};
+
+struct Client {
+  int fd{-1};
+  std::string in, out;
+  bool websocket{false};
+  bool closing{false};  // close once `out` is written
+  Clock::time_point since;
+};
+
+std::int64_t realtime_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// A listening TCP socket on bind:port (numeric address only), or -1 with `why`.
+int listen_on(const std::string& bind, int port, std::string& why) {
+  addrinfo hints{};
+  hints.ai_flags = AI_NUMERICHOST | AI_NUMERICSERV | AI_PASSIVE;
+  hints.ai_socktype = SOCK_STREAM;
+  addrinfo* found = nullptr;
+  if (const int rc = getaddrinfo(bind.c_str(), std::to_string(port).c_str(), &hints, &found);
+      rc != 0) {
+    why = "--bind " + bind + ": not a numeric address (" + gai_strerror(rc) + ")";
+    return -1;
+  }
+  const int fd = socket(found->ai_family, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  const int one = 1;
+  const bool ok = fd >= 0 && setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one) == 0 &&
+                  ::bind(fd, found->ai_addr, found->ai_addrlen) == 0 && listen(fd, 16) == 0;
+  const int err = errno;
+  freeaddrinfo(found);
+  if (!ok) {
+    if (fd >= 0) close(fd);
+    why = bind + ":" + std::to_string(port) + ": " + std::strerror(err);
+    return -1;
+  }
+  return fd;
+}
+
+int bound_port(int fd) {
+  sockaddr_storage a{};
+  socklen_t len = sizeof a;
+  if (getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0) return -1;
+  if (a.ss_family == AF_INET6) return ntohs(reinterpret_cast<sockaddr_in6*>(&a)->sin6_port);
+  return ntohs(reinterpret_cast<sockaddr_in*>(&a)->sin_port);
+}
+
+ViewSettings settings_of(const std::string& scenario_file) {
+  ViewSettings s;
+  if (scenario_file.empty()) return s;
+  const scenario::Scenario sc = config::load_scenario_file(scenario_file);
+  s.scenario_name = sc.name;
+  s.agents = sc.team.agents;
+  s.start_m = std::array<double, 2>{sc.start_m.x(), sc.start_m.y()};
+  s.goal_m = std::array<double, 2>{sc.goal_m.x(), sc.goal_m.y()};
+  s.omega_max_rad_s = sc.manipulator.omega_max_rad_s;
+  return s;
+}
+
+class Server {
+ public:
+  Server(const ViewArgs& args, int listen_fd, int stop_fd, Feed& feed, ViewState& state)
+      : args_(args), listen_fd_(listen_fd), stop_fd_(stop_fd), feed_(feed), state_(state) {}
+
+  void run(const runtime::SignalStop& stop) {
+    const auto period = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(1.0 / args_.rate_hz));
+    const auto start = Clock::now();
+    auto next_frame = start;
+    while (!stop.stop_requested()) {
+      const auto now = Clock::now();
+      if (args_.duration_s > 0.0 && now - start > std::chrono::duration<double>(args_.duration_s))
+        return;
+      if (now >= next_frame) {
+        push_frame();
+        next_frame += period;
+        if (next_frame < now) next_frame = now + period;  // late (suspended): no burst
+      }
+      poll_once(std::chrono::duration_cast<std::chrono::milliseconds>(next_frame - now).count() +
+                1);
+    }
+  }
+
+ private:
+  void poll_once(long long timeout_ms) {
+    std::vector<pollfd> fds;
+    fds.push_back({listen_fd_, POLLIN, 0});
+    fds.push_back({stop_fd_, POLLIN, 0});
+    for (const Client& c : clients_)
+      fds.push_back({c.fd, static_cast<short>(POLLIN | (c.out.empty() ? 0 : POLLOUT)), 0});
+    if (poll(fds.data(), fds.size(), static_cast<int>(timeout_ms)) <= 0) return;
+    if ((fds[0].revents & POLLIN) != 0) accept_clients();
+    for (std::size_t i = 2; i < fds.size(); ++i) {
+      Client& c = clients_[i - 2];
+      if ((fds[i].revents & (POLLIN | POLLHUP | POLLERR)) != 0) read_from(c);
+      if (!c.out.empty()) write_to(c);
+    }
+    reap();
+  }
+
+  void accept_clients() {
+    while (true) {
+      const int fd = accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+      if (fd < 0) return;
+      if (clients_.size() >= kMaxClients) {
+        ++counters_.refused;
+        close(fd);
+        continue;
+      }
+      ++counters_.connections;
+      clients_.push_back(Client{fd, {}, {}, false, false, Clock::now()});
+    }
+  }
+
+  void read_from(Client& c) {
+    char buf[16384];
+    const ssize_t n = recv(c.fd, buf, sizeof buf, 0);
+    if (n == 0 || (n < 0 && errno != EAGAIN && errno != EINTR)) {
+      drop(c);
+      return;
+    }
+    if (n < 0 || c.closing) return;  // what arrives after our answer is not read
+    c.in.append(buf, static_cast<std::size_t>(n));
+    if (c.websocket) {
+      take_frames(c);
+    } else {
+      take_request(c);
+    }
+  }
+
+  void answer(Client& c, int status, const char* reason, const std::string& body) {
+    c.out += http_response(status, reason, "text/plain; charset=utf-8", body + "\n");
+    c.closing = true;
+  }
+
+  void take_request(Client& c) {
+    const HttpParse p = parse_request(c.in);
+    if (p.status == ParseStatus::kIncomplete) return;
+    if (p.status == ParseStatus::kBad) {
+      ++counters_.bad_requests;
+      answer(c, 400, "Bad Request", "coflow view: " + p.error);
+      return;
+    }
+    const HttpRequest& r = p.request;
+    c.in.erase(0, p.consumed);
+    if (!host_allowed(*r.header("host"), args_.allow_hosts) || !origin_allowed(r)) {
+      ++counters_.bad_requests;
+      answer(c, 403, "Forbidden", "coflow view: Host or Origin not this server (--allow-host)");
+      return;
+    }
+    if (r.method != "GET") {
+      ++counters_.bad_requests;
+      answer(c, 405, "Method Not Allowed", "coflow view: GET only");
+      return;
+    }
+    if (r.target == "/" || r.target == "/index.html") {
+      c.out += http_response(200, "OK", "text/html; charset=utf-8", kPageHtml);
+      c.closing = true;
+    } else if (r.target == "/state.json") {
+      c.out += http_response(200, "OK", "application/json", frame_text(realtime_ns()));
+      c.closing = true;
+    } else if (r.target == "/ws") {
+      if (const std::string why = upgrade_problem(r); !why.empty()) {
+        ++counters_.bad_requests;
+        answer(c, 400, "Bad Request", "coflow view: " + why);
+        return;
+      }
+      c.out += upgrade_response(r);
+      c.websocket = true;
+      if (!c.in.empty()) take_frames(c);
+    } else {
+      answer(c, 404, "Not Found", "coflow view: no such page");
+    }
+  }
+
+  void take_frames(Client& c) {
+    while (!c.closing) {
+      const FrameParse f = decode_client_frame(c.in, kMaxFrameFromPage);
+      if (f.status == ParseStatus::kIncomplete) return;
+      if (f.status == ParseStatus::kBad) {
+        ++counters_.bad_frames;
+        c.out += encode_frame(Opcode::kClose, std::string("\x03\xea", 2) + f.error);  // 1002
+        c.closing = true;
+        return;
+      }
+      c.in.erase(0, f.consumed);
+      switch (f.frame.opcode) {
+        case Opcode::kText:
+          command(c, f.frame.payload);
+          break;
+        case Opcode::kPing:
+          c.out += encode_frame(Opcode::kPong, f.frame.payload);
+          break;
+        case Opcode::kClose:
+          c.out += encode_frame(Opcode::kClose, "");
+          c.closing = true;
+          break;
+        case Opcode::kPong:
+          break;
+        default:
+          ++counters_.bad_commands;
+          c.out += encode_frame(Opcode::kText, R"({"type":"error","error":"binary frame"})");
+      }
+    }
+  }
+
+  void command(Client& c, const std::string& text) {
+    std::string why;
+    const auto cmd = parse_page_command(text, why);
+    nlohmann::json reply;
+    if (!cmd) {
+      ++counters_.bad_commands;
+      reply = {{"type", "error"}, {"error", why}};
+    } else {
+      const std::int64_t now = realtime_ns();
+      const std::uint32_t seq = feed_.send(*cmd, now);
+      if (seq != 0) {
+        ++counters_.missions_sent;
+        state_.on_mission(*cmd, seq, now);
+        std::printf("coflow view: mission %s seq=%u sent to %d readers\n",
+                    std::string(to_string(*cmd)).c_str(), seq, feed_.mission_readers());
+        std::fflush(stdout);
+      }
+      reply = {{"type", "ack"},
+               {"command", to_string(*cmd)},
+               {"seq", seq},
+               {"ok", seq != 0},
+               {"readers", feed_.mission_readers()}};
+    }
+    c.out += encode_frame(Opcode::kText, reply.dump());
+  }
+
+  void write_to(Client& c) {
+    const ssize_t n = send(c.fd, c.out.data(), c.out.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+    if (n < 0) {
+      if (errno != EAGAIN && errno != EINTR) drop(c);
+      return;
+    }
+    c.out.erase(0, static_cast<std::size_t>(n));
+  }
+
+  std::string frame_text(std::int64_t now_ns) {
+    const nlohmann::json counters = {{"clients", clients_.size()},
+                                     {"connections", counters_.connections},
+                                     {"refused", counters_.refused},
+                                     {"bad_requests", counters_.bad_requests},
+                                     {"bad_frames", counters_.bad_frames},
+                                     {"bad_commands", counters_.bad_commands},
+                                     {"frames_sent", counters_.frames_sent},
+                                     {"frames_skipped", counters_.frames_skipped},
+                                     {"missions_sent", counters_.missions_sent},
+                                     {"mission_readers", feed_.mission_readers()},
+                                     {"dropped_invalid", feed_.dropped_invalid()}};
+    return state_.frame(seq_, now_ns, counters)
+        .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  }
+
+  // The newest state to every page whose previous frame has gone out; a page still
+  // reading one skips this one (latest value: no queue grows for a slow page).
+  void push_frame() {
+    feed_.take(state_);
+    ++seq_;
+    std::string frame;
+    for (Client& c : clients_) {
+      if (!c.websocket || c.closing) continue;
+      if (!c.out.empty()) {
+        ++counters_.frames_skipped;
+        continue;
+      }
+      if (frame.empty()) frame = encode_frame(Opcode::kText, frame_text(realtime_ns()));
+      c.out = frame;
+      ++counters_.frames_sent;
+      write_to(c);
+    }
+  }
+
+  void drop(Client& c) {
+    if (c.fd >= 0) close(c.fd);
+    c.fd = -1;
+  }
+
+  void reap() {
+    const auto now = Clock::now();
+    for (Client& c : clients_) {
+      if (c.fd < 0) continue;
+      const bool done = c.closing && c.out.empty();
+      const bool stuck = !c.websocket && !c.closing && now - c.since > kRequestTimeout;
+      if (done || stuck || c.out.size() > kMaxPendingOut) drop(c);
+    }
+    clients_.erase(
+        std::remove_if(clients_.begin(), clients_.end(), [](const Client& c) { return c.fd < 0; }),
+        clients_.end());
+  }
+
+  const ViewArgs& args_;
+  int listen_fd_, stop_fd_;
+  Feed& feed_;
+  ViewState& state_;
+  std::vector<Client> clients_;
+  Counters counters_;
+  std::uint64_t seq_{0};
+};
+
+}  // namespace
+
+int run_view(const ViewArgs& args) {
+  ViewSettings settings;
+  try {
+    settings = settings_of(args.scenario);
+  } catch (const config::ConfigError& e) {
+    return config::report_config_error(e);
+  }
+  std::string why;
+  const int listen_fd = listen_on(args.bind, args.port, why);
+  if (listen_fd < 0) {
+    std::cerr << "coflow view: " << why << "\n";
+    return 2;
+  }
+  const int stop_fd = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  {
+    // Before any DDS thread starts, so that every thread inherits its signal mask; gone
+    // (its thread joined) before the event is closed.
+    runtime::SignalStop stop([stop_fd] {
+      const std::uint64_t one = 1;
+      (void)!write(stop_fd, &one, sizeof one);
+    });
+    dds::Participant p(args.participant);
+    Feed feed(p);
+    ViewState state(settings);
+    const std::string host =
+        args.bind.find(':') != std::string::npos ? "[" + args.bind + "]" : args.bind;
+    std::printf("coflow view: http://%s:%d/ (%s)\n", host.c_str(), bound_port(listen_fd),
+                args.described.c_str());
+    std::fflush(stdout);
+    Server server(args, listen_fd, stop_fd, feed, state);
+    server.run(stop);
+  }
+  close(stop_fd);
+  close(listen_fd);
+  return 0;
+}
+
+}  // namespace coflow::view

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# coflow view end to end: the page in Debian's headless Chromium (puppeteer-core, pinned in
+# tests/view/js, npm ci by setup.sh) during a lockstep flight (tests/view/js/view_check.mjs).
+# Usage: view_test.sh BUILD_DIR SOURCE_DIR ARTIFACT_DIR
+set -euo pipefail
+build="$1"
+src="$2"
+artifacts="$3"
+js="$src/tests/view/js"
+if [ ! -d "$js/node_modules/puppeteer-core" ]; then
+  echo "view_test: $js/node_modules missing: run deploy/scripts/setup.sh (npm ci)" >&2
+  exit 1
+fi
+if [ ! -x /usr/bin/chromium ]; then
+  echo "view_test: /usr/bin/chromium missing: run deploy/scripts/setup.sh" >&2
+  exit 1
+fi
+coflow="$build/tools/coflow"
+scenario="$src/deploy/scenarios/single_obstacle.yaml"
+tmp="$(mktemp -d)"
+view_pid=""
+cleanup() {
+  [ -n "$view_pid" ] && kill -TERM "$view_pid" 2>/dev/null || true
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+name="view-test-$$"
+domain=$(( ($$ % 200) + 20 ))
+rm -rf "$artifacts"
+mkdir -p "$artifacts"
+
+# The view first, on any free port: it serves the page while it looks for the run. Its
+# first line says where.
+mkfifo "$tmp/view.fifo"
+"$coflow" view --run "$name" --wait 120 --port 0 --scenario "$scenario" > "$tmp/view.fifo" 2> "$tmp/view.err" &
+view_pid=$!
+exec 3< "$tmp/view.fifo"
+first=""
+read -r -t 60 first <&3 || true
+url="$(sed -n 's/^coflow view: \(http:[^ ]*\)$/\1/p' <<< "$first")"
+[ -n "$url" ] || { echo "view_test: coflow view printed no address: '$first'" >&2; cat "$tmp/view.err" >&2; exit 1; }
+cat <&3 > "$tmp/view.out" &
+echo "view_test: $url"
+
+node "$js/view_check.mjs" "$url" "$artifacts" 2 -- \
+  "$coflow" run --scenario "$scenario" --out "$tmp/run" --clock lockstep --quiet \
+  --domain "$domain" --name "$name"
+kill -TERM "$view_pid"
+wait "$view_pid" || { echo "view_test: coflow view exited $?" >&2; exit 1; }
+view_pid=""
+cp "$tmp/view.out" "$artifacts/view.out"
+cp "$tmp/run/logs/coflow_planner.log" "$artifacts/" 2>/dev/null || true
+grep -q "^coflow view: mission hold seq=" "$tmp/view.out"
+echo "view_test: passed; artifacts in $artifacts"

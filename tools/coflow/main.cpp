@@ -1,12 +1,10 @@
 // `coflow`: the one command for people. Each subcommand is a thin call into a library.
 #include <CLI/CLI.hpp>
-#include <chrono>
 #include <cstdio>
 #include <functional>
 #include <iostream>
 #include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "coflow/security/command.hpp"
@@ -316,7 +314,7 @@ void add_latency(CLI::App& app, Commands& out) {
 }
 
 // `coflow view`: the team's web page (docs/view.md). --wait: a run started after the view
-// (`--run NAME`) is looked for that long.
+// (`--run NAME`) is looked for that long, the page served meanwhile.
 void add_view(CLI::App& app, Commands& out) {
   struct Args {
     coflow::view::ViewArgs view;
@@ -342,18 +340,14 @@ void add_view(CLI::App& app, Commands& out) {
   add_dds_options(view, a->view.participant, a->target);
   a->view.participant.name = "coflow_view";
   out.push_back({view, [a] {
-                   const auto until =
-                       std::chrono::steady_clock::now() + std::chrono::duration<double>(a->wait_s);
-                   while (!a->target.run.empty() && std::chrono::steady_clock::now() < until) {
-                     std::string described;
-                     coflow::dds::ParticipantOptions probe = a->view.participant;
-                     if (coflow::tools::resolve_target(a->target.run, a->target.explicit_dds(),
-                                                       probe, described)
-                             .empty())
-                       break;
-                     std::this_thread::sleep_for(std::chrono::milliseconds(100));
-                   }
-                   if (!resolve(a->target, a->view.participant, a->view.described)) return 2;
+                   a->view.wait_s = a->wait_s;
+                   // The run is looked for while the page is served (--wait): a page opened
+                   // before `coflow run` starts shows its flight from the first sample.
+                   a->view.find_run = [a](coflow::dds::ParticipantOptions& o,
+                                          std::string& described) {
+                     return coflow::tools::resolve_target(a->target.run, a->target.explicit_dds(),
+                                                          o, described);
+                   };
                    return coflow::view::run_view(a->view);
                  }});
 }

@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -102,10 +103,11 @@ ViewSettings settings_of(const std::string& scenario_file) {
 
 class Server {
  public:
-  Server(const ViewArgs& args, int listen_fd, int stop_fd, Feed& feed, ViewState& state)
-      : args_(args), listen_fd_(listen_fd), stop_fd_(stop_fd), feed_(feed), state_(state) {}
+  Server(const ViewArgs& args, int listen_fd, int stop_fd, ViewState& state)
+      : args_(args), listen_fd_(listen_fd), stop_fd_(stop_fd), state_(state) {}
 
-  void run(const runtime::SignalStop& stop) {
+  // 0 when stopped, 1 when the run was not found in time.
+  int run(const runtime::SignalStop& stop) {
     const auto period = std::chrono::duration_cast<Clock::duration>(
         std::chrono::duration<double>(1.0 / args_.rate_hz));
     const auto start = Clock::now();
@@ -113,8 +115,9 @@ class Server {
     while (!stop.stop_requested()) {
       const auto now = Clock::now();
       if (args_.duration_s > 0.0 && now - start > std::chrono::duration<double>(args_.duration_s))
-        return;
+        return 0;
       if (now >= next_frame) {
+        if (!feed_ && !connect(now - start)) return 1;
         push_frame();
         next_frame += period;
         if (next_frame < now) next_frame = now + period;  // late (suspended): no burst
@@ -122,9 +125,27 @@ class Server {
       poll_once(std::chrono::duration_cast<std::chrono::milliseconds>(next_frame - now).count() +
                 1);
     }
+    return 0;
   }
 
  private:
+  // Joins the run once it is found; false when it was not within --wait.
+  bool connect(Clock::duration waited) {
+    dds::ParticipantOptions o = args_.participant;
+    std::string described = args_.described;
+    const std::string why = args_.find_run ? args_.find_run(o, described) : std::string();
+    if (!why.empty()) {
+      if (waited < std::chrono::duration<double>(args_.wait_s)) return true;  // not yet
+      std::cerr << "coflow view: " << why << "\n";
+      return false;
+    }
+    participant_ = std::make_unique<dds::Participant>(o);
+    feed_ = std::make_unique<Feed>(*participant_);
+    std::printf("coflow view: watching %s\n", described.c_str());
+    std::fflush(stdout);
+    return true;
+  }
+
   void poll_once(long long timeout_ms) {
     std::vector<pollfd> fds;
     fds.push_back({listen_fd_, POLLIN, 0});
@@ -254,21 +275,23 @@ class Server {
     if (!cmd) {
       ++counters_.bad_commands;
       reply = {{"type", "error"}, {"error", why}};
+    } else if (!feed_) {
+      reply = {{"type", "error"}, {"error", "not watching a run yet: nothing sent"}};
     } else {
       const std::int64_t now = realtime_ns();
-      const std::uint32_t seq = feed_.send(*cmd, now);
+      const std::uint32_t seq = feed_->send(*cmd, now);
       if (seq != 0) {
         ++counters_.missions_sent;
         state_.on_mission(*cmd, seq, now);
         std::printf("coflow view: mission %s seq=%u sent to %d readers\n",
-                    std::string(to_string(*cmd)).c_str(), seq, feed_.mission_readers());
+                    std::string(to_string(*cmd)).c_str(), seq, feed_->mission_readers());
         std::fflush(stdout);
       }
       reply = {{"type", "ack"},
                {"command", to_string(*cmd)},
                {"seq", seq},
                {"ok", seq != 0},
-               {"readers", feed_.mission_readers()}};
+               {"readers", feed_->mission_readers()}};
     }
     c.out += encode_frame(Opcode::kText, reply.dump());
   }
@@ -292,8 +315,9 @@ class Server {
                                      {"frames_sent", counters_.frames_sent},
                                      {"frames_skipped", counters_.frames_skipped},
                                      {"missions_sent", counters_.missions_sent},
-                                     {"mission_readers", feed_.mission_readers()},
-                                     {"dropped_invalid", feed_.dropped_invalid()}};
+                                     {"watching", feed_ != nullptr},
+                                     {"mission_readers", feed_ ? feed_->mission_readers() : 0},
+                                     {"dropped_invalid", feed_ ? feed_->dropped_invalid() : 0}};
     return state_.frame(seq_, now_ns, counters)
         .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   }
@@ -301,7 +325,7 @@ class Server {
   // The newest state to every page whose previous frame has gone out; a page still
   // reading one skips this one (latest value: no queue grows for a slow page).
   void push_frame() {
-    feed_.take(state_);
+    if (feed_) feed_->take(state_);
     ++seq_;
     std::string frame;
     for (Client& c : clients_) {
@@ -337,8 +361,9 @@ class Server {
 
   const ViewArgs& args_;
   int listen_fd_, stop_fd_;
-  Feed& feed_;
   ViewState& state_;
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<Feed> feed_;  // after participant_: destroyed first
   std::vector<Client> clients_;
   Counters counters_;
   std::uint64_t seq_{0};
@@ -360,6 +385,7 @@ int run_view(const ViewArgs& args) {
     return 2;
   }
   const int stop_fd = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  int rc = 0;
   {
     // Before any DDS thread starts, so that every thread inherits its signal mask; gone
     // (its thread joined) before the event is closed.
@@ -367,20 +393,17 @@ int run_view(const ViewArgs& args) {
       const std::uint64_t one = 1;
       (void)!write(stop_fd, &one, sizeof one);
     });
-    dds::Participant p(args.participant);
-    Feed feed(p);
     ViewState state(settings);
     const std::string host =
         args.bind.find(':') != std::string::npos ? "[" + args.bind + "]" : args.bind;
-    std::printf("coflow view: http://%s:%d/ (%s)\n", host.c_str(), bound_port(listen_fd),
-                args.described.c_str());
+    std::printf("coflow view: http://%s:%d/\n", host.c_str(), bound_port(listen_fd));
     std::fflush(stdout);
-    Server server(args, listen_fd, stop_fd, feed, state);
-    server.run(stop);
+    Server server(args, listen_fd, stop_fd, state);
+    rc = server.run(stop);
   }
   close(stop_fd);
   close(listen_fd);
-  return 0;
+  return rc;
 }
 
 }  // namespace coflow::view

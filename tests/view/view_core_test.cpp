@@ -319,6 +319,10 @@ TEST(ViewState, GivenSamplesThenTheFrameCarriesThem) {
   f = v.frame(2, 7, {{"x", 1}});
   EXPECT_EQ(f["seq"], 2);
   EXPECT_EQ(f["source_ns"], 1000);
+  EXPECT_EQ(f["oldest_new_ns"], 900);
+  v.frame_pushed();
+  EXPECT_EQ(v.frame(3, 8, {})["oldest_new_ns"], 0);  // nothing new since
+  EXPECT_EQ(v.frame(3, 8, {})["source_ns"], 1000);
   EXPECT_DOUBLE_EQ(f["sim_time_s"].get<double>(), 2.5);
   EXPECT_DOUBLE_EQ(f["rotor_margin"].get<double>(), 0.3);
   EXPECT_DOUBLE_EQ(f["internal_force_n"].get<double>(), 0.12);

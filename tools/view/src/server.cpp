@@ -339,6 +339,7 @@ class Server {
       ++counters_.frames_sent;
       write_to(c);
     }
+    if (!frame.empty()) state_.frame_pushed();
   }
 
   void drop(Client& c) {

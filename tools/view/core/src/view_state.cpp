@@ -150,6 +150,7 @@ void ViewState::on_mission(PageCommand c, std::uint32_t sequence_number,
 
 void ViewState::on_source_time(std::int64_t source_wall_ns) {
   newest_source_ns_ = std::max(newest_source_ns_, source_wall_ns);
+  if (oldest_new_ns_ == 0 || source_wall_ns < oldest_new_ns_) oldest_new_ns_ = source_wall_ns;
 }
 
 nlohmann::json ViewState::agent_json(std::uint32_t id, const Agent& a) const {
@@ -181,6 +182,7 @@ nlohmann::json ViewState::frame(std::uint64_t seq, std::int64_t sent_wall_ns,
   f["seq"] = seq;
   f["sent_ns"] = sent_wall_ns;
   f["source_ns"] = newest_source_ns_;
+  f["oldest_new_ns"] = oldest_new_ns_;
   nlohmann::json run;
   run["scenario"] = settings_.scenario_name;
   run["start"] = settings_.start_m ? xy(*settings_.start_m) : nlohmann::json();

@@ -75,8 +75,12 @@ class ViewState {
   void on_path(const PathIn& p);
   void on_obstacle(std::uint32_t id, double x_m, double y_m, double radius_m);
   void on_mission(PageCommand c, std::uint32_t sequence_number, std::int64_t sent_wall_ns);
-  // The DDS source timestamp of the newest sample taken [ns since the epoch, CLOCK_REALTIME].
+  // The DDS source timestamp of a sample taken [ns since the epoch, CLOCK_REALTIME]: the
+  // frame says the newest of all (source_ns) and the oldest taken since the last frame
+  // pushed (oldest_new_ns, 0 when none): how long a sample waited for its frame.
   void on_source_time(std::int64_t source_wall_ns);
+  // A frame went out to the pages: the next one's oldest_new_ns starts afresh.
+  void frame_pushed() { oldest_new_ns_ = 0; }
 
   // The frame: `seq` its number, `sent_wall_ns` when it is built, `counters` the server's.
   nlohmann::json frame(std::uint64_t seq, std::int64_t sent_wall_ns,
@@ -117,6 +121,7 @@ class ViewState {
   };
   std::optional<Mission> mission_;
   std::int64_t newest_source_ns_{0};
+  std::int64_t oldest_new_ns_{0};
   std::uint64_t samples_{0};
 };
 

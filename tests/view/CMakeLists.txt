@@ -10,4 +10,9 @@ if(TARGET coflow AND TARGET coflow_sim AND TARGET coflow_planner AND TARGET cofl
            COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh" "${PROJECT_BINARY_DIR}"
                    "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/artifacts")
   set_tests_properties(view.page_in_chromium PROPERTIES LABELS system TIMEOUT 400)
+  # The same with DDS Security: the view as the operator identity.
+  add_test(NAME view.page_in_chromium_secure
+           COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh" "${PROJECT_BINARY_DIR}"
+                   "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/artifacts_secure" secure)
+  set_tests_properties(view.page_in_chromium_secure PROPERTIES LABELS system TIMEOUT 400)
 endif()

@@ -37,7 +37,8 @@ function exchange(bytes, ms = 5000) {
     s.on("connect", () => s.write(bytes));
     s.on("data", (d) => got.push(d));
     s.on("close", () => { clearTimeout(timer); resolve(Buffer.concat(got)); });
-    s.on("error", reject);
+    // A reset after the answer arrived still leaves the answer to judge.
+    s.on("error", (e) => (got.length ? resolve(Buffer.concat(got)) : reject(e)));
   });
 }
 

@@ -36,6 +36,9 @@ constexpr std::size_t kMaxClients = 32;
 constexpr std::size_t kMaxFrameFromPage = 4096;             // a command is ~20 bytes
 constexpr std::size_t kMaxPendingOut = 4U << 20U;           // a page that reads nothing is dropped
 constexpr auto kRequestTimeout = std::chrono::seconds(10);  // a request that never ends
+// After our answer, how long the peer's unread bytes are drained before the socket closes:
+// a close with bytes unread sends a reset, which can destroy the answer before it is read.
+constexpr auto kLinger = std::chrono::seconds(2);
 
 struct Counters {
   std::uint64_t connections{0}, refused{0}, bad_requests{0}, bad_frames{0}, bad_commands{0};
@@ -46,7 +49,8 @@ struct Client {
   int fd{-1};
   std::string in, out;
   bool websocket{false};
-  bool closing{false};  // close once `out` is written
+  bool closing{false};      // close once `out` is written
+  bool half_closed{false};  // our side shut: what the peer still sends is read and dropped
   Clock::time_point since;
 };
 
@@ -141,7 +145,10 @@ class Server {
     }
     participant_ = std::make_unique<dds::Participant>(o);
     feed_ = std::make_unique<Feed>(*participant_);
-    std::printf("coflow view: watching %s\n", described.c_str());
+    const std::string as = participant_->secure()
+                               ? ", DDS Security as " + participant_->security_identity()
+                               : std::string();
+    std::printf("coflow view: watching %s%s\n", described.c_str(), as.c_str());
     std::fflush(stdout);
     return true;
   }
@@ -152,7 +159,10 @@ class Server {
     fds.push_back({stop_fd_, POLLIN, 0});
     for (const Client& c : clients_)
       fds.push_back({c.fd, static_cast<short>(POLLIN | (c.out.empty() ? 0 : POLLOUT)), 0});
-    if (poll(fds.data(), fds.size(), static_cast<int>(timeout_ms)) <= 0) return;
+    if (poll(fds.data(), fds.size(), static_cast<int>(timeout_ms)) <= 0) {
+      reap();
+      return;
+    }
     if ((fds[0].revents & POLLIN) != 0) accept_clients();
     for (std::size_t i = 2; i < fds.size(); ++i) {
       Client& c = clients_[i - 2];
@@ -172,7 +182,7 @@ class Server {
         continue;
       }
       ++counters_.connections;
-      clients_.push_back(Client{fd, {}, {}, false, false, Clock::now()});
+      clients_.push_back(Client{fd, {}, {}, false, false, false, Clock::now()});
     }
   }
 
@@ -351,9 +361,14 @@ class Server {
     const auto now = Clock::now();
     for (Client& c : clients_) {
       if (c.fd < 0) continue;
-      const bool done = c.closing && c.out.empty();
+      if (c.closing && c.out.empty() && !c.half_closed) {
+        shutdown(c.fd, SHUT_WR);  // the answer is out: FIN, then drain until the peer's
+        c.half_closed = true;
+        c.since = now;
+      }
+      const bool lingered = c.half_closed && now - c.since > kLinger;
       const bool stuck = !c.websocket && !c.closing && now - c.since > kRequestTimeout;
-      if (done || stuck || c.out.size() > kMaxPendingOut) drop(c);
+      if (lingered || stuck || c.out.size() > kMaxPendingOut) drop(c);
     }
     clients_.erase(
         std::remove_if(clients_.begin(), clients_.end(), [](const Client& c) { return c.fd < 0; }),

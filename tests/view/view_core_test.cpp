@@ -340,6 +340,29 @@ TEST(ViewState, GivenSamplesThenTheFrameCarriesThem) {
   EXPECT_EQ(f["counters"]["x"], 1);
 }
 
+TEST(ViewState, GivenNoTruthThenThePosesPlaceTheBodiesAndTheTruthWinsOnceItComes) {
+  ViewState v(ViewSettings{});
+  EXPECT_EQ(v.frame(0, 0, {})["positions_from"], "none");
+  v.on_pose(0, {1.0, 2.0, 0.9}, true);
+  v.on_pose(1, {0.5, 2.0, 1.3}, true);
+  v.on_pose(2, {9.0, 9.0, 9.0}, false);  // tracking lost: not drawn
+  v.on_pose(40, {9.0, 9.0, 9.0}, true);  // no such body
+  nlohmann::json f = v.frame(1, 1, {});
+  EXPECT_EQ(f["positions_from"], "mocap");
+  EXPECT_EQ(f["payload"], (nlohmann::json{1.0, 2.0, 0.9}));
+  ASSERT_EQ(f["agents"].size(), 1U);
+  EXPECT_EQ(f["agents"][0]["p"], (nlohmann::json{0.5, 2.0, 1.3}));
+  TruthIn t;
+  t.payload_m = {3.0, 0.0, 1.0};
+  t.agents_m = {{2.5, 0.0, 1.4}};
+  v.on_truth(t);
+  v.on_pose(1, {0.5, 2.0, 1.3}, true);  // the truth stays
+  f = v.frame(2, 2, {});
+  EXPECT_EQ(f["positions_from"], "truth");
+  EXPECT_EQ(f["payload"], (nlohmann::json{3.0, 0.0, 1.0}));
+  EXPECT_EQ(f["agents"][0]["p"], (nlohmann::json{2.5, 0.0, 1.4}));
+}
+
 TEST(ViewState, IdsPastTheTeamAreIgnoredAndNoOmegaMaxMeansNoAgentMargin) {
   ViewState v(ViewSettings{});
   v.on_agent_state(0, 0, 1);

@@ -37,6 +37,7 @@ Feed::Feed(dds::Participant& p)
       setpoint_r_(p, dds::kSetpointTopic),
       path_r_(p, dds::kPathTopic),
       obstacles_r_(p, dds::kObstacleTopic),
+      poses_r_(dds::instance_readers(p, dds::kMocapPoseTopic, 0, kMaxAgentId, nullptr)),
       onboard_r_(dds::instance_readers(p, dds::kOnboardTopic, 1, kMaxAgentId, nullptr)),
       command_r_(dds::instance_readers(p, dds::kCommandTopic, 1, kMaxAgentId, nullptr)),
       mission_w_(p, dds::kMissionTopic) {}
@@ -76,6 +77,11 @@ void Feed::take(ViewState& state) {
   take_all(obstacles_r_, state, [&](const msg::Obstacle& o) {
     state.on_obstacle(o.id(), o.center_m().x(), o.center_m().y(), o.radius_m());
   });
+  for (auto& r : poses_r_) {
+    take_all(*r, state, [&](const msg::MocapPose& m) {
+      state.on_pose(m.body_id(), xyz(m.position_m()), m.valid());
+    });
+  }
   for (auto& r : onboard_r_) {
     take_all(*r, state, [&](const msg::OnboardState& o) {
       state.on_onboard(o.agent_id(), o.health(), o.hardware_faults());
@@ -115,6 +121,7 @@ std::uint64_t Feed::dropped_invalid() const {
       truth_r_.stats().dropped_invalid.load() + agents_r_.stats().dropped_invalid.load() +
       setpoint_r_.stats().dropped_invalid.load() + path_r_.stats().dropped_invalid.load() +
       obstacles_r_.stats().dropped_invalid.load();
+  for (const auto& r : poses_r_) n += r->stats().dropped_invalid.load();
   for (const auto& r : onboard_r_) n += r->stats().dropped_invalid.load();
   for (const auto& r : command_r_) n += r->stats().dropped_invalid.load();
   return n;

@@ -29,6 +29,7 @@ class Feed {
   dds::Reader<const decltype(dds::kSetpointTopic)> setpoint_r_;
   dds::Reader<const decltype(dds::kPathTopic)> path_r_;
   dds::Reader<const decltype(dds::kObstacleTopic)> obstacles_r_;
+  Readers<decltype(dds::kMocapPoseTopic)> poses_r_;
   Readers<decltype(dds::kOnboardTopic)> onboard_r_;
   Readers<decltype(dds::kCommandTopic)> command_r_;
   dds::Writer<decltype(dds::kMissionTopic)> mission_w_;

@@ -99,6 +99,20 @@ void ViewState::on_truth(const TruthIn& t) {
   }
 }
 
+void ViewState::on_pose(std::uint32_t body_id, const Xyz& position_m, bool valid) {
+  if (body_id > kMaxAgentId || !valid) return;
+  ++samples_;
+  if (truth_) return;
+  have_pose_ = true;
+  if (body_id == 0) {
+    pose_payload_m_ = position_m;
+    return;
+  }
+  Agent& a = agent(body_id);
+  a.have_position = true;
+  a.position_m = position_m;
+}
+
 void ViewState::on_agent_state(std::uint32_t id, std::uint8_t health, std::uint64_t step) {
   if (id < 1 || id > kMaxAgentId) return;
   ++samples_;
@@ -182,6 +196,7 @@ nlohmann::json ViewState::frame(std::uint64_t seq, std::int64_t sent_wall_ns,
   f["seq"] = seq;
   f["sent_ns"] = sent_wall_ns;
   f["source_ns"] = newest_source_ns_;
+  f["positions_from"] = truth_ ? "truth" : (have_pose_ ? "mocap" : "none");
   f["oldest_new_ns"] = oldest_new_ns_;
   nlohmann::json run;
   run["scenario"] = settings_.scenario_name;
@@ -198,7 +213,7 @@ nlohmann::json ViewState::frame(std::uint64_t seq, std::int64_t sent_wall_ns,
   } else {
     f["sim_time_s"] = nullptr;
     f["step"] = nullptr;
-    f["payload"] = nullptr;
+    f["payload"] = pose_payload_m_ ? xyz(*pose_payload_m_) : nlohmann::json();
     f["internal_force_n"] = nullptr;
     f["rotor_margin"] = nullptr;
   }

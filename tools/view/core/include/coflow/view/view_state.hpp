@@ -66,6 +66,9 @@ class ViewState {
   explicit ViewState(ViewSettings settings);
 
   void on_truth(const TruthIn& t);
+  // A motion-capture pose (body 0 the payload, i agent i): where the bodies are drawn from
+  // when no truth comes (a flight on hardware); the truth wins when there is one.
+  void on_pose(std::uint32_t body_id, const Xyz& position_m, bool valid);
   void on_agent_state(std::uint32_t id, std::uint8_t health, std::uint64_t step);
   void on_onboard(std::uint32_t id, std::uint8_t health, std::uint32_t hardware_faults);
   // rotor speeds [rad/s], the first `count` used.
@@ -108,6 +111,8 @@ class ViewState {
   ViewSettings settings_;
   std::map<std::uint32_t, Agent> agents_;
   std::optional<TruthIn> truth_;
+  std::optional<Xyz> pose_payload_m_;  // the payload's motion-capture pose
+  bool have_pose_{false};
   std::optional<SetpointIn> setpoint_;
   std::optional<PathIn> path_;
   struct Obstacle {

@@ -49,6 +49,22 @@ read -r -t 60 first <&3 || true
 url="$(sed -n 's/^coflow view: \(http:[^ ]*\)$/\1/p' <<< "$first")"
 [ -n "$url" ] || { echo "view_test: coflow view printed no address: '$first'" >&2; cat "$tmp/view.err" >&2; exit 1; }
 cat <&3 > "$tmp/view.out" &
+
+# Bad input to the command is one line and exit 2: an address that is not one, the port
+# the view above holds.
+one_line_exit_2() {
+  local rc=0
+  "$coflow" view "$@" --domain "$domain" > /dev/null 2> "$tmp/bad.err" || rc=$?
+  if [ "$rc" -ne 2 ] || [ "$(wc -l < "$tmp/bad.err")" -ne 1 ]; then
+    echo "view_test: coflow view $* gave exit $rc and:" >&2
+    cat "$tmp/bad.err" >&2
+    exit 1
+  fi
+}
+one_line_exit_2 --bind not-an-address
+port="$(sed -n 's/.*:\([0-9]*\)\/$/\1/p' <<< "$url")"
+one_line_exit_2 --port "$port"
+grep -q "Address already in use" "$tmp/bad.err"
 echo "view_test: $url"
 
 node "$js/view_check.mjs" "$url" "$artifacts" 2 -- \

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "coflow/view/http.hpp"
+#include "coflow/view/outbox.hpp"
 #include "coflow/view/view_state.hpp"
 #include "coflow/view/websocket.hpp"
 
@@ -248,6 +249,29 @@ TEST(ViewWebSocket, GivenRandomBytesThenNoCrashAndConsumedWithinTheBuffer) {
       EXPECT_LE(p.frame.payload.size(), 64U);
     }
   }
+}
+
+// GIVEN a page that reads nothing WHEN frames keep coming THEN only the first waits: the
+// others are skipped, and what waits stays one frame plus the answers.
+TEST(ViewOutbox, GivenASlowPageThenFramesAreSkippedNotQueued) {
+  Outbox out(1000);
+  EXPECT_TRUE(out.offer_frame("frame 1"));
+  int skipped = 0;
+  for (int i = 2; i < 1000; ++i) skipped += out.offer_frame("frame " + std::to_string(i)) ? 0 : 1;
+  EXPECT_EQ(skipped, 998);
+  EXPECT_EQ(out.pending(), "frame 1");
+  out.append("ack");  // an answer queues behind it
+  EXPECT_EQ(out.pending(), "frame 1ack");
+  out.written(3);
+  EXPECT_EQ(out.pending(), "me 1ack");
+  EXPECT_FALSE(out.offer_frame("frame 1000"));  // part of the old one is still waiting
+  out.written(7);
+  EXPECT_TRUE(out.empty());
+  EXPECT_TRUE(out.offer_frame("frame 1001"));  // read: the newest goes out
+  EXPECT_EQ(out.pending(), "frame 1001");
+  EXPECT_FALSE(out.overflowed());
+  out.append(std::string(1000, 'a'));  // answers that nobody reads
+  EXPECT_TRUE(out.overflowed());
 }
 
 TEST(ViewCommand, ThePagesThreeCommandsAndNothingElse) {

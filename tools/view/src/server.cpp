@@ -23,6 +23,7 @@
 #include "coflow/config/scenario_loader.hpp"
 #include "coflow/runtime/process.hpp"
 #include "coflow/view/http.hpp"
+#include "coflow/view/outbox.hpp"
 #include "coflow/view/websocket.hpp"
 #include "feed.hpp"
 
@@ -34,7 +35,6 @@ using Clock = std::chrono::steady_clock;
 
 constexpr std::size_t kMaxClients = 32;
 constexpr std::size_t kMaxFrameFromPage = 4096;             // a command is ~20 bytes
-constexpr std::size_t kMaxPendingOut = 4U << 20U;           // a page that reads nothing is dropped
 constexpr auto kRequestTimeout = std::chrono::seconds(10);  // a request that never ends
 // After our answer, how long the peer's unread bytes are drained before the socket closes:
 // a close with bytes unread sends a reset, which can destroy the answer before it is read.
@@ -47,7 +47,8 @@ struct Counters {
 
 struct Client {
   int fd{-1};
-  std::string in, out;
+  std::string in;
+  Outbox out;  // latest-value frames, queued answers
   bool websocket{false};
   bool closing{false};      // close once `out` is written
   bool half_closed{false};  // our side shut: what the peer still sends is read and dropped
@@ -203,7 +204,7 @@ class Server {
   }
 
   void answer(Client& c, int status, const char* reason, const std::string& body) {
-    c.out += http_response(status, reason, "text/plain; charset=utf-8", body + "\n");
+    c.out.append(http_response(status, reason, "text/plain; charset=utf-8", body + "\n"));
     c.closing = true;
   }
 
@@ -228,10 +229,10 @@ class Server {
       return;
     }
     if (r.target == "/" || r.target == "/index.html") {
-      c.out += http_response(200, "OK", "text/html; charset=utf-8", kPageHtml);
+      c.out.append(http_response(200, "OK", "text/html; charset=utf-8", kPageHtml));
       c.closing = true;
     } else if (r.target == "/state.json") {
-      c.out += http_response(200, "OK", "application/json", frame_text(realtime_ns()));
+      c.out.append(http_response(200, "OK", "application/json", frame_text(realtime_ns())));
       c.closing = true;
     } else if (r.target == "/ws") {
       if (const std::string why = upgrade_problem(r); !why.empty()) {
@@ -239,7 +240,7 @@ class Server {
         answer(c, 400, "Bad Request", "coflow view: " + why);
         return;
       }
-      c.out += upgrade_response(r);
+      c.out.append(upgrade_response(r));
       c.websocket = true;
       if (!c.in.empty()) take_frames(c);
     } else {
@@ -253,7 +254,7 @@ class Server {
       if (f.status == ParseStatus::kIncomplete) return;
       if (f.status == ParseStatus::kBad) {
         ++counters_.bad_frames;
-        c.out += encode_frame(Opcode::kClose, std::string("\x03\xea", 2) + f.error);  // 1002
+        c.out.append(encode_frame(Opcode::kClose, std::string("\x03\xea", 2) + f.error));  // 1002
         c.closing = true;
         return;
       }
@@ -263,17 +264,17 @@ class Server {
           command(c, f.frame.payload);
           break;
         case Opcode::kPing:
-          c.out += encode_frame(Opcode::kPong, f.frame.payload);
+          c.out.append(encode_frame(Opcode::kPong, f.frame.payload));
           break;
         case Opcode::kClose:
-          c.out += encode_frame(Opcode::kClose, "");
+          c.out.append(encode_frame(Opcode::kClose, ""));
           c.closing = true;
           break;
         case Opcode::kPong:
           break;
         default:
           ++counters_.bad_commands;
-          c.out += encode_frame(Opcode::kText, R"({"type":"error","error":"binary frame"})");
+          c.out.append(encode_frame(Opcode::kText, R"({"type":"error","error":"binary frame"})"));
       }
     }
   }
@@ -303,16 +304,17 @@ class Server {
                {"ok", seq != 0},
                {"readers", feed_->mission_readers()}};
     }
-    c.out += encode_frame(Opcode::kText, reply.dump());
+    c.out.append(encode_frame(Opcode::kText, reply.dump()));
   }
 
   void write_to(Client& c) {
-    const ssize_t n = send(c.fd, c.out.data(), c.out.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+    const std::string_view pending = c.out.pending();
+    const ssize_t n = send(c.fd, pending.data(), pending.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
     if (n < 0) {
       if (errno != EAGAIN && errno != EINTR) drop(c);
       return;
     }
-    c.out.erase(0, static_cast<std::size_t>(n));
+    c.out.written(static_cast<std::size_t>(n));
   }
 
   std::string frame_text(std::int64_t now_ns) {
@@ -338,18 +340,19 @@ class Server {
     if (feed_) feed_->take(state_);
     ++seq_;
     std::string frame;
+    bool pushed = false;
     for (Client& c : clients_) {
       if (!c.websocket || c.closing) continue;
-      if (!c.out.empty()) {
+      if (frame.empty()) frame = encode_frame(Opcode::kText, frame_text(realtime_ns()));
+      if (!c.out.offer_frame(frame)) {
         ++counters_.frames_skipped;
         continue;
       }
-      if (frame.empty()) frame = encode_frame(Opcode::kText, frame_text(realtime_ns()));
-      c.out = frame;
       ++counters_.frames_sent;
+      pushed = true;
       write_to(c);
     }
-    if (!frame.empty()) state_.frame_pushed();
+    if (pushed) state_.frame_pushed();
   }
 
   void drop(Client& c) {
@@ -368,7 +371,7 @@ class Server {
       }
       const bool lingered = c.half_closed && now - c.since > kLinger;
       const bool stuck = !c.websocket && !c.closing && now - c.since > kRequestTimeout;
-      if (lingered || stuck || c.out.size() > kMaxPendingOut) drop(c);
+      if (lingered || stuck || c.out.overflowed()) drop(c);
     }
     clients_.erase(
         std::remove_if(clients_.begin(), clients_.end(), [](const Client& c) { return c.fd < 0; }),

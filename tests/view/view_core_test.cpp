@@ -5,6 +5,7 @@
 #include <random>
 #include <string>
 
+#include "coflow/view/foxglove.hpp"
 #include "coflow/view/http.hpp"
 #include "coflow/view/outbox.hpp"
 #include "coflow/view/view_state.hpp"
@@ -272,6 +273,61 @@ TEST(ViewOutbox, GivenASlowPageThenFramesAreSkippedNotQueued) {
   EXPECT_FALSE(out.overflowed());
   out.append(std::string(1000, 'a'));  // answers that nobody reads
   EXPECT_TRUE(out.overflowed());
+}
+
+TEST(ViewFoxglove, TheSubprotocolIsFoundAmongOthersAndEchoedInThe101) {
+  HttpParse p = parse_request(get("/", "Sec-WebSocket-Protocol: x, foxglove.websocket.v1\r\n"));
+  EXPECT_TRUE(foxglove::requested(p.request));
+  EXPECT_NE(upgrade_response(p.request, foxglove::kSubprotocol)
+                .find("Sec-WebSocket-Protocol: foxglove.websocket.v1\r\n"),
+            std::string::npos);
+  p = parse_request(get("/", "Sec-WebSocket-Protocol: foxglove.websocket.v2\r\n"));
+  EXPECT_FALSE(foxglove::requested(p.request));
+  EXPECT_EQ(upgrade_response(p.request).find("Sec-WebSocket-Protocol"), std::string::npos);
+}
+
+TEST(ViewFoxglove, ServerInfoAndOneJsonChannel) {
+  const nlohmann::json info = nlohmann::json::parse(foxglove::server_info());
+  EXPECT_EQ(info["op"], "serverInfo");
+  const nlohmann::json ad = nlohmann::json::parse(foxglove::advertise());
+  EXPECT_EQ(ad["op"], "advertise");
+  ASSERT_EQ(ad["channels"].size(), 1U);
+  EXPECT_EQ(ad["channels"][0]["id"], foxglove::kViewChannel);
+  EXPECT_EQ(ad["channels"][0]["topic"], "/coflow/view");
+  EXPECT_EQ(ad["channels"][0]["encoding"], "json");
+  EXPECT_TRUE(nlohmann::json::parse(ad["channels"][0]["schema"].get<std::string>()).is_object());
+}
+
+TEST(ViewFoxglove, ClientOpsSubscribeAndUnsubscribeOnly) {
+  std::string why;
+  auto op = foxglove::parse_client_op(
+      R"({"op":"subscribe","subscriptions":[{"id":7,"channelId":1},{"id":8,"channelId":2}]})", why);
+  ASSERT_TRUE(op.has_value()) << why;
+  EXPECT_EQ(op->subscribe, (std::vector<std::pair<std::uint32_t, std::uint32_t>>{{7, 1}, {8, 2}}));
+  op = foxglove::parse_client_op(R"({"op":"unsubscribe","subscriptionIds":[7]})", why);
+  ASSERT_TRUE(op.has_value());
+  EXPECT_EQ(op->unsubscribe, (std::vector<std::uint32_t>{7}));
+  const char* bad[] = {"",
+                       "[]",
+                       R"({"op":1})",
+                       R"({"op":"advertise"})",
+                       R"({"op":"clientPublish"})",
+                       R"({"op":"subscribe"})",
+                       R"({"op":"subscribe","subscriptions":[{"id":-1,"channelId":1}]})",
+                       R"({"op":"subscribe","subscriptions":[{"id":4294967296,"channelId":1}]})",
+                       R"({"op":"subscribe","subscriptions":[{"id":1.5,"channelId":1}]})",
+                       R"({"op":"subscribe","subscriptions":[7]})",
+                       R"({"op":"unsubscribe","subscriptionIds":["7"]})"};
+  for (const char* b : bad) EXPECT_FALSE(foxglove::parse_client_op(b, why).has_value()) << b;
+}
+
+TEST(ViewFoxglove, MessageDataIsOpcodeIdTimeAndPayloadLittleEndian) {
+  const std::string m = foxglove::message_data(0x01020304U, 0x1122334455667788ULL, "{}");
+  ASSERT_EQ(m.size(), 1U + 4U + 8U + 2U);
+  EXPECT_EQ(m[0], '\x01');
+  EXPECT_EQ(m.substr(1, 4), std::string("\x04\x03\x02\x01"));
+  EXPECT_EQ(m.substr(5, 8), std::string("\x88\x77\x66\x55\x44\x33\x22\x11"));
+  EXPECT_EQ(m.substr(13), "{}");
 }
 
 TEST(ViewCommand, ThePagesThreeCommandsAndNothingElse) {

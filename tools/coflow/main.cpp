@@ -333,6 +333,9 @@ void add_view(CLI::App& app, Commands& out) {
       ->capture_default_str();
   view->add_option("--allow-host", a->view.allow_hosts,
                    "a Host name the page may be reached by (besides localhost and addresses)");
+  view->add_option("--allow-origin", a->view.allow_origins,
+                   "a browser Origin that may read the Foxglove channel (e.g. "
+                   "https://app.foxglove.dev); it cannot press the buttons");
   view->add_option("--duration", a->view.duration_s, "stop after this many seconds (0: never)")
       ->check(CLI::Range(0.0, 1e6));
   view->add_option("--wait", a->wait_s, "seconds to wait for the --run to start")

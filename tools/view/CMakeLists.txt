@@ -3,7 +3,8 @@ find_package(OpenSSL REQUIRED)
 find_package(nlohmann_json REQUIRED)
 # The pure part: HTTP requests, the WebSocket handshake and frames, the view state and its
 # JSON, the page's commands (unit tests in tests/view).
-add_library(coflow_view_core STATIC core/src/http.cpp core/src/websocket.cpp core/src/view_state.cpp)
+add_library(coflow_view_core STATIC core/src/http.cpp core/src/websocket.cpp core/src/view_state.cpp
+            core/src/foxglove.cpp)
 add_library(coflow::view_core ALIAS coflow_view_core)
 target_include_directories(coflow_view_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 target_link_libraries(coflow_view_core PUBLIC nlohmann_json::nlohmann_json

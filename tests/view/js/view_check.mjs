@@ -70,6 +70,73 @@ async function hostileInput() {
   console.log("view_check: hostile input answered and counted " + JSON.stringify(c));
 }
 
+// A client frame, masked as RFC 6455 requires.
+function masked(text) {
+  const p = Buffer.from(text);
+  const mask = Buffer.from([0x1f, 0x2e, 0x3d, 0x4c]);
+  const head = p.length < 126 ? Buffer.from([0x81, 0x80 | p.length])
+    : Buffer.from([0x81, 0x80 | 126, p.length >> 8, p.length & 0xff]);
+  return Buffer.concat([head, mask, Buffer.from(p.map((b, i) => b ^ mask[i % 4]))]);
+}
+
+// The Foxglove channel: serverInfo and advertise, a subscription, one Message Data.
+function foxglove() {
+  return new Promise((resolve, reject) => {
+    const s = net.connect(Number(port), hostname);
+    let buf = Buffer.alloc(0);
+    let upgraded = false;
+    const texts = [];
+    const timer = setTimeout(() => { s.destroy(); reject(new Error("no Foxglove message")); }, 20000);
+    s.on("connect", () => s.write("GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\n" +
+      "Connection: Upgrade\r\nSec-WebSocket-Version: 13\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n" +
+      "Sec-WebSocket-Protocol: foxglove.websocket.v1\r\n\r\n"));
+    s.on("data", (d) => {
+      buf = Buffer.concat([buf, d]);
+      if (!upgraded) {
+        const end = buf.indexOf("\r\n\r\n");
+        if (end < 0) return;
+        const head = buf.subarray(0, end).toString();
+        if (!head.startsWith("HTTP/1.1 101") || !head.includes("Sec-WebSocket-Protocol: foxglove.websocket.v1"))
+          fail("Foxglove upgrade answered: " + head.slice(0, 60));
+        upgraded = true;
+        buf = buf.subarray(end + 4);
+      }
+      while (buf.length >= 2) {
+        const op = buf[0] & 0x0f;
+        let len = buf[1] & 0x7f;
+        let at = 2;
+        if (len === 126) { if (buf.length < 4) return; len = buf.readUInt16BE(2); at = 4; }
+        else if (len === 127) { if (buf.length < 10) return; len = Number(buf.readBigUInt64BE(2)); at = 10; }
+        if (buf.length < at + len) return;
+        const payload = buf.subarray(at, at + len);
+        buf = buf.subarray(at + len);
+        if (op === 1) {
+          texts.push(JSON.parse(payload.toString()));
+          if (texts.length === 2)
+            s.write(masked(JSON.stringify({ op: "subscribe", subscriptions: [{ id: 5, channelId: 1 }] })));
+        } else if (op === 2) {
+          clearTimeout(timer);
+          s.destroy();
+          resolve({ texts, opcode: payload[0], sub: payload.readUInt32LE(1),
+                    json: JSON.parse(payload.subarray(13).toString()) });
+          return;
+        }
+      }
+    });
+    s.on("error", reject);
+  });
+}
+
+async function foxgloveChannel() {
+  const f = await foxglove();
+  if (f.texts[0].op !== "serverInfo" || f.texts[1].op !== "advertise" ||
+      f.texts[1].channels[0].topic !== "/coflow/view")
+    fail("Foxglove preamble: " + JSON.stringify(f.texts).slice(0, 200));
+  if (f.opcode !== 1 || f.sub !== 5 || f.json.type !== "state" || f.json.agents.length !== agents)
+    fail("Foxglove message: " + JSON.stringify(f).slice(0, 200));
+  console.log("view_check: Foxglove channel /coflow/view subscribed, a state received");
+}
+
 function untilLogged(pattern, timeoutMs) {
   const until = Date.now() + timeoutMs;
   return new Promise((resolve) => {
@@ -104,6 +171,7 @@ function allRows(page, mode, timeout) {
 }
 
 await hostileInput();
+await foxgloveChannel();
 const browser = await puppeteer.launch({
   executablePath: process.env.COFLOW_CHROMIUM || "/usr/bin/chromium",
   headless: true,

@@ -22,6 +22,7 @@
 
 #include "coflow/config/scenario_loader.hpp"
 #include "coflow/runtime/process.hpp"
+#include "coflow/view/foxglove.hpp"
 #include "coflow/view/http.hpp"
 #include "coflow/view/outbox.hpp"
 #include "coflow/view/websocket.hpp"
@@ -50,7 +51,9 @@ struct Client {
   std::string in;
   Outbox out;  // latest-value frames, queued answers
   bool websocket{false};
-  bool closing{false};      // close once `out` is written
+  bool foxglove{false};                 // foxglove.websocket.v1: read only
+  std::vector<std::uint32_t> fox_subs;  // its subscriptions to /coflow/view
+  bool closing{false};                  // close once `out` is written
   bool half_closed{false};  // our side shut: what the peer still sends is read and dropped
   Clock::time_point since;
 };
@@ -183,7 +186,10 @@ class Server {
         continue;
       }
       ++counters_.connections;
-      clients_.push_back(Client{fd, {}, {}, false, false, false, Clock::now()});
+      Client c;
+      c.fd = fd;
+      c.since = Clock::now();
+      clients_.push_back(std::move(c));
     }
   }
 
@@ -218,7 +224,9 @@ class Server {
     }
     const HttpRequest& r = p.request;
     c.in.erase(0, p.consumed);
-    if (!host_allowed(*r.header("host"), args_.allow_hosts) || !origin_allowed(r)) {
+    const bool fox = foxglove::requested(r) && (r.target == "/" || r.target == "/ws");
+    if (!host_allowed(*r.header("host"), args_.allow_hosts) ||
+        !(origin_allowed(r) || (fox && origin_listed(r)))) {
       ++counters_.bad_requests;
       answer(c, 403, "Forbidden", "coflow view: Host or Origin not this server (--allow-host)");
       return;
@@ -228,7 +236,19 @@ class Server {
       answer(c, 405, "Method Not Allowed", "coflow view: GET only");
       return;
     }
-    if (r.target == "/" || r.target == "/index.html") {
+    if (fox) {
+      if (const std::string why = upgrade_problem(r); !why.empty()) {
+        ++counters_.bad_requests;
+        answer(c, 400, "Bad Request", "coflow view: " + why);
+        return;
+      }
+      c.out.append(upgrade_response(r, foxglove::kSubprotocol));
+      c.out.append(encode_frame(Opcode::kText, foxglove::server_info()));
+      c.out.append(encode_frame(Opcode::kText, foxglove::advertise()));
+      c.websocket = true;
+      c.foxglove = true;
+      if (!c.in.empty()) take_frames(c);
+    } else if (r.target == "/" || r.target == "/index.html") {
       c.out.append(http_response(200, "OK", "text/html; charset=utf-8", kPageHtml));
       c.closing = true;
     } else if (r.target == "/state.json") {
@@ -261,7 +281,11 @@ class Server {
       c.in.erase(0, f.consumed);
       switch (f.frame.opcode) {
         case Opcode::kText:
-          command(c, f.frame.payload);
+          if (c.foxglove) {
+            fox_op(c, f.frame.payload);
+          } else {
+            command(c, f.frame.payload);
+          }
           break;
         case Opcode::kPing:
           c.out.append(encode_frame(Opcode::kPong, f.frame.payload));
@@ -277,6 +301,31 @@ class Server {
           c.out.append(encode_frame(Opcode::kText, R"({"type":"error","error":"binary frame"})"));
       }
     }
+  }
+
+  bool origin_listed(const HttpRequest& r) const {
+    const std::string* origin = r.header("origin");
+    return origin != nullptr && std::find(args_.allow_origins.begin(), args_.allow_origins.end(),
+                                          *origin) != args_.allow_origins.end();
+  }
+
+  // A Foxglove client's subscribe or unsubscribe; anything else is counted and ignored.
+  void fox_op(Client& c, const std::string& text) {
+    std::string why;
+    const auto op = foxglove::parse_client_op(text, why);
+    if (!op) {
+      ++counters_.bad_commands;
+      return;
+    }
+    for (const auto& [id, channel] : op->subscribe) {
+      if (channel != foxglove::kViewChannel || c.fox_subs.size() >= 16) {
+        ++counters_.bad_commands;
+        continue;
+      }
+      c.fox_subs.push_back(id);
+    }
+    for (const std::uint32_t id : op->unsubscribe)
+      c.fox_subs.erase(std::remove(c.fox_subs.begin(), c.fox_subs.end(), id), c.fox_subs.end());
   }
 
   void command(Client& c, const std::string& text) {
@@ -339,12 +388,20 @@ class Server {
   void push_frame() {
     if (feed_) feed_->take(state_);
     ++seq_;
+    std::string text;  // the frame's JSON, made once for every page and Foxglove client
     std::string frame;
     bool pushed = false;
+    const std::int64_t now = realtime_ns();
     for (Client& c : clients_) {
-      if (!c.websocket || c.closing) continue;
-      if (frame.empty()) frame = encode_frame(Opcode::kText, frame_text(realtime_ns()));
-      if (!c.out.offer_frame(frame)) {
+      if (!c.websocket || c.closing || (c.foxglove && c.fox_subs.empty())) continue;
+      if (text.empty()) text = frame_text(now);
+      std::string fox;
+      for (const std::uint32_t id : c.fox_subs) {
+        fox += encode_frame(Opcode::kBinary,
+                            foxglove::message_data(id, static_cast<std::uint64_t>(now), text));
+      }
+      if (!c.foxglove && frame.empty()) frame = encode_frame(Opcode::kText, text);
+      if (!c.out.offer_frame(c.foxglove ? fox : frame)) {
         ++counters_.frames_skipped;
         continue;
       }

@@ -75,11 +75,14 @@ std::string upgrade_problem(const HttpRequest& request) {
   return {};
 }
 
-std::string upgrade_response(const HttpRequest& request) {
+std::string upgrade_response(const HttpRequest& request, std::string_view subprotocol) {
   const std::string* key = request.header("sec-websocket-key");
-  return "HTTP/1.1 101 Switching Protocols\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
-         "Sec-WebSocket-Accept: " +
-         websocket_accept(key != nullptr ? *key : std::string()) + "\r\n\r\n";
+  std::string r =
+      "HTTP/1.1 101 Switching Protocols\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+      "Sec-WebSocket-Accept: " +
+      websocket_accept(key != nullptr ? *key : std::string()) + "\r\n";
+  if (!subprotocol.empty()) r += "Sec-WebSocket-Protocol: " + std::string(subprotocol) + "\r\n";
+  return r + "\r\n";
 }
 
 std::string encode_frame(Opcode opcode, std::string_view payload) {

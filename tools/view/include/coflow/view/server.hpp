@@ -16,7 +16,10 @@ struct ViewArgs {
   std::string scenario;                  // optional: start, goal, omega_max for the page
   double rate_hz{25.0};                  // frames a second to each page
   std::vector<std::string> allow_hosts;  // Host names accepted besides localhost and literals
-  double duration_s{0.0};                // stop after this long; 0: until SIGINT or SIGTERM
+  // Browser Origins besides the page's own that may read the Foxglove channel (not send
+  // missions), e.g. https://app.foxglove.dev.
+  std::vector<std::string> allow_origins;
+  double duration_s{0.0};  // stop after this long; 0: until SIGINT or SIGTERM
   // Finds the run to watch: "" once found (`participant` and `described` filled in), else
   // why not. Tried every frame until it succeeds or `wait_s` has passed, while the page is
   // already served; empty: `participant` as given.

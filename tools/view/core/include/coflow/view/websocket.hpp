@@ -26,8 +26,8 @@ std::string websocket_accept(std::string_view client_key);
 // upgrade, version 13, a key of 16 bytes in base64), else why not (one line).
 std::string upgrade_problem(const HttpRequest& request);
 
-// The 101 response to a valid upgrade.
-std::string upgrade_response(const HttpRequest& request);
+// The 101 response to a valid upgrade, with the subprotocol chosen when not empty.
+std::string upgrade_response(const HttpRequest& request, std::string_view subprotocol = {});
 
 // One unmasked final frame (a server's).
 std::string encode_frame(Opcode opcode, std::string_view payload);

@@ -86,3 +86,6 @@ if(COFLOW_WITH_DDS)
   target_link_libraries(coflow_node PUBLIC coflow::dds coflow::config coflow::runtime nlohmann_json::nlohmann_json
                                     PRIVATE CLI11::CLI11 coflow::version coflow::warnings)
 endif()
+
+# coflow_mcap: the MCAP writer and reader (pure) of `coflow record` and `coflow replay`.
+add_subdirectory(mcap)

@@ -7,6 +7,7 @@ if(COFLOW_WITH_DDS)
   target_include_directories(coflow_team PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/coflow>)
   target_link_libraries(coflow_team PUBLIC coflow::config PRIVATE coflow::warnings)
   add_subdirectory(security)
+  add_subdirectory(record)
   find_package(CLI11 REQUIRED)
   find_package(nlohmann_json REQUIRED)
   # The lines `coflow demo` ends with (pure formatting, unit-tested in tests/tools).
@@ -23,12 +24,12 @@ if(COFLOW_WITH_DDS)
   add_executable(coflow coflow/main.cpp coflow/commands.cpp coflow/run_cmd.cpp coflow/topic_cmd.cpp
                         coflow/msg_text.cpp coflow/launcher.cpp coflow/out_dir.cpp coflow/run_registry.cpp
                         coflow/summaries.cpp coflow/launch_cmd.cpp coflow/remote_cmd.cpp
-                        coflow/latency_cmd.cpp coflow/sha256.cpp coflow/flight/processes.cpp
+                        coflow/latency_cmd.cpp coflow/record_cmd.cpp coflow/sha256.cpp coflow/flight/processes.cpp
                         coflow/launch/ssh.cpp coflow/launch/session.cpp coflow/launch/plan.cpp
                         coflow/launch/preflight.cpp coflow/launch/ssh_backend.cpp coflow/launch/units.cpp)
   target_include_directories(coflow PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/coflow)
   target_link_libraries(coflow PRIVATE coflow::flight coflow::dds coflow::runtime coflow::config coflow::node
-                                       CLI11::CLI11 coflow::security_tool coflow::version coflow::demo_summary
+                                       CLI11::CLI11 coflow::security_tool coflow::version coflow::demo_summary coflow::record
                                        coflow::warnings)
   find_package(OpenSSL REQUIRED)
   target_link_libraries(coflow PRIVATE OpenSSL::Crypto)  # sha256 of the files coflow launch copies

@@ -11,6 +11,8 @@ struct RunArgs {
   std::string topic_prefix;  // before every topic name (tests isolate themselves)
   std::string name;          // the run's name for the tools' --run; "" = run-<pid>
   std::string security_dir;  // DDS Security folder (coflow security init); "" = plain DDS
+  std::string record;        // an MCAP file of every topic of the flight (coflow record); "" none
+  std::string record_compression{"none"};  // its chunks: none, lz4, zstd
   bool quiet{false};
   bool print_json{true};  // the merged summary on stdout (coflow demo prints its lines instead)
 };

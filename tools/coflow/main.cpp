@@ -11,6 +11,7 @@
 #include "coflow/version.hpp"
 #include "commands.hpp"
 #include "launch.hpp"
+#include "record_cmd.hpp"
 #include "remote.hpp"
 #include "topic_cmd.hpp"
 #if COFLOW_HAVE_PLANNER
@@ -114,6 +115,9 @@ void add_run(CLI::App& app, Commands& out) {
   run->add_option("--topic-prefix", a->topic_prefix, "prefix of every topic name");
   run->add_option("--security", a->security_dir,
                   "DDS Security folder (coflow security init); default plain");
+  run->add_option("--record", a->record, "record every topic of the flight to this MCAP file");
+  run->add_option("--record-compression", a->record_compression, "chunks of --record")
+      ->check(CLI::IsMember({"none", "lz4", "zstd"}));
   run->add_flag("--quiet", a->quiet, "no progress line");
   out.push_back({run, [a] { return coflow::tools::run(*a); }});
 }
@@ -240,6 +244,56 @@ void add_topic(CLI::App& app, Commands& out) {
                  }});
 }
 
+void add_record(CLI::App& app, Commands& out) {
+  struct Args {
+    coflow::tools::RecordArgs record;
+    Target target;
+  };
+  auto a = std::make_shared<Args>();
+  auto* rec = app.add_subcommand("record", "record every topic of a flying run to an MCAP file");
+  rec->add_option("--out", a->record.out, "the .mcap file (created or replaced)")->required();
+  rec->add_option("--compression", a->record.compression, "chunk compression")
+      ->check(CLI::IsMember({"none", "lz4", "zstd"}))
+      ->capture_default_str();
+  rec->add_option("--duration", a->record.duration_s,
+                  "stop after this many seconds (default: Ctrl-C or the run's end)")
+      ->check(CLI::Range(0.0, 1e6));
+  rec->add_option("--clock", a->record.clock, "the run's clock (default: the run's own)")
+      ->check(CLI::IsMember({"lockstep", "wall"}));
+  rec->add_flag("--reliable", a->record.reliable,
+                "every reader reliable, poses and truth too: to record a coflow replay");
+  add_dds_options(rec, a->record.participant, a->target);
+  out.push_back({rec, [a] {
+                   if (!resolve(a->target, a->record.participant, a->record.described)) return 2;
+                   return coflow::tools::record(a->record);
+                 }});
+}
+
+void add_replay(CLI::App& app, Commands& out) {
+  struct Args {
+    coflow::tools::ReplayArgs replay;
+    Target target;
+  };
+  auto a = std::make_shared<Args>();
+  auto* rep = app.add_subcommand("replay", "publish a recording's messages again, at its pace");
+  rep->add_option("file", a->replay.file, "an MCAP file of coflow record")->required();
+  rep->add_option("--rate", a->replay.rate, "times faster than recorded; 0: unpaced")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
+  rep->add_option("--expect-readers", a->replay.expect_readers,
+                  "wait until every topic has this many readers first")
+      ->check(CLI::Range(0, 1000));
+  rep->add_option("--wait", a->replay.wait_s, "seconds for those readers and the acknowledgements")
+      ->check(CLI::Range(0.0, 3600.0));
+  rep->add_option("--clock", a->replay.clock, "deliver as a run of this clock does")
+      ->check(CLI::IsMember({"lockstep", "wall"}));
+  add_dds_options(rep, a->replay.participant, a->target);
+  out.push_back({rep, [a] {
+                   if (!resolve(a->target, a->replay.participant, a->replay.described)) return 2;
+                   return coflow::tools::replay(a->replay);
+                 }});
+}
+
 void add_mission(CLI::App& app, Commands& out) {
   struct Args {
     coflow::tools::MissionArgs mission;
@@ -319,8 +373,8 @@ const Registration kSubcommands[] = {
 #if COFLOW_HAVE_PLANNER
     add_compare,
 #endif
-    add_run,     add_launch, add_remote,   add_demo, add_topic,
-    add_mission, add_mocap,  add_security, add_plot, add_latency,
+    add_run,     add_launch,  add_remote, add_demo,     add_topic, add_record,
+    add_replay,  add_mission, add_mocap,  add_security, add_plot,  add_latency,
 };
 
 // Parses; a usage error, --help and --version are answered here: their exit status, or -1

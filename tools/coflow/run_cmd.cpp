@@ -14,9 +14,12 @@
 #include "coflow/dds/security.hpp"
 #include "coflow/node/context.hpp"
 #include "commands.hpp"
+#include "file_sink.hpp"
 #include "flight/processes.hpp"
 #include "launcher.hpp"
 #include "out_dir.hpp"
+#include "record_cmd.hpp"
+#include "recorder.hpp"
 #include "run_registry.hpp"
 #include "scenario_check.hpp"
 #include "summaries.hpp"
@@ -150,6 +153,42 @@ int check_inputs(const RunArgs& args, check::CheckedScenario& checked, int domai
   return 0;
 }
 
+// The flight's recorder (--record), its readers made before any process starts, so that it
+// is discovered with the others; nullptr without --record, or (said) when it cannot be made.
+std::unique_ptr<record::Recorder> flight_recorder(const RunArgs& args, const RunRecord& rec,
+                                                  int& exit_code) {
+  exit_code = 0;
+  if (args.record.empty()) return nullptr;
+  const auto compression = mcap::parse_compression(args.record_compression);
+  if (!compression) {
+    std::cerr << "coflow run: --record-compression " << args.record_compression
+              << ": not one of none, lz4, zstd\n";
+    exit_code = 2;
+    return nullptr;
+  }
+  dds::ParticipantOptions o;
+  o.domain_id = rec.domain_id;
+  o.partition = rec.partition;
+  o.name = "coflow_record";
+  o.topic_prefix = args.topic_prefix;
+  o.security_dir = args.security_dir;
+  o.security_identity = "operator";  // the tools' identity
+  record::RecorderOptions ro;
+  ro.path = args.record;
+  ro.compression = *compression;
+  ro.delivery = args.clock == "wall" ? dds::Delivery::kLatestValue : dds::Delivery::kDurable;
+  ro.metadata = recording_metadata(rec.scenario, args.clock, rec.name);
+  try {
+    auto r = std::make_unique<record::Recorder>(o, ro);
+    r->start();
+    return r;
+  } catch (const record::RecordError& e) {
+    std::cerr << "coflow run: --record " << e.what() << "\n";
+    exit_code = 2;
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 int run(const RunArgs& args) {
@@ -168,6 +207,9 @@ int run(const RunArgs& args) {
     std::cerr << "coflow run: " << e.what() << "\n";
     return 2;
   }
+  int record_code = 0;
+  std::unique_ptr<record::Recorder> recorder = flight_recorder(args, rec, record_code);
+  if (record_code != 0) return record_code;
   const fs::path logs = out / "logs";
   std::unique_ptr<Progress> progress = progress_line(args, rec);
   std::cerr << "coflow run: " << name << ": " << sc.name << " with " << sc.team.agents
@@ -181,6 +223,14 @@ int run(const RunArgs& args) {
   if (!args.quiet) std::cerr << "\n";
 
   json summary = merge_summaries(out, sc.team.agents);
+  if (recorder) {
+    // The processes have exited: what the readers hold is all there is to write.
+    summary["record"] = recorder->stop();
+    const json& rj = summary["record"];
+    std::cerr << "coflow run: recorded " << rj["messages"] << " messages on "
+              << rj["channels"].size() << " channels to " << args.record << " (" << rj["dropped"]
+              << " dropped, " << rj["missed"] << " missed)\n";
+  }
   summary["run"] = name;
   summary["clock"] = args.clock;
   summary["wall_time_s"] = r.wall_time_s;

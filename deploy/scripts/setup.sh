@@ -9,9 +9,21 @@ lists=("$here/packages.txt")
 mapfile -t wanted < <(cat "${lists[@]}" | grep -v '^\s*#' | sed '/^\s*$/d')
 missing=()
 for p in "${wanted[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" && continue
+  # A command another package brings (npm inside a nodejs build that provides it) counts.
+  command -v "$p" >/dev/null 2>&1 && continue
+  missing+=("$p")
 done
+# The reference MCAP reader of the recording tests, at the versions package-lock.json pins.
+npm_ci() {
+  local js="$here/../../tests/record/js"
+  if [ -f "$js/package-lock.json" ] && [ ! -d "$js/node_modules" ] && command -v npm >/dev/null; then
+    echo "coflow setup: npm ci in tests/record/js"
+    (cd "$js" && npm ci --no-audit --no-fund --loglevel=error)
+  fi
+}
 if [ ${#missing[@]} -eq 0 ]; then
+  npm_ci
   exit 0
 fi
 echo "coflow setup: installing ${missing[*]}"
@@ -23,3 +35,4 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 $sudo apt-get update -qq
 $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+npm_ci

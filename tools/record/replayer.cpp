@@ -114,9 +114,12 @@ class Writers {
     int n = 0;
     const auto until = SteadyClock::now() + std::chrono::duration<double>(wait_s);
     for (const auto& [id, w] : by_channel_) {
-      const double left_s =
-          std::max(0.0, std::chrono::duration<double>(until - SteadyClock::now()).count());
-      const eprosima::fastrtps::Duration_t d(left_s);
+      const auto left_ns = std::max<std::int64_t>(
+          0,
+          std::chrono::duration_cast<std::chrono::nanoseconds>(until - SteadyClock::now()).count());
+      // Duration_t's own (seconds, nanoseconds): its double constructor takes a long double.
+      const eprosima::fastrtps::Duration_t d(static_cast<std::int32_t>(left_ns / 1000000000),
+                                             static_cast<std::uint32_t>(left_ns % 1000000000));
       if (w->wait_for_acknowledgments(d) != ReturnCode_t::RETCODE_OK) ++n;
     }
     return n;

@@ -38,9 +38,9 @@ struct Crc32Table {
 }  // namespace
 
 std::uint32_t crc32_update(std::uint32_t crc, const std::uint8_t* data, std::size_t size) {
-  static const Crc32Table table;
+  static const Crc32Table kTable;
   std::uint32_t c = ~crc;
-  for (std::size_t i = 0; i < size; ++i) c = table.t[(c ^ data[i]) & 0xFFU] ^ (c >> 8U);
+  for (std::size_t i = 0; i < size; ++i) c = kTable.t[(c ^ data[i]) & 0xFFU] ^ (c >> 8U);
   return ~c;
 }
 

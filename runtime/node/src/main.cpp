@@ -1,10 +1,36 @@
 #include "coflow/node/main.hpp"
 
+#include <chrono>
 #include <iostream>
 
 #include "coflow/config/scenario_loader.hpp"
 
 namespace coflow::node {
+
+namespace {
+// A process's readers acknowledge within milliseconds on loopback, a remote one within a
+// few heartbeats (100 ms each); one that never does (a peer killed, its lease not yet out)
+// holds the exit no longer than this.
+constexpr std::int32_t kFlushWait_ms = 1000;
+
+bool publisher_acked(dds::Participant& p) {
+  const eprosima::fastrtps::Duration_t d(
+      kFlushWait_ms / 1000, static_cast<std::uint32_t>(kFlushWait_ms % 1000) * 1000000U);
+  return p.publisher().wait_for_acknowledgments(d) == ReturnCode_t::RETCODE_OK;
+}
+}  // namespace
+
+bool flush_writers(NodeContext& ctx) {
+  bool ok = publisher_acked(ctx.participant());
+  if (&ctx.flight_controller_participant() != &ctx.participant())
+    ok = publisher_acked(ctx.flight_controller_participant()) && ok;
+  if (!ok)
+    spdlog::warn(
+        "exit: a reliable reader did not acknowledge this process's last samples within "
+        "{} ms: it may not have them",
+        kFlushWait_ms);
+  return ok;
+}
 
 int run_main(int argc, char** argv, const NodeSpec& spec,
              const std::function<int(NodeContext&)>& body) {

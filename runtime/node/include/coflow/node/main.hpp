@@ -24,13 +24,21 @@ struct NodeSpec {
 int run_main(int argc, char** argv, const NodeSpec& spec,
              const std::function<int(NodeContext&)>& body);
 
+// Before a process's writers are deleted: a bounded wait (1 s) until every matched reliable
+// reader acknowledged every sample written (a deleted writer takes what a reader has not yet
+// received with it: the last tick's samples, missing from a recording). A time-out is
+// logged, with the samples it may have lost. Returns false on a time-out.
+bool flush_writers(NodeContext& ctx);
+
 // `Node(NodeContext&)` builds the process (throws config::ConfigError or BadInput on bad
 // settings); `int Node::run()` runs it to the end and returns the exit code.
 template <class Node>
 int node_main(int argc, char** argv, const NodeSpec& spec) {
   return run_main(argc, argv, spec, [](NodeContext& ctx) {
     Node node(ctx);
-    return node.run();
+    const int rc = node.run();
+    flush_writers(ctx);
+    return rc;
   });
 }
 

@@ -287,6 +287,15 @@ void add_replay(CLI::App& app, Commands& out) {
       ->check(CLI::Range(0.0, 3600.0));
   rep->add_option("--clock", a->replay.clock, "deliver as a run of this clock does")
       ->check(CLI::IsMember({"lockstep", "wall"}));
+  rep->add_option("--exclude", a->replay.exclude,
+                  "a topic not replayed (table name: every instance; or a DDS name), repeatable");
+  rep->add_option("--await", a->replay.await_topic,
+                  "after each new clock tick, wait (--wait) for one sample of this team topic: "
+                  "the answer of the process fed");
+  rep->add_option("--order", a->replay.order,
+                  "log: as the recorder received them; publish: as they were written")
+      ->check(CLI::IsMember({"log", "publish"}))
+      ->capture_default_str();
   add_dds_options(rep, a->replay.participant, a->target);
   out.push_back({rep, [a] {
                    if (!resolve(a->target, a->replay.participant, a->replay.described)) return 2;

@@ -110,6 +110,9 @@ int replay(const ReplayArgs& args) {
   ro.expect_readers = args.expect_readers;
   ro.wait_s = args.wait_s;
   ro.delivery = delivery_of(args.clock);
+  ro.exclude = args.exclude;
+  ro.await_topic = args.await_topic;
+  ro.by_publish_time = args.order == "publish";
   runtime::SignalStop stop([] {});
   nlohmann::json r;
   try {
@@ -128,7 +131,11 @@ int replay(const ReplayArgs& args) {
   if (r["unacked_writers"].get<int>() > 0)
     std::cerr << "coflow replay: " << r["unacked_writers"]
               << " topics not acknowledged by every reader\n";
-  return r["readers_found"].get<bool>() && r["unacked_writers"].get<int>() == 0 ? 0 : 1;
+  const bool answered = r.value("answer_timeouts", 0) == 0;
+  if (!answered)
+    std::cerr << "coflow replay: tick " << r["ticks_awaited"] << " not answered on "
+              << args.await_topic << " within " << args.wait_s << " s: stopped there\n";
+  return r["readers_found"].get<bool>() && r["unacked_writers"].get<int>() == 0 && answered ? 0 : 1;
 }
 
 }  // namespace coflow::tools

@@ -3,6 +3,7 @@
 // recording's messages on their topics again (tools/record, docs/recording.md).
 #include <map>
 #include <string>
+#include <vector>
 
 #include "coflow/dds/participant.hpp"
 
@@ -26,7 +27,10 @@ struct ReplayArgs {
   double rate{1.0};
   int expect_readers{0};
   double wait_s{10.0};
-  std::string clock{"lockstep"};  // how the replayed streams are delivered, as in such a run
+  std::string clock{"lockstep"};     // how the replayed streams are delivered, as in such a run
+  std::vector<std::string> exclude;  // channels not replayed (table topics or DDS names)
+  std::string await_topic;           // "" or the answer topic that paces each tick
+  std::string order{"log"};          // log: by log time; publish: by publish time
 };
 int replay(const ReplayArgs& args);
 

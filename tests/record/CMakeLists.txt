@@ -7,4 +7,9 @@ if(TARGET coflow AND TARGET coflow_sim AND TARGET coflow_planner AND TARGET cofl
            COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/record_test.sh" "${PROJECT_BINARY_DIR}"
                    "${PROJECT_SOURCE_DIR}")
   set_tests_properties(record.flight_and_replay PROPERTIES LABELS system TIMEOUT 600)
+  # Issue #28: the planner fed a recording reproduces the recorded setpoints bit for bit.
+  add_test(NAME record.planner_reproduces_setpoints
+           COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/planner_replay_test.sh" "${PROJECT_BINARY_DIR}"
+                   "${PROJECT_SOURCE_DIR}")
+  set_tests_properties(record.planner_reproduces_setpoints PROPERTIES LABELS system TIMEOUT 600)
 endif()

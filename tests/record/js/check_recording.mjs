@@ -2,6 +2,8 @@
 // checks it against what the recorder says it wrote (its summary JSON).
 //   node check_recording.mjs FILE.mcap SUMMARY.json          every channel, schema, count
 //   node check_recording.mjs --same A.mcap B.mcap            B holds A's payloads, in order
+//   node check_recording.mjs --same-topic T A.mcap B.mcap    topic T: the same messages in
+//                                                            both, byte for byte, in order
 // Exit 0 when every check holds; each failed check is one line on stderr.
 import { McapIndexedReader } from "@mcap/core";
 import { decompress as zstdDecompress } from "fzstd";
@@ -144,8 +146,35 @@ async function checkSame(fileA, fileB) {
   await b.handle.close();
 }
 
+// One topic's messages in both files: the same count, and message i's bytes the same in
+// each, in the writer's order (the recorder's per-channel sequence).
+async function checkSameTopic(topic, fileA, fileB) {
+  const a = await openMcap(fileA);
+  const b = await openMcap(fileB);
+  const xs = (await messagesByTopic(a.reader)).byTopic.get(topic) ?? [];
+  const ys = (await messagesByTopic(b.reader)).byTopic.get(topic) ?? [];
+  check(xs.length > 0, `${topic}: ${fileA} has messages`);
+  check(xs.length === ys.length, `${topic}: ${ys.length} messages, ${xs.length} recorded`);
+  const n = Math.min(xs.length, ys.length);
+  let same = 0;
+  let firstDiff = -1;
+  for (let i = 0; i < n; i += 1) {
+    if (Buffer.compare(Buffer.from(xs[i].data), Buffer.from(ys[i].data)) === 0) {
+      same += 1;
+    } else if (firstDiff < 0) {
+      firstDiff = i;
+    }
+  }
+  check(firstDiff < 0, `${topic}: message ${firstDiff} differs (${same} of ${n} the same)`);
+  console.log(`${topic}: ${same} of ${xs.length} messages byte for byte the same`);
+  await a.handle.close();
+  await b.handle.close();
+}
+
 try {
-  if (process.argv[2] === "--same") {
+  if (process.argv[2] === "--same-topic") {
+    await checkSameTopic(process.argv[3], process.argv[4], process.argv[5]);
+  } else if (process.argv[2] === "--same") {
     await checkSame(process.argv[3], process.argv[4]);
   } else {
     await checkAgainstSummary(process.argv[2], process.argv[3]);

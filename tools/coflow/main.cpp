@@ -1,6 +1,8 @@
 // `coflow`: the one command for people. Each subcommand is a thin call into a library.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -405,6 +407,14 @@ int parse(CLI::App& app, int argc, char** argv) {
 }
 
 int run_coflow(int argc, char** argv) {
+  // Fast DDS's own log on stderr, all of it: a command's stdout is its output (coflow
+  // record's and replay's JSON, coflow run --json, topic echo's samples), and Fast DDS's
+  // default consumer wrote its errors there (a reader's deadline timer: "Could not set next
+  // deadline in the history"), which made coflow record's JSON unreadable under load.
+  auto fastdds_log = std::make_unique<eprosima::fastdds::dds::StdoutErrConsumer>();
+  fastdds_log->stderr_threshold(eprosima::fastdds::dds::Log::Kind::Info);
+  eprosima::fastdds::dds::Log::ClearConsumers();
+  eprosima::fastdds::dds::Log::RegisterConsumer(std::move(fastdds_log));
   CLI::App app{"coflow: cooperative aerial manipulators carrying one payload through obstacles"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "help for every subcommand");

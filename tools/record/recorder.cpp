@@ -38,6 +38,12 @@ fdds::DataReaderQos recording_qos(const dds::TopicInfo& info, dds::Delivery deli
   q.resource_limits().max_instances = 32;
   q.resource_limits().max_samples_per_instance = 20000;
   q.resource_limits().max_samples = 32 * 20000;
+  // No deadline and no liveliness to watch (any writer's offer still matches): a recorder
+  // judges nothing, and a keep-all reader's deadline timer made Fast DDS 2.9 log an error
+  // under load ("Could not set next deadline in the history", seen on a replay's recorder).
+  q.deadline().period = eprosima::fastrtps::c_TimeInfinite;
+  q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+  q.liveliness().lease_duration = eprosima::fastrtps::c_TimeInfinite;
   return q;
 }
 

@@ -4,6 +4,7 @@
 
 #include "coflow/dds/eigen.hpp"
 #include "coflow/dds/validate.hpp"
+#include "coflow/node/main.hpp"
 #include "coflow/px4/status.hpp"
 
 namespace coflow::px4::node {
@@ -350,20 +351,27 @@ template class Px4BridgeNode<Release::kV1_15>;
 template class Px4BridgeNode<Release::kV1_16>;
 
 int run_bridge(coflow::node::NodeContext& ctx, const BridgeOptions& options) {
+  // The node's writers go with it: its last samples are acknowledged first (node_main does
+  // the same for every other process).
+  const auto run = [&ctx](auto& n) {
+    const int rc = n.run();
+    coflow::node::flush_writers(ctx);
+    return rc;
+  };
   switch (options.release) {
     case Release::kV1_14: {
       Px4BridgeNode<Release::kV1_14> n(ctx, options);
-      return n.run();
+      return run(n);
     }
     case Release::kV1_15: {
       Px4BridgeNode<Release::kV1_15> n(ctx, options);
-      return n.run();
+      return run(n);
     }
     case Release::kV1_16:
       break;
   }
   Px4BridgeNode<Release::kV1_16> n(ctx, options);
-  return n.run();
+  return run(n);
 }
 
 }  // namespace coflow::px4::node

@@ -20,8 +20,10 @@ scenario="$src/deploy/scenarios/single_obstacle.yaml"
 tmp="$(mktemp -d)"
 pids=()
 cleanup() {
+  local status=$?
   for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done
-  rm -rf "$tmp"
+  # A failure keeps the files (recordings, summaries, logs) to be looked at.
+  if [ "$status" -ne 0 ]; then echo "planner_replay_test: failed ($status): files kept in $tmp" >&2; else rm -rf "$tmp"; fi
 }
 trap cleanup EXIT
 domain=$(( ($$ % 200) + 20 ))
@@ -29,6 +31,13 @@ domain=$(( ($$ % 200) + 20 ))
 echo "== a lockstep flight, recorded"
 "$coflow" run --scenario "$scenario" --out "$tmp/run" --clock lockstep --quiet \
   --domain "$domain" --name "planner-replay-test-$$" --record "$tmp/flight.mcap" > /dev/null
+# The premise: the recording holds every input and every setpoint (a tick the recorder
+# missed cannot be replayed, a setpoint it missed not compared).
+python3 - "$tmp/run/summary.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))["record"]
+assert r["dropped"] == 0 and r["missed"] == 0, r
+PY
 
 echo "== the planner alone, fed the recording"
 partition="planner-replay-$$"

@@ -18,8 +18,10 @@ coflow="$build/tools/coflow"
 tmp="$(mktemp -d)"
 recorders=()
 cleanup() {
+  local status=$?
   for pid in "${recorders[@]}"; do kill "$pid" 2>/dev/null || true; done
-  rm -rf "$tmp"
+  # A failure keeps the files (recordings, summaries, the run's logs) to be looked at.
+  if [ "$status" -ne 0 ]; then echo "record_test: failed ($status): files kept in $tmp" >&2; else rm -rf "$tmp"; fi
 }
 trap cleanup EXIT
 domain=$(( ($$ % 200) + 20 ))
@@ -27,7 +29,7 @@ domain=$(( ($$ % 200) + 20 ))
 echo "== a lockstep flight, recorded"
 "$coflow" run --scenario "$src/deploy/scenarios/single_obstacle.yaml" --out "$tmp/run" \
   --clock lockstep --quiet --domain "$domain" --name "record-test-$$" \
-  --record "$tmp/flight.mcap" > "$tmp/run.json"
+  --record "$tmp/flight.mcap" > "$tmp/run.json" 2> "$tmp/run.err" || { cat "$tmp/run.err" >&2; exit 1; }
 node "$js/check_recording.mjs" "$tmp/flight.mcap" "$tmp/run/summary.json"
 python3 - "$tmp/run/summary.json" <<'PY'
 import json, sys

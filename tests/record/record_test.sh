@@ -29,7 +29,7 @@ domain=$(( ($$ % 200) + 20 ))
 echo "== a lockstep flight, recorded"
 "$coflow" run --scenario "$src/deploy/scenarios/single_obstacle.yaml" --out "$tmp/run" \
   --clock lockstep --quiet --domain "$domain" --name "record-test-$$" \
-  --record "$tmp/flight.mcap" > "$tmp/run.json" 2> "$tmp/run.err" || { cat "$tmp/run.err" >&2; exit 1; }
+  --record "$tmp/flight.mcap" > "$tmp/run.json"
 node "$js/check_recording.mjs" "$tmp/flight.mcap" "$tmp/run/summary.json"
 python3 - "$tmp/run/summary.json" <<'PY'
 import json, sys

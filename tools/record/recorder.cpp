@@ -121,6 +121,7 @@ struct Recorder::Impl {
     // A writer numbers its samples 1, 2, ... across its instances, and a keyed reader hands
     // them out by instance: what never came here is the highest number less the count.
     WriterSeen& seen = writers_seen[info.sample_identity.writer_guid()];
+    seen.channel = c.id;  // a writer writes one topic: one channel (its instances' are one)
     seen.max_seq =
         std::max(seen.max_seq,
                  static_cast<std::uint64_t>(info.sample_identity.sequence_number().to64long()));
@@ -162,10 +163,12 @@ struct Recorder::Impl {
     }
   }
 
-  std::uint64_t missed() const {
+  // Of every writer, or (channel >= 0) of that channel's writers.
+  std::uint64_t missed(int channel = -1) const {
     std::uint64_t n = 0;
     for (const auto& [guid, seen] : writers_seen)
-      n += seen.max_seq > seen.taken ? seen.max_seq - seen.taken : 0;
+      if (channel < 0 || seen.channel == channel)
+        n += seen.max_seq > seen.taken ? seen.max_seq - seen.taken : 0;
     return n;
   }
 
@@ -178,7 +181,8 @@ struct Recorder::Impl {
       channels_j.push_back({{"id", c.id},
                             {"topic", c.name},
                             {"schema", c.type_name},
-                            {"messages", it != counts.end() ? it->second : 0}});
+                            {"messages", it != counts.end() ? it->second : 0},
+                            {"missed", missed(c.id)}});
     }
     json schemas_j = json::array();
     for (const auto& [name, id] : schemas)
@@ -209,6 +213,7 @@ struct Recorder::Impl {
   struct WriterSeen {
     std::uint64_t max_seq{0};
     std::uint64_t taken{0};
+    int channel{-1};
   };
   std::map<eprosima::fastrtps::rtps::GUID_t, WriterSeen> writers_seen;
   std::uint64_t dropped{0};

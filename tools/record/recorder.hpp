@@ -44,7 +44,7 @@ class Recorder {
   void start();
   // Takes what the readers still hold, closes the file and says what it wrote:
   // {"file", "compression", "messages", "dropped", "missed", "chunks", "bytes",
-  //  "channels": [{"id", "topic", "schema", "messages"}], "schemas": [{"id", "name",
+  //  "channels": [{"id", "topic", "schema", "messages", "missed"}], "schemas": [{"id", "name",
   //  "encoding"}], "ok"}. Idempotent.
   nlohmann::json stop();
   std::uint64_t messages() const;

@@ -197,6 +197,10 @@ class AnswerPacer {
       fdds::DataReaderQos q = dds::reader_qos(t.info, {}, o.delivery);
       q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
       q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+      // Counts answers, judges nothing: no deadline, no liveliness (as the recorder's).
+      q.deadline().period = eprosima::fastrtps::c_TimeInfinite;
+      q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+      q.liveliness().lease_duration = eprosima::fastrtps::c_TimeInfinite;
       reader_ = p_.subscriber().create_datareader(&p_.topic_named<TS>(p_.full_name(t.info)), q,
                                                   &listener_, fdds::StatusMask::data_available());
       if (reader_ == nullptr)

@@ -31,12 +31,16 @@ domain=$(( ($$ % 200) + 20 ))
 echo "== a lockstep flight, recorded"
 "$coflow" run --scenario "$scenario" --out "$tmp/run" --clock lockstep --quiet \
   --domain "$domain" --name "planner-replay-test-$$" --record "$tmp/flight.mcap" > /dev/null
-# The premise: the recording holds every input and every setpoint (a tick the recorder
-# missed cannot be replayed, a setpoint it missed not compared).
+# The premise: the recording holds every tick, obstacle, setpoint and path of the flight (a
+# tick the recorder missed cannot be replayed, a setpoint it missed not compared). The
+# best-effort streams (poses, truth) may have gaps under load: the planner does not need them.
 python3 - "$tmp/run/summary.json" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))["record"]
-assert r["dropped"] == 0 and r["missed"] == 0, r
+assert r["dropped"] == 0, r
+needed = {"coflow/clock", "coflow/obstacles", "coflow/planner/setpoint", "coflow/planner/path"}
+seen = {c["topic"]: c for c in r["channels"] if c["topic"] in needed}
+assert set(seen) == needed and all(c["missed"] == 0 for c in seen.values()), seen
 PY
 
 echo "== the planner alone, fed the recording"

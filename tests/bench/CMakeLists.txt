@@ -19,6 +19,17 @@ if(TARGET coflow_sim AND TARGET coflow_agent AND TARGET coflow_planner AND TARGE
     add_dependencies(bench_pipeline coflow coflow_sim coflow_agent coflow_planner)
   endif()
 endif()
+if(TARGET coflow_mcap AND TARGET coflow AND TARGET coflow::test_support)
+  # The recorder's cost (docs/recording.md): the MCAP write path, and a recorded 16-agent flight.
+  find_package(nlohmann_json REQUIRED)
+  coflow_add_benchmark(NAME bench_record SOURCES bench_record.cpp ${PROJECT_SOURCE_DIR}/tools/coflow/run_registry.cpp
+    LIBS coflow::mcap coflow::test_support nlohmann_json::nlohmann_json)
+  if(TARGET bench_record)
+    target_compile_definitions(bench_record PRIVATE COFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_include_directories(bench_record PRIVATE ${PROJECT_SOURCE_DIR}/tools/coflow)
+    add_dependencies(bench_record coflow coflow_sim coflow_agent coflow_planner)
+  endif()
+endif()
 coflow_add_benchmark(NAME bench_dds_hop SOURCES bench_dds_hop.cpp LIBS coflow::dds)
 if(TARGET coflow_security_tool)
   coflow_add_benchmark(NAME bench_security SOURCES bench_security.cpp LIBS coflow::dds coflow::security_tool)

@@ -168,8 +168,16 @@ void BM_RecordSixteenAgents(benchmark::State& state) {
     }
     record = nlohmann::json::parse(text, nullptr, false);
     if (!run_code || (*run_code != 0 && *run_code != 3) || !rec_code || *rec_code != 0 ||
-        !record.is_object() || flight_s <= 0.0)
-      state.SkipWithError("the recorded 16-agent flight did not complete");
+        !record.is_object() || flight_s <= 0.0) {
+      // Why, in one line (the run's exit 3 is "goal not reached": expected here).
+      static std::string why;
+      why = "the recorded 16-agent flight did not complete: run exit " +
+            (run_code ? std::to_string(*run_code) : std::string("none (timed out)")) +
+            ", recorder exit " +
+            (rec_code ? std::to_string(*rec_code) : std::string("none (timed out)")) + ", flight " +
+            std::to_string(flight_s) + " s";
+      state.SkipWithError(why.c_str());
+    }
     fs::remove_all(dir);
   }
   if (!record.is_object()) return;

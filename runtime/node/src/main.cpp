@@ -10,25 +10,28 @@ namespace coflow::node {
 namespace {
 // A process's readers acknowledge within milliseconds on loopback, a remote one within a
 // few heartbeats (100 ms each); one that never does (a peer killed, its lease not yet out)
-// holds the exit no longer than this.
+// holds the exit no longer than this. A process told to stop (SIGTERM, Ctrl-C) waits less:
+// it has a second to stop in (System.SigtermStopsAProcessWithinOneSecondWithItsLogFlushed).
 constexpr std::int32_t kFlushWait_ms = 1000;
+constexpr std::int32_t kFlushWaitStopping_ms = 200;
 
-bool publisher_acked(dds::Participant& p) {
-  const eprosima::fastrtps::Duration_t d(
-      kFlushWait_ms / 1000, static_cast<std::uint32_t>(kFlushWait_ms % 1000) * 1000000U);
+bool publisher_acked(dds::Participant& p, std::int32_t wait_ms) {
+  const eprosima::fastrtps::Duration_t d(wait_ms / 1000,
+                                         static_cast<std::uint32_t>(wait_ms % 1000) * 1000000U);
   return p.publisher().wait_for_acknowledgments(d) == ReturnCode_t::RETCODE_OK;
 }
 }  // namespace
 
 bool flush_writers(NodeContext& ctx) {
-  bool ok = publisher_acked(ctx.participant());
+  const std::int32_t wait_ms = ctx.stop_requested() ? kFlushWaitStopping_ms : kFlushWait_ms;
+  bool ok = publisher_acked(ctx.participant(), wait_ms);
   if (&ctx.flight_controller_participant() != &ctx.participant())
-    ok = publisher_acked(ctx.flight_controller_participant()) && ok;
+    ok = publisher_acked(ctx.flight_controller_participant(), wait_ms) && ok;
   if (!ok)
     spdlog::warn(
         "exit: a reliable reader did not acknowledge this process's last samples within "
         "{} ms: it may not have them",
-        kFlushWait_ms);
+        wait_ms);
   return ok;
 }
 

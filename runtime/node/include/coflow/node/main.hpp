@@ -24,10 +24,11 @@ struct NodeSpec {
 int run_main(int argc, char** argv, const NodeSpec& spec,
              const std::function<int(NodeContext&)>& body);
 
-// Before a process's writers are deleted: a bounded wait (1 s) until every matched reliable
-// reader acknowledged every sample written (a deleted writer takes what a reader has not yet
-// received with it: the last tick's samples, missing from a recording). A time-out is
-// logged, with the samples it may have lost. Returns false on a time-out.
+// Before a process's writers are deleted: a bounded wait (1 s; 0.2 s once a stop was
+// requested, so that SIGTERM still ends a process within a second) until every matched
+// reliable reader acknowledged every sample written (a deleted writer takes what a reader
+// has not yet received with it: the last tick's samples, missing from a recording). A
+// time-out is logged. Returns false on a time-out.
 bool flush_writers(NodeContext& ctx);
 
 // `Node(NodeContext&)` builds the process (throws config::ConfigError or BadInput on bad

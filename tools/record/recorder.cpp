@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <map>
 #include <mutex>
@@ -46,11 +47,11 @@ fdds::DataReaderQos recording_qos(const dds::TopicInfo& info, dds::Delivery deli
   return q;
 }
 
-// How often the writing thread takes what the readers hold. Not woken per sample: a
-// listener's wake-up per sample (a futex wake and a context switch each, 11,800 a second for
-// 16 agents) was most of the recorder's CPU (perf: the kernel's share); the readers keep
-// every sample meanwhile, and a file does not need them sooner.
-constexpr auto kDrainPeriod = std::chrono::milliseconds(20);
+struct WakeListener : fdds::DataReaderListener {
+  explicit WakeListener(dds::Waiter& w) : waiter(w) {}
+  void on_data_available(fdds::DataReader*) override { waiter.notify(); }
+  dds::Waiter& waiter;
+};
 
 }  // namespace
 
@@ -67,7 +68,7 @@ struct Recorder::Impl {
   };
 
   Impl(const dds::ParticipantOptions& po, RecorderOptions o)
-      : options(std::move(o)), sink(options.path), participant(po) {
+      : options(std::move(o)), sink(options.path), participant(po), listener(waiter) {
     writer = std::make_unique<mcap::Writer>(
         sink, mcap::WriterOptions{"", "coflow record", options.compression, 1U << 20U});
     writer->write_metadata("coflow", options.metadata);
@@ -91,8 +92,8 @@ struct Recorder::Impl {
       c.qos = std::string(dds::to_string(topic.info.qos));
       c.reader = participant.subscriber().create_datareader(
           &participant.topic_named<TS>(c.name),
-          recording_qos(topic.info, options.delivery, options.reliable), nullptr,
-          fdds::StatusMask::none());
+          recording_qos(topic.info, options.delivery, options.reliable), &listener,
+          fdds::StatusMask::data_available());
       if (c.reader == nullptr)
         throw dds::DdsError("coflow record: cannot create a reader for " + c.name +
                             participant.refusal_hint());
@@ -154,10 +155,11 @@ struct Recorder::Impl {
   }
 
   void loop() {
+    using namespace std::chrono_literals;
     while (!stopping.load()) {
       const auto seen = waiter.generation();
       drain();
-      waiter.wait_for(seen, kDrainPeriod);  // stop() notifies
+      waiter.wait_for(seen, 100ms);
     }
   }
 
@@ -203,7 +205,8 @@ struct Recorder::Impl {
   RecorderOptions options;
   FileSink sink;
   dds::Participant participant;
-  dds::Waiter waiter;  // stop()'s wake-up of the writing thread
+  dds::Waiter waiter;
+  WakeListener listener;
   std::unique_ptr<mcap::Writer> writer;
   std::vector<Channel> channels;
   std::map<std::string, std::uint16_t> schemas;

@@ -4,7 +4,10 @@
 # answers, the obstacles, the poses; not the recorded setpoints and path, which are its
 # outputs) paced by its answers (--await: the next tick only after its setpoint, as the
 # simulator's barrier does), THEN its setpoints and path, recorded by `coflow record`, are
-# the recorded ones: the same count, byte for byte, in order (@mcap/core reads both files).
+# the recorded ones: every tick answered, and each setpoint byte for byte the recorded one of
+# its step (@mcap/core reads both files). Under load a recorder may miss a few setpoints (the
+# planner's writer keeps the last only; each recorder counts what it missed): the steps both
+# files hold are compared, and each file's setpoints plus its missed must be every tick.
 # Usage: planner_replay_test.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build="$1"
@@ -31,14 +34,14 @@ domain=$(( ($$ % 200) + 20 ))
 echo "== a lockstep flight, recorded"
 "$coflow" run --scenario "$scenario" --out "$tmp/run" --clock lockstep --quiet \
   --domain "$domain" --name "planner-replay-test-$$" --record "$tmp/flight.mcap" > /dev/null
-# The premise: the recording holds every tick, obstacle, setpoint and path of the flight (a
-# tick the recorder missed cannot be replayed, a setpoint it missed not compared). The
-# best-effort streams (poses, truth) may have gaps under load: the planner does not need them.
+# The premise: the recording holds every tick and obstacle (a tick the recorder missed
+# cannot be replayed) and the path; the best-effort poses and truth may have gaps under load
+# (the planner does not need them), the setpoints too (compared by step, below).
 python3 - "$tmp/run/summary.json" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))["record"]
 assert r["dropped"] == 0, r
-needed = {"coflow/clock", "coflow/obstacles", "coflow/planner/setpoint", "coflow/planner/path"}
+needed = {"coflow/clock", "coflow/obstacles", "coflow/planner/path"}
 seen = {c["topic"]: c for c in r["channels"] if c["topic"] in needed}
 assert set(seen) == needed and all(c["missed"] == 0 for c in seen.values()), seen
 PY
@@ -63,16 +66,29 @@ pids+=("$planner_pid")
 wait "$planner_pid" || { cat "$tmp/planner.log" >&2; exit 1; }
 kill -TERM "$recorder"
 wait "$recorder"
-python3 - "$tmp/replay.json" "$tmp/record.json" <<'PY'
+node "$js/check_recording.mjs" --same-steps coflow/planner/setpoint "$tmp/flight.mcap" \
+  "$tmp/replayed.mcap" > "$tmp/steps.out"
+head -n 1 "$tmp/steps.out" > "$tmp/steps.json"  # its first line: {"a", "b", "both"}
+node "$js/check_recording.mjs" --same-topic coflow/planner/path "$tmp/flight.mcap" "$tmp/replayed.mcap"
+python3 - "$tmp/replay.json" "$tmp/run/summary.json" "$tmp/record.json" "$tmp/steps.json" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
 assert r["answer_timeouts"] == 0 and r["ticks_awaited"] == r["answers"] > 0, r
 assert r["excluded_channels"] == 2, r
-rec = json.load(open(sys.argv[2]))
-assert rec["dropped"] == 0 and rec["missed"] == 0, rec
-print(f"replayed {r['messages']} messages, {r['ticks_awaited']} ticks answered")
+ticks = r["answers"]
+def setpoint_missed(rec):
+    assert rec["dropped"] == 0, rec
+    return next(c["missed"] for c in rec["channels"] if c["topic"] == "coflow/planner/setpoint")
+flight = json.load(open(sys.argv[2]))["record"]
+again = json.load(open(sys.argv[3]))
+steps = json.load(open(sys.argv[4]))
+# Every tick the planner answered is a setpoint in each file or one its recorder missed.
+assert steps["a"] + setpoint_missed(flight) == ticks, (steps, ticks)
+assert steps["b"] + setpoint_missed(again) == ticks, (steps, ticks)
+# What the replay's recorder missed is the live planner's setpoints only (the replayed
+# topics come from writers that keep every sample).
+assert again["missed"] == setpoint_missed(again), again
+print(f"{ticks} ticks answered; {steps['both']} setpoints in both files, each the same bytes "
+      f"(recorded {steps['a']}, replayed {steps['b']})")
 PY
-for topic in coflow/planner/setpoint coflow/planner/path; do
-  node "$js/check_recording.mjs" --same-topic "$topic" "$tmp/flight.mcap" "$tmp/replayed.mcap"
-done
 echo "planner_replay_test: passed"

@@ -4,6 +4,9 @@
 //   node check_recording.mjs --same A.mcap B.mcap            B holds A's payloads, in order
 //   node check_recording.mjs --same-topic T A.mcap B.mcap    topic T: the same messages in
 //                                                            both, byte for byte, in order
+//   node check_recording.mjs --same-steps T A.mcap B.mcap    topic T (its step a uint64 at body
+//       offset 8, as CentroidSetpoint's): every step in both files has the same bytes in each;
+//       prints {"a", "b", "both"}: the steps each holds and those compared
 // Exit 0 when every check holds; each failed check is one line on stderr.
 import { McapIndexedReader } from "@mcap/core";
 import { decompress as zstdDecompress } from "fzstd";
@@ -171,8 +174,51 @@ async function checkSameTopic(topic, fileA, fileB) {
   await b.handle.close();
 }
 
+// A sample's step: the uint64 after sample_time_ns (CDR little endian, after the 4-byte
+// encapsulation); null when the payload is not little-endian CDR of that length.
+function stepOf(data) {
+  if (data.length < 20 || data[0] !== 0 || data[1] !== 1) return null;
+  return Buffer.from(data).readBigUInt64LE(12);
+}
+
+// One topic by step: a recording with gaps (a recorder that missed samples says how many)
+// still has each step it holds compared with the other file's.
+async function checkSameSteps(topic, fileA, fileB) {
+  const a = await openMcap(fileA);
+  const b = await openMcap(fileB);
+  const bySteps = async (r, file) => {
+    const map = new Map();
+    for (const m of (await messagesByTopic(r.reader)).byTopic.get(topic) ?? []) {
+      const step = stepOf(m.data);
+      check(step !== null, `${topic} in ${file}: a payload without a step`);
+      check(!map.has(step), `${topic} in ${file}: step ${step} twice`);
+      map.set(step, m.data);
+    }
+    return map;
+  };
+  const xs = await bySteps(a, fileA);
+  const ys = await bySteps(b, fileB);
+  let both = 0;
+  let firstDiff = null;
+  for (const [step, data] of xs) {
+    const other = ys.get(step);
+    if (other === undefined) continue;
+    both += 1;
+    if (firstDiff === null && Buffer.compare(Buffer.from(data), Buffer.from(other)) !== 0) {
+      firstDiff = step;
+    }
+  }
+  check(both > 0, `${topic}: no step in both files`);
+  check(firstDiff === null, `${topic}: step ${firstDiff} differs`);
+  console.log(JSON.stringify({ a: xs.size, b: ys.size, both }));
+  await a.handle.close();
+  await b.handle.close();
+}
+
 try {
-  if (process.argv[2] === "--same-topic") {
+  if (process.argv[2] === "--same-steps") {
+    await checkSameSteps(process.argv[3], process.argv[4], process.argv[5]);
+  } else if (process.argv[2] === "--same-topic") {
     await checkSameTopic(process.argv[3], process.argv[4], process.argv[5]);
   } else if (process.argv[2] === "--same") {
     await checkSame(process.argv[3], process.argv[4]);

@@ -1,6 +1,8 @@
 // `coflow`: the one command for people. Each subcommand is a thin call into a library.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -14,6 +16,7 @@
 #include "coflow/view/server.hpp"
 #include "commands.hpp"
 #include "launch.hpp"
+#include "record_cmd.hpp"
 #include "remote.hpp"
 #include "topic_cmd.hpp"
 #if COFLOW_HAVE_PLANNER
@@ -117,6 +120,9 @@ void add_run(CLI::App& app, Commands& out) {
   run->add_option("--topic-prefix", a->topic_prefix, "prefix of every topic name");
   run->add_option("--security", a->security_dir,
                   "DDS Security folder (coflow security init); default plain");
+  run->add_option("--record", a->record, "record every topic of the flight to this MCAP file");
+  run->add_option("--record-compression", a->record_compression, "chunks of --record")
+      ->check(CLI::IsMember({"none", "lz4", "zstd"}));
   run->add_flag("--quiet", a->quiet, "no progress line");
   out.push_back({run, [a] { return coflow::tools::run(*a); }});
 }
@@ -241,6 +247,65 @@ void add_topic(CLI::App& app, Commands& out) {
   out.push_back({hz, [a] {
                    if (!resolve(a->target, a->topic.participant, a->topic.described)) return 2;
                    return coflow::tools::topic_hz(a->topic);
+                 }});
+}
+
+void add_record(CLI::App& app, Commands& out) {
+  struct Args {
+    coflow::tools::RecordArgs record;
+    Target target;
+  };
+  auto a = std::make_shared<Args>();
+  auto* rec = app.add_subcommand("record", "record every topic of a flying run to an MCAP file");
+  rec->add_option("--out", a->record.out, "the .mcap file (created or replaced)")->required();
+  rec->add_option("--compression", a->record.compression, "chunk compression")
+      ->check(CLI::IsMember({"none", "lz4", "zstd"}))
+      ->capture_default_str();
+  rec->add_option("--duration", a->record.duration_s,
+                  "stop after this many seconds (default: Ctrl-C or the run's end)")
+      ->check(CLI::Range(0.0, 1e6));
+  rec->add_option("--clock", a->record.clock, "the run's clock (default: the run's own)")
+      ->check(CLI::IsMember({"lockstep", "wall"}));
+  rec->add_flag("--reliable", a->record.reliable,
+                "every reader reliable, poses and truth too: to record a coflow replay");
+  add_dds_options(rec, a->record.participant, a->target);
+  out.push_back({rec, [a] {
+                   if (!resolve(a->target, a->record.participant, a->record.described)) return 2;
+                   return coflow::tools::record(a->record);
+                 }});
+}
+
+void add_replay(CLI::App& app, Commands& out) {
+  struct Args {
+    coflow::tools::ReplayArgs replay;
+    Target target;
+  };
+  auto a = std::make_shared<Args>();
+  auto* rep = app.add_subcommand("replay", "publish a recording's messages again, at its pace");
+  rep->add_option("file", a->replay.file, "an MCAP file of coflow record")->required();
+  rep->add_option("--rate", a->replay.rate, "times faster than recorded; 0: unpaced")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
+  rep->add_option("--expect-readers", a->replay.expect_readers,
+                  "wait until every topic has this many readers first")
+      ->check(CLI::Range(0, 1000));
+  rep->add_option("--wait", a->replay.wait_s, "seconds for those readers and the acknowledgements")
+      ->check(CLI::Range(0.0, 3600.0));
+  rep->add_option("--clock", a->replay.clock, "deliver as a run of this clock does")
+      ->check(CLI::IsMember({"lockstep", "wall"}));
+  rep->add_option("--exclude", a->replay.exclude,
+                  "a topic not replayed (table name: every instance; or a DDS name), repeatable");
+  rep->add_option("--await", a->replay.await_topic,
+                  "after each new clock tick, wait (--wait) for one sample of this team topic: "
+                  "the answer of the process fed");
+  rep->add_option("--order", a->replay.order,
+                  "log: as the recorder received them; publish: as they were written")
+      ->check(CLI::IsMember({"log", "publish"}))
+      ->capture_default_str();
+  add_dds_options(rep, a->replay.participant, a->target);
+  out.push_back({rep, [a] {
+                   if (!resolve(a->target, a->replay.participant, a->replay.described)) return 2;
+                   return coflow::tools::replay(a->replay);
                  }});
 }
 
@@ -378,8 +443,8 @@ const Registration kSubcommands[] = {
 #if COFLOW_HAVE_PLANNER
     add_compare,
 #endif
-    add_run,     add_launch,   add_remote, add_demo,    add_topic, add_mission,
-    add_mocap,   add_security, add_plot,   add_latency, add_view,
+    add_run,     add_launch, add_remote,   add_demo, add_topic,   add_record, add_replay,
+    add_mission, add_mocap,  add_security, add_plot, add_latency, add_view,
 };
 
 // Parses; a usage error, --help and --version are answered here: their exit status, or -1
@@ -401,6 +466,14 @@ int parse(CLI::App& app, int argc, char** argv) {
 }
 
 int run_coflow(int argc, char** argv) {
+  // Fast DDS's own log on stderr, all of it: a command's stdout is its output (coflow
+  // record's and replay's JSON, coflow run --json, topic echo's samples), and Fast DDS's
+  // default consumer wrote its errors there (a reader's deadline timer: "Could not set next
+  // deadline in the history"), which made coflow record's JSON unreadable under load.
+  auto fastdds_log = std::make_unique<eprosima::fastdds::dds::StdoutErrConsumer>();
+  fastdds_log->stderr_threshold(eprosima::fastdds::dds::Log::Kind::Info);
+  eprosima::fastdds::dds::Log::ClearConsumers();
+  eprosima::fastdds::dds::Log::RegisterConsumer(std::move(fastdds_log));
   CLI::App app{"coflow: cooperative aerial manipulators carrying one payload through obstacles"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "help for every subcommand");

@@ -190,6 +190,20 @@ TEST(Supervisor, GivenALossAcrossComputersThenTheOthersFlyOnAndTheRunFailsNaming
   EXPECT_DOUBLE_EQ(r.wall_time_s, 20.2);
 }
 
+// GIVEN a team across computers (losses fly on) WHEN one process refuses its input at the
+// start (exit 2: a bad key file) THEN everyone is told to stop at once, not at the timeout.
+TEST(Supervisor, GivenAProcessThatRefusedItsInputThenEveryoneStopsAtOnce) {
+  FakeBackend b({sim(kNever), planner(kNever),
+                 agent(1, 4.0, {false, "exited with status 2", false, true}), agent(2, kNever)});
+  SupervisorOptions o;
+  o.stop_on_loss = false;
+  o.timeout_s = 30.0;
+  const FlightResult r = fly(b, o);
+  EXPECT_EQ(r.failure.rfind("lost agent 1: exited with status 2", 0), 0u) << r.failure;
+  for (std::size_t i : {0u, 1u, 3u}) EXPECT_DOUBLE_EQ(b.told_at(i), 4.0) << i;
+  EXPECT_LT(r.wall_time_s, 10.0);  // told at 4 s, stopped 0.5 s later; not the 30 s
+}
+
 TEST(Supervisor, GivenALostLinkOrALostMasterAcrossComputersThenEveryoneStops) {
   for (const bool link : {true, false}) {
     std::vector<Script> s = {sim(kNever), planner(kNever), agent(1, kNever)};

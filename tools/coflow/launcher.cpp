@@ -115,7 +115,8 @@ std::optional<ProcessEnd> LocalBackend::ended(std::size_t i) {
   runtime::ChildProcess& c = children_[i];
   if (!c.reap()) return std::nullopt;
   const bool clean = WIFEXITED(c.status()) && WEXITSTATUS(c.status()) == 0;
-  return ProcessEnd{clean, c.describe(), false};
+  const bool refused = WIFEXITED(c.status()) && WEXITSTATUS(c.status()) == 2;
+  return ProcessEnd{clean, c.describe(), false, refused};
 }
 
 std::string LocalBackend::last_line(std::size_t i) {

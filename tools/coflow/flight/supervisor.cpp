@@ -80,8 +80,9 @@ void Supervisor::judge(std::size_t i) {
   if (w.end.clean) return;  // the end of the run seen first? judged after the grace
   w.judged = true;
   lose(i, w.end.how);
-  // Without the master nothing moves, and nothing flies without its launcher.
-  if (o_.stop_on_loss || i == master_ || w.end.link_lost) begin_stop("");
+  // Without the master nothing moves, nothing flies without its launcher, and a process that
+  // refused its input will not come: the others stop at once rather than wait for the timeout.
+  if (o_.stop_on_loss || i == master_ || w.end.link_lost || w.end.refused) begin_stop("");
 }
 
 void Supervisor::check_deadlines() {

@@ -38,6 +38,9 @@ struct ProcessEnd {
   bool clean{false};      // exit status 0
   std::string how;        // "killed by SIGKILL", "exited with status 1", ...
   bool link_lost{false};  // the backend lost its way to the process (an ssh session)
+  // Exit status 2: it refused its input (a key file, an option; contracts.md), so it never
+  // flew and the team cannot without it.
+  bool refused{false};
 };
 
 class ProcessBackend {

@@ -69,8 +69,9 @@ std::optional<ProcessEnd> SshBackend::ended(std::size_t i) {
   // ssh's own 255 without the wrapper's last word: the session, not the process, ended.
   if (w.end.empty() && code == 255)
     return ProcessEnd{false, "lost the ssh session to " + p_[i].computer, true};
+  // The remote wrapper ends with its process's status: 2 is a refusal (bad input).
   return ProcessEnd{false, w.end.empty() ? "ended with status " + std::to_string(code) : w.end,
-                    false};
+                    false, code == 2};
 }
 
 void SshBackend::force_stop(std::size_t i) {

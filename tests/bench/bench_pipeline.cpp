@@ -126,6 +126,9 @@ void BM_WallPipelineLatency(benchmark::State& state) {
     o.domain_id = rec->domain_id;
     o.partition = rec->partition;
     o.topic_prefix = rec->topic_prefix;
+    // As every tool reads (tools/coflow/main.cpp): the durable default's reliable command
+    // readers never matched the wall-clock agents' best-effort writers (commands=0).
+    o.delivery = cdds::Delivery::kLatestValue;
     if (secure) {
       o.security_dir = keys().dir().string();
       o.security_identity = "operator";

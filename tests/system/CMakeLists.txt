@@ -49,7 +49,7 @@ endif()
 # in each (needs root and openssh-server; skips otherwise). Alone: it creates and removes
 # interfaces. The LaunchInventory tests need neither.
 coflow_add_test(NAME launch_tests SOURCES launch_test.cpp
-  LIBS coflow::net_team coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 400 LABELS system SERIAL)
+  LIBS coflow::net_team coflow::test_support coflow::mcap nlohmann_json::nlohmann_json TIMEOUT 400 LABELS system SERIAL)
 add_dependencies(launch_tests coflow coflow_sim coflow_agent coflow_planner)
 # The team over a lossy Wi-Fi: four namespaces on a bridge, coflow_netem on every link, a cut
 # (needs root, iptables, openssh-server; skips otherwise). Alone: it makes interfaces.

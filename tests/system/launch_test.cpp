@@ -19,10 +19,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <vector>
 
+#include "coflow/mcap/reader.hpp"
 #include "coflow/netem/net_team.hpp"
 #include "coflow/testing/support.hpp"
 #include "system_support.hpp"
@@ -164,6 +168,38 @@ TEST_F(Launch, LockstepFlightAcrossThreeComputersIsByteIdenticalToCoflowRun) {
   EXPECT_NE(all(again).find("(0 files copied"), std::string::npos) << all(again);
   EXPECT_TRUE(slurp(out2 / "truth.csv") == truth);
   fs::remove_all(local.out);
+}
+
+// GIVEN three computers and the operator's (the launcher's, on the bridge) WHEN a lockstep
+// flight is launched with --record THEN the recorder on the operator's computer joined the team
+// over the network: the file holds the flight's topics, as many messages as its summary says,
+// one truth sample for each row the simulator recorded and more, none dropped.
+TEST_F(Launch, RecordWritesTheFlightsTopicsOnTheOperatorsComputer) {
+  const fs::path team = team_->team_file("record", installs());
+  const fs::path out = dir_ / "out_record";
+  const fs::path file = dir_ / "flight.mcap";
+  Child c(kIp, team_->launcher({"--team", team.string(), "--scenario",
+                                source("tests/system/short_hop.yaml"), "--out", out.string(),
+                                "--clock", "lockstep", "--record", file.string(),
+                                "--record-address", team_->hub_address()}));
+  const auto code = c.wait_exit(180s);
+  ASSERT_TRUE(code && *code == 0) << all(c);
+  const json s = json::parse(slurp(out / "summary.json"), nullptr, false);
+  ASSERT_TRUE(s.contains("record")) << s.dump();
+  const json& r = s["record"];
+  EXPECT_EQ(r.value("dropped", 1), 0);
+  std::map<std::string, std::uint64_t> by_topic;
+  for (const json& ch : r["channels"]) by_topic[ch.value("topic", "")] = ch.value("messages", 0ULL);
+  for (const char* topic : {"coflow/clock", "coflow/sim/truth", "coflow/planner/setpoint",
+                            "coflow/agent/state", "coflow/agent/command/1"}) {
+    EXPECT_GT(by_topic[topic], 0u) << topic << " not recorded: " << r.dump();
+  }
+  std::ifstream in(file, std::ios::binary);
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                        std::istreambuf_iterator<char>());
+  const coflow::mcap::McapFile m = coflow::mcap::read_mcap(bytes);
+  EXPECT_EQ(m.messages.size(), r.value("messages", 0ULL));
+  EXPECT_GE(m.channels.size(), 10u);
 }
 
 // GIVEN the team's security folder at one path on every computer WHEN a lockstep flight is

@@ -29,6 +29,12 @@ struct LaunchArgs {
   // (docs/security.md says which files go where); every process gets --security with it and
   // refuses to start without its own valid files. Empty: plain DDS.
   std::string security_dir;
+  // An MCAP file of every topic of the flight, on this computer (tools/record): its recorder
+  // joins the team from `record_address` (this computer's address on the onboard network),
+  // with the first computer's profile rendered for that address.
+  std::string record;
+  std::string record_compression{"none"};
+  std::string record_address;
 };
 
 int launch(const LaunchArgs& args);

@@ -20,6 +20,8 @@
 #include "launch/units.hpp"
 #include "launcher.hpp"
 #include "out_dir.hpp"
+#include "record_cmd.hpp"
+#include "recorder.hpp"
 #include "remote.hpp"
 #include "run_registry.hpp"
 #include "summaries.hpp"
@@ -196,6 +198,31 @@ std::string prepare_out(const fs::path& out, std::vector<ComputerPlan>& plans) {
   return {};
 }
 
+// The flight's recorder (--record) on this computer, joining the team at --record-address
+// with the first computer's profile rendered for that address (the computers learn of it from
+// its announcements: their peer lists name only the team); nullptr without --record.
+std::unique_ptr<record::Recorder> team_recorder(const LaunchArgs& a, const Team& team,
+                                                const LaunchNames& names, int& exit_code) {
+  exit_code = 0;
+  if (a.record.empty() || team.computers.empty()) return nullptr;
+  Computer here = team.computers.front();
+  here.name = "recorder";
+  here.address = a.record_address;
+  const fs::path profile = fs::path(a.out) / "profiles" / "recorder.xml";
+  std::ofstream(profile, std::ios::binary) << render_profile(slurp(here.profile_file), team, here);
+  dds::ParticipantOptions o;
+  o.domain_id = team.domain_id;
+  o.partition = names.partition;
+  o.name = "coflow_record";
+  o.profile_file = profile.string();
+  o.profile = here.profile_name;
+  o.security_dir = a.security_dir;
+  o.security_identity = "operator";  // the tools' identity
+  return start_flight_recorder(
+      kMe, a.record, a.record_compression, o, a.clock,
+      recording_metadata(fs::absolute(a.scenario).string(), a.clock, names.name), exit_code);
+}
+
 // Pre-flight, then the flight, then the collection and the summary: the exit status.
 int fly_team(const LaunchArgs& a, const Team& team, const check::CheckedScenario& checked,
              std::vector<ComputerPlan>& plans, const LaunchNames& names, const StopSignals& stop) {
@@ -219,6 +246,9 @@ int fly_team(const LaunchArgs& a, const Team& team, const check::CheckedScenario
     std::cerr << kMe << e.what() << "\n";
     return 2;
   }
+  int record_code = 0;
+  std::unique_ptr<record::Recorder> recorder = team_recorder(a, team, names, record_code);
+  if (record_code != 0) return record_code;
   const std::vector<RemoteProcess> procs = remote_processes(plans);
   SshBackend backend(procs, reach.ssh_path, out / "logs", a.verbose);
   std::cerr << kMe << names.name << ": " << checked.scenario.name << " on " << plans.size()
@@ -235,6 +265,14 @@ int fly_team(const LaunchArgs& a, const Team& team, const check::CheckedScenario
   const std::vector<std::string> not_collected = collect(plans, out, reach);
   json summary = launch_summary(a, team, checked, plans, names);
   summary["clock_offsets"] = offsets;
+  if (recorder) {
+    // Every process has ended: what the readers hold is all there is to write.
+    summary["record"] = recorder->stop();
+    const json& rj = summary["record"];
+    std::cerr << kMe << "recorded " << rj["messages"] << " messages on " << rj["channels"].size()
+              << " channels to " << a.record << " (" << rj["dropped"] << " dropped, "
+              << rj["missed"] << " missed)\n";
+  }
   if (!not_collected.empty()) summary["not_collected"] = not_collected;
   return conclude_flight(kMe, out, summary, r.failure);
 }

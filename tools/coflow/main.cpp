@@ -151,7 +151,17 @@ void add_launch(CLI::App& app, Commands& out) {
   launch->add_option(
       "--security", a->security_dir,
       "DDS Security: the team's security folder, same absolute path on every computer");
+  launch->add_option("--record", a->record,
+                     "an MCAP file of every topic of the flight, written on this computer");
+  launch->add_option("--record-compression", a->record_compression, "none, lz4 or zstd");
+  launch->add_option("--record-address", a->record_address,
+                     "this computer's address on the onboard network, for the recorder");
   out.push_back({launch, [a] {
+                   if (!a->record.empty() && a->record_address.empty()) {
+                     std::cerr << "coflow: launch: --record needs --record-address (this "
+                                  "computer's address on the team's network)\n";
+                     return 2;
+                   }
                    if (a->out.empty() && !a->dry_run && a->install_units.empty()) {
                      std::cerr << "coflow: launch: --out is required (unless --dry-run or "
                                   "--install-units)\n";

@@ -54,6 +54,33 @@ std::map<std::string, std::string> recording_metadata(const std::string& scenari
   return m;
 }
 
+std::unique_ptr<record::Recorder> start_flight_recorder(
+    const std::string& me, const std::string& path, const std::string& compression,
+    const dds::ParticipantOptions& participant, const std::string& clock,
+    const std::map<std::string, std::string>& metadata, int& exit_code) {
+  exit_code = 0;
+  const auto c = mcap::parse_compression(compression);
+  if (!c) {
+    std::cerr << me << "--record-compression " << compression << ": not one of none, lz4, zstd\n";
+    exit_code = 2;
+    return nullptr;
+  }
+  record::RecorderOptions ro;
+  ro.path = path;
+  ro.compression = *c;
+  ro.delivery = clock == "wall" ? dds::Delivery::kLatestValue : dds::Delivery::kDurable;
+  ro.metadata = metadata;
+  try {
+    auto r = std::make_unique<record::Recorder>(participant, ro);
+    r->start();
+    return r;
+  } catch (const record::RecordError& e) {
+    std::cerr << me << "--record " << e.what() << "\n";
+    exit_code = 2;
+  }
+  return nullptr;
+}
+
 int record(const RecordArgs& args) {
   const auto compression = mcap::parse_compression(args.compression);
   if (!compression) {

@@ -2,10 +2,15 @@
 // `coflow record`: every topic of a flying run into an MCAP file; `coflow replay`: a
 // recording's messages on their topics again (tools/record, docs/recording.md).
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "coflow/dds/participant.hpp"
+
+namespace coflow::record {
+class Recorder;
+}
 
 namespace coflow::tools {
 
@@ -38,5 +43,14 @@ int replay(const ReplayArgs& args);
 std::map<std::string, std::string> recording_metadata(const std::string& scenario_file,
                                                       const std::string& clock,
                                                       const std::string& run_name);
+
+// A flight's recorder (`coflow run --record`, `coflow launch --record`), its readers made and
+// started before any process starts, so that it is discovered with the others. `me` begins
+// each line ("coflow run: "); bad compression or a file that cannot be written is one line
+// and `exit_code` 2 (nullptr then).
+std::unique_ptr<record::Recorder> start_flight_recorder(
+    const std::string& me, const std::string& path, const std::string& compression,
+    const dds::ParticipantOptions& participant, const std::string& clock,
+    const std::map<std::string, std::string>& metadata, int& exit_code);
 
 }  // namespace coflow::tools

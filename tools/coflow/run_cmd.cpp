@@ -153,19 +153,11 @@ int check_inputs(const RunArgs& args, check::CheckedScenario& checked, int domai
   return 0;
 }
 
-// The flight's recorder (--record), its readers made before any process starts, so that it
-// is discovered with the others; nullptr without --record, or (said) when it cannot be made.
+// The flight's recorder (--record); nullptr without it, or (said) when it cannot be made.
 std::unique_ptr<record::Recorder> flight_recorder(const RunArgs& args, const RunRecord& rec,
                                                   int& exit_code) {
   exit_code = 0;
   if (args.record.empty()) return nullptr;
-  const auto compression = mcap::parse_compression(args.record_compression);
-  if (!compression) {
-    std::cerr << "coflow run: --record-compression " << args.record_compression
-              << ": not one of none, lz4, zstd\n";
-    exit_code = 2;
-    return nullptr;
-  }
   dds::ParticipantOptions o;
   o.domain_id = rec.domain_id;
   o.partition = rec.partition;
@@ -173,20 +165,8 @@ std::unique_ptr<record::Recorder> flight_recorder(const RunArgs& args, const Run
   o.topic_prefix = args.topic_prefix;
   o.security_dir = args.security_dir;
   o.security_identity = "operator";  // the tools' identity
-  record::RecorderOptions ro;
-  ro.path = args.record;
-  ro.compression = *compression;
-  ro.delivery = args.clock == "wall" ? dds::Delivery::kLatestValue : dds::Delivery::kDurable;
-  ro.metadata = recording_metadata(rec.scenario, args.clock, rec.name);
-  try {
-    auto r = std::make_unique<record::Recorder>(o, ro);
-    r->start();
-    return r;
-  } catch (const record::RecordError& e) {
-    std::cerr << "coflow run: --record " << e.what() << "\n";
-    exit_code = 2;
-  }
-  return nullptr;
+  return start_flight_recorder("coflow run: ", args.record, args.record_compression, o, args.clock,
+                               recording_metadata(rec.scenario, args.clock, rec.name), exit_code);
 }
 
 }  // namespace

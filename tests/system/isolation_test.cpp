@@ -162,15 +162,16 @@ TEST(Isolation, AnEarlierPlanIsReplaced) {
   fs::remove_all(dir);
 }
 
-// GIVEN the folder of an earlier wall-clock run (the simulator's ticks.csv beside the truth)
-// WHEN it is used again THEN it is coflow's and its files are replaced: a second wall run
-// into the same --out was refused, "holds ticks.csv, which coflow did not write".
+// GIVEN the folder of an earlier wall-clock run (the simulator's ticks.csv beside the truth,
+// its --record file) WHEN it is used again THEN it is coflow's and its files are replaced: a
+// second run into the same --out was refused, "holds ticks.csv (flight.mcap), which coflow
+// did not write".
 TEST(Isolation, AnEarlierWallClockRunsFolderIsReplaced) {
   const fs::path dir = out_dir("wall_again");
   fs::create_directories(dir / "logs");
   std::ofstream(dir / ".coflow") << "coflow run\n";
   for (const char* f : {"truth.csv", "ticks.csv", "summary.json", "sim_summary.json",
-                        "planner_summary.json", "coflow_agent_1_summary.json"}) {
+                        "planner_summary.json", "coflow_agent_1_summary.json", "flight.mcap"}) {
     std::ofstream(dir / f) << "x\n";
   }
   std::ofstream(dir / "logs" / "coflow_sim.log") << "x\n";
@@ -180,6 +181,7 @@ TEST(Isolation, AnEarlierWallClockRunsFolderIsReplaced) {
   ASSERT_TRUE(code);
   EXPECT_EQ(*code, 0) << (c.lines().empty() ? "" : c.lines().back());
   EXPECT_FALSE(fs::exists(dir / "ticks.csv"));
+  EXPECT_FALSE(fs::exists(dir / "flight.mcap"));
   EXPECT_TRUE(fs::exists(dir / "centroid.csv"));
   fs::remove_all(dir);
 }

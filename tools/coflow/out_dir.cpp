@@ -16,7 +16,7 @@ bool our_file(const std::string& name) {
   static const std::regex kFiles(
       R"((truth\.csv|ticks\.csv|summary\.json|sim_summary\.json|planner_summary\.json|mocap_bridge_summary\.json|)"
       R"(coflow_agent_[0-9]+_summary\.json|coflow_(px4|arm)_bridge_[0-9]+_summary\.json|run\.png|)"
-      R"(centroid\.csv|plan\.png|[A-Za-z0-9_.]+\.json\.tmp|\.coflow|)"
+      R"(centroid\.csv|plan\.png|[A-Za-z0-9_.]+\.json\.tmp|\.coflow|[A-Za-z0-9_.-]+\.mcap|)"
       // coflow compare: its tables and figures, and its random scenarios (--scenarios DIR).
       R"(runs\.csv|summary\.csv|summary\.md|distributions\.png|paths_[A-Za-z0-9_.-]*\.(csv|png)|)"
       R"(random_[0-9]+\.yaml))");

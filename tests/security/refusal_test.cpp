@@ -113,7 +113,7 @@ TEST_F(Refusal, TamperedPermissions) {
   // agent_1 grants itself the setpoint.
   const std::string p = file("agent_1", "permissions.p7s");
   std::string text = read_all(p);
-  const std::string from = "<topic>*coflow/agent/command/*</topic>";
+  const std::string from = "<topic>*coflow/agent/command/1</topic>";
   const auto at = text.find(from);
   ASSERT_NE(at, std::string::npos);
   text.replace(at, from.size(), "<topic>*coflow/planner/setpoint</topic>");

@@ -254,6 +254,32 @@ TEST_F(SecureDds, AgentCannotPublishSetpointsOrMissions) {
   EXPECT_NO_THROW(Writer<decltype(cdds::kCommandTopic)>(agent, cdds::kCommandTopic.of(1)));
 }
 
+// GIVEN agent_1's key in a thief's hands (or a confused process) WHEN it tries to command
+// aircraft 2 or read its onboard state, or px4_bridge_1's to report aircraft 2's state, or
+// arm_bridge_1's its arm THEN Fast DDS refuses the endpoint: permissions grant each aircraft's
+// processes its own instances of the per-aircraft topics only; their own still work.
+TEST_F(SecureDds, AnAircraftsKeyReachesOnlyItsOwnAircraftsTopics) {
+  using CommandTopic = decltype(cdds::kCommandTopic);
+  using OnboardTopic = decltype(cdds::kOnboardTopic);
+  using ArmStateTopic = decltype(cdds::kArmStateTopic);
+  Participant agent(participant_options(dir_, "agent_1"));
+  EXPECT_THROW(Writer<CommandTopic>(agent, cdds::kCommandTopic.of(2)), DdsError);
+  EXPECT_THROW(Reader<OnboardTopic>(agent, cdds::kOnboardTopic.of(2)), DdsError);
+  EXPECT_NO_THROW(Writer<CommandTopic>(agent, cdds::kCommandTopic.of(1)));
+  EXPECT_NO_THROW(Reader<OnboardTopic>(agent, cdds::kOnboardTopic.of(1)));
+  Participant px4(participant_options(dir_, "px4_bridge_1"));
+  EXPECT_THROW(Writer<OnboardTopic>(px4, cdds::kOnboardTopic.of(2)), DdsError);
+  EXPECT_THROW(Reader<CommandTopic>(px4, cdds::kCommandTopic.of(2)), DdsError);
+  EXPECT_NO_THROW(Writer<OnboardTopic>(px4, cdds::kOnboardTopic.of(1)));
+  Participant arm(participant_options(dir_, "arm_bridge_1"));
+  EXPECT_THROW(Writer<ArmStateTopic>(arm, cdds::kArmStateTopic.of(2)), DdsError);
+  EXPECT_NO_THROW(Writer<ArmStateTopic>(arm, cdds::kArmStateTopic.of(1)));
+  // The simulator stands in for every aircraft's flight controller: all of them.
+  Participant sim(participant_options(dir_, "sim"));
+  EXPECT_NO_THROW(Writer<OnboardTopic>(sim, cdds::kOnboardTopic.of(2)));
+  EXPECT_NO_THROW(Reader<CommandTopic>(sim, cdds::kCommandTopic.of(2)));
+}
+
 // The guard against running plain by accident: the participant's GUID prefix is the one
 // PKI-DH derives from its certificate.
 TEST_F(SecureDds, SecureParticipantCarriesTheGuidPrefixOfItsCertificate) {

@@ -13,11 +13,12 @@ std::string domains() {
          "</max></id_range></domains>";
 }
 
-void criteria(std::ostringstream& out, const char* tag,
-              const std::vector<std::string_view>& topics) {
+void criteria(std::ostringstream& out, const char* tag, const std::vector<std::string_view>& topics,
+              int instance) {
   if (topics.empty()) return;
   out << "        <" << tag << ">\n          <topics>\n";
-  for (const auto t : topics) out << "            <topic>" << topic_pattern(t) << "</topic>\n";
+  for (const auto t : topics)
+    out << "            <topic>" << topic_pattern(t, instance) << "</topic>\n";
   out << "          </topics>\n"
          // Any partition, none included: the lead may give each run its own (issue #11).
          "          <partitions><partition>*</partition></partitions>\n"
@@ -76,8 +77,8 @@ std::string permissions_xml(const std::string& identity, const std::string& subj
       << "      </validity>\n"
       << "      <allow_rule>\n"
       << "        " << domains() << "\n";
-  criteria(out, "publish", grants.publish);
-  criteria(out, "subscribe", grants.subscribe);
+  criteria(out, "publish", grants.publish, grants.instance);
+  criteria(out, "subscribe", grants.subscribe, grants.instance);
   out << "      </allow_rule>\n"
          "      <default>DENY</default>\n"
          "    </grant>\n"

@@ -211,9 +211,9 @@ IdentityFiles make_identity(const Ca& ca, const std::string& identity, std::int6
     BIO_free(b);
     return s;
   }();
-  f.permissions_smime =
-      smime_sign(permissions_xml(identity, subject, grant_from, f.not_after, grants_for(*role)),
-                 ca.cert.get(), ca.key.get());
+  f.permissions_smime = smime_sign(permissions_xml(identity, subject, grant_from, f.not_after,
+                                                   grants_for(*role, instance_of(identity))),
+                                   ca.cert.get(), ca.key.get());
   return f;
 }
 

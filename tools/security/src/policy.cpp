@@ -57,7 +57,25 @@ std::string_view to_string(Role r) {
   return "?";
 }
 
-Grants grants_for(Role r) {
+namespace {
+Grants grants_for_every_instance(Role r);
+}  // namespace
+
+int instance_of(const std::string& identity) {
+  for (const char* prefix : {"agent_", "px4_bridge_", "arm_bridge_"}) {
+    if (numbered(identity, prefix)) return std::stoi(identity.substr(std::string(prefix).size()));
+  }
+  return 0;
+}
+
+Grants grants_for(Role r, int instance) {
+  Grants g = grants_for_every_instance(r);
+  if (r == Role::kAgent || r == Role::kPx4Bridge || r == Role::kArmBridge) g.instance = instance;
+  return g;
+}
+
+namespace {
+Grants grants_for_every_instance(Role r) {
   const auto clock = d::kClockTopic.info.name;
   const auto pose = d::kMocapPoseTopic.info.name;
   const auto onboard = d::kOnboardTopic.info.name;
@@ -95,6 +113,7 @@ Grants grants_for(Role r) {
   }
   return {};
 }
+}  // namespace
 
 std::vector<std::string> team_identities(int agents) {
   std::vector<std::string> ids{"planner"};
@@ -107,10 +126,12 @@ std::vector<std::string> team_identities(int agents) {
   return ids;
 }
 
-std::string topic_pattern(std::string_view topic_name) {
-  // A per-instance topic is one DDS topic per agent (or body), "<name>/<id>": all of them.
+std::string topic_pattern(std::string_view topic_name, int instance) {
+  // A per-instance topic is one DDS topic per agent (or body), "<name>/<id>": all of them, or
+  // the one aircraft's.
   for (const auto& t : d::kAllTopics) {
-    if (t.name == topic_name && t.per_instance) return "*" + std::string(topic_name) + "/*";
+    if (t.name == topic_name && t.per_instance)
+      return "*" + std::string(topic_name) + "/" + (instance > 0 ? std::to_string(instance) : "*");
   }
   return "*" + std::string(topic_name);
 }

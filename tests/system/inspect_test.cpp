@@ -32,6 +32,15 @@ Child coflow(const std::vector<std::string>& args) {
   return Child(coflow::testing::binary("tools/coflow"), args);
 }
 
+// A wall-clock run of single_obstacle named `name`, isolated by its own topic prefix: the
+// live system the tools are tried against.
+Child wall_run(const fs::path& out, const std::string& name) {
+  return coflow({"run", "--scenario", scenario_file("single_obstacle"), "--out", out.string(),
+                 "--clock", "wall", "--domain", std::to_string(coflow::testing::test_domain_id()),
+                 "--topic-prefix", coflow::testing::unique_topic_prefix(), "--name", name,
+                 "--quiet"});
+}
+
 // GIVEN every shipped scenario WHEN checked THEN each passes with one "ok" line naming it.
 TEST(Check, EveryShippedScenarioPasses) {
   int checked = 0;
@@ -138,10 +147,7 @@ TEST(TopicTools, ListAndHzSeeALiveRun) {
   coflow::testing::ShmJanitor janitor;
   const fs::path out = out_dir("topic_tools");
   const std::string name = "topics_" + std::to_string(getpid());
-  Child run =
-      coflow({"run", "--scenario", scenario_file("single_obstacle"), "--out", out.string(),
-              "--clock", "wall", "--domain", std::to_string(coflow::testing::test_domain_id()),
-              "--topic-prefix", coflow::testing::unique_topic_prefix(), "--name", name, "--quiet"});
+  Child run = wall_run(out, name);
   ASSERT_TRUE(run.wait_for_line("coflow run: " + name + ":", 30s))
       << (run.lines().empty() ? "" : run.lines().back());
 
@@ -234,10 +240,7 @@ TEST(MissionTool, WithoutExpectItWaitsForEveryProcessAndALandingEndsTheRunSaying
   coflow::testing::ShmJanitor janitor;
   const fs::path out = out_dir("mission_tool");
   const std::string name = "mission_" + std::to_string(getpid());
-  Child run =
-      coflow({"run", "--scenario", scenario_file("single_obstacle"), "--out", out.string(),
-              "--clock", "wall", "--domain", std::to_string(coflow::testing::test_domain_id()),
-              "--topic-prefix", coflow::testing::unique_topic_prefix(), "--name", name, "--quiet"});
+  Child run = wall_run(out, name);
   ASSERT_TRUE(run.wait_for_line("coflow run: " + name + ":", 30s))
       << (run.lines().empty() ? "" : run.lines().back());
   Child m = coflow({"mission", "land", "--run", name, "--timeout", "20"});

@@ -8,7 +8,7 @@ add_library(coflow_view_core STATIC core/src/http.cpp core/src/websocket.cpp cor
 add_library(coflow::view_core ALIAS coflow_view_core)
 target_include_directories(coflow_view_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 target_link_libraries(coflow_view_core PUBLIC nlohmann_json::nlohmann_json
-                      PRIVATE OpenSSL::Crypto coflow::warnings)
+                      PRIVATE OpenSSL::Crypto coflow::scenario coflow::warnings)
 # The page, embedded at build time (an edit of index.html rebuilds only this file).
 set(_page_cpp "${CMAKE_CURRENT_BINARY_DIR}/view_page.cpp")
 add_custom_command(OUTPUT "${_page_cpp}"

@@ -4,12 +4,13 @@
 #include <chrono>
 
 #include "coflow/runtime/clock.hpp"
+#include "coflow/scenario/scenario.hpp"
 
 namespace coflow::view {
 
 namespace {
 
-constexpr int kMaxAgentId = 16;  // scenario::kMaxTeamSize
+constexpr int kMaxAgentId = scenario::kMaxTeamSize;
 
 Xyz xyz(const msg::Vec3& v) { return Xyz{v.x(), v.y(), v.z()}; }
 

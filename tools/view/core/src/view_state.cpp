@@ -4,11 +4,14 @@
 #include <cmath>
 #include <utility>
 
+#include "coflow/scenario/scenario.hpp"
+
 namespace coflow::view {
 
 namespace {
 
-constexpr std::uint32_t kMaxAgentId = 16;  // idl/truth.idl MAX_AGENTS
+// The largest team's ids (idl/truth.idl's MAX_AGENTS is the same number).
+constexpr auto kMaxAgentId = static_cast<std::uint32_t>(scenario::kMaxTeamSize);
 
 nlohmann::json xyz(const Xyz& p) { return nlohmann::json::array({p.x, p.y, p.z}); }
 nlohmann::json xy(const std::array<double, 2>& p) { return nlohmann::json::array({p[0], p[1]}); }

@@ -2,6 +2,7 @@
 add_library(coflow_planner_core
   src/activation.cpp
   src/centroid_planner.cpp
+  src/decided_planner.cpp
   src/flow_field.cpp
   src/filter.cpp
   src/planner.cpp

@@ -1,5 +1,6 @@
 set(_planner_test_sources
   activation_test.cpp
+  decided_planner_test.cpp
   flow_field_test.cpp
   planner_test.cpp
   properties_test.cpp

@@ -27,6 +27,9 @@ class ApfPlanner final : public CentroidPlanner {
   int streamline_changes() const override { return 0; }
   const Eigen::Vector2d& desired_position_m() const override { return x_; }
   std::size_t known_obstacles() const override { return obstacles_.size(); }
+  std::unique_ptr<CentroidPlanner> clone() const override {
+    return std::make_unique<ApfPlanner>(*this);
+  }
 
   // -grad U at x [m/s]: attraction plus the repulsion of every known obstacle.
   Eigen::Vector2d field(const Eigen::Vector2d& x_m) const;

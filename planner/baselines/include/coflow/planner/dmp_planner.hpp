@@ -29,6 +29,9 @@ class DmpPlanner final : public CentroidPlanner {
   int streamline_changes() const override { return 0; }
   const Eigen::Vector2d& desired_position_m() const override { return x_; }
   std::size_t known_obstacles() const override { return obstacles_.size(); }
+  std::unique_ptr<CentroidPlanner> clone() const override {
+    return std::make_unique<DmpPlanner>(*this);
+  }
 
   double tau_s() const { return tau_s_; }  // duration of the demonstration
   double phase() const { return s_; }

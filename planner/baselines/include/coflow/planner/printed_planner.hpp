@@ -33,6 +33,9 @@ class PrintedHpfPlanner final : public CentroidPlanner {
   int streamline_changes() const override { return shifts_; }
   const Eigen::Vector2d& desired_position_m() const override { return q_; }
   std::size_t known_obstacles() const override { return obstacles_.size(); }
+  std::unique_ptr<CentroidPlanner> clone() const override {
+    return std::make_unique<PrintedHpfPlanner>(*this);
+  }
 
   // (19) with (18), (23), (24): the velocity command before the cap [m/s].
   Eigen::Vector2d command(const Eigen::Vector2d& x_m) const;

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <memory>
 #include <string>
 
 #include "coflow/planner/config.hpp"
@@ -62,6 +63,9 @@ class CentroidPlanner {
   // The point sensing is measured from (hpf: the raw desired centroid x_c^d).
   virtual const Eigen::Vector2d& desired_position_m() const = 0;
   virtual std::size_t known_obstacles() const = 0;
+  // A copy of the whole state, which steps on exactly as this one (a standby's forecast,
+  // decided_planner.hpp); nullptr when the method's state cannot be copied.
+  virtual std::unique_ptr<CentroidPlanner> clone() const { return nullptr; }
 };
 
 // The paper's method behind the interface: forwards every call to Planner, so its
@@ -86,6 +90,9 @@ class HpfPlanner final : public CentroidPlanner {
     return planner_.desired_position_m();
   }
   std::size_t known_obstacles() const override { return planner_.field().size(); }
+  std::unique_ptr<CentroidPlanner> clone() const override {
+    return std::make_unique<HpfPlanner>(*this);
+  }
 
   const Planner& planner() const { return planner_; }
 

@@ -44,7 +44,8 @@ AgentNode::AgentNode(node::NodeContext& ctx)
       failsafe_(fp_, n_, id_ - 1),
       core_(load_agent_config(ctx.config_root(), ctx.scenario(), id_ - 1)),
       arm_dof_(ctx.scenario().manipulator.arm_dof),
-      setpoint_r_(ctx.participant(), dds::kSetpointTopic, &ctx.waiter()),
+      setpoint_r_(ctx.participant(), dds::kSetpointTopic, &ctx.waiter(),
+                  node::setpoint_timing(ctx)),
       mission_r_(ctx.participant(), dds::kMissionTopic, &ctx.waiter()),
       state_w_(ctx.participant(), dds::kAgentStateTopic),
       command_w_(ctx.participant(), dds::kCommandTopic.of(ctx.options().id)),
@@ -102,10 +103,14 @@ void AgentNode::take_tick(const msg::Clock& tick) {
 
 void AgentNode::take_inputs(std::int64_t now_ns) {
   if (setpoint_r_.take_latest(sp_msg_)) {
+    // Each planner's stamps are its own computer's clock: settled apart (a standby's).
+    const std::int64_t settled_ns =
+        timing_->settle_setpoint(sp_msg_.planner_id(), sp_msg_.sample_time_ns(), now_ns);
+    if (have_sp_) watch_setpoint(settled_ns);
     have_sp_ = true;
     fin_.setpoint_heard_ns = now_ns;
-    fin_.setpoint_settled_ns =
-        timing_->settle(InputStream::kSetpoint, sp_msg_.sample_time_ns(), now_ns);
+    fin_.setpoint_settled_ns = settled_ns;
+    prev_sp_ = {adapter::from_msg(sp_msg_), settled_ns, sp_msg_.planner_id()};
   }
   msg::Mission mission;
   while (mission_r_.take(mission)) {
@@ -322,6 +327,17 @@ void AgentNode::publish(const ActuatorCommand& c, const FailsafeOutput& fs, cons
   command_w_.write(cmd);
 }
 
+void AgentNode::watch_setpoint(std::int64_t settled_ns) {
+  // How far the new setpoint lies from the previous one carried to its instant: the jump the
+  // agent's reference takes (a change of planner included).
+  const CentroidSetpoint now = adapter::from_msg(sp_msg_);
+  const double dt_s = 1e-9 * static_cast<double>(settled_ns - prev_sp_.settled_ns);
+  const Eigen::Vector3d expected =
+      carry_forward(prev_sp_.setpoint.position_m, prev_sp_.setpoint.velocity_mps, dt_s, 1.0);
+  setpoint_jump_max_m_ = std::max(setpoint_jump_max_m_, (now.position_m - expected).norm());
+  if (sp_msg_.planner_id() != prev_sp_.planner_id) ++setpoint_source_changes_;
+}
+
 nlohmann::json AgentNode::summary(const node::FollowStats& follow) const {
   nlohmann::json j;
   j["id"] = id_;
@@ -337,6 +353,8 @@ nlohmann::json AgentNode::summary(const node::FollowStats& follow) const {
                          mission_r_.stats().dropped_invalid.load() +
                          (mocap_r_ ? mocap_r_->stats().dropped_invalid.load() : 0);
   j["states_sent"] = states_sent_;
+  j["setpoint_jump_max_m"] = setpoint_jump_max_m_;
+  j["setpoint_source_changes"] = setpoint_source_changes_;
   timing_->gaps_json(j);  // wall: each input's longest silence ("input_gaps")
   j["final_mode"] = to_string(failsafe_.output().mode);
   char names[96];

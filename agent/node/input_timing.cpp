@@ -31,6 +31,10 @@ class ExactInputs final : public InputTiming {
     settled_ns_[at(stream)] = heard_ns;
     return heard_ns;
   }
+  std::int64_t settle_setpoint(int /*source*/, std::uint64_t stamp_ns,
+                               std::int64_t heard_ns) override {
+    return settle(InputStream::kSetpoint, stamp_ns, heard_ns);
+  }
   void settle_peer(int /*index*/, std::uint64_t /*stamp_ns*/, std::int64_t /*heard_ns*/) override {}
   std::int64_t pose_settled_ns() const override { return settled_ns_[at(InputStream::kPose)]; }
 
@@ -113,6 +117,13 @@ class AgedInputs final : public InputTiming {
     gaps_[at(stream)].heard(heard_ns);
     settled_ns_[at(stream)] = arrival_[at(stream)].settle(stamp_ns, heard_ns);
     return settled_ns_[at(stream)];
+  }
+  std::int64_t settle_setpoint(int source, std::uint64_t stamp_ns, std::int64_t heard_ns) override {
+    const std::size_t s = at(InputStream::kSetpoint);
+    gaps_[s].heard(heard_ns);
+    ArrivalClock& clock = source == 0 ? arrival_[s] : standby_arrival_;
+    settled_ns_[s] = clock.settle(stamp_ns, heard_ns);
+    return settled_ns_[s];
   }
   void settle_peer(int index, std::uint64_t stamp_ns, std::int64_t heard_ns) override {
     const auto idx = static_cast<std::size_t>(index);
@@ -224,6 +235,7 @@ class AgedInputs final : public InputTiming {
   const int self_;
   // Each stream's receipts as of its fastest delivery, by InputStream.
   std::array<ArrivalClock, 3> arrival_{};
+  ArrivalClock standby_arrival_;  // the standby planner's setpoints
   std::array<std::int64_t, 3> settled_ns_{};
   std::array<ArrivalClock, kMaxAgents> peer_arrival_{};
   std::array<std::int64_t, kMaxAgents> peer_settled_ns_{};

@@ -32,9 +32,9 @@ TEST(SecurityInit, WritesEveryIdentityOfTheTeamWithKeys0600AndFolders0700) {
   EXPECT_EQ(mode_of(dir + "/ca_key.pem"), 0600u);
   EXPECT_EQ(mode_of(dir + "/ca.pem"), 0644u);
   const std::vector<std::string> expected = {
-      "planner",      "agent_1",      "agent_2",      "agent_3",      "sim",
-      "mocap_bridge", "px4_bridge_1", "px4_bridge_2", "px4_bridge_3", "arm_bridge_1",
-      "arm_bridge_2", "arm_bridge_3", "operator"};
+      "planner",      "planner_standby", "agent_1",      "agent_2",      "agent_3",
+      "sim",          "mocap_bridge",    "px4_bridge_1", "px4_bridge_2", "px4_bridge_3",
+      "arm_bridge_1", "arm_bridge_2",    "arm_bridge_3", "operator"};
   EXPECT_EQ(coflow::security::team_identities(3), expected);
   std::set<std::string> on_disk;
   for (const auto& e : fs::directory_iterator(dir + "/identities"))

@@ -22,6 +22,12 @@ coflow_add_test(NAME scenario_fuzz_tests SOURCES scenario_fuzz_test.cpp
   LIBS coflow::runtime coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 600 LABELS system)
 add_dependencies(scenario_fuzz_tests coflow coflow_sim coflow_agent coflow_planner)
 # Wall-clock runs, faults injected into them: timing is what they measure, so they run alone.
+# The hot-standby planner: lockstep truth with a standby and with the primary killed, and a
+# takeover on the wall clock (SERIAL: a wall-clock flight).
+coflow_add_test(NAME standby_tests SOURCES standby_test.cpp
+  LIBS coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 300 LABELS system SERIAL)
+add_dependencies(standby_tests coflow coflow_sim coflow_agent coflow_planner)
+
 coflow_add_test(NAME wall_tests SOURCES wall_test.cpp
   LIBS coflow::runtime coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 120 LABELS system SERIAL)
 add_dependencies(wall_tests coflow_sim coflow_agent coflow_planner)

@@ -74,6 +74,21 @@ TEST(TeamAgainstLayout, GivenAProcessTheScenarioDoesNotHaveThenOneLineNamesItsCo
             "section");
 }
 
+TEST(TeamAgainstLayout, GivenAStandbyPlannerThenItMustBeOnAComputerAndAskedFor) {
+  const RunProcess standby{Role::kPlanner, 1};
+  EXPECT_EQ(standby.label(), "planner standby");
+  EXPECT_EQ(standby.name(), "planner_standby");
+  const RunLayout with = layout("run: {standby_planner: true}\n");
+  ASSERT_EQ(with.processes.size(), 5u);
+  EXPECT_EQ(with.processes[2], standby);
+  EXPECT_EQ(check_team_against(team({}, {standby}), with), "");
+  EXPECT_EQ(check_team_against(team(), with),
+            "team.yaml: computers: no computer runs 'planner standby'");
+  EXPECT_EQ(check_team_against(team({}, {standby}), layout("")),
+            "team.yaml: computers: uav2: 'planner standby' but the scenario asks for no standby "
+            "(run.standby_planner)");
+}
+
 TEST(TeamAgainstLayout, GivenNoSimulatorThenOnlyTheWallClockFlies) {
   Team t = team();
   t.computers[0].processes.erase(t.computers[0].processes.begin());  // the simulator
@@ -116,6 +131,29 @@ TEST(TeamFile, GivenAnSshValueThatStartsWithADashThenOneLineNamesTheKey) {
       EXPECT_EQ(what.find('\n'), std::string::npos) << what;
     }
   }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+
+namespace {
+
+// GIVEN a team file that places the standby planner WHEN it is loaded THEN it is that process.
+TEST(TeamFile, GivenPlannerStandbyThenItIsTheSecondPlanner) {
+  const std::string dir = ::testing::TempDir() + "coflow_team_standby";
+  std::filesystem::create_directories(dir);
+  const std::string file = dir + "/team.yaml";
+  std::ofstream(file) << "name: sb\ndomain: 0\ncomputers:\n  - name: leader\n"
+                         "    ssh: {host: 127.0.0.1}\n    install: /usr/local\n"
+                         "    work: /tmp/coflow-sb\n    address: 127.0.0.1\n"
+                         "    processes: [sim, planner, agent 1, agent 2]\n"
+                         "  - name: spare\n    ssh: {host: 127.0.0.2}\n    install: /usr/local\n"
+                         "    work: /tmp/coflow-sb\n    address: 127.0.0.2\n"
+                         "    processes: [planner standby]\n";
+  const Team t = coflow::tools::load_team(file);
+  ASSERT_EQ(t.computers.size(), 2u);
+  ASSERT_EQ(t.computers[1].processes.size(), 1u);
+  EXPECT_EQ(t.computers[1].processes[0], (RunProcess{Role::kPlanner, 1}));
   std::filesystem::remove_all(dir);
 }
 

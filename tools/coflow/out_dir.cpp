@@ -14,7 +14,7 @@ constexpr const char* kMarker = ".coflow";
 
 bool our_file(const std::string& name) {
   static const std::regex kFiles(
-      R"((truth\.csv|ticks\.csv|summary\.json|sim_summary\.json|planner_summary\.json|mocap_bridge_summary\.json|)"
+      R"((truth\.csv|ticks\.csv|summary\.json|sim_summary\.json|planner_summary\.json|planner_standby_summary\.json|mocap_bridge_summary\.json|)"
       R"(coflow_agent_[0-9]+_summary\.json|coflow_(px4|arm)_bridge_[0-9]+_summary\.json|run\.png|)"
       R"(centroid\.csv|plan\.png|[A-Za-z0-9_.]+\.json\.tmp|\.coflow|[A-Za-z0-9_.-]+\.mcap|)"
       // coflow compare: its tables and figures, and its random scenarios (--scenarios DIR).

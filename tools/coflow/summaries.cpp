@@ -24,7 +24,18 @@ nlohmann::json merge_summaries(const fs::path& out, int agents) {
   if (!summary.is_object()) summary = json::object();
   std::uint64_t deadline_misses = summary.value("deadline_misses", 0ULL);
   std::uint64_t input_timeouts = 0;
-  const json planner = read_json(out / "planner_summary.json");
+  json planner = read_json(out / "planner_summary.json");
+  // With a standby: the planner that led at the end speaks for the plan (a killed primary
+  // wrote none); the other is kept beside it.
+  const json standby = read_json(out / "planner_standby_summary.json");
+  if (standby.is_object()) {
+    if (!planner.is_object() || standby.value("leading_at_end", false)) {
+      if (planner.is_object()) summary["planner_primary"] = planner;
+      planner = standby;
+    } else {
+      summary["planner_standby"] = standby;
+    }
+  }
   if (planner.is_object()) {
     summary["planner"] = planner;
     deadline_misses += planner.value("deadline_misses", 0ULL);

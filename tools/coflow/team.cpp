@@ -65,13 +65,15 @@ config::RunProcess parse_process(const config::Node& n, const std::string& key,
   using Role = config::RunProcess::Role;
   if (s == "sim") return {Role::kSim, 0};
   if (s == "planner") return {Role::kPlanner, 0};
+  if (s == "planner standby") return {Role::kPlanner, 1};
   if (s == "mocap_bridge") return {Role::kMocapBridge, 0};
   int id = 0;
   if (parse_numbered(n, key, s, "agent", id)) return {Role::kAgent, id};
   if (parse_numbered(n, key, s, "px4_bridge", id)) return {Role::kPx4Bridge, id};
   if (parse_numbered(n, key, s, "arm_bridge", id)) return {Role::kArmBridge, id};
   n.fail(key, "'" + s +
-                  "' is not sim, planner, mocap_bridge, 'agent <id>', 'px4_bridge <id>' or "
+                  "' is not sim, planner, 'planner standby', mocap_bridge, 'agent <id>', "
+                  "'px4_bridge <id>' or "
                   "'arm_bridge <id>'");
   return {};
 }
@@ -177,6 +179,8 @@ std::string not_in_layout(const config::RunProcess& p, const config::RunLayout& 
     case Role::kArmBridge:
       return layout.arm_bridges ? "the scenario has " + std::to_string(layout.agents) + " agents"
                                 : "the scenario has no arm_servos section";
+    case Role::kPlanner:
+      return "the scenario asks for no standby (run.standby_planner)";
     default:
       return "the scenario has " + std::to_string(layout.agents) + " agents";
   }

@@ -1,5 +1,6 @@
 #include "coflow/planner/decided_planner.hpp"
 
+#include <algorithm>
 #include <utility>
 
 namespace coflow::planner {
@@ -128,6 +129,37 @@ DecidedPlanner Follower::take_over(std::uint64_t plan_tick) {
   }
   pending_.clear();
   return std::move(plan_);
+}
+
+void LeaderClock::heard(std::uint64_t plan_tick, std::uint64_t stamp_ns, std::int64_t heard_ns) {
+  const std::int64_t offset_ns = heard_ns - static_cast<std::int64_t>(stamp_ns);
+  if (in_block_ == 0 || offset_ns < current_min_ns_) current_min_ns_ = offset_ns;
+  if (++in_block_ == kBlock) {
+    previous_min_ns_ = current_min_ns_;
+    have_previous_ = true;
+    in_block_ = 0;
+  }
+  if (!known_ || plan_tick >= newest_) {
+    newest_ = plan_tick;
+    newest_stamp_ns_ = stamp_ns;
+  }
+  known_ = true;
+}
+
+std::int64_t LeaderClock::offset_ns() const {
+  if (!have_previous_) return current_min_ns_;
+  return in_block_ == 0 ? previous_min_ns_ : std::min(previous_min_ns_, current_min_ns_);
+}
+
+std::int64_t LeaderClock::time_of(std::uint64_t plan_tick) const {
+  const std::int64_t newest_ns = static_cast<std::int64_t>(newest_stamp_ns_) + offset_ns();
+  return newest_ns +
+         (static_cast<std::int64_t>(plan_tick) - static_cast<std::int64_t>(newest_)) * dt_ns_;
+}
+
+std::uint64_t LeaderClock::tick_at(std::int64_t now_ns) const {
+  const std::int64_t since_ns = now_ns - time_of(newest_);
+  return since_ns <= 0 ? newest_ : newest_ + static_cast<std::uint64_t>(since_ns / dt_ns_);
 }
 
 }  // namespace coflow::planner

@@ -29,11 +29,13 @@ bool per_aircraft(Role r) {
 }  // namespace
 
 std::string RunProcess::label() const {
+  if (role == Role::kPlanner && id == 1) return "planner standby";
   return per_aircraft(role) ? std::string(base_name(role)) + " " + std::to_string(id)
                             : std::string(base_name(role));
 }
 
 std::string RunProcess::name() const {
+  if (role == Role::kPlanner && id == 1) return "planner_standby";
   return per_aircraft(role) ? std::string(base_name(role)) + "_" + std::to_string(id)
                             : std::string(base_name(role));
 }
@@ -66,6 +68,7 @@ RunLayout resolve_run_layout(const Node& root, int agents, RunClock clock) {
   l.simulator_emits_natnet =
       root.optional_child("sim").optional_child("natnet").optional_bool("enabled", false);
   l.arm_bridges = root.has("arm_servos");
+  l.standby_planner = root.optional_child("run").optional_bool("standby_planner", false);
   // NatNet from the simulator is for a bridge to read: without one, nobody would publish the
   // poses the agents watch.
   if (l.simulator_emits_natnet && !l.uses_mocap_bridge()) {
@@ -74,6 +77,7 @@ RunLayout resolve_run_layout(const Node& root, int agents, RunClock clock) {
   }
   l.processes.push_back({Role::kSim, 0});
   l.processes.push_back({Role::kPlanner, 0});
+  if (l.standby_planner) l.processes.push_back({Role::kPlanner, 1});
   for (int i = 1; i <= agents; ++i) l.processes.push_back({Role::kAgent, i});
   if (l.uses_mocap_bridge()) l.processes.push_back({Role::kMocapBridge, 0});
   for (int i = 1; l.through_px4() && i <= agents; ++i) l.processes.push_back({Role::kPx4Bridge, i});

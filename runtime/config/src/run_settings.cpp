@@ -10,6 +10,10 @@ int RealtimePriorities::of_process(std::string_view process_name) const {
   constexpr std::string_view kPrefix = "coflow_";
   if (process_name.substr(0, kPrefix.size()) != kPrefix) return 0;
   std::string_view kind = process_name.substr(kPrefix.size());
+  // The standby planner is a planner.
+  constexpr std::string_view kStandby = "_standby";
+  if (kind.size() > kStandby.size() && kind.substr(kind.size() - kStandby.size()) == kStandby)
+    kind = kind.substr(0, kind.size() - kStandby.size());
   // An agent's and a bridge's name end in "_<id>".
   const auto last = kind.find_last_of('_');
   if (last != std::string_view::npos && last + 1 < kind.size() &&
@@ -30,7 +34,7 @@ int RealtimePriorities::of_process(std::string_view process_name) const {
 RunSettings load_run_settings(const Node& root) {
   const Node r = root.optional_child("run");
   r.reject_unknown({"control_rate_hz", "max_sim_time_s", "lockstep_timeout_s", "record_rate_hz",
-                    "settle_time_s", "peer_loss_s", "realtime"});
+                    "settle_time_s", "peer_loss_s", "realtime", "standby_planner"});
   RunSettings s;
   s.control_rate_hz = r.optional_double("control_rate_hz", s.control_rate_hz, 10.0, 2000.0);
   s.max_sim_time_s = r.optional_double("max_sim_time_s", s.max_sim_time_s, 0.1, 3600.0);

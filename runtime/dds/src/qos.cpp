@@ -20,6 +20,8 @@ std::string_view to_string(QosClass q) {
       return "state";
     case QosClass::kEvent:
       return "event";
+    case QosClass::kLog:
+      return "log";
   }
   return "?";
 }
@@ -36,6 +38,9 @@ namespace {
 // obstacles a planner can know (planner::kMaxObstacles = 128), with room to spare. Only a
 // limit: Fast DDS allocates samples as they come, not up to it.
 constexpr int kMaxInstances = 256;
+// A planner's decisions over a flight: its obstacles (planner::kMaxObstacles), holds and
+// releases; a standby that starts late replays them all (docs/failsafe.md).
+constexpr int kLogDepth = 1024;
 
 eprosima::fastrtps::Duration_t seconds(double s) {
   const double whole = std::floor(s);
@@ -98,7 +103,14 @@ void common(Qos& q, const TopicInfo& t, double deadline_periods, const QosTiming
       q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
       q.history().depth = 8;
       break;
+    case QosClass::kLog:
+      q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+      q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+      q.history().depth = kLogDepth;
+      break;
   }
+  if (t.exclusive) q.ownership().kind = fdds::EXCLUSIVE_OWNERSHIP_QOS;
   if (timing.history_depth > 0 && cls == t.qos) q.history().depth = timing.history_depth;
   // Room for every key a team can have: Fast DDS's default is 10 instances, so the 11th
   // agent's onboard state, command and state were refused by the writer and the reader
@@ -126,6 +138,8 @@ fdds::DataWriterQos writer_qos(const TopicInfo& topic, const QosTiming& timing, 
   // a lost sample is then repaired within one heartbeat period (100 ms) instead of at
   // the next write; lockstep already repeats an unanswered tick after 100 ms.
   q.reliable_writer_qos().disable_heartbeat_piggyback = true;
+  if (topic.exclusive)
+    q.ownership_strength().value = static_cast<std::uint32_t>(timing.ownership_strength);
   return q;
 }
 

@@ -89,6 +89,16 @@ const char* invalid_reason(const msg::CentroidSetpoint& m) {
   if (!finite(m.payload_yaw_rad()) || !finite(m.kappa_per_m())) return "non-finite yaw or kappa";
   if (!finite(m.desired_position_m())) return "non-finite desired position";
   if (m.status() > msg::PLAN_FAILED) return "unknown status";
+  if (m.role() > msg::PLANNER_FOLLOWING) return "unknown planner role";
+  if (m.planner_id() > 1) return "unknown planner id";
+  return nullptr;
+}
+
+const char* invalid_reason(const msg::PlannerDecision& m) {
+  if (m.planner_id() > 1) return "unknown planner id";
+  if (m.kind() > msg::DECISION_TAKEOVER) return "unknown decision";
+  if (!finite(m.point_m()) || !std::isfinite(m.radius_m())) return "non-finite point or radius";
+  if (m.kind() == msg::DECISION_OBSTACLE && !(m.radius_m() > 0.0)) return "obstacle radius <= 0";
   return nullptr;
 }
 

@@ -20,7 +20,8 @@ config::RunClock run_clock(runtime::ClockMode m) {
 
 std::unique_ptr<NodeContext> NodeContext::create(int argc, char** argv, const std::string& name,
                                                  bool with_id, int& exit_code,
-                                                 bool with_flight_controller_side) {
+                                                 bool with_flight_controller_side,
+                                                 bool with_standby) {
   std::unique_ptr<NodeContext> ctx(new NodeContext());
   ctx->name_ = name;
   // First, before any other thread exists: signals are then taken by one thread only.
@@ -45,6 +46,12 @@ std::unique_ptr<NodeContext> NodeContext::create(int argc, char** argv, const st
                  "DDS Security folder (coflow security init); default plain");
   if (with_id)
     app.add_option("--id", o.id, "agent id, 1..N")->required()->check(CLI::PositiveNumber);
+  bool standby = false;
+  if (with_standby) {
+    app.add_flag("--standby", standby,
+                 "the run's second planner: follows the leader's plan and takes over when it "
+                 "falls silent");
+  }
   if (with_flight_controller_side) {
     app.add_option("--flight-controller-address", o.flight_controller_address,
                    "IPv4 address of a second participant for the flight-controller side (the "
@@ -64,6 +71,8 @@ std::unique_ptr<NodeContext> NodeContext::create(int argc, char** argv, const st
   o.dds.delivery = o.clock == runtime::ClockMode::kLockstep ? dds::Delivery::kDurable
                                                             : dds::Delivery::kLatestValue;
   if (with_id) ctx->name_ = name + "_" + std::to_string(o.id);
+  o.planner_id = standby ? 1 : 0;
+  if (standby) ctx->name_ = name + "_standby";
   o.dds.name = ctx->name_;
   runtime::init_logging({ctx->name_, "", o.log_level});
   try {
@@ -167,6 +176,15 @@ void write_text_file(const std::string& path, const std::string& text) {
     out << text << "\n";
   }
   std::filesystem::rename(tmp, path);
+}
+
+dds::QosTiming setpoint_timing(const NodeContext& ctx) {
+  dds::QosTiming q;
+  if (!ctx.layout().standby_planner) return q;
+  const double periods = 1.5 / (ctx.run().control_rate_hz * dds::kSetpointTopic.info.period_s);
+  q.writer_deadline_periods = periods;
+  q.reader_deadline_periods = periods;
+  return q;
 }
 
 }  // namespace coflow::node

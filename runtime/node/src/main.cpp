@@ -39,7 +39,7 @@ int run_main(int argc, char** argv, const NodeSpec& spec,
              const std::function<int(NodeContext&)>& body) {
   int rc = 0;
   auto ctx = NodeContext::create(argc, argv, spec.name, spec.with_id, rc,
-                                 spec.with_flight_controller_side);
+                                 spec.with_flight_controller_side, spec.with_standby);
   if (!ctx) return rc;
   try {
     rc = body(*ctx);

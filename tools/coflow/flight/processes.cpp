@@ -6,8 +6,10 @@ std::vector<std::string> own_arguments(const config::RunProcess& p,
                                        const check::CheckedScenario& c) {
   using Role = config::RunProcess::Role;
   switch (p.role) {
-    case Role::kSim:
     case Role::kPlanner:
+      if (p.id == 1) return {"--standby"};
+      return {};
+    case Role::kSim:
     case Role::kMocapBridge:
       return {};
     case Role::kAgent:

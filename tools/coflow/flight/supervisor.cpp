@@ -79,6 +79,7 @@ void Supervisor::judge(std::size_t i) {
   }
   if (w.end.clean) return;  // the end of the run seen first? judged after the grace
   w.judged = true;
+  if (covered(i)) return;
   lose(i, w.end.how);
   // Without the master nothing moves, nothing flies without its launcher, and a process that
   // refused its input will not come: the others stop at once rather than wait for the timeout.
@@ -94,6 +95,7 @@ void Supervisor::check_deadlines() {
       w.judged = true;  // the master confirmed it
     } else if (now - w.ended_at_s >= o_.grace_s) {
       w.judged = true;
+      if (covered(i)) continue;
       lose(i, "stopped before the run ended");
       if (o_.stop_on_loss) begin_stop("");
     }
@@ -108,6 +110,20 @@ void Supervisor::check_deadlines() {
     }
     force_at_s_ = now + o_.grace_s;  // and again, harder, while any is left
   }
+}
+
+bool Supervisor::covered(std::size_t i) {
+  // A planner with its peer still running: the other one leads (docs/failsafe.md, "A second
+  // planner"). Said, not failed.
+  if (b_.process(i).role != config::RunProcess::Role::kPlanner) return false;
+  for (std::size_t j = 0; j < w_.size(); ++j) {
+    if (j == i || w_[j].ended || b_.process(j).role != config::RunProcess::Role::kPlanner) continue;
+    if (o_.report)
+      o_.report("lost " + b_.label(i) + ": " + w_[i].end.how + "; " + b_.label(j) + " leads on");
+    ++covered_;
+    return true;
+  }
+  return false;
 }
 
 void Supervisor::lose(std::size_t i, const std::string& why) {

@@ -82,6 +82,7 @@ class Supervisor {
   // Starts the processes and blocks until every one has ended.
   FlightResult run(const StopSource& stop);
   int lost_count() const { return lost_; }
+  int covered_count() const { return covered_; }
 
  private:
   struct Watch {
@@ -93,6 +94,7 @@ class Supervisor {
   void judge(std::size_t i);
   void check_deadlines();
   void lose(std::size_t i, const std::string& why);
+  bool covered(std::size_t i);  // a lost planner whose peer runs on
   void begin_stop(const std::string& why);
   double next_deadline_s() const;
   bool all_ended() const;
@@ -106,6 +108,7 @@ class Supervisor {
   bool master_done_{false}, stopping_{false};
   double master_done_at_s_{0.0}, force_at_s_{0.0};
   int lost_{0};
+  int covered_{0};  // lost planners whose peer led on
   std::string failure_;
 };
 

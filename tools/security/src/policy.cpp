@@ -27,7 +27,7 @@ bool numbered(const std::string& name, const std::string& prefix) {
 }  // namespace
 
 std::optional<Role> role_of(const std::string& identity) {
-  if (identity == "planner") return Role::kPlanner;
+  if (identity == "planner" || identity == "planner_standby") return Role::kPlanner;
   if (identity == "sim") return Role::kSim;
   if (identity == "mocap_bridge") return Role::kMocapBridge;
   if (identity == "operator") return Role::kOperator;
@@ -83,13 +83,15 @@ Grants grants_for_every_instance(Role r) {
   const auto obstacles = d::kObstacleTopic.info.name;
   const auto setpoint = d::kSetpointTopic.info.name;
   const auto path = d::kPathTopic.info.name;
+  const auto decision = d::kDecisionTopic.info.name;
   const auto mission = d::kMissionTopic.info.name;
   const auto state = d::kAgentStateTopic.info.name;
   const auto command = d::kCommandTopic.info.name;
   const auto truth = d::kTruthTopic.info.name;
   switch (r) {
-    case Role::kPlanner:  // planner/node/planner_node.cpp
-      return {{setpoint, path}, {clock, obstacles, state, pose, mission}};
+    case Role::kPlanner:  // planner/node/planner_node.cpp (either of two: the standby too)
+      return {{setpoint, path, decision},
+              {clock, obstacles, state, pose, mission, setpoint, decision}};
     case Role::kAgent:  // agent/node/agent_node.cpp
       return {{state, command}, {clock, setpoint, onboard, pose, state, mission}};
     case Role::kSim:  // sim/node/sim_node.cpp (arm states: its PX4 side, a scenario's px4:)
@@ -116,7 +118,7 @@ Grants grants_for_every_instance(Role r) {
 }  // namespace
 
 std::vector<std::string> team_identities(int agents) {
-  std::vector<std::string> ids{"planner"};
+  std::vector<std::string> ids{"planner", "planner_standby"};
   for (int i = 1; i <= agents; ++i) ids.push_back("agent_" + std::to_string(i));
   ids.emplace_back("sim");
   ids.emplace_back("mocap_bridge");

@@ -111,6 +111,7 @@ class Follower {
   DecidedPlanner take_over(std::uint64_t plan_tick);
 
   std::uint64_t confirmed_tick() const { return plan_.tick(); }  // steps the copy took
+  const DecidedPlanner& plan() const { return plan_; }
   bool started() const { return started_; }
   std::uint32_t applied() const { return static_cast<std::uint32_t>(plan_.log().size()); }
   std::uint32_t pending() const { return static_cast<std::uint32_t>(pending_.size()); }
@@ -131,6 +132,33 @@ class Follower {
   bool started_{false};
   bool waiting_{false};
   std::uint64_t waits_{0};
+};
+
+// The leader's plan tick as of an instant of ours. Each setpoint carries its tick and the
+// leader's stamp; (receipt - stamp) is the two clocks' offset plus that delivery's latency, and
+// its minimum lately (as the agents' ArrivalClock keeps it) says when the newest setpoint would
+// have come had it been delivered fastest. From there the leader's ticks run one dt apart. Only
+// the difference of our receipts and its stamps is used, never one clock for the other; a
+// leader that fell a tick behind (a late cycle) is seen in its stamps, not guessed.
+class LeaderClock {
+ public:
+  explicit LeaderClock(std::int64_t dt_ns) : dt_ns_(dt_ns) {}
+  void heard(std::uint64_t plan_tick, std::uint64_t stamp_ns, std::int64_t heard_ns);
+  bool known() const { return known_; }
+  // The tick the leader is at now (at least the newest heard), and when (our clock) that
+  // tick began.
+  std::uint64_t tick_at(std::int64_t now_ns) const;
+  std::int64_t time_of(std::uint64_t plan_tick) const;
+
+  static constexpr int kBlock = 200;  // samples: a new minimum every 1-2 s at 200 Hz
+
+ private:
+  std::int64_t offset_ns() const;
+  std::int64_t dt_ns_;
+  std::int64_t current_min_ns_{0}, previous_min_ns_{0};
+  int in_block_{0};
+  bool have_previous_{false}, known_{false};
+  std::uint64_t newest_{0}, newest_stamp_ns_{0};
 };
 
 }  // namespace coflow::planner

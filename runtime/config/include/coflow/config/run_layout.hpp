@@ -12,6 +12,7 @@
 //   mocap:       {source: natnet | pcap | csv}: the poses are coflow_mocap_bridge's (NatNet
 //                live, from Motive or from the simulator's `sim: {natnet: ...}`, or a recording)
 //   arm_servos:  one coflow_arm_bridge per aircraft (DYNAMIXEL arm servos)
+//   run: {standby_planner: true}: a second coflow_planner (--standby), the hot standby
 // Pure: no DDS, no files (the sections are already read).
 #include <optional>
 #include <string>
@@ -42,7 +43,7 @@ enum class PoseSide : std::uint8_t {
 struct RunProcess {
   enum class Role : std::uint8_t { kSim, kPlanner, kAgent, kMocapBridge, kPx4Bridge, kArmBridge };
   Role role{Role::kAgent};
-  int id{0};                   // per aircraft (agents and their bridges): 1..N; else 0
+  int id{0};  // per aircraft (agents and their bridges): 1..N; the planner: 0, 1 the standby
   std::string label() const;   // "sim", "planner", "agent 2", "mocap_bridge", "px4_bridge 2"
   std::string name() const;    // file-safe, and its DDS Security identity: "agent_2", ...
   std::string binary() const;  // "coflow_agent", "coflow_px4_bridge", ...
@@ -58,6 +59,8 @@ struct RunLayout {
   PoseSide poses{PoseSide::kSimulator};
   bool simulator_emits_natnet{false};  // `sim: {natnet: {enabled: true}}`
   bool arm_bridges{false};
+  // `run: {standby_planner: true}`: a second planner, the hot standby (docs/failsafe.md).
+  bool standby_planner{false};
   // Every process the flight needs, in start order: the simulator first (it owns time), the
   // planner, the agents, then the bridges.
   std::vector<RunProcess> processes;

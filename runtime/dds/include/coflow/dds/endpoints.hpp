@@ -134,6 +134,14 @@ class Writer {
   }
   const EndpointStats& stats() const { return stats_; }
   int matched() const { return stats_.matched.load(); }
+  // Exclusive topics (TopicInfo::exclusive): this writer's ownership strength; readers take
+  // the samples of the strongest live writer. It may change at any time (a standby that
+  // takes the lead), and the readers then learn it through discovery.
+  bool set_strength(std::int32_t strength) {
+    eprosima::fastdds::dds::DataWriterQos q = writer_->get_qos();
+    q.ownership_strength().value = static_cast<std::uint32_t>(strength);
+    return writer_->set_qos(q) == ReturnCode_t::RETCODE_OK;
+  }
   // Manual-liveliness topics: "this loop is alive" without a sample, for a process that
   // is waiting (for a tick, say) longer than the lease.
   void assert_liveliness() { writer_->assert_liveliness(); }
@@ -165,6 +173,9 @@ class Writer {
     return ok;
   }
   const std::string& name() const { return name_; }
+  eprosima::fastdds::dds::InstanceHandle_t instance_handle() const {
+    return writer_->get_instance_handle();
+  }
 
  private:
   static eprosima::fastdds::dds::StatusMask status_mask() {
@@ -267,6 +278,12 @@ class Reader {
   const EndpointStats& stats() const { return stats_; }
   int matched() const { return stats_.matched.load(); }
   const std::string& name() const { return name_; }
+  // Liveliness changes of this writer (the process's own, matched to its own reader) are not
+  // counted. Call before the writer could lose it.
+  void ignore_liveliness_of(const eprosima::fastdds::dds::InstanceHandle_t& writer) {
+    listener_.ignored = writer;
+    listener_.has_ignored.store(true);
+  }
   // Writers alive: those liveliness counts, or, when more, those a valid sample was taken
   // from since the last report of fewer alive writers (a lease lost, a writer gone). Fast
   // DDS 2.9.1 can leave its count short until the next change - when a lease expires just
@@ -308,10 +325,14 @@ class Reader {
     }
     void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
                                const eprosima::fastdds::dds::LivelinessChangedStatus& st) override {
+      stats.alive_writers.store(st.alive_count);
+      if (has_ignored.load() && st.last_publication_handle == ignored) {
+        wake();
+        return;
+      }
       if (st.not_alive_count_change > 0) stats.liveliness_lost.fetch_add(st.not_alive_count_change);
       if (st.not_alive_count_change > 0 || st.alive_count_change < 0)
         stats.liveliness_drops.fetch_add(1);
-      stats.alive_writers.store(st.alive_count);
       wake();
     }
     void on_requested_incompatible_qos(
@@ -322,6 +343,8 @@ class Reader {
     }
     EndpointStats& stats;
     Waiter* waiter;
+    std::atomic<bool> has_ignored{false};
+    eprosima::fastdds::dds::InstanceHandle_t ignored;
   };
 
   // Each writer a sample was taken from, with the report count (epoch) then; a fixed

@@ -2,6 +2,7 @@
 // QoS per class, in this one place. Profiles in deploy/profiles/ configure only the
 // participant (transports, discovery), so a profile never silently overrides these.
 
+#include <cstdint>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
@@ -29,6 +30,9 @@ struct QosTiming {
   double reader_deadline_periods{3.0};  // requested: the reader complains after this
   double lease_periods{10.0};           // liveliness lease of command writers
   int history_depth{0};                 // > 0: keep this many per key instead of the class's
+  // Exclusive topics: the writer's initial ownership strength (Writer::set_strength changes it
+  // later); given at creation, so that no reader ever matches it with another.
+  std::int32_t ownership_strength{0};
 };
 
 eprosima::fastdds::dds::DataWriterQos writer_qos(const TopicInfo& topic,

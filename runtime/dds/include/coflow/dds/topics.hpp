@@ -21,6 +21,7 @@ enum class QosClass {
   kPeerState,  // as command, but keep last 2: at tick k a peer may still need our k-1
   kState,      // reliable, transient local, keep last 1 per key: late joiners get it
   kEvent,      // reliable, transient local, keep last 8: person or tool commands
+  kLog,        // reliable, transient local, keep last 1024 per key: a log replayed whole
 };
 
 std::string_view to_string(QosClass q);
@@ -35,6 +36,11 @@ struct TopicInfo {
   // aircraft's samples only, not the team's (an agent's onboard state and command, a pose),
   // and a permissions document can name one aircraft's topics.
   bool per_instance{false};
+  // Exclusive ownership: every reader takes the samples of the strongest live writer only
+  // (the leading planner's of two: docs/failsafe.md, "A second planner"). Its writers give
+  // a strength (Writer::set_strength); readers must ask for it too, so every endpoint of
+  // such a topic gets it from here.
+  bool exclusive{false};
 };
 
 // A topic bound to its IDL type T, whose fastddsgen type support is PubSub.
@@ -72,7 +78,11 @@ inline constexpr Topic<msg::Obstacle, msg::ObstaclePubSubType> kObstacleTopic{
      "sim (leader's sensing) or perception -> planner"}};
 inline constexpr Topic<msg::CentroidSetpoint, msg::CentroidSetpointPubSubType> kSetpointTopic{
     {"coflow/planner/setpoint", "coflow::msg::CentroidSetpoint", QosClass::kCommand, 0.01,
-     "planner -> agents"}};
+     "planner -> agents", false, true}};
+// Keyed by planner: each planner's decisions, which a standby applies to follow its plan.
+inline constexpr Topic<msg::PlannerDecision, msg::PlannerDecisionPubSubType> kDecisionTopic{
+    {"coflow/planner/decision", "coflow::msg::PlannerDecision", QosClass::kLog, 0.0,
+     "planner -> standby planner"}};
 inline constexpr Topic<msg::PlannedPath, msg::PlannedPathPubSubType> kPathTopic{
     {"coflow/planner/path", "coflow::msg::PlannedPath", QosClass::kState, 0.0,
      "planner -> tools, agents"}};
@@ -88,9 +98,9 @@ inline constexpr Topic<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> kCo
 inline constexpr Topic<msg::Truth, msg::TruthPubSubType> kTruthTopic{
     {"coflow/sim/truth", "coflow::msg::Truth", QosClass::kSensor, 0.01, "sim -> tools, tests"}};
 
-inline constexpr std::array<TopicInfo, 11> kAllTopics{
-    kClockTopic.info,      kMocapPoseTopic.info, kOnboardTopic.info, kArmStateTopic.info,
-    kObstacleTopic.info,   kSetpointTopic.info,  kPathTopic.info,    kMissionTopic.info,
-    kAgentStateTopic.info, kCommandTopic.info,   kTruthTopic.info};
+inline constexpr std::array<TopicInfo, 12> kAllTopics{
+    kClockTopic.info,    kMocapPoseTopic.info,  kOnboardTopic.info,  kArmStateTopic.info,
+    kObstacleTopic.info, kSetpointTopic.info,   kDecisionTopic.info, kPathTopic.info,
+    kMissionTopic.info,  kAgentStateTopic.info, kCommandTopic.info,  kTruthTopic.info};
 
 }  // namespace coflow::dds

@@ -17,6 +17,7 @@ const char* invalid_reason(const msg::OnboardState& m);
 const char* invalid_reason(const msg::Obstacle& m);
 const char* invalid_reason(const msg::CentroidSetpoint& m);
 const char* invalid_reason(const msg::PlannedPath& m);
+const char* invalid_reason(const msg::PlannerDecision& m);
 const char* invalid_reason(const msg::Mission& m);
 const char* invalid_reason(const msg::AgentState& m);
 const char* invalid_reason(const msg::ActuatorCommand& m);

@@ -29,6 +29,8 @@ struct CommonOptions {
   runtime::ClockMode clock{runtime::ClockMode::kLockstep};
   dds::ParticipantOptions dds;
   int id{0};  // agents: 1..N
+  // The planner: 0 the primary, 1 the standby (--standby; docs/failsafe.md "A second planner").
+  int planner_id{0};
   // The simulator: a second participant, of the same profile but bound to this address, for
   // its flight-controller side (what stands in for each aircraft's own flight controller,
   // local on a real aircraft), so that a rehearsal's link emulator or firewall can tell that
@@ -42,7 +44,8 @@ class NodeContext {
   // the process must end now (help, bad options: 2, bad scenario: 2).
   static std::unique_ptr<NodeContext> create(int argc, char** argv, const std::string& name,
                                              bool with_id, int& exit_code,
-                                             bool with_flight_controller_side = false);
+                                             bool with_flight_controller_side = false,
+                                             bool with_standby = false);
   // A context from parts already checked (a test node with options of its own): logging,
   // signals and the participant as create() makes them. Throws dds::DdsError.
   static std::unique_ptr<NodeContext> make(const std::string& name, const CommonOptions& options,
@@ -90,6 +93,12 @@ class BadInput : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// The setpoint topic's deadlines. With a standby planner (run.standby_planner) the leader writes
+// every control tick, and the planners' and agents' endpoints ask for a sample within 1.5
+// control periods: a silent leader's ownership of the exclusive topic then passes to the
+// standby's forecast within that (docs/failsafe.md, "A second planner"). Else the defaults.
+dds::QosTiming setpoint_timing(const NodeContext& ctx);
 
 // Writes `json_text` to `path` atomically (temp file + rename), so a reader never sees
 // half a file.

@@ -19,6 +19,8 @@ struct NodeSpec {
   bool with_id;      // takes --id (agents)
   // Takes --flight-controller-profile-file (the simulator: NodeContext).
   bool with_flight_controller_side{false};
+  // Takes --standby (the planner).
+  bool with_standby{false};
 };
 
 int run_main(int argc, char** argv, const NodeSpec& spec,

@@ -82,6 +82,16 @@ class AgentNode final : public node::TickSteps {
   dds::Writer<decltype(dds::kCommandTopic)> command_w_;
 
   msg::CentroidSetpoint sp_msg_;
+  // The previous setpoint as of its settled receipt, and the jumps and planner changes seen.
+  struct HeardSetpoint {
+    CentroidSetpoint setpoint;
+    std::int64_t settled_ns{0};
+    std::uint8_t planner_id{0};
+  };
+  HeardSetpoint prev_sp_{};
+  double setpoint_jump_max_m_{0.0};
+  std::uint64_t setpoint_source_changes_{0};
+  void watch_setpoint(std::int64_t settled_ns);
   msg::OnboardState onboard_msg_;
   msg::MocapPose own_pose_;
   std::int64_t onboard_heard_ns_{0};

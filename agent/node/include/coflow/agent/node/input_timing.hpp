@@ -43,6 +43,10 @@ class InputTiming {
   // input is fresh stays its raw receipt's: a sender's stamps never decide a failsafe.
   virtual std::int64_t settle(InputStream stream, std::uint64_t stamp_ns,
                               std::int64_t heard_ns) = 0;
+  // The same for the leader's setpoint from planner `source` (0 the primary, 1 the standby):
+  // each planner's stamps are settled apart, its computer's clock being its own.
+  virtual std::int64_t settle_setpoint(int source, std::uint64_t stamp_ns,
+                                       std::int64_t heard_ns) = 0;
   // The same for peer `index`'s state, received by the peer reader.
   virtual void settle_peer(int index, std::uint64_t stamp_ns, std::int64_t heard_ns) = 0;
   // The settled receipt of the newest own pose.

@@ -4,8 +4,18 @@
 // whether the team is flying (planner/core TeamWatch): until every agent reports nominal
 // the leader holds, braking along its path. Lockstep: tick k waits for the obstacles the
 // simulator reported before it; the agents' answers to k-1 come in the tick's sample.
+//
+// Hot standby (a run layout with two planners, docs/failsafe.md "A second planner"): each
+// leads or follows. The leader decides from its inputs and writes its decisions; the follower
+// applies them to a copy of the plan (DecidedPlanner, Follower), writes a forecast of the
+// leader's plan only while the leader is silent, and takes over once the leader has been
+// silent for `planner.standby.takeover_s` (wall) or its writer lost liveliness (lockstep).
+// The setpoint topic is exclusive: the agents take the strongest live writer's samples, and
+// a leader's strength grows with its epoch, so that a returning leader of an older epoch
+// never takes the team back; it sees the newer one and follows.
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <vector>
 
@@ -13,6 +23,7 @@
 #include "coflow/node/context.hpp"
 #include "coflow/node/ticks.hpp"
 #include "coflow/planner/centroid_planner.hpp"
+#include "coflow/planner/decided_planner.hpp"
 #include "coflow/planner/factory.hpp"
 #include "coflow/planner/team_watch.hpp"
 
@@ -31,6 +42,17 @@ class PlannerNode final : public node::TickSteps {
   void keep_alive() override { setpoint_w_.assert_liveliness(); }
 
  private:
+  bool lead(const node::Tick& t);
+  bool follow(const node::Tick& t);
+  void take_over(const node::Tick& t, const char* why);
+  void demote(std::uint32_t epoch);
+  void take_peer(std::int64_t now_ns);
+  bool leader_gone() const;
+  void apply_sensed();
+  void publish_decisions();
+  void kill_if_due();
+  void write_setpoint(const Setpoint& sp, const node::Tick& t, bool leading,
+                      std::uint64_t plan_tick, std::int64_t stamp_ns);
   void take_obstacles();
   void take_agents(std::int64_t now_ns);
   void take_missions();
@@ -41,8 +63,9 @@ class PlannerNode final : public node::TickSteps {
   // profile than the leader's braking on its path, and resumes only from a setpoint where it
   // stopped. A new plan from there (the known obstacles kept).
   void move_to_team(const node::Tick& t);
-  CentroidPlanner& planner() { return *planner_owner_; }
-  const CentroidPlanner& planner() const { return *planner_owner_; }
+  // The plan in force: our own when leading, else the copy of the leader's.
+  const DecidedPlanner& plan() const { return own_ ? *own_ : follower_->plan(); }
+  const CentroidPlanner& planner() const { return plan().plan(); }
   nlohmann::json summary(const node::FollowStats& follow) const;
 
   node::NodeContext& ctx_;
@@ -51,17 +74,26 @@ class PlannerNode final : public node::TickSteps {
   // one when the leader moves to where the team stopped.
   const Method method_;
   const BaselineConfig baselines_;
-  std::unique_ptr<CentroidPlanner> planner_owner_;
+  const PlanFactory make_;
+  // 0 the primary, 1 the standby (--standby); with_peer_: the layout has both.
+  const int planner_id_;
+  const bool with_peer_;
+  // Wall clock with a standby: the setpoint's step is the plan tick (write_setpoint), and the
+  // leader's tick is estimated by its clock (take_over).
+  const bool step_is_plan_tick_;
+  std::optional<DecidedPlanner> own_;  // leading
+  std::optional<Follower> follower_;   // following
+  std::uint32_t epoch_{0};
+  std::size_t decisions_sent_{0};
   struct KnownObstacle {
     int id;
     Eigen::Vector2d center_m;
     double inflated_radius_m;
   };
-  std::vector<KnownObstacle> known_;
-  bool released_once_{false};  // the team has flown (before that, holding is waiting)
+  std::vector<KnownObstacle> sensed_;  // every obstacle sensed, in arrival order
+  bool released_once_{false};          // the team has flown (before that, holding is waiting)
   Eigen::Vector2d last_position_m_{Eigen::Vector2d::Zero()};  // the last setpoint's
   double last_speed_mps_{0.0};
-  int restarts_{0}, replans_before_{0}, changes_before_{0};
   TeamWatch team_;
   // Wall clock: setpoints go out at the topic's period, not every control tick (0: every).
   const std::int64_t setpoint_period_ns_;
@@ -76,6 +108,24 @@ class PlannerNode final : public node::TickSteps {
   dds::Reader<decltype(dds::kMissionTopic)> mission_r_;
   dds::Writer<decltype(dds::kSetpointTopic)> setpoint_w_;
   dds::Writer<decltype(dds::kPathTopic)> path_w_;
+  // With a peer planner: the owner's setpoints (the exclusive topic shows the leader's), and
+  // both planners' decisions.
+  std::unique_ptr<dds::Reader<decltype(dds::kSetpointTopic)>> leader_r_;
+  std::unique_ptr<dds::Reader<decltype(dds::kDecisionTopic)>> decisions_r_;
+  std::unique_ptr<dds::Writer<decltype(dds::kDecisionTopic)>> decisions_w_;
+  std::vector<Decision> peer_log_;  // the peer's decisions, by sequence
+  LeaderClock leader_clock_;
+  bool leader_heard_{false};
+  std::int64_t leader_heard_ns_{0}, started_ns_{-1};
+  std::uint64_t leader_step_{0};  // the newest confirmed leader setpoint's step (lockstep)
+  std::uint64_t drops_at_leader_sample_{0};
+  std::uint32_t leader_epoch_{0};
+  // [ns] wall: forecasts after this much leader silence, the takeover after this much (and
+  // after join_ns_ without ever hearing a leader); lockstep: -1, liveliness decides.
+  const std::int64_t forecast_after_ns_, takeover_after_ns_, join_ns_;
+  const std::uint64_t kill_after_ticks_;  // tests: SIGKILL (0: never), kill_if_due()
+  std::uint64_t takeovers_{0}, demotions_{0}, forecasts_{0}, peer_log_conflicts_{0};
+  nlohmann::json leadership_ = nlohmann::json::array();
 
   std::uint32_t obstacles_seen_{0}, obstacles_new_{0}, path_revision_{0};
   std::set<std::uint32_t> ids_seen_;

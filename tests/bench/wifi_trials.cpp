@@ -48,6 +48,10 @@ struct Condition {
   bool every_link{false};
   std::optional<coflow::netem::CutPlan> cut;
   std::map<int, std::int64_t> clock_offset_ns;  // computer -> offset
+  // A hot-standby planner on a computer of its own (the last), and the primary killed in the
+  // middle of the avoidance (docs/failsafe.md, "A second planner").
+  bool standby{false};
+  bool kill_primary{false};
 };
 
 LinkImpairment loss(double p, double delay_ms = 0, double jitter_ms = 0) {
@@ -102,20 +106,41 @@ std::vector<Condition> conditions(int agents) {
        false,
        std::nullopt,
        {{2, 50'000'000}, {last_agent, -50'000'000}}});
+  Condition standby{"standby_clean", "a standby planner on a computer of its own, no fault",
+                    std::nullopt,    false,
+                    std::nullopt,    {}};
+  standby.standby = true;
+  c.push_back(standby);
+  Condition kill = standby;
+  kill.name = "standby_kill_primary";
+  kill.what = "the primary planner killed (SIGKILL) 0.8 s of plan after the first obstacle";
+  kill.kill_primary = true;
+  c.push_back(kill);
   return c;
 }
 
-std::vector<coflow::netem::ComputerSpec> computers(int agents,
-                                                   const std::map<int, std::int64_t>& offsets,
+std::vector<coflow::netem::ComputerSpec> computers(int agents, const Condition& cond,
                                                    bool flight_controller_side) {
   std::vector<coflow::netem::ComputerSpec> v;
   v.push_back({"sim", {"sim"}, flight_controller_side, "", {}});
   v.push_back({"leader", {"planner"}, false, "", {}});
   for (int i = 1; i <= agents; ++i)
     v.push_back({"uav" + std::to_string(i), {"agent " + std::to_string(i)}, false, "", {}});
-  for (const auto& [i, ns] : offsets)
+  if (cond.standby) v.push_back({"spare", {"planner standby"}, false, "", {}});
+  if (cond.kill_primary) v[1].env["COFLOW_TEST_KILL_PLANNER_AFTER_OBSTACLE_TICKS"] = "160";
+  for (const auto& [i, ns] : cond.clock_offset_ns)
     v[static_cast<std::size_t>(i - 1)].env["COFLOW_CLOCK_OFFSET_NS"] = std::to_string(ns);
   return v;
+}
+
+// The scenario with a standby planner (a copy of `file` with `run: {standby_planner: true}`).
+std::string with_standby(const std::string& file, const fs::path& dir) {
+  std::ifstream in(file);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (text.find("\nrun:") != std::string::npos) return "";  // not this simple copy
+  const fs::path out = dir / (fs::path(file).stem().string() + "_standby.yaml");
+  std::ofstream(out) << text << "\nrun:\n  standby_planner: true\n";
+  return out.string();
 }
 
 // The scenario with `agents` agents (a copy of `file` with team.agents replaced).
@@ -208,13 +233,19 @@ int main(int argc, char** argv) {
            "air / all |\n"
            "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string& scenario_file : scenarios) {
-    const std::string scenario = with_team(scenario_file, agents, out);
+    const std::string plain_scenario = with_team(scenario_file, agents, out);
+    const std::string standby_scenario = with_standby(plain_scenario, out);
     double clean_p99 = 0.0;
     for (const Condition& cond : conditions(agents)) {
       if (!only.empty() && only.count(cond.name) == 0) continue;
+      const std::string scenario = cond.standby ? standby_scenario : plain_scenario;
+      if (scenario.empty()) {
+        std::cerr << "coflow_wifi_trials: " << plain_scenario << " has a run section already\n";
+        return 2;
+      }
       const fs::path dir = out / (fs::path(scenario).stem().string() + "_" + cond.name);
       fs::create_directories(dir);
-      coflow::netem::NetTeam team(dir, computers(agents, cond.clock_offset_ns, !sim_link_clean));
+      coflow::netem::NetTeam team(dir, computers(agents, cond, !sim_link_clean));
       if (!team.ok()) {
         std::cerr << "coflow_wifi_trials: " << team.why() << "\n";
         return 1;
@@ -253,6 +284,20 @@ int main(int argc, char** argv) {
         j["scenario"] = fs::path(scenario).stem().string();
         j["condition"] = cond.name;
         j["flight"] = k;
+        // The agents' setpoint: its largest jump and longest gap (a change of planner).
+        double jump_m = 0, gap_s = 0;
+        if (o.summary.contains("agents")) {
+          for (const json& a : o.summary["agents"]) {
+            if (!a.is_object()) continue;
+            jump_m = std::max(jump_m, a.value("setpoint_jump_max_m", 0.0));
+            if (a.contains("input_gaps"))
+              gap_s = std::max(gap_s, a["input_gaps"]["setpoint"].value("max_s", 0.0));
+          }
+        }
+        j["setpoint_jump_max_m"] = jump_m;
+        j["setpoint_gap_max_s"] = gap_s;
+        if (o.summary.contains("planner"))
+          j["planner_takeovers"] = o.summary["planner"].value("takeovers", 0);
         all.push_back(j);
         arrived += o.reached ? 1 : 0;
         p99.push_back(o.internal_force_p99_n);
@@ -273,15 +318,18 @@ int main(int argc, char** argv) {
           ++traffic_samples;
           rx_planner_air += static_cast<double>(o.rate.at(2).rx_air());
           rx_planner += static_cast<double>(o.rate.at(2).rx);
-          for (int i = 3; i <= team.size(); ++i) {
+          for (int i = 3; i <= 2 + agents; ++i) {
             rx_agent_air = std::max(rx_agent_air, static_cast<double>(o.rate.at(i).rx_air()));
             rx_agent = std::max(rx_agent, static_cast<double>(o.rate.at(i).rx));
           }
         }
         std::printf(
-            "%s %s flight %d: reached %d, p99 %.3f N, max %.3f N, speed %.3f m/s, holds %d%s\n",
+            "%s %s flight %d: reached %d, p99 %.3f N, max %.3f N, speed %.3f m/s, holds %d, "
+            "setpoint jump %.1f mm, gap %.1f ms%s\n",
             j["scenario"].get<std::string>().c_str(), cond.name.c_str(), k, o.reached ? 1 : 0,
             o.internal_force_p99_n, o.internal_force_max_n, o.max_speed_mps, holds,
+            1e3 * j["setpoint_jump_max_m"].get<double>(),
+            1e3 * j["setpoint_gap_max_s"].get<double>(),
             o.failure.empty() ? "" : (" (" + o.failure + ")").c_str());
         std::fflush(stdout);
         std::ofstream(out / "trials.json") << all.dump(1);

@@ -5,9 +5,12 @@
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
+#include <chrono>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "coflow/testing/support.hpp"
 #include "system_support.hpp"
@@ -15,8 +18,10 @@
 namespace {
 
 namespace fs = std::filesystem;
+using coflow::testing::Child;
 using nlohmann::json;
 using namespace coflow::testing::system;
+using namespace std::chrono_literals;
 
 std::string standby_scenario() {
   return std::string(COFLOW_SOURCE_DIR) + "/tests/system/standby_hop.yaml";
@@ -110,6 +115,66 @@ TEST(Standby, GivenThePrimaryKilledMidAvoidanceOnTheWallClockThenTheTeamFliesOnW
     EXPECT_LT(a["input_gaps"]["setpoint"].value("max_s", 1.0), 0.05) << a["input_gaps"].dump();
   }
   fs::remove_all(r.out);
+}
+
+// GIVEN a standby WHEN the primary is killed mid-avoidance on the wall clock and started
+// again THEN the standby leads on, the returning primary (of the older epoch) follows it
+// rather than taking the team back from its start, and the team arrives without a hold.
+TEST(Standby, GivenTheKilledPrimaryStartedAgainThenItFollowsTheStandbyAndNeverTakesTheTeamBack) {
+  coflow::testing::ShmJanitor janitor;
+  const fs::path out = out_dir("sb_restart");
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const std::vector<std::string> common = {
+      "--scenario",     standby_scenario(),
+      "--out",          out.string(),
+      "--clock",        "wall",
+      "--domain",       std::to_string(coflow::testing::test_domain_id()),
+      "--topic-prefix", coflow::testing::unique_topic_prefix() + "sb_restart/"};
+  auto with = [&](std::vector<std::string> a) {
+    a.insert(a.end(), common.begin(), common.end());
+    return a;
+  };
+  using coflow::testing::binary;
+  const std::string planner = binary("planner/node/coflow_planner");
+  std::vector<std::unique_ptr<Child>> team;
+  team.push_back(std::make_unique<Child>(binary("agent/node/coflow_agent"), with({"--id", "1"})));
+  team.push_back(std::make_unique<Child>(binary("agent/node/coflow_agent"), with({"--id", "2"})));
+  auto standby = std::make_unique<Child>(planner, with({"--standby"}));
+  auto primary = std::make_unique<Child>(planner, with({}));
+  Child sim(binary("sim/node/coflow_sim"), with({}));
+  // Killed as it takes in the obstacle: the avoidance begins.
+  ASSERT_TRUE(primary->wait_for_line("obstacle 0 known", 60s)) << "the primary never sensed it";
+  primary->signal(SIGKILL);
+  ASSERT_TRUE(primary->wait_exit(5s));
+  ASSERT_TRUE(standby->wait_for_line("taking the lead", 5s)) << "the standby never took over";
+  // Back, as a restarted process would be: it must see the newer epoch and follow.
+  auto returned = std::make_unique<Child>(planner, with({}));
+  const auto follows = returned->wait_for_line("leads the team: following it", 10s);
+  ASSERT_TRUE(follows) << "the returning primary did not follow";
+  EXPECT_NE(follows->find("epoch 1 (ours 0)"), std::string::npos) << *follows;
+  const auto code = sim.wait_exit(60s);
+  ASSERT_TRUE(code);
+  EXPECT_EQ(*code, 0);
+  const json s = read(out / "sim_summary.json");
+  ASSERT_TRUE(s.is_object());
+  EXPECT_TRUE(s.value("reached", false)) << s.dump();
+  for (auto& c : team) EXPECT_TRUE(c->wait_exit(10s));
+  EXPECT_TRUE(standby->wait_exit(10s));
+  EXPECT_TRUE(returned->wait_exit(10s));
+  const json lead = read(out / "planner_standby_summary.json");
+  const json back = read(out / "planner_summary.json");
+  EXPECT_TRUE(lead.value("leading_at_end", false)) << lead.dump();
+  EXPECT_FALSE(back.value("leading_at_end", true)) << back.dump();
+  EXPECT_EQ(back.value("demotions", 0), 1) << back.dump();
+  for (int i = 1; i <= 2; ++i) {
+    const json a = read(out / ("coflow_agent_" + std::to_string(i) + "_summary.json"));
+    int holds = 0;
+    for (const json& e : a["failsafe_events"]) holds += e.value("mode", "") == "hold" ? 1 : 0;
+    EXPECT_EQ(holds, 0) << a["failsafe_events"].dump();
+    EXPECT_LT(a.value("setpoint_jump_max_m", 1.0), 0.01) << a.dump();
+  }
+  if (!::testing::Test::HasFailure()) fs::remove_all(out);
 }
 
 }  // namespace

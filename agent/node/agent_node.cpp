@@ -47,7 +47,7 @@ AgentNode::AgentNode(node::NodeContext& ctx)
       setpoint_r_(ctx.participant(), dds::kSetpointTopic, &ctx.waiter(),
                   node::setpoint_timing(ctx)),
       mission_r_(ctx.participant(), dds::kMissionTopic, &ctx.waiter()),
-      state_w_(ctx.participant(), dds::kAgentStateTopic),
+      state_w_(ctx.participant(), dds::kAgentStateTopic.of(ctx.options().id)),
       command_w_(ctx.participant(), dds::kCommandTopic.of(ctx.options().id)),
       peers_(n_),
       faults_logged_ns_(-kFaultLogInterval_ns) {
@@ -58,9 +58,14 @@ AgentNode::AgentNode(node::NodeContext& ctx)
         ctx.participant(), dds::kOnboardTopic.of(id_), &ctx.waiter());
   }
   if (!policy_.peers_from_clock) {
-    // Depth 4 per peer: a fast peer's answer to tick k must not push out its k-1.
-    peers_r_ = std::make_unique<dds::Reader<decltype(dds::kAgentStateTopic)>>(
-        ctx.participant(), dds::kAgentStateTopic, &ctx.waiter(), dds::QosTiming{2.0, 3.0, 10.0, 4});
+    // One topic per peer (each aircraft writes only its own: docs/security.md). Depth 4: a
+    // fast peer's answer to tick k must not push out its k-1.
+    for (int j = 1; j <= n_; ++j) {
+      if (j == id_) continue;
+      peers_r_.push_back(std::make_unique<dds::Reader<const decltype(dds::kAgentStateTopic)>>(
+          ctx.participant(), dds::kAgentStateTopic.of(j), &ctx.waiter(),
+          dds::QosTiming{2.0, 3.0, 10.0, 4}));
+    }
   }
   // No pose reader when there is no stream to watch: no deliveries wake this process.
   if (policy_.watch_mocap) {
@@ -138,21 +143,25 @@ void AgentNode::take_inputs(std::int64_t now_ns) {
 
 void AgentNode::take_peers(std::int64_t now_ns) {
   msg::AgentState m;
-  while (peers_r_ && peers_r_->take(m)) {
-    const auto pid = m.agent_id();
-    if (pid == static_cast<std::uint32_t>(id_)) continue;
-    const PeerSample s{adapter::target_of(m), adapter::mode_of(m.health()),
-                       static_cast<std::int64_t>(m.setpoint_step())};
-    // An id outside the team never reaches the core.
-    if (pid < 1 || peers_.put(static_cast<int>(pid) - 1, m.step(), s, now_ns) ==
-                       PeerSamples::Put::kOutOfRange) {
-      ++dropped_other_ids_;
-      continue;
-    }
-    // Carried from when it would have come on the stream's fastest delivery; whether the
-    // peer is fresh stays its raw receipt's (the buffer's), whatever its stamps say.
-    timing_->settle_peer(static_cast<int>(pid) - 1, m.sample_time_ns(), now_ns);
+  for (const auto& r : peers_r_) {
+    while (r->take(m)) take_peer(m, now_ns);
   }
+}
+
+void AgentNode::take_peer(const msg::AgentState& m, std::int64_t now_ns) {
+  // Each peer's topic carries its own samples only (the reader drops others, counted).
+  const auto pid = m.agent_id();
+  const PeerSample s{adapter::target_of(m), adapter::mode_of(m.health()),
+                     static_cast<std::int64_t>(m.setpoint_step())};
+  // An id outside the team never reaches the core.
+  if (pid < 1 ||
+      peers_.put(static_cast<int>(pid) - 1, m.step(), s, now_ns) == PeerSamples::Put::kOutOfRange) {
+    ++dropped_other_ids_;
+    return;
+  }
+  // Carried from when it would have come on the stream's fastest delivery; whether the
+  // peer is fresh stays its raw receipt's (the buffer's), whatever its stamps say.
+  timing_->settle_peer(static_cast<int>(pid) - 1, m.sample_time_ns(), now_ns);
 }
 
 bool AgentNode::inputs_complete(const node::Tick& t) const {
@@ -327,6 +336,12 @@ void AgentNode::publish(const ActuatorCommand& c, const FailsafeOutput& fs, cons
   command_w_.write(cmd);
 }
 
+std::uint64_t AgentNode::peers_dropped_invalid() const {
+  std::uint64_t n = 0;
+  for (const auto& r : peers_r_) n += r->stats().dropped_invalid.load();
+  return n;
+}
+
 void AgentNode::watch_setpoint(std::int64_t settled_ns) {
   // How far the new setpoint lies from the previous one carried to its instant: the jump the
   // agent's reference takes (a change of planner included).
@@ -349,8 +364,7 @@ nlohmann::json AgentNode::summary(const node::FollowStats& follow) const {
                          (onboard_r_ ? onboard_r_->stats().deadline_missed.load() : 0);
   j["dropped_invalid"] = setpoint_r_.stats().dropped_invalid.load() +
                          (onboard_r_ ? onboard_r_->stats().dropped_invalid.load() : 0) +
-                         (peers_r_ ? peers_r_->stats().dropped_invalid.load() : 0) +
-                         mission_r_.stats().dropped_invalid.load() +
+                         peers_dropped_invalid() + mission_r_.stats().dropped_invalid.load() +
                          (mocap_r_ ? mocap_r_->stats().dropped_invalid.load() : 0);
   j["states_sent"] = states_sent_;
   j["setpoint_jump_max_m"] = setpoint_jump_max_m_;

@@ -109,9 +109,10 @@ PlannerNode::PlannerNode(node::NodeContext& ctx)
                               ? 0
                               : static_cast<std::int64_t>(dds::kSetpointTopic.info.period_s * 1e9)),
       obstacle_r_(ctx.participant(), dds::kObstacleTopic, &ctx.waiter()),
-      agents_r_(ctx.lockstep() ? nullptr
-                               : std::make_unique<dds::Reader<decltype(dds::kAgentStateTopic)>>(
-                                     ctx.participant(), dds::kAgentStateTopic, &ctx.waiter())),
+      // Wall clock only: in lockstep the tick's sample carries every agent's answer to k-1.
+      agents_r_(ctx.lockstep() ? decltype(agents_r_){}
+                               : dds::instance_readers(ctx.participant(), dds::kAgentStateTopic, 1,
+                                                       ctx.scenario().team.agents, &ctx.waiter())),
       poses_r_(ctx.participant(), dds::kMocapPoseTopic.of(0), nullptr),
       mission_r_(ctx.participant(), dds::kMissionTopic, &ctx.waiter()),
       setpoint_w_(ctx.participant(), dds::kSetpointTopic, nullptr, setpoint_writer_timing(ctx)),
@@ -266,13 +267,17 @@ bool PlannerNode::leader_gone() const {
 
 void PlannerNode::take_agents(std::int64_t now_ns) {
   msg::AgentState a;
-  while (agents_r_ && agents_r_->take(a)) {
-    const auto id = a.agent_id();
-    if (id < 1 || !team_.report(static_cast<int>(id) - 1, static_cast<std::int64_t>(a.step()),
-                                adapter::health_of(a.health()), now_ns,
-                                Eigen::Vector2d(a.target_m().x(), a.target_m().y()))) {
-      ++unknown_agent_ids_;
-    }
+  for (const auto& r : agents_r_) {
+    while (r->take(a)) take_agent(a, now_ns);
+  }
+}
+
+void PlannerNode::take_agent(const msg::AgentState& a, std::int64_t now_ns) {
+  const auto id = a.agent_id();
+  if (id < 1 || !team_.report(static_cast<int>(id) - 1, static_cast<std::int64_t>(a.step()),
+                              adapter::health_of(a.health()), now_ns,
+                              Eigen::Vector2d(a.target_m().x(), a.target_m().y()))) {
+    ++unknown_agent_ids_;
   }
 }
 
@@ -524,9 +529,13 @@ nlohmann::json PlannerNode::summary(const node::FollowStats& follow) const {
   j["hold_events"] = events_;
   j["dropped_unknown_agent_ids"] = unknown_agent_ids_;
   // The agents' states are the leader's per-tick input; a missed deadline is one late.
-  j["deadline_misses"] = agents_r_ ? agents_r_->stats().deadline_missed.load() : 0;
-  j["dropped_invalid"] = obstacle_r_.stats().dropped_invalid.load() +
-                         (agents_r_ ? agents_r_->stats().dropped_invalid.load() : 0) +
+  std::uint64_t agent_deadlines = 0, agent_invalid = 0;
+  for (const auto& r : agents_r_) {
+    agent_deadlines += r->stats().deadline_missed.load();
+    agent_invalid += r->stats().dropped_invalid.load();
+  }
+  j["deadline_misses"] = agent_deadlines;
+  j["dropped_invalid"] = obstacle_r_.stats().dropped_invalid.load() + agent_invalid +
                          mission_r_.stats().dropped_invalid.load() +
                          poses_r_.stats().dropped_invalid.load();
   return j;

@@ -258,7 +258,7 @@ TEST_F(Dds, LockstepInputsReachAReaderThatMatchedAfterTheWrite) {
   s1.agent_id(2);
   s2 = s1;
   s2.step(1);
-  reaches_a_reader_that_matched_late(coflow::dds::kAgentStateTopic, s1, s2);
+  reaches_a_reader_that_matched_late(coflow::dds::kAgentStateTopic.of(2), s1, s2);
 }
 
 TEST_F(Dds, EventClassDelivers) {

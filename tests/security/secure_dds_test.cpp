@@ -199,7 +199,7 @@ void for_each_topic(F&& f) {
   f(cdds::kSetpointTopic);
   f(cdds::kPathTopic);
   f(cdds::kMissionTopic);
-  f(cdds::kAgentStateTopic);
+  f(cdds::kAgentStateTopic.of(1));
   f(cdds::kCommandTopic.of(1));
   f(cdds::kTruthTopic);
 }
@@ -278,6 +278,20 @@ TEST_F(SecureDds, AnAircraftsKeyReachesOnlyItsOwnAircraftsTopics) {
   Participant sim(participant_options(dir_, "sim"));
   EXPECT_NO_THROW(Writer<OnboardTopic>(sim, cdds::kOnboardTopic.of(2)));
   EXPECT_NO_THROW(Reader<CommandTopic>(sim, cdds::kCommandTopic.of(2)));
+}
+
+// GIVEN a stolen agent_1 key WHEN it tries to report agent 2's state THEN Fast DDS refuses the
+// writer; it still reads every peer's state (the formation needs them) and writes its own. The
+// planner reads them all.
+TEST_F(SecureDds, AStolenAgentKeyCannotSpeakForAnotherAgent) {
+  using StateTopic = decltype(cdds::kAgentStateTopic);
+  Participant agent(participant_options(dir_, "agent_1"));
+  EXPECT_THROW(Writer<StateTopic>(agent, cdds::kAgentStateTopic.of(2)), DdsError);
+  EXPECT_NO_THROW(Writer<StateTopic>(agent, cdds::kAgentStateTopic.of(1)));
+  EXPECT_NO_THROW(Reader<StateTopic>(agent, cdds::kAgentStateTopic.of(2)));
+  Participant planner(participant_options(dir_, "planner"));
+  EXPECT_NO_THROW(Reader<StateTopic>(planner, cdds::kAgentStateTopic.of(2)));
+  EXPECT_THROW(Writer<StateTopic>(planner, cdds::kAgentStateTopic.of(2)), DdsError);
 }
 
 // The guard against running plain by accident: the participant's GUID prefix is the one

@@ -191,7 +191,7 @@ TEST_F(Launch, RecordWritesTheFlightsTopicsOnTheOperatorsComputer) {
   std::map<std::string, std::uint64_t> by_topic;
   for (const json& ch : r["channels"]) by_topic[ch.value("topic", "")] = ch.value("messages", 0ULL);
   for (const char* topic : {"coflow/clock", "coflow/sim/truth", "coflow/planner/setpoint",
-                            "coflow/agent/state", "coflow/agent/command/1"}) {
+                            "coflow/agent/state/1", "coflow/agent/command/1"}) {
     EXPECT_GT(by_topic[topic], 0u) << topic << " not recorded: " << r.dump();
   }
   std::ifstream in(file, std::ios::binary);

@@ -143,12 +143,15 @@ TEST(TeamFile, GivenPlannerStandbyThenItIsTheSecondPlanner) {
   const std::string dir = ::testing::TempDir() + "coflow_team_standby";
   std::filesystem::create_directories(dir);
   const std::string file = dir + "/team.yaml";
+  std::ofstream(dir + "/team.xml") << "<profiles/>\n";  // only its existence is checked here
   std::ofstream(file) << "name: sb\ndomain: 0\ncomputers:\n  - name: leader\n"
                          "    ssh: {host: 127.0.0.1}\n    install: /usr/local\n"
                          "    work: /tmp/coflow-sb\n    address: 127.0.0.1\n"
+                         "    profile: {file: team.xml, name: coflow_team}\n"
                          "    processes: [sim, planner, agent 1, agent 2]\n"
                          "  - name: spare\n    ssh: {host: 127.0.0.2}\n    install: /usr/local\n"
                          "    work: /tmp/coflow-sb\n    address: 127.0.0.2\n"
+                         "    profile: {file: team.xml, name: coflow_team}\n"
                          "    processes: [planner standby]\n";
   const Team t = coflow::tools::load_team(file);
   ASSERT_EQ(t.computers.size(), 2u);

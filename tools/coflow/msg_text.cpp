@@ -71,7 +71,10 @@ std::string to_text(const msg::CentroidSetpoint& m) {
   std::ostringstream s;
   s << "{step: " << m.step() << ", position_m: " << v3(m.position_m())
     << ", velocity_mps: " << v3(m.velocity_mps()) << ", kappa_per_m: " << num(m.kappa_per_m())
-    << ", status: " << static_cast<int>(m.status()) << "}";
+    << ", status: " << static_cast<int>(m.status())
+    << ", planner: " << static_cast<int>(m.planner_id())
+    << (m.role() == msg::PLANNER_LEADING ? " leading" : " following") << ", epoch: " << m.epoch()
+    << "}";
   return s.str();
 }
 std::string to_text(const msg::PlannedPath& m) {
@@ -80,6 +83,14 @@ std::string to_text(const msg::PlannedPath& m) {
     << ", max_kappa_per_m: " << num(m.max_kappa_per_m())
     << ", known_obstacles: " << m.known_obstacles() << ", status: " << static_cast<int>(m.status())
     << "}";
+  return s.str();
+}
+std::string to_text(const msg::PlannerDecision& m) {
+  std::ostringstream s;
+  s << "{planner: " << static_cast<int>(m.planner_id()) << ", epoch: " << m.epoch()
+    << ", seq: " << m.sequence_number() << ", plan_tick: " << m.plan_tick()
+    << ", kind: " << static_cast<int>(m.kind()) << ", obstacle_id: " << m.obstacle_id()
+    << ", point_m: " << v2(m.point_m()) << ", radius_m: " << num(m.radius_m()) << "}";
   return s.str();
 }
 std::string to_text(const msg::Mission& m) {

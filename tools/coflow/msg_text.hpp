@@ -12,6 +12,7 @@ std::string to_text(const msg::OnboardState& m);
 std::string to_text(const msg::Obstacle& m);
 std::string to_text(const msg::CentroidSetpoint& m);
 std::string to_text(const msg::PlannedPath& m);
+std::string to_text(const msg::PlannerDecision& m);
 std::string to_text(const msg::Mission& m);
 std::string to_text(const msg::AgentState& m);
 std::string to_text(const msg::ActuatorCommand& m);

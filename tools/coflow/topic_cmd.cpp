@@ -116,6 +116,7 @@ int with_topic(const TopicArgs& args, F&& body) {
   attempt(dds::kArmStateTopic);
   attempt(dds::kObstacleTopic);
   attempt(dds::kSetpointTopic);
+  attempt(dds::kDecisionTopic);
   attempt(dds::kPathTopic);
   attempt(dds::kMissionTopic);
   attempt(dds::kAgentStateTopic);

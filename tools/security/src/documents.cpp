@@ -1,5 +1,6 @@
 #include "coflow/security/documents.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 namespace coflow::security {
@@ -14,11 +15,14 @@ std::string domains() {
 }
 
 void criteria(std::ostringstream& out, const char* tag, const std::vector<std::string_view>& topics,
-              int instance) {
+              int instance, const std::vector<std::string_view>& every_instance = {}) {
   if (topics.empty()) return;
   out << "        <" << tag << ">\n          <topics>\n";
-  for (const auto t : topics)
-    out << "            <topic>" << topic_pattern(t, instance) << "</topic>\n";
+  for (const auto t : topics) {
+    const bool every =
+        std::find(every_instance.begin(), every_instance.end(), t) != every_instance.end();
+    out << "            <topic>" << topic_pattern(t, every ? 0 : instance) << "</topic>\n";
+  }
   out << "          </topics>\n"
          // Any partition, none included: the lead may give each run its own (issue #11).
          "          <partitions><partition>*</partition></partitions>\n"
@@ -78,7 +82,7 @@ std::string permissions_xml(const std::string& identity, const std::string& subj
       << "      <allow_rule>\n"
       << "        " << domains() << "\n";
   criteria(out, "publish", grants.publish, grants.instance);
-  criteria(out, "subscribe", grants.subscribe, grants.instance);
+  criteria(out, "subscribe", grants.subscribe, grants.instance, grants.every_instance);
   out << "      </allow_rule>\n"
          "      <default>DENY</default>\n"
          "    </grant>\n"

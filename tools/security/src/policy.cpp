@@ -71,6 +71,7 @@ int instance_of(const std::string& identity) {
 Grants grants_for(Role r, int instance) {
   Grants g = grants_for_every_instance(r);
   if (r == Role::kAgent || r == Role::kPx4Bridge || r == Role::kArmBridge) g.instance = instance;
+  if (r == Role::kAgent) g.every_instance = {d::kAgentStateTopic.info.name};
   return g;
 }
 

@@ -34,7 +34,7 @@ void take_all(ReaderT& reader, ViewState& state, F&& use) {
 
 Feed::Feed(dds::Participant& p)
     : truth_r_(p, dds::kTruthTopic),
-      agents_r_(p, dds::kAgentStateTopic),
+      agents_r_(dds::instance_readers(p, dds::kAgentStateTopic, 1, kMaxAgentId, nullptr)),
       setpoint_r_(p, dds::kSetpointTopic),
       path_r_(p, dds::kPathTopic),
       obstacles_r_(p, dds::kObstacleTopic),
@@ -56,9 +56,11 @@ void Feed::take(ViewState& state) {
     in.max_rotor_speed_ratio = t.max_rotor_speed_ratio();
     state.on_truth(in);
   });
-  take_all(agents_r_, state, [&](const msg::AgentState& a) {
-    state.on_agent_state(a.agent_id(), a.health(), a.step());
-  });
+  for (auto& r : agents_r_) {
+    take_all(*r, state, [&](const msg::AgentState& a) {
+      state.on_agent_state(a.agent_id(), a.health(), a.step());
+    });
+  }
   take_all(setpoint_r_, state, [&](const msg::CentroidSetpoint& s) {
     SetpointIn in;
     in.position_m = xyz(s.position_m());
@@ -119,11 +121,11 @@ std::uint32_t Feed::send(PageCommand c, std::int64_t wall_ns) {
 
 std::uint64_t Feed::dropped_invalid() const {
   std::uint64_t n =
-      truth_r_.stats().dropped_invalid.load() + agents_r_.stats().dropped_invalid.load() +
-      setpoint_r_.stats().dropped_invalid.load() + path_r_.stats().dropped_invalid.load() +
-      obstacles_r_.stats().dropped_invalid.load();
+      truth_r_.stats().dropped_invalid.load() + setpoint_r_.stats().dropped_invalid.load() +
+      path_r_.stats().dropped_invalid.load() + obstacles_r_.stats().dropped_invalid.load();
   for (const auto& r : poses_r_) n += r->stats().dropped_invalid.load();
   for (const auto& r : onboard_r_) n += r->stats().dropped_invalid.load();
+  for (const auto& r : agents_r_) n += r->stats().dropped_invalid.load();
   for (const auto& r : command_r_) n += r->stats().dropped_invalid.load();
   return n;
 }

@@ -25,7 +25,7 @@ class Feed {
   template <class TopicT>
   using Readers = std::vector<std::unique_ptr<dds::Reader<const TopicT>>>;
   dds::Reader<const decltype(dds::kTruthTopic)> truth_r_;
-  dds::Reader<const decltype(dds::kAgentStateTopic)> agents_r_;
+  Readers<decltype(dds::kAgentStateTopic)> agents_r_;
   dds::Reader<const decltype(dds::kSetpointTopic)> setpoint_r_;
   dds::Reader<const decltype(dds::kPathTopic)> path_r_;
   dds::Reader<const decltype(dds::kObstacleTopic)> obstacles_r_;

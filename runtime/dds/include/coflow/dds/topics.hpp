@@ -91,7 +91,7 @@ inline constexpr Topic<msg::Mission, msg::MissionPubSubType> kMissionTopic{
      "person or tool -> planner, agents"}};
 inline constexpr Topic<msg::AgentState, msg::AgentStatePubSubType> kAgentStateTopic{
     {"coflow/agent/state", "coflow::msg::AgentState", QosClass::kPeerState, 0.01,
-     "agent -> peers, planner, tools"}};
+     "agent -> peers, planner, tools", true}};
 inline constexpr Topic<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> kCommandTopic{
     {"coflow/agent/command", "coflow::msg::ActuatorCommand", QosClass::kCommand, 0.005,
      "agent -> sim or flight-controller bridge", true}};

@@ -31,6 +31,9 @@ struct Grants {
   // Of a per-instance topic ("<name>/<id>"): 0 every instance; i only aircraft i's, so that
   // agent_i's key cannot command another aircraft, nor px4_bridge_i's report its state.
   int instance{0};
+  // Subscriptions of every instance even so: the team's states, which each aircraft reads of
+  // all its peers (it publishes its own only).
+  std::vector<std::string_view> every_instance{};
 };
 // `instance`: the identity's aircraft (agent_<i>, px4_bridge_<i>, arm_bridge_<i>), which
 // then gets that aircraft's instances only; 0 for the team's processes and people.

@@ -53,6 +53,7 @@ class AgentNode final : public node::TickSteps {
  private:
   using ClockTopic = decltype(dds::kClockTopic);
   void take_peers(std::int64_t now_ns);
+  void take_peer(const msg::AgentState& m, std::int64_t now_ns);
   void read_failsafe_inputs(const node::Tick& t);
   void log_faults(const FailsafeOutput& fs, const node::Tick& t);
   double core_dt_s(const node::Tick& t);
@@ -75,8 +76,9 @@ class AgentNode final : public node::TickSteps {
   std::unique_ptr<dds::Reader<decltype(dds::kOnboardTopic)>>
       onboard_r_;  // none when onboard_from_clock
   std::unique_ptr<dds::Reader<decltype(dds::kMocapPoseTopic)>> mocap_r_;
-  std::unique_ptr<dds::Reader<decltype(dds::kAgentStateTopic)>>
-      peers_r_;  // none when peers_from_clock
+  // Each peer's own topic; none when peers_from_clock.
+  std::vector<std::unique_ptr<dds::Reader<const decltype(dds::kAgentStateTopic)>>> peers_r_;
+  std::uint64_t peers_dropped_invalid() const;
   dds::Reader<decltype(dds::kMissionTopic)> mission_r_;
   dds::Writer<decltype(dds::kAgentStateTopic)> state_w_;
   dds::Writer<decltype(dds::kCommandTopic)> command_w_;

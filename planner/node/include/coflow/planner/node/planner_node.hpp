@@ -55,6 +55,7 @@ class PlannerNode final : public node::TickSteps {
                       std::uint64_t plan_tick, std::int64_t stamp_ns);
   void take_obstacles();
   void take_agents(std::int64_t now_ns);
+  void take_agent(const msg::AgentState& a, std::int64_t now_ns);
   void take_missions();
   void take_payload_poses(const Setpoint& sp);
   void decide_hold(const node::Tick& t);
@@ -102,7 +103,8 @@ class PlannerNode final : public node::TickSteps {
 
   dds::Reader<decltype(dds::kObstacleTopic)> obstacle_r_;
   // Wall clock only: in lockstep the tick's sample carries every agent's answer to k-1.
-  std::unique_ptr<dds::Reader<decltype(dds::kAgentStateTopic)>> agents_r_;
+  // One per agent (its own topic: docs/security.md).
+  std::vector<std::unique_ptr<dds::Reader<const decltype(dds::kAgentStateTopic)>>> agents_r_;
   // The payload's pose (body 0), when motion capture tracks it: how far it lags the path.
   dds::Reader<decltype(dds::kMocapPoseTopic)> poses_r_;
   dds::Reader<decltype(dds::kMissionTopic)> mission_r_;

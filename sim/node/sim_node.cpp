@@ -133,7 +133,13 @@ SimNode::Step SimNode::step(std::uint64_t k) {
   if (onboard_->on_stand()) {
     // On the stand: the dynamics wait for PX4 to be armed in OFFBOARD everywhere.
     preflight_ns_ += static_cast<std::int64_t>(std::llround(tick_s_ * 1e9));
-    const std::string why = onboard_->stand_expired(1e-9 * static_cast<double>(preflight_ns_));
+    const auto now = std::chrono::steady_clock::now();
+    if (!on_stand_seen_) {
+      on_stand_seen_ = true;
+      stand_since_ = now;
+    }
+    stood_wall_s_ = std::chrono::duration<double>(now - stand_since_).count();
+    const std::string why = onboard_->stand_expired(stood_wall_s_);
     if (why.empty()) return Step::kNext;
     spdlog::error("{}", why);
     return end_with(why, true);
@@ -290,6 +296,7 @@ nlohmann::json SimNode::summary(double wall_s, std::uint64_t ticks) const {
   j["dropped_invalid_commands"] = source_.dropped_invalid();
   j["dropped_invalid_setpoints"] = setpoint_r_.stats().dropped_invalid.load();
   onboard_->summary(j, 1e-9 * static_cast<double>(preflight_ns_));
+  if (on_stand_seen_) j["preflight_wall_s"] = stood_wall_s_;  // what px4.arm_within_s counts
   ticks_->summary(j);  // wall clock: when time started, the answer windows
   j["loop"] = {{"overruns", source_.loop_stats().overruns},
                {"caught_up", source_.loop_stats().caught_up},

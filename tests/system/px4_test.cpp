@@ -168,6 +168,46 @@ TEST(Px4Lockstep, GivenAPx4SectionWhenTheOperatorArmsThenTheTeamFliesThroughPx4T
   }
 }
 
+// GIVEN a lockstep run through PX4 whose operator never arms, px4.arm_within_s: 3 WHEN the
+// team stands THEN the run ends after 3 s of a person's (steady) time, not 3 s of the run's
+// clock, which lockstep runs faster on the stand (issue #26, item 5): exit non-zero, the reason
+// in the summary, preflight_wall_s >= 3 and the run as long in wall time.
+TEST(Px4Lockstep, GivenNoArmThenArmWithinSIsAPersonsTimeNotTheRunsClock) {
+  coflow::testing::ShmJanitor janitor;
+  const fs::path out = out_dir("px4_arm_within");
+  fs::remove_all(out);
+  fs::create_directories(out.parent_path());
+  const fs::path scenario =
+      fs::temp_directory_path() / ("coflow_px4_arm_within_" + std::to_string(getpid()) + ".yaml");
+  std::string section = kPx4Section;
+  section.replace(section.find("arm_within_s: 60"), 16, "arm_within_s: 3");
+  std::ofstream(scenario) << slurp(scenario_file("single_obstacle")) << section;
+  const auto started = std::chrono::steady_clock::now();
+  Child run(coflow::testing::binary("tools/coflow"),
+            {"run", "--scenario", scenario.string(), "--out", out.string(), "--clock", "lockstep",
+             "--domain", std::to_string(coflow::testing::test_domain_id()), "--topic-prefix",
+             coflow::testing::unique_topic_prefix() + "px4aw/", "--quiet"});
+  const auto code = run.wait_exit(120s);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  ASSERT_TRUE(code.has_value());
+  EXPECT_NE(*code, 0);
+  std::ifstream in(out / "sim_summary.json");
+  const json s = json::parse(in, nullptr, false);
+  ASSERT_TRUE(s.is_object());
+  EXPECT_EQ(s.value("end", ""), "PX4 not armed in offboard within px4.arm_within_s") << s.dump(2);
+  EXPECT_GE(s.value("preflight_wall_s", 0.0), 3.0) << s.dump(2);
+  EXPECT_GE(wall_s, 3.0);
+  RecordProperty("preflight_run_clock_s", std::to_string(s.value("preflight_s", -1.0)));
+  RecordProperty("preflight_wall_s", std::to_string(s.value("preflight_wall_s", -1.0)));
+  std::printf("arm_within_s 3: stood %.2f s of the run's clock, %.2f s of a person's\n",
+              s.value("preflight_s", -1.0), s.value("preflight_wall_s", -1.0));
+  if (!::testing::Test::HasFailure()) {
+    fs::remove_all(out);
+    fs::remove(scenario);
+  }
+}
+
 // GIVEN a team flying through PX4 on the wall clock WHEN bridge 1 is SIGKILLed THEN PX4's
 // stand-in fails safe COM_OF_LOSS_T after the last proof of life, and agent 1 holds.
 TEST(Px4Wall, GivenABridgeKilledMidFlightThenPx4FailsSafeAfterComOfLossTAndTheAgentHolds) {

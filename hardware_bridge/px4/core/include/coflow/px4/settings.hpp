@@ -11,7 +11,8 @@
 //     namespace: uav           # vehicle i's topics are rt/<namespace>_<i>/fmu/...
 //     com_of_loss_t: 1.0       # [s] the stand-in's COM_OF_LOSS_T
 //     loss_action: position    # the stand-in's COM_OBL_RC_ACT: position, land or hold
-//     arm_within_s: 60         # [s] the simulator ends the run if the team is not armed by then
+//     arm_within_s: 60         # [s, host steady clock] the simulator ends the run if the
+//                              # team is not armed by then (a person's time, not the run's)
 #include <string>
 
 #include "coflow/config/yaml_node.hpp"

@@ -36,7 +36,8 @@ class OnboardOutput {
   // Every answer of the tick is in: PX4's setpoints onto the rotors; refused commands.
   virtual std::uint64_t answered(std::int64_t /*run_ns*/) { return 0; }
   // The team waits on its stand (the dynamics do not advance), and stand_expired() says ""
-  // while it may, else why the run ends after `stood_s` on it.
+  // while it may, else why the run ends after `stood_s` on it ([s] of the host's steady
+  // clock: a person's time, whatever the run's clock).
   virtual bool on_stand() const { return false; }
   virtual std::string stand_expired(double /*stood_s*/) const { return {}; }
   // A team whose agents all land ends the run once it rests (not through PX4, whose failsafe

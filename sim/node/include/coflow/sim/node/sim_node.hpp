@@ -7,6 +7,7 @@
 // once from the run layout (onboard_output.hpp, pose_output.hpp), and so is how it takes the
 // leader's setpoint (setpoint_input.hpp), repeats the obstacles (obstacle_repeater.hpp) and
 // reports its ticks (tick_report.hpp): the loop has no modes and asks no clock.
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -67,6 +68,11 @@ class SimNode {
 
   // The run's clock goes on while the team waits on its stand for PX4 to arm.
   std::int64_t preflight_ns_{0};
+  // px4.arm_within_s is a person's time (an operator arming the team), counted on the host's
+  // steady clock from the first tick on the stand: in lockstep the run's clock races ahead.
+  bool on_stand_seen_{false};
+  std::chrono::steady_clock::time_point stand_since_{};
+  double stood_wall_s_{0.0};
 
   std::unique_ptr<runtime::CsvRecorder> truth_csv_;
   std::vector<double> row_;

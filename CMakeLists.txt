@@ -77,6 +77,26 @@ if(NOT EXISTS "${_testdata}")
 endif()
 set(COFLOW_TESTDATA_DIR "${_testdata}" CACHE PATH
     "Recorded data shared between projects (read in place, never copied)")
+# Real PX4 SITL builds (../shared/px4-sitl/README.md), found the same way; tests take
+# $COFLOW_PX4_SITL first and skip with one line when neither exists.
+set(_px4_sitl "${CMAKE_CURRENT_SOURCE_DIR}/../shared/px4-sitl")
+foreach(_up "../.." "../../..")
+  if(NOT EXISTS "${_px4_sitl}" AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${_up}/shared/px4-sitl")
+    get_filename_component(_px4_sitl "${CMAKE_CURRENT_SOURCE_DIR}/${_up}/shared/px4-sitl" ABSOLUTE)
+  endif()
+endforeach()
+if(NOT EXISTS "${_px4_sitl}")
+  find_package(Git QUIET)
+  if(GIT_FOUND)
+    execute_process(COMMAND "${GIT_EXECUTABLE}" -C "${CMAKE_CURRENT_SOURCE_DIR}" config --get remote.origin.url
+                    OUTPUT_VARIABLE _origin OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    if(_origin AND IS_DIRECTORY "${_origin}" AND EXISTS "${_origin}/../shared/px4-sitl")
+      get_filename_component(_px4_sitl "${_origin}/../shared/px4-sitl" ABSOLUTE)
+    endif()
+  endif()
+endif()
+set(COFLOW_PX4_SITL_DIR "${_px4_sitl}" CACHE PATH
+    "PX4 SITL builds and the Micro XRCE-DDS Agent for tests ($COFLOW_PX4_SITL overrides)")
 
 # Components: cores are pure libraries; node/ folders hold the processes.
 add_subdirectory(runtime)

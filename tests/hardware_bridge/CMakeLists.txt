@@ -54,4 +54,20 @@ if(TARGET coflow_px4_bridge)
     LIBS coflow::px4_io coflow::test_support nlohmann_json::nlohmann_json
     LABELS hardware TIMEOUT 120)
   add_dependencies(px4_bridge_tests coflow_px4_bridge)
+  if("tools" IN_LIST COFLOW_COMPONENTS)
+    add_dependencies(px4_bridge_tests coflow)  # coflow mission hears the bridge's refusal
+  endif()
+endif()
+
+# coflow_px4_bridge against real PX4 SITL (../shared/px4-sitl, or $COFLOW_PX4_SITL): skipped
+# with one line when the firmware is absent. One PX4 boot per release (each in a network and
+# a /tmp of its own, so they may run side by side); label px4_sitl selects them
+# (ctest -L px4_sitl).
+if(TARGET coflow_px4_bridge)
+  coflow_add_test(NAME px4_sitl_tests
+    SOURCES px4_sitl_test.cpp px4_sitl.cpp
+    LIBS coflow::px4_io coflow::px4_core coflow::config coflow::vehicle_model coflow::test_support nlohmann_json::nlohmann_json
+    LABELS hardware px4_sitl TIMEOUT 300)
+  target_compile_definitions(px4_sitl_tests PRIVATE COFLOW_PX4_SITL_DIR="${COFLOW_PX4_SITL_DIR}")
+  add_dependencies(px4_sitl_tests coflow_px4_bridge)
 endif()

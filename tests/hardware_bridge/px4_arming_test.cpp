@@ -24,6 +24,7 @@ struct Harness {
   std::uint32_t sequence{0};
   std::vector<Px4Request> sent;
   std::vector<Refusal> refusals;
+  std::vector<RequestReply> replies;
 
   Harness() {
     in.status_seen = true;
@@ -41,6 +42,8 @@ struct Harness {
     const ArmingOutput out = arming.step(in);
     if (out.send != Px4Request::kNone) sent.push_back(out.send);
     if (out.refusal != Refusal::kNone) refusals.push_back(out.refusal);
+    for (int k = 0; k < out.reply_count; ++k)
+      replies.push_back(out.replies[static_cast<std::size_t>(k)]);
     return out;
   }
   ArmingOutput run(double seconds) {
@@ -118,6 +121,10 @@ TEST(Px4Arming, ArmRequestIsRefusedWithTheReason) {
       {"PX4 failsafe", [](Harness& h) { h.in.status.failsafe = true; }, Refusal::kPx4Failsafe},
       {"agent not healthy", [](Harness& h) { h.in.agent_health = health::kHold; },
        Refusal::kAgentNotOk},
+      // Real PX4 1.14's stock dds_topics.yaml has no thrust/torque reader: it armed in
+      // OFFBOARD and sat there (tests/hardware_bridge/px4_sitl_test.cpp).
+      {"PX4 reads no setpoints", [](Harness& h) { h.in.px4_reads_setpoints = false; },
+       Refusal::kPx4ReadsNoSetpoints},
   };
   for (const Case& c : cases) {
     Harness h;
@@ -258,6 +265,62 @@ TEST(Px4Arming, DisarmOnlyWhenLanded) {
   out = h.tick();
   EXPECT_EQ(out.phase, ArmingPhase::kDisarmed);
   EXPECT_FALSE(out.publish_setpoints);
+}
+
+// Issue #26, item 5: the operator hears each request's end by its number: an arm taken then
+// done, an arm refused with its reason, a disarm in the air refused (not landed), a disarm on
+// the ground taken then done, a land taken (the disarm comes with the touchdown).
+TEST(Px4Arming, EveryRequestIsAnsweredTakenDoneOrRefusedWithTheReason) {
+  Harness h;
+  h.run(0.5);
+  h.request(OperatorCommand::kArm);  // before the proof of life has run long enough
+  h.tick();
+  ASSERT_EQ(h.replies.size(), 1U);
+  EXPECT_EQ(h.replies[0].sequence, h.sequence);
+  EXPECT_EQ(h.replies[0].outcome, ReplyOutcome::kRefused);
+  EXPECT_EQ(h.replies[0].why, Refusal::kStreamTooShort);
+  h.replies.clear();
+  h.take_off();
+  ASSERT_EQ(h.replies.size(), 2U);
+  EXPECT_EQ(h.replies[0].outcome, ReplyOutcome::kAccepted);
+  EXPECT_EQ(h.replies[1].outcome, ReplyOutcome::kDone);
+  EXPECT_EQ(h.replies[1].sequence, h.sequence);
+  EXPECT_EQ(h.replies[1].command, OperatorCommand::kArm);
+  h.replies.clear();
+  h.request(OperatorCommand::kDisarm);  // in the air
+  h.tick();
+  ASSERT_EQ(h.replies.size(), 1U);
+  EXPECT_EQ(h.replies[0].outcome, ReplyOutcome::kRefused);
+  EXPECT_EQ(h.replies[0].why, Refusal::kNotLanded);
+  h.replies.clear();
+  h.request(OperatorCommand::kLand);
+  h.tick();
+  ASSERT_EQ(h.replies.size(), 1U);
+  EXPECT_EQ(h.replies[0].outcome, ReplyOutcome::kAccepted);
+  h.replies.clear();
+  h.in.landed = true;
+  h.request(OperatorCommand::kDisarm);
+  const std::uint32_t disarm = h.sequence;
+  for (int i = 0; i < 10 && h.arming.phase() != ArmingPhase::kDisarmed; ++i)
+    h.px4_follows(h.tick());
+  ASSERT_GE(h.replies.size(), 2U);
+  EXPECT_EQ(h.replies.front().sequence, disarm);
+  EXPECT_EQ(h.replies.front().outcome, ReplyOutcome::kAccepted);
+  EXPECT_EQ(h.replies.back().sequence, disarm);
+  EXPECT_EQ(h.replies.back().outcome, ReplyOutcome::kDone);
+}
+
+// An arm taken but never followed by PX4 ends refused, with why.
+TEST(Px4Arming, AnArmThatPx4NeverFollowsIsAnsweredRefused) {
+  Harness h;
+  h.run(2.0);
+  h.request(OperatorCommand::kArm);
+  h.run(5.0);  // PX4 ignores the commands
+  ASSERT_EQ(h.replies.size(), 2U);
+  EXPECT_EQ(h.replies[0].outcome, ReplyOutcome::kAccepted);
+  EXPECT_EQ(h.replies[1].outcome, ReplyOutcome::kRefused);
+  EXPECT_EQ(h.replies[1].why, Refusal::kPx4DidNotSwitch);
+  EXPECT_EQ(h.replies[1].sequence, h.sequence);
 }
 
 TEST(Px4Arming, DisarmsByItselfOnlyAfterALandingIntentAndTouchdown) {

@@ -2,7 +2,7 @@
 // release 1.16, namespace uav_1) and the agent: bad options are exit 2; a NaN or out-of-range
 // odometry sample never reaches coflow/agent/onboard and is counted; an operator's arm request
 // with stale odometry is refused and nothing is sent to PX4; with fresh odometry the same
-// request switches PX4 to offboard.
+// request switches PX4 to offboard; `coflow mission arm` reports the refusal (exit 1, reason).
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -74,6 +74,7 @@ class Px4Bench {
         status_w_(participant_, P::VehicleStatus::in("uav_1")),
         command_r_(participant_, P::VehicleCommand::in("uav_1"), &waiter_),
         mode_r_(participant_, P::OffboardControlMode::in("uav_1"), &waiter_),
+        motors_r_(participant_, P::ActuatorMotors::in("uav_1"), &waiter_),
         agent_w_(participant_, coflow::dds::kCommandTopic.of(1)),
         arm_w_(participant_, coflow::dds::kArmStateTopic.of(1)),
         mission_w_(participant_, coflow::dds::kMissionTopic),
@@ -168,6 +169,7 @@ class Px4Bench {
   std::vector<std::uint32_t> commands_;
   std::uint64_t modes_{0};
   Child& bridge() { return *bridge_; }
+  const coflow::dds::ParticipantOptions& dds() const { return o_; }
   nlohmann::json summary() const {
     std::ifstream in(out_ / "coflow_px4_bridge_1_summary.json");
     return nlohmann::json::parse(in, nullptr, false);
@@ -188,6 +190,8 @@ class Px4Bench {
   coflow::dds::Writer<P::VehicleStatus> status_w_;
   coflow::dds::Reader<P::VehicleCommand> command_r_;
   coflow::dds::Reader<P::OffboardControlMode> mode_r_;
+  // PX4 reads the setpoints (the bridge arms nothing that does not).
+  coflow::dds::Reader<P::ActuatorMotors> motors_r_;
   coflow::dds::Writer<decltype(coflow::dds::kCommandTopic)> agent_w_;
   coflow::dds::Writer<decltype(coflow::dds::kArmStateTopic)> arm_w_;
   coflow::dds::Writer<decltype(coflow::dds::kMissionTopic)> mission_w_;
@@ -268,6 +272,24 @@ TEST(Px4BridgeProcess, BadSamplesNeverReachTheAgentAndStaleOdometryNeverArms) {
       b.bridge().wait_for_line("REFUSED px4_bridge=1 odometry stale", 10s, lines).has_value());
   b.run(1s, false, good, [] { return false; });
   EXPECT_TRUE(b.commands_.empty()) << "a vehicle command with stale odometry";
+  // The operator's `coflow mission arm` hears it (issue #26, item 5): the bridge's answer, not
+  // only the delivery: exit 1 and the reason on one line.
+  {
+    Child m(coflow::testing::binary("tools/coflow"),
+            {"mission", "arm", "--expect", "1", "--domain", std::to_string(b.dds().domain_id),
+             "--topic-prefix", b.dds().topic_prefix, "--timeout", "10"});
+    ASSERT_TRUE(b.run(30s, false, good, [&] { return !m.running(); }));
+    const auto code = m.wait_exit(1s);
+    ASSERT_TRUE(code.has_value());
+    EXPECT_EQ(*code, 1);
+    bool reason = false;
+    for (const std::string& l : m.lines())
+      reason = reason ||
+               l.find("coflow mission: arm refused by px4 bridge 1: odometry stale or invalid") !=
+                   std::string::npos;
+    EXPECT_TRUE(reason) << (m.lines().empty() ? "" : m.lines().back());
+  }
+  EXPECT_TRUE(b.commands_.empty());
   // Fresh odometry again: once the bridge says so (an onboard state without the stale flag,
   // healthy), the same kind of request switches PX4 to offboard.
   const std::size_t fresh_from = b.onboard_.size();

@@ -55,7 +55,7 @@ TEST(Px4StandIn, OffboardIsAcceptedOnlyAfterMoreThanOneSecondOfSignal) {
   std::int64_t t = stream(px4, 0, 0.5);
   EXPECT_EQ(px4.on_vehicle_command(t, set_mode(cmd::kMainModeOffboard)),
             Px4CommandResult::kTemporarilyRejected);
-  EXPECT_EQ(px4.nav_state(), nav::kPosition);
+  EXPECT_EQ(px4.nav_state(), nav::kAutoLoiter);  // real PX4 without RC boots in Hold
   t = stream(px4, t, 0.6);
   EXPECT_EQ(px4.on_vehicle_command(t, set_mode(cmd::kMainModeOffboard)),
             Px4CommandResult::kAccepted);
@@ -112,6 +112,32 @@ TEST(Px4StandIn, OffboardLossFailsafeAfterComOfLossT) {
     EXPECT_NE(px4.nav_state(), nav::kOffboard);
     EXPECT_EQ(px4.offboard_losses(), 1U);
   }
+}
+
+// As real PX4 1.14-1.16 did (px4_sitl_test.cpp): offboard lost in the air -> Land, landed,
+// auto-disarmed -> the failsafe ends, the mode is the chosen one (offboard) again, and the
+// checks fail until a proof of life runs again, then pass: a new bridge can arm it.
+TEST(Px4StandIn, TheDisarmAfterAFailsafeLandingEndsTheFailsafe) {
+  Px4StandInParams p;
+  p.loss_action = OffboardLossAction::kLand;
+  Px4StandIn px4(p);
+  std::int64_t t = stream(px4, 0, 1.5);
+  ASSERT_EQ(px4.on_vehicle_command(t, set_mode(cmd::kMainModeOffboard)),
+            Px4CommandResult::kAccepted);
+  ASSERT_EQ(px4.on_vehicle_command(t, arm(true)), Px4CommandResult::kAccepted);
+  t = stream(px4, t, 1.0, false);
+  for (int i = 0; i < 150; ++i) px4.step(t += 10 * kMs, false);  // the bridge died
+  ASSERT_TRUE(px4.failsafe());
+  EXPECT_FALSE(px4.status(t).pre_flight_checks_pass) << "offboard chosen, no signal";
+  for (int i = 0; i < 300 && px4.armed(); ++i) px4.step(t += 10 * kMs, true);  // landed
+  ASSERT_FALSE(px4.armed());
+  EXPECT_FALSE(px4.failsafe());
+  EXPECT_EQ(px4.nav_state(), nav::kOffboard);
+  EXPECT_FALSE(px4.status(t).pre_flight_checks_pass);
+  EXPECT_EQ(px4.on_vehicle_command(t, arm(true)), Px4CommandResult::kDenied);
+  t = stream(px4, t, 0.1);  // a new bridge's proof of life
+  EXPECT_TRUE(px4.status(t).pre_flight_checks_pass);
+  EXPECT_EQ(px4.on_vehicle_command(t, arm(true)), Px4CommandResult::kAccepted);
 }
 
 TEST(Px4StandIn, DisarmOnlyWhenLandedUnlessForced) {

@@ -347,9 +347,11 @@ void add_mission(CLI::App& app, Commands& out) {
                    if (!resolve(a->target, a->mission.participant, a->mission.described, &run))
                      return 2;
                    // Every process of the run, unless told: one reader is not the team.
-                   if (run && expect->count() == 0) {
+                   if (run) {
                      try {
-                       a->mission.expect = coflow::tools::mission_readers(*run);
+                       if (expect->count() == 0)
+                         a->mission.expect = coflow::tools::mission_readers(*run);
+                       a->mission.bridges = coflow::tools::mission_bridges(*run);
                      } catch (const coflow::config::ConfigError& e) {
                        std::cerr << "coflow mission: run " << run->name << ": " << e.what()
                                  << "; give --expect N\n";

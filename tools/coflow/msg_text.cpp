@@ -88,6 +88,13 @@ std::string to_text(const msg::Mission& m) {
     << ", goal_m: " << v2(m.goal_m()) << "}";
   return s.str();
 }
+std::string to_text(const msg::MissionReply& m) {
+  std::ostringstream s;
+  s << "{seq: " << m.sequence_number() << ", agent_id: " << m.agent_id()
+    << ", command: " << static_cast<int>(m.command())
+    << ", outcome: " << static_cast<int>(m.outcome()) << ", reason: \"" << m.reason() << "\"}";
+  return s.str();
+}
 std::string to_text(const msg::AgentState& m) {
   std::ostringstream s;
   s << "{agent_id: " << m.agent_id() << ", step: " << m.step() << ", target_m: " << v3(m.target_m())

@@ -13,6 +13,7 @@ std::string to_text(const msg::Obstacle& m);
 std::string to_text(const msg::CentroidSetpoint& m);
 std::string to_text(const msg::PlannedPath& m);
 std::string to_text(const msg::Mission& m);
+std::string to_text(const msg::MissionReply& m);
 std::string to_text(const msg::AgentState& m);
 std::string to_text(const msg::ActuatorCommand& m);
 std::string to_text(const msg::Truth& m);

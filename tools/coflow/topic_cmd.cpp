@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -118,6 +119,7 @@ int with_topic(const TopicArgs& args, F&& body) {
   attempt(dds::kSetpointTopic);
   attempt(dds::kPathTopic);
   attempt(dds::kMissionTopic);
+  attempt(dds::kMissionReplyTopic);
   attempt(dds::kAgentStateTopic);
   attempt(dds::kCommandTopic);
   attempt(dds::kTruthTopic);
@@ -261,6 +263,8 @@ int mission_send(const MissionArgs& args) {
   dds::Waiter waiter;
   dds::Participant p(args.participant);
   dds::Writer<decltype(dds::kMissionTopic)> writer(p, dds::kMissionTopic);
+  // Before the mission goes out, so that no answer is missed.
+  dds::Reader<decltype(dds::kMissionReplyTopic)> replies(p, dds::kMissionReplyTopic, &waiter);
   // The planner and every agent read missions; wait until as many as expected matched.
   if (!writer.wait_matched(args.expect,
                            std::chrono::milliseconds(static_cast<int>(args.timeout_s * 1000)),
@@ -284,7 +288,61 @@ int mission_send(const MissionArgs& args) {
   std::printf("mission %s sent t_ns=%lld to %d of %d readers%s\n", args.command.c_str(),
               static_cast<long long>(sent_ns), writer.matched(), args.expect,
               acked ? ", all acknowledged" : ", NOT all acknowledged");
-  return acked ? 0 : 1;
+  std::fflush(stdout);
+  if (!acked) return 1;
+  // Delivered is not done: a flight-controller bridge may refuse (no proof of life yet, not
+  // landed) or fail (PX4 did not arm). Its answer, by our sequence number, says which.
+  if (command != msg::MISSION_ARM && command != msg::MISSION_DISARM &&
+      command != msg::MISSION_LAND && command != msg::MISSION_ABORT)
+    return 0;
+  const int bridges = args.bridges >= 0 ? args.bridges : replies.matched();
+  if (bridges == 0) return 0;
+  const auto until = std::chrono::steady_clock::now() +
+                     std::chrono::milliseconds(static_cast<int>(args.timeout_s * 1000));
+  std::map<std::uint32_t, msg::MissionReply> final;  // per bridge: done or refused
+  msg::MissionReply r;
+  for (;;) {
+    const auto seen = waiter.generation();
+    while (replies.take(r)) {
+      if (r.sequence_number() != m.sequence_number()) continue;  // another mission's
+      // Land is taken and done by itself (the disarm follows the landing): its acceptance is
+      // final; arm and disarm end done or refused.
+      const bool final_answer = r.outcome() != msg::MISSION_REPLY_ACCEPTED ||
+                                command == msg::MISSION_LAND || command == msg::MISSION_ABORT;
+      if (final_answer) final[r.agent_id()] = r;
+    }
+    if (static_cast<int>(final.size()) >= bridges) break;
+    if (std::chrono::steady_clock::now() >= until) break;
+    waiter.wait_until(seen, until);
+  }
+  int refused = 0;
+  for (const auto& [id, a] : final) {
+    if (a.outcome() != msg::MISSION_REPLY_REFUSED) continue;
+    ++refused;
+    std::fprintf(stderr, "coflow mission: %s refused by px4 bridge %u: %s\n", args.command.c_str(),
+                 id, a.reason().c_str());
+  }
+  const int silent = bridges - static_cast<int>(final.size());
+  if (silent > 0) {
+    std::fprintf(
+        stderr,
+        "coflow mission: %s: %d of %d flight-controller bridges did not answer within %g s\n",
+        args.command.c_str(), silent, bridges, args.timeout_s);
+  }
+  if (refused > 0 || silent > 0) return 1;
+  std::printf("mission %s done by %d of %d flight-controller bridges\n", args.command.c_str(),
+              bridges, bridges);
+  return 0;
+}
+
+int mission_bridges(const RunRecord& r) {
+  const config::Node root = config::Node::load_file(r.scenario);
+  const int agents = config::load_scenario(root).team.agents;
+  const config::RunLayout layout = config::resolve_run_layout(
+      root, agents, config::parse_run_clock(r.clock).value_or(config::RunClock::kLockstep));
+  return static_cast<int>(
+      std::count_if(layout.processes.begin(), layout.processes.end(),
+                    [](const auto& p) { return p.role == config::RunProcess::Role::kPx4Bridge; }));
 }
 
 int mission_readers(const RunRecord& r) {

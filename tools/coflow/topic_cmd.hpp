@@ -27,9 +27,17 @@ struct MissionArgs {
   // Readers to wait for before sending: by default every process of the run that reads
   // missions (mission_readers), or 1 for a system started by hand.
   int expect{1};
-  double timeout_s{5.0};  // for discovery, then for the acknowledgements
+  double timeout_s{5.0};  // for discovery, then for the acknowledgements, then the answers
+  // Flight-controller bridges whose answer to arm, disarm and land to wait for
+  // (coflow/mission/reply): a run's PX4 bridges (mission_bridges); -1: every bridge whose
+  // answer writer has matched by the time the mission is acknowledged.
+  int bridges{-1};
 };
+// Sends the mission; for arm, disarm, land and abort waits for every bridge's answer: exit 1
+// with one line per refusal ("arm refused by px4 bridge 1: <reason>") or silent bridge.
 int mission_send(const MissionArgs& args);
+// The PX4 bridges of run `r` (0 unless it flies through PX4). Throws as mission_readers.
+int mission_bridges(const RunRecord& r);
 // The processes of run `r` that read missions: the planner, every agent and, through PX4,
 // every PX4 bridge (they arm and disarm), from the run's scenario and clock as its layout
 // resolves them. Throws config::ConfigError when the scenario no longer loads.

@@ -17,10 +17,11 @@ void for_each_topic(F&& f) {
   f(dds::kSetpointTopic);
   f(dds::kPathTopic);
   f(dds::kMissionTopic);
+  f(dds::kMissionReplyTopic);
   f(dds::kAgentStateTopic);
   f(dds::kCommandTopic);
   f(dds::kTruthTopic);
 }
-static_assert(dds::kAllTopics.size() == 11, "for_each_topic must name every table topic");
+static_assert(dds::kAllTopics.size() == 12, "for_each_topic must name every table topic");
 
 }  // namespace coflow::record

@@ -59,6 +59,7 @@ Px4BridgeNode<R>::Px4BridgeNode(coflow::node::NodeContext& ctx, const BridgeOpti
       mission_r_(ctx.participant(), dds::kMissionTopic, &ctx.waiter()),
       arm_r_(ctx.participant(), dds::kArmStateTopic.of(ctx.options().id), &ctx.waiter()),
       onboard_w_(ctx.participant(), dds::kOnboardTopic.of(ctx.options().id)),
+      reply_w_(ctx.participant(), dds::kMissionReplyTopic),
       odometry_r_(ctx.participant(), P::VehicleOdometry::in(options.ns), &ctx.waiter()),
       status_r_(ctx.participant(), P::VehicleStatus::in(options.ns), &ctx.waiter()),
       mode_w_(ctx.participant(), P::OffboardControlMode::in(options.ns)),
@@ -294,13 +295,37 @@ void Px4BridgeNode<R>::log_transitions(const ArmingOutput& out, const coflow::no
 }
 
 template <Release R>
+void Px4BridgeNode<R>::send_replies(const ArmingOutput& out) {
+  for (int k = 0; k < out.reply_count; ++k) {
+    const RequestReply& r = out.replies[static_cast<std::size_t>(k)];
+    msg::MissionReply m;
+    m.sample_time_ns(static_cast<std::uint64_t>(runtime::WallClock().now_ns()));
+    m.sequence_number(r.sequence);
+    m.agent_id(static_cast<std::uint32_t>(id_));
+    m.command(r.command == OperatorCommand::kArm      ? msg::MISSION_ARM
+              : r.command == OperatorCommand::kDisarm ? msg::MISSION_DISARM
+                                                      : msg::MISSION_LAND);
+    m.outcome(r.outcome == ReplyOutcome::kAccepted ? msg::MISSION_REPLY_ACCEPTED
+              : r.outcome == ReplyOutcome::kDone   ? msg::MISSION_REPLY_DONE
+                                                   : msg::MISSION_REPLY_REFUSED);
+    if (r.outcome == ReplyOutcome::kRefused) m.reason(to_string(r.why));
+    reply_w_.write(m);
+    spdlog::info("MISSION_REPLY px4_bridge={} seq={} outcome={} reason='{}'", id_, r.sequence,
+                 static_cast<int>(m.outcome()), m.reason());
+  }
+}
+
+template <Release R>
 bool Px4BridgeNode<R>::answer(const coflow::node::Tick& t) {
   in_.now_ns = t.now_ns;
+  in_.px4_reads_setpoints =
+      motors_w_ ? motors_w_->matched() > 0 : thrust_w_->matched() > 0 && torque_w_->matched() > 0;
   if (in_.odometry_seen)
     in_.landed = land_.update(t.now_ns, estimate_.position_m, estimate_.velocity_mps);
   const ArmingOutput out = arming_.step(in_);
   if (out.armed_event) land_.set_ground(estimate_.position_m.z());
   log_transitions(out, t);
+  send_replies(out);
   const std::uint64_t us = clock_->stamp_us(t);
   // The setpoints and the command first, the proof of life last: a stand-in that has the
   // OffboardControlMode of a tick has (nearly always) the rest of it too.

@@ -4,7 +4,8 @@
 //   coflow/agent/command --> ActuatorMotors or VehicleThrustSetpoint + VehicleTorqueSetpoint,
 //                            OffboardControlMode with every cycle (rt/[ns/]fmu/in/...)
 //   coflow/mission arm|disarm|land --> VehicleCommand (DO_SET_MODE offboard, ARM, DISARM),
-//                            only then, through the core's state machine (offboard_arming.hpp)
+//                            only then, through the core's state machine (offboard_arming.hpp);
+//                            its answer (taken, done, refused and why) on coflow/mission/reply
 //   rt/[ns/]fmu/out/vehicle_odometry + vehicle_status[_v1] --> coflow/agent/onboard (frames
 //                            converted, bad samples dropped and counted), with the PX4 side's
 //                            health, and the arm's joints and servo health from
@@ -67,6 +68,7 @@ class Px4BridgeNode final : public coflow::node::TickSteps {
   void send_setpoints(std::uint64_t stamp_us);
   void publish_onboard(const coflow::node::Tick& t, const ArmingOutput& out);
   void log_transitions(const ArmingOutput& out, const coflow::node::Tick& t);
+  void send_replies(const ArmingOutput& out);
   nlohmann::json summary(const coflow::node::FollowStats& follow) const;
 
   coflow::node::NodeContext& ctx_;
@@ -84,6 +86,7 @@ class Px4BridgeNode final : public coflow::node::TickSteps {
   dds::Reader<decltype(dds::kMissionTopic)> mission_r_;
   dds::Reader<decltype(dds::kArmStateTopic)> arm_r_;
   dds::Writer<decltype(dds::kOnboardTopic)> onboard_w_;
+  dds::Writer<decltype(dds::kMissionReplyTopic)> reply_w_;
 
   dds::Reader<typename P::VehicleOdometry> odometry_r_;
   dds::Reader<typename P::VehicleStatus> status_r_;

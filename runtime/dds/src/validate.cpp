@@ -107,6 +107,13 @@ const char* invalid_reason(const msg::Mission& m) {
   return nullptr;
 }
 
+const char* invalid_reason(const msg::MissionReply& m) {
+  if (m.command() > msg::MISSION_DISARM) return "unknown command";
+  if (m.outcome() > msg::MISSION_REPLY_REFUSED) return "unknown outcome";
+  if (m.agent_id() == 0) return "agent id 0";
+  return nullptr;
+}
+
 const char* invalid_reason(const msg::AgentState& m) {
   if (m.agent_id() == 0) return "agent id 0";
   if (!finite(m.target_m())) return "non-finite target";

@@ -10,7 +10,7 @@ namespace nav = px4::nav;
 namespace cmd = px4::cmd;
 
 Px4StandIn::Px4StandIn(const Px4StandInParams& p)
-    : p_(p), nav_state_(nav::kPosition), user_intention_(nav::kPosition) {}
+    : p_(p), nav_state_(nav::kAutoLoiter), user_intention_(nav::kAutoLoiter) {}
 
 bool Px4StandIn::offboard_signal_present(std::int64_t now_ns) const {
   return signal_seen_ && now_ns - signal_last_ns_ <= ns(p_.com_of_loss_t_s);
@@ -38,6 +38,18 @@ void Px4StandIn::enter(std::uint8_t nav_state, bool failsafe, std::int64_t now_n
 void Px4StandIn::disarm() {
   armed_ = false;
   taken_off_ = false;
+  // Real PX4 (1.14-1.16, SITL): a failsafe ends with the disarm and the vehicle is back in
+  // the mode the user chose (offboard, after an offboard loss), signal or not.
+  if (failsafe_) {
+    failsafe_ = false;
+    nav_state_ = user_intention_;
+  }
+}
+
+bool Px4StandIn::checks_pass(std::int64_t now_ns) const {
+  // Real PX4 fails its arming checks while the chosen mode, offboard, has no signal.
+  return p_.pre_flight_checks_pass &&
+         !(user_intention_ == nav::kOffboard && !offboard_signal_present(now_ns));
 }
 
 Px4CommandResult Px4StandIn::set_mode(std::int64_t now_ns, const px4::Px4Command& c) {
@@ -73,7 +85,7 @@ Px4CommandResult Px4StandIn::arm_disarm(std::int64_t now_ns, const px4::Px4Comma
   const long action = std::lround(c.param1);
   if (action == 1) {
     if (armed_) return Px4CommandResult::kAccepted;
-    if (!p_.pre_flight_checks_pass) return Px4CommandResult::kDenied;
+    if (!checks_pass(now_ns)) return Px4CommandResult::kDenied;
     if (nav_state_ == nav::kOffboard && !offboard_signal_present(now_ns))
       return Px4CommandResult::kDenied;
     armed_ = true;
@@ -127,7 +139,7 @@ px4::Px4Status Px4StandIn::status(std::int64_t now_ns) const {
   s.nav_state = nav_state_;
   s.nav_state_user_intention = user_intention_;
   s.failsafe = failsafe_;
-  s.pre_flight_checks_pass = p_.pre_flight_checks_pass;
+  s.pre_flight_checks_pass = checks_pass(now_ns);
   s.system_id = p_.system_id;
   s.component_id = p_.component_id;
   return s;

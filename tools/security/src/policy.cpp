@@ -84,6 +84,7 @@ Grants grants_for_every_instance(Role r) {
   const auto setpoint = d::kSetpointTopic.info.name;
   const auto path = d::kPathTopic.info.name;
   const auto mission = d::kMissionTopic.info.name;
+  const auto mission_reply = d::kMissionReplyTopic.info.name;
   const auto state = d::kAgentStateTopic.info.name;
   const auto command = d::kCommandTopic.info.name;
   const auto truth = d::kTruthTopic.info.name;
@@ -99,8 +100,9 @@ Grants grants_for_every_instance(Role r) {
     case Role::kPx4Bridge:
       // hardware_bridge/px4/node/px4_bridge_node.cpp: the agent's command and its arm's
       // state in, the onboard state out; arming only on an operator's mission; the clock
-      // of the run. Its PX4 topics (rt/<ns>/fmu/...) are outside this table (docs/security.md).
-      return {{onboard}, {command, mission, arm_state, clock}};
+      // of the run; its answer to a mission (a refusal's reason) back to the operator. Its
+      // PX4 topics (rt/<ns>/fmu/...) are outside this table (docs/security.md).
+      return {{onboard, mission_reply}, {command, mission, arm_state, clock}};
     case Role::kArmBridge:  // hardware_bridge/dynamixel/node/arm_bridge_node.cpp
       return {{arm_state}, {command, clock}};
     case Role::kOperator: {

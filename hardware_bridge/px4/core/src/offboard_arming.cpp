@@ -48,6 +48,8 @@ const char* to_string(Refusal r) {
       return "coflow agent health not OK";
     case Refusal::kStreamTooShort:
       return "offboard proof of life not yet long enough";
+    case Refusal::kPx4ReadsNoSetpoints:
+      return "PX4 reads none of the mode's setpoints (not in its dds_topics.yaml)";
     case Refusal::kNotLanded:
       return "not landed";
     case Refusal::kPx4DidNotSwitch:
@@ -70,6 +72,16 @@ void OffboardArming::fail(Refusal why, ArmingPhase back_to, ArmingOutput& out) {
   out.refusal = why;
   ++counters_.attempts_failed;
   phase_ = back_to;
+  end_pending(ReplyOutcome::kRefused, why, out);
+}
+
+void OffboardArming::end_pending(ReplyOutcome outcome, Refusal why, ArmingOutput& out) {
+  if (!pending_) return;
+  pending_ = false;
+  RequestReply r = pending_reply_;
+  r.outcome = outcome;
+  r.why = why;
+  out.reply(r);
 }
 
 void OffboardArming::follow_px4(const ArmingInputs& in, bool fresh_status, ArmingOutput& out) {
@@ -97,6 +109,7 @@ void OffboardArming::follow_px4(const ArmingInputs& in, bool fresh_status, Armin
       if (armed) {
         phase_ = flying;
         out.armed_event = true;
+        end_pending(ReplyOutcome::kDone, Refusal::kNone, out);
       } else if (offboard) {
         start(ArmingPhase::kArming, in.now_ns);
       } else if (past_deadline) {
@@ -107,6 +120,7 @@ void OffboardArming::follow_px4(const ArmingInputs& in, bool fresh_status, Armin
       if (armed) {
         phase_ = flying;
         out.armed_event = true;
+        end_pending(ReplyOutcome::kDone, Refusal::kNone, out);
       } else if (!offboard) {
         fail(Refusal::kPx4DidNotSwitch, ArmingPhase::kDisarmed, out);
       } else if (past_deadline) {
@@ -116,10 +130,13 @@ void OffboardArming::follow_px4(const ArmingInputs& in, bool fresh_status, Armin
     case ArmingPhase::kFlying:
     case ArmingPhase::kPx4Flying:
       phase_ = armed ? flying : ArmingPhase::kDisarmed;
+      // Disarmed by PX4 itself while the operator's disarm waited for the landing.
+      if (!armed) end_pending(ReplyOutcome::kDone, Refusal::kNone, out);
       break;
     case ArmingPhase::kDisarming:
       if (!armed) {
         phase_ = ArmingPhase::kDisarmed;
+        end_pending(ReplyOutcome::kDone, Refusal::kNone, out);
       } else if (past_deadline) {
         fail(Refusal::kPx4DidNotDisarm, flying, out);
       }
@@ -138,6 +155,7 @@ Refusal OffboardArming::arm_refusal(const ArmingInputs& in, bool fresh_status, b
   if (in.status.arming == ArmingState::kError || !in.status.pre_flight_checks_pass)
     return Refusal::kPreflightChecksFail;
   if (in.status.failsafe) return Refusal::kPx4Failsafe;
+  if (!in.px4_reads_setpoints) return Refusal::kPx4ReadsNoSetpoints;
   if (!fresh_odometry) return Refusal::kOdometryStale;
   if (!fresh_command) return Refusal::kAgentCommandStale;
   if (in.agent_health != health::kOk) return Refusal::kAgentNotOk;
@@ -155,9 +173,13 @@ void OffboardArming::handle_request(const ArmingInputs& in, bool fresh_status, b
   last_sequence_ = r.sequence;
   if (r.command == OperatorCommand::kNone) return;
   const double age_s = static_cast<double>(in.now_ns - r.issued_ns) * 1e-9;
+  RequestReply reply{r.sequence, r.command, ReplyOutcome::kAccepted, Refusal::kNone};
   if (age_s > p_.request_max_age_s || age_s < -p_.request_max_age_s) {
     out.refusal = Refusal::kRequestTooOld;
     ++counters_.requests_too_old;
+    reply.outcome = ReplyOutcome::kRefused;
+    reply.why = Refusal::kRequestTooOld;
+    out.reply(reply);
     return;
   }
   Refusal why = Refusal::kNone;
@@ -175,6 +197,8 @@ void OffboardArming::handle_request(const ArmingInputs& in, bool fresh_status, b
     case OperatorCommand::kDisarm:
       if (phase_ == ArmingPhase::kSwitchingToOffboard || phase_ == ArmingPhase::kArming) {
         phase_ = ArmingPhase::kDisarmed;  // cancel: nothing was armed yet
+        end_pending(ReplyOutcome::kRefused, Refusal::kNotArmed, out);  // the arm's end
+        reply.outcome = ReplyOutcome::kDone;
       } else if (phase_ == ArmingPhase::kFlying || phase_ == ArmingPhase::kPx4Flying) {
         if (in.landed) {
           start(ArmingPhase::kDisarming, in.now_ns);
@@ -190,10 +214,18 @@ void OffboardArming::handle_request(const ArmingInputs& in, bool fresh_status, b
   }
   if (why == Refusal::kNone) {
     ++counters_.requests_accepted;
+    if (reply.outcome == ReplyOutcome::kAccepted && r.command != OperatorCommand::kLand &&
+        (phase_ == ArmingPhase::kSwitchingToOffboard || phase_ == ArmingPhase::kDisarming)) {
+      pending_ = true;  // answered again when PX4 has followed, or not
+      pending_reply_ = reply;
+    }
   } else {
     out.refusal = why;
     ++counters_.requests_refused;
+    reply.outcome = ReplyOutcome::kRefused;
+    reply.why = why;
   }
+  out.reply(reply);
 }
 
 ArmingOutput OffboardArming::step(const ArmingInputs& in) {

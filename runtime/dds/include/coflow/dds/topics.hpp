@@ -79,6 +79,9 @@ inline constexpr Topic<msg::PlannedPath, msg::PlannedPathPubSubType> kPathTopic{
 inline constexpr Topic<msg::Mission, msg::MissionPubSubType> kMissionTopic{
     {"coflow/mission", "coflow::msg::Mission", QosClass::kEvent, 0.0,
      "person or tool -> planner, agents"}};
+inline constexpr Topic<msg::MissionReply, msg::MissionReplyPubSubType> kMissionReplyTopic{
+    {"coflow/mission/reply", "coflow::msg::MissionReply", QosClass::kEvent, 0.0,
+     "flight-controller bridge -> person or tool"}};
 inline constexpr Topic<msg::AgentState, msg::AgentStatePubSubType> kAgentStateTopic{
     {"coflow/agent/state", "coflow::msg::AgentState", QosClass::kPeerState, 0.01,
      "agent -> peers, planner, tools"}};
@@ -88,9 +91,9 @@ inline constexpr Topic<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> kCo
 inline constexpr Topic<msg::Truth, msg::TruthPubSubType> kTruthTopic{
     {"coflow/sim/truth", "coflow::msg::Truth", QosClass::kSensor, 0.01, "sim -> tools, tests"}};
 
-inline constexpr std::array<TopicInfo, 11> kAllTopics{
-    kClockTopic.info,      kMocapPoseTopic.info, kOnboardTopic.info, kArmStateTopic.info,
-    kObstacleTopic.info,   kSetpointTopic.info,  kPathTopic.info,    kMissionTopic.info,
-    kAgentStateTopic.info, kCommandTopic.info,   kTruthTopic.info};
+inline constexpr std::array<TopicInfo, 12> kAllTopics{
+    kClockTopic.info,        kMocapPoseTopic.info,  kOnboardTopic.info, kArmStateTopic.info,
+    kObstacleTopic.info,     kSetpointTopic.info,   kPathTopic.info,    kMissionTopic.info,
+    kMissionReplyTopic.info, kAgentStateTopic.info, kCommandTopic.info, kTruthTopic.info};
 
 }  // namespace coflow::dds

@@ -18,6 +18,7 @@ const char* invalid_reason(const msg::Obstacle& m);
 const char* invalid_reason(const msg::CentroidSetpoint& m);
 const char* invalid_reason(const msg::PlannedPath& m);
 const char* invalid_reason(const msg::Mission& m);
+const char* invalid_reason(const msg::MissionReply& m);
 const char* invalid_reason(const msg::AgentState& m);
 const char* invalid_reason(const msg::ActuatorCommand& m);
 const char* invalid_reason(const msg::Truth& m);

@@ -15,7 +15,11 @@
 //    a mode is commanded again;
 //  - disarm on command only when landed (or forced with param2 21196); auto-disarm after
 //    COM_DISARM_LAND (2 s) landed after a take-off, or COM_DISARM_PRFLT (10 s) without one;
-//  - commands for another system id are ignored.
+//  - commands for another system id are ignored;
+// and what real PX4 SITL showed (tests/hardware_bridge/px4_sitl_test.cpp, docs/hardware.md
+// "First flight"): it boots in Hold (AUTO_LOITER: no RC, no position mode); its pre-flight
+// checks fail while the chosen mode is offboard without a signal; the disarm after a
+// failsafe landing ends the failsafe and returns to the chosen mode.
 // A stand-in's simplifications (docs/hardware.md): no RC, no estimator checks, no geofence.
 
 #include <cstdint>
@@ -84,6 +88,7 @@ class Px4StandIn {
   Px4CommandResult arm_disarm(std::int64_t now_ns, const px4::Px4Command& c);
   void enter(std::uint8_t nav_state, bool failsafe, std::int64_t now_ns);
   void disarm();
+  bool checks_pass(std::int64_t now_ns) const;
   static std::int64_t ns(double s) { return static_cast<std::int64_t>(s * 1e9); }
 
   Px4StandInParams p_;

@@ -10,8 +10,9 @@
 //  - The switch to offboard and arming are sent ONLY on an operator's arm request (coflow's
 //    Mission topic), never by the bridge itself; an arm request is refused (and the reason
 //    reported) unless PX4's status and odometry are fresh, its pre-flight checks pass, no
-//    failsafe is active, coflow's commands are fresh and healthy, and the proof-of-life stream
-//    has run for offboard_warmup_s (PX4 wants more than 1 s). A request older than
+//    failsafe is active, PX4 has a reader of the mode's setpoints, coflow's commands are fresh
+//    and healthy, and the proof-of-life stream has run for offboard_warmup_s (PX4 wants more
+//    than 1 s). A request older than
 //    request_max_age_s is ignored (a transient-local replay of yesterday's "arm").
 //  - Sequence: DO_SET_MODE offboard until PX4 reports OFFBOARD, then ARM until armed, each
 //    re-sent every resend_period_s for at most attempt_timeout_s; stale odometry or commands
@@ -20,6 +21,7 @@
 //    reporting HEALTH_LANDING) the bridge disarms once the land detector says landed; an
 //    operator disarm request in the air is refused.
 
+#include <array>
 #include <cstdint>
 
 #include "coflow/px4/px4_types.hpp"
@@ -61,6 +63,10 @@ struct ArmingInputs {
   std::uint8_t agent_health{health::kOk};  // that command's HEALTH_*
   OperatorRequest request{};
   bool landed{false};  // LandDetector
+  // PX4 has a reader of every setpoint topic of the mode (its uXRCE-DDS client creates one per
+  // entry of its dds_topics.yaml: stock 1.14 has none for thrust and torque). Armed without
+  // one, PX4 would sit in OFFBOARD with nothing to fly.
+  bool px4_reads_setpoints{true};
 };
 
 enum class ArmingPhase : std::uint8_t {
@@ -89,6 +95,7 @@ enum class Refusal : std::uint8_t {
   kAgentCommandStale,
   kAgentNotOk,
   kStreamTooShort,
+  kPx4ReadsNoSetpoints,
   kNotLanded,
   kPx4DidNotSwitch,  // PX4 did not enter (or left) OFFBOARD in time
   kPx4DidNotArm,
@@ -105,6 +112,17 @@ constexpr std::uint32_t kPx4Failsafe = 1U << 3;
 constexpr std::uint32_t kPx4InControl = 1U << 4;
 }  // namespace fault
 
+// What the bridge answers the operator about a request (coflow/mission/reply): taken and
+// under way, done as asked, or refused (at once, or when the attempt failed).
+enum class ReplyOutcome : std::uint8_t { kAccepted, kDone, kRefused };
+
+struct RequestReply {
+  std::uint32_t sequence{0};  // the request's
+  OperatorCommand command{OperatorCommand::kNone};
+  ReplyOutcome outcome{ReplyOutcome::kAccepted};
+  Refusal why{Refusal::kNone};  // kRefused: the reason
+};
+
 struct ArmingOutput {
   ArmingPhase phase{ArmingPhase::kNoPx4};
   bool stream_offboard_mode{false};     // publish OffboardControlMode this tick
@@ -114,6 +132,13 @@ struct ArmingOutput {
   std::uint32_t faults{0};              // fault::k* bits
   Refusal refusal{Refusal::kNone};      // set on the tick a request is refused or fails
   bool armed_event{false};              // PX4 became armed this tick (take the ground height)
+  // Answers to the operator this tick (an attempt's end and a new request: at most two).
+  std::array<RequestReply, 2> replies{};
+  int reply_count{0};
+  void reply(const RequestReply& r) {
+    if (reply_count < static_cast<int>(replies.size()))
+      replies[static_cast<std::size_t>(reply_count++)] = r;
+  }
 };
 
 struct ArmingCounters {
@@ -153,6 +178,10 @@ class OffboardArming {
   std::int64_t next_send_ns_{0};
   std::int64_t deadline_ns_{0};
   bool landing_intent_{false};
+  // The operator's arm or disarm under way, answered when it ends.
+  bool pending_{false};
+  RequestReply pending_reply_{};
+  void end_pending(ReplyOutcome outcome, Refusal why, ArmingOutput& out);
 };
 
 }  // namespace coflow::px4

@@ -67,7 +67,7 @@ if(TARGET coflow_px4_bridge)
   coflow_add_test(NAME px4_sitl_tests
     SOURCES px4_sitl_test.cpp px4_sitl.cpp
     LIBS coflow::px4_io coflow::px4_core coflow::config coflow::vehicle_model coflow::test_support nlohmann_json::nlohmann_json
-    LABELS hardware px4_sitl TIMEOUT 300)
+    LABELS px4_sitl TIMEOUT 300)  # one label: gtest_discover_tests takes PROPERTIES as pairs
   target_compile_definitions(px4_sitl_tests PRIVATE COFLOW_PX4_SITL_DIR="${COFLOW_PX4_SITL_DIR}")
   add_dependencies(px4_sitl_tests coflow_px4_bridge)
 endif()

@@ -8,7 +8,10 @@
 //  - the setpoints honoured: the vehicle climbs (1.15, 1.16, each mode); stock 1.14 has no
 //    reader of the thrust and torque setpoints: the bridge refuses to arm it, with the reason;
 //  - the bridge killed: PX4's offboard-loss failsafe (COM_OF_LOSS_T, then COM_OBL_RC_ACT =
-//    Land), landing detected, disarmed by PX4 itself.
+//    Land), landing detected, disarmed by PX4 itself;
+//  - 1.16: the Agent restarted mid-flight: PX4 back through the new Agent, the bridge matched
+//    again, PX4 in OFFBOARD on fresh setpoints (the bridge flying) or failed safe (the bridge
+//    handing over), then landed and disarmed.
 // Every wait is on something PX4 or the bridge publishes (bounded), never a sleep.
 #include "px4_sitl.hpp"
 
@@ -21,6 +24,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <ostream>
 
 #include "coflow/config/scenario_loader.hpp"
 #include "coflow/dds/endpoints.hpp"
@@ -149,6 +153,7 @@ class Flight {
   void set_relative_thrust(double u) { omega_rad_s_ = px4::omega_from_relative_thrust(u, rotors_); }
 
   bool have_status() const { return have_status_; }
+  std::uint64_t status_count() const { return status_count_; }
   const px4::Px4Status& status() const { return status_; }
   const std::deque<Sample>& odometry() const { return odometry_; }
   std::uint64_t odometry_count() const { return odometry_count_; }
@@ -268,6 +273,7 @@ class Flight {
         }
         status_ = s;
         have_status_ = true;
+        ++status_count_;
       }
     }
     typename W::VehicleOdometry om;
@@ -323,6 +329,7 @@ class Flight {
   std::unique_ptr<Child> bridge_;
   px4::Px4Status status_{};
   bool have_status_{false};
+  std::uint64_t status_count_{0};
   std::deque<Sample> odometry_;
   std::deque<Sample> history_;
   std::uint64_t odometry_count_{0};
@@ -338,10 +345,21 @@ class Flight {
   std::string first_mismatch_;
 };
 
+// How a flight ends: the bridge killed, or the Agent killed and started again mid-flight.
+enum class Ending : std::uint8_t { kBridgeKilled, kAgentRestarted };
+
+struct Leg {
+  std::string mode;
+  Ending ending{Ending::kBridgeKilled};
+};
+
 struct Case {
   std::string release;
-  std::vector<std::string> modes;  // flown one after the other on one PX4 boot
+  std::vector<Leg> legs;  // flown one after the other on one PX4 boot
 };
+
+// For gtest's names and messages: the release, not the struct's bytes.
+void PrintTo(const Case& c, std::ostream* os) { *os << "PX4 " << c.release; }
 
 class Px4Sitl : public ::testing::TestWithParam<Case> {};
 
@@ -378,8 +396,8 @@ void fly(const Case& c) {
   }
   EXPECT_FALSE(f.status().armed());
 
-  for (std::size_t flight = 0; flight < c.modes.size(); ++flight) {
-    const std::string& mode = c.modes[flight];
+  for (std::size_t flight = 0; flight < c.legs.size(); ++flight) {
+    const std::string& mode = c.legs[flight].mode;
     SCOPED_TRACE("flight " + std::to_string(flight) + ", mode " + mode);
     const auto tf = Clock::now();
     Flight<R>& g = f;
@@ -484,6 +502,62 @@ void fly(const Case& c) {
       EXPECT_GT(g.onboard().back().position_m().z() - onboard_ground_m, 0.25);
     }
 
+    if (c.legs[flight].ending == Ending::kAgentRestarted) {
+      // The Agent dies and comes back mid-flight: PX4's client finds the new one, the bridge
+      // re-matches (its states are PX4's samples again), and PX4, which lost the offboard
+      // signal meanwhile, either flies offboard on fresh setpoints or fails safe; it must not
+      // fly on a stale command: in its failsafe the bridge withholds its setpoints.
+      const auto tr = Clock::now();
+      firmware.kill_agent();
+      firmware.start_agent();
+      g.reset_matches();
+      const std::uint64_t statuses = g.status_count();
+      const std::uint64_t samples = g.odometry_count();
+      ASSERT_TRUE(g.until(30s,
+                          [&] {
+                            return g.status_count() > statuses &&
+                                   g.odometry_count() > samples + 100 && g.matched() > 10;
+                          }))
+          << "PX4 not back through the new Agent\n"
+          << firmware.log_tail();
+      report(c.release + " " + mode + " px4_back_after_agent_restart", tr);
+      EXPECT_EQ(g.mismatched(), 0U) << g.first_mismatch() << " (after the Agent's restart)";
+      std::printf("PX4_SITL %s after the Agent's restart: armed=%d nav_state=%d failsafe=%d\n",
+                  c.release.c_str(), g.status().armed() ? 1 : 0, g.status().nav_state,
+                  g.status().failsafe ? 1 : 0);
+      // PX4's log: the failsafe while the Agent was gone (its client: "No ping response").
+      EXPECT_TRUE(firmware.px4_log_has("Failsafe activated"));
+      const std::string phase = g.status().armed() && g.status().nav_state == px4::nav::kOffboard
+                                    ? "phase=flying"
+                                    : "phase=px4_flying";
+      if (phase == "phase=px4_flying") {
+        EXPECT_TRUE(!g.status().armed() || g.status().failsafe);
+      }
+      // The bridge follows: flying on fresh setpoints when PX4 is back in OFFBOARD (1.16 came
+      // back there), else handing over to PX4 (setpoints withheld).
+      ASSERT_TRUE(!g.status().armed() ||
+                  g.until(5s,
+                          [&] {
+                            g.bridge().drain();
+                            const auto& lines = g.bridge().lines();
+                            for (auto l = lines.rbegin(); l != lines.rend(); ++l)
+                              if (l->find("PX4 px4_bridge=1 phase=") != std::string::npos)
+                                return l->find(phase) != std::string::npos;
+                            return false;
+                          }))
+          << "the bridge's phase is not " << phase;
+      // Then the bridge goes: PX4 fails safe and lands, as above.
+      g.kill_bridge();
+      ASSERT_TRUE(g.until(60s, [&] { return !g.status().armed(); }))
+          << "PX4 did not land and disarm after the Agent's restart (nav_state "
+          << static_cast<int>(g.status().nav_state) << ")\n"
+          << firmware.log_tail();
+      report(c.release + " " + mode + " landed_disarmed_after_agent_restart", tr);
+      EXPECT_LT(g.height_m(), g.max_height_m() - 1.0);
+      report(c.release + " " + mode + " flight", tf);
+      continue;
+    }
+
     // The bridge dies: PX4's offboard-loss failsafe, then Land, landed, disarmed.
     const auto tk = Clock::now();
     g.kill_bridge();
@@ -521,9 +595,12 @@ TEST_P(Px4Sitl, ArmsOnlyOnRequestFliesAndFailsSafeWhenTheBridgeDies) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Releases, Px4Sitl,
-                         ::testing::Values(Case{"1.14", {"thrust_torque"}},
-                                           Case{"1.15", {"thrust_torque", "actuator_motors"}},
-                                           Case{"1.16", {"actuator_motors", "thrust_torque"}}),
+                         ::testing::Values(Case{"1.14", {{"thrust_torque"}}},
+                                           Case{"1.15", {{"thrust_torque"}, {"actuator_motors"}}},
+                                           Case{"1.16",
+                                                {{"actuator_motors"},
+                                                 {"thrust_torque"},
+                                                 {"actuator_motors", Ending::kAgentRestarted}}}),
                          [](const ::testing::TestParamInfo<Case>& i) {
                            std::string n = "v" + i.param.release;
                            for (char& ch : n)

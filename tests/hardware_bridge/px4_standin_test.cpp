@@ -107,9 +107,11 @@ TEST(Px4StandIn, OffboardLossFailsafeAfterComOfLossT) {
     EXPECT_EQ(px4.status(t).nav_state_user_intention, nav::kOffboard);
     EXPECT_EQ(px4.control(t),
               action == OffboardLossAction::kLand ? StandInControl::kLand : StandInControl::kHold);
-    // The signal coming back does not hand control back by itself.
-    t = stream(px4, t, 2.0, false);
-    EXPECT_NE(px4.nav_state(), nav::kOffboard);
+    // The signal coming back (the Agent restarted) ends the failsafe: OFFBOARD again, as
+    // real PX4 1.16 did (px4_sitl_test.cpp).
+    t = stream(px4, t, 0.1, false);
+    EXPECT_EQ(px4.nav_state(), nav::kOffboard);
+    EXPECT_FALSE(px4.failsafe());
     EXPECT_EQ(px4.offboard_losses(), 1U);
   }
 }

@@ -42,6 +42,7 @@ void Px4StandIn::disarm() {
   // the mode the user chose (offboard, after an offboard loss), signal or not.
   if (failsafe_) {
     failsafe_ = false;
+    loss_failsafe_ = false;
     nav_state_ = user_intention_;
   }
 }
@@ -115,8 +116,16 @@ void Px4StandIn::step(std::int64_t now_ns, bool landed) {
   landed_ = landed;
   if (!armed_) return;
   if (!landed) taken_off_ = true;
+  if (failsafe_ && loss_failsafe_ && user_intention_ == nav::kOffboard &&
+      offboard_signal_present(now_ns)) {
+    // Real PX4 1.16 (SITL, COM_OBL_RC_ACT Land): the signal back in the air (the Agent
+    // restarted) ended the failsafe, and the vehicle was in OFFBOARD again.
+    loss_failsafe_ = false;
+    enter(nav::kOffboard, false, now_ns);
+  }
   if (nav_state_ == nav::kOffboard && !offboard_signal_present(now_ns)) {
     ++offboard_losses_;
+    loss_failsafe_ = true;
     const std::uint8_t to = p_.loss_action == OffboardLossAction::kLand   ? nav::kAutoLand
                             : p_.loss_action == OffboardLossAction::kHold ? nav::kAutoLoiter
                                                                           : nav::kPosition;

@@ -12,7 +12,8 @@
 //    in OFFBOARD, the signal is present);
 //  - offboard loss: armed in OFFBOARD and no signal for COM_OF_LOSS_T -> failsafe, to the mode
 //    COM_OBL_RC_ACT names (0 Position (default), 4 Land, 5 Hold); the vehicle stays there until
-//    a mode is commanded again;
+//    a mode is commanded again or the signal returns (then OFFBOARD again, as real PX4 1.16
+//    did when its Agent came back);
 //  - disarm on command only when landed (or forced with param2 21196); auto-disarm after
 //    COM_DISARM_LAND (2 s) landed after a take-off, or COM_DISARM_PRFLT (10 s) without one;
 //  - commands for another system id are ignored;
@@ -96,6 +97,7 @@ class Px4StandIn {
   std::uint8_t nav_state_;
   std::uint8_t user_intention_;
   bool failsafe_{false};
+  bool loss_failsafe_{false};  // the failsafe is the offboard loss's
   std::int64_t failsafe_ns_{-1};
   std::uint64_t offboard_losses_{0};
   bool signal_seen_{false};

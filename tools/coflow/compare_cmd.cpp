@@ -143,7 +143,9 @@ std::string make_plan(const CompareArgs& a, ComparePlan& p) {
   p.scenarios_dir = a.scenarios_dir.empty() ? p.out / "scenarios" : fs::path(a.scenarios_dir);
   if (std::string why = load_given(a, p.given); !why.empty()) return why;
   std::mt19937_64 rng(a.seed);
-  for (int i = 0; i < p.count; ++i) p.random.push_back(planner::random_compare_scenario(rng, i));
+  for (int i = 0; i < p.count; ++i)
+    p.random.push_back(a.moving ? planner::random_moving_compare_scenario(rng, i)
+                                : planner::random_compare_scenario(rng, i));
   if (std::string why = unique_names(p); !why.empty()) return why;
   return check_folders(p);
 }
@@ -151,9 +153,10 @@ std::string make_plan(const CompareArgs& a, ComparePlan& p) {
 // Writes the random set and reads it back (the path `coflow run` takes), before the given.
 bool write_random(const CompareArgs& a, const ComparePlan& p, std::vector<CompareCase>& cases) {
   for (int i = 0; i < p.count; ++i) {
-    const fs::path f = p.scenarios_dir / planner::random_scenario_file_name(i);
-    const std::string comment = "coflow compare --seed " + std::to_string(a.seed) +
-                                ": random scenario " + std::to_string(i);
+    const fs::path f = p.scenarios_dir / planner::random_scenario_file_name(i, a.moving);
+    const std::string comment = std::string("coflow compare ") + (a.moving ? "--moving " : "") +
+                                "--seed " + std::to_string(a.seed) + ": random scenario " +
+                                std::to_string(i);
     if (!write_file(f, planner::scenario_to_yaml(p.random[i], comment))) return false;
     CompareCase c;
     if (std::string why = planner::load_compare_case(f.string(), a.dt_s, c); !why.empty()) {
@@ -223,6 +226,9 @@ CLI::App* add_compare_command(CLI::App& app, CompareArgs& a) {
   c->add_flag(
       "--no-plot", [&a](std::int64_t) { a.plot = false; }, "tables only");
   c->add_flag("--quiet", a.quiet, "no progress lines");
+  c->add_flag("--moving", a.moving,
+              "the random set has 1-4 obstacles crossing the straight line at up to 0.5 m/s "
+              "(moving_NNN.yaml; docs/comparison.md)");
   return c;
 }
 

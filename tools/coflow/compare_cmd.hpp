@@ -20,6 +20,7 @@ struct CompareArgs {
   double dt_s{0.005};                  // [s] planner tick (1 / control_rate_hz online)
   bool plot{true};                     // figures by plot_compare.py
   bool quiet{false};                   // no progress lines
+  bool moving{false};                  // --moving: the random set is the moving-obstacle one
 };
 
 CLI::App* add_compare_command(CLI::App& app, CompareArgs& args);

@@ -19,13 +19,13 @@ bool our_file(const std::string& name) {
       R"(centroid\.csv|plan\.png|[A-Za-z0-9_.]+\.json\.tmp|\.coflow|[A-Za-z0-9_.-]+\.mcap|)"
       // coflow compare: its tables and figures, and its random scenarios (--scenarios DIR).
       R"(runs\.csv|summary\.csv|summary\.md|distributions\.png|paths_[A-Za-z0-9_.-]*\.(csv|png)|)"
-      R"(random_[0-9]+\.yaml))");
+      R"((random|moving)_[0-9]+\.yaml))");
   return std::regex_match(name, kFiles);
 }
 
 // coflow compare's OUT/scenarios: its random scenarios and their marker, nothing else.
 bool random_scenario_name(const std::string& name) {
-  static const std::regex kFiles(R"(random_[0-9]+\.yaml|\.coflow)");
+  static const std::regex kFiles(R"((random|moving)_[0-9]+\.yaml|\.coflow)");
   return std::regex_match(name, kFiles);
 }
 

@@ -64,6 +64,25 @@ bool ApfPlanner::add_obstacle(int id, const Eigen::Vector2d& center_m, double in
     fail(FailureReason::kTooManyObstacles, id);
     return true;
   }
+  return take_in(id, center_m, inflated_radius_m);
+}
+
+bool ApfPlanner::add_moving_obstacle(int id, const Eigen::Vector2d& center_m,
+                                     double inflated_radius_m,
+                                     const Eigen::Vector2d& velocity_mps) {
+  if (obstacles_.contains(id)) return false;
+  if (!center_m.allFinite() || !detail::finite_positive(inflated_radius_m) ||
+      !velocity_mps.allFinite())
+    return false;
+  obstacles_.set_time(t_s_);  // the set's clock only runs while something moves
+  if (!obstacles_.add_moving(id, center_m, inflated_radius_m, velocity_mps)) {
+    fail(FailureReason::kTooManyObstacles, id);
+    return true;
+  }
+  return take_in(id, center_m, inflated_radius_m);
+}
+
+bool ApfPlanner::take_in(int id, const Eigen::Vector2d& center_m, double inflated_radius_m) {
   if (status_ == Status::kFailed || status_ == Status::kArrived) return true;
   if ((x_ - center_m).norm() <= inflated_radius_m) {
     fail(FailureReason::kEnteredObstacle, id);
@@ -80,8 +99,11 @@ Setpoint ApfPlanner::step(double dt_s) {
   const double to_goal = (x_ - config_.goal_m).norm();
   if (status_ != Status::kFailed && status_ != Status::kArrived) {
     // Midpoint step; the last step lands on the goal.
+    const bool moving = obstacles_.any_moving();
     const Eigen::Vector2d v1 = velocity(x_, t_s_, factor);
+    if (moving) obstacles_.set_time(t_s_ + 0.5 * dt_s);
     const Eigen::Vector2d v = velocity(x_ + 0.5 * dt_s * v1, t_s_ + 0.5 * dt_s, factor);
+    if (moving) obstacles_.set_time(t_s_ + dt_s);
     if (to_goal < profile_.arrival_m && to_goal <= std::max(v.norm(), v1.norm()) * dt_s) {
       x_next = config_.goal_m;
     } else {
@@ -103,6 +125,7 @@ Setpoint ApfPlanner::step(double dt_s) {
     }
   }
   t_s_ += dt_s;
+  if (obstacles_.any_moving()) obstacles_.set_time(t_s_);
   const double speed = (x_next - x_).norm() / dt_s;
   if (status_ != Status::kFailed && status_ != Status::kArrived) {
     const bool arrived =

@@ -393,6 +393,51 @@ bool RrtStarPlanner::add_obstacle(int id, const Eigen::Vector2d& center_m,
     fail(FailureReason::kTooManyObstacles, id);
     return true;
   }
+  return take_in(id, center_m, inflated_radius_m);
+}
+
+bool RrtStarPlanner::add_moving_obstacle(int id, const Eigen::Vector2d& center_m,
+                                         double inflated_radius_m,
+                                         const Eigen::Vector2d& velocity_mps) {
+  if (obstacles_.contains(id)) return false;
+  if (!center_m.allFinite() || !detail::finite_positive(inflated_radius_m) ||
+      !velocity_mps.allFinite())
+    return false;
+  obstacles_.set_time(t_s_);  // the set's clock only runs while something moves
+  if (!obstacles_.add_moving(id, center_m, inflated_radius_m, velocity_mps)) {
+    fail(FailureReason::kTooManyObstacles, id);
+    return true;
+  }
+  if (status_ == Status::kFailed || landed_) return true;
+  if ((x_ - center_m).norm() <= inflated_radius_m) {
+    fail(FailureReason::kEnteredObstacle, id);
+    return true;
+  }
+  if (rest_is_clear_of_moving()) return true;
+  // A failed search against a moving obstacle keeps the old path: the next check retries.
+  search(pose_at(s_m_));
+  recheck_s_ = 0.0;
+  return true;
+}
+
+bool RrtStarPlanner::rest_is_clear_of_moving() const {
+  const double total = path_length_m();
+  const double ds = rrt_.check_resolution_m;
+  const double t0 = obstacles_.time_s();
+  for (double s = s_m_;; s += ds) {
+    const double at = std::min(s, total);
+    const Eigen::Vector2d p = pose_at(at).p;
+    const double t = t0 + (at - s_m_) / config_.v_max_mps;
+    for (std::size_t i = 0; i < obstacles_.size(); ++i) {
+      const detail::Circle& c = obstacles_[i];
+      if (c.velocity_mps.isZero(0.0)) continue;
+      if ((p - c.center_at(t)).norm() - c.radius_m < rrt_.clearance_m) return false;
+    }
+    if (at >= total) return true;
+  }
+}
+
+bool RrtStarPlanner::take_in(int id, const Eigen::Vector2d& center_m, double inflated_radius_m) {
   if (status_ == Status::kFailed || landed_) return true;
   if ((x_ - center_m).norm() <= inflated_radius_m) {
     fail(FailureReason::kEnteredObstacle, id);
@@ -421,6 +466,15 @@ Setpoint RrtStarPlanner::step(double dt_s) {
     x_next = landed_ ? config_.goal_m : pose_at(s_m_).p;
   }
   t_s_ += dt_s;
+  if (obstacles_.any_moving()) {
+    obstacles_.set_time(t_s_);
+    recheck_s_ += dt_s;
+    if (status_ != Status::kFailed && !landed_ && recheck_s_ >= kMovingRecheckS) {
+      recheck_s_ = 0.0;
+      // pose_at moves its cursor forward only: the path from the next tick's point on.
+      if (!rest_is_clear_of_moving()) search(pose_at(s_m_));
+    }
+  }
   const double to_goal = (x_ - config_.goal_m).norm();
   const double speed = (x_next - x_).norm() / dt_s;
   if (status_ != Status::kFailed && status_ != Status::kArrived) {

@@ -20,16 +20,17 @@ double ms_since(Clock::time_point t0) {
 
 // Sensing as sense_obstacles(): from the planner's desired point, to the physical surface;
 // each obstacle reported once, its replan (if any) timed.
+// Moving ones where they are at t_s, with their velocity.
 void sense(CentroidPlanner& planner, const std::vector<WorldObstacle>& world,
-           double sensing_range_m, std::vector<bool>& known, FlightMetrics& m) {
+           double sensing_range_m, double t_s, std::vector<bool>& known, FlightMetrics& m) {
   const Eigen::Vector2d x = planner.desired_position_m();
   for (std::size_t i = 0; i < world.size(); ++i) {
     const WorldObstacle& o = world[i];
-    if (known[i] || (x - o.center_m).norm() - o.radius_m > sensing_range_m) continue;
+    if (known[i] || (x - o.center_at(t_s)).norm() - o.radius_m > sensing_range_m) continue;
     known[i] = true;
     const int before = planner.replans();
     const auto t0 = Clock::now();
-    planner.add_obstacle(o.id, o.center_m, o.inflated_radius_m);
+    report_obstacle(planner, o, t_s);
     const double ms = ms_since(t0);
     if (planner.replans() > before) m.replan_ms.push_back(ms);
   }
@@ -46,8 +47,8 @@ bool record(const Setpoint& sp, const PlannerConfig& c, const std::vector<WorldO
     m.max_kappa_per_m = std::max(m.max_kappa_per_m, std::fabs(sp.kappa_per_m));
   m.max_accel_mps2 = std::max(m.max_accel_mps2, sp.acceleration_mps2.norm());
   for (const WorldObstacle& o : world)
-    m.min_clearance_m =
-        std::min(m.min_clearance_m, (sp.position_m - o.center_m).norm() - o.inflated_radius_m);
+    m.min_clearance_m = std::min(
+        m.min_clearance_m, (sp.position_m - o.center_at(sp.t_s)).norm() - o.inflated_radius_m);
   m.flight_time_s = sp.t_s;
   return (sp.position_m - c.goal_m).norm() <= c.arrival_tolerance_m &&
          speed <= c.arrival_speed_tolerance_mps;
@@ -95,10 +96,12 @@ FlightMetrics fly(const scenario::Scenario& s, const PlannerConfig& base,
   double step_us = 0.0;
   std::size_t stepped = 0;
   Eigen::Vector2d prev = c.start_m;
+  double t_s = 0.0;  // the planners' clock: the same sum of dt_s
   for (std::size_t k = 0; k <= steps; ++k) {
-    sense(*planner, world, s.sensing_range_m, known, m);
+    sense(*planner, world, s.sensing_range_m, t_s, known, m);
     const auto t0 = Clock::now();
     const Setpoint sp = planner->step(c.dt_s);
+    t_s += c.dt_s;
     step_us += 1e3 * ms_since(t0);
     ++stepped;
     if (rows != nullptr)

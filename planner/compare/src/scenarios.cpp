@@ -1,5 +1,6 @@
 // The scenarios of a comparison: the paper's files, the seeded random set and its YAML,
 // and any file read back as `coflow plan` reads it.
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -54,6 +55,55 @@ void add_random_obstacles(std::mt19937_64& rng, int want, scenario::Scenario& s)
   }
 }
 
+// Closest approach over [0, horizon_s] of two points moving at constant velocity.
+double closest_approach_m(const Eigen::Vector2d& dp, const Eigen::Vector2d& dv, double horizon_s) {
+  const double v2 = dv.squaredNorm();
+  const double t = v2 > 0.0 ? std::clamp(-dp.dot(dv) / v2, 0.0, horizon_s) : 0.0;
+  return (dp + t * dv).norm();
+}
+
+// Distance from p to the line through a along unit direction d.
+double line_distance_m(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                       const Eigen::Vector2d& d) {
+  const Eigen::Vector2d r = p - a;
+  return std::fabs(r.x() * d.y() - r.y() * d.x());
+}
+
+// Obstacles crossing the straight line start -> goal (random_moving_compare_scenario's rules).
+void add_crossing_obstacles(std::mt19937_64& rng, int want, scenario::Scenario& s) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Eigen::Vector2d dir = s.goal_m.normalized();
+  const double len = s.goal_m.norm();
+  const double v = s.constraints.v_max_mps;
+  for (int tries = 0; tries < 500 && static_cast<int>(s.obstacles.size()) < want; ++tries) {
+    scenario::Obstacle o;
+    o.radius_m = round3(0.1 + 0.3 * u(rng));
+    const double along = len * (0.2 + 0.6 * u(rng));
+    // 45-135 deg to the line, either way; 0.1-0.5 m/s, at most 3/4 of v_max.
+    const double angle = (u(rng) < 0.5 ? 1.0 : -1.0) * (M_PI / 4.0 + u(rng) * M_PI / 2.0);
+    const double speed = std::min(0.1 + 0.4 * u(rng), 0.75 * v);
+    const Eigen::Vector2d heading(std::cos(angle) * dir.x() - std::sin(angle) * dir.y(),
+                                  std::sin(angle) * dir.x() + std::cos(angle) * dir.y());
+    o.velocity_mps = {round3(speed * heading.x()), round3(speed * heading.y())};
+    // Timed to meet the team near the crossing: its time there at v_max (after the start
+    // ramp, about 1.875 v / a / 2 = 1.9 v s), give or take 3 s.
+    const double t_cross = along / v + 1.9 * v + (2.0 * u(rng) - 1.0) * 3.0;
+    const Eigen::Vector2d c = dir * along - t_cross * o.velocity_mps;
+    o.center_m = {round3(c.x()), round3(c.y())};
+    const double r = scenario::inflated_radius_m(s, o);
+    const Eigen::Vector2d track = o.velocity_mps.normalized();
+    // Never over the start nor the goal, and apart from the others all along.
+    bool ok = line_distance_m(s.start_m, o.center_m, track) - r >= 1.0 &&
+              line_distance_m(s.goal_m, o.center_m, track) - r >= 1.0;
+    for (const scenario::Obstacle& other : s.obstacles)
+      ok = ok && closest_approach_m(o.center_m - other.center_m,
+                                    o.velocity_mps - other.velocity_mps, 120.0) -
+                         r - scenario::inflated_radius_m(s, other) >=
+                     0.5;
+    if (ok) s.obstacles.push_back(o);
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> paper_scenario_files() {
@@ -84,6 +134,23 @@ scenario::Scenario random_compare_scenario(std::mt19937_64& rng, int index) {
   return s;
 }
 
+scenario::Scenario random_moving_compare_scenario(std::mt19937_64& rng, int index) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  scenario::Scenario s;
+  s.name = "moving-" + padded3(index);
+  s.start_m = {0.0, 0.0};
+  const double heading = (2.0 * u(rng) - 1.0) * M_PI / 6.0;
+  const double length = 6.0 + 4.0 * u(rng);
+  s.goal_m = {round3(length * std::cos(heading)), round3(length * std::sin(heading))};
+  s.constraints.v_max_mps = round3(1.0 / 3.0 + (0.8 - 1.0 / 3.0) * u(rng));
+  s.constraints.kappa_max_per_m = round3(2.5 + u(rng));
+  s.altitude_m = 1.0;
+  s.sensing_range_m = 2.0;
+  const int want = 1 + std::min(3, static_cast<int>(4.0 * u(rng)));
+  add_crossing_obstacles(rng, want, s);
+  return s;
+}
+
 std::string scenario_to_yaml(const scenario::Scenario& s, const std::string& comment) {
   std::ostringstream y;
   if (!comment.empty()) y << "# " << comment << '\n';
@@ -94,9 +161,13 @@ std::string scenario_to_yaml(const scenario::Scenario& s, const std::string& com
   y << "constraints:\n  v_max: " << num(s.constraints.v_max_mps)
     << "\n  kappa_max: " << num(s.constraints.kappa_max_per_m) << '\n';
   y << "obstacles:\n";
-  for (const scenario::Obstacle& o : s.obstacles)
+  for (const scenario::Obstacle& o : s.obstacles) {
     y << "  - {center: [" << num(o.center_m.x()) << ", " << num(o.center_m.y())
-      << "], radius: " << num(o.radius_m) << "}\n";
+      << "], radius: " << num(o.radius_m);
+    if (o.moving())
+      y << ", velocity: [" << num(o.velocity_mps.x()) << ", " << num(o.velocity_mps.y()) << "]";
+    y << "}\n";
+  }
   y << "sensing_range: " << num(s.sensing_range_m) << '\n';
   y << "team:\n  agents: " << s.team.agents
     << "\n  grasp_distance: " << num(s.team.grasp_distance_m)
@@ -104,7 +175,9 @@ std::string scenario_to_yaml(const scenario::Scenario& s, const std::string& com
   return y.str();
 }
 
-std::string random_scenario_file_name(int index) { return "random_" + padded3(index) + ".yaml"; }
+std::string random_scenario_file_name(int index, bool moving) {
+  return (moving ? "moving_" : "random_") + padded3(index) + ".yaml";
+}
 
 std::string load_compare_case(const std::string& file, double dt_s, CompareCase& out) {
   CompareCase c;

@@ -43,17 +43,63 @@ bool FlowField::add(int id, const Eigen::Vector2d& center_m, double inflated_rad
   if (count_ >= kMaxObstacles || contains(id)) return false;
   KnownObstacle& o = obstacles_[count_];
   o.id = id;
-  o.center_m = center_m;
   o.radius_m = inflated_radius_m;
+  place(o, center_m);
+  ++count_;
+  update_fade_radius();
+  return true;
+}
+
+void FlowField::place(KnownObstacle& o, const Eigen::Vector2d& center_m) const {
+  o.center_m = center_m;
   const Eigen::Vector2d to_goal = goal_m_ - center_m;
   const double n = to_goal.norm();
   o.stream_dir = n > 0.0 ? Eigen::Vector2d(to_goal / n) : Eigen::Vector2d(1.0, 0.0);
   // Inverse point of the goal in the circle: r^2 / conj(z_f - c).
-  o.image_m = n > 0.0 ? Eigen::Vector2d(inflated_radius_m * inflated_radius_m * to_goal / (n * n))
+  o.image_m = n > 0.0 ? Eigen::Vector2d(o.radius_m * o.radius_m * to_goal / (n * n))
                       : Eigen::Vector2d::Zero();
-  ++count_;
-  update_fade_radius();
+}
+
+bool FlowField::add_moving(int id, const Eigen::Vector2d& center_m, double inflated_radius_m,
+                           const Eigen::Vector2d& velocity_mps, double margin_m) {
+  if (!velocity_mps.allFinite()) return false;
+  if (!add(id, center_m, inflated_radius_m)) return false;
+  if (velocity_mps.isZero(0.0)) return true;  // a static one: the static field, exactly
+  KnownObstacle& o = obstacles_[count_ - 1];
+  o.velocity_mps = velocity_mps;
+  o.origin_m = center_m;
+  o.origin_t_s = t_s_;
+  o.margin_m = margin_m;
+  ++moving_;
   return true;
+}
+
+void FlowField::set_time(double t_s) {
+  t_s_ = t_s;
+  if (moving_ == 0) return;
+  for (std::size_t i = 0; i < count_; ++i) {
+    KnownObstacle& o = obstacles_[i];
+    if (o.velocity_mps.isZero(0.0)) continue;
+    place(o, o.origin_m + (t_s - o.origin_t_s) * o.velocity_mps);
+  }
+  update_fade_radius();
+}
+
+Eigen::Vector2d FlowField::carrier_velocity(const Eigen::Vector2d& p_m) const {
+  Eigen::Vector2d u = Eigen::Vector2d::Zero();
+  if (moving_ == 0) return u;
+  double weights = 0.0;
+  for (std::size_t i = 0; i < count_; ++i) {
+    const KnownObstacle& o = obstacles_[i];
+    const double band = band_radii_ * o.radius_m;
+    const double x = ((p_m - o.center_m).norm() - o.radius_m) / band;
+    if (x >= 1.0) continue;
+    // 1 on (and inside) the circle; 1 - h_g has zero slope at both ends of the band.
+    const double w = 1.0 - h_g(std::max(x, 0.0));
+    weights += w;
+    u += w * o.velocity_mps;
+  }
+  return weights > 1.0 ? Eigen::Vector2d(u / weights) : u;
 }
 
 void FlowField::update_fade_radius() {
@@ -179,6 +225,15 @@ double FlowField::potential(const Eigen::Vector2d& p_m) const {
     }
   }
   return phi;
+}
+
+double FlowField::sensed_clearance_m(const Eigen::Vector2d& p_m) const {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < count_; ++i) {
+    const KnownObstacle& o = obstacles_[i];
+    best = std::min(best, (p_m - o.center_m).norm() - (o.radius_m - o.margin_m));
+  }
+  return best;
 }
 
 double FlowField::clearance_m(const Eigen::Vector2d& p_m, int* nearest_index) const {

@@ -98,6 +98,10 @@ const char* validate_config(const PlannerConfig& c) {
     return "transition_min_length";
   if (!(std::isfinite(c.kappa_min_speed_mps) && c.kappa_min_speed_mps >= 0.0))
     return "kappa_min_speed";
+  if (!(std::isfinite(c.moving_lag_margin) && c.moving_lag_margin >= 0.0))
+    return "moving_lag_margin";
+  if (!finite_positive(c.moving_recheck_s)) return "moving_recheck";
+  if (!finite_positive(c.moving_band_radii)) return "moving_band_radii";
   if (!finite_positive(c.stall_speed_mps)) return "stall_speed";
   if (!finite_positive(c.stall_time_s)) return "stall_time";
   return nullptr;
@@ -137,6 +141,7 @@ StreamlineTrace trace_streamline(const FlowField& field, const Eigen::Vector2d& 
 Planner::Planner(const PlannerConfig& config)
     : config_(config), field_(config.goal_m, config.obstacle_model, config.goal_fade_radius_m) {
   q_ = p_ = config_.start_m;
+  field_.set_carrier_band_radii(config_.moving_band_radii);
   if (validate_config(config_) != nullptr) {
     failure_ = FailureReason::kBadConfig;
     status_ = Status::kFailed;
@@ -173,7 +178,19 @@ Eigen::Vector2d Planner::flow_velocity(const Eigen::Vector2d& p) const {
   const double to_goal = (p - config_.goal_m).norm();
   if (to_goal < arrival_distance_m_)
     speed = std::min(speed, config_.v_max_mps * arrival_profile(to_goal / arrival_distance_m_));
-  return speed / n * f;
+  if (!field_.any_moving()) return speed / n * f;
+  // Moving obstacles: v = s t + u with t = F/|F|, u the carrier velocity and s chosen so
+  // that |v| = speed (the cap holds). Relative to an obstacle whose band holds p the
+  // motion is s t + u - u_k, tangent to its inflated circle there. Solvable iff
+  // speed >= |u_perp| (u's part across the streamline); else the best one can do within
+  // the cap is to follow u_perp (docs/planner.md, "Moving obstacles").
+  const Eigen::Vector2d t = f / n;
+  const Eigen::Vector2d u = field_.carrier_velocity(p);
+  const double along = t.dot(u);
+  const Eigen::Vector2d u_perp = u - along * t;
+  const double perp2 = u_perp.squaredNorm();
+  if (speed * speed >= perp2) return (std::sqrt(speed * speed - perp2) - along) * t + u;
+  return u_perp * (speed / std::sqrt(perp2));
 }
 
 bool Planner::add_obstacle(int id, const Eigen::Vector2d& center_m, double inflated_radius_m) {
@@ -183,6 +200,33 @@ bool Planner::add_obstacle(int id, const Eigen::Vector2d& center_m, double infla
     fail(FailureReason::kTooManyObstacles, id);
     return true;
   }
+  return take_in(id, center_m, field_.obstacle(field_.size() - 1).radius_m);
+}
+
+double Planner::moving_margin_m(const Eigen::Vector2d& velocity_mps) const {
+  // The flown (filtered) point trails the raw one by about the filter's group delay,
+  // W/2 + alpha; meanwhile the obstacle moves on by |u| times that.
+  return config_.moving_lag_margin * (0.5 * config_.filter_window_s + config_.filter_alpha_s) *
+         velocity_mps.norm();
+}
+
+bool Planner::add_moving_obstacle(int id, const Eigen::Vector2d& center_m, double inflated_radius_m,
+                                  const Eigen::Vector2d& velocity_mps) {
+  if (field_.contains(id)) return false;
+  if (!center_m.allFinite() || !finite_positive(inflated_radius_m) || !velocity_mps.allFinite())
+    return false;
+  if (velocity_mps.isZero(0.0)) return add_obstacle(id, center_m, inflated_radius_m);
+  const double margin = moving_margin_m(velocity_mps);
+  const double r = inflated_radius_m + margin;
+  field_.set_time(t_s_);  // the field's clock only runs while something moves
+  if (!field_.add_moving(id, center_m, r, velocity_mps, margin)) {
+    fail(FailureReason::kTooManyObstacles, id);
+    return true;
+  }
+  return take_in(id, center_m, r);
+}
+
+bool Planner::take_in(int id, const Eigen::Vector2d& center_m, double inflated_radius_m) {
   if (status_ == Status::kFailed || status_ == Status::kArrived || raw_arrived_) return true;
   if ((q_ - center_m).norm() <= inflated_radius_m) {
     fail(FailureReason::kEnteredObstacle, id);
@@ -191,10 +235,12 @@ bool Planner::add_obstacle(int id, const Eigen::Vector2d& center_m, double infla
   ++replans_;
   const VccDecision d = vcc_search(field_.size() - 1);
   last_decision_ = d;
-  if (!d.feasible) {
+  // A moving obstacle changes the picture as it goes: recheck_moving() tries again soon.
+  if (!d.feasible && field_.obstacle(field_.size() - 1).velocity_mps.isZero(0.0)) {
     fail(FailureReason::kNoFeasibleStreamline, id);
     return true;
   }
+  if (!d.feasible) return true;
   apply(d);
   return true;
 }
@@ -222,7 +268,11 @@ VccDecision Planner::vcc_search(std::size_t index) const {
   // way. On the line itself (head-on, erratum 6) the streamline ends on the front
   // stagnation point: break the tie to the left. If that side has no feasible streamline
   // (other obstacles in the way), try the other.
-  const Eigen::Vector2d axis = config_.goal_m - ob.center_m;
+  // A moving obstacle: the axis of the stream relative to it, v_max towards the goal minus
+  // its velocity (the team sees it come from there); the static axis otherwise.
+  Eigen::Vector2d axis = config_.goal_m - ob.center_m;
+  if (!ob.velocity_mps.isZero(0.0) && axis.norm() > 0.0)
+    axis = config_.v_max_mps * axis.normalized() - ob.velocity_mps;
   const Eigen::Vector2d rel = p_ - ob.center_m;
   const double c = cross(axis, rel);
   const double tie = 1e-9 * axis.norm() * rel.norm();
@@ -327,16 +377,40 @@ VccDecision Planner::search_side(std::size_t index, const Eigen::Vector2d& shift
   return d;
 }
 
+void Planner::recheck_moving(double dt_s) {
+  // Moving obstacles change the flow under the team: every moving_recheck_s, the flown
+  // path is checked again (the same roll-out as VCC's) against each moving obstacle not yet
+  // passed, and VCC searches again from here when it fails. No feasible streamline now is
+  // not a failure: the next check tries again (entering or stalling still fails).
+  recheck_s_ += dt_s;
+  if (recheck_s_ < config_.moving_recheck_s) return;
+  recheck_s_ = 0.0;
+  for (std::size_t i = 0; i < field_.size(); ++i) {
+    const KnownObstacle& ob = field_.obstacle(i);
+    if (ob.velocity_mps.isZero(0.0)) continue;
+    if ((q_ - ob.center_m).dot(ob.stream_dir) > 2.0 * ob.radius_m) continue;  // passed
+    VccDecision keep;
+    if (verify(keep, i) == Verdict::kOk) continue;
+    ++replans_;
+    const VccDecision d = vcc_search(i);
+    last_decision_ = d;
+    if (d.feasible) apply(d);
+    return;
+  }
+}
+
 Planner::Verdict Planner::verify(VccDecision& d, std::size_t index) const {
   // The planner is deterministic: step a copy with the decision applied, exactly as the
   // real one will step (until another obstacle is sensed), and check the FILTERED path.
   Planner scratch = *this;
+  scratch.rollout_ = true;  // a roll-out does not recheck (nor recurse)
   scratch.apply(d);
   // The roll-out checks the path's shape: flown at full speed even while the team holds.
   scratch.hold_requested_ = false;
   scratch.hold_phase_ = 0.0;
   scratch.speed_factor_ = 1.0;
-  const KnownObstacle& ob = field_.obstacle(index);
+  // The scratch copy's obstacle: a moving one moves on with the scratch's field.
+  const KnownObstacle& ob = scratch.field_.obstacle(index);
   const double dt = config_.dt_s;
   const int settle =
       static_cast<int>(std::ceil((config_.filter_window_s + 3.0 * config_.filter_alpha_s) / dt)) +
@@ -364,7 +438,11 @@ Planner::Verdict Planner::verify(VccDecision& d, std::size_t index) const {
         break;
       }
     }
-    min_clear = std::min(min_clear, scratch.field_.clearance_m(sp.position_m));
+    // Moving obstacles: the raw path keeps out of the circles grown by the motion margin;
+    // the flown one must clear the sensed circles (the margin is for its lag).
+    min_clear = std::min(min_clear, scratch.field_.any_moving()
+                                        ? scratch.field_.sensed_clearance_m(sp.position_m)
+                                        : scratch.field_.clearance_m(sp.position_m));
     if (min_clear < config_.vcc_clearance_m) {
       verdict = Verdict::kClearance;
       break;
@@ -390,8 +468,13 @@ void Planner::advance_raw(double dt_s) {
   bool arrives = false;
   if (!raw_arrived_) {
     // Midpoint step of the flow point: |step| <= dt * speed cap.
+    // Midpoint in time too when obstacles move: the field at t + dt/2, then at t + dt for
+    // the clearance check of the step's end (step() leaves it there).
+    const bool moving = field_.any_moving();
     const Eigen::Vector2d v1 = flow_velocity(p_);
+    if (moving) field_.set_time(t_s_ + 0.5 * dt_s);
     const Eigen::Vector2d v = flow_velocity(p_ + 0.5 * dt_s * v1);
+    if (moving) field_.set_time(t_s_ + dt_s);
     const double to_goal = (p_ - config_.goal_m).norm();
     const double speed = v.norm();
     if (to_goal < arrival_distance_m_ && to_goal <= std::max(speed, v1.norm()) * dt_s) {
@@ -492,6 +575,8 @@ Setpoint Planner::step(double dt_s) {
   // a team of 8 whose first obstacle was sensed at its start found no streamline.
   if (hold_requested_ && !moved_) speed_factor_ = 0.0;
   if (status_ != Status::kFailed) advance_raw(dt_s);
+  if (field_.any_moving() && !rollout_ && status_ != Status::kFailed && !raw_arrived_)
+    recheck_moving(dt_s);
 
   const Eigen::Vector2d& f_next = filter_.push(q_, dt_s);
   differences_.fill(f_now, f_next, dt_s, sp);
@@ -515,6 +600,7 @@ Setpoint Planner::step(double dt_s) {
   }
   sp.status = status_;
   t_s_ += dt_s;
+  if (field_.any_moving()) field_.set_time(t_s_);
   last_ = sp;
   return sp;
 }

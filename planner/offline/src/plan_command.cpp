@@ -65,11 +65,15 @@ nlohmann::json summary_json(const scenario::Scenario& s, const PlannerConfig& c,
   j["goal"] = {c.goal_m.x(), c.goal_m.y()};
   j["sensing_range_m"] = s.sensing_range_m;
   nlohmann::json obstacles = nlohmann::json::array();
-  for (const WorldObstacle& o : world)
-    obstacles.push_back({{"id", o.id},
+  for (const WorldObstacle& o : world) {
+    nlohmann::json ob = {{"id", o.id},
                          {"center", {o.center_m.x(), o.center_m.y()}},
                          {"radius_m", o.radius_m},
-                         {"inflated_radius_m", o.inflated_radius_m}});
+                         {"inflated_radius_m", o.inflated_radius_m}};
+    // Only moving ones carry it (centre at t = 0): static plans' summaries stay as they were.
+    if (!o.velocity_mps.isZero(0.0)) ob["velocity_mps"] = {o.velocity_mps.x(), o.velocity_mps.y()};
+    obstacles.push_back(ob);
+  }
   j["obstacles"] = obstacles;
   return j;
 }

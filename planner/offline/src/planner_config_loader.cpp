@@ -30,6 +30,9 @@ const std::vector<std::string> kKeys = {"dt",
                                         "transition_kappa_fractions",
                                         "transition_min_length",
                                         "kappa_min_speed",
+                                        "moving_lag_margin",
+                                        "moving_recheck",
+                                        "moving_band_radii",
                                         "stall_speed",
                                         "stall_time",
                                         "max_time",
@@ -83,6 +86,9 @@ PlannerConfig load_planner_config(const config::Node& root, const PlannerConfig&
   c.transition_min_length_m =
       n.optional_double("transition_min_length", c.transition_min_length_m, 0.0, 100.0);
   c.kappa_min_speed_mps = n.optional_double("kappa_min_speed", c.kappa_min_speed_mps, 0.0, 10.0);
+  c.moving_lag_margin = n.optional_double("moving_lag_margin", c.moving_lag_margin, 0.0, 10.0);
+  c.moving_recheck_s = n.optional_double("moving_recheck", c.moving_recheck_s, 1e-3, 100.0);
+  c.moving_band_radii = n.optional_double("moving_band_radii", c.moving_band_radii, 1e-2, 100.0);
   c.stall_speed_mps = n.optional_double("stall_speed", c.stall_speed_mps, 1e-6, 10.0);
   c.stall_time_s = n.optional_double("stall_time", c.stall_time_s, 1e-2, 1e4);
   if (c.filter_window_s / c.dt_s > kMaxFilterWindow)

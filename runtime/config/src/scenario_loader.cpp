@@ -84,10 +84,11 @@ scenario::Scenario load_scenario(const Node& root) {
   s.constraints.v_max_mps = c.required_double("v_max", 1e-3, 100.0);
   s.constraints.kappa_max_per_m = c.required_double("kappa_max", 1e-3, 1e3);
   for (const Node& o : root.list("obstacles", false)) {
-    o.reject_unknown({"center", "radius"});
+    o.reject_unknown({"center", "radius", "velocity"});
     scenario::Obstacle ob;
     ob.center_m = o.required_vec2("center");
     ob.radius_m = o.required_double("radius", 0.0, 1e4);
+    if (o.has("velocity")) ob.velocity_mps = o.required_vec2("velocity");
     s.obstacles.push_back(ob);
   }
   s.sensing_range_m = root.required_double("sensing_range", 1e-3, 1e4);

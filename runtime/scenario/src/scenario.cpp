@@ -85,6 +85,10 @@ std::optional<Problem> validate(const Scenario& s) {
     if (!finite2(o.center_m)) return Problem{key + ".center", "must be two finite numbers"};
     if (!std::isfinite(o.radius_m) || o.radius_m < 0.0)
       return Problem{key + ".radius", "must be a finite number >= 0"};
+    if (!finite2(o.velocity_mps) || o.velocity_mps.norm() > kMaxObstacleSpeedMps)
+      return Problem{key + ".velocity",
+                     "must be two finite numbers [vx, vy] in m/s, speed at most " +
+                         std::to_string(static_cast<int>(kMaxObstacleSpeedMps)) + " m/s"};
     const double r = inflated_radius_m(s, o);
     if ((s.start_m - o.center_m).norm() <= r)
       return Problem{"start", "lies inside inflated " + key + " (inflated radius " +

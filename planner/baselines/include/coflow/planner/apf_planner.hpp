@@ -2,7 +2,8 @@
 // APF baseline (ApfConfig in baselines.hpp): first-order motion along the potential's
 // negative gradient, speed capped at v_max, the shared start ramp and arrival cap.
 // A local minimum (speed below stall_speed for stall_time away from the goal) is a
-// failure (kStalled). No curvature limit, no filter.
+// failure (kStalled). No curvature limit, no filter. Moving obstacles (constant velocity)
+// move with its clock: the repulsion acts from where they are now (it is reactive).
 
 #include <Eigen/Core>
 
@@ -17,6 +18,8 @@ class ApfPlanner final : public CentroidPlanner {
 
   const char* name() const override { return to_string(Method::kApf); }
   bool add_obstacle(int id, const Eigen::Vector2d& center_m, double inflated_radius_m) override;
+  bool add_moving_obstacle(int id, const Eigen::Vector2d& center_m, double inflated_radius_m,
+                           const Eigen::Vector2d& velocity_mps) override;
   Setpoint step(double dt_s) override;
   void set_hold(bool hold) override { hold_.set(hold); }
   bool hold_requested() const override { return hold_.requested(); }
@@ -34,6 +37,7 @@ class ApfPlanner final : public CentroidPlanner {
  private:
   Eigen::Vector2d velocity(const Eigen::Vector2d& x_m, double t_s, double factor) const;
   void fail(FailureReason r, int id);
+  bool take_in(int id, const Eigen::Vector2d& center_m, double inflated_radius_m);
 
   PlannerConfig config_;
   ApfConfig apf_;

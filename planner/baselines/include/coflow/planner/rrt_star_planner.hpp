@@ -7,7 +7,11 @@
 // waypoint to the farthest one a valid Dubins curve reaches) and flown with the shared
 // speed profile (quintic start ramp, cruise at v_max, finite-time arrival). An obstacle
 // sensed on the rest of the path triggers a new search from the current pose, heading
-// and speed. OMPL lives only in the .cpp: the path is kept as analytic Dubins segments,
+// and speed. Moving obstacles (constant velocity) move with its clock; every
+// kMovingRecheckS it checks the rest of its path against their predicted positions (each
+// point at the time it would be flown at v_max) and, when blocked, searches again from
+// where it is against where they are now (a failed search keeps the old path until the
+// next check). OMPL lives only in the .cpp: the path is kept as analytic Dubins segments,
 // so step() evaluates it without allocating. Searches allocate (at replan only).
 
 #include <Eigen/Core>
@@ -33,6 +37,9 @@ class RrtStarPlanner final : public CentroidPlanner {
 
   const char* name() const override { return to_string(Method::kRrtStar); }
   bool add_obstacle(int id, const Eigen::Vector2d& center_m, double inflated_radius_m) override;
+  bool add_moving_obstacle(int id, const Eigen::Vector2d& center_m, double inflated_radius_m,
+                           const Eigen::Vector2d& velocity_mps) override;
+  static constexpr double kMovingRecheckS = 0.5;  // [s] between predicted-path checks
   Setpoint step(double dt_s) override;
   void set_hold(bool hold) override { hold_.set(hold); }
   bool hold_requested() const override { return hold_.requested(); }
@@ -55,6 +62,9 @@ class RrtStarPlanner final : public CentroidPlanner {
   };
   Pose pose_at(double s) const;  // moves the cursor forward only
   bool rest_is_clear(const detail::Circle& c) const;
+  bool take_in(int id, const Eigen::Vector2d& center_m, double inflated_radius_m);
+  // The rest of the path against every moving obstacle's predicted centre.
+  bool rest_is_clear_of_moving() const;
   bool search(const Pose& from);
   void fail(FailureReason r, int id);
 
@@ -77,6 +87,7 @@ class RrtStarPlanner final : public CentroidPlanner {
   int failure_id_{-1};
   int replans_{0};
   int changes_{0};
+  double recheck_s_{0.0};  // [s] time since the last predicted-path check
 };
 
 }  // namespace coflow::planner

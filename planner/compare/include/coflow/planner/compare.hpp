@@ -36,10 +36,17 @@ std::vector<std::string> paper_scenario_files();
 // surface and start or goal and 0.5 m between inflated surfaces. Values are rounded to
 // what the YAML writes, so a scenario read back is the same.
 scenario::Scenario random_compare_scenario(std::mt19937_64& rng, int index);
+// The moving-obstacle set (issue #29): missions as random_compare_scenario's; 1-4
+// obstacles of physical radius 0.1-0.4 m crossing the straight line between 20 % and 80 %
+// of its length at 45-135 deg to it, at 0.1-0.5 m/s (at most 3/4 of v_max, so that the
+// team can outrun them), each timed to reach the line when the team, flying straight at
+// v_max, would be there, +-3 s; their tracks keep their inflated circles 1 m from start
+// and goal, and 0.5 m from each other for 120 s. Named moving-NNN.
+scenario::Scenario random_moving_compare_scenario(std::mt19937_64& rng, int index);
 // The scenario as a file `coflow run` and `coflow plan` read (contract keys only).
 std::string scenario_to_yaml(const scenario::Scenario& s, const std::string& comment);
-// random_NNN.yaml: the file name of random scenario `index`.
-std::string random_scenario_file_name(int index);
+// random_NNN.yaml: the file name of random scenario `index` (moving_NNN.yaml: of the moving set).
+std::string random_scenario_file_name(int index, bool moving = false);
 
 // One scenario as flown: its file, its contents and tuning.
 struct CompareCase {

@@ -45,6 +45,14 @@ class CentroidPlanner {
   virtual const char* name() const = 0;
   // A newly sensed obstacle (inflated radius). True when it was new. May replan.
   virtual bool add_obstacle(int id, const Eigen::Vector2d& center_m, double inflated_radius_m) = 0;
+  // A newly sensed obstacle moving at constant velocity_mps, centre center_m now (at the
+  // next step's start). Methods that model motion (hpf, apf, rrtstar) override it; the
+  // others take it in as a static obstacle where it is now.
+  virtual bool add_moving_obstacle(int id, const Eigen::Vector2d& center_m,
+                                   double inflated_radius_m, const Eigen::Vector2d& velocity_mps) {
+    (void)velocity_mps;
+    return add_obstacle(id, center_m, inflated_radius_m);
+  }
   // One control tick. A non-finite or non-positive dt_s returns the last setpoint.
   virtual Setpoint step(double dt_s) = 0;
   // Hold (the team's failsafe): the speed along the path ramps to zero, and back on release.
@@ -73,6 +81,10 @@ class HpfPlanner final : public CentroidPlanner {
   const char* name() const override { return to_string(Method::kHpf); }
   bool add_obstacle(int id, const Eigen::Vector2d& center_m, double inflated_radius_m) override {
     return planner_.add_obstacle(id, center_m, inflated_radius_m);
+  }
+  bool add_moving_obstacle(int id, const Eigen::Vector2d& center_m, double inflated_radius_m,
+                           const Eigen::Vector2d& velocity_mps) override {
+    return planner_.add_moving_obstacle(id, center_m, inflated_radius_m, velocity_mps);
   }
   Setpoint step(double dt_s) override { return planner_.step(dt_s); }
   void set_hold(bool hold) override { planner_.set_hold(hold); }

@@ -59,6 +59,13 @@ struct PlannerConfig {
   // the heading is undefined and the lateral acceleration kappa v^2 vanishes.
   double kappa_min_speed_mps{0.02};  // [m/s]
 
+  // Moving obstacles: the planner's circle of one moving at u grows by
+  // moving_lag_margin |u| (W/2 + alpha), the distance it moves while the filtered path
+  // trails the raw one (docs/planner.md, "Moving obstacles"). Static ones: unchanged.
+  double moving_lag_margin{1.0};  // [-]
+  double moving_recheck_s{0.5};   // [s] between checks of the flown path against them
+  double moving_band_radii{1.0};  // [-] the carrier velocity fades out over this many radii
+
   // Failure detection.
   double stall_speed_mps{1e-3};  // [m/s] raw speed below this counts as stalled ...
   double stall_time_s{3.0};      // [s] ... for this long (outside the arrival phase)

@@ -40,6 +40,12 @@ struct KnownObstacle {
   double radius_m{0.0};                  // [m] inflated radius (scenario::inflated_radius_m)
   Eigen::Vector2d stream_dir{1.0, 0.0};  // unit; e^{j alpha}: goal direction at the centre
   Eigen::Vector2d image_m{0.0, 0.0};     // [m] image sink, relative to the centre
+  // Moving obstacles (docs/planner.md, "Moving obstacles"): the centre is
+  // origin_m + velocity_mps (t - origin_t_s) at the field's time; 0 for a static one.
+  Eigen::Vector2d velocity_mps{0.0, 0.0};  // [m/s; world xy]
+  Eigen::Vector2d origin_m{0.0, 0.0};      // [m] centre at origin_t_s
+  double origin_t_s{0.0};                  // [s] planner time of origin_m
+  double margin_m{0.0};  // [m] of radius_m, the planner's own margin for motion (0: static)
 };
 
 // Field value and its Jacobian dF/dx at one point.
@@ -63,6 +69,22 @@ class FlowField {
 
   // Adds an obstacle (inflated radius); false when full or the id is already known.
   bool add(int id, const Eigen::Vector2d& center_m, double inflated_radius_m);
+  // A moving obstacle: centre center_m at the field's time time_s(), constant velocity.
+  // margin_m: how much of inflated_radius_m is the planner's margin for the motion.
+  bool add_moving(int id, const Eigen::Vector2d& center_m, double inflated_radius_m,
+                  const Eigen::Vector2d& velocity_mps, double margin_m);
+  // Moves every moving obstacle to its centre at t_s (images, stream directions and the
+  // fade radius follow). Nothing changes while every known obstacle is static.
+  void set_time(double t_s);
+  double time_s() const { return t_s_; }
+  bool any_moving() const { return moving_ > 0; }
+  // The carrier velocity u(p) [m/s]: each obstacle's velocity on its inflated circle,
+  // blended out to 0 band_radii inflated radii beyond it (weights 1 - h_g), normalised where
+  // the bands of several obstacles overlap. The planner flies s F/|F| + u(p), so relative
+  // to an obstacle it follows F, whose circle is a streamline. Zero while none moves.
+  Eigen::Vector2d carrier_velocity(const Eigen::Vector2d& p_m) const;
+  // Width of the carrier's band, in inflated radii of each moving obstacle (> 0).
+  void set_carrier_band_radii(double radii) { band_radii_ = radii; }
   bool contains(int id) const;
   std::size_t size() const { return count_; }
   const KnownObstacle& obstacle(std::size_t i) const { return obstacles_[i]; }
@@ -83,9 +105,13 @@ class FlowField {
   // Signed distance from p to the nearest inflated surface [m] (+inf without obstacles),
   // and which obstacle that is (index, -1 when none).
   double clearance_m(const Eigen::Vector2d& p_m, int* nearest_index = nullptr) const;
+  // The same to the circles without the planner's motion margins (the sensed inflated
+  // radii): what the flown path must clear.
+  double sensed_clearance_m(const Eigen::Vector2d& p_m) const;
 
  private:
   void update_fade_radius();
+  void place(KnownObstacle& o, const Eigen::Vector2d& center_m) const;
   // Fade factor of the obstacle terms near the goal and its derivative in dist (in .x()).
   void fade(double dist, double& sigma, Eigen::Vector2d& dsigma_ddist) const;
 
@@ -95,6 +121,9 @@ class FlowField {
   double fade_radius_m_{0.5};
   std::array<KnownObstacle, kMaxObstacles> obstacles_{};
   std::size_t count_{0};
+  std::size_t moving_{0};
+  double t_s_{0.0};
+  double band_radii_{1.0};
 };
 
 }  // namespace coflow::planner

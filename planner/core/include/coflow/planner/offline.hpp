@@ -16,10 +16,21 @@ namespace coflow::planner {
 // An obstacle of the world, as the sensing side knows it.
 struct WorldObstacle {
   int id{0};
-  Eigen::Vector2d center_m{0.0, 0.0};  // [m; world xy]
-  double radius_m{0.0};                // [m] physical radius (sensing is to this surface)
-  double inflated_radius_m{0.0};       // [m] as the planner must avoid it
+  Eigen::Vector2d center_m{0.0, 0.0};      // [m; world xy]
+  double radius_m{0.0};                    // [m] physical radius (sensing is to this surface)
+  double inflated_radius_m{0.0};           // [m] as the planner must avoid it
+  Eigen::Vector2d velocity_mps{0.0, 0.0};  // [m/s] constant; center_m is at t = 0
+
+  // Centre at time t_s (exactly center_m for a static one).
+  Eigen::Vector2d center_at(double t_s) const {
+    return velocity_mps.isZero(0.0) ? center_m : Eigen::Vector2d(center_m + t_s * velocity_mps);
+  }
 };
+
+// Reports obstacle o, seen at time t_s, to a planner: add_obstacle for a static one,
+// add_moving_obstacle (centre now, velocity) for a moving one.
+bool report_obstacle(CentroidPlanner& planner, const WorldObstacle& o, double t_s);
+bool report_obstacle(Planner& planner, const WorldObstacle& o, double t_s);
 
 // One row of centroid.csv: the filtered path.
 struct PlanRow {
@@ -50,11 +61,12 @@ struct PlanResult {
 };
 
 // Reveals an obstacle when the desired centroid is within sensing_range_m of its
-// physical surface (called every tick before step()). Returns how many became known.
+// physical surface (called every tick before step()), moving ones where they are at t_s
+// (the planner's time). Returns how many became known.
 int sense_obstacles(Planner& planner, const std::vector<WorldObstacle>& world,
-                    double sensing_range_m);
+                    double sensing_range_m, double t_s = 0.0);
 int sense_obstacles(CentroidPlanner& planner, const std::vector<WorldObstacle>& world,
-                    double sensing_range_m);
+                    double sensing_range_m, double t_s = 0.0);
 
 // Runs until arrived, failed or max_time_s (the paper's method: HpfPlanner over Planner).
 PlanResult plan_offline(const PlannerConfig& config, const std::vector<WorldObstacle>& world,

@@ -103,6 +103,13 @@ class Planner {
   // A newly sensed obstacle (inflated radius). Returns true when it was new. Runs the
   // VCC replan from the current state; may set kFailed.
   bool add_obstacle(int id, const Eigen::Vector2d& center_m, double inflated_radius_m);
+  // A newly sensed obstacle moving at constant velocity_mps, centre center_m now (at
+  // time_s()). The planner inflates it further by moving_margin_m() and moves it with
+  // its clock (docs/planner.md, "Moving obstacles"). A zero velocity is add_obstacle().
+  bool add_moving_obstacle(int id, const Eigen::Vector2d& center_m, double inflated_radius_m,
+                           const Eigen::Vector2d& velocity_mps);
+  // [m] extra radius of an obstacle moving at velocity_mps: |u| (W/2 + alpha) margin.
+  double moving_margin_m(const Eigen::Vector2d& velocity_mps) const;
 
   // Advances one tick and returns the setpoint at the tick's start time.
   // A non-finite or non-positive dt_s returns the last setpoint unchanged.
@@ -139,6 +146,10 @@ class Planner {
   VccDecision search_side(std::size_t index, const Eigen::Vector2d& shift_dir, VccDecision d) const;
   Eigen::Vector2d blend_point(const Eigen::Vector2d& p, double sigma) const;
   void fail(FailureReason r, int id);
+  // Moving obstacles: checks the flown path every moving_recheck_s, replans when it fails.
+  void recheck_moving(double dt_s);
+  // After the field took obstacle `id` in: the entry check and the VCC replan.
+  bool take_in(int id, const Eigen::Vector2d& center_m, double inflated_radius_m);
   // Steps a copy with decision d applied and checks the flown path (filtered).
   enum class Verdict { kOk, kKappa, kClearance, kFailed };
   Verdict verify(VccDecision& d, std::size_t index) const;
@@ -171,6 +182,8 @@ class Planner {
   int replans_{0};
   int shifts_{0};
   VccDecision last_decision_{};
+  bool rollout_{false};    // a scratch copy inside verify()
+  double recheck_s_{0.0};  // [s] since the last check of the path against moving obstacles
 };
 
 }  // namespace coflow::planner

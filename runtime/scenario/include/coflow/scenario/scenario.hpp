@@ -14,9 +14,20 @@ namespace coflow::scenario {
 // array in the cores (agent/core, sim/core) and on the wire (idl/truth.idl) is sized by it.
 constexpr int kMaxTeamSize = 16;
 
+// Fastest obstacle a scenario may have [m/s]: a person running. Above it a velocity is
+// a typo (or cm/s), not a plan.
+constexpr double kMaxObstacleSpeedMps = 5.0;
+
 struct Obstacle {
-  Eigen::Vector2d center_m{0.0, 0.0};  // [m; world xy] axis of a vertical cylinder
-  double radius_m{0.0};                // [m] physical radius
+  Eigen::Vector2d center_m{0.0, 0.0};      // [m; world xy] axis of a vertical cylinder, at t = 0
+  double radius_m{0.0};                    // [m] physical radius
+  Eigen::Vector2d velocity_mps{0.0, 0.0};  // [m/s; world xy] constant; 0: static
+
+  // Axis at time t_s since the start (exactly center_m for a static one).
+  Eigen::Vector2d center_at(double t_s) const {
+    return velocity_mps.isZero(0.0) ? center_m : Eigen::Vector2d(center_m + t_s * velocity_mps);
+  }
+  bool moving() const { return !velocity_mps.isZero(0.0); }
 };
 
 struct Constraints {

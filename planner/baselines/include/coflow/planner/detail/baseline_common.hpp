@@ -79,8 +79,15 @@ class HoldRamp {
 
 struct Circle {
   int id{-1};
-  Eigen::Vector2d center_m{0.0, 0.0};  // [m; world xy]
-  double radius_m{0.0};                // [m] inflated
+  Eigen::Vector2d center_m{0.0, 0.0};      // [m; world xy] at the set's time
+  double radius_m{0.0};                    // [m] inflated
+  Eigen::Vector2d velocity_mps{0.0, 0.0};  // [m/s] constant; 0: static
+  Eigen::Vector2d origin_m{0.0, 0.0};      // [m] centre at origin_t_s
+  double origin_t_s{0.0};                  // [s]
+  // Centre at time t_s (constant velocity).
+  Eigen::Vector2d center_at(double t_s) const {
+    return origin_m + (t_s - origin_t_s) * velocity_mps;
+  }
 };
 
 // Known obstacles, fixed capacity (kMaxObstacles).
@@ -93,9 +100,30 @@ class KnownCircles {
   }
   bool add(int id, const Eigen::Vector2d& c, double r) {
     if (count_ >= kMaxObstacles || contains(id)) return false;
-    items_[count_++] = {id, c, r};
+    Circle& item = items_[count_++];
+    item = Circle{};
+    item.id = id;
+    item.center_m = c;
+    item.radius_m = r;
+    item.origin_m = c;
+    item.origin_t_s = t_s_;
     return true;
   }
+  // A moving one: centre c at the set's time, constant velocity.
+  bool add_moving(int id, const Eigen::Vector2d& c, double r, const Eigen::Vector2d& u) {
+    if (!add(id, c, r)) return false;
+    items_[count_ - 1].velocity_mps = u;
+    if (!u.isZero(0.0)) ++moving_;
+    return true;
+  }
+  // Moves the moving ones to their centres at t_s.
+  void set_time(double t_s) {
+    t_s_ = t_s;
+    if (moving_ == 0) return;
+    for (std::size_t i = 0; i < count_; ++i) items_[i].center_m = items_[i].center_at(t_s);
+  }
+  bool any_moving() const { return moving_ > 0; }
+  double time_s() const { return t_s_; }
   std::size_t size() const { return count_; }
   bool full() const { return count_ >= kMaxObstacles; }
   const Circle& operator[](std::size_t i) const { return items_[i]; }
@@ -117,6 +145,8 @@ class KnownCircles {
  private:
   std::array<Circle, kMaxObstacles> items_{};
   std::size_t count_{0};
+  std::size_t moving_{0};
+  double t_s_{0.0};
 };
 
 // Planner's status rule, for planners without a filter: arrived when within the

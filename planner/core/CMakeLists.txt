@@ -6,6 +6,7 @@ add_library(coflow_planner_core
   src/filter.cpp
   src/planner.cpp
   src/offline.cpp
+  src/sighting_velocity.cpp
   src/team_watch.cpp)
 add_library(coflow::planner_core ALIAS coflow_planner_core)
 target_include_directories(coflow_planner_core PUBLIC

@@ -1,5 +1,6 @@
 #include "coflow/planner/node/planner_node.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "coflow/planner/factory.hpp"
@@ -72,24 +73,59 @@ void PlannerNode::take_tick(const msg::Clock& tick) {
 }
 
 void PlannerNode::take_inputs(std::int64_t now_ns) {
-  take_obstacles();
+  take_obstacles(now_ns);
   take_agents(now_ns);
 }
 
-void PlannerNode::take_obstacles() {
+void PlannerNode::take_obstacles(std::int64_t now_ns) {
   msg::Obstacle ob;
   while (obstacle_r_.take(ob)) {
     // Distinct obstacles: on the wall clock the simulator repeats what it has sensed.
     if (ids_seen_.insert(ob.id()).second) ++obstacles_seen_;
     const scenario::Obstacle o = adapter::from_msg(ob);
+    Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
+    if (ob.velocity_known()) {
+      velocity = dds::to_eigen(ob.velocity_mps());
+      if (!velocity.allFinite() || velocity.norm() > scenario::kMaxObstacleSpeedMps) {
+        ++bad_velocities_;
+        velocity.setZero();
+      }
+    } else {
+      // Positions only: successive sightings give the velocity (kept static once known).
+      SightingVelocity& track = sightings_[ob.id()];
+      Eigen::Vector2d estimate;
+      if (track.add(1e-9 * static_cast<double>(ob.sample_time_ns()), o.center_m) &&
+          track.estimate(&estimate) && estimate.norm() > kMovingSpeedMps &&
+          planner().known_obstacles() > 0 && ids_taken_.count(ob.id()) > 0) {
+        if (moving_warned_.insert(ob.id()).second) {
+          ++unmodelled_motion_;
+          spdlog::warn("obstacle {} moves at ({:.2f}, {:.2f}) m/s by its sightings; the planner "
+                       "took it in as static",
+                       ob.id(), estimate.x(), estimate.y());
+        }
+      }
+    }
+    // Where it is now: it was at center_m at sample_time_ns (never extrapolated backwards
+    // nor beyond kMaxExtrapolation_s of a stale sample).
+    const double age_s = std::clamp(
+        1e-9 * static_cast<double>(now_ns - static_cast<std::int64_t>(ob.sample_time_ns())), 0.0,
+        kMaxExtrapolation_s);
+    const Eigen::Vector2d center_now = o.center_m + age_s * velocity;
     const double inflated_m = scenario::inflated_radius_m(ctx_.scenario(), o);
-    if (!planner().add_obstacle(static_cast<int>(ob.id()), o.center_m, inflated_m))
-      continue;  // known already (a repeated report)
-    known_.push_back({static_cast<int>(ob.id()), o.center_m, inflated_m});
+    const bool is_new =
+        velocity.isZero(0.0)
+            ? planner().add_obstacle(static_cast<int>(ob.id()), o.center_m, inflated_m)
+            : planner().add_moving_obstacle(static_cast<int>(ob.id()), center_now, inflated_m,
+                                            velocity);
+    if (!is_new) continue;  // known already (a repeated report)
+    ids_taken_.insert(ob.id());
+    known_.push_back({static_cast<int>(ob.id()), center_now, inflated_m, velocity, now_ns});
     ++obstacles_new_;
-    spdlog::info("obstacle {} known at ({:.2f}, {:.2f}) r={:.2f} m; replans {}, status {}", ob.id(),
-                 o.center_m.x(), o.center_m.y(), o.radius_m, planner().replans(),
-                 to_string(planner().status()));
+    spdlog::info(
+        "obstacle {} known at ({:.2f}, {:.2f}) r={:.2f} m, velocity ({:.2f}, {:.2f}) m/s; replans "
+        "{}, status {}",
+        ob.id(), center_now.x(), center_now.y(), o.radius_m, velocity.x(), velocity.y(),
+        planner().replans(), to_string(planner().status()));
     msg::PlannedPath path;
     path.revision(++path_revision_);
     path.known_obstacles(obstacles_seen_);
@@ -167,8 +203,15 @@ void PlannerNode::move_to_team(const node::Tick& t) {
   replans_before_ += planner().replans();
   changes_before_ += planner().streamline_changes();
   planner_owner_ = make_planner(method_, c, baselines_);
-  for (const KnownObstacle& o : known_)
-    planner().add_obstacle(o.id, o.center_m, o.inflated_radius_m);
+  for (const KnownObstacle& o : known_) {
+    if (o.velocity_mps.isZero(0.0)) {
+      planner().add_obstacle(o.id, o.center_m, o.inflated_radius_m);
+    } else {
+      const double age_s = 1e-9 * static_cast<double>(t.now_ns - o.t_ns);
+      planner().add_moving_obstacle(o.id, o.center_m + age_s * o.velocity_mps,
+                                    o.inflated_radius_m, o.velocity_mps);
+    }
+  }
   planner().set_hold(true);
   ++restarts_;
   spdlog::warn(
@@ -233,6 +276,8 @@ nlohmann::json PlannerNode::summary(const node::FollowStats& follow) const {
   j["max_setpoint_speed_mps"] = max_speed_;
   j["obstacles_received"] = obstacles_seen_;
   j["obstacles_new"] = obstacles_new_;
+  j["obstacle_velocities_dropped"] = bad_velocities_;
+  j["obstacles_moving_unmodelled"] = unmodelled_motion_;
   j["step_busy_max_s"] = busy_max_s_;
   j["team_holds"] = holds_;
   j["payload_poses"] = payload_poses_;

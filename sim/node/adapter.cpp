@@ -34,6 +34,8 @@ msg::Obstacle to_msg(const ObstacleDetection& d) {
   m.radius_m(d.radius_m);
   m.first_seen_ns(static_cast<std::uint64_t>(d.first_seen_ns));
   m.sample_time_ns(static_cast<std::uint64_t>(d.first_seen_ns));
+  m.velocity_mps(to_msg(d.velocity_mps));
+  m.velocity_known(true);  // the simulator knows every obstacle's motion
   return m;
 }
 

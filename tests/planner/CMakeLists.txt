@@ -1,6 +1,7 @@
 set(_planner_test_sources
   activation_test.cpp
   flow_field_test.cpp
+  moving_obstacle_test.cpp
   planner_test.cpp
   properties_test.cpp
   team_watch_test.cpp)

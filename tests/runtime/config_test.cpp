@@ -69,6 +69,19 @@ TEST(ScenarioConfig, ContractExampleLoadsWithEveryKey) {
   EXPECT_NEAR(coflow::scenario::inflated_radius_m(s, s.obstacles[0]), 1.3, 1e-12);
 }
 
+TEST(ScenarioConfig, ObstacleVelocityIsReadAndDefaultsToStatic) {
+  const auto still = load_scenario(Node::load_string(kGood, "scenario.yaml"));
+  EXPECT_FALSE(still.obstacles[0].moving());
+  EXPECT_EQ(still.obstacles[0].center_at(12.5), still.obstacles[0].center_m);
+  const auto s = load_scenario(Node::load_string(
+      replace(kGood, "radius: 0.3}", "radius: 0.3, velocity: [0.0, -0.25]}"), "scenario.yaml"));
+  ASSERT_TRUE(s.obstacles[0].moving());
+  EXPECT_DOUBLE_EQ(s.obstacles[0].velocity_mps.y(), -0.25);
+  // Centre at t = 0, then constant velocity.
+  EXPECT_NEAR(s.obstacles[0].center_at(2.0).y(), 0.1 - 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(s.obstacles[0].center_at(2.0).x(), 3.0);
+}
+
 TEST(ScenarioConfig, UnreadableFileNamesTheFile) {
   try {
     load_scenario_file("/nonexistent/dir/scenario.yaml");
@@ -118,6 +131,17 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"NanInList", "goal: [6.0, 0.0]", "goal: [6.0, .nan]", "goal[1]", "finite"},
         BadCase{"ShortList", "goal: [6.0, 0.0]", "goal: [6.0]", "goal", "2 numbers"},
         BadCase{"NegativeRadius", "radius: 0.3", "radius: -0.3", "obstacles[0].radius", "[0,"},
+        // Moving obstacles (issue #29): velocity [vx, vy] in m/s, finite, at most 5 m/s.
+        BadCase{"NanVelocity", "radius: 0.3}", "radius: 0.3, velocity: [0.1, .nan]}",
+                "obstacles[0].velocity[1]", "finite"},
+        BadCase{"InfVelocity", "radius: 0.3}", "radius: 0.3, velocity: [.inf, 0]}",
+                "obstacles[0].velocity[0]", "finite"},
+        BadCase{"AbsurdVelocity", "radius: 0.3}", "radius: 0.3, velocity: [30.0, 0.0]}",
+                "obstacles[0].velocity", "speed at most 5 m/s"},
+        BadCase{"ShortVelocity", "radius: 0.3}", "radius: 0.3, velocity: [0.3]}",
+                "obstacles[0].velocity", "2 numbers"},
+        BadCase{"VelocityNotNumbers", "radius: 0.3}", "radius: 0.3, velocity: fast}",
+                "obstacles[0].velocity", "list of numbers"},
         BadCase{"StartInsideInflated", "center: [3.0, 0.1]", "center: [0.5, 0.5]", "start",
                 "inside inflated obstacles[0]"},
         BadCase{"GoalInsideInflated", "center: [3.0, 0.1]", "center: [6.0, 1.2]", "goal",

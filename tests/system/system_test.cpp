@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -56,6 +57,53 @@ TEST_P(PaperScenario, ReachesTheGoalSafelyWithinTheLimits) {
 INSTANTIATE_TEST_SUITE_P(Lockstep, PaperScenario,
                          ::testing::Values("single_obstacle", "multi_obstacle_k35",
                                            "multi_obstacle_k25", "experiment"));
+
+// GIVEN deploy/scenarios/moving_obstacle.yaml (an obstacle crossing the team's line at
+// 0.3 m/s, timed to meet it) WHEN flown in lockstep THEN the payload reaches the goal with
+// no contact with the obstacle where it is at each instant (the simulator's metric, and
+// truth.csv checked here on its own), within the limits.
+TEST(System, MovingObstacleIsAvoidedInLockstep) {
+  const std::string file = scenario_file("moving_obstacle");
+  const auto sc = coflow::config::load_scenario_file(file);
+  ASSERT_EQ(sc.obstacles.size(), 1u);
+  ASSERT_TRUE(sc.obstacles[0].moving());
+  const FlightResult r = fly(file, "moving");
+  ASSERT_EQ(r.exit_code, 0) << tail(r);
+  expect_arrived_within_limits(r.summary, sc.constraints.v_max_mps, sc.constraints.kappa_max_per_m);
+  std::ifstream planner_summary(r.out / "planner_summary.json");
+  const json p = json::parse(planner_summary, nullptr, false);
+  EXPECT_EQ(p.value("obstacles_new", 0), 1);
+  EXPECT_EQ(p.value("obstacle_velocities_dropped", 1), 0);
+  // truth.csv: t, payload_x, payload_y, ...; the payload's centre against the moving
+  // cylinder's surface, and the obstacle really did cross the line during the flight.
+  std::ifstream truth(r.out / "truth.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(truth, line));
+  double min_m = 1e9;
+  double closest_at_s = -1.0;
+  int rows = 0;
+  while (std::getline(truth, line)) {
+    std::stringstream cells(line);
+    std::string t, x, y;
+    std::getline(cells, t, ',');
+    std::getline(cells, x, ',');
+    std::getline(cells, y, ',');
+    const double t_s = std::stod(t);
+    const double d = (Eigen::Vector2d(std::stod(x), std::stod(y)) - sc.obstacles[0].center_at(t_s))
+                         .norm() -
+                     sc.obstacles[0].radius_m;
+    if (d < min_m) {
+      min_m = d;
+      closest_at_s = t_s;
+    }
+    ++rows;
+  }
+  EXPECT_GT(rows, 1000);
+  EXPECT_GT(min_m, 0.0);
+  // The closest approach is while it crosses (its centre within 1.5 m of the line).
+  EXPECT_LT(std::fabs(sc.obstacles[0].center_at(closest_at_s).y()), 1.5) << closest_at_s;
+  fs::remove_all(r.out);
+}
 
 // GIVEN the same scenario WHEN flown twice in lockstep THEN truth.csv is byte-identical.
 TEST(System, LockstepRunsAreByteIdentical) {

@@ -64,7 +64,11 @@ std::string to_text(const msg::OnboardState& m) {
 std::string to_text(const msg::Obstacle& m) {
   std::ostringstream s;
   s << "{id: " << m.id() << ", center_m: " << v2(m.center_m())
-    << ", radius_m: " << num(m.radius_m()) << ", first_seen_ns: " << m.first_seen_ns() << "}";
+    << ", radius_m: " << num(m.radius_m()) << ", first_seen_ns: " << m.first_seen_ns();
+  // Static ones print as before this field existed.
+  if (m.velocity_known() && (m.velocity_mps().x() != 0.0 || m.velocity_mps().y() != 0.0))
+    s << ", velocity_mps: " << v2(m.velocity_mps());
+  s << "}";
   return s.str();
 }
 std::string to_text(const msg::CentroidSetpoint& m) {

@@ -38,8 +38,22 @@ def plot_paths(out_dir, scenario, runs):
         return
     paths = read_paths(src)
     fig, (ax, axv) = plt.subplots(1, 2, figsize=(13, 4.8), gridspec_kw={"width_ratios": [1.6, 1]})
+    t_end = max((r.get("flight_time_s", 0) for (s, _), r in runs.items() if s == name), default=40.0)
     for o in scenario["obstacles"]:
         c = o["center"]
+        if "velocity_mps" in o:
+            # A moving obstacle (centre at t = 0): its track, and where it is every 5 s.
+            u = o["velocity_mps"]
+            ax.plot([c[0], c[0] + u[0] * t_end], [c[1], c[1] + u[1] * t_end], "k:", lw=0.8)
+            k = 0
+            while 5.0 * k <= t_end:
+                ck = (c[0] + u[0] * 5.0 * k, c[1] + u[1] * 5.0 * k)
+                ax.add_patch(plt.Circle(ck, o["radius_m"], color="k", alpha=0.15 + 0.45 * (k == 0)))
+                ax.add_patch(plt.Circle(ck, o["inflated_radius_m"], color="k", fill=False, ls="--",
+                                        lw=0.5, alpha=0.5))
+                ax.annotate("%gs" % (5.0 * k), ck, fontsize=6, ha="center", va="center")
+                k += 1
+            continue
         ax.add_patch(plt.Circle(c, o["radius_m"], color="k", alpha=0.6))
         ax.add_patch(plt.Circle(c, o["inflated_radius_m"], color="k", fill=False, ls="--", lw=0.8))
     ax.plot(*scenario["start"], "ko")

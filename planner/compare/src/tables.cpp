@@ -79,10 +79,15 @@ nlohmann::json planner_json(const PlannerAggregate& a) {
 nlohmann::json scenario_json(const ScenarioResult& r) {
   const scenario::Scenario& s = r.scenario;
   nlohmann::json obs = nlohmann::json::array();
-  for (const WorldObstacle& w : world_obstacles_from(s))
-    obs.push_back({{"center", {w.center_m.x(), w.center_m.y()}},
-                   {"radius_m", w.radius_m},
-                   {"inflated_radius_m", w.inflated_radius_m}});
+  for (const WorldObstacle& w : world_obstacles_from(s)) {
+    nlohmann::json o = {{"center", {w.center_m.x(), w.center_m.y()}},
+                        {"radius_m", w.radius_m},
+                        {"inflated_radius_m", w.inflated_radius_m}};
+    // Moving ones only (centre at t = 0): static summaries stay as they were.
+    if (!w.velocity_mps.isZero(0.0))
+      o["velocity_mps"] = {w.velocity_mps.x(), w.velocity_mps.y()};
+    obs.push_back(o);
+  }
   return {{"name", s.name},
           {"file", r.file},
           {"paths_file", paths_file_name(s)},

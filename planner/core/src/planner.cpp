@@ -575,8 +575,6 @@ Setpoint Planner::step(double dt_s) {
   // a team of 8 whose first obstacle was sensed at its start found no streamline.
   if (hold_requested_ && !moved_) speed_factor_ = 0.0;
   if (status_ != Status::kFailed) advance_raw(dt_s);
-  if (field_.any_moving() && !rollout_ && status_ != Status::kFailed && !raw_arrived_)
-    recheck_moving(dt_s);
 
   const Eigen::Vector2d& f_next = filter_.push(q_, dt_s);
   differences_.fill(f_now, f_next, dt_s, sp);
@@ -601,6 +599,10 @@ Setpoint Planner::step(double dt_s) {
   sp.status = status_;
   t_s_ += dt_s;
   if (field_.any_moving()) field_.set_time(t_s_);
+  // After the clock moved on: a roll-out from here starts from a consistent state (the raw
+  // point and the obstacles both at t_s_), so it predicts exactly what step() will do.
+  if (field_.any_moving() && !rollout_ && status_ != Status::kFailed && !raw_arrived_)
+    recheck_moving(dt_s);
   last_ = sp;
   return sp;
 }

@@ -12,15 +12,16 @@ void ObstacleSensor::update(std::int64_t time_ns, const Eigen::Vector3d& centroi
   if (detected_ == static_cast<int>(obstacles_.size())) return;
   for (std::size_t j = 0; j < obstacles_.size(); ++j) {
     if (seen_[j]) continue;
-    const double surface =
-        (centroid_m.head<2>() - obstacles_[j].center_m).norm() - obstacles_[j].radius_m;
+    const Eigen::Vector2d center = obstacles_[j].center_at(static_cast<double>(time_ns) * 1e-9);
+    const double surface = (centroid_m.head<2>() - center).norm() - obstacles_[j].radius_m;
     if (surface > range_m_) continue;
     seen_[j] = 1;
     ++detected_;
     ObstacleDetection d;
     d.id = static_cast<std::uint32_t>(j);
-    d.center_m = obstacles_[j].center_m;
+    d.center_m = center;
     d.radius_m = obstacles_[j].radius_m;
+    d.velocity_mps = obstacles_[j].velocity_mps;
     d.first_seen_ns = time_ns;
     d.surface_distance_m = surface;
     queue_.push_back(d);  // never beyond the reserved capacity: each obstacle once

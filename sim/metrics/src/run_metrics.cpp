@@ -37,10 +37,11 @@ double payload_outline_distance_m(const Eigen::Vector2d& p, const Eigen::Vector3
 RunMetrics::RunMetrics(const scenario::Scenario& s, double tolerance_m, double speed_tolerance_mps)
     : scenario_(s), tolerance_m_(tolerance_m), speed_tolerance_mps_(speed_tolerance_mps) {}
 
-double RunMetrics::clearance_to_obstacles(const Eigen::Vector3d& p, double own_radius_m) const {
+double RunMetrics::clearance_to_obstacles(const Eigen::Vector3d& p, double own_radius_m,
+                                          double t_s) const {
   double c = std::numeric_limits<double>::infinity();
   for (const auto& o : scenario_.obstacles) {
-    const double d = (p.head<2>() - o.center_m).norm() - o.radius_m - own_radius_m;
+    const double d = (p.head<2>() - o.center_at(t_s)).norm() - o.radius_m - own_radius_m;
     c = std::min(c, d);
   }
   return c;
@@ -55,13 +56,14 @@ void RunMetrics::update(const RunSample& x) {
   for (int i = 0; i < x.agents; ++i) {
     s.min_clearance_m =
         std::min(s.min_clearance_m,
-                 clearance_to_obstacles(x.agent_position_m[i], scenario_.team.robot_radius_m));
+                 clearance_to_obstacles(x.agent_position_m[i], scenario_.team.robot_radius_m, x.t_s));
   }
-  double payload_c = clearance_to_obstacles(x.payload_position_m, 0.0);
+  double payload_c = clearance_to_obstacles(x.payload_position_m, 0.0, x.t_s);
   for (const auto& o : scenario_.obstacles) {
     payload_c =
         std::min(payload_c,
-                 payload_outline_distance_m(o.center_m, x.grasp_position_m, x.agents) - o.radius_m);
+                 payload_outline_distance_m(o.center_at(x.t_s), x.grasp_position_m, x.agents) -
+                     o.radius_m);
   }
   s.min_payload_clearance_m = std::min(s.min_payload_clearance_m, payload_c);
   s.min_clearance_m = std::min(s.min_clearance_m, payload_c);

@@ -49,8 +49,8 @@ class CentroidPlanner {
   // next step's start). Methods that model motion (hpf, apf, rrtstar) override it; the
   // others take it in as a static obstacle where it is now.
   virtual bool add_moving_obstacle(int id, const Eigen::Vector2d& center_m,
-                                   double inflated_radius_m, const Eigen::Vector2d& velocity_mps) {
-    (void)velocity_mps;
+                                   double inflated_radius_m,
+                                   const Eigen::Vector2d& /*velocity_mps*/) {
     return add_obstacle(id, center_m, inflated_radius_m);
   }
   // One control tick. A non-finite or non-positive dt_s returns the last setpoint.

@@ -1,7 +1,8 @@
 #pragma once
 // The leader's obstacle sensing: obstacle j is reported once, the first time the payload
 // centroid comes within sensing_range of its physical surface (horizontal distance to
-// the cylinder axis minus its radius).
+// the cylinder axis minus its radius). A moving obstacle (constant velocity, scenario time
+// = sim time) is sensed where it is at that time, and reported with its velocity.
 
 #include <vector>
 

@@ -58,7 +58,8 @@ class RunMetrics {
   const RunSummary& summary() const { return summary_; }
 
  private:
-  double clearance_to_obstacles(const Eigen::Vector3d& p, double own_radius_m) const;
+  // Moving obstacles where they are at t_s (sim time).
+  double clearance_to_obstacles(const Eigen::Vector3d& p, double own_radius_m, double t_s) const;
   const scenario::Scenario& scenario_;
   double tolerance_m_;
   double speed_tolerance_mps_;

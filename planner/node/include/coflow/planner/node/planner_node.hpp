@@ -4,6 +4,8 @@
 // whether the team is flying (planner/core TeamWatch): until every agent reports nominal
 // the leader holds, braking along its path. Lockstep: tick k waits for the obstacles the
 // simulator reported before it; the agents' answers to k-1 come in the tick's sample.
+#include <cstdint>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -14,6 +16,7 @@
 #include "coflow/node/ticks.hpp"
 #include "coflow/planner/centroid_planner.hpp"
 #include "coflow/planner/factory.hpp"
+#include "coflow/planner/sighting_velocity.hpp"
 #include "coflow/planner/team_watch.hpp"
 
 namespace coflow::planner {
@@ -31,7 +34,7 @@ class PlannerNode final : public node::TickSteps {
   void keep_alive() override { setpoint_w_.assert_liveliness(); }
 
  private:
-  void take_obstacles();
+  void take_obstacles(std::int64_t now_ns);
   void take_agents(std::int64_t now_ns);
   void take_missions();
   void take_payload_poses(const Setpoint& sp);
@@ -54,9 +57,16 @@ class PlannerNode final : public node::TickSteps {
   std::unique_ptr<CentroidPlanner> planner_owner_;
   struct KnownObstacle {
     int id;
-    Eigen::Vector2d center_m;
+    Eigen::Vector2d center_m;  // at t_ns
     double inflated_radius_m;
+    Eigen::Vector2d velocity_mps;
+    std::int64_t t_ns;
   };
+  // Sources that give positions only: successive sightings of each, for its velocity.
+  std::map<std::uint32_t, SightingVelocity> sightings_;
+  std::set<std::uint32_t> ids_taken_, moving_warned_;
+  static constexpr double kMovingSpeedMps = 0.05;     // [m/s] slower is static
+  static constexpr double kMaxExtrapolation_s = 5.0;  // [s] of a sample's age
   std::vector<KnownObstacle> known_;
   bool released_once_{false};  // the team has flown (before that, holding is waiting)
   Eigen::Vector2d last_position_m_{Eigen::Vector2d::Zero()};  // the last setpoint's
@@ -78,6 +88,10 @@ class PlannerNode final : public node::TickSteps {
   dds::Writer<decltype(dds::kPathTopic)> path_w_;
 
   std::uint32_t obstacles_seen_{0}, obstacles_new_{0}, path_revision_{0};
+  // Reported velocities that were not finite or over scenario::kMaxObstacleSpeedMps: the
+  // obstacle is taken as static. Positions-only obstacles seen moving after they were
+  // taken in (the planner keeps them static: docs/planner.md, "Moving obstacles").
+  std::uint64_t bad_velocities_{0}, unmodelled_motion_{0};
   std::set<std::uint32_t> ids_seen_;
   std::uint64_t ticks_{0}, holds_{0}, payload_poses_{0}, unknown_agent_ids_{0};
   double max_kappa_{0.0}, max_speed_{0.0}, busy_max_s_{0.0}, payload_lag_max_m_{0.0};

@@ -99,9 +99,10 @@ void PlannerNode::take_obstacles(std::int64_t now_ns) {
           planner().known_obstacles() > 0 && ids_taken_.count(ob.id()) > 0) {
         if (moving_warned_.insert(ob.id()).second) {
           ++unmodelled_motion_;
-          spdlog::warn("obstacle {} moves at ({:.2f}, {:.2f}) m/s by its sightings; the planner "
-                       "took it in as static",
-                       ob.id(), estimate.x(), estimate.y());
+          spdlog::warn(
+              "obstacle {} moves at ({:.2f}, {:.2f}) m/s by its sightings; the planner "
+              "took it in as static",
+              ob.id(), estimate.x(), estimate.y());
         }
       }
     }
@@ -208,8 +209,8 @@ void PlannerNode::move_to_team(const node::Tick& t) {
       planner().add_obstacle(o.id, o.center_m, o.inflated_radius_m);
     } else {
       const double age_s = 1e-9 * static_cast<double>(t.now_ns - o.t_ns);
-      planner().add_moving_obstacle(o.id, o.center_m + age_s * o.velocity_mps,
-                                    o.inflated_radius_m, o.velocity_mps);
+      planner().add_moving_obstacle(o.id, o.center_m + age_s * o.velocity_mps, o.inflated_radius_m,
+                                    o.velocity_mps);
     }
   }
   planner().set_hold(true);

@@ -89,9 +89,9 @@ TEST(System, MovingObstacleIsAvoidedInLockstep) {
     std::getline(cells, x, ',');
     std::getline(cells, y, ',');
     const double t_s = std::stod(t);
-    const double d = (Eigen::Vector2d(std::stod(x), std::stod(y)) - sc.obstacles[0].center_at(t_s))
-                         .norm() -
-                     sc.obstacles[0].radius_m;
+    const double d =
+        (Eigen::Vector2d(std::stod(x), std::stod(y)) - sc.obstacles[0].center_at(t_s)).norm() -
+        sc.obstacles[0].radius_m;
     if (d < min_m) {
       min_m = d;
       closest_at_s = t_s;

@@ -84,8 +84,7 @@ nlohmann::json scenario_json(const ScenarioResult& r) {
                         {"radius_m", w.radius_m},
                         {"inflated_radius_m", w.inflated_radius_m}};
     // Moving ones only (centre at t = 0): static summaries stay as they were.
-    if (!w.velocity_mps.isZero(0.0))
-      o["velocity_mps"] = {w.velocity_mps.x(), w.velocity_mps.y()};
+    if (!w.velocity_mps.isZero(0.0)) o["velocity_mps"] = {w.velocity_mps.x(), w.velocity_mps.y()};
     obs.push_back(o);
   }
   return {{"name", s.name},

@@ -54,16 +54,15 @@ void RunMetrics::update(const RunSample& x) {
   // plate (N >= 3) spanning its grasp points, so an obstacle inside the plate's polygon
   // counts (negative clearance), not only one near its edges.
   for (int i = 0; i < x.agents; ++i) {
-    s.min_clearance_m =
-        std::min(s.min_clearance_m,
-                 clearance_to_obstacles(x.agent_position_m[i], scenario_.team.robot_radius_m, x.t_s));
+    s.min_clearance_m = std::min(
+        s.min_clearance_m,
+        clearance_to_obstacles(x.agent_position_m[i], scenario_.team.robot_radius_m, x.t_s));
   }
   double payload_c = clearance_to_obstacles(x.payload_position_m, 0.0, x.t_s);
   for (const auto& o : scenario_.obstacles) {
-    payload_c =
-        std::min(payload_c,
-                 payload_outline_distance_m(o.center_at(x.t_s), x.grasp_position_m, x.agents) -
-                     o.radius_m);
+    payload_c = std::min(
+        payload_c,
+        payload_outline_distance_m(o.center_at(x.t_s), x.grasp_position_m, x.agents) - o.radius_m);
   }
   s.min_payload_clearance_m = std::min(s.min_payload_clearance_m, payload_c);
   s.min_clearance_m = std::min(s.min_clearance_m, payload_c);

@@ -89,12 +89,12 @@ struct MocapFrame {
 };
 
 struct ObstacleDetection {
-  std::uint32_t id{0};                                // index in Scenario::obstacles
-  Eigen::Vector2d center_m{Eigen::Vector2d::Zero()};  // [m; world xy] at first_seen_ns
-  double radius_m{0.0};                               // [m] physical radius
+  std::uint32_t id{0};                                    // index in Scenario::obstacles
+  Eigen::Vector2d center_m{Eigen::Vector2d::Zero()};      // [m; world xy] at first_seen_ns
+  double radius_m{0.0};                                   // [m] physical radius
   Eigen::Vector2d velocity_mps{Eigen::Vector2d::Zero()};  // [m/s; world xy] 0: static
-  std::int64_t first_seen_ns{0};                      // [ns] sim time of detection
-  double surface_distance_m{0.0};                     // [m] centroid -> surface at detection
+  std::int64_t first_seen_ns{0};                          // [ns] sim time of detection
+  double surface_distance_m{0.0};                         // [m] centroid -> surface at detection
 };
 
 enum class CommandResult : std::uint8_t { kOk, kUnknownAgent, kNonFinite };

@@ -140,6 +140,52 @@ TEST(CompareScenarios, GivenTheSeedThenTheSetIsRepeatableFeasibleAndReadsBackAsW
   EXPECT_GT(obstacles, 150);  // 1-4 each: the set is not mostly empty
 }
 
+// The moving-obstacle set (coflow compare --moving): seeded, 1-4 obstacles that all move
+// at 0.1-0.5 m/s (at most 3/4 of v_max), cross the straight line between 20 % and 80 % of
+// it, keep their tracks 1 m (inflated) from start and goal, and read back as written.
+TEST(CompareScenarios, MovingSetIsRepeatableCrossesTheLineAndReadsBackAsWritten) {
+  std::mt19937_64 a(1), b(1);
+  int obstacles = 0;
+  for (int i = 0; i < 100; ++i) {
+    const scenario::Scenario s = random_moving_compare_scenario(a, i);
+    const std::string y = scenario_to_yaml(s, "test");
+    EXPECT_EQ(y, scenario_to_yaml(random_moving_compare_scenario(b, i), "test"));
+    EXPECT_EQ(s.name.rfind("moving-", 0), 0u);
+    ASSERT_GE(s.obstacles.size(), 1u);
+    ASSERT_LE(s.obstacles.size(), 4u);
+    obstacles += static_cast<int>(s.obstacles.size());
+    const Eigen::Vector2d dir = (s.goal_m - s.start_m).normalized();
+    const double len = (s.goal_m - s.start_m).norm();
+    for (const scenario::Obstacle& o : s.obstacles) {
+      ASSERT_TRUE(o.moving());
+      const double speed = o.velocity_mps.norm();
+      EXPECT_GE(speed, 0.1 - 2e-3);
+      EXPECT_LE(speed, std::min(0.5, 0.75 * s.constraints.v_max_mps) + 2e-3);
+      // Where its track meets the line: between 20 % and 80 % of it (rounding aside).
+      const Eigen::Vector2d n(-dir.y(), dir.x());
+      const double t_cross = -(o.center_m - s.start_m).dot(n) / o.velocity_mps.dot(n);
+      const double along = (o.center_at(t_cross) - s.start_m).dot(dir);
+      EXPECT_GE(along, 0.2 * len - 0.05);
+      EXPECT_LE(along, 0.8 * len + 0.05);
+      const double r = scenario::inflated_radius_m(s, o);
+      const Eigen::Vector2d u = o.velocity_mps.normalized();
+      for (const Eigen::Vector2d& p : {s.start_m, s.goal_m}) {
+        const Eigen::Vector2d q = p - o.center_m;
+        EXPECT_GE(std::fabs(q.x() * u.y() - q.y() * u.x()) - r, 1.0 - 1e-9);
+      }
+    }
+    const scenario::Scenario back =
+        config::load_scenario(config::Node::load_string(y, "moving.yaml"));
+    ASSERT_EQ(back.obstacles.size(), s.obstacles.size());
+    for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+      EXPECT_EQ(back.obstacles[k].center_m, s.obstacles[k].center_m);
+      EXPECT_EQ(back.obstacles[k].velocity_mps, s.obstacles[k].velocity_mps);
+    }
+  }
+  EXPECT_GT(obstacles, 150);
+  EXPECT_EQ(random_scenario_file_name(7, true), "moving_007.yaml");
+}
+
 // GIVEN a missing file or a planner value out of range THEN one line names the file (and
 // the key), and the case is not filled.
 TEST_F(CompareTest, GivenABadFileThenOneLineNamesIt) {

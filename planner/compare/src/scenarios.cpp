@@ -95,10 +95,14 @@ void add_crossing_obstacles(std::mt19937_64& rng, int want, scenario::Scenario& 
     // Never over the start nor the goal, and apart from the others all along.
     bool ok = line_distance_m(s.start_m, o.center_m, track) - r >= 1.0 &&
               line_distance_m(s.goal_m, o.center_m, track) - r >= 1.0;
+    // Physical surfaces 0.5 m apart while the team flies (straight at v_max, plus 10 s):
+    // two people do not walk through each other. Their inflated circles may overlap (the
+    // team then goes round both).
+    const double horizon_s = len / v + 10.0;
     for (const scenario::Obstacle& other : s.obstacles)
       ok = ok && closest_approach_m(o.center_m - other.center_m,
-                                    o.velocity_mps - other.velocity_mps, 120.0) -
-                         r - scenario::inflated_radius_m(s, other) >=
+                                    o.velocity_mps - other.velocity_mps, horizon_s) -
+                         o.radius_m - other.radius_m >=
                      0.5;
     if (ok) s.obstacles.push_back(o);
   }

@@ -41,7 +41,8 @@ scenario::Scenario random_compare_scenario(std::mt19937_64& rng, int index);
 // of its length at 45-135 deg to it, at 0.1-0.5 m/s (at most 3/4 of v_max, so that the
 // team can outrun them), each timed to reach the line when the team, flying straight at
 // v_max, would be there, +-3 s; their tracks keep their inflated circles 1 m from start
-// and goal, and 0.5 m from each other for 120 s. Named moving-NNN.
+// and goal, and their physical surfaces 0.5 m apart while the team flies (length / v_max
+// + 10 s; inflated circles may overlap). Named moving-NNN.
 scenario::Scenario random_moving_compare_scenario(std::mt19937_64& rng, int index);
 // The scenario as a file `coflow run` and `coflow plan` read (contract keys only).
 std::string scenario_to_yaml(const scenario::Scenario& s, const std::string& comment);

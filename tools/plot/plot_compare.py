@@ -38,7 +38,9 @@ def plot_paths(out_dir, scenario, runs):
         return
     paths = read_paths(src)
     fig, (ax, axv) = plt.subplots(1, 2, figsize=(13, 4.8), gridspec_kw={"width_ratios": [1.6, 1]})
-    t_end = max((r.get("flight_time_s", 0) for (s, _), r in runs.items() if s == name), default=40.0)
+    # Tracks of moving obstacles over the flights that reached the goal (at most 40 s).
+    t_end = min(40.0, max((r.get("flight_time_s", 0) for (s, _), r in runs.items()
+                           if s == name and r.get("reached")), default=40.0))
     for o in scenario["obstacles"]:
         c = o["center"]
         if "velocity_mps" in o:

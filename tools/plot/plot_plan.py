@@ -59,6 +59,17 @@ def main():
 
     for o in summary.get("obstacles", []):
         cx, cy = o["center"]
+        if "velocity_mps" in o:
+            # A moving obstacle (centre at t = 0): its track over the plan, and where it is
+            # when the path comes closest to it, with the path's point then.
+            ux, uy = o["velocity_mps"]
+            d = [math.hypot(x[i] - cx - ux * t[i], y[i] - cy - uy * t[i]) for i in range(len(t))]
+            k = min(range(len(d)), key=d.__getitem__)
+            top.plot([cx, cx + ux * t[-1]], [cy, cy + uy * t[-1]], ":", color="0.35", lw=1.0)
+            top.add_patch(Circle((cx, cy), o["radius_m"], color="0.25", alpha=0.25))
+            cx, cy = cx + ux * t[k], cy + uy * t[k]
+            top.plot([x[k]], [y[k]], "x", color="k")
+            top.annotate("t = %.1f s" % t[k], (cx, cy), fontsize=8, ha="center")
         top.add_patch(Circle((cx, cy), o["inflated_radius_m"], fill=False, ls="--",
                              color="0.35", lw=1.0))
         top.add_patch(Circle((cx, cy), o["radius_m"], color="0.25", alpha=0.8))

@@ -64,6 +64,7 @@ Decision decision_from(const msg::PlannerDecision& m) {
   d.obstacle_id = static_cast<int>(m.obstacle_id());
   d.point_m = dds::to_eigen(m.point_m());
   d.radius_m = m.radius_m();
+  d.velocity_mps = dds::to_eigen(m.velocity_mps());
   return d;
 }
 
@@ -78,6 +79,7 @@ msg::PlannerDecision decision_to_msg(const Decision& d, int planner_id, std::uin
   m.obstacle_id(static_cast<std::uint32_t>(std::max(0, d.obstacle_id)));
   m.point_m(dds::to_msg(d.point_m));
   m.radius_m(d.radius_m);
+  m.velocity_mps(dds::to_msg(d.velocity_mps));
   return m;
 }
 
@@ -172,40 +174,73 @@ void PlannerNode::take_tick(const msg::Clock& tick) {
 
 void PlannerNode::take_inputs(std::int64_t now_ns) {
   if (started_ns_ < 0) started_ns_ = now_ns;
-  take_obstacles();
+  take_obstacles(now_ns);
   take_agents(now_ns);
   if (with_peer_) take_peer(now_ns);
 }
 
-void PlannerNode::take_obstacles() {
+void PlannerNode::take_obstacles(std::int64_t now_ns) {
   msg::Obstacle ob;
   while (obstacle_r_.take(ob)) {
     // Distinct obstacles: on the wall clock the simulator repeats what it has sensed.
     if (ids_seen_.insert(ob.id()).second) ++obstacles_seen_;
     const scenario::Obstacle o = adapter::from_msg(ob);
-    const double inflated_m = scenario::inflated_radius_m(ctx_.scenario(), o);
     const int id = static_cast<int>(ob.id());
-    if (std::none_of(sensed_.begin(), sensed_.end(),
-                     [id](const KnownObstacle& k) { return k.id == id; }))
-      sensed_.push_back({id, o.center_m, inflated_m});
+    const bool known = std::any_of(sensed_.begin(), sensed_.end(),
+                                   [id](const KnownObstacle& k) { return k.id == id; });
+    Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
+    if (ob.velocity_known()) {
+      velocity = dds::to_eigen(ob.velocity_mps());
+      if (!velocity.allFinite() || velocity.norm() > scenario::kMaxObstacleSpeedMps) {
+        ++bad_velocities_;
+        velocity.setZero();
+      }
+    } else {
+      // Positions only: successive sightings give the velocity (kept static once known).
+      SightingVelocity& track = sightings_[ob.id()];
+      Eigen::Vector2d estimate;
+      if (track.add(1e-9 * static_cast<double>(ob.sample_time_ns()), o.center_m) &&
+          track.estimate(&estimate) && estimate.norm() > kMovingSpeedMps && known &&
+          moving_warned_.insert(ob.id()).second) {
+        ++unmodelled_motion_;
+        spdlog::warn(
+            "obstacle {} moves at ({:.2f}, {:.2f}) m/s by its sightings; the planner took it in "
+            "as static",
+            ob.id(), estimate.x(), estimate.y());
+      }
+    }
+    if (known) continue;  // a repeated report
+    // It was at center_m at sample_time_ns: where it is now (never extrapolated backwards nor
+    // beyond kMaxExtrapolation_s of a stale sample).
+    const double age_s = std::clamp(
+        1e-9 * static_cast<double>(now_ns - static_cast<std::int64_t>(ob.sample_time_ns())), 0.0,
+        kMaxExtrapolation_s);
+    sensed_.push_back({id, o.center_m + age_s * velocity,
+                       scenario::inflated_radius_m(ctx_.scenario(), o), velocity, now_ns});
   }
   // A follower leaves them to the leader's decisions; it takes in what is left at takeover.
-  if (own_) apply_sensed();
+  if (own_) apply_sensed(now_ns);
 }
 
-void PlannerNode::apply_sensed() {
+void PlannerNode::apply_sensed(std::int64_t now_ns) {
   for (const KnownObstacle& k : sensed_) {
     Decision d;
     d.kind = DecisionKind::kObstacle;
     d.epoch = epoch_;
     d.obstacle_id = k.id;
-    d.point_m = k.center_m;
+    // A moving one where it is now (a takeover takes one in that the leader had not).
+    d.point_m = k.center_m + 1e-9 * static_cast<double>(now_ns - k.t_ns) * k.velocity_mps;
     d.radius_m = k.inflated_radius_m;
-    if (!own_->apply(d)) continue;  // known already (a repeated report)
+    d.velocity_mps = k.velocity_mps;
+    if (!own_->apply(d)) continue;  // known already
     ++obstacles_new_;
-    spdlog::info("obstacle {} known at ({:.2f}, {:.2f}) r={:.2f} m; replans {}, status {}", k.id,
-                 k.center_m.x(), k.center_m.y(), k.inflated_radius_m, planner().replans(),
-                 to_string(planner().status()));
+    spdlog::info(
+        "obstacle {} known at ({:.2f}, {:.2f}) r={:.2f} m (inflated), velocity ({:.2f}, {:.2f}) "
+        "m/s; "
+        "replans "
+        "{}, status {}",
+        k.id, d.point_m.x(), d.point_m.y(), k.inflated_radius_m, k.velocity_mps.x(),
+        k.velocity_mps.y(), planner().replans(), to_string(planner().status()));
     msg::PlannedPath path;
     path.revision(++path_revision_);
     path.known_obstacles(obstacles_seen_);
@@ -411,7 +446,7 @@ void PlannerNode::take_over(const node::Tick& t, const char* why) {
                          {"epoch", epoch_},
                          {"lead", true},
                          {"why", why}});
-  apply_sensed();  // what the leader had not taken in yet
+  apply_sensed(t.now_ns);  // what the leader had not taken in yet
 }
 
 void PlannerNode::demote(std::uint32_t epoch) {
@@ -522,6 +557,8 @@ nlohmann::json PlannerNode::summary(const node::FollowStats& follow) const {
   j["max_setpoint_speed_mps"] = max_speed_;
   j["obstacles_received"] = obstacles_seen_;
   j["obstacles_new"] = obstacles_new_;
+  j["obstacle_velocities_dropped"] = bad_velocities_;
+  j["obstacles_moving_unmodelled"] = unmodelled_motion_;
   j["step_busy_max_s"] = busy_max_s_;
   j["team_holds"] = holds_;
   j["payload_poses"] = payload_poses_;

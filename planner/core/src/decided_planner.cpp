@@ -1,13 +1,15 @@
 #include "coflow/planner/decided_planner.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 namespace coflow::planner {
 
 bool Decision::operator==(const Decision& o) const {
   return sequence == o.sequence && plan_tick == o.plan_tick && kind == o.kind && epoch == o.epoch &&
-         obstacle_id == o.obstacle_id && point_m == o.point_m && radius_m == o.radius_m;
+         obstacle_id == o.obstacle_id && point_m == o.point_m && radius_m == o.radius_m &&
+         velocity_mps == o.velocity_mps;
 }
 
 DecidedPlanner::DecidedPlanner(PlanFactory make, const Eigen::Vector2d& start_m)
@@ -20,6 +22,7 @@ DecidedPlanner::DecidedPlanner(const DecidedPlanner& o, std::unique_ptr<Centroid
       log_(o.log_),
       last_(o.last_),
       tick_(o.tick_),
+      t_s_(o.t_s_),
       replans_before_(o.replans_before_),
       changes_before_(o.changes_before_),
       restarts_(o.restarts_) {}
@@ -32,10 +35,15 @@ std::optional<DecidedPlanner> DecidedPlanner::copy() const {
 
 bool DecidedPlanner::apply(Decision d) {
   switch (d.kind) {
-    case DecisionKind::kObstacle:
-      if (!plan_->add_obstacle(d.obstacle_id, d.point_m, d.radius_m)) return false;
-      known_.push_back({d.obstacle_id, d.point_m, d.radius_m});
+    case DecisionKind::kObstacle: {
+      const bool added =
+          d.velocity_mps.isZero(0.0)
+              ? plan_->add_obstacle(d.obstacle_id, d.point_m, d.radius_m)
+              : plan_->add_moving_obstacle(d.obstacle_id, d.point_m, d.radius_m, d.velocity_mps);
+      if (!added) return false;
+      known_.push_back({d.obstacle_id, d.point_m, d.radius_m, d.velocity_mps, t_s_});
       break;
+    }
     case DecisionKind::kHold:
     case DecisionKind::kRelease: {
       const bool hold = d.kind == DecisionKind::kHold;
@@ -49,7 +57,14 @@ bool DecidedPlanner::apply(Decision d) {
       replans_before_ += plan_->replans();
       changes_before_ += plan_->streamline_changes();
       plan_ = make_(d.point_m);
-      for (const Known& k : known_) plan_->add_obstacle(k.id, k.center_m, k.inflated_radius_m);
+      for (const Known& k : known_) {
+        if (k.velocity_mps.isZero(0.0)) {
+          plan_->add_obstacle(k.id, k.center_m, k.inflated_radius_m);
+        } else {  // where it has moved to since
+          plan_->add_moving_obstacle(k.id, k.center_m + (t_s_ - k.t_s) * k.velocity_mps,
+                                     k.inflated_radius_m, k.velocity_mps);
+        }
+      }
       plan_->set_hold(true);
       ++restarts_;
       break;
@@ -65,6 +80,7 @@ bool DecidedPlanner::apply(Decision d) {
 Setpoint DecidedPlanner::step(double dt_s) {
   last_ = plan_->step(dt_s);
   ++tick_;
+  if (std::isfinite(dt_s) && dt_s > 0.0) t_s_ += dt_s;
   return *last_;
 }
 

@@ -97,7 +97,8 @@ const char* invalid_reason(const msg::CentroidSetpoint& m) {
 const char* invalid_reason(const msg::PlannerDecision& m) {
   if (m.planner_id() > 1) return "unknown planner id";
   if (m.kind() > msg::DECISION_TAKEOVER) return "unknown decision";
-  if (!finite(m.point_m()) || !std::isfinite(m.radius_m())) return "non-finite point or radius";
+  if (!finite(m.point_m()) || !std::isfinite(m.radius_m()) || !finite(m.velocity_mps()))
+    return "non-finite point, radius or velocity";
   if (m.kind() == msg::DECISION_OBSTACLE && !(m.radius_m() > 0.0)) return "obstacle radius <= 0";
   return nullptr;
 }

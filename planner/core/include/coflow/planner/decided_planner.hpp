@@ -25,7 +25,7 @@
 namespace coflow::planner {
 
 enum class DecisionKind : std::uint8_t {
-  kObstacle = 0,  // obstacle_id, point_m (centre), radius_m (inflated)
+  kObstacle = 0,  // obstacle_id, point_m (centre now), radius_m (inflated), velocity_mps
   kHold = 1,
   kRelease = 2,
   kRestart = 3,   // a new plan from point_m, the known obstacles kept, holding
@@ -40,6 +40,7 @@ struct Decision {
   int obstacle_id{-1};
   Eigen::Vector2d point_m{Eigen::Vector2d::Zero()};
   double radius_m{0.0};
+  Eigen::Vector2d velocity_mps{Eigen::Vector2d::Zero()};  // an obstacle's; zero: static
   bool operator==(const Decision& o) const;
 };
 
@@ -76,8 +77,10 @@ class DecidedPlanner {
  private:
   struct Known {
     int id;
-    Eigen::Vector2d center_m;
+    Eigen::Vector2d center_m;  // as of t_s
     double inflated_radius_m;
+    Eigen::Vector2d velocity_mps;
+    double t_s;  // the plan's time when it was taken in
   };
   DecidedPlanner(const DecidedPlanner& o, std::unique_ptr<CentroidPlanner> plan);
   PlanFactory make_;
@@ -86,6 +89,7 @@ class DecidedPlanner {
   std::vector<Decision> log_;
   std::optional<Setpoint> last_;
   std::uint64_t tick_{0};
+  double t_s_{0.0};  // the plan's time: the steps' dt summed
   int replans_before_{0}, changes_before_{0}, restarts_{0};
 };
 

@@ -13,6 +13,8 @@
 // The setpoint topic is exclusive: the agents take the strongest live writer's samples, and
 // a leader's strength grows with its epoch, so that a returning leader of an older epoch
 // never takes the team back; it sees the newer one and follows.
+#include <cstdint>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -25,6 +27,7 @@
 #include "coflow/planner/centroid_planner.hpp"
 #include "coflow/planner/decided_planner.hpp"
 #include "coflow/planner/factory.hpp"
+#include "coflow/planner/sighting_velocity.hpp"
 #include "coflow/planner/team_watch.hpp"
 
 namespace coflow::planner {
@@ -48,12 +51,12 @@ class PlannerNode final : public node::TickSteps {
   void demote(std::uint32_t epoch);
   void take_peer(std::int64_t now_ns);
   bool leader_gone() const;
-  void apply_sensed();
+  void apply_sensed(std::int64_t now_ns);
   void publish_decisions();
   void kill_if_due();
   void write_setpoint(const Setpoint& sp, const node::Tick& t, bool leading,
                       std::uint64_t plan_tick, std::int64_t stamp_ns);
-  void take_obstacles();
+  void take_obstacles(std::int64_t now_ns);
   void take_agents(std::int64_t now_ns);
   void take_agent(const msg::AgentState& a, std::int64_t now_ns);
   void take_missions();
@@ -88,11 +91,22 @@ class PlannerNode final : public node::TickSteps {
   std::size_t decisions_sent_{0};
   struct KnownObstacle {
     int id;
-    Eigen::Vector2d center_m;
+    Eigen::Vector2d center_m;  // at t_ns
     double inflated_radius_m;
+    Eigen::Vector2d velocity_mps;
+    std::int64_t t_ns;
   };
   std::vector<KnownObstacle> sensed_;  // every obstacle sensed, in arrival order
-  bool released_once_{false};          // the team has flown (before that, holding is waiting)
+  // Sources that give positions only: successive sightings of each, for its velocity.
+  std::map<std::uint32_t, SightingVelocity> sightings_;
+  std::set<std::uint32_t> moving_warned_;
+  static constexpr double kMovingSpeedMps = 0.05;     // [m/s] slower is static
+  static constexpr double kMaxExtrapolation_s = 5.0;  // [s] of a sample's age
+  // Reported velocities that were not finite or over scenario::kMaxObstacleSpeedMps: the
+  // obstacle is taken as static. Positions-only obstacles seen moving after they were
+  // taken in (the planner keeps them static: docs/planner.md, "Moving obstacles").
+  std::uint64_t bad_velocities_{0}, unmodelled_motion_{0};
+  bool released_once_{false};  // the team has flown (before that, holding is waiting)
   Eigen::Vector2d last_position_m_{Eigen::Vector2d::Zero()};  // the last setpoint's
   double last_speed_mps_{0.0};
   TeamWatch team_;

@@ -37,7 +37,11 @@ std::int64_t ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e
 // The setpoint writer as it starts: the primary leads (epoch 0), the standby follows.
 dds::QosTiming setpoint_writer_timing(const node::NodeContext& ctx) {
   dds::QosTiming q = node::setpoint_timing(ctx);
-  q.ownership_strength = ctx.options().planner_id == 0 ? leading_strength(0) : kFollowingStrength;
+  // A primary that must first see whether another planner leads (wall clock, with a peer)
+  // starts as a follower too (follow()).
+  const bool leads_at_once =
+      ctx.options().planner_id == 0 && (!ctx.layout().standby_planner || ctx.lockstep());
+  q.ownership_strength = leads_at_once ? leading_strength(0) : kFollowingStrength;
   return q;
 }
 
@@ -105,6 +109,7 @@ PlannerNode::PlannerNode(node::NodeContext& ctx)
       }),
       planner_id_(ctx.options().planner_id),
       with_peer_(ctx.layout().standby_planner),
+      primary_deciding_(planner_id_ == 0 && with_peer_ && !ctx.lockstep()),
       step_is_plan_tick_(with_peer_ && !ctx.lockstep()),
       team_(ctx.scenario().team.agents, ctx.lockstep(), agent_silence_ns(ctx)),
       setpoint_period_ns_(ctx.lockstep() || with_peer_
@@ -137,7 +142,7 @@ PlannerNode::PlannerNode(node::NodeContext& ctx)
     decisions_w_ = std::make_unique<dds::Writer<decltype(dds::kDecisionTopic)>>(
         ctx.participant(), dds::kDecisionTopic);
   }
-  if (planner_id_ == 0) {
+  if (planner_id_ == 0 && !primary_deciding_) {
     own_.emplace(make_, cfg_.start_m);
   } else {
     // A standby copies the leader's plan: its method's state must be copyable.
@@ -394,7 +399,23 @@ bool PlannerNode::answer(const node::Tick& t) {
 bool PlannerNode::follow(const node::Tick& t) {
   take_missions();  // the team's mode, for the takeover
   const std::int64_t silent_ns = t.now_ns - (leader_heard_ ? leader_heard_ns_ : started_ns_);
-  if (leader_gone()) {
+  if (primary_deciding_ && leader_heard_) {  // another leads: follow it
+    primary_deciding_ = false;
+    spdlog::warn("planner primary: another planner leads the team (epoch {}): following it",
+                 leader_epoch_);
+    leadership_.push_back({{"epoch", leader_epoch_}, {"lead", false}, {"t_ns", t.now_ns}});
+  }
+  // A primary on the wall clock writes nothing until it knows whether another planner leads
+  // (a restarted one must not write its plan from the start, which the agents would take the
+  // moment the leader misses a deadline): the peer's setpoint writer matched for a while with
+  // no leading sample from it, or no peer at all within join_s.
+  if (leader_r_->matched() >= 2 && peer_matched_ns_ < 0) peer_matched_ns_ = t.now_ns;
+  if (primary_deciding_ &&
+      ((peer_matched_ns_ >= 0 && t.now_ns - peer_matched_ns_ > kPeerSettle_ns) ||
+       silent_ns > join_ns_)) {
+    primary_deciding_ = false;
+    take_over(t, "no other planner leads", true);
+  } else if (leader_gone()) {
     take_over(t, "its setpoint writer lost liveliness");
   } else if (!leader_heard_ && join_ns_ >= 0 && silent_ns > join_ns_) {
     take_over(t, "no leader heard since the start");
@@ -415,14 +436,15 @@ bool PlannerNode::follow(const node::Tick& t) {
   return true;
 }
 
-void PlannerNode::take_over(const node::Tick& t, const char* why) {
+void PlannerNode::take_over(const node::Tick& t, const char* why, bool fresh) {
   // Lockstep: the tick the leader did not answer (every earlier one is confirmed: the follower
   // answers tick k only from the leader's k, inputs_complete); wall: where its plan is by now.
   const std::uint64_t at =
       step_is_plan_tick_ && leader_clock_.known()
           ? std::max(follower_->confirmed_tick(), leader_clock_.tick_at(t.now_ns))
           : follower_->confirmed_tick();
-  epoch_ = std::max({epoch_, leader_epoch_, follower_->epoch()}) + 1;
+  // A primary that found no other leader at its start leads as epoch 0; a takeover is one more.
+  if (!fresh) epoch_ = std::max({epoch_, leader_epoch_, follower_->epoch()}) + 1;
   own_.emplace(follower_->take_over(at));
   follower_.reset();
   Decision d;
@@ -437,7 +459,7 @@ void PlannerNode::take_over(const node::Tick& t, const char* why) {
     last_speed_mps_ = own_->last()->velocity_mps.norm();
   }
   decisions_sent_ = 0;  // our log is the leader's so far, and ours from here: all of it
-  ++takeovers_;
+  if (!fresh) ++takeovers_;
   spdlog::warn("planner {}: taking the lead ({}) at plan tick {} as epoch {}, t_ns={} step={}",
                planner_id_ == 0 ? "primary" : "standby", why, at, epoch_, t.now_ns, t.step);
   leadership_.push_back({{"t_ns", t.now_ns},

@@ -118,8 +118,9 @@ TEST(Standby, GivenThePrimaryKilledMidAvoidanceOnTheWallClockThenTheTeamFliesOnW
 }
 
 // GIVEN a standby WHEN the primary is killed mid-avoidance on the wall clock and started
-// again THEN the standby leads on, the returning primary (of the older epoch) follows it
-// rather than taking the team back from its start, and the team arrives without a hold.
+// again THEN the standby leads on, the returning primary first sees who leads and follows it
+// (it never writes its own plan from the start, which the agents would take the moment the
+// leader missed a deadline), and the team arrives without a hold or a setpoint jump.
 TEST(Standby, GivenTheKilledPrimaryStartedAgainThenItFollowsTheStandbyAndNeverTakesTheTeamBack) {
   coflow::testing::ShmJanitor janitor;
   const fs::path out = out_dir("sb_restart");
@@ -150,9 +151,10 @@ TEST(Standby, GivenTheKilledPrimaryStartedAgainThenItFollowsTheStandbyAndNeverTa
   ASSERT_TRUE(standby->wait_for_line("taking the lead", 5s)) << "the standby never took over";
   // Back, as a restarted process would be: it must see the newer epoch and follow.
   auto returned = std::make_unique<Child>(planner, with({}));
-  const auto follows = returned->wait_for_line("leads the team: following it", 10s);
+  // It writes nothing until it knows who leads, and then follows: it never leads.
+  const auto follows = returned->wait_for_line("following it", 10s);
   ASSERT_TRUE(follows) << "the returning primary did not follow";
-  EXPECT_NE(follows->find("epoch 1 (ours 0)"), std::string::npos) << *follows;
+  EXPECT_NE(follows->find("leads the team (epoch 1)"), std::string::npos) << *follows;
   const auto code = sim.wait_exit(60s);
   ASSERT_TRUE(code);
   EXPECT_EQ(*code, 0);
@@ -166,7 +168,8 @@ TEST(Standby, GivenTheKilledPrimaryStartedAgainThenItFollowsTheStandbyAndNeverTa
   const json back = read(out / "planner_summary.json");
   EXPECT_TRUE(lead.value("leading_at_end", false)) << lead.dump();
   EXPECT_FALSE(back.value("leading_at_end", true)) << back.dump();
-  EXPECT_EQ(back.value("demotions", 0), 1) << back.dump();
+  EXPECT_EQ(back.value("takeovers", -1), 0) << back.dump();
+  EXPECT_EQ(back.value("epoch", -1), 0) << back.dump();
   for (int i = 1; i <= 2; ++i) {
     const json a = read(out / ("coflow_agent_" + std::to_string(i) + "_summary.json"));
     int holds = 0;

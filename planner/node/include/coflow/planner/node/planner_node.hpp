@@ -47,7 +47,7 @@ class PlannerNode final : public node::TickSteps {
  private:
   bool lead(const node::Tick& t);
   bool follow(const node::Tick& t);
-  void take_over(const node::Tick& t, const char* why);
+  void take_over(const node::Tick& t, const char* why, bool fresh = false);
   void demote(std::uint32_t epoch);
   void take_peer(std::int64_t now_ns);
   bool leader_gone() const;
@@ -82,6 +82,10 @@ class PlannerNode final : public node::TickSteps {
   // 0 the primary, 1 the standby (--standby); with_peer_: the layout has both.
   const int planner_id_;
   const bool with_peer_;
+  // Wall clock, the primary with a peer: until it knows whether another planner leads.
+  bool primary_deciding_;
+  std::int64_t peer_matched_ns_{-1};  // when the peer's setpoint writer matched
+  static constexpr std::int64_t kPeerSettle_ns = 100'000'000;  // its samples come by then
   // Wall clock with a standby: the setpoint's step is the plan tick (write_setpoint), and the
   // leader's tick is estimated by its clock (take_over).
   const bool step_is_plan_tick_;

@@ -121,10 +121,13 @@ std::vector<std::string> paper_scenario_files() {
   return out;
 }
 
-scenario::Scenario random_compare_scenario(std::mt19937_64& rng, int index) {
+namespace {
+// The course both random sets fly: a goal 6-10 m away within 30 degrees of +x, the limits, and
+// how many obstacles to place (drawn in this order: the sets' seeds depend on it).
+scenario::Scenario random_course(std::mt19937_64& rng, const std::string& name, int* want) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   scenario::Scenario s;
-  s.name = "random-" + padded3(index);
+  s.name = name;
   s.start_m = {0.0, 0.0};
   const double heading = (2.0 * u(rng) - 1.0) * M_PI / 6.0;
   const double length = 6.0 + 4.0 * u(rng);
@@ -133,24 +136,21 @@ scenario::Scenario random_compare_scenario(std::mt19937_64& rng, int index) {
   s.constraints.kappa_max_per_m = round3(2.5 + u(rng));
   s.altitude_m = 1.0;
   s.sensing_range_m = 2.0;
-  const int want = 1 + std::min(3, static_cast<int>(4.0 * u(rng)));
+  *want = 1 + std::min(3, static_cast<int>(4.0 * u(rng)));
+  return s;
+}
+}  // namespace
+
+scenario::Scenario random_compare_scenario(std::mt19937_64& rng, int index) {
+  int want = 0;
+  scenario::Scenario s = random_course(rng, "random-" + padded3(index), &want);
   add_random_obstacles(rng, want, s);
   return s;
 }
 
 scenario::Scenario random_moving_compare_scenario(std::mt19937_64& rng, int index) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  scenario::Scenario s;
-  s.name = "moving-" + padded3(index);
-  s.start_m = {0.0, 0.0};
-  const double heading = (2.0 * u(rng) - 1.0) * M_PI / 6.0;
-  const double length = 6.0 + 4.0 * u(rng);
-  s.goal_m = {round3(length * std::cos(heading)), round3(length * std::sin(heading))};
-  s.constraints.v_max_mps = round3(1.0 / 3.0 + (0.8 - 1.0 / 3.0) * u(rng));
-  s.constraints.kappa_max_per_m = round3(2.5 + u(rng));
-  s.altitude_m = 1.0;
-  s.sensing_range_m = 2.0;
-  const int want = 1 + std::min(3, static_cast<int>(4.0 * u(rng)));
+  int want = 0;
+  scenario::Scenario s = random_course(rng, "moving-" + padded3(index), &want);
   add_crossing_obstacles(rng, want, s);
   return s;
 }

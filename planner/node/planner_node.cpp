@@ -447,6 +447,10 @@ void PlannerNode::take_over(const node::Tick& t, const char* why, bool fresh) {
   if (!fresh) epoch_ = std::max({epoch_, leader_epoch_, follower_->epoch()}) + 1;
   own_.emplace(follower_->take_over(at));
   follower_.reset();
+  // Wall clock: our tick `at` is due when the leader's would have been (its clock, as we see it).
+  plan_origin_ns_ =
+      (leader_clock_.known() && step_is_plan_tick_ ? leader_clock_.time_of(at) : t.now_ns) -
+      static_cast<std::int64_t>(at) * ns(cfg_.dt_s);
   Decision d;
   d.kind = DecisionKind::kTakeover;
   d.epoch = epoch_;
@@ -476,23 +480,47 @@ void PlannerNode::demote(std::uint32_t epoch) {
                planner_id_ == 0 ? "primary" : "standby", epoch, epoch_);
   leadership_.push_back({{"epoch", epoch}, {"lead", false}});
   own_.reset();
+  plan_origin_ns_ = -1;
   follower_.emplace(make_, cfg_.start_m, cfg_.dt_s);
   for (const Decision& x : peer_log_) follower_->take(x);
   setpoint_w_.set_strength(kFollowingStrength);
   ++demotions_;
 }
 
+std::uint64_t PlannerNode::ticks_due(const node::Tick& t) {
+  if (ctx_.lockstep()) return 1;
+  const std::int64_t dt_ns = ns(cfg_.dt_s);
+  const auto taken = static_cast<std::int64_t>(own_->tick());
+  if (plan_origin_ns_ < 0) plan_origin_ns_ = t.now_ns - taken * dt_ns;
+  // The newest tick begun by now; the plan steps through it (none when a cycle came early).
+  const std::int64_t due = std::max<std::int64_t>(0, (t.now_ns - plan_origin_ns_) / dt_ns);
+  std::int64_t n = due + 1 - taken;
+  if (n < 1) n = own_->last() ? 0 : 1;
+  if (n > static_cast<std::int64_t>(kMaxCatchUpTicks)) {
+    // A stall longer than the hold's time-out: the agents held, the plan resumes from here.
+    plan_origin_ns_ += (n - static_cast<std::int64_t>(kMaxCatchUpTicks)) * dt_ns;
+    n = static_cast<std::int64_t>(kMaxCatchUpTicks);
+    ++late_shifts_;
+  }
+  if (n > 1) catch_up_steps_ += static_cast<std::uint64_t>(n - 1);
+  return static_cast<std::uint64_t>(n);
+}
+
 bool PlannerNode::lead(const node::Tick& t) {
   decide_hold(t);
+  const std::uint64_t n = ticks_due(t);
   const std::int64_t t0 = runtime::WallClock().now_ns();
-  const Setpoint sp = own_->step(cfg_.dt_s);
+  for (std::uint64_t i = 0; i < n; ++i) {
+    const Setpoint s = own_->step(cfg_.dt_s);
+    if (s.velocity_mps.norm() >= cfg_.kappa_min_speed_mps)
+      max_kappa_ = std::max(max_kappa_, std::fabs(s.kappa_per_m));
+    max_speed_ = std::max(max_speed_, s.velocity_mps.norm());
+  }
+  const Setpoint sp = *own_->last();
   last_position_m_ = sp.position_m;
   last_speed_mps_ = sp.velocity_mps.norm();
   busy_max_s_ =
       std::max(busy_max_s_, 1e-9 * static_cast<double>(runtime::WallClock().now_ns() - t0));
-  if (sp.velocity_mps.norm() >= cfg_.kappa_min_speed_mps)
-    max_kappa_ = std::max(max_kappa_, std::fabs(sp.kappa_per_m));
-  max_speed_ = std::max(max_speed_, sp.velocity_mps.norm());
   if (planner().status() != last_status_) {
     spdlog::info("planner {} -> {} at t_ns={}", to_string(last_status_),
                  to_string(planner().status()), t.now_ns);
@@ -506,7 +534,12 @@ bool PlannerNode::lead(const node::Tick& t) {
   if (with_peer_) publish_decisions();
   if (t.now_ns - setpoint_sent_ns_ >= setpoint_period_ns_ - setpoint_period_ns_ / 4 ||
       ticks_ == 0 || planner().status() != sent_status_) {
-    write_setpoint(sp, t, true, own_->tick() - 1, t.now_ns);
+    // Stamped with its tick's time (wall: when the plan was due there, not when the cycle ran).
+    const std::uint64_t tick = own_->tick() - 1;
+    write_setpoint(sp, t, true, tick,
+                   ctx_.lockstep()
+                       ? t.now_ns
+                       : plan_origin_ns_ + static_cast<std::int64_t>(tick) * ns(cfg_.dt_s));
     setpoint_sent_ns_ = t.now_ns;
     sent_status_ = planner().status();
   }
@@ -582,6 +615,10 @@ nlohmann::json PlannerNode::summary(const node::FollowStats& follow) const {
   j["obstacle_velocities_dropped"] = bad_velocities_;
   j["obstacles_moving_unmodelled"] = unmodelled_motion_;
   j["step_busy_max_s"] = busy_max_s_;
+  // Wall clock: plan ticks stepped by late cycles to keep the wall's time, and stalls beyond
+  // kMaxCatchUpTicks after which the plan resumed later than the wall (ticks_due).
+  j["catch_up_steps"] = catch_up_steps_;
+  j["late_shifts"] = late_shifts_;
   j["team_holds"] = holds_;
   j["payload_poses"] = payload_poses_;
   j["payload_to_setpoint_max_m"] = payload_lag_max_m_;

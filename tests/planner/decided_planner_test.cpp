@@ -129,6 +129,24 @@ TEST(Follower, GivenNoNewDecisionThenItsForecastIsTheLeadersPlanAhead) {
               f.setpoints[501 + Follower::kMaxAhead]);
 }
 
+// GIVEN the leader's decision of tick 700 (an obstacle taken in) here but every setpoint from
+// tick 690 on lost WHEN the standby forecasts past it THEN the forecast has the obstacle, as
+// the leader's plan had (a forecast without it would turn the team late).
+TEST(Follower, GivenADecisionHereButItsSetpointsLostThenTheForecastAppliesItAtItsTick) {
+  const scenario::Scenario s = course();
+  const Flight f = lead(s, 1000);
+  ASSERT_EQ(f.log.back().plan_tick, 700u);
+  Follower follower(hpf(s), s.start_m, 0.01);
+  for (const Decision& d : f.log) follower.take(d);
+  follower.confirmed(689, f.applied[689]);
+  EXPECT_EQ(follower.confirmed_tick(), 690u);
+  EXPECT_EQ(follower.pending(), 1u);
+  for (std::uint64_t k : {700u, 731u, 789u}) expect_same(*follower.forecast(k), f.setpoints[k]);
+  // The copy itself stays where it was confirmed, the decision still pending.
+  EXPECT_EQ(follower.confirmed_tick(), 690u);
+  EXPECT_EQ(follower.pending(), 1u);
+}
+
 TEST(Follower, GivenATakeoverThenThePlanGoesOnAsTheLeadersWould) {
   const scenario::Scenario s = course();
   const Flight f = lead(s, 1400);

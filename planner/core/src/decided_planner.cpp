@@ -129,8 +129,16 @@ std::optional<Setpoint> Follower::forecast(std::uint64_t plan_tick) const {
   std::optional<DecidedPlanner> ahead = plan_.copy();
   if (!ahead) return std::nullopt;
   const std::uint64_t until = std::min(plan_tick, plan_.tick() + kMaxAhead);
+  // The leader's decisions already here are applied at their ticks, as it did: a decision
+  // whose confirming setpoint was lost (the obstacle taken in) must not be forecast without.
+  std::uint32_t next = next_sequence_;
   Setpoint sp{};
-  while (ahead->tick() <= until) sp = ahead->step(dt_s_);
+  while (ahead->tick() <= until) {
+    for (auto it = pending_.find(next);
+         it != pending_.end() && it->second.plan_tick == ahead->tick(); it = pending_.find(++next))
+      ahead->apply(it->second);
+    sp = ahead->step(dt_s_);
+  }
   return sp;
 }
 

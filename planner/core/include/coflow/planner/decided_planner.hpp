@@ -107,8 +107,8 @@ class Follower {
   // the copy advances through that tick, if every one of those decisions is here.
   void confirmed(std::uint64_t plan_tick, std::uint32_t decisions);
   // The leader's plan as of `plan_tick` (at least the confirmed one): the copy stepped ahead
-  // on a copy of itself, at most kMaxAhead ticks. nullopt before the first confirmation or
-  // when the method's state cannot be copied.
+  // on a copy of itself with the decisions here applied at their ticks, at most kMaxAhead. nullopt
+  // before the first confirmation or when the method's state cannot be copied.
   std::optional<Setpoint> forecast(std::uint64_t plan_tick) const;
   // Takeover: the copy stepped to `plan_tick` (its next step is that tick's) becomes the
   // caller's own plan, its log the leader's so far.
@@ -124,7 +124,7 @@ class Follower {
   // their tick (counted once each).
   std::uint64_t waits() const { return waits_; }
 
-  static constexpr std::uint64_t kMaxAhead = 100;  // ticks: 1 s at 100 Hz
+  static constexpr std::uint64_t kMaxAhead = 100;  // ticks: 0.5 s at 200 Hz
 
  private:
   bool apply_due();  // the next pending decision, if due at the copy's tick

@@ -46,6 +46,8 @@ class PlannerNode final : public node::TickSteps {
 
  private:
   bool lead(const node::Tick& t);
+  // Wall clock: how many plan ticks this cycle steps (lockstep: one).
+  std::uint64_t ticks_due(const node::Tick& t);
   bool follow(const node::Tick& t);
   void take_over(const node::Tick& t, const char* why, bool fresh = false);
   void demote(std::uint32_t epoch);
@@ -90,7 +92,14 @@ class PlannerNode final : public node::TickSteps {
   // leader's tick is estimated by its clock (take_over).
   const bool step_is_plan_tick_;
   std::optional<DecidedPlanner> own_;  // leading
-  std::optional<Follower> follower_;   // following
+  // Wall clock, leading: when plan tick 0 began (our clock). Tick k is due at origin + k dt, and
+  // a cycle steps the plan through every tick due by now (a late cycle catches up, at most
+  // kMaxCatchUpTicks at once): the plan keeps the wall's time, and each setpoint is stamped with
+  // its tick's time, so that a late cycle is no jump of the agents' reference.
+  std::int64_t plan_origin_ns_{-1};
+  static constexpr std::uint64_t kMaxCatchUpTicks = 20;  // 0.1 s at 200 Hz: the hold's time-out
+  std::uint64_t catch_up_steps_{0}, late_shifts_{0};
+  std::optional<Follower> follower_;  // following
   std::uint32_t epoch_{0};
   std::size_t decisions_sent_{0};
   struct KnownObstacle {

@@ -34,6 +34,9 @@ struct Script {
   double ends_at_s{kNever};  // [s] after the start, on its own
   ProcessEnd end{true, "exited with status 0", false};
   double stops_after_s{0.5};  // [s] after being told to stop; kNever: ignores it
+  // Each life after a restart: ends this long after it started again (kNever: runs on).
+  double restarted_lives_s{kNever};
+  ProcessEnd restarted_end{false, "killed by SIGKILL", false};
 };
 
 class FakeBackend : public ProcessBackend {
@@ -69,6 +72,17 @@ class FakeBackend : public ProcessBackend {
   }
   void force_stop(std::size_t i) override { ++forced_[i]; }
   double stop_margin_s() const override { return margin_s; }
+  std::string restart(std::size_t i, int life) override {
+    if (!restart_error.empty()) return restart_error;
+    restarted.push_back({i, life});
+    done_[i] = false;
+    s_[i].ends_at_s =
+        s_[i].restarted_lives_s == kNever ? kNever : now_ - kT0 + s_[i].restarted_lives_s;
+    s_[i].end = s_[i].restarted_end;
+    return {};
+  }
+  std::vector<std::pair<std::size_t, int>> restarted;  // (process, life)
+  std::string restart_error;
 
   double told_at(std::size_t i) const { return told_[i] - kT0; }  // kNever - kT0 if never
   int forced(std::size_t i) const { return forced_[i]; }
@@ -116,6 +130,7 @@ class FakeStop : public StopSource {
 };
 
 Script sim(double ends_at_s) { return {{Role::kSim, 0}, ends_at_s}; }
+Script standby(double ends_at_s) { return {{Role::kPlanner, 1}, ends_at_s}; }
 Script planner(double ends_at_s) { return {{Role::kPlanner, 0}, ends_at_s}; }
 Script agent(int id, double ends_at_s, ProcessEnd end = {true, "exited with status 0", false}) {
   return {{Role::kAgent, id}, ends_at_s, std::move(end)};
@@ -294,6 +309,101 @@ TEST(Supervisor, GivenATeamWithoutASimulatorThenThePlannerIsTheMaster) {
 // GIVEN a run whose second process was never built (deploy/demo.sh builds only the demo's)
 // WHEN the local backend starts it THEN one line names the executable and how to build it,
 // and no process was started (the first one neither: no half-started run).
+// restart: on-failure, every process but the simulator.
+SupervisorOptions restarting(const FakeBackend& b, std::vector<std::string>* reported) {
+  SupervisorOptions o;
+  o.restartable = [&b](std::size_t i) { return b.process(i).role != Role::kSim; };
+  if (reported != nullptr) o.report = [reported](const std::string& l) { reported->push_back(l); };
+  return o;
+}
+
+// GIVEN restart on-failure WHEN an agent is killed mid-flight THEN it is started again at once
+// (its second life), said, and the run ends as it should when the master ends.
+TEST(Supervisor, GivenRestartOnFailureWhenAnAgentIsKilledThenItIsStartedAgainAndTheRunSucceeds) {
+  Script a = agent(1, 5.0, {false, "killed by SIGKILL", false});
+  FakeBackend b({sim(20.0), planner(20.1), a, agent(2, 20.2)});
+  std::vector<std::string> reported;
+  const FlightResult r = fly(b, restarting(b, &reported));
+  EXPECT_TRUE(r.ok()) << r.failure;
+  ASSERT_EQ(b.restarted.size(), 1u);
+  EXPECT_EQ(b.restarted[0], (std::pair<std::size_t, int>{2, 2}));
+  ASSERT_EQ(r.restarts.size(), 1u);
+  EXPECT_EQ(r.restarts[0].label, "agent 1");
+  EXPECT_EQ(r.restarts[0].how, "killed by SIGKILL");
+  EXPECT_EQ(r.restarts[0].life, 2);
+  EXPECT_DOUBLE_EQ(r.restarts[0].at_s, 5.0);
+  EXPECT_EQ(reported, std::vector<std::string>{
+                          "lost agent 1: killed by SIGKILL; started again (restart 1 of 5)"});
+  // Nobody is stopped before the master's end (the restarted one lingers after it, as any).
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_GE(b.told_at(i), 20.0) << i;
+}
+
+// GIVEN restart on-failure WHEN a process dies in every life THEN it is started again
+// max_restarts times, and the next death is the run's failure.
+TEST(Supervisor, GivenAProcessThatDiesInEveryLifeThenAfterMaxRestartsTheRunFails) {
+  Script a = agent(1, 5.0, {false, "killed by SIGSEGV", false});
+  a.restarted_lives_s = 1.0;
+  a.restarted_end = {false, "killed by SIGSEGV", false};
+  FakeBackend b({sim(kNever), planner(kNever), a});
+  SupervisorOptions o = restarting(b, nullptr);
+  o.max_restarts = 2;
+  const FlightResult r = fly(b, o);
+  EXPECT_EQ(b.restarted.size(), 2u);
+  EXPECT_EQ(r.failure, "lost agent 1: killed by SIGSEGV (last line: agent_1 said bye)");
+  EXPECT_DOUBLE_EQ(b.told_at(0), 7.0);  // died at 5, 6 and 7
+}
+
+// GIVEN restart on-failure WHEN a process refuses its input (exit 2), or the simulator (the
+// aircraft) dies THEN neither is started again: the run stops at once.
+TEST(Supervisor, GivenARefusalOrALostSimulatorThenNothingIsStartedAgain) {
+  {
+    FakeBackend b({sim(kNever), planner(kNever),
+                   agent(1, 4.0, {false, "exited with status 2", false, true})});
+    const FlightResult r = fly(b, restarting(b, nullptr));
+    EXPECT_TRUE(b.restarted.empty());
+    EXPECT_FALSE(r.ok());
+    EXPECT_DOUBLE_EQ(b.told_at(0), 4.0);
+  }
+  {
+    Script s = sim(3.0);
+    s.end = {false, "killed by SIGKILL", false};
+    FakeBackend b({s, planner(kNever), agent(1, kNever)});
+    const FlightResult r = fly(b, restarting(b, nullptr));
+    EXPECT_TRUE(b.restarted.empty());
+    EXPECT_EQ(r.failure, "lost sim: killed by SIGKILL (last line: sim said bye)");
+  }
+  {
+    FakeBackend b(
+        {sim(kNever), planner(kNever), agent(1, 2.0, {false, "killed by SIGKILL", false})});
+    b.restart_error = "cannot start coflow_agent";
+    std::vector<std::string> reported;
+    const FlightResult r = fly(b, restarting(b, &reported));
+    ASSERT_FALSE(reported.empty());
+    EXPECT_EQ(reported[0],
+              "lost agent 1: killed by SIGKILL; not started again: cannot start coflow_agent");
+    EXPECT_EQ(r.failure, "lost agent 1: killed by SIGKILL (last line: agent_1 said bye)");
+  }
+}
+
+// GIVEN a standby planner WHEN the primary is lost THEN the run flies on: said, counted as
+// covered, not failed (docs/failsafe.md, "A second planner").
+TEST(Supervisor, GivenALostPlannerWhosePeerRunsThenItIsCoveredNotFailed) {
+  Script p = planner(5.0);
+  p.end = {false, "killed by SIGKILL", false};
+  FakeBackend b({sim(20.0), p, standby(20.1), agent(1, 20.2)});
+  std::vector<std::string> reported;
+  SupervisorOptions o;
+  o.report = [&](const std::string& l) { reported.push_back(l); };
+  Supervisor s(b, o);
+  const FakeStop none(b);
+  const FlightResult r = s.run(none);
+  EXPECT_TRUE(r.ok()) << r.failure;
+  EXPECT_EQ(s.covered_count(), 1);
+  EXPECT_EQ(s.lost_count(), 0);
+  EXPECT_EQ(reported,
+            std::vector<std::string>{"lost planner: killed by SIGKILL; planner standby leads on"});
+}
+
 TEST(LocalBackend, GivenAnExecutableThatIsNotBuiltThenOneLineNamesItAndNothingStarts) {
   const std::string log_dir =
       (std::filesystem::temp_directory_path() / ("coflow_backend_" + std::to_string(getpid())))

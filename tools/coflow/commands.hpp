@@ -13,6 +13,7 @@ struct RunArgs {
   std::string security_dir;  // DDS Security folder (coflow security init); "" = plain DDS
   std::string record;        // an MCAP file of every topic of the flight (coflow record); "" none
   std::string record_compression{"none"};  // its chunks: none, lz4, zstd
+  std::string restart{"no"};  // "on-failure": a process that dies is started again (wall clock)
   bool quiet{false};
   bool print_json{true};  // the merged summary on stdout (coflow demo prints its lines instead)
 };

@@ -101,6 +101,22 @@ std::string LocalBackend::start() {
   return {};
 }
 
+std::string LocalBackend::restart(std::size_t i, int life) {
+  if (i >= children_.size() || !children_[i].exited()) return "it has not ended";
+  runtime::SpawnOptions so;
+  so.output_path = log_dir_ + "/" + p_[i].log_name() + ".log";
+  so.append_output = true;  // the life before it stays in the same log
+  std::vector<std::string> args = p_[i].args;
+  args.push_back("--life");
+  args.push_back(std::to_string(life));
+  try {
+    children_[i] = runtime::ChildProcess(p_[i].path, args, so);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return {};
+}
+
 double LocalBackend::now_s() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }

@@ -55,6 +55,8 @@ class LocalBackend : public ProcessBackend {
   std::string last_line(std::size_t i) override;
   void tell_stop(std::size_t i) override;
   void force_stop(std::size_t i) override;
+  // The same executable and arguments, with --life; its log appended to.
+  std::string restart(std::size_t i, int life) override;
 
  private:
   std::vector<LocalProcess> p_;

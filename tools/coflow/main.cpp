@@ -123,6 +123,10 @@ void add_run(CLI::App& app, Commands& out) {
   run->add_option("--record", a->record, "record every topic of the flight to this MCAP file");
   run->add_option("--record-compression", a->record_compression, "chunks of --record")
       ->check(CLI::IsMember({"none", "lz4", "zstd"}));
+  run->add_option("--restart", a->restart,
+                  "on-failure: an agent or a bridge that dies is started again at once (wall "
+                  "clock; docs/failsafe.md)")
+      ->check(CLI::IsMember({"no", "on-failure"}));
   run->add_flag("--quiet", a->quiet, "no progress line");
   out.push_back({run, [a] { return coflow::tools::run(*a); }});
 }

@@ -142,6 +142,11 @@ int check_inputs(const RunArgs& args, check::CheckedScenario& checked, int domai
     return config::report_config_error(e);
   }
   if (!args.security_dir.empty() && !security_files_ok(args, checked.layout, domain_id)) return 2;
+  if (args.restart == "on-failure" && args.clock != "wall") {
+    std::cerr << "coflow run: --restart on-failure needs --clock wall (a lockstep run stops at a "
+                 "lost process, so that its truth stays repeatable)\n";
+    return 2;
+  }
   if (const std::string why = check_run_name(name); !why.empty()) {
     std::cerr << "coflow run: --name: " << why << "\n";
     return 2;
@@ -198,6 +203,10 @@ int run(const RunArgs& args) {
   LocalBackend backend(local_processes(args, checked, rec), logs.string());
   SupervisorOptions so;
   if (progress) so.progress = [&](double elapsed_s) { progress->print(elapsed_s); };
+  so.report = [&](const std::string& line) {
+    std::cerr << (progress ? "\n" : "") << "coflow run: " << line << "\n";
+  };
+  if (args.restart == "on-failure") so.restartable = restartable(checked.layout, backend);
   const FlightResult r = Supervisor(backend, so).run(stop);
   progress.reset();
   if (!args.quiet) std::cerr << "\n";
@@ -211,6 +220,7 @@ int run(const RunArgs& args) {
               << rj["channels"].size() << " channels to " << args.record << " (" << rj["dropped"]
               << " dropped, " << rj["missed"] << " missed)\n";
   }
+  summary["restarts"] = restarts_json(r.restarts);
   summary["run"] = name;
   summary["clock"] = args.clock;
   summary["wall_time_s"] = r.wall_time_s;

@@ -42,6 +42,8 @@ std::unique_ptr<NodeContext> NodeContext::create(int argc, char** argv, const st
   app.add_option("--topic-prefix", o.dds.topic_prefix, "prefix of every topic name");
   app.add_option("--partition", o.dds.partition,
                  "DDS partition of every endpoint (coflow run: one per run)");
+  app.add_option("--life", o.life, "times the run started this process (a restart: 2, 3, ...)")
+      ->check(CLI::Range(1, 1000));
   app.add_option("--security", o.dds.security_dir,
                  "DDS Security folder (coflow security init); default plain");
   if (with_id)
@@ -75,6 +77,7 @@ std::unique_ptr<NodeContext> NodeContext::create(int argc, char** argv, const st
   if (standby) ctx->name_ = name + "_standby";
   o.dds.name = ctx->name_;
   runtime::init_logging({ctx->name_, "", o.log_level});
+  if (o.life > 1) spdlog::warn("{}: started again by the run (life {})", ctx->name_, o.life);
   try {
     ctx->root_ = config::Node::load_file(o.scenario_file);
     ctx->scenario_ = config::load_scenario(*ctx->root_);

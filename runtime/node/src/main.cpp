@@ -1,7 +1,11 @@
 #include "coflow/node/main.hpp"
 
+#include <signal.h>
+
 #include <chrono>
+#include <cstdlib>
 #include <iostream>
+#include <thread>
 
 #include "coflow/config/scenario_loader.hpp"
 
@@ -19,6 +23,23 @@ bool publisher_acked(dds::Participant& p, std::int32_t wait_ms) {
   const eprosima::fastrtps::Duration_t d(wait_ms / 1000,
                                          static_cast<std::uint32_t>(wait_ms % 1000) * 1000000U);
   return p.publisher().wait_for_acknowledgments(d) == ReturnCode_t::RETCODE_OK;
+}
+// Fault injection for the restart tests: COFLOW_TEST_KILL=<name>@<seconds> (agent_2@6) makes
+// that process's first life SIGKILL itself that long after it started (a restarted one
+// lives on).
+void arm_test_kill(const NodeContext& ctx) {
+  const char* v = std::getenv("COFLOW_TEST_KILL");
+  if (v == nullptr || ctx.options().life != 1) return;
+  const std::string s = v;
+  const std::size_t at = s.find('@');
+  const std::string who = s.substr(0, at == std::string::npos ? 0 : at);
+  if (at == std::string::npos || (who != ctx.name() && "coflow_" + who != ctx.name())) return;
+  const double after_s = std::atof(s.c_str() + at + 1);
+  spdlog::warn("test: {} kills itself {} s from now", ctx.name(), after_s);
+  std::thread([after_s] {
+    std::this_thread::sleep_for(std::chrono::duration<double>(after_s));
+    ::raise(SIGKILL);
+  }).detach();
 }
 }  // namespace
 
@@ -41,6 +62,7 @@ int run_main(int argc, char** argv, const NodeSpec& spec,
   auto ctx = NodeContext::create(argc, argv, spec.name, spec.with_id, rc,
                                  spec.with_flight_controller_side, spec.with_standby);
   if (!ctx) return rc;
+  arm_test_kill(*ctx);
   try {
     rc = body(*ctx);
   } catch (const config::ConfigError& e) {

@@ -70,7 +70,9 @@ ChildProcess::ChildProcess(const std::string& path, const std::vector<std::strin
   argv.push_back(nullptr);
   int out_fd = -1;
   if (!options.output_path.empty()) {
-    out_fd = ::open(options.output_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    out_fd =
+        ::open(options.output_path.c_str(),
+               O_WRONLY | O_CREAT | O_CLOEXEC | (options.append_output ? O_APPEND : O_TRUNC), 0644);
     if (out_fd < 0) throw std::runtime_error(options.output_path + ": " + ::strerror(errno));
   }
   int err_fd = -1;
@@ -98,6 +100,18 @@ ChildProcess::ChildProcess(ChildProcess&& o) noexcept
     : pid_(o.pid_), pidfd_(o.pidfd_), exited_(o.exited_), status_(o.status_) {
   o.pid_ = -1;
   o.pidfd_ = -1;
+}
+
+ChildProcess& ChildProcess::operator=(ChildProcess&& o) noexcept {
+  if (this == &o) return *this;
+  if (pidfd_ >= 0) ::close(pidfd_);
+  pid_ = o.pid_;
+  pidfd_ = o.pidfd_;
+  exited_ = o.exited_;
+  status_ = o.status_;
+  o.pid_ = -1;
+  o.pidfd_ = -1;
+  return *this;
 }
 
 ChildProcess::~ChildProcess() {

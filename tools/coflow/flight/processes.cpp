@@ -24,4 +24,32 @@ std::vector<std::string> own_arguments(const config::RunProcess& p,
   return {};
 }
 
+bool may_restart(const config::RunProcess& p, const config::RunLayout& layout) {
+  using Role = config::RunProcess::Role;
+  switch (p.role) {
+    case Role::kSim:
+      return false;
+    case Role::kPlanner:
+      return layout.standby_planner;
+    case Role::kAgent:
+    case Role::kMocapBridge:
+    case Role::kPx4Bridge:
+    case Role::kArmBridge:
+      return true;
+  }
+  return false;
+}
+
+std::function<bool(std::size_t)> restartable(const config::RunLayout& layout,
+                                             const ProcessBackend& backend) {
+  return [&layout, &backend](std::size_t i) { return may_restart(backend.process(i), layout); };
+}
+
+nlohmann::json restarts_json(const std::vector<Restart>& restarts) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const Restart& r : restarts)
+    a.push_back({{"process", r.label}, {"after", r.how}, {"at_s", r.at_s}, {"life", r.life}});
+  return a;
+}
+
 }  // namespace coflow::tools

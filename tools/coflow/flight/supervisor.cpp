@@ -35,6 +35,7 @@ Supervisor::Supervisor(ProcessBackend& backend, const SupervisorOptions& options
 FlightResult Supervisor::run(const StopSource& stop) {
   start_s_ = b_.now_s();
   w_.assign(b_.size(), Watch{});
+  lives_.assign(b_.size(), 1);
   master_ = master_of(b_);
   if (const std::string why = b_.start(); !why.empty()) begin_stop(why);
   double last_progress_s = 0.0;
@@ -49,7 +50,7 @@ FlightResult Supervisor::run(const StopSource& stop) {
       if (o_.progress) o_.progress(last_progress_s);
     }
   }
-  return {failure_, elapsed_s()};
+  return {failure_, elapsed_s(), restarts_};
 }
 
 void Supervisor::take_ends() {
@@ -78,6 +79,7 @@ void Supervisor::judge(std::size_t i) {
     return;
   }
   if (w.end.clean) return;  // the end of the run seen first? judged after the grace
+  if (restarted(i)) return;
   w.judged = true;
   if (covered(i)) return;
   lose(i, w.end.how);
@@ -124,6 +126,27 @@ bool Supervisor::covered(std::size_t i) {
     return true;
   }
   return false;
+}
+
+bool Supervisor::restarted(std::size_t i) {
+  const ProcessEnd& e = w_[i].end;
+  if (!o_.restartable || i == master_ || master_done_ || e.refused || e.link_lost ||
+      lives_[i] > o_.max_restarts || !o_.restartable(i))
+    return false;
+  const int life = lives_[i] + 1;
+  const std::string why = b_.restart(i, life);
+  std::string line = "lost " + b_.label(i) + ": " + e.how;
+  if (!why.empty()) {
+    if (o_.report) o_.report(line + "; not started again: " + why);
+    return false;
+  }
+  lives_[i] = life;
+  restarts_.push_back({b_.label(i), e.how, elapsed_s(), life});
+  if (o_.report)
+    o_.report(line + "; started again (restart " + std::to_string(life - 1) + " of " +
+              std::to_string(o_.max_restarts) + ")");
+  w_[i] = Watch{};
+  return true;
 }
 
 void Supervisor::lose(std::size_t i, const std::string& why) {

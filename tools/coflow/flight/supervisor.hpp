@@ -11,6 +11,10 @@
 //   - any other end is a lost process, named with its last log line. Locally that stops the
 //     run; across computers the others are left to the team's failsafes (docs/failsafe.md)
 //     unless the master was lost or the way to a process (its ssh session);
+//   - a process the options allow to restart (restart: on-failure; an agent or a bridge, or
+//     a planner whose peer runs; never the master) that dies is started again at once, at
+//     most `max_restarts` times, said and counted, not failed; one that refused its input
+//     (exit 2) or whose way is lost is not (it would only refuse or be lost again);
 //   - a stop signal, or a run longer than `timeout_s`, stops every process;
 //   - once the processes are told to stop, how they end is in their logs, not judged.
 // The first failure is the run's. No clock of its own: the backend's, so that the rules are
@@ -58,6 +62,8 @@ class ProcessBackend {
   virtual std::string last_line(std::size_t i) = 0;            // of its own output; "" if none
   virtual void tell_stop(std::size_t i) = 0;   // politely (SIGTERM; the ssh session's lifeline)
   virtual void force_stop(std::size_t i) = 0;  // not politely; may be called again, harder
+  // Starts process i again after it ended (its `life` from 2 on): "" or why not.
+  virtual std::string restart(std::size_t /*i*/, int /*life*/) { return "no restart here"; }
   // [s] beyond grace_s between telling and forcing (the computer's own grace, a round trip).
   virtual double stop_margin_s() const { return 0.0; }
 };
@@ -68,11 +74,23 @@ struct SupervisorOptions {
   bool stop_on_loss{true};   // false: across computers, the failsafes fly on (see above)
   std::function<void(double elapsed_s)> progress;       // about once a second, if set
   std::function<void(const std::string& line)> report;  // each lost process, at once, if set
+  // Which processes are started again when they die (empty: none); see above.
+  std::function<bool(std::size_t)> restartable;
+  int max_restarts{5};  // per process and run
+};
+
+// A process started again.
+struct Restart {
+  std::string label;  // "agent 2"
+  std::string how;    // how its previous life ended: "killed by SIGKILL"
+  double at_s{0.0};   // [s] since the run began
+  int life{2};
 };
 
 struct FlightResult {
   std::string failure;  // "" when the run ended as it should, else the first failure
   double wall_time_s{0.0};
+  std::vector<Restart> restarts;
   bool ok() const { return failure.empty(); }
 };
 
@@ -94,7 +112,8 @@ class Supervisor {
   void judge(std::size_t i);
   void check_deadlines();
   void lose(std::size_t i, const std::string& why);
-  bool covered(std::size_t i);  // a lost planner whose peer runs on
+  bool covered(std::size_t i);    // a lost planner whose peer runs on
+  bool restarted(std::size_t i);  // started again (restartable), said
   void begin_stop(const std::string& why);
   double next_deadline_s() const;
   bool all_ended() const;
@@ -108,7 +127,9 @@ class Supervisor {
   bool master_done_{false}, stopping_{false};
   double master_done_at_s_{0.0}, force_at_s_{0.0};
   int lost_{0};
-  int covered_{0};  // lost planners whose peer led on
+  int covered_{0};          // lost planners whose peer led on
+  std::vector<int> lives_;  // per process: 1 + its restarts
+  std::vector<Restart> restarts_;
   std::string failure_;
 };
 

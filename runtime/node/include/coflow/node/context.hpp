@@ -31,6 +31,9 @@ struct CommonOptions {
   int id{0};  // agents: 1..N
   // The planner: 0 the primary, 1 the standby (--standby; docs/failsafe.md "A second planner").
   int planner_id{0};
+  // How many times the run has started this process (--life): 2 and more after a restart
+  // (restart: on-failure), which reads its state before it commands (docs/failsafe.md).
+  int life{1};
   // The simulator: a second participant, of the same profile but bound to this address, for
   // its flight-controller side (what stands in for each aircraft's own flight controller,
   // local on a real aircraft), so that a rehearsal's link emulator or firewall can tell that

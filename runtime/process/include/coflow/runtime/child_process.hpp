@@ -21,6 +21,7 @@ namespace coflow::runtime {
 
 struct SpawnOptions {
   std::string output_path;       // stdout and stderr to this file (truncated); "" inherits ours
+  bool append_output{false};     // output_path appended to instead (a restarted process's log)
   std::string error_path;        // stderr to this file instead (truncated); "" as stdout
   bool own_process_group{true};  // a Ctrl-C in the terminal reaches only the parent
   bool die_with_parent{true};    // SIGTERM when the parent dies (PR_SET_PDEATHSIG)
@@ -41,7 +42,8 @@ class ChildProcess {
                const SpawnOptions& options = {});
   ~ChildProcess();  // closes the pidfd; a child still running is left running (stop() it first)
   ChildProcess(ChildProcess&& other) noexcept;
-  ChildProcess& operator=(ChildProcess&&) = delete;
+  // Takes the other's child; this one's must have been reaped (its pidfd is closed).
+  ChildProcess& operator=(ChildProcess&& other) noexcept;
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
 

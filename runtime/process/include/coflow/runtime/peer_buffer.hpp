@@ -24,14 +24,25 @@ class PeerBuffer {
 
   int peers() const { return peers_; }
 
+  // A step this far below the peer's newest is no late delivery (a reordered sample is a few
+  // ticks late) but a peer started again (restart: on-failure), counting from 0 anew: its
+  // old samples are forgotten. Lockstep steps never go back.
+  static constexpr std::int64_t kRestartSteps = 200;
+
   // Peer `index`'s sample of tick `step`, received at `heard_ns` (the run's clock). A
   // sample older than the one already held in its parity slot is stale: it is not kept
   // (it would replace a newer tick), but it still proves the peer alive.
   Put put(int index, std::uint64_t step, const T& value, std::int64_t heard_ns) {
-    if (index < 0 || index >= peers_) return Put::kOutOfRange;
+    // (kCap too: GCC 12's -Warray-bounds does not see that peers_ <= kCap.)
+    if (index < 0 || index >= peers_ || index >= kCap) return Put::kOutOfRange;
     Peer& p = peer_[static_cast<std::size_t>(index)];
     p.heard_ns = heard_ns;
     const auto s = static_cast<std::int64_t>(step);
+    if (s + kRestartSteps < p.newest_step) {
+      for (Slot& x : p.slot) x.step = -1;
+      p.newest_step = -1;
+      ++p.restarts;
+    }
     Slot& slot = p.slot[step % 2];
     if (s < slot.step) return Put::kStale;
     slot.step = s;
@@ -61,6 +72,10 @@ class PeerBuffer {
   std::int64_t newest_step(int index) const {
     return index < 0 || index >= peers_ ? -1 : peer_[static_cast<std::size_t>(index)].newest_step;
   }
+  // How often the peer was seen starting again (kRestartSteps).
+  int restarts(int index) const {
+    return index < 0 || index >= peers_ ? 0 : peer_[static_cast<std::size_t>(index)].restarts;
+  }
   // When the peer's last sample (of any step) was received; -1: never.
   std::int64_t heard_ns(int index) const {
     return index < 0 || index >= peers_ ? -1 : peer_[static_cast<std::size_t>(index)].heard_ns;
@@ -76,6 +91,7 @@ class PeerBuffer {
     std::array<Slot, 2> slot{};
     std::int64_t newest_step{-1};
     std::int64_t heard_ns{-1};
+    int restarts{0};
   };
   int peers_;
   std::array<Peer, Capacity> peer_{};

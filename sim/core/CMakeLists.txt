@@ -7,6 +7,7 @@ add_library(coflow_sim_core
   src/initial_state.cpp
   src/mocap_emulator.cpp
   src/obstacle_sensor.cpp
+  src/position_hold.cpp
   src/simulator.cpp)
 add_library(coflow::sim_core ALIAS coflow_sim_core)
 target_include_directories(coflow_sim_core PUBLIC

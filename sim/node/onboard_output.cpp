@@ -8,6 +8,7 @@
 #include "coflow/px4/settings.hpp"
 #include "coflow/sim/node/adapter.hpp"
 #include "coflow/sim/node/px4_side.hpp"
+#include "coflow/sim/position_hold.hpp"
 
 namespace coflow::sim {
 
@@ -63,15 +64,81 @@ class TickOnboard final : public SimulatedOnboard {
   }
 };
 
-// Wall clock: each agent reads its aircraft's topic, as from a flight controller.
+// Wall clock: each agent reads its aircraft's topic, as from a flight controller. An aircraft
+// whose agent sent no command for `offboard_loss_s` holds where it is on the flight
+// controller's own loops (position_hold.hpp, PX4's offboard-loss Hold) until commands come
+// again (a restarted agent: the flight controller takes offboard back, as the bridge asks PX4).
 class TopicOnboard final : public SimulatedOnboard {
  public:
-  using SimulatedOnboard::SimulatedOnboard;
+  TopicOnboard(node::NodeContext& ctx, Simulator& sim, double offboard_loss_s, double gravity_mps2)
+      : SimulatedOnboard(ctx, sim),
+        sim_(sim),
+        loss_ns_(static_cast<std::int64_t>(std::llround(offboard_loss_s * 1e9))) {
+    for (int i = 1; i <= agents(); ++i)
+      holds_.emplace_back(sim.params(), sim.hover(i), gravity_mps2);
+    commanded_.fill(false);
+    last_command_ns_.fill(-1);
+    holding_.fill(false);
+  }
   bool matched() const override { return writers_matched(); }
   void publish(std::uint64_t k, std::int64_t /*run_ns*/, msg::Clock& tick) override {
     tick.onboard().resize(0);
     for (int i = 1; i <= agents(); ++i) write(i, k);
   }
+  std::uint64_t command(int agent_id, const RotorVector& rotors, const ArmCommand& arm) override {
+    if (agent_id >= 1 && agent_id <= agents()) {
+      commanded_[static_cast<std::size_t>(agent_id - 1)] = true;
+      arm_[static_cast<std::size_t>(agent_id - 1)] = arm;
+    }
+    return SimulatedOnboard::command(agent_id, rotors, arm);
+  }
+  std::uint64_t answered(std::int64_t run_ns) override {
+    std::uint64_t refused = 0;
+    for (int i = 1; i <= agents(); ++i) {
+      const auto x = static_cast<std::size_t>(i - 1);
+      if (commanded_[x]) last_command_ns_[x] = run_ns;
+      commanded_[x] = false;
+      // Before the first command the aircraft rests at its hover inputs (the simulator's).
+      const bool lost =
+          loss_ns_ > 0 && last_command_ns_[x] >= 0 && run_ns - last_command_ns_[x] > loss_ns_;
+      if (lost != holding_[x]) change(i, lost, run_ns);
+      if (lost && sim_.apply_command(i, holds_[x].rotor_speeds(sim_.agent(i).body), arm_[x]) !=
+                      CommandResult::kOk)
+        ++refused;
+    }
+    return refused;
+  }
+  void summary(nlohmann::json& j, double /*stood_s*/) const override {
+    j["offboard_loss"] = {{"timeout_s", 1e-9 * static_cast<double>(loss_ns_)},
+                          {"holds", holds_entered_},
+                          {"events", events_}};
+  }
+
+ private:
+  void change(int i, bool lost, std::int64_t run_ns) {
+    const auto x = static_cast<std::size_t>(i - 1);
+    holding_[x] = lost;
+    if (lost) {
+      holds_[x].engage(sim_.agent(i).body);
+      ++holds_entered_;
+      const Eigen::Vector3d& p = holds_[x].hold_position_m();
+      spdlog::warn(
+          "aircraft {}: no command for {:.2f} s: its flight controller holds at ({:.3f}, "
+          "{:.3f}, {:.3f}) t_ns={}",
+          i, 1e-9 * static_cast<double>(loss_ns_), p.x(), p.y(), p.z(), run_ns);
+    } else {
+      spdlog::warn("aircraft {}: commands again: offboard t_ns={}", i, run_ns);
+    }
+    events_.push_back({{"aircraft", i}, {"hold", lost}, {"t_ns", run_ns}});
+  }
+  Simulator& sim_;
+  const std::int64_t loss_ns_;
+  std::vector<PositionHold> holds_;
+  std::array<bool, kMaxAgents> commanded_{}, holding_{};
+  std::array<std::int64_t, kMaxAgents> last_command_ns_{};
+  std::array<ArmCommand, kMaxAgents> arm_{};
+  int holds_entered_{0};
+  nlohmann::json events_ = nlohmann::json::array();
 };
 
 // PX4 is each aircraft's flight controller, behind its bridge.
@@ -153,10 +220,12 @@ class Px4Onboard final : public OnboardOutput {
 
 }  // namespace
 
-std::unique_ptr<OnboardOutput> make_onboard_output(node::NodeContext& ctx, Simulator& sim) {
+std::unique_ptr<OnboardOutput> make_onboard_output(node::NodeContext& ctx, Simulator& sim,
+                                                   const SimSettings& settings) {
   if (ctx.layout().through_px4()) return std::make_unique<Px4Onboard>(ctx, sim);
   if (ctx.layout().onboard_in_tick()) return std::make_unique<TickOnboard>(ctx, sim);
-  return std::make_unique<TopicOnboard>(ctx, sim);
+  return std::make_unique<TopicOnboard>(ctx, sim, settings.offboard_loss_s,
+                                        settings.sim.gravity_mps2);
 }
 
 }  // namespace coflow::sim

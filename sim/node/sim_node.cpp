@@ -42,7 +42,7 @@ SimNode::SimNode(node::NodeContext& ctx)
       tick_s_(1.0 / ctx.run().control_rate_hz),
       ticks_per_record_(static_cast<std::uint64_t>(
           std::max(1.0, std::round(ctx.run().control_rate_hz / ctx.run().record_rate_hz)))),
-      onboard_(make_onboard_output(ctx, sim_)),
+      onboard_(make_onboard_output(ctx, sim_, settings_)),
       source_(ctx, source_settings(ctx, onboard_->answer_window(settings_.answer_window),
                                    settings_.catch_up_s)),
       poses_(make_pose_output(ctx, settings_, n_)),

@@ -5,7 +5,8 @@ namespace coflow::sim {
 SimConfig load_sim_config(const config::Node& root) {
   const config::Node n = root.optional_child("sim");
   n.reject_unknown({"step_s", "seed", "gravity", "body_drag", "payload_drag", "mocap", "wind",
-                    "downwash", "grasp", "sense_from", "natnet", "answer_window", "catch_up"});
+                    "downwash", "grasp", "sense_from", "natnet", "answer_window", "catch_up",
+                    "offboard_loss"});
   SimConfig c;
   c.step_s = n.optional_double("step_s", c.step_s, 1e-5, 0.001);
   c.seed = static_cast<std::uint64_t>(n.optional_int("seed", static_cast<int>(c.seed), 0));
@@ -69,6 +70,7 @@ SimSettings load_sim_settings(const config::Node& root) {
   s.sense_from_payload = from == "payload";
   s.answer_window = n.optional_double("answer_window", s.answer_window, 0.0, 0.9);
   s.catch_up_s = n.optional_double("catch_up", s.catch_up_s, 0.0, 10.0);
+  s.offboard_loss_s = n.optional_double("offboard_loss", s.offboard_loss_s, 0.0, 60.0);
   s.natnet = load_natnet_emitter(root);
   return s;
 }

@@ -4,6 +4,7 @@ coflow_add_test(NAME sim_tests
     grasp_test.cpp
     hover_test.cpp
     model_test.cpp
+    position_hold_test.cpp
     sensors_test.cpp
     team_test.cpp
   LIBS coflow::sim_core)

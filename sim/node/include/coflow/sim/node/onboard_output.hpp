@@ -12,6 +12,7 @@
 #include <string>
 
 #include "coflow/node/context.hpp"
+#include "coflow/sim/node/sim_settings.hpp"
 #include "coflow/sim/simulator.hpp"
 
 namespace coflow::sim {
@@ -47,6 +48,7 @@ class OnboardOutput {
   virtual void summary(nlohmann::json& /*j*/, double /*stood_s*/) const {}
 };
 
-std::unique_ptr<OnboardOutput> make_onboard_output(node::NodeContext& ctx, Simulator& sim);
+std::unique_ptr<OnboardOutput> make_onboard_output(node::NodeContext& ctx, Simulator& sim,
+                                                   const SimSettings& settings);
 
 }  // namespace coflow::sim

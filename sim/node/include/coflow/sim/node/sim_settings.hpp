@@ -28,6 +28,10 @@ struct SimSettings {
   // its ticks run back to back, so that the world's time keeps up with the wall's as the
   // agents' and the planner's clocks do (`catch_up`; 0: the ticks are dropped).
   double catch_up_s{0.5};
+  // Wall clock, the simulator as each aircraft's flight controller: an aircraft without a
+  // command for this long holds position on its own loops (`offboard_loss`; PX4's
+  // COM_OF_LOSS_T, whose default is 1 s; 0: the last command stays, as before).
+  double offboard_loss_s{0.5};
 };
 // Throws config::ConfigError naming the key.
 SimSettings load_sim_settings(const config::Node& root);

@@ -257,6 +257,7 @@ bool AgentNode::answer(const node::Tick& t) {
   // The instant every input is carried to (wall: a cycle on a new onboard state, that
   // state's; input_timing.hpp).
   const std::int64_t at_ns = timing_->begin_cycle(t, state_cycle);
+  if (ctx_.options().life > 1 && !rejoin(t)) return false;  // waits for its peers
   read_failsafe_inputs(t);
   const FailsafeOutput& fs = failsafe_.step(fin_, t.dt_s);
   log_faults(fs, t);
@@ -291,6 +292,59 @@ bool AgentNode::answer(const node::Tick& t) {
         1e-9 * static_cast<double>(runtime::WallClock().now_ns() -
                                    static_cast<std::int64_t>(own_pose_.sample_time_ns())));
   }
+  return true;
+}
+
+// Started again in flight: hold where the team is, not at the leader's setpoint (which may be
+// braking far ahead), until the team's setpoint comes back to it. Where the team is: the
+// centroid its peers' formation targets say (each target less its offset), followed while
+// they brake to rest, so that every agent holds at one point; with no peer heard within
+// kRejoinWait_ns, the centroid its own aircraft's state implies (its flight controller held
+// it while we were gone). False while it waits for its peers.
+bool AgentNode::rejoin(const node::Tick& t) {
+  if (rejoined_ && !rejoining_) return true;
+  if (!have_onboard_) return false;
+  if (rejoined_ && failsafe_.output().mode == FlightMode::kNominal) {
+    rejoining_ = false;
+    return true;
+  }
+  if (rejoin_since_ns_ < 0) rejoin_since_ns_ = t.now_ns;
+  const double yaw_rad = have_sp_ ? adapter::from_msg(sp_msg_).payload_yaw_rad : 0.0;
+  const auto fresh_ns = static_cast<std::int64_t>(std::llround(fp_.peer_timeout_s * 1e9));
+  Eigen::Vector3d sum_m = Eigen::Vector3d::Zero();
+  int heard = 0;
+  for (int i = 0; i < n_; ++i) {
+    if (i == id_ - 1) continue;
+    if (const PeerSample* p = peers_.newest_fresh(i, t.now_ns, fresh_ns)) {
+      sum_m += p->target_m - core_.formation().offset_m(i, yaw_rad);
+      ++heard;
+    }
+  }
+  if (!rejoined_ && heard < n_ - 1 && t.now_ns - rejoin_since_ns_ < kRejoinWait_ns) return false;
+  CentroidSetpoint here;
+  here.payload_yaw_rad = yaw_rad;
+  if (heard > 0) {
+    here.position_m = sum_m / heard;
+  } else if (!rejoined_) {
+    here.position_m = core_.centroid_of(adapter::from_msg(onboard_msg_, arm_dof_), yaw_rad);
+  } else {
+    return true;  // the peers went quiet: hold where we are holding
+  }
+  failsafe_.rejoin(here, t.now_ns);
+  if (rejoined_) return true;
+  rejoined_ = rejoining_ = true;
+  spdlog::warn(
+      "agent {}: started again (life {}): holding at the team's centroid ({:.3f}, "
+      "{:.3f}, {:.3f}) from {}, until the team's setpoint comes to it t_ns={}",
+      id_, ctx_.options().life, here.position_m.x(), here.position_m.y(), here.position_m.z(),
+      heard > 0 ? std::to_string(heard) + " peers' targets" : std::string("its own state"),
+      t.now_ns);
+  events_.push_back({{"t_ns", t.now_ns},
+                     {"step", t.step},
+                     {"mode", "hold"},
+                     {"faults", "rejoin"},
+                     {"setpoint_step", -1},
+                     {"self_braking", true}});
   return true;
 }
 
@@ -368,6 +422,10 @@ nlohmann::json AgentNode::summary(const node::FollowStats& follow) const {
                          (mocap_r_ ? mocap_r_->stats().dropped_invalid.load() : 0);
   j["states_sent"] = states_sent_;
   j["setpoint_jump_max_m"] = setpoint_jump_max_m_;
+  j["life"] = ctx_.options().life;
+  std::uint64_t peer_restarts = 0;
+  for (int i = 0; i < n_; ++i) peer_restarts += static_cast<std::uint64_t>(peers_.restarts(i));
+  j["peer_restarts_seen"] = peer_restarts;
   j["setpoint_source_changes"] = setpoint_source_changes_;
   timing_->gaps_json(j);  // wall: each input's longest silence ("input_gaps")
   j["final_mode"] = to_string(failsafe_.output().mode);

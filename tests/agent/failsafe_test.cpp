@@ -452,5 +452,34 @@ TEST(Failsafe, GivenOperatorLandBeforeTheTeamFlewThenItLands) {
   EXPECT_EQ(b.cycle(true, false, false).mode, FlightMode::kLand);
 }
 
+// GIVEN an agent started again in flight (restart: on-failure) WHEN it rejoins at the team's
+// centroid while the leader's setpoint is still braking 1 m away THEN it holds there (never
+// follows the leader's setpoint, as a first flight's start-up hold would), and resumes only
+// once the leader's setpoint comes within resume_max_jump_m of it and every input stayed fresh
+// for resume_after_s; a peer landing after that is followed (the team has flown).
+TEST(Failsafe, GivenARestartedAgentThenItHoldsAtTheTeamUntilTheLeadersSetpointComesToIt) {
+  Bench b;
+  CentroidSetpoint team;
+  team.position_m = {3.0, -1.0, 1.0};
+  b.fs.rejoin(team, b.in.now_ns);
+  b.in.setpoint.position_m = {4.0, -1.0, 1.0};
+  b.in.setpoint.velocity_mps.setZero();
+  for (int i = 0; i < 200; ++i) {
+    const FailsafeOutput& o = b.cycle();
+    ASSERT_EQ(o.mode, FlightMode::kHold) << i;
+    ASSERT_TRUE(o.self_braking);
+    ASSERT_EQ(o.setpoint.position_m, team.position_m) << i;
+  }
+  // The leader moved its setpoint to where the team stopped (within 3 cm of it).
+  b.in.setpoint.position_m = {3.03, -1.0, 1.0};
+  int nominal_after = -1;
+  for (int i = 0; i < 200 && nominal_after < 0; ++i) {
+    if (b.cycle().mode == FlightMode::kNominal) nominal_after = i;
+  }
+  EXPECT_EQ(nominal_after, cycles_to_notice(b.fs.params().resume_after_s) - 1);
+  b.in.peer_mode[1] = FlightMode::kLand;
+  EXPECT_EQ(b.cycle().mode, FlightMode::kLand);
+}
+
 }  // namespace
 }  // namespace coflow::agent

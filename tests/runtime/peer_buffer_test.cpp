@@ -59,4 +59,21 @@ TEST(PeerBuffer, GivenAnIndexOutsideTheTeamThenItIsRefused) {
   EXPECT_EQ(big.put(4, 0, 1, 0), Put::kOutOfRange);
 }
 
+// GIVEN a peer at step 1500 WHEN its samples come from step 0 again (it was started again and
+// counts anew) THEN they are its newest, not stale; a reordered sample a few ticks late is
+// still stale.
+TEST(PeerBuffer, GivenAPeerStartedAgainThenItsNewStepsAreTaken) {
+  Buffer b(2);
+  b.put(0, 1500, 15, 1000);
+  EXPECT_EQ(b.put(0, 1490, 14, 1001), Put::kStale);
+  EXPECT_EQ(b.restarts(0), 0);
+  EXPECT_EQ(b.put(0, 0, 1, 2000), Put::kStored);
+  EXPECT_EQ(b.restarts(0), 1);
+  EXPECT_EQ(b.newest_step(0), 0);
+  EXPECT_EQ(*b.newest(0), 1);
+  EXPECT_EQ(b.at_step(0, 1500), nullptr);
+  EXPECT_EQ(b.put(0, 1, 2, 2005), Put::kStored);
+  EXPECT_EQ(*b.newest(0), 2);
+}
+
 }  // namespace

@@ -28,6 +28,11 @@ coflow_add_test(NAME standby_tests SOURCES standby_test.cpp
   LIBS coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 300 LABELS system SERIAL)
 add_dependencies(standby_tests coflow coflow_sim coflow_agent coflow_planner)
 
+# Restart and rejoin: an agent and the motion-capture bridge killed in flight and started again.
+coflow_add_test(NAME restart_tests SOURCES restart_test.cpp
+  LIBS coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 300 LABELS system SERIAL)
+add_dependencies(restart_tests coflow coflow_sim coflow_agent coflow_planner coflow_mocap_bridge)
+
 coflow_add_test(NAME wall_tests SOURCES wall_test.cpp
   LIBS coflow::runtime coflow::test_support nlohmann_json::nlohmann_json TIMEOUT 120 LABELS system SERIAL)
 add_dependencies(wall_tests coflow_sim coflow_agent coflow_planner)

@@ -79,6 +79,13 @@ void AgentCore::reset(const ControlState& state) {
   started_ = true;
 }
 
+Eigen::Vector3d AgentCore::centroid_of(const ControlState& state, double formation_yaw_rad) const {
+  const ArmParams& arm = config_.manipulator.arm;
+  const EndEffectorPose ee =
+      forward_kinematics(arm, state.position_m, state.rotation, state.joints_rad.head(arm.dof));
+  return ee.position_m - formation_.offset_m(formation_.params().agent_index, formation_yaw_rad);
+}
+
 namespace {
 
 bool finite(const AgentInput& in, int arm_dof) {

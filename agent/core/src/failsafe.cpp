@@ -115,6 +115,21 @@ std::uint32_t Failsafe::detect(const FailsafeInputs& in) {
   return f;
 }
 
+void Failsafe::rejoin(const CentroidSetpoint& centroid, std::int64_t now_ns) {
+  brake_start_ = centroid;
+  brake_start_.velocity_mps.setZero();
+  brake_start_.acceleration_mps2.setZero();
+  brake_start_.jerk_mps3.setZero();
+  brake_start_ns_ = now_ns;
+  hold_ = brake_start_;
+  ever_nominal_ = true;  // the team has flown: its holds brake on their own, its landings count
+  out_.mode = FlightMode::kHold;
+  out_.self_braking = true;
+  out_.setpoint = hold_;
+  out_.have_setpoint = true;
+  out_.setpoint_step = -1;
+}
+
 void Failsafe::brake(std::int64_t now_ns) {
   // From brake_start_ at brake_start_ns_ to rest, in closed form: the same at every cycle
   // whenever it is evaluated. The speed falls as 1 - s(tau / T), s the smoothstep 3x^2 - 2x^3

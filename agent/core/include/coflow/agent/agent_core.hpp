@@ -99,6 +99,9 @@ class AgentCore {
   // Starts from a measured state: the formation target is put on the measured
   // end-effector and (if configured) the measured joints become the nominal posture.
   void reset(const ControlState& state);
+  // [m; world] The payload centroid this aircraft's state implies: its grasp point less its
+  // formation offset at the formation's heading (where a restarted agent holds).
+  Eigen::Vector3d centroid_of(const ControlState& state, double formation_yaw_rad) const;
   ActuatorCommand step(const AgentInput& in, double dt_s);
 
   const AgentConfig& config() const { return config_; }

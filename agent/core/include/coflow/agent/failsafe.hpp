@@ -142,6 +142,12 @@ class Failsafe {
  public:
   Failsafe(const FailsafeParams& params, int agents, int self_index);
   const FailsafeOutput& step(const FailsafeInputs& in, double dt_s);
+  // An agent started again in flight (restart: on-failure) rejoins a team that has flown: it
+  // holds where its aircraft is (`centroid` at rest: the payload centroid its own state
+  // implies, AgentCore::centroid_of), not at the leader's setpoint, and resumes as after any
+  // hold: inputs fresh for resume_after_s and the leader's setpoint (moved to where the team
+  // stopped) within resume_max_jump_m of it. Call before the first step.
+  void rejoin(const CentroidSetpoint& centroid, std::int64_t now_ns);
   const FailsafeOutput& output() const { return out_; }
   const FailsafeParams& params() const { return p_; }
 

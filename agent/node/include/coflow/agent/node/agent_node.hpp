@@ -92,8 +92,13 @@ class AgentNode final : public node::TickSteps {
   };
   HeardSetpoint prev_sp_{};
   double setpoint_jump_max_m_{0.0};
+  bool rejoined_{false};   // life > 1: Failsafe::rejoin done
+  bool rejoining_{false};  // and holding at the team's centroid, until nominal
+  std::int64_t rejoin_since_ns_{-1};
+  static constexpr std::int64_t kRejoinWait_ns = 1'000'000'000;  // for the peers' targets
   std::uint64_t setpoint_source_changes_{0};
   void watch_setpoint(std::int64_t settled_ns);
+  bool rejoin(const node::Tick& t);
   msg::OnboardState onboard_msg_;
   msg::MocapPose own_pose_;
   std::int64_t onboard_heard_ns_{0};

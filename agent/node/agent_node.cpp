@@ -303,7 +303,9 @@ bool AgentNode::answer(const node::Tick& t) {
 // it while we were gone). False while it waits for its peers.
 bool AgentNode::rejoin(const node::Tick& t) {
   if (rejoined_ && !rejoining_) return true;
-  if (!have_onboard_) return false;
+  // Its state first: the onboard state, its own pose where it watches one, and the leader's
+  // setpoint (the team's mode); then its peers' (the formation), below.
+  if (!have_onboard_ || !have_sp_ || (policy_.watch_mocap && !have_pose_)) return false;
   if (rejoined_ && failsafe_.output().mode == FlightMode::kNominal) {
     rejoining_ = false;
     return true;

@@ -58,14 +58,18 @@ std::vector<std::string> processes_mentioning(const std::string& needle) {
   return found;
 }
 
-pid_t pid_of(const std::string& needle_a, const std::string& needle_b) {
+// The process whose command line has both needles and `within` (this test's folder: another
+// test's team on the same host has the same process names).
+pid_t pid_of(const std::string& needle_a, const std::string& needle_b,
+             const std::string& within = "") {
   for (const auto& e : fs::directory_iterator("/proc")) {
     const std::string pid = e.path().filename().string();
     if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
     std::string cmd = slurp(e.path() / "cmdline");
     for (char& ch : cmd) ch = ch == '\0' ? ' ' : ch;
     if (cmd.find(needle_a) != std::string::npos && cmd.find(needle_b) != std::string::npos &&
-        cmd.find("remote exec") == std::string::npos && cmd.find("ssh ") == std::string::npos)
+        cmd.find(within) != std::string::npos && cmd.find("remote exec") == std::string::npos &&
+        cmd.find("ssh ") == std::string::npos)
       return static_cast<pid_t>(std::stol(pid));
   }
   return -1;
@@ -263,7 +267,7 @@ TEST_F(Launch, KillingAnAgentMakesTheOthersHoldAndIsReported) {
                                 "--scenario", source("tests/system/failsafe_hop.yaml"), "--out",
                                 out.string(), "--clock", "wall", "--verbose"}));
   ASSERT_TRUE(c.wait_for_line("-> cruising", 240s)) << all(c) << team_log_tail(out);
-  const pid_t agent2 = pid_of("coflow_agent", "--id 2");
+  const pid_t agent2 = pid_of("coflow_agent", "--id 2", dir_.string());
   ASSERT_GT(agent2, 0);
   const std::size_t from = c.lines().size();
   ASSERT_EQ(::kill(agent2, SIGKILL), 0);
@@ -295,6 +299,39 @@ TEST_F(Launch, KillingAnAgentMakesTheOthersHoldAndIsReported) {
   EXPECT_EQ(a1.value("final_mode", ""), "land") << a1.dump();
   EXPECT_GE(json::parse(slurp(out / "planner_summary.json"), nullptr, false).value("team_holds", 0),
             1);
+}
+
+// GIVEN agent 2's computer says `restart: on-failure` WHEN agent 2 is killed in flight THEN
+// its computer starts it again at once, the launcher says so, the team holds and flies on,
+// and the run succeeds with the restart in its summary.
+TEST_F(Launch, KillingAnAgentOnAComputerThatRestartsItThenTheTeamFliesOn) {
+  const fs::path out = dir_ / "out";
+  team_->set_restart_on_failure(3, true);
+  const fs::path team_file = team_->team_file("restart", installs());
+  team_->set_restart_on_failure(3, false);
+  Child c(kIp, team_->launcher({"--team", team_file.string(), "--scenario",
+                                source("tests/system/restart_hop.yaml"), "--out", out.string(),
+                                "--clock", "wall", "--verbose"}));
+  ASSERT_TRUE(c.wait_for_line("-> cruising", 240s)) << all(c) << team_log_tail(out);
+  const pid_t agent2 = pid_of("coflow_agent", "--id 2", dir_.string());
+  ASSERT_GT(agent2, 0);
+  const std::size_t from = c.lines().size();
+  ASSERT_EQ(::kill(agent2, SIGKILL), 0);
+  EXPECT_TRUE(c.wait_for_line(
+      "coflow launch: lost c3/agent 2: killed by SIGKILL; started again (restart 1 of 5)", 10s,
+      from))
+      << all(c);
+  const auto code = c.wait_exit(120s);
+  ASSERT_TRUE(code) << all(c);
+  EXPECT_EQ(*code, 0) << all(c);
+  const json s = json::parse(slurp(out / "summary.json"), nullptr, false);
+  EXPECT_TRUE(s.value("reached", false)) << s.dump();
+  ASSERT_EQ(s["restarts"].size(), 1u) << s.dump();
+  EXPECT_EQ(s["restarts"][0].value("process", ""), "c3/agent 2");
+  EXPECT_EQ(s["restarts"][0].value("life", 0), 2);
+  const json a2 = json::parse(slurp(out / "coflow_agent_2_summary.json"), nullptr, false);
+  EXPECT_EQ(a2.value("life", 0), 2) << a2.dump();
+  EXPECT_EQ(a2.value("final_mode", ""), "nominal") << a2.dump();
 }
 
 // GIVEN a team flying WHEN the launcher gets SIGINT THEN it exits and no coflow process is

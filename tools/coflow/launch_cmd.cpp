@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "coflow/config/scenario_loader.hpp"
+#include "flight/processes.hpp"
 #include "launch.hpp"
 #include "launch/plan.hpp"
 #include "launch/preflight.hpp"
@@ -62,6 +63,12 @@ int check_inputs(const LaunchArgs& a, Team& team, check::CheckedScenario& checke
     return 2;
   }
   for (const Computer& c : team.computers) {
+    if (c.restart_on_failure && a.clock != "wall") {
+      std::cerr << team.file << ": computers: " << c.name
+                << ": restart: on-failure needs --clock wall (a lockstep run stops at a lost "
+                   "process, so that its truth stays repeatable)\n";
+      return 2;
+    }
     if (!c.flight_controller_address.empty() && !a.security_dir.empty()) {
       // Its second participant would need an identity of its own.
       std::cerr << team.file << ": computers: " << c.name
@@ -264,6 +271,7 @@ int fly_team(const LaunchArgs& a, const Team& team, const check::CheckedScenario
   const FlightResult r = fly(backend, a, stop);
   const std::vector<std::string> not_collected = collect(plans, out, reach);
   json summary = launch_summary(a, team, checked, plans, names);
+  summary["restarts"] = restarts_json(backend.restarts());
   summary["clock_offsets"] = offsets;
   if (recorder) {
     // Every process has ended: what the readers hold is all there is to write.

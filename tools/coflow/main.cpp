@@ -186,6 +186,10 @@ void add_remote(CLI::App& app, Commands& out) {
   exec->add_option("--grace", a->grace_s, "seconds to stop before SIGKILL")
       ->check(CLI::Range(0.1, 60.0));
   exec->add_flag("--detach", a->detach, "outlive the session");
+  exec->add_option("--restart", a->restart, "on-failure: start it again when it dies")
+      ->check(CLI::IsMember({"no", "on-failure"}));
+  exec->add_option("--max-restarts", a->max_restarts, "at most this many restarts")
+      ->check(CLI::Range(0, 1000));
   exec->add_option("command", a->command, "-- program args...")->required();
   auto* versions = remote->add_subcommand("versions", "--version of coflow and of each binary");
   versions->add_option("binaries", a->binaries, "full paths");

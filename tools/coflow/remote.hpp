@@ -16,6 +16,10 @@ struct RemoteArgs {
   double grace_s{3.0};
   bool detach{
       false};  // no lifeline: the process keeps running after the session (coflow launch --detach)
+  // "on-failure": a process that dies (not exit 0, not exit 2: a refusal) is started again at
+  // once with --life k, at most max_restarts times (the team file's `restart:`).
+  std::string restart{"no"};
+  int max_restarts{5};
   // versions: `--version` of each of `binaries` (full paths), one line each.
   std::vector<std::string> binaries;
   // probe: a DDS participant with the computer's profile that says when it has discovered

@@ -62,8 +62,8 @@ bool open_log(const RemoteArgs& a, int& log_fd) {
 }
 
 // Runs `child` until it exits: its output relayed, stopped (SIGTERM, then SIGKILL after the
-// grace) when the session's stdin ends or a stop signal comes.
-void supervise_child(const RemoteArgs& a, runtime::ChildProcess& child, int out_r, int log_fd,
+// grace) when the session's stdin ends or a stop signal comes. True when it was told to stop.
+bool supervise_child(const RemoteArgs& a, runtime::ChildProcess& child, int out_r, int log_fd,
                      const StopSignals& stop) {
   bool stopping = false, out_open = true;
   std::chrono::steady_clock::time_point stop_at{};
@@ -80,7 +80,7 @@ void supervise_child(const RemoteArgs& a, runtime::ChildProcess& child, int out_
       timeout_ms = static_cast<int>(std::max<long long>(0, left.count()));
     }
     const int r = ::poll(fds, 4, timeout_ms);
-    if (r < 0 && errno != EINTR) return;
+    if (r < 0 && errno != EINTR) return stopping;
     if (r == 0 && stopping) {
       child.signal(SIGKILL);  // the grace is over
       say(log_fd, "did not stop within " + std::to_string(a.grace_s) + " s: killed");
@@ -105,7 +105,7 @@ void supervise_child(const RemoteArgs& a, runtime::ChildProcess& child, int out_
     if (fds[0].revents != 0 && child.reap()) {
       while (out_open && relay_output(out_r, log_fd)) {
       }  // whatever it still wrote, then its end
-      return;
+      return stopping;
     }
   }
 }
@@ -134,28 +134,42 @@ int remote_exec(const RemoteArgs& a) {
     const int null_fd = ::open("/dev/null", O_RDWR);
     for (int fd : {STDIN_FILENO, STDOUT_FILENO, STDERR_FILENO}) ::dup2(null_fd, fd);
   }
-  int out[2];
-  if (::pipe2(out, O_CLOEXEC) != 0) return 1;
-  runtime::SpawnOptions so;
-  so.stdout_fd = out[1];
-  std::vector<std::string> args(a.command.begin() + 1, a.command.end());
-  std::vector<runtime::ChildProcess> child;
-  try {
-    child.emplace_back(a.command[0], args, so);
-  } catch (const std::exception& e) {
-    say(log_fd, std::string("cannot start: ") + e.what());
-    return 127;
+  for (int life = 1;; ++life) {
+    int out[2];
+    if (::pipe2(out, O_CLOEXEC) != 0) return 1;
+    runtime::SpawnOptions so;
+    so.stdout_fd = out[1];
+    std::vector<std::string> args(a.command.begin() + 1, a.command.end());
+    if (life > 1) args.insert(args.end(), {"--life", std::to_string(life)});
+    std::vector<runtime::ChildProcess> child;
+    try {
+      child.emplace_back(a.command[0], args, so);
+    } catch (const std::exception& e) {
+      ::close(out[1]);
+      ::close(out[0]);
+      say(log_fd, std::string("cannot start: ") + e.what());
+      return 127;
+    }
+    ::close(out[1]);
+    say(log_fd, "pid " + std::to_string(child[0].pid()));
+    const bool told = supervise_child(a, child[0], out[0], log_fd, stop);
+    child[0].wait();
+    ::close(out[0]);
+    const int st = child[0].status();
+    const bool clean = WIFEXITED(st) && WEXITSTATUS(st) == 0;
+    const bool refused = WIFEXITED(st) && WEXITSTATUS(st) == 2;
+    // On this computer, at once: a restart does not wait for the launcher (its link may be
+    // what failed). Not once it was told to stop, nor a clean end or a refusal.
+    if (a.restart == "on-failure" && !told && !clean && !refused && life <= a.max_restarts) {
+      say(log_fd, "restart: " + runtime::describe_wait_status(st) + "; started again (restart " +
+                      std::to_string(life) + " of " + std::to_string(a.max_restarts) + ")");
+      continue;
+    }
+    say(log_fd, runtime::describe_wait_status(st));
+    if (log_fd >= 0) ::close(log_fd);
+    if (WIFEXITED(st)) return WEXITSTATUS(st);
+    return WIFSIGNALED(st) ? 128 + WTERMSIG(st) : 1;
   }
-  ::close(out[1]);
-  say(log_fd, "pid " + std::to_string(child[0].pid()));
-  supervise_child(a, child[0], out[0], log_fd, stop);
-  child[0].wait();
-  const int st = child[0].status();
-  say(log_fd, runtime::describe_wait_status(st));
-  if (log_fd >= 0) ::close(log_fd);
-  ::close(out[0]);
-  if (WIFEXITED(st)) return WEXITSTATUS(st);
-  return WIFSIGNALED(st) ? 128 + WTERMSIG(st) : 1;
 }
 
 int remote_versions(const RemoteArgs& a) {

@@ -80,7 +80,7 @@ config::RunProcess parse_process(const config::Node& n, const std::string& key,
 
 Computer load_computer(const config::Node& n, const fs::path& base) {
   n.reject_unknown({"name", "ssh", "install", "work", "address", "flight_controller_address",
-                    "profile", "processes"});
+                    "profile", "processes", "restart"});
   Computer c;
   c.name = plain_string(n, "name", "", "", true);
   const config::Node ssh = n.child("ssh");
@@ -109,6 +109,11 @@ Computer load_computer(const config::Node& n, const fs::path& base) {
   if (procs.empty()) n.fail("processes", "is required: what this computer runs");
   for (std::size_t i = 0; i < procs.size(); ++i)
     c.processes.push_back(parse_process(n, "processes[" + std::to_string(i) + "]", procs[i]));
+  if (n.has("restart")) {
+    const std::string r = n.required_string("restart");
+    if (r != "on-failure" && r != "no") n.fail("restart", "'" + r + "' is not on-failure or no");
+    c.restart_on_failure = r == "on-failure";
+  }
   c.flight_controller_address = plain_string(n, "flight_controller_address", ".:", "", false);
   if (!c.flight_controller_address.empty()) {
     const bool sim = std::any_of(

@@ -31,6 +31,9 @@ struct Computer {
   // on a real aircraft) on an address of its own, so that a link emulator or a firewall can
   // tell that traffic from what crosses the air; "" = on `address` like the rest.
   std::string flight_controller_address;
+  // `restart: on-failure`: its agents and bridges (a planner beside its standby) are started
+  // again on this computer at once when they die (wall clock; coflow remote exec --restart).
+  bool restart_on_failure{false};
   std::string profile_file;  // on the launching computer, resolved against the team file
   std::string profile_name;
   // What it runs, in the team file's words: sim, planner, mocap_bridge, "agent <i>",

@@ -58,6 +58,8 @@ std::vector<std::string> remote_command(const LaunchArgs& a, const Team& team,
                                   "--grace",
                                   seconds_text(a.grace_s)};
   if (a.detach) cmd.push_back("--detach");
+  if (c.restart_on_failure && may_restart(rp, checked.layout))
+    cmd.insert(cmd.end(), {"--restart", "on-failure"});
   cmd.insert(cmd.end(),
              {"--", c.bin(rp.binary()), "--scenario", p.scenario.remote, "--out", p.run_dir,
               "--clock", a.clock, "--domain", std::to_string(team.domain_id), "--partition",

@@ -20,6 +20,7 @@ SshBackend::SshBackend(std::vector<RemoteProcess> processes, std::string ssh_pat
       s_(p_.size()) {}
 
 std::string SshBackend::start() {
+  started_s_ = steady_s();
   std::filesystem::create_directories(log_dir_);
   team_log_.open(log_dir_ / "team.log");
   for (std::size_t i = 0; i < p_.size(); ++i) {
@@ -97,6 +98,16 @@ void SshBackend::line_of(std::size_t i, const std::string& line) {
   if (line.rfind(tag, 0) == 0) {
     const std::string what = line.substr(tag.size());
     if (what.rfind("pid ", 0) == 0) w.up = true;
+    if (what.rfind("restart: ", 0) == 0) {
+      // "restart: killed by SIGKILL; started again (restart 1 of 5)"
+      const std::string rest = what.substr(9);
+      const std::string how = rest.substr(0, rest.find(';'));
+      restarts_.push_back({p_[i].label(), how, steady_s() - started_s_, 2});
+      int life = 1;
+      for (const Restart& r : restarts_) life += r.label == p_[i].label() ? 1 : 0;
+      restarts_.back().life = life;
+      std::fprintf(stderr, "\rcoflow launch: lost %s: %s\n", p_[i].label().c_str(), rest.c_str());
+    }
     if (what.rfind("exited ", 0) == 0 || what.rfind("killed ", 0) == 0 ||
         what.rfind("cannot start", 0) == 0)
       w.end = what;

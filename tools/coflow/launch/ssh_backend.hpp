@@ -41,6 +41,8 @@ class SshBackend : public ProcessBackend {
   double stop_margin_s() const override { return 3.0; }
 
   int up_count() const;
+  // The processes their computers started again (restart: on-failure), as they said.
+  const std::vector<Restart>& restarts() const { return restarts_; }
   void note(const std::string& line);  // a line of the launcher's own into team.log
   // --detach: each session says its process's pid and ends; "" or why not, per process.
   std::vector<std::string> detached(double timeout_s, std::vector<std::string>& said);
@@ -62,6 +64,8 @@ class SshBackend : public ProcessBackend {
   bool verbose_{false};
   std::vector<Watch> s_;
   std::ofstream team_log_;
+  std::vector<Restart> restarts_;
+  double started_s_{0.0};
 };
 
 }  // namespace coflow::tools

@@ -161,6 +161,7 @@ fs::path NetTeam::team_file(const std::string& tag, const std::vector<fs::path>&
       << "    address: " << address(i) << "\n";
     if (c.flight_controller_side)
       o << "    flight_controller_address: " << flight_controller_address(i) << "\n";
+    if (c.restart_on_failure) o << "    restart: on-failure\n";
     o << "    profile: {file: "
       << (profile_file.empty() ? fs::path(COFLOW_SOURCE_DIR) / "deploy/profiles/team.xml"
                                : profile_file)

@@ -28,6 +28,7 @@ struct ComputerSpec {
   // Environment of the sessions its sshd starts (SetEnv), for example a clock offset
   // (COFLOW_CLOCK_OFFSET_NS: docs/deployment.md, "Wi-Fi").
   std::map<std::string, std::string> env;
+  bool restart_on_failure{false};  // `restart: on-failure` in the team file
 };
 
 // Bytes through a computer's uplink, IP level (iptables counters): in all, and of its
@@ -51,6 +52,10 @@ class NetTeam {
   const std::string& why() const { return why_; }
   int size() const { return static_cast<int>(specs_.size()); }
   const ComputerSpec& spec(int i) const { return specs_.at(static_cast<std::size_t>(i - 1)); }
+  // What the next team_file() says of computer i's restarts (its sshd is unchanged).
+  void set_restart_on_failure(int i, bool on) {
+    specs_.at(static_cast<std::size_t>(i - 1)).restart_on_failure = on;
+  }
   // Computer i (1-based): its address, flight-controller address ("" when none) and namespace.
   std::string address(int i) const;
   std::string flight_controller_address(int i) const;

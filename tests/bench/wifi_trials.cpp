@@ -52,6 +52,10 @@ struct Condition {
   // middle of the avoidance (docs/failsafe.md, "A second planner").
   bool standby{false};
   bool kill_primary{false};
+  // The last agent's computer with `restart: on-failure`, and that agent killed (SIGKILL) this
+  // long after it started (docs/failsafe.md, "Restart and rejoin"); 0: not killed.
+  bool restart{false};
+  double kill_agent_after_s{0.0};
 };
 
 LinkImpairment loss(double p, double delay_ms = 0, double jitter_ms = 0) {
@@ -116,6 +120,16 @@ std::vector<Condition> conditions(int agents) {
   kill.what = "the primary planner killed (SIGKILL) 0.8 s of plan after the first obstacle";
   kill.kill_primary = true;
   c.push_back(kill);
+  Condition restart{"restart_kill_agent",
+                    "agent " + std::to_string(agents) +
+                        " killed (SIGKILL) mid-flight on a computer that restarts it",
+                    std::nullopt,
+                    false,
+                    std::nullopt,
+                    {}};
+  restart.restart = true;
+  restart.kill_agent_after_s = 8.0;
+  c.push_back(restart);
   return c;
 }
 
@@ -128,6 +142,10 @@ std::vector<coflow::netem::ComputerSpec> computers(int agents, const Condition& 
     v.push_back({"uav" + std::to_string(i), {"agent " + std::to_string(i)}, false, "", {}});
   if (cond.standby) v.push_back({"spare", {"planner standby"}, false, "", {}});
   if (cond.kill_primary) v[1].env["COFLOW_TEST_KILL_PLANNER_AFTER_OBSTACLE_TICKS"] = "160";
+  if (cond.restart) v[1 + static_cast<std::size_t>(agents)].restart_on_failure = true;
+  if (cond.kill_agent_after_s > 0)
+    v[1 + static_cast<std::size_t>(agents)].env["COFLOW_TEST_KILL"] =
+        "agent_" + std::to_string(agents) + "@" + std::to_string(cond.kill_agent_after_s);
   for (const auto& [i, ns] : cond.clock_offset_ns)
     v[static_cast<std::size_t>(i - 1)].env["COFLOW_CLOCK_OFFSET_NS"] = std::to_string(ns);
   return v;
@@ -298,6 +316,7 @@ int main(int argc, char** argv) {
         j["setpoint_gap_max_s"] = gap_s;
         if (o.summary.contains("planner"))
           j["planner_takeovers"] = o.summary["planner"].value("takeovers", 0);
+        if (cond.restart) j["restarts"] = o.summary.value("restarts", json::array()).size();
         all.push_back(j);
         arrived += o.reached ? 1 : 0;
         p99.push_back(o.internal_force_p99_n);

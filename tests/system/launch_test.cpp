@@ -342,7 +342,7 @@ TEST_F(Launch, SigintLeavesNoCoflowProcessOnAnyComputer) {
                                 "--scenario", source("tests/system/failsafe_hop.yaml"), "--out",
                                 out.string(), "--clock", "wall", "--verbose"}));
   ASSERT_TRUE(c.wait_for_line("-> cruising", 240s)) << all(c) << team_log_tail(out);
-  ASSERT_GT(pid_of("coflow_agent", "--id 2"), 0);
+  ASSERT_GT(pid_of("coflow_agent", "--id 2", dir_.string()), 0);
   ASSERT_GE(processes_mentioning(dir_.string()).size(), 4u);
   // `ip netns exec` runs the launcher as its own process (exec): the signal reaches it.
   c.signal(SIGINT);
@@ -377,8 +377,9 @@ TEST_F(Launch, ALostSshSessionStopsEveryComputer) {
   ASSERT_TRUE(c.wait_for_line("-> cruising", 240s)) << all(c) << team_log_tail(out);
   // agent 2's wrapper on c3, and up from it the sshd process that serves its session.
   pid_t wrapper = -1;
-  for (const std::string& p : processes_mentioning("agent_2.log")) {
-    if (p.find("remote exec") != std::string::npos && p.find("ssh -T") == std::string::npos)
+  for (const std::string& p : processes_mentioning(dir_.string())) {  // this test's team only
+    if (p.find("agent_2.log") != std::string::npos && p.find("remote exec") != std::string::npos &&
+        p.find("ssh -T") == std::string::npos)
       wrapper = static_cast<pid_t>(std::stol(p));
   }
   ASSERT_GT(wrapper, 0);

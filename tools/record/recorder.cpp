@@ -1,5 +1,6 @@
 #include "recorder.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -9,7 +10,6 @@
 #include <vector>
 
 #include "coflow/dds/qos.hpp"
-#include "coflow/dds/waiter.hpp"
 #include "file_sink.hpp"
 #include "raw_type.hpp"
 #include "schemas.hpp"
@@ -23,6 +23,14 @@ using nlohmann::json;
 namespace {
 
 constexpr int kMaxInstance = 16;  // scenario::kMaxTeamSize: bodies 0..N, agents 1..N
+
+// Readers: one per topic, one per instance 0..kMaxInstance of a per-instance topic.
+constexpr std::size_t channel_count() {
+  std::size_t n = 0;
+  for (const dds::TopicInfo& t : dds::kAllTopics) n += t.per_instance ? kMaxInstance + 1 : 1;
+  return n;
+}
+constexpr std::size_t kChannels = channel_count();
 
 std::uint64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
   return t.seconds() < 0 ? 0 : static_cast<std::uint64_t>(t.to_ns());
@@ -47,12 +55,6 @@ fdds::DataReaderQos recording_qos(const dds::TopicInfo& info, dds::Delivery deli
   return q;
 }
 
-struct WakeListener : fdds::DataReaderListener {
-  explicit WakeListener(dds::Waiter& w) : waiter(w) {}
-  void on_data_available(fdds::DataReader*) override { waiter.notify(); }
-  dds::Waiter& waiter;
-};
-
 }  // namespace
 
 struct Recorder::Impl {
@@ -67,11 +69,27 @@ struct Recorder::Impl {
     std::uint32_t sequence{0};
   };
 
+  // Takes the reader's samples where Fast DDS announces them (on its receive thread): no
+  // thread of ours to wake per sample, and only the readers that have data are looked at.
+  struct TakeListener : fdds::DataReaderListener {
+    TakeListener(Impl& i, std::size_t c) : impl(i), channel(c) {}
+    void on_data_available(fdds::DataReader*) override { impl.announce(channel); }
+    Impl& impl;
+    std::size_t channel;
+  };
+
   Impl(const dds::ParticipantOptions& po, RecorderOptions o)
-      : options(std::move(o)), sink(options.path), participant(po), listener(waiter) {
+      : options(std::move(o)), sink(options.path), participant(po) {
     writer = std::make_unique<mcap::Writer>(
         sink, mcap::WriterOptions{"", "coflow record", options.compression, 1U << 20U});
     writer->write_metadata("coflow", options.metadata);
+    // Sized before any reader exists: a listener may run as soon as its reader does.
+    pending = std::make_unique<std::atomic<bool>[]>(kChannels);
+    for (std::size_t i = 0; i < kChannels; ++i) pending[i].store(false);
+    // Held while the readers are made: a listener called meanwhile only flags its channel.
+    std::lock_guard<std::mutex> lock(mutex);
+    channels.reserve(kChannels);
+    listeners.reserve(kChannels);
     for_each_topic([this](const auto& topic) { add_readers(topic); });
   }
   ~Impl() {
@@ -84,6 +102,7 @@ struct Recorder::Impl {
     const int first = topic.info.per_instance ? 0 : -1;
     const int last = topic.info.per_instance ? kMaxInstance : -1;
     for (int id = first; id <= last; ++id) {
+      listeners.push_back(std::make_unique<TakeListener>(*this, channels.size()));
       Channel c;
       c.name = participant.full_name(topic.info, id);
       c.type_name = std::string(topic.info.type_name);
@@ -92,7 +111,7 @@ struct Recorder::Impl {
       c.qos = std::string(dds::to_string(topic.info.qos));
       c.reader = participant.subscriber().create_datareader(
           &participant.topic_named<TS>(c.name),
-          recording_qos(topic.info, options.delivery, options.reliable), &listener,
+          recording_qos(topic.info, options.delivery, options.reliable), listeners.back().get(),
           fdds::StatusMask::data_available());
       if (c.reader == nullptr)
         throw dds::DdsError("coflow record: cannot create a reader for " + c.name +
@@ -139,27 +158,40 @@ struct Recorder::Impl {
                                           .count());
   }
 
-  // Every sample the readers hold now, round robin so that no topic waits behind another.
-  void drain() {
-    std::lock_guard<std::mutex> lock(mutex);
-    RawSample s;
-    fdds::SampleInfo info;
-    for (bool any = true; any;) {
-      any = false;
-      for (Channel& c : channels) {
-        if (c.reader->take_next_sample(&s, &info) != ReturnCode_t::RETCODE_OK) continue;
-        any = true;
-        if (info.valid_data) write(c, s, info);
-      }
+  // Fast DDS calls a listener with that reader's lock held, and taking from another reader
+  // takes its lock: a listener waiting for `mutex` while its holder takes from the
+  // listener's reader would deadlock. So a listener only flags its channel and tries the
+  // lock; whoever holds it takes every flagged channel, and looks again once it let go.
+  void announce(std::size_t index) {
+    pending[index].store(true);
+    any_flag.store(true);  // after the channel's: whoever clears it looks at the channels next
+    settle();
+  }
+  void settle() {
+    while (true) {
+      std::unique_lock<std::mutex> lock(mutex, std::try_to_lock);
+      if (!lock.owns_lock() || !recording) return;  // its holder sees the flag; start() takes all
+      take_pending_locked();
+      lock.unlock();
+      if (!any_pending()) return;
     }
   }
-
-  void loop() {
-    using namespace std::chrono_literals;
-    while (!stopping.load()) {
-      const auto seen = waiter.generation();
-      drain();
-      waiter.wait_for(seen, 100ms);
+  bool any_pending() const { return any_flag.load(); }
+  void take_pending_locked() {
+    any_flag.store(false);
+    for (std::size_t i = 0; i < channels.size(); ++i)
+      if (pending[i].load() && pending[i].exchange(false)) take_locked(channels[i]);
+  }
+  void take_locked(Channel& c) {
+    while (c.reader->take_next_sample(&sample, &sample_info) == ReturnCode_t::RETCODE_OK)
+      if (sample_info.valid_data) write(c, sample, sample_info);
+  }
+  // What every reader holds (at start: what came before; at stop: what is left).
+  void take_all_locked() {
+    any_flag.store(false);
+    for (std::size_t i = 0; i < channels.size(); ++i) {
+      pending[i].store(false);
+      take_locked(channels[i]);
     }
   }
 
@@ -204,9 +236,15 @@ struct Recorder::Impl {
 
   RecorderOptions options;
   FileSink sink;
+  // Before the participant: these outlive its readers, whose listeners use them.
+  std::mutex mutex;  // the listeners run on Fast DDS's receive threads
+  bool recording{false};
+  std::vector<std::unique_ptr<TakeListener>> listeners;  // one per channel
+  // Per channel: its listener was called and its reader may hold samples. Before start()
+  // and after stop() they stay set: the samples stay in their readers.
+  std::unique_ptr<std::atomic<bool>[]> pending;
+  std::atomic<bool> any_flag{false};  // some channel's flag may be set
   dds::Participant participant;
-  dds::Waiter waiter;
-  WakeListener listener;
   std::unique_ptr<mcap::Writer> writer;
   std::vector<Channel> channels;
   std::map<std::string, std::uint16_t> schemas;
@@ -218,9 +256,8 @@ struct Recorder::Impl {
   std::map<eprosima::fastrtps::rtps::GUID_t, WriterSeen> writers_seen;
   std::uint64_t dropped{0};
   bool file_ok{true};
-  std::mutex mutex;
-  std::atomic<bool> stopping{false};
-  std::thread thread;
+  RawSample sample;  // reused: its bytes keep their capacity
+  fdds::SampleInfo sample_info;
   bool stopped{false};
   json result;
 };
@@ -231,17 +268,23 @@ Recorder::Recorder(const dds::ParticipantOptions& participant, RecorderOptions o
 Recorder::~Recorder() { stop(); }
 
 void Recorder::start() {
-  if (!impl_->thread.joinable() && !impl_->stopped)
-    impl_->thread = std::thread([this] { impl_->loop(); });
+  Impl& i = *impl_;
+  {
+    std::lock_guard<std::mutex> lock(i.mutex);
+    if (i.recording || i.stopped) return;
+    i.recording = true;
+    i.take_all_locked();
+  }
+  i.settle();  // a listener that came while the lock was held left its flag
 }
 
 nlohmann::json Recorder::stop() {
   Impl& i = *impl_;
+  std::lock_guard<std::mutex> lock(i.mutex);
   if (i.stopped) return i.result;
-  i.stopping = true;
-  i.waiter.notify();
-  if (i.thread.joinable()) i.thread.join();
-  i.drain();
+  i.recording = true;
+  i.take_all_locked();
+  i.recording = false;  // a listener called from now on leaves its samples where they are
   const bool written = i.writer->close();
   i.file_ok = i.sink.close() && written;
   i.stopped = true;

@@ -12,7 +12,6 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <thread>
 
 #include "coflow/dds/participant.hpp"
 #include "coflow/mcap/format.hpp"
@@ -40,7 +39,8 @@ class Recorder {
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
 
-  // Writes from a thread of its own until stop().
+  // Writes every sample from then until stop(), from the readers' listeners (on Fast DDS's
+  // receive threads); before, the samples wait in the readers.
   void start();
   // Takes what the readers still hold, closes the file and says what it wrote:
   // {"file", "compression", "messages", "dropped", "missed", "chunks", "bytes",

@@ -28,6 +28,7 @@ if(COFLOW_WITH_DDS)
                         coflow/msg_text.cpp coflow/out_dir.cpp coflow/run_registry.cpp
                         coflow/summaries.cpp coflow/launch_cmd.cpp coflow/remote_cmd.cpp
                         coflow/latency_cmd.cpp coflow/record_cmd.cpp coflow/sha256.cpp coflow/flight/processes.cpp
+                        coflow/gettid_cache.cpp
                         coflow/launch/ssh.cpp coflow/launch/session.cpp coflow/launch/plan.cpp
                         coflow/launch/preflight.cpp coflow/launch/ssh_backend.cpp coflow/launch/units.cpp)
   target_include_directories(coflow PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/coflow)

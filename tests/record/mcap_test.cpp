@@ -99,6 +99,32 @@ TEST(McapCrc, GivenTheCheckStringThenTheIeeeValue) {
             0xCBF43926U);
 }
 
+// The table-driven CRC (eight bytes at a time) against the definition, a bit at a time: every
+// length up to 80 at every alignment, whole and split in two updates.
+TEST(McapCrc, GivenAnyLengthAlignmentAndSplitThenTheBitwiseValue) {
+  auto bitwise = [](const std::uint8_t* d, std::size_t n) {
+    std::uint32_t c = 0xFFFFFFFFU;
+    for (std::size_t i = 0; i < n; ++i) {
+      c ^= d[i];
+      for (int k = 0; k < 8; ++k) c = (c & 1U) != 0 ? 0xEDB88320U ^ (c >> 1U) : c >> 1U;
+    }
+    return ~c;
+  };
+  std::vector<std::uint8_t> bytes(96);
+  for (std::size_t i = 0; i < bytes.size(); ++i)
+    bytes[i] = static_cast<std::uint8_t>(i * 37U + 11U);
+  for (std::size_t at = 0; at < 8; ++at) {
+    for (std::size_t n = 0; n <= 80; ++n) {
+      const std::uint8_t* d = bytes.data() + at;
+      const std::uint32_t want = bitwise(d, n);
+      ASSERT_EQ(crc32_update(0, d, n), want) << "at " << at << ", " << n << " bytes";
+      const std::size_t half = n / 3;
+      ASSERT_EQ(crc32_update(crc32_update(0, d, half), d + half, n - half), want)
+          << "at " << at << ", " << n << " bytes split at " << half;
+    }
+  }
+}
+
 TEST(McapReader, GivenEveryTruncationOfAFileThenEachIsAnErrorNeverACrash) {
   for (const Compression c : {Compression::kNone, Compression::kLz4, Compression::kZstd}) {
     const auto bytes = sample_file(c, 256, 12);

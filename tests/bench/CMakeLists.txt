@@ -22,11 +22,10 @@ endif()
 if(TARGET coflow_mcap AND TARGET coflow AND TARGET coflow::test_support)
   # The recorder's cost (docs/recording.md): the MCAP write path, and a recorded 16-agent flight.
   find_package(nlohmann_json REQUIRED)
-  coflow_add_benchmark(NAME bench_record SOURCES bench_record.cpp ${PROJECT_SOURCE_DIR}/tools/coflow/run_registry.cpp
+  coflow_add_benchmark(NAME bench_record SOURCES bench_record.cpp
     LIBS coflow::mcap coflow::test_support nlohmann_json::nlohmann_json)
   if(TARGET bench_record)
     target_compile_definitions(bench_record PRIVATE COFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    target_include_directories(bench_record PRIVATE ${PROJECT_SOURCE_DIR}/tools/coflow)
     add_dependencies(bench_record coflow coflow_sim coflow_agent coflow_planner)
   endif()
 endif()

@@ -4,13 +4,13 @@
 //     none (0), lz4 (1) or zstd (2): the writer's share of the recorder's work per message.
 //   BM_RecordSixteenAgents  a lockstep flight of 16 agents (single_obstacle's team widened,
 //     its obstacle removed, the goal out of reach, run.max_sim_time_s of flight) recorded by
-//     a `coflow record` process of its own, started on the run's partition as soon as the
-//     run is registered (while its processes discover each other; what it came too late
-//     for is its `missed`), ending with the run: that process's CPU time (getrusage of the reaped
-//     child: its DDS threads, its writer thread, its file) per second of flight, with its messages,
-//     dropped and missed. In lockstep every tick's samples are published, as on the wall clock at
+//     a `coflow record` process of its own, started before the run on the run's partitions
+//     (by wildcard) and stopped after it: that process's CPU time (getrusage of the reaped
+//     child: its DDS threads, its file) per second of flight, with its messages, dropped and
+//     missed. In lockstep every tick's samples are published, as on the wall clock at
 //     200 Hz, so CPU per second of flight is what a real 16-agent flight would ask of the
-//     recorder's core.
+//     recorder's core. COFLOW_BENCH_RECORDER=PATH records with that coflow executable instead
+//     (another build's: an A/B of the recorder alone, the run the same).
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -18,11 +18,11 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <optional>
 #include <sstream>
 #include <thread>
 #include <vector>
@@ -30,7 +30,6 @@
 #include "coflow/mcap/format.hpp"
 #include "coflow/mcap/writer.hpp"
 #include "coflow/testing/support.hpp"
-#include "run_registry.hpp"
 
 namespace {
 
@@ -128,31 +127,31 @@ void BM_RecordSixteenAgents(benchmark::State& state) {
     const std::string name = "bench_record_" + tag;
     const std::string domain = std::to_string(20 + getpid() % 200);
     const std::string tools = coflow::testing::binary("tools/coflow");
+    // The recorder first, on every partition of this run's name (a DDS partition matches a
+    // wildcard; the run's own is "coflow/<name>/<pid>.<boot ns>"), its readers made before
+    // any of the run's writers exists, as `coflow run --record` makes them: `missed` then
+    // counts samples lost, not samples written before it joined. COFLOW_BENCH_RECORDER:
+    // another build's coflow to record with (an A/B of the recorder alone, the run the same).
+    const char* other = std::getenv("COFLOW_BENCH_RECORDER");
+    coflow::testing::Child recorder(
+        other != nullptr && *other != '\0' ? std::string(other) : tools,
+        {"record", "--out", (dir / "flight.mcap").string(), "--domain", domain, "--partition",
+         "coflow/" + name + "/*", "--clock", "lockstep"});
+    if (!recorder.wait_for_line("(Ctrl-C stops)", 30s)) {
+      state.SkipWithError("the recorder did not start");
+      break;
+    }
     const auto t0 = std::chrono::steady_clock::now();
     coflow::testing::Child run(tools, {"run", "--scenario", (dir / "sixteen.yaml").string(),
                                        "--out", (dir / "run").string(), "--clock", "lockstep",
                                        "--domain", domain, "--name", name, "--quiet"});
-    // The run's partition is its own: found in the run registry, as the tools find it.
-    std::optional<coflow::tools::RunRecord> rec;
-    while (!(rec = coflow::tools::find_run(name)) && run.running() &&
-           std::chrono::steady_clock::now() - t0 < 30s)
-      std::this_thread::sleep_for(5ms);
-    if (!rec) {
-      state.SkipWithError("the run is not in the run registry");
-      break;
-    }
-    coflow::testing::Child recorder(
-        tools, {"record", "--out", (dir / "flight.mcap").string(), "--domain", domain,
-                "--partition", rec->partition, "--clock", "lockstep"});
     const auto run_code = run.wait_exit(1800s);
     wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double cpu1 = children_cpu_s();  // the run's and its processes'
-    // The recorder ends with the run (it watches the registry); SIGTERM if it has not.
-    auto rec_code = recorder.wait_exit(30s);
-    if (!rec_code) {
-      recorder.signal(SIGTERM);
-      rec_code = recorder.wait_exit(120s);
-    }
+    // Every process acknowledged its samples before it exited (node::flush_writers): the
+    // recorder holds them all, and takes them when told to stop.
+    recorder.signal(SIGTERM);
+    const auto rec_code = recorder.wait_exit(120s);
     cpu_s = children_cpu_s() - cpu1;
     state.SetIterationTime(wall_s);
     std::ifstream sj(dir / "run" / "summary.json");

@@ -55,14 +55,6 @@ fdds::DataReaderQos recording_qos(const dds::TopicInfo& info, dds::Delivery deli
   return q;
 }
 
-// On the shipped loopback profile every writer is on this host and has the SHM transport:
-// the recorder then takes their samples over shared memory (docs/recording.md, "Cost").
-dds::ParticipantOptions recording_participant(dds::ParticipantOptions po) {
-  po.shm_user_data =
-      po.profile_file.empty() && po.profile == dds::kDefaultProfile && po.bind_address.empty();
-  return po;
-}
-
 }  // namespace
 
 struct Recorder::Impl {
@@ -87,7 +79,7 @@ struct Recorder::Impl {
   };
 
   Impl(const dds::ParticipantOptions& po, RecorderOptions o)
-      : options(std::move(o)), sink(options.path), participant(recording_participant(po)) {
+      : options(std::move(o)), sink(options.path), participant(po) {
     writer = std::make_unique<mcap::Writer>(
         sink, mcap::WriterOptions{"", "coflow record", options.compression, 1U << 20U});
     writer->write_metadata("coflow", options.metadata);

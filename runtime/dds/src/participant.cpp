@@ -1,10 +1,7 @@
 #include "coflow/dds/participant.hpp"
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
-#include <fastrtps/utils/IPFinder.h>
 #include <fastrtps/utils/IPLocator.h>
-#include <fastrtps/utils/md5.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -39,59 +36,6 @@ std::string deploy_dir() {
 
 std::string default_profile_file() { return deploy_dir() + "/profiles/loopback.xml"; }
 
-namespace {
-
-// The host id Fast DDS 2.9.1 puts in its SHM locators and checks a remote one against
-// (SHMLocator::create_locator, is_shm_and_from_this_host; Host::compute_id in
-// src/cpp/utils/Host.hpp, which is not installed): the MD5 of this host's IPv4 addresses as
-// IPFinder lists them, folded into 16 bits; 127, 1 when there is none.
-std::uint16_t shm_host_id() {
-  eprosima::fastrtps::rtps::LocatorList_t addresses;
-  eprosima::fastrtps::rtps::IPFinder::getIP4Address(&addresses);
-  std::uint16_t id = 0;
-  if (addresses.empty()) {
-    reinterpret_cast<std::uint8_t*>(&id)[0] = 127;
-    reinterpret_cast<std::uint8_t*>(&id)[1] = 1;
-    return id;
-  }
-  MD5 md5;
-  for (const auto& l : addresses) md5.update(l.address, static_cast<unsigned>(sizeof(l.address)));
-  md5.finalize();
-  for (std::size_t i = 0; i < sizeof(md5.digest); i += 2)
-    id ^= static_cast<std::uint16_t>((md5.digest[i] << 8U) | md5.digest[i + 1]);
-  return id;
-}
-
-// ParticipantOptions::shm_user_data: the default unicast locators replaced by one SHM
-// locator of this host (port 0: Fast DDS gives it the participant's well-known user port).
-void use_shm_for_user_data(fdds::DomainParticipantQos& qos, const std::string& profile,
-                           const std::string& file) {
-  bool has_shm = qos.transport().use_builtin_transports;  // the built-ins include SHM
-  for (auto& t : qos.transport().user_transports) {
-    if (auto shm =
-            std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t)) {
-      // Every same-host writer's samples land in this one port's queue: room for a burst
-      // as the UDP socket's 4 MiB buffer has (512 by default; a full queue drops).
-      auto copy = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(*shm);
-      copy->port_queue_capacity(std::max<std::uint32_t>(copy->port_queue_capacity(), 8192));
-      t = copy;
-      has_shm = true;
-    }
-  }
-  if (!has_shm)
-    throw DdsError("coflow: profile '" + profile + "' of " + file +
-                   " has no SHM transport to take user data through");
-  eprosima::fastrtps::rtps::Locator_t shm(LOCATOR_KIND_SHM, 0);
-  const std::uint16_t host = shm_host_id();
-  shm.address[0] = 'U';  // unicast
-  shm.address[1] = static_cast<eprosima::fastrtps::rtps::octet>(host);
-  shm.address[2] = static_cast<eprosima::fastrtps::rtps::octet>(host >> 8U);
-  qos.wire_protocol().default_unicast_locator_list.clear();
-  qos.wire_protocol().default_unicast_locator_list.push_back(shm);
-}
-
-}  // namespace
-
 Participant::Participant(const ParticipantOptions& options) : options_(options) {
   if (options_.domain_id < 0 || options_.domain_id > 232) {
     throw DdsError("coflow: domain id must be in 0..232, not " +
@@ -110,16 +54,6 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
     create_secure(file);
   } else if (!options_.bind_address.empty()) {
     create_bound(file);
-  } else if (options_.shm_user_data) {
-    factory->load_profiles();
-    fdds::DomainParticipantQos qos;
-    if (factory->get_participant_qos_from_profile(options_.profile, qos) !=
-        ReturnCode_t::RETCODE_OK) {
-      throw DdsError("coflow: no participant profile '" + options_.profile + "' in " + file);
-    }
-    use_shm_for_user_data(qos, options_.profile, file);
-    participant_ =
-        factory->create_participant(static_cast<fdds::DomainId_t>(options_.domain_id), qos);
   } else {
     // Created by profile name, never from get_default_participant_qos(): that call made
     // before the XML is parsed returns hard-coded defaults that bind 0.0.0.0.
@@ -165,7 +99,6 @@ void Participant::create_secure(const std::string& profile_file) {
                              [](const auto& p) { return p.name().rfind("dds.sec.", 0) == 0; }),
               props.end());
   for (const auto& [name, value] : security_properties(files)) props.emplace_back(name, value);
-  if (options_.shm_user_data) use_shm_for_user_data(qos, options_.profile, profile_file);
   participant_ =
       factory->create_participant(static_cast<fdds::DomainId_t>(options_.domain_id), qos);
   if (participant_ == nullptr) {

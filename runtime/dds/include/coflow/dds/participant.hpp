@@ -48,13 +48,6 @@ struct ParticipantOptions {
   // (interface whitelist and unicast locators): a second participant of one process on a
   // second address of its computer. "" = as the profile says. Not with security_dir.
   std::string bind_address;
-  // This participant's readers take user data over shared memory instead of the profile's
-  // UDP: its one default unicast locator is an SHM port of this host, so a writer on this
-  // host with the SHM transport (the shipped profiles register it) sends through it, while
-  // discovery stays on the profile's locators. For a reader whose writers are all on this
-  // host (the loopback profile): a writer elsewhere has no locator of it to send to. The
-  // profile must register the SHM transport (DdsError otherwise). Not with bind_address.
-  bool shm_user_data{false};
 };
 
 // The shipped loopback profile file: $COFLOW_DEPLOY_DIR/profiles, share/coflow beside the

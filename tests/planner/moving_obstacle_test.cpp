@@ -39,6 +39,39 @@ TEST(MovingFlowField, CarrierIsTheObstacleVelocityOnItsCircleAndZeroBeyondItsBan
   }
 }
 
+TEST(MovingFlowField, CarrierIsEachObstacleVelocityOnItsCircleWhereBandsOverlap) {
+  // Two moving circles 0.6 m apart (each in the other's band) and a static one close by:
+  // on each circle the carrier is exactly that obstacle's velocity (0 on the static one),
+  // which an average of the bands' velocities is not.
+  FlowField f({8.0, 0.0});
+  ASSERT_TRUE(f.add_moving(0, {3.0, 0.0}, 1.0, {0.0, 0.4}, 0.2));
+  ASSERT_TRUE(f.add_moving(1, {5.6, 0.0}, 1.0, {-0.3, -0.1}, 0.2));
+  ASSERT_TRUE(f.add(2, {4.3, 2.0}, 0.6));
+  const Eigen::Vector2d u0(0.0, 0.4);
+  const Eigen::Vector2d u1(-0.3, -0.1);
+  int shared = 0;  // points of a circle inside another's band
+  for (int k = 0; k < 64; ++k) {
+    const double a = 2.0 * M_PI * k / 64.0;
+    const Eigen::Vector2d n(std::cos(a), std::sin(a));
+    const Eigen::Vector2d on0 = Eigen::Vector2d(3.0, 0.0) + 1.0 * n;
+    const Eigen::Vector2d on1 = Eigen::Vector2d(5.6, 0.0) + 1.0 * n;
+    const Eigen::Vector2d on2 = Eigen::Vector2d(4.3, 2.0) + 0.6 * n;
+    if ((on0 - Eigen::Vector2d(5.6, 0.0)).norm() < 2.0) ++shared;
+    EXPECT_LT((f.carrier_velocity(on0) - u0).norm(), 1e-9) << a;
+    EXPECT_LT((f.carrier_velocity(on1) - u1).norm(), 1e-9) << a;
+    EXPECT_LT(f.carrier_velocity(on2).norm(), 1e-9) << a;
+    // Just off circle 0 (1 mm) the other obstacles' shares are small: u is within
+    // a few mm/s of u0 (the flow point is carried with circle 0 as it nears it).
+    const Eigen::Vector2d near0 = Eigen::Vector2d(3.0, 0.0) + 1.001 * n;
+    EXPECT_LT((f.carrier_velocity(near0) - u0).norm(), 5e-3) << a;
+  }
+  EXPECT_GT(shared, 0);
+  // Half-way between the two moving circles (0.3 m from each) both share equally.
+  const Eigen::Vector2d mid(4.3, 0.0);
+  const double w = 1.0 - h_g(0.3);
+  EXPECT_LT((f.carrier_velocity(mid) - 0.5 * w * (u0 + u1)).norm(), 1e-12);
+}
+
 TEST(MovingFlowField, MovesWithItsClockAndStaticFieldsDoNot) {
   FlowField f({6.0, 0.0});
   ASSERT_TRUE(f.add(0, {3.0, 2.0}, 1.0));
@@ -84,6 +117,44 @@ TEST(MovingPlanner, RejectsBadVelocityWithoutChangingAnything) {
   EXPECT_FALSE(p.add_moving_obstacle(0, {3.0, 0.0}, 1.3, {0.0, INFINITY}));
   EXPECT_EQ(p.field().size(), 0u);
   EXPECT_NE(p.status(), Status::kFailed);
+}
+
+TEST(MovingPlanner, HeldTeamIsPushedAheadOfAnObstacleInsteadOfEnteringIt) {
+  // A held team rests on its path (speed 0: the flow alone cannot move it) while an
+  // obstacle walks straight at it. The barrier (Planner::keep_out) moves the raw centroid
+  // out of the way at the obstacle's speed: it never enters the planner's circle, v_max
+  // holds and the planner does not fail. Without it the raw point would stay put and the
+  // step into the circle would be refused (kEnteredObstacle).
+  PlannerConfig c;
+  Planner p(c);
+  for (int k = 0; k < 300; ++k) p.step(c.dt_s);  // 3 s: cruising
+  p.set_hold(true);
+  for (int k = 0; k < 400; ++k) p.step(c.dt_s);  // 4 s: at rest (the ramp takes 2.4 s)
+  ASSERT_EQ(p.speed_factor(), 0.0);
+  const Eigen::Vector2d at = p.desired_position_m();
+  const Eigen::Vector2d u(0.0, -0.3);
+  ASSERT_TRUE(p.add_moving_obstacle(0, at + Eigen::Vector2d(0.0, 2.5), 0.8, u));
+  ASSERT_NE(p.status(), Status::kFailed) << to_string(p.failure());
+  double moved_m = 0.0;
+  for (int k = 0; k < 2000; ++k) {  // 20 s: the obstacle walks 6 m
+    const Eigen::Vector2d before = p.desired_position_m();
+    const Setpoint sp = p.step(c.dt_s);
+    ASSERT_NE(p.status(), Status::kFailed) << k << " " << to_string(p.failure());
+    const KnownObstacle& o = p.field().obstacle(0);
+    ASSERT_GE((p.desired_position_m() - o.center_m).norm() - o.radius_m, 0.0) << k;
+    ASSERT_LE((p.desired_position_m() - before).norm(), c.v_max_mps * c.dt_s * (1.0 + 1e-9)) << k;
+    ASSERT_LE(sp.velocity_mps.norm(), c.v_max_mps * (1.0 + 1e-9)) << k;
+    moved_m = std::max(moved_m, (p.desired_position_m() - at).norm());
+  }
+  EXPECT_GT(moved_m, 3.0);  // it was carried, not left where it was
+}
+
+TEST(MovingPlanner, BarrierRateMustBePositive) {
+  PlannerConfig c;
+  c.moving_barrier_rate_per_s = 0.0;
+  EXPECT_STREQ(validate_config(c), "moving_barrier_rate");
+  c.moving_barrier_rate_per_s = std::nan("");
+  EXPECT_STREQ(validate_config(c), "moving_barrier_rate");
 }
 
 // One crossing of the straight line (0, 0) -> (8, 0): at x along it, angle a to it, speed

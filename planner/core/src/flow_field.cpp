@@ -13,6 +13,9 @@ namespace {
 using cd = std::complex<double>;
 
 // 1/z without the library's inf/nan-careful complex division (z != 0 is checked by callers).
+// [m] below this clearance the carrier's shares treat p as on the circle (no 1/0).
+constexpr double kCarrierFloorM = 1e-6;
+
 inline cd inverse(const cd& z) {
   const double n = std::norm(z);
   return cd(z.real() / n, -z.imag() / n);
@@ -88,18 +91,24 @@ void FlowField::set_time(double t_s) {
 Eigen::Vector2d FlowField::carrier_velocity(const Eigen::Vector2d& p_m) const {
   Eigen::Vector2d u = Eigen::Vector2d::Zero();
   if (moving_ == 0) return u;
-  double weights = 0.0;
+  // Each obstacle whose band holds p brings its velocity with weight w_k = 1 - h_g(x_k)
+  // (1 on the circle, 0 at the band's end, zero slope at both), shared among them in
+  // proportion to a_k = w_k / d_k^2 (d_k: clearance to the circle): on circle k its share
+  // is 1 and every other's 0, so u = u_k there exactly even where bands overlap (and
+  // 1 - share_k = O(d_k^2) near it); with one band it is w_k u_k, as before.
+  double shares = 0.0;
   for (std::size_t i = 0; i < count_; ++i) {
     const KnownObstacle& o = obstacles_[i];
     const double band = band_radii_ * o.radius_m;
-    const double x = ((p_m - o.center_m).norm() - o.radius_m) / band;
+    const double d = (p_m - o.center_m).norm() - o.radius_m;
+    const double x = d / band;
     if (x >= 1.0) continue;
-    // 1 on (and inside) the circle; 1 - h_g has zero slope at both ends of the band.
     const double w = 1.0 - h_g(std::max(x, 0.0));
-    weights += w;
-    u += w * o.velocity_mps;
+    const double a = w / (std::max(d, kCarrierFloorM) * std::max(d, kCarrierFloorM));
+    shares += a;
+    u += (a * w) * o.velocity_mps;
   }
-  return weights > 1.0 ? Eigen::Vector2d(u / weights) : u;
+  return shares > 0.0 ? Eigen::Vector2d(u / shares) : u;
 }
 
 void FlowField::update_fade_radius() {

@@ -18,6 +18,8 @@ inline double hermite_h1(double x) {
   const double x2 = x * x;
   return x * (1.0 + x2 * (-6.0 + x * (8.0 - 3.0 * x)));
 }
+// [m] Planner::keep_out lets a clearance decay towards this, never below it.
+constexpr double kBarrierFloorM = 1e-3;
 constexpr double kHermiteMaxRate = 1.0;   // max |H1'| on [0, 1] (at 0; the dip is -0.58)
 constexpr double kHermiteMaxCurv = 3.95;  // max |H1''| on [0, 1] (near x = 0.25), rounded up
 
@@ -102,6 +104,8 @@ const char* validate_config(const PlannerConfig& c) {
     return "moving_lag_margin";
   if (!finite_positive(c.moving_recheck_s)) return "moving_recheck";
   if (!finite_positive(c.moving_band_radii)) return "moving_band_radii";
+  if (!finite_positive(c.moving_barrier_rate_per_s)) return "moving_barrier_rate";
+  if (!finite_positive(c.moving_verify_horizon_s)) return "moving_verify_horizon";
   if (!finite_positive(c.stall_speed_mps)) return "stall_speed";
   if (!finite_positive(c.stall_time_s)) return "stall_time";
   return nullptr;
@@ -240,7 +244,10 @@ bool Planner::take_in(int id, const Eigen::Vector2d& center_m, double inflated_r
     fail(FailureReason::kNoFeasibleStreamline, id);
     return true;
   }
-  if (!d.feasible) return true;
+  if (!d.feasible) {
+    apply(vcc_fallback(field_.size() - 1));
+    return true;
+  }
   apply(d);
   return true;
 }
@@ -377,6 +384,37 @@ VccDecision Planner::search_side(std::size_t index, const Eigen::Vector2d& shift
   return d;
 }
 
+VccDecision Planner::vcc_fallback(std::size_t index) const {
+  // VCC found no streamline against a moving obstacle: going on as is turns the raw path
+  // at once onto the changed field (the filtered path then exceeds kappa_max within a
+  // filter delay). Join the current streamline with the blend that keeps the heading
+  // instead, the longest of a few, whichever the roll-out (run through, not stopped at the
+  // first excess) finds turning least while keeping clearance. Not feasible: the next
+  // check searches again.
+  VccDecision best;
+  if (!(raw_dir_.norm() > 0.0)) return best;
+  const Eigen::Vector2d f_in = field_.direction(p_);
+  if (!(f_in.norm() > 0.0)) return best;
+  const Eigen::Vector2d du = raw_dir_ - f_in.normalized();
+  const double o = (q_ - p_).norm();
+  double best_kappa = std::numeric_limits<double>::infinity();
+  for (double f : {0.5, 0.25, 0.125}) {
+    VccDecision cand;
+    cand.entry_m = p_;
+    const double fk = f * config_.kappa_max_per_m;
+    const double a4 = kHermiteMaxCurv * du.norm();
+    const double len = (a4 + std::sqrt(a4 * a4 + 4.0 * fk * kQuinticMaxCurv * o)) / (2.0 * fk);
+    cand.transition_m = std::max(config_.transition_min_length_m, len);
+    cand.rate0_m = cand.transition_m * du;
+    const Verdict v = verify(cand, index, false);
+    if ((v == Verdict::kOk || v == Verdict::kKappa) && cand.flown_max_kappa_per_m < best_kappa) {
+      best_kappa = cand.flown_max_kappa_per_m;
+      best = cand;
+    }
+  }
+  return best;
+}
+
 void Planner::recheck_moving(double dt_s) {
   // Moving obstacles change the flow under the team: every moving_recheck_s, the flown
   // path is checked again (the same roll-out as VCC's) against each moving obstacle not yet
@@ -394,12 +432,12 @@ void Planner::recheck_moving(double dt_s) {
     ++replans_;
     const VccDecision d = vcc_search(i);
     last_decision_ = d;
-    if (d.feasible) apply(d);
+    apply(d.feasible ? d : vcc_fallback(i));
     return;
   }
 }
 
-Planner::Verdict Planner::verify(VccDecision& d, std::size_t index) const {
+Planner::Verdict Planner::verify(VccDecision& d, std::size_t index, bool stop_at_kappa) const {
   // The planner is deterministic: step a copy with the decision applied, exactly as the
   // real one will step (until another obstacle is sensed), and check the FILTERED path.
   Planner scratch = *this;
@@ -435,7 +473,7 @@ Planner::Verdict Planner::verify(VccDecision& d, std::size_t index) const {
       max_kappa = std::max(max_kappa, std::fabs(sp.kappa_per_m));
       if (max_kappa > config_.kappa_max_per_m) {
         verdict = Verdict::kKappa;
-        break;
+        if (stop_at_kappa) break;
       }
     }
     // Moving obstacles: the raw path keeps out of the circles grown by the motion margin;
@@ -451,6 +489,9 @@ Planner::Verdict Planner::verify(VccDecision& d, std::size_t index) const {
         ((scratch.q_ - ob.center_m).dot(ob.stream_dir) > 2.0 * ob.radius_m || scratch.raw_arrived_))
       passed_at = k;
     if (passed_at >= 0 && k - passed_at >= settle) break;
+    // A moving obstacle: the roll-out is open loop (no rechecks), so far ahead it foresees
+    // less than the rechecks will correct; judge the next moving_verify_horizon_s only.
+    if (!ob.velocity_mps.isZero(0.0) && k * dt > config_.moving_verify_horizon_s) break;
     if (scratch.status_ == Status::kArrived) break;
   }
   d.flown_max_kappa_per_m = max_kappa;
@@ -527,6 +568,7 @@ void Planner::advance_raw(double dt_s) {
       lambda *= std::clamp(0.999 * v_step / len, 0.25, 0.999);  // len is ~linear in lambda
     }
   }
+  if (field_.any_moving() && !raw_arrived_ && !arrives) keep_out(dt_s, p_next, q_next);
   int nearest = -1;
   if (field_.clearance_m(q_next, &nearest) < 0.0) {
     fail(FailureReason::kEnteredObstacle, field_.obstacle(static_cast<std::size_t>(nearest)).id);
@@ -543,6 +585,55 @@ void Planner::advance_raw(double dt_s) {
   raw_dir_ = len > 1e-12 ? Eigen::Vector2d(dq / len) : Eigen::Vector2d::Zero();
   moved_ = moved_ || len > 0.0;
   q_ = q_next;
+}
+
+void Planner::keep_out(double dt_s, Eigen::Vector2d& p_next, Eigen::Vector2d& q_next) const {
+  // The flow keeps a moving circle only approximately where circles or their bands are
+  // close (first-order images) and not at all where the speed cannot match the boundary's
+  // (start, a hold): a discrete barrier lets each clearance shrink by at most the factor
+  // (1 - rate dt) per step (towards 1 mm), pushing the step outward along the circle's
+  // normal (the flow point with it, so that the blend's offset is kept). Inactive where the
+  // flow already keeps clear; the field is at the step's end time here.
+  const double keep = std::max(0.0, 1.0 - config_.moving_barrier_rate_per_s * dt_s);
+  Eigen::Vector2d pushed_n = Eigen::Vector2d::Zero();
+  double pushed = 0.0;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t i = 0; i < field_.size(); ++i) {
+      const KnownObstacle& o = field_.obstacle(i);
+      const Eigen::Vector2d c_now = o.center_m - dt_s * o.velocity_mps;
+      const double d_now = (q_ - c_now).norm() - o.radius_m;
+      if (!(d_now >= 0.0)) continue;
+      const Eigen::Vector2d rel = q_next - o.center_m;
+      const double dist = rel.norm();
+      // Towards kBarrierFloorM, not 0: a clearance decaying geometrically to 0 would
+      // end up below it by rounding.
+      const double target =
+          d_now < kBarrierFloorM ? d_now : kBarrierFloorM + keep * (d_now - kBarrierFloorM);
+      const double lack = target - (dist - o.radius_m);
+      if (!(lack > 0.0) || !(dist > 0.0)) continue;
+      const Eigen::Vector2d n = rel / dist;
+      q_next += lack * n;
+      p_next += lack * n;
+      if (lack > pushed) {
+        pushed = lack;
+        pushed_n = n;
+      }
+    }
+  }
+  if (!(pushed > 0.0)) return;
+  // The cap: keep the step's part along the largest push, shorten the rest.
+  const double v_step = config_.v_max_mps * dt_s;
+  const Eigen::Vector2d dq = q_next - q_;
+  const double len = dq.norm();
+  if (len <= v_step) return;
+  const double along = std::clamp(dq.dot(pushed_n), -v_step, v_step);
+  const Eigen::Vector2d across = dq - dq.dot(pushed_n) * pushed_n;
+  const double room = std::sqrt(std::max(0.0, v_step * v_step - along * along));
+  const double an = across.norm();
+  const Eigen::Vector2d dq_capped =
+      along * pushed_n + (an > room && an > 0.0 ? Eigen::Vector2d(across * (room / an)) : across);
+  p_next += dq_capped - dq;
+  q_next = q_ + dq_capped;
 }
 
 void SetpointDifferences::fill(const Eigen::Vector2d& x_now_m, const Eigen::Vector2d& x_next_m,

@@ -33,6 +33,8 @@ const std::vector<std::string> kKeys = {"dt",
                                         "moving_lag_margin",
                                         "moving_recheck",
                                         "moving_band_radii",
+                                        "moving_barrier_rate",
+                                        "moving_verify_horizon",
                                         "stall_speed",
                                         "stall_time",
                                         "max_time",
@@ -89,6 +91,10 @@ PlannerConfig load_planner_config(const config::Node& root, const PlannerConfig&
   c.moving_lag_margin = n.optional_double("moving_lag_margin", c.moving_lag_margin, 0.0, 10.0);
   c.moving_recheck_s = n.optional_double("moving_recheck", c.moving_recheck_s, 1e-3, 100.0);
   c.moving_band_radii = n.optional_double("moving_band_radii", c.moving_band_radii, 1e-2, 100.0);
+  c.moving_barrier_rate_per_s =
+      n.optional_double("moving_barrier_rate", c.moving_barrier_rate_per_s, 1e-3, 1e3);
+  c.moving_verify_horizon_s =
+      n.optional_double("moving_verify_horizon", c.moving_verify_horizon_s, 0.1, 600.0);
   c.stall_speed_mps = n.optional_double("stall_speed", c.stall_speed_mps, 1e-6, 10.0);
   c.stall_time_s = n.optional_double("stall_time", c.stall_time_s, 1e-2, 1e4);
   if (c.filter_window_s / c.dt_s > kMaxFilterWindow)

@@ -65,6 +65,12 @@ struct PlannerConfig {
   double moving_lag_margin{1.0};  // [-]
   double moving_recheck_s{0.5};   // [s] between checks of the flown path against them
   double moving_band_radii{1.0};  // [-] the carrier velocity fades out over this many radii
+  // A clearance to a known circle shrinks by at most this fraction per second while
+  // something moves (a barrier behind the flow; Planner::keep_out).
+  double moving_barrier_rate_per_s{2.0};  // [1/s]
+  // The VCC roll-out against a moving obstacle judges this long ahead (its prediction is
+  // open loop; the rechecks correct the rest).
+  double moving_verify_horizon_s{6.0};  // [s]
 
   // Failure detection.
   double stall_speed_mps{1e-3};  // [m/s] raw speed below this counts as stalled ...

@@ -146,13 +146,21 @@ class Planner {
   VccDecision search_side(std::size_t index, const Eigen::Vector2d& shift_dir, VccDecision d) const;
   Eigen::Vector2d blend_point(const Eigen::Vector2d& p, double sigma) const;
   void fail(FailureReason r, int id);
+  // Moving obstacles: pushes the raw step out so that no clearance shrinks faster than
+  // moving_barrier_rate_per_s allows; within v_max.
+  void keep_out(double dt_s, Eigen::Vector2d& p_next, Eigen::Vector2d& q_next) const;
   // Moving obstacles: checks the flown path every moving_recheck_s, replans when it fails.
   void recheck_moving(double dt_s);
   // After the field took obstacle `id` in: the entry check and the VCC replan.
   bool take_in(int id, const Eigen::Vector2d& center_m, double inflated_radius_m);
   // Steps a copy with decision d applied and checks the flown path (filtered).
   enum class Verdict { kOk, kKappa, kClearance, kFailed };
-  Verdict verify(VccDecision& d, std::size_t index) const;
+  // stop_at_kappa false: runs on past a curvature excess (the verdict stays kKappa) so
+  // that d.flown_max_kappa_per_m is the roll-out's maximum.
+  Verdict verify(VccDecision& d, std::size_t index, bool stop_at_kappa = true) const;
+  // No feasible streamline against moving obstacle `index`: the blend onto the current
+  // streamline that turns the flown path least (transition_m 0: none keeps clearance).
+  VccDecision vcc_fallback(std::size_t index) const;
 
   PlannerConfig config_;
   FlowField field_;

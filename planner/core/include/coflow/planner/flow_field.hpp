@@ -79,9 +79,10 @@ class FlowField {
   double time_s() const { return t_s_; }
   bool any_moving() const { return moving_ > 0; }
   // The carrier velocity u(p) [m/s]: each obstacle's velocity on its inflated circle,
-  // blended out to 0 band_radii inflated radii beyond it (weights 1 - h_g), normalised where
-  // the bands of several obstacles overlap. The planner flies s F/|F| + u(p), so relative
-  // to an obstacle it follows F, whose circle is a streamline. Zero while none moves.
+  // blended out to 0 band_radii inflated radii beyond it (weights 1 - h_g), shared by
+  // w_k / d_k^2 where the bands of several overlap (exactly u_k on circle k, static ones
+  // 0). The planner flies s F/|F| + u(p), so relative to an obstacle it follows F, whose
+  // circle is a streamline. Zero while none moves.
   Eigen::Vector2d carrier_velocity(const Eigen::Vector2d& p_m) const;
   // Width of the carrier's band, in inflated radii of each moving obstacle (> 0).
   void set_carrier_band_radii(double radii) { band_radii_ = radii; }

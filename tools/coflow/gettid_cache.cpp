@@ -29,7 +29,7 @@ thread_local unsigned cached_generation = 0;  // trivial thread_locals: no initi
 thread_local long cached_tid = 0;
 
 void forget_tids() { fork_generation.fetch_add(1, std::memory_order_relaxed); }
-[[maybe_unused]] const int atfork_registered = pthread_atfork(nullptr, nullptr, forget_tids);
+[[maybe_unused]] const int kAtforkRegistered = pthread_atfork(nullptr, nullptr, forget_tids);
 
 // Looked up on first use; no function-local static, whose guard may wait on a futex through
 // syscall() again.

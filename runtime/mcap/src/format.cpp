@@ -50,8 +50,8 @@ std::uint32_t le32(const std::uint8_t* p) {
 }  // namespace
 
 std::uint32_t crc32_update(std::uint32_t crc, const std::uint8_t* data, std::size_t size) {
-  static const Crc32Table table;
-  const auto& t = table.t;
+  static const Crc32Table kTable;
+  const auto& t = kTable.t;
   std::uint32_t c = ~crc;
   std::size_t i = 0;
   for (; i + 8 <= size; i += 8) {

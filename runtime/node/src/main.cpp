@@ -34,7 +34,12 @@ void arm_test_kill(const NodeContext& ctx) {
   const std::size_t at = s.find('@');
   const std::string who = s.substr(0, at == std::string::npos ? 0 : at);
   if (at == std::string::npos || (who != ctx.name() && "coflow_" + who != ctx.name())) return;
-  const double after_s = std::atof(s.c_str() + at + 1);
+  char* end = nullptr;
+  const double after_s = std::strtod(s.c_str() + at + 1, &end);
+  if (end == s.c_str() + at + 1 || !(after_s >= 0.0)) {
+    spdlog::error("COFLOW_TEST_KILL={}: not <name>@<seconds>: ignored", s);
+    return;
+  }
   spdlog::warn("test: {} kills itself {} s from now", ctx.name(), after_s);
   std::thread([after_s] {
     std::this_thread::sleep_for(std::chrono::duration<double>(after_s));

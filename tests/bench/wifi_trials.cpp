@@ -304,19 +304,27 @@ int main(int argc, char** argv) {
         j["flight"] = k;
         // The agents' setpoint: its largest jump and longest gap (a change of planner).
         double jump_m = 0, gap_s = 0;
-        if (o.summary.contains("agents")) {
+        // A flight that never flew has no summary (null), or parts of one: nothing is read
+        // from what is not an object (json's value() throws on anything else).
+        const bool have_summary = o.summary.is_object();
+        if (have_summary && o.summary.contains("agents") && o.summary["agents"].is_array()) {
           for (const json& a : o.summary["agents"]) {
             if (!a.is_object()) continue;
             jump_m = std::max(jump_m, a.value("setpoint_jump_max_m", 0.0));
-            if (a.contains("input_gaps"))
-              gap_s = std::max(gap_s, a["input_gaps"]["setpoint"].value("max_s", 0.0));
+            const json* gaps = a.contains("input_gaps") ? &a["input_gaps"] : nullptr;
+            if (gaps != nullptr && gaps->is_object() && gaps->contains("setpoint") &&
+                (*gaps)["setpoint"].is_object())
+              gap_s = std::max(gap_s, (*gaps)["setpoint"].value("max_s", 0.0));
           }
         }
         j["setpoint_jump_max_m"] = jump_m;
         j["setpoint_gap_max_s"] = gap_s;
-        if (o.summary.contains("planner"))
+        if (have_summary && o.summary.contains("planner") && o.summary["planner"].is_object())
           j["planner_takeovers"] = o.summary["planner"].value("takeovers", 0);
-        if (cond.restart) j["restarts"] = o.summary.value("restarts", json::array()).size();
+        if (cond.restart)
+          j["restarts"] = have_summary && o.summary.contains("restarts")
+                              ? o.summary["restarts"].size()
+                              : std::size_t{0};
         all.push_back(j);
         arrived += o.reached ? 1 : 0;
         p99.push_back(o.internal_force_p99_n);

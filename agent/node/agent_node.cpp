@@ -313,20 +313,22 @@ bool AgentNode::rejoin(const node::Tick& t) {
   if (rejoin_since_ns_ < 0) rejoin_since_ns_ = t.now_ns;
   const double yaw_rad = have_sp_ ? adapter::from_msg(sp_msg_).payload_yaw_rad : 0.0;
   const auto fresh_ns = static_cast<std::int64_t>(std::llround(fp_.peer_timeout_s * 1e9));
-  Eigen::Vector3d sum_m = Eigen::Vector3d::Zero();
+  std::array<Eigen::Vector3d, kMaxAgents> target_m{};
+  std::array<bool, kMaxAgents> valid{};
   int heard = 0;
   for (int i = 0; i < n_; ++i) {
     if (i == id_ - 1) continue;
     if (const PeerSample* p = peers_.newest_fresh(i, t.now_ns, fresh_ns)) {
-      sum_m += p->target_m - core_.formation().offset_m(i, yaw_rad);
+      target_m[static_cast<std::size_t>(i)] = p->target_m;
+      valid[static_cast<std::size_t>(i)] = true;
       ++heard;
     }
   }
   if (!rejoined_ && heard < n_ - 1 && t.now_ns - rejoin_since_ns_ < kRejoinWait_ns) return false;
   CentroidSetpoint here;
   here.payload_yaw_rad = yaw_rad;
-  if (heard > 0) {
-    here.position_m = sum_m / heard;
+  if (core_.formation().centroid_of_targets(target_m, valid, yaw_rad, here.position_m)) {
+    // the peers' targets say where the team is
   } else if (!rejoined_) {
     here.position_m = core_.centroid_of(adapter::from_msg(onboard_msg_, arm_dof_), yaw_rad);
   } else {

@@ -103,6 +103,26 @@ TEST_P(AgentFormationConvergence, ConvergesFromAPerturbedStartWithBoundedSpeed) 
 
 INSTANTIATE_TEST_SUITE_P(TeamSize, AgentFormationConvergence, ::testing::Values(2, 3, 4, 6));
 
+// GIVEN three of four agents' targets on their vertices about a centroid (one missing) WHEN
+// the centroid is read back from them THEN it is that centroid; with none valid, none.
+TEST(AgentFormation, TheCentroidOfPeersTargetsIsWhereTheyHoldTheTeam) {
+  const Formation f(params_for(4, 0));
+  const Eigen::Vector3d c_m(3.0, -1.0, 1.0);
+  const double yaw_rad = 0.4;
+  std::array<Eigen::Vector3d, kMaxAgents> target_m{};
+  std::array<bool, kMaxAgents> valid{};
+  for (int k = 1; k < 4; ++k) {
+    target_m[static_cast<std::size_t>(k)] = c_m + f.offset_m(k, yaw_rad);
+    valid[static_cast<std::size_t>(k)] = true;
+  }
+  target_m[2] += Eigen::Vector3d(0.03, 0.0, 0.0);  // one peer 3 cm off: a third of it
+  Eigen::Vector3d got_m;
+  ASSERT_TRUE(f.centroid_of_targets(target_m, valid, yaw_rad, got_m));
+  EXPECT_LT((got_m - (c_m + Eigen::Vector3d(0.01, 0.0, 0.0))).norm(), 1e-12);
+  valid.fill(false);
+  EXPECT_FALSE(f.centroid_of_targets(target_m, valid, yaw_rad, got_m));
+}
+
 TEST(AgentFormation, TracksAMovingCentroidAndHoldsTheGraspDistance) {
   // Centroid on a circle of radius 2 m at 0.8 m/s (the paper's v_max), formation of 3.
   const int n = 3;

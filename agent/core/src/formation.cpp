@@ -87,4 +87,20 @@ FormationOutput Formation::step(const FormationInput& in, double dt_s) {
   return out;
 }
 
+bool Formation::centroid_of_targets(const std::array<Eigen::Vector3d, kMaxAgents>& target_m,
+                                    const std::array<bool, kMaxAgents>& valid,
+                                    double formation_yaw_rad, Eigen::Vector3d& centroid_m) const {
+  Eigen::Vector3d sum_m = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (int k = 0; k < params_.agent_count && k < kMaxAgents; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    if (!valid[i]) continue;
+    sum_m += target_m[i] - offset_m(k, formation_yaw_rad);
+    ++n;
+  }
+  if (n == 0) return false;
+  centroid_m = sum_m / n;
+  return true;
+}
+
 }  // namespace coflow::agent

@@ -59,6 +59,11 @@ class Formation {
 
   // Offset o_k of agent k about the centroid [m; world] for a formation heading.
   Eigen::Vector3d offset_m(int agent_index, double formation_yaw_rad) const;
+  // [m; world] The centroid the valid targets say (each less its agent's offset, averaged);
+  // false when none is valid. A restarted agent holds there (Failsafe::rejoin).
+  bool centroid_of_targets(const std::array<Eigen::Vector3d, kMaxAgents>& target_m,
+                           const std::array<bool, kMaxAgents>& valid, double formation_yaw_rad,
+                           Eigen::Vector3d& centroid_m) const;
   double grasp_distance_between_m(int i, int k) const;
   const FormationParams& params() const { return params_; }
   const Eigen::Vector3d& target_m() const { return target_m_; }

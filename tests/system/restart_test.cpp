@@ -34,20 +34,7 @@ class KillOnce {
 
 FlightResult fly_restarting(const std::string& scenario, const std::string& tag,
                             const std::string& clock = "wall") {
-  coflow::testing::ShmJanitor janitor;
-  FlightResult r;
-  r.out = out_dir(tag);
-  coflow::testing::Child c(
-      coflow::testing::binary("tools/coflow"),
-      {"run", "--scenario", scenario, "--out", r.out.string(), "--clock", clock, "--domain",
-       std::to_string(coflow::testing::test_domain_id()), "--topic-prefix",
-       coflow::testing::unique_topic_prefix() + tag + "/", "--quiet", "--restart", "on-failure"});
-  const auto code = c.wait_exit(240s);
-  r.exit_code = code ? *code : -1;
-  r.lines = c.lines();
-  std::ifstream in(r.out / "summary.json");
-  if (in) r.summary = json::parse(in, nullptr, false);
-  return r;
+  return fly(scenario, tag, clock, 240s, {"--restart", "on-failure"});
 }
 
 bool said(const FlightResult& r, const std::string& text) {
@@ -105,15 +92,7 @@ TEST(Restart, GivenAgent2KilledMidFlightThenItIsStartedAgainRejoinsAndTheTeamArr
 // flight THEN it is started again, the agents hold for their poses and resume, and the team
 // arrives.
 TEST(Restart, GivenTheMocapBridgeKilledInFlightThenItIsStartedAgainAndTheTeamArrives) {
-  const int base = coflow::testing::free_udp_port_pair();
-  std::string text = slurp(fs::path(COFLOW_SOURCE_DIR) / "tests/system/natnet_hop.yaml");
-  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
-           {"41510", std::to_string(base)}, {"41511", std::to_string(base + 1)}}) {
-    for (auto pos = text.find(from); pos != std::string::npos; pos = text.find(from))
-      text.replace(pos, from.size(), to);
-  }
-  const fs::path scenario = out_dir("rs_natnet.yaml");
-  std::ofstream(scenario) << text;
+  const fs::path scenario = natnet_hop_on_free_ports("rs_natnet");
   FlightResult r;
   {
     KillOnce kill("mocap_bridge@3");

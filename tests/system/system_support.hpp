@@ -31,16 +31,25 @@ inline fs::path out_dir(const std::string& tag) {
 }
 
 inline FlightResult fly(const std::string& scenario, const std::string& tag,
-                        const std::string& clock = "lockstep",
-                        std::chrono::seconds timeout = 240s) {
+                        const std::string& clock = "lockstep", std::chrono::seconds timeout = 240s,
+                        const std::vector<std::string>& extra = {}) {
   coflow::testing::ShmJanitor janitor;
   FlightResult r;
   r.out = out_dir(tag);
-  coflow::testing::Child c(
-      coflow::testing::binary("tools/coflow"),
-      {"run", "--scenario", scenario, "--out", r.out.string(), "--clock", clock, "--domain",
-       std::to_string(coflow::testing::test_domain_id()), "--topic-prefix",
-       coflow::testing::unique_topic_prefix() + tag + "/", "--quiet"});
+  std::vector<std::string> args = {"run",
+                                   "--scenario",
+                                   scenario,
+                                   "--out",
+                                   r.out.string(),
+                                   "--clock",
+                                   clock,
+                                   "--domain",
+                                   std::to_string(coflow::testing::test_domain_id()),
+                                   "--topic-prefix",
+                                   coflow::testing::unique_topic_prefix() + tag + "/",
+                                   "--quiet"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  coflow::testing::Child c(coflow::testing::binary("tools/coflow"), args);
   const auto code = c.wait_exit(timeout);
   r.exit_code = code ? *code : -1;
   r.lines = c.lines();
@@ -84,6 +93,21 @@ inline std::string slurp(const fs::path& p) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// tests/system/natnet_hop.yaml with its two NatNet ports moved to free ones, written to the
+// test's own folder: its path.
+inline fs::path natnet_hop_on_free_ports(const std::string& tag) {
+  const int base = coflow::testing::free_udp_port_pair();
+  std::string text = slurp(fs::path(COFLOW_SOURCE_DIR) / "tests/system/natnet_hop.yaml");
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"41510", std::to_string(base)}, {"41511", std::to_string(base + 1)}}) {
+    for (auto pos = text.find(from); pos != std::string::npos; pos = text.find(from))
+      text.replace(pos, from.size(), to);
+  }
+  const fs::path scenario = out_dir(tag + ".yaml");
+  std::ofstream(scenario) << text;
+  return scenario;
 }
 
 }  // namespace coflow::testing::system

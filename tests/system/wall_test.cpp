@@ -539,15 +539,7 @@ TEST(System, LatencyProbeReportsEachCpusWakeUps) {
 // -> the DDS pose topic -> a subscriber (`coflow topic echo`), all real processes.
 TEST(System, NatNetHardwarePathDeliversPosesInTheZUpWorld) {
   coflow::testing::ShmJanitor janitor;
-  const int base = coflow::testing::free_udp_port_pair();
-  std::string text = slurp(fs::path(COFLOW_SOURCE_DIR) / "tests/system/natnet_hop.yaml");
-  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
-           {"41510", std::to_string(base)}, {"41511", std::to_string(base + 1)}}) {
-    for (auto pos = text.find(from); pos != std::string::npos; pos = text.find(from))
-      text.replace(pos, from.size(), to);
-  }
-  const fs::path scenario = out_dir("natnet.yaml");
-  std::ofstream(scenario) << text;
+  const fs::path scenario = natnet_hop_on_free_ports("natnet");
   const fs::path out = out_dir("natnet");
   const std::string domain = std::to_string(coflow::testing::test_domain_id());
   const std::string prefix = coflow::testing::unique_topic_prefix();
